@@ -1,0 +1,314 @@
+"""The semi-discrete model as a DAE ``F(t, y, y') = 0`` for SUNDIALS IDA.
+
+Unknowns are interleaved per node so that the Jacobian is block tridiagonal
+(half-bandwidth 8 with five unknowns per node)::
+
+    y = [h_0, Psi_0, xi_0, p_0, m_0,  h_1, Psi_1, ...]
+
+h, Psi, xi are differential; the pressure ``p = f_w'(h) - (h+xi)_xx`` and the
+biomass chemical potential ``m = mu_Psi = ln(phi/(1-phi))/Wm`` are algebraic.
+With ``track_exchange=True`` a sixth, differential unknown ``e`` per node
+integrates the osmotic flux, ``e' = j_o``, so that the solvent budget
+``int h(t) - int h(0) = int e(t)`` can be checked to the integration tolerance.
+
+Equations at node i (D: face-flux divergence, L: Laplacian of :mod:`grid`)::
+
+    h'   + D[-Q_hh dp/dx]                        - j_o = 0
+    Psi' + D[-Q_hPsi dp/dx - Q_diff dm/dx]       - j_g = 0
+    xi'  - k (f_w'(h) - p + sigma L xi - xi/s)         = 0,   k = sqrt(s)/tau
+    p    - f_w'(h) + L(h + xi)                         = 0
+    m    - ln(phi/(1-phi))/Wm                          = 0
+
+The xi equation uses ``(h+xi)_xx = f_w'(h) - p`` so that it is local in h and
+p; that keeps the band narrow.  Face mobilities are arithmetic means of node
+values.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from . import physics
+from .grid import Grid
+from .initial import State
+from .parameters import Parameters
+
+__all__ = ["FilmDAE", "H", "PSI", "XI", "P", "M", "E"]
+
+H, PSI, XI, P, M, E = range(6)
+
+#: Evaluation floors: the residual is evaluated at h >= H_FLOOR and
+#: PHI_EPS <= phi <= 1 - PHI_EPS so that trial Newton iterates outside the
+#: physical range give large finite residuals instead of NaN.
+H_FLOOR = 1e-2
+PHI_EPS = 1e-12
+
+
+class FilmDAE:
+    """Residual, Jacobian and consistent initial values of the discretised model.
+
+    Parameters
+    ----------
+    params : Parameters
+    grid : Grid
+    track_exchange : bool
+        Add the per-node cumulative osmotic exchange ``e`` (see module docstring).
+    """
+
+    def __init__(self, params: Parameters, grid: Grid, track_exchange: bool = False):
+        self.params = params
+        self.grid = grid
+        self.track_exchange = bool(track_exchange)
+        self.nvar = 6 if track_exchange else 5
+        self.size = grid.size * self.nvar
+        # Widest couplings: the h and Psi rows reach p, m of the next node; the p row
+        # reaches h of the previous node.
+        self.lband = self.uband = self.nvar + 3
+        lower, diagonal, upper = grid.laplacian_stencil()
+        self._lap = (lower, diagonal, upper)
+        self._k = params.substrate_mobility
+        self._log_solvent_eq = float(np.log1p(-params.phi_eq))
+        self._pattern = None
+
+    # -- layout ---------------------------------------------------------------
+    def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
+        y = np.empty(self.size)
+        n = self.nvar
+        y[H::n], y[PSI::n], y[XI::n], y[P::n], y[M::n] = h, psi, xi, p, m
+        if self.track_exchange:
+            y[E::n] = 0.0 if e is None else e
+        return y
+
+    def unpack(self, y: np.ndarray) -> dict[str, np.ndarray]:
+        """Views of the fields in ``y`` (shape (..., NEQ)) as ``{name: (..., N)}``."""
+        n = self.nvar
+        out = {"h": y[..., H::n], "psi": y[..., PSI::n], "xi": y[..., XI::n],
+               "pressure": y[..., P::n], "chemical_potential": y[..., M::n]}
+        if self.track_exchange:
+            out["exchange"] = y[..., E::n]
+        return out
+
+    @property
+    def algebraic_indices(self) -> np.ndarray:
+        n, N = self.nvar, self.grid.size
+        return np.sort(np.concatenate([np.arange(P, N * n, n), np.arange(M, N * n, n)]))
+
+    def positive_indices(self) -> np.ndarray:
+        """Indices of h and Psi (constrained > 0 in IDA)."""
+        n, N = self.nvar, self.grid.size
+        return np.sort(np.concatenate([np.arange(H, N * n, n), np.arange(PSI, N * n, n)]))
+
+    # -- consistent initial values ----------------------------------------------
+    def consistent_initial(self, state: State) -> tuple[np.ndarray, np.ndarray]:
+        """(y0, yp0) with the algebraic unknowns solved exactly from (h, Psi, xi)."""
+        state.check_grid(self.grid)
+        h, psi, xi = state.h, state.psi, state.xi
+        p = physics.pressure(self.grid, h, xi)
+        m = physics.biomass_potential(psi / h, self.params.wetting_parameter)
+        y0 = self.pack(h, psi, xi, p, m)
+        yp0 = np.zeros(self.size)
+        res = np.empty(self.size)
+        self.residual(0.0, y0, yp0, res)
+        # With yp = 0 the differential residuals are -(right-hand side).
+        yp0 = -res
+        yp0[self.algebraic_indices] = 0.0
+        return y0, yp0
+
+    # -- residual -----------------------------------------------------------------
+    def _fields(self, y):
+        n = self.nvar
+        h = np.maximum(y[H::n], H_FLOOR)
+        phi = np.clip(y[PSI::n] / h, PHI_EPS, 1.0 - PHI_EPS)
+        psi = phi * h
+        return h, psi, phi, y[XI::n], y[P::n], y[M::n]
+
+    def rates(self, y: np.ndarray) -> dict[str, np.ndarray]:
+        """Face fluxes and local source terms of a state vector ``y``."""
+        g, prm = self.grid, self.params
+        h, psi, phi, xi, p, m = self._fields(y)
+        eta = 1.0 + (prm.viscosity_ratio - 1.0) * phi
+        inv_eta = 1.0 / eta
+        q_conv = h**3 * inv_eta
+        q_cross = h * h * psi * inv_eta
+        q_diff = (prm.wetting_parameter * prm.diffusivity) * psi * inv_eta
+        dp = g.face_gradient(p)
+        dm = g.face_gradient(m)
+        flux_h = -g.face_average(q_conv) * dp
+        flux_psi = -g.face_average(q_cross) * dp - g.face_average(q_diff) * dm
+        j_o = prm.osmotic_mobility * (-p - (np.log1p(-phi) - self._log_solvent_eq)
+                                      / prm.wetting_parameter)
+        j_g = physics.growth_flux(h, psi, prm)
+        return {"flux_h": flux_h, "flux_psi": flux_psi, "osmotic_flux": j_o, "growth": j_g}
+
+    def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
+        """IDA residual callback: fills ``res`` (NEQ,) in place."""
+        g, prm, n = self.grid, self.params, self.nvar
+        h, psi, phi, xi, p, m = self._fields(y)
+        r = self.rates(y)
+        lap_xi = g.laplacian(xi)
+        res[H::n] = yp[H::n] + g.divergence(r["flux_h"]) - r["osmotic_flux"]
+        res[PSI::n] = yp[PSI::n] + g.divergence(r["flux_psi"]) - r["growth"]
+        res[XI::n] = yp[XI::n] - self._k * (physics.disjoining_slope(h) - p
+                                            + prm.tension_ratio * lap_xi - xi / prm.softness)
+        res[P::n] = p - physics.disjoining_slope(h) + g.laplacian(h + xi)
+        res[M::n] = m - (np.log(phi) - np.log1p(-phi)) / prm.wetting_parameter
+        if self.track_exchange:
+            res[E::n] = yp[E::n] - r["osmotic_flux"]
+
+    def rhs_residual(self, y: np.ndarray) -> np.ndarray:
+        """The residual at yp = 0 (handy for checks): -(rates) and algebraic defects."""
+        res = np.empty(self.size)
+        self.residual(0.0, y, np.zeros(self.size), res)
+        return res
+
+    # -- Jacobian -------------------------------------------------------------------
+    def jacobian_blocks(self, y: np.ndarray, cj: float) -> np.ndarray:
+        """dF/dy + cj dF/dy' as blocks, shape (3, N, nvar, nvar).
+
+        ``blocks[0, i]`` couples node i to node i-1, ``blocks[1, i]`` to itself and
+        ``blocks[2, i]`` to node i+1 (rows: equations, columns: unknowns).
+        """
+        g, prm, n, N = self.grid, self.params, self.nvar, self.grid.size
+        h, psi, phi, xi, p, m = self._fields(y)
+        ratio = prm.viscosity_ratio - 1.0
+        inv_eta = 1.0 / (1.0 + ratio * phi)
+        wd = prm.wetting_parameter * prm.diffusivity
+        # Node mobilities and their derivatives (dphi/dh = -phi/h, dphi/dPsi = 1/h).
+        q_conv = h**3 * inv_eta
+        q_cross = h * h * psi * inv_eta
+        q_diff = wd * psi * inv_eta
+        deta_dh = -ratio * phi / h
+        deta_dpsi = ratio / h
+        dqc_dh = 3 * h * h * inv_eta - q_conv * inv_eta * deta_dh
+        dqc_dpsi = -q_conv * inv_eta * deta_dpsi
+        dqx_dh = 2 * h * psi * inv_eta - q_cross * inv_eta * deta_dh
+        dqx_dpsi = h * h * inv_eta - q_cross * inv_eta * deta_dpsi
+        dqd_dh = -q_diff * inv_eta * deta_dh
+        dqd_dpsi = wd * inv_eta - q_diff * inv_eta * deta_dpsi
+
+        inv_dx = g.inverse_spacing
+        dp = g.face_gradient(p)
+        dm = g.face_gradient(m)
+        qc_f = g.face_average(q_conv)
+        qx_f = g.face_average(q_cross)
+        qd_f = g.face_average(q_diff)
+
+        # Derivatives of each face flux w.r.t. unknowns at its left (L) and right (R) node.
+        def face_derivs(rows):  # rows: dict var -> (dL, dR) each (N-1,)
+            dL = np.zeros((N - 1, n))
+            dR = np.zeros((N - 1, n))
+            for var, (left, right) in rows.items():
+                dL[:, var] = left
+                dR[:, var] = right
+            return dL, dR
+
+        fh = face_derivs({
+            H: (-0.5 * dqc_dh[:-1] * dp, -0.5 * dqc_dh[1:] * dp),
+            PSI: (-0.5 * dqc_dpsi[:-1] * dp, -0.5 * dqc_dpsi[1:] * dp),
+            P: (qc_f * inv_dx, -qc_f * inv_dx),
+        })
+        fpsi = face_derivs({
+            H: (-0.5 * (dqx_dh[:-1] * dp + dqd_dh[:-1] * dm),
+                -0.5 * (dqx_dh[1:] * dp + dqd_dh[1:] * dm)),
+            PSI: (-0.5 * (dqx_dpsi[:-1] * dp + dqd_dpsi[:-1] * dm),
+                  -0.5 * (dqx_dpsi[1:] * dp + dqd_dpsi[1:] * dm)),
+            P: (qx_f * inv_dx, -qx_f * inv_dx),
+            M: (qd_f * inv_dx, -qd_f * inv_dx),
+        })
+
+        blocks = np.zeros((3, N, n, n))
+        inv_vol = g.inverse_volumes
+        # Divergence: row i gets +F_{i}/V_i (face right of i) and -F_{i-1}/V_i.
+        for eq, (dL, dR) in ((H, fh), (PSI, fpsi)):
+            blocks[1, :-1, eq, :] += dL * inv_vol[:-1, None]
+            blocks[2, :-1, eq, :] += dR * inv_vol[:-1, None]
+            blocks[1, 1:, eq, :] -= dR * inv_vol[1:, None]
+            blocks[0, 1:, eq, :] -= dL * inv_vol[1:, None]
+
+        # Local sources.
+        Qo, Wm = prm.osmotic_mobility, prm.wetting_parameter
+        djo_dphi = Qo / (Wm * (1.0 - phi))
+        blocks[1, :, H, P] += Qo                        # - dj_o/dp
+        blocks[1, :, H, H] -= djo_dphi * (-phi / h)
+        blocks[1, :, H, PSI] -= djo_dphi / h
+        if prm.growth_rate != 0.0:
+            c = prm.onset_height * prm.phi_eq
+            ps = prm.max_height * prm.phi_eq
+            a, b, cc = psi - c, 1.0 - phi, 1.0 - psi / ps
+            ex = np.exp(prm.phi_eq - psi)
+            e = 1.0 - ex
+            gr = prm.growth_rate
+            djg_dpsi = gr * (b * cc * e - a * cc * e / h - a * b * e / ps + a * b * cc * ex)
+            djg_dh = gr * a * cc * e * phi / h
+            blocks[1, :, PSI, PSI] -= djg_dpsi
+            blocks[1, :, PSI, H] -= djg_dh
+
+        lower, diagonal, upper = self._lap
+        k, sigma, s = self._k, prm.tension_ratio, prm.softness
+        fw2 = physics.disjoining_curvature(h)
+        # xi equation.
+        blocks[1, :, XI, H] = -k * fw2
+        blocks[1, :, XI, P] = k
+        blocks[1, :, XI, XI] = -k * (sigma * diagonal - 1.0 / s)
+        blocks[0, :, XI, XI] = -k * sigma * lower
+        blocks[2, :, XI, XI] = -k * sigma * upper
+        # pressure equation.
+        blocks[1, :, P, P] = 1.0
+        blocks[1, :, P, H] = -fw2 + diagonal
+        blocks[1, :, P, XI] = diagonal
+        blocks[0, :, P, H] = blocks[0, :, P, XI] = lower
+        blocks[2, :, P, H] = blocks[2, :, P, XI] = upper
+        # chemical potential equation.
+        blocks[1, :, M, M] = 1.0
+        blocks[1, :, M, H] = 1.0 / (Wm * (1.0 - phi) * h)
+        blocks[1, :, M, PSI] = -1.0 / (Wm * (1.0 - phi) * psi)
+        # d/dy' terms.
+        for var in (H, PSI, XI):
+            blocks[1, :, var, var] += cj
+        if self.track_exchange:
+            blocks[1, :, E, E] = cj
+            blocks[1, :, E, P] = Qo
+            blocks[1, :, E, H] = -djo_dphi * (-phi / h)
+            blocks[1, :, E, PSI] = -djo_dphi / h
+        return blocks
+
+    def _block_coordinates(self):
+        """Row and column of every entry of :meth:`jacobian_blocks` (same order)."""
+        n, N = self.nvar, self.grid.size
+        node = np.arange(N)[None, :, None, None]
+        offset = np.array([-1, 0, 1])[:, None, None, None]
+        eq = np.arange(n)[None, None, :, None]
+        var = np.arange(n)[None, None, None, :]
+        rows = np.broadcast_to(node * n + eq, (3, N, n, n))
+        cols = np.broadcast_to((node + offset) * n + var, (3, N, n, n))
+        valid = (cols >= 0) & (cols < N * n)
+        return rows, cols, valid
+
+    def sparsity(self) -> sp.csc_matrix:
+        """Block-tridiagonal CSC pattern of the Jacobian (cached)."""
+        if self._pattern is None:
+            rows, cols, valid = self._block_coordinates()
+            order = np.flatnonzero(valid.ravel())
+            # Number the entries, convert to CSC, read off where each one went.
+            coo = sp.coo_matrix((order.astype(float) + 1.0,
+                                 (rows.ravel()[order], cols.ravel()[order])),
+                                shape=(self.size, self.size))
+            csc = coo.tocsc()
+            csc.sort_indices()
+            self._csc_order = csc.data.astype(np.int64) - 1  # index into the flat blocks
+            csc.data[:] = 1.0
+            self._pattern = csc
+        return self._pattern
+
+    def jacobian_sparse(self, t, y, yp, res, cj, JJ) -> None:
+        """IDA sparse Jacobian callback: fills the CSC data array ``JJ`` in place."""
+        if self._pattern is None:
+            self.sparsity()
+        JJ[:] = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
+
+    def jacobian_matrix(self, y: np.ndarray, cj: float) -> sp.csc_matrix:
+        """The Jacobian dF/dy + cj dF/dy' as a sparse matrix (for checks and baselines)."""
+        pattern = self.sparsity()
+        values = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
+        return sp.csc_matrix((values, pattern.indices, pattern.indptr), shape=pattern.shape)

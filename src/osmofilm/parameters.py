@@ -1,0 +1,220 @@
+"""Dimensionless model parameters and the scales that convert them to SI units.
+
+All quantities of the model are dimensionless: heights in units of the
+adsorption-layer thickness ``H = h_a``, lateral lengths in
+``L = sqrt(gamma_h / A) h_a**2`` and times in ``T = 3 eta_0 gamma_h h_a**5 / A**2``
+(Pietz, John & Thiele, Table S1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields, replace
+
+__all__ = ["Parameters", "Scales"]
+
+
+def _check(name: str, value, allowed: str, ok) -> None:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number ({allowed}), got {value!r}") from None
+    if not math.isfinite(number) or not ok(number):
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """Dimensionless parameters of the osmotic biofilm model (Table S1 defaults).
+
+    Attributes
+    ----------
+    softness : float
+        Substrate softness s = L_ec**2 / L**2 (> 0). 1e-2 is nearly rigid, 1e7 very soft.
+    growth_rate : float
+        Biomass growth rate constant g in units of 1/T (>= 0; 0 is a passive film).
+    wetting_parameter : float
+        Wm = A a**3 / (k_B T h_a**3) (> 0); the mixing free energy is scaled by 1/Wm.
+    viscosity_ratio : float
+        Viscosity of pure biomass over that of the solvent (> 0).
+    diffusivity : float
+        Biomass diffusion constant D (>= 0).
+    osmotic_mobility : float
+        Qo, mobility of the solvent exchange with the substrate (>= 0).
+    phi_eq : float
+        Biomass fraction in equilibrium with the substrate, in (0, 1); sets the
+        substrate osmotic pressure Pi_s = -ln(1 - phi_eq) / Wm.
+    relaxation_time : float
+        Substrate relaxation time tau (> 0).
+    tension_ratio : float
+        Solid-liquid over liquid-vapour surface tension, sigma (>= 0).
+    max_height : float
+        h*, the film height at which net biomass production stops (> onset_height).
+    onset_height : float
+        h_u, the critical height for biomass production (> 1, the adsorption layer).
+    """
+
+    softness: float = 1.0e4
+    growth_rate: float = 0.0
+    wetting_parameter: float = 5.0
+    viscosity_ratio: float = 1.0e4
+    diffusivity: float = 1.0 / (2.0 * math.pi)
+    osmotic_mobility: float = 0.01
+    phi_eq: float = 0.5
+    relaxation_time: float = 7.6
+    tension_ratio: float = 0.1
+    max_height: float = 120.0
+    onset_height: float = 2.0
+
+    def __post_init__(self) -> None:
+        _check("softness", self.softness, "> 0 and finite", lambda v: v > 0)
+        _check("growth_rate", self.growth_rate, ">= 0 and finite", lambda v: v >= 0)
+        _check("wetting_parameter", self.wetting_parameter, "> 0 and finite", lambda v: v > 0)
+        _check("viscosity_ratio", self.viscosity_ratio, "> 0 and finite", lambda v: v > 0)
+        _check("diffusivity", self.diffusivity, ">= 0 and finite", lambda v: v >= 0)
+        _check("osmotic_mobility", self.osmotic_mobility, ">= 0 and finite", lambda v: v >= 0)
+        _check("phi_eq", self.phi_eq, "in the open interval (0, 1)", lambda v: 0 < v < 1)
+        _check("relaxation_time", self.relaxation_time, "> 0 and finite", lambda v: v > 0)
+        _check("tension_ratio", self.tension_ratio, ">= 0 and finite", lambda v: v >= 0)
+        _check("onset_height", self.onset_height, "> 1 (the adsorption layer) and finite",
+               lambda v: v > 1)
+        _check("max_height", self.max_height,
+               f"> onset_height ({self.onset_height}) and finite",
+               lambda v: v > float(self.onset_height))
+        # Store plain floats so that equality, hashing and netCDF attributes behave.
+        for field in fields(self):
+            object.__setattr__(self, field.name, float(getattr(self, field.name)))
+
+    @property
+    def substrate_osmotic_pressure(self) -> float:
+        """Pi_s = -ln(1 - phi_eq) / Wm, the osmotic pressure of the substrate chemostat."""
+        return -math.log1p(-self.phi_eq) / self.wetting_parameter
+
+    @property
+    def substrate_mobility(self) -> float:
+        """sqrt(s) / tau, the rate constant of the substrate relaxation."""
+        return math.sqrt(self.softness) / self.relaxation_time
+
+    def as_dict(self) -> dict[str, float]:
+        """All fields as a plain ``{name: value}`` dictionary."""
+        return asdict(self)
+
+    def replace(self, **changes) -> "Parameters":
+        """A copy with some fields changed (validated again)."""
+        unknown = set(changes) - set(self.names())
+        if unknown:
+            raise ValueError(_unknown_message(sorted(unknown)[0]))
+        return replace(self, **changes)
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The field names, in declaration order."""
+        return tuple(f.name for f in fields(cls))
+
+    @classmethod
+    def from_dict(cls, values: dict) -> "Parameters":
+        """Build from a mapping, ignoring nothing: unknown keys raise ``ValueError``."""
+        unknown = set(values) - set(cls.names())
+        if unknown:
+            raise ValueError(_unknown_message(sorted(unknown)[0]))
+        return cls(**values)
+
+
+def _unknown_message(name: str) -> str:
+    import difflib
+
+    close = difflib.get_close_matches(name, Parameters.names(), n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    return f"unknown parameter {name!r}{hint} (known: {', '.join(Parameters.names())})"
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Conversion between the model's dimensionless units and SI units.
+
+    The paper calibrates its scales against experiment rather than deriving them
+    from a Hamaker constant: ``s G' = gamma_h d / L**2 = 2e7 Pa`` and
+    ``L / T = 2.8 mm/s`` with the gel thickness ``d = 1 mm`` and
+    ``gamma_h = 70 mN/m``.  Those two numbers fix ``L`` (1.87 um) and ``T``
+    (0.67 ms).  Use :meth:`from_material` to derive the scales from
+    ``gamma_h``, ``A``, ``h_a`` and ``eta_0`` instead.
+
+    Attributes
+    ----------
+    surface_tension : float
+        gamma_h in N/m.
+    gel_thickness : float
+        d in m.
+    length : float
+        Lateral scale L in m.
+    time : float
+        Time scale T in s.
+    height : float
+        Vertical scale H = h_a in m.
+    """
+
+    surface_tension: float = 70e-3
+    gel_thickness: float = 1e-3
+    length: float = math.sqrt(70e-3 * 1e-3 / 2e7)
+    time: float = math.sqrt(70e-3 * 1e-3 / 2e7) / 2.8e-3
+    height: float = 1e-7
+
+    def __post_init__(self) -> None:
+        for field in fields(self):
+            _check(field.name, getattr(self, field.name), "> 0 and finite", lambda v: v > 0)
+
+    @classmethod
+    def calibrated(cls, softness_modulus: float = 2e7, velocity_scale: float = 2.8e-3,
+                   surface_tension: float = 70e-3, gel_thickness: float = 1e-3,
+                   height: float = 1e-7) -> "Scales":
+        """Scales fixed by a calibration ``s G' = softness_modulus`` (Pa) and ``L/T`` (m/s)."""
+        _check("softness_modulus", softness_modulus, "> 0 and finite", lambda v: v > 0)
+        _check("velocity_scale", velocity_scale, "> 0 and finite", lambda v: v > 0)
+        length = math.sqrt(surface_tension * gel_thickness / softness_modulus)
+        return cls(surface_tension=surface_tension, gel_thickness=gel_thickness,
+                   length=length, time=length / velocity_scale, height=height)
+
+    @classmethod
+    def from_material(cls, surface_tension: float = 70e-3, hamaker: float = 1e-18,
+                      adsorption_height: float = 1e-7, viscosity: float = 1e-3,
+                      gel_thickness: float = 1e-3) -> "Scales":
+        """Scales from gamma_h (N/m), A (J), h_a (m) and eta_0 (Pa s) by their definitions."""
+        for name, value in [("surface_tension", surface_tension), ("hamaker", hamaker),
+                            ("adsorption_height", adsorption_height), ("viscosity", viscosity),
+                            ("gel_thickness", gel_thickness)]:
+            _check(name, value, "> 0 and finite", lambda v: v > 0)
+        length = math.sqrt(surface_tension / hamaker) * adsorption_height**2
+        time = 3.0 * viscosity * surface_tension * adsorption_height**5 / hamaker**2
+        return cls(surface_tension=surface_tension, gel_thickness=gel_thickness,
+                   length=length, time=time, height=adsorption_height)
+
+    @property
+    def velocity(self) -> float:
+        """Velocity scale L/T in m/s."""
+        return self.length / self.time
+
+    @property
+    def softness_modulus(self) -> float:
+        """s G' = gamma_h d / L**2 in Pa."""
+        return self.surface_tension * self.gel_thickness / self.length**2
+
+    def shear_modulus(self, softness):
+        """Shear modulus G' (Pa) of a substrate of dimensionless softness ``softness``."""
+        return self.softness_modulus / softness
+
+    def softness(self, shear_modulus):
+        """Dimensionless softness of a substrate with shear modulus ``shear_modulus`` (Pa)."""
+        return self.softness_modulus / shear_modulus
+
+    def to_si(self, value, kind: str):
+        """Convert a dimensionless ``value`` of ``kind`` ('length', 'height', 'time',
+        'velocity', 'rate') to SI units (m, m, s, m/s, 1/s)."""
+        factor = {"length": self.length, "height": self.height, "time": self.time,
+                  "velocity": self.velocity, "rate": 1.0 / self.time}
+        if kind not in factor:
+            raise ValueError(f"kind must be one of {sorted(factor)}, got {kind!r}")
+        return value * factor[kind]
+
+    def from_si(self, value, kind: str):
+        """Inverse of :meth:`to_si`."""
+        return value / self.to_si(1.0, kind)
