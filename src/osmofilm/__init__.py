@@ -1,2 +1,22 @@
-"""osmofilm: osmotic biofilm spreading on soft substrates (Pietz, John & Thiele)."""
+"""osmofilm: osmotic biofilm spreading on soft, osmotically active substrates.
+
+A method-of-lines implementation of the thin-film gradient-dynamics model of
+Pietz, John & Thiele, *The role of substrate mechanics in osmotic biofilm
+spreading*, integrated as a DAE with SUNDIALS IDA (scikit-sundae).
+"""
+
 __version__ = "0.1.0"
+
+from . import initial, physics  # noqa: E402
+from .grid import Grid, refined_grid, uniform_grid  # noqa: E402
+from .initial import State, parabolic_drop  # noqa: E402
+from .integrate import SimulationError, SolverSettings, simulate  # noqa: E402
+from .observables import observables  # noqa: E402
+from .parameters import Parameters, Scales  # noqa: E402
+from .results import load, save  # noqa: E402
+
+__all__ = [
+    "Grid", "Parameters", "Scales", "SimulationError", "SolverSettings", "State",
+    "initial", "load", "observables", "parabolic_drop", "physics", "refined_grid",
+    "save", "simulate", "uniform_grid", "__version__",
+]

@@ -66,7 +66,12 @@ def netcdf_attrs(values: dict, prefix: str = "") -> dict:
             out[name] = value
         else:
             arr = np.asarray(value)
-            out[name] = arr.astype(float) if arr.dtype.kind in "biuf" else str(value)
+            if arr.dtype.kind not in "biuf":
+                out[name] = str(value)
+            elif arr.size == 1:  # netCDF reads a length-1 attribute back as a scalar
+                out[name] = float(arr.item())
+            else:
+                out[name] = arr.astype(float).ravel()
     return out
 
 

@@ -1,0 +1,24 @@
+import numpy as np
+import pytest
+
+from osmofilm import Parameters, parabolic_drop, refined_grid, simulate
+from osmofilm.initial import drop_radius
+
+
+@pytest.fixture(scope="session")
+def passive_rigid_run():
+    """A passive drop (h0max = 30) relaxing on a nearly rigid substrate to t = 1e7."""
+    params = Parameters(softness=1e-2, growth_rate=0.0)
+    grid = refined_grid(300.0, centres=[drop_radius(30.0)], fine_spacing=0.25, band=15,
+                        max_spacing=2.0)
+    initial = parabolic_drop(grid, params, h0max=30.0)
+    return simulate(params, 1e7, grid=grid, initial=initial, track_exchange=True)
+
+
+@pytest.fixture(scope="session")
+def short_active_run():
+    """An active film on s = 1e4 for a short time on a small domain."""
+    params = Parameters(softness=1e4, growth_rate=5.3e-6)
+    grid = refined_grid(400.0, centres=[drop_radius(20.0)], fine_spacing=0.5, max_spacing=4.0)
+    return simulate(params, 1e4, grid=grid, initial=parabolic_drop(grid, params),
+                    times=np.geomspace(1.0, 1e4, 12), track_exchange=True)

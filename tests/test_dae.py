@@ -1,0 +1,91 @@
+import numpy as np
+import pytest
+
+from osmofilm import Parameters, State, parabolic_drop, refined_grid
+from osmofilm.dae import FilmDAE
+from osmofilm.physics import disjoining_slope
+
+
+def _perturbed_state(dae, rng):
+    st = parabolic_drop(dae.grid, dae.params)
+    y0, _ = dae.consistent_initial(st)
+    n, N = dae.nvar, dae.grid.size
+    y = y0.copy()
+    y[2::n] += 0.1 * rng.standard_normal(N)
+    y[1::n] *= 1 + 0.2 * rng.random(N)
+    y[3::n] += 0.01 * rng.standard_normal(N)
+    y[4::n] += 0.1 * rng.standard_normal(N)
+    return y
+
+
+def _fd_jacobian(dae, y, yp, cj):
+    def res(yy, yq):
+        out = np.empty(dae.size)
+        dae.residual(0.0, yy, yq, out)
+        return out
+
+    jac = np.zeros((dae.size, dae.size))
+    for j in range(dae.size):
+        eps = 1e-7 * max(1.0, abs(y[j]))
+        e = np.zeros(dae.size)
+        e[j] = eps
+        jac[:, j] = (res(y + e, yp + cj * e) - res(y - e, yp - cj * e)) / (2 * eps)
+    return jac
+
+
+@pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, False),
+                                                          (5.3e-6, True)])
+def test_analytic_jacobian_matches_finite_differences(growth_rate, track_exchange):
+    params = Parameters(softness=1e2, growth_rate=growth_rate)
+    grid = refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0, max_spacing=4.0)
+    dae = FilmDAE(params, grid, track_exchange=track_exchange)
+    rng = np.random.default_rng(0)
+    y = _perturbed_state(dae, rng)
+    yp = rng.standard_normal(dae.size)
+    cj = 3.7
+    analytic = dae.jacobian_matrix(y, cj).toarray()
+    numeric = _fd_jacobian(dae, y, yp, cj)
+    scale = np.abs(numeric).max()
+    assert np.abs(analytic - numeric).max() <= 1e-6 * scale
+    # The declared band holds every nonzero.
+    rows, cols = np.nonzero(numeric)
+    assert (rows - cols).max() <= dae.lband and (cols - rows).max() <= dae.uband
+
+
+def test_consistent_initial_values_solve_the_algebraic_equations():
+    params = Parameters(softness=1e4, growth_rate=5.3e-6)
+    grid = refined_grid(200.0, centres=[50.0], fine_spacing=0.5)
+    dae = FilmDAE(params, grid)
+    y0, yp0 = dae.consistent_initial(parabolic_drop(grid, params))
+    res = np.empty(dae.size)
+    dae.residual(0.0, y0, yp0, res)
+    assert np.abs(res).max() < 1e-12
+
+
+def test_flat_film_is_stationary_up_to_the_disjoining_pressure():
+    params = Parameters(softness=1e4, growth_rate=5.3e-6)
+    grid = refined_grid(200.0, centres=[50.0], fine_spacing=0.5)
+    hstar = params.max_height
+    N = grid.size
+    state = State(h=np.full(N, hstar), psi=np.full(N, hstar * params.phi_eq), xi=np.zeros(N))
+    dae = FilmDAE(params, grid)
+    y0, yp0 = dae.consistent_initial(state)
+    rates = dae.rates(y0)
+    expected = -params.osmotic_mobility * disjoining_slope(hstar)
+    assert expected == pytest.approx(-5.787e-9, rel=1e-3)
+    assert np.all(rates["growth"] == 0.0)
+    np.testing.assert_allclose(rates["osmotic_flux"], expected, rtol=1e-12)
+    np.testing.assert_allclose(yp0[0::5], expected, rtol=1e-12)   # dh/dt = j_o
+    assert np.all(yp0[1::5] == 0.0)                                # dPsi/dt = 0
+    assert np.abs(yp0[2::5]).max() < 1e-20                         # dxi/dt = 0
+
+
+def test_state_validation():
+    with pytest.raises(ValueError, match="h must be > 0"):
+        State(h=np.array([1.0, 0.0, 1.0]), psi=np.array([0.5, 0.1, 0.5]), xi=np.zeros(3))
+    with pytest.raises(ValueError, match="phi"):
+        State(h=np.ones(3), psi=np.array([0.5, 1.0, 0.5]), xi=np.zeros(3))
+    with pytest.raises(ValueError, match="one shape"):
+        State(h=np.ones(3), psi=np.full(4, 0.5), xi=np.zeros(3))
+    with pytest.raises(ValueError, match="h0max"):
+        parabolic_drop(refined_grid(100.0, centres=[10.0]), h0max=0.5)

@@ -1,0 +1,50 @@
+import numpy as np
+import pytest
+
+from osmofilm import Parameters, SimulationError, SolverSettings, parabolic_drop, refined_grid, simulate
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"t_end": 0.0}, "t_end"), ({"t_end": -5.0}, "t_end"), ({"t_end": float("nan")}, "t_end"),
+    ({"t_end": 10.0, "times": [1.0, 0.5, 2.0]}, "strictly increasing"),
+    ({"t_end": 10.0, "times": [-1.0, 2.0]}, ">= 0"),
+    ({"t_end": 10.0, "times": [1.0, 20.0]}, "exceed t_end"),
+    ({"t_end": 10.0, "rtol": -1.0}, "rtol"),
+    ({"t_end": 10.0, "jacobian": "magic"}, "jacobian"),
+])
+def test_bad_driver_input_is_rejected_before_computing(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        simulate(Parameters(), **kwargs)
+
+
+def test_initial_state_must_match_grid():
+    grid = refined_grid(200.0, centres=[50.0], fine_spacing=0.5)
+    other = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
+    with pytest.raises(ValueError, match="nodes"):
+        simulate(Parameters(), 10.0, grid=grid, initial=parabolic_drop(other))
+    with pytest.raises(ValueError, match="without grid"):
+        simulate(Parameters(), 10.0, initial=parabolic_drop(other))
+
+
+def test_band_and_sparse_jacobians_agree():
+    params = Parameters(softness=1e4, growth_rate=5.3e-6)
+    grid = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
+    runs = [simulate(params, 1e4, grid=grid, times=[1e3, 1e4], jacobian=j)
+            for j in ("band", "sparse")]
+    h_band, h_sparse = (r.h.values[-1] for r in runs)
+    assert np.abs(h_band - h_sparse).max() < 1e-4 * h_band.max()
+
+
+def test_a_failing_run_keeps_its_partial_output():
+    # A step limit far too small for a stiff run makes IDA stall.
+    params = Parameters(softness=1e4, growth_rate=5.3e-6)
+    grid = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
+    settings = SolverSettings(stall_steps=50, stall_fraction=0.5)
+    with pytest.raises(SimulationError) as err:
+        simulate(params, 1e4, grid=grid, times=np.geomspace(1e-3, 1e4, 20), settings=settings)
+    exc = err.value
+    assert exc.status == "stalled"
+    assert exc.dataset is not None
+    assert exc.dataset.attrs["status"] == "stalled"
+    assert exc.dataset.sizes["time"] >= 2
+    assert 0 < float(exc.dataset.time[-1]) < 1e4

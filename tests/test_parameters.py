@@ -1,0 +1,64 @@
+import math
+
+import pytest
+
+from osmofilm import Parameters, Scales
+
+
+def test_defaults_are_table_s1():
+    p = Parameters()
+    assert (p.wetting_parameter, p.viscosity_ratio, p.osmotic_mobility, p.phi_eq) == (5, 1e4, 0.01, 0.5)
+    assert p.diffusivity == pytest.approx(1 / (2 * math.pi))
+    assert (p.relaxation_time, p.tension_ratio, p.max_height, p.onset_height) == (7.6, 0.1, 120, 2)
+    assert p.substrate_osmotic_pressure == pytest.approx(math.log(2) / 5)
+
+
+@pytest.mark.parametrize("name, value", [
+    ("softness", 0.0), ("softness", -1.0), ("softness", float("inf")), ("softness", float("nan")),
+    ("growth_rate", -1e-6), ("wetting_parameter", 0.0), ("viscosity_ratio", -1.0),
+    ("diffusivity", -0.1), ("osmotic_mobility", -0.01), ("phi_eq", 0.0), ("phi_eq", 1.0),
+    ("phi_eq", 1.5), ("relaxation_time", 0.0), ("tension_ratio", -0.1),
+    ("onset_height", 1.0), ("onset_height", 0.5), ("max_height", 2.0), ("max_height", 1.5),
+    ("softness", "soft"), ("growth_rate", None),
+])
+def test_bad_parameter_names_itself(name, value):
+    with pytest.raises(ValueError) as err:
+        Parameters(**{name: value})
+    assert name in str(err.value)
+    assert repr(value) in str(err.value)
+
+
+def test_max_height_must_exceed_onset():
+    with pytest.raises(ValueError, match="max_height"):
+        Parameters(onset_height=50.0, max_height=40.0)
+
+
+def test_replace_and_unknown_name_suggests():
+    p = Parameters().replace(softness=3.0)
+    assert p.softness == 3.0
+    with pytest.raises(ValueError, match="did you mean 'softness'"):
+        Parameters().replace(sofness=3.0)
+
+
+def test_paper_calibration_scales():
+    sc = Scales()  # s G' = 2e7 Pa, L/T = 2.8 mm/s, d = 1 mm, gamma_h = 70 mN/m
+    assert sc.length == pytest.approx(1.87e-6, rel=1e-2)      # paper: 1.9 um
+    assert sc.time == pytest.approx(6.7e-4, rel=1e-2)         # paper: "7 s^-4", i.e. 7e-4 s
+    assert sc.velocity == pytest.approx(2.8e-3)
+    assert sc.softness_modulus == pytest.approx(2e7)
+    assert sc.shear_modulus(1e4) == pytest.approx(2e3)
+    assert sc.softness(sc.shear_modulus(123.0)) == pytest.approx(123.0)
+    assert sc.from_si(sc.to_si(0.5, "velocity"), "velocity") == pytest.approx(0.5)
+
+
+def test_scales_from_material_follow_definitions():
+    sc = Scales.from_material(surface_tension=0.07, hamaker=1e-18, adsorption_height=1e-7,
+                              viscosity=1e-3)
+    assert sc.length == pytest.approx(math.sqrt(0.07 / 1e-18) * 1e-14)
+    assert sc.time == pytest.approx(3 * 1e-3 * 0.07 * 1e-35 / 1e-36)
+    other = Scales.calibrated(softness_modulus=1e6, velocity_scale=1e-3)
+    assert other.softness_modulus == pytest.approx(1e6)
+    with pytest.raises(ValueError, match="hamaker"):
+        Scales.from_material(hamaker=-1.0)
+    with pytest.raises(ValueError, match="kind"):
+        sc.to_si(1.0, "furlongs")
