@@ -1,8 +1,10 @@
 """Integration driver: steps SUNDIALS IDA through the DAE and collects the output.
 
-IDA is advanced one internal step at a time (``step(..., 'onestep', tstop=...)``),
-which lets the driver count steps, check positivity after every step, notice a
-stalled integration, and keep everything reached so far when the solver fails.
+IDA is advanced one internal step at a time (``step(t, 'onestep')``), which lets
+the driver count steps, check positivity after every step, follow the front
+with the grid, notice a stalled integration, and keep everything reached so far
+when the solver fails.  Output times are interpolated by IDA, never imposed as
+stop times (see :meth:`_Run.advance`).
 """
 
 from __future__ import annotations
@@ -18,10 +20,13 @@ import xarray as xr
 from sksundae.ida import IDA
 
 from . import __version__
+from . import physics
 from .dae import FilmDAE, H, PSI
+from .front import front_position, stationary_front
 from .grid import Grid, refined_grid
 from .initial import State, drop_radius, parabolic_drop
 from .parameters import Parameters
+from .regrid import RegridPolicy, interpolate_conservative, transfer
 from .results import build_dataset
 
 __all__ = ["simulate", "SimulationError", "SolverSettings", "default_times"]
@@ -114,9 +119,17 @@ class SolverSettings:
 
 
 def default_times(t_end: float, count: int = 60) -> np.ndarray:
-    """0 followed by ``count`` log-spaced times from min(1, t_end/1e6) to t_end."""
+    """0, then ``count`` log-spaced times from min(1, t_end/1e6) to t_end merged with
+    ``count // 2`` evenly spaced ones (late times need even sampling to fit speeds)."""
     start = min(1.0, t_end * 1e-6)
-    return np.concatenate([[0.0], np.geomspace(start, t_end, count)])
+    log = np.geomspace(start, t_end, count)
+    even = np.linspace(0.0, t_end, count // 2 + 1)[1:]
+    merged = np.unique(np.concatenate([log, even]))
+    # Drop near-duplicates that would force needlessly tiny steps.
+    keep = np.concatenate([[True], np.diff(merged) > 1e-3 * merged[1:]])
+    merged = merged[keep]
+    merged[-1] = t_end
+    return np.concatenate([[0.0], merged])
 
 
 def _validated_times(t_end, times) -> np.ndarray:
@@ -159,26 +172,150 @@ def _positivity_violation(dae: FilmDAE, y: np.ndarray):
     return None
 
 
-@dataclass
-class _Recorder:
-    """Collects output samples and solver statistics across the run."""
+class _Run:
+    """State of one integration: the current grid, DAE and IDA object, and the output."""
 
-    dae: FilmDAE
-    times: list = field(default_factory=list)
-    states: list = field(default_factory=list)
-    steps: int = 0
-    nfev: int = 0
-    njev: int = 0
+    def __init__(self, params: Parameters, settings: SolverSettings, policy: RegridPolicy | None,
+                 track_exchange: bool, progress):
+        self.params, self.settings, self.policy = params, settings, policy
+        self.track_exchange, self.progress = track_exchange, progress
+        self.samples: list[tuple[float, Grid, dict]] = []
+        self.fronts: list[float] = []
+        self.scalars: dict[str, list] = {k: [] for k in (
+            "free_energy", "grand_potential", "volume", "biomass", "exchanged_volume")}
+        self.regrids: list[tuple[float, float, float, int]] = []
+        self.centres: list[float] = []
+        self.steps = self.nfev = self.njev = 0
+        self._slow_steps, self._slow_start = 0, 0.0
+        self._solver_nfev = self._solver_njev = 0  # counts of the current IDA object
+        self.t = 0.0
 
-    def record(self, t: float, y: np.ndarray) -> None:
-        self.times.append(float(t))
-        self.states.append(np.array(y, dtype=float))
+    # -- one IDA integration on one grid ------------------------------------------
+    def start(self, grid: Grid, state: State, t: float, exchange=None) -> None:
+        self.finish_stats()
+        self.dae = FilmDAE(self.params, grid, track_exchange=self.track_exchange)
+        y0, yp0 = self.dae.consistent_initial(state)
+        if exchange is not None:
+            y0[5::6] = exchange
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Custom sparse Jacobian")
+            self.solver = IDA(self.dae.residual, **self.settings.ida_options(self.dae))
+        self.solver.init_step(t, y0, yp0)
+        self.t, self.y = t, y0
+        self.centre = _grid_centre(grid, state)
+        self.centres.append(self.centre)
+
+    def _fields(self, y=None) -> dict:
+        return {k: np.array(v) for k, v in self.dae.unpack(self.y if y is None else y).items()}
+
+    def record(self, t: float, y: np.ndarray | None = None) -> None:
+        """Keep the state ``y`` (default: the current one) as the output at time ``t``."""
+        grid, fields = self.dae.grid, self._fields(y)
+        h, psi, xi = fields["h"], fields["psi"], fields["xi"]
+        self.samples.append((float(t), grid, fields))
+        self.fronts.append(front_position(grid.nodes, h))
+        sc = self.scalars
+        sc["free_energy"].append(physics.free_energy(grid, h, psi, xi, self.params))
+        sc["grand_potential"].append(physics.grand_potential(grid, h, psi, xi, self.params))
+        sc["volume"].append(grid.integrate(h))
+        sc["biomass"].append(grid.integrate(psi))
+        if self.track_exchange:
+            sc["exchanged_volume"].append(grid.integrate(fields["exchange"]))
+
+    def regrid(self, front: float) -> None:
+        old = self.dae.grid
+        fields = self._fields()
+        new = self.policy.grid_for(old.length, front)
+        state = transfer(old, new, State(fields["h"], fields["psi"], fields["xi"]))
+        exchange = (interpolate_conservative(old, new, fields["exchange"], multiplicative=False)
+                    if self.track_exchange else None)
+        self.regrids.append((self.t, self.centre, float(front), new.size))
+        self.start(new, state, self.t, exchange)
+        self.centre = float(front)
+        self.centres[-1] = self.centre
+
+    # -- stepping ------------------------------------------------------------------
+    def advance(self, t_out: float, stop_front: float | None) -> str | None:
+        """Step past ``t_out`` and set ``self.y_out`` to the solution there.
+
+        Returns a terminal status ('front_reached_end') or None.  IDA steps
+        freely and the output is interpolated (IDA 'normal' mode within the last
+        step): setting a stop time on every step instead forces step cuts and
+        Jacobian updates that made runs ~10x slower.
+        """
+        settings = self.settings
+        since_check = 0
+        while self.t < t_out:
+            result = self.solver.step(t_out, method="onestep")
+            self._solver_nfev, self._solver_njev = result.nfev, result.njev
+            if not result.success:
+                raise SimulationError(
+                    f"IDA failed at t = {self.t:.6g}: {result.message} (status {result.status})",
+                    status="solver_failure", time=self.t)
+            self.steps += 1
+            t = float(np.ravel(result.t)[-1])
+            y = np.ravel(result.y)
+            self._check_physical(t, y)
+            # A stalled run crawls: many steps that together advance t negligibly.
+            self._slow_steps += 1
+            if t - self._slow_start > settings.stall_fraction * max(t, 1.0):
+                self._slow_steps, self._slow_start = 0, t
+            elif self._slow_steps >= settings.stall_steps:
+                raise SimulationError(
+                    f"IDA stalled near t = {t:.6g}: {self._slow_steps} steps advanced t by "
+                    f"{t - self._slow_start:.3g}", status="stalled", time=t)
+            self.t, self.y = t, y
+            if t >= t_out:
+                break
+            since_check += 1
+            if since_check >= (self.policy.check_every if self.policy else 10):
+                since_check = 0
+                front = front_position(self.dae.grid.nodes, y[H::self.dae.nvar])
+                if stop_front is not None and np.isfinite(front) and front >= stop_front:
+                    self.y_out = y
+                    return "front_reached_end"
+                if self.policy is not None and self.policy.needs_regrid(front, self.centre):
+                    self.regrid(front)
+        if self.t == t_out:
+            self.y_out = self.y
+        else:
+            result = self.solver.step(t_out, method="normal")  # interpolates, no new step
+            if not result.success:
+                raise SimulationError(f"IDA could not interpolate to t = {t_out:.6g}: "
+                                      f"{result.message}", status="solver_failure", time=self.t)
+            self.y_out = np.ravel(result.y)
+        return None
+
+    def _check_physical(self, t: float, y: np.ndarray) -> None:
+        bad = _positivity_violation(self.dae, y)
+        if bad is not None:
+            name, node = bad
+            x = float(self.dae.grid.nodes[node])
+            raise SimulationError(
+                f"{name} left its physical range at t = {t:.6g}, x = {x:.6g} "
+                f"(node {node}): h > 0 and 0 < phi < 1 are required",
+                status="positivity", time=t, position=x)
+
+    def finish_stats(self) -> None:
+        """Fold the counts of the current IDA object into the totals."""
+        self.nfev += self._solver_nfev
+        self.njev += self._solver_njev
+        self._solver_nfev = self._solver_njev = 0
+
+
+def _grid_centre(grid: Grid, state: State) -> float:
+    centres = grid.settings.get("centres")
+    if centres:
+        return float(centres[0])
+    return front_position(grid.nodes, state.h)
 
 
 def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
              length: float = 2000.0, grid: Grid | None = None, initial: State | None = None,
              rtol: float = 1e-6, atol: float = 1e-8, *, fine_spacing: float = 0.25,
              jacobian: str = "band", settings: SolverSettings | None = None,
+             regrid: bool | RegridPolicy = True, stop_distance: float | None = 50.0,
+             stop_when_arrested: bool = False, arrest_tolerance: float = 1e-3,
              track_exchange: bool = False,
              progress: Callable[[float, float, int], None] | None = None) -> xr.Dataset:
     """Integrate the model from ``initial`` to ``t_end`` and return the result Dataset.
@@ -190,20 +327,31 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     t_end : float
         Final time (units of T), > 0.
     times : array_like, optional
-        Output times (strictly increasing, in [0, t_end]); default 0 plus 60
-        log-spaced samples up to t_end.
+        Output times (strictly increasing, in [0, t_end]); default
+        :func:`default_times` (log-spaced and evenly spaced samples).
     length : float
         Domain [0, length] (units of L), mirror end at x = 0; ignored if ``grid`` is given.
     grid : Grid, optional
-        Default: :func:`refined_grid` with ``fine_spacing`` around the initial contact line.
+        Initial grid; default refined with ``fine_spacing`` around the initial contact line.
     initial : State, optional
         Default: :func:`parabolic_drop` with h0max = 20 on ``grid``.
     rtol, atol : float
         IDA tolerances (``atol`` on h, Psi, xi; see :class:`SolverSettings`).
     fine_spacing : float
-        Spacing of the default grid at the contact line (units of L).
+        Spacing at the contact line (units of L) of the default grid and regrid policy.
     jacobian : {'band', 'sparse'}
         See :class:`SolverSettings`; ``settings`` overrides rtol, atol and jacobian.
+    regrid : bool or RegridPolicy
+        Follow the front with the fine band (True: ``RegridPolicy(fine_spacing)``).
+        With regridding, profiles are mapped onto one output grid that is fine
+        around every band position used (see :meth:`RegridPolicy.output_grid`);
+        integrals (volume, biomass, energies) are taken on the computational grid.
+    stop_distance : float or None
+        Stop (status 'front_reached_end') when the front comes this close to x = length.
+    stop_when_arrested : bool
+        Stop (status 'arrested') at an output time where the front has been
+        stationary to ``arrest_tolerance`` (relative) over the last 2/3 of the
+        elapsed time (:func:`osmofilm.front.stationary_front`).
     track_exchange : bool
         Integrate the cumulative osmotic exchange per node (variables ``exchange``,
         ``exchanged_volume``), for budget checks.
@@ -213,7 +361,8 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     Returns
     -------
     xarray.Dataset
-        See :mod:`osmofilm.results`; ``attrs['status']`` is 'completed'.
+        See :mod:`osmofilm.results`; ``attrs['status']`` is 'completed',
+        'front_reached_end' or 'arrested'.
 
     Raises
     ------
@@ -229,10 +378,24 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     t_end = float(out_times[-1])
     settings = settings or SolverSettings(rtol=rtol, atol=atol, atol_potentials=atol,
                                           jacobian=jacobian)
+    if isinstance(regrid, RegridPolicy):
+        policy = regrid
+    elif regrid is True:
+        policy = RegridPolicy(fine_spacing=fine_spacing)
+    elif regrid in (False, None):
+        policy = None
+    else:
+        raise ValueError(f"regrid must be True, False or a RegridPolicy, got {regrid!r}")
+    if stop_distance is not None and not (math.isfinite(stop_distance) and stop_distance >= 0):
+        raise ValueError(f"stop_distance must be >= 0 and finite or None, got {stop_distance!r}")
+    if not (math.isfinite(arrest_tolerance) and arrest_tolerance > 0):
+        raise ValueError(f"arrest_tolerance must be > 0, got {arrest_tolerance!r}")
     if grid is None:
         if initial is not None:
             raise ValueError("initial was given without grid: pass the grid its arrays live on")
-        grid = refined_grid(length, centres=[drop_radius(20.0)], fine_spacing=fine_spacing)
+        radius = drop_radius(20.0)
+        grid = (policy.grid_for(length, radius) if policy is not None
+                else refined_grid(length, centres=[radius], fine_spacing=fine_spacing))
     elif not isinstance(grid, Grid):
         raise ValueError(f"grid must be an osmofilm Grid, got {type(grid).__name__}")
     if initial is None:
@@ -240,94 +403,89 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     elif not isinstance(initial, State):
         raise ValueError(f"initial must be an osmofilm State, got {type(initial).__name__}")
     initial.check_grid(grid)
+    stop_front = None if stop_distance is None else grid.nodes[-1] - stop_distance
 
-    dae = FilmDAE(params, grid, track_exchange=track_exchange)
-    y0, yp0 = dae.consistent_initial(initial)
-    recorder = _Recorder(dae)
-    recorder.record(0.0, y0)
+    run = _Run(params, settings, policy, track_exchange, progress)
     wall_start = _time.perf_counter()
+    run.start(grid, initial, float(out_times[0]))
+    run.record(out_times[0])
     status, message, failure = "completed", "", None
     try:
-        _run_segment(dae, settings, y0, yp0, out_times, recorder, progress)
+        for t_out in out_times[1:]:
+            terminal = run.advance(float(t_out), stop_front)
+            if terminal is not None:
+                status, message = terminal, f"front within {stop_distance} of the domain end"
+                run.record(run.t)
+                break
+            run.record(t_out, run.y_out)
+            if progress is not None:
+                progress(float(t_out), t_end, run.steps)
+            if stop_when_arrested and stationary_front(
+                    [s[0] for s in run.samples], run.fronts, tolerance=arrest_tolerance):
+                status, message = "arrested", (f"front stationary to {arrest_tolerance:g} "
+                                               f"over [t/3, t]")
+                break
     except SimulationError as exc:
         status, message, failure = exc.status, str(exc), exc
+        if run.t > run.samples[-1][0]:
+            run.record(run.t)  # the last good state, between output times
+    run.finish_stats()
     wall = _time.perf_counter() - wall_start
 
     attrs = {
         "status": status, "status_message": message,
         "t_end_requested": t_end,
         "grid": dict(grid.settings, nodes=grid.size),
+        "regrid": policy.as_dict() if policy is not None else {"enabled": 0},
         "solver": {"library": "SUNDIALS IDA via scikit-sundae", "rtol": settings.rtol,
                    "atol": settings.atol, "atol_potentials": settings.atol_potentials,
                    "jacobian": settings.jacobian, "max_step": settings.max_step,
-                   "neq": dae.size, "lband": dae.lband, "uband": dae.uband},
-        "stats": {"steps": recorder.steps, "residual_evaluations": recorder.nfev,
-                  "jacobian_evaluations": recorder.njev, "wall_time_s": wall},
+                   "neq": run.dae.size, "lband": run.dae.lband, "uband": run.dae.uband},
+        "stats": {"steps": run.steps, "residual_evaluations": run.nfev,
+                  "jacobian_evaluations": run.njev, "regrids": len(run.regrids),
+                  "wall_time_s": wall},
+        "stop_distance": stop_distance,
         "osmofilm_version": __version__,
     }
-    ds = _to_dataset(recorder, params, attrs)
+    ds = _to_dataset(run, params, attrs)
     if failure is not None:
         failure.dataset = ds
         raise failure
     return ds
 
 
-def _run_segment(dae: FilmDAE, settings: SolverSettings, y0, yp0, out_times, recorder,
-                 progress) -> None:
-    """Step IDA from out_times[0] through the remaining output times, recording each."""
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message="Custom sparse Jacobian")
-        solver = IDA(dae.residual, **settings.ida_options(dae))
-    solver.init_step(float(out_times[0]), y0, yp0)
-    t_prev, y_prev = float(out_times[0]), y0
-    slow_steps, slow_start = 0, t_prev
-    nfev0 = njev0 = 0
-    t_end = float(out_times[-1])
-    try:
-        for t_out in out_times[1:]:
-            t_out = float(t_out)
-            while True:
-                result = solver.step(t_out, method="onestep", tstop=t_out)
-                nfev0, njev0 = result.nfev, result.njev
-                if not result.success:
-                    raise SimulationError(
-                        f"IDA failed at t = {t_prev:.6g}: {result.message} "
-                        f"(status {result.status})", status="solver_failure", time=t_prev)
-                recorder.steps += 1
-                t = float(np.ravel(result.t)[-1])
-                y = np.ravel(result.y) if np.ndim(result.y) == 1 else np.asarray(result.y)[-1]
-                bad = _positivity_violation(dae, y)
-                if bad is not None:
-                    name, node = bad
-                    x = float(dae.grid.nodes[node])
-                    raise SimulationError(
-                        f"{name} left its physical range at t = {t:.6g}, x = {x:.6g} "
-                        f"(node {node}): h > 0 and 0 < phi < 1 are required",
-                        status="positivity", time=t, position=x)
-                # A stalled run crawls: many steps that together advance t negligibly.
-                slow_steps += 1
-                if t - slow_start > settings.stall_fraction * max(t, 1.0):
-                    slow_steps, slow_start = 0, t
-                elif slow_steps >= settings.stall_steps:
-                    raise SimulationError(
-                        f"IDA stalled near t = {t:.6g}: {slow_steps} steps advanced t by "
-                        f"{t - slow_start:.3g}", status="stalled", time=t)
-                t_prev, y_prev = t, y
-                if t >= t_out * (1 - 1e-13):
-                    break
-            recorder.record(t_out, y_prev)
-            if progress is not None:
-                progress(t_out, t_end, recorder.steps)
-    except SimulationError:
-        if t_prev > recorder.times[-1]:
-            recorder.record(t_prev, y_prev)  # the last good state, between output times
-        raise
-    finally:
-        recorder.nfev += nfev0
-        recorder.njev += njev0
+def _to_dataset(run: _Run, params: Parameters, attrs: dict) -> xr.Dataset:
+    grids = [s[1] for s in run.samples]
+    if all(g is grids[0] for g in grids):
+        out_grid = grids[0]
+    else:
+        out_grid = run.policy.output_grid(grids[0].length, run.centres)
+    names = list(run.samples[0][2])
+    fields = {}
+    for name in names:
+        rows = []
+        for _, grid, values in run.samples:
+            v = values[name]
+            rows.append(v if grid is out_grid else np.interp(out_grid.nodes, grid.nodes, v))
+        fields[name] = np.stack(rows)
+    scalars = {k: np.array(v) for k, v in run.scalars.items() if v}
+    ds = build_dataset(out_grid, np.array([s[0] for s in run.samples]), fields, params, attrs,
+                       scalars=scalars)
+    if out_grid is not grids[0]:
+        ds.attrs["output_grid_note"] = (
+            "profiles linearly interpolated onto one grid fine around every band position "
+            "used; integrals computed on the computational grids")
+        ds.attrs.update({f"output_grid_{k}": v for k, v in _attr_safe(out_grid.settings).items()})
+    ev = np.array(run.regrids, dtype=float).reshape(-1, 4)
+    ds["regrid_time"] = ("regrid", ev[:, 0], {"long_name": "time of regrid", "units": "T"})
+    ds["regrid_old_centre"] = ("regrid", ev[:, 1], {"long_name": "band centre before", "units": "L"})
+    ds["regrid_new_centre"] = ("regrid", ev[:, 2], {"long_name": "band centre after", "units": "L"})
+    ds["regrid_nodes"] = ("regrid", ev[:, 3].astype(np.int64),
+                          {"long_name": "nodes of the new grid", "units": "1"})
+    return ds
 
 
-def _to_dataset(recorder: _Recorder, params: Parameters, attrs: dict) -> xr.Dataset:
-    dae = recorder.dae
-    fields = dae.unpack(np.stack(recorder.states))
-    return build_dataset(dae.grid, np.array(recorder.times), fields, params, attrs)
+def _attr_safe(values: dict) -> dict:
+    from .results import netcdf_attrs
+
+    return netcdf_attrs(values)

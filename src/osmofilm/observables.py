@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from .front import LAYER_HEIGHT, front_position
 from .parameters import Parameters
 
 __all__ = [
@@ -17,48 +18,9 @@ __all__ = [
     "DEFAULT_FIT_WINDOW", "LAYER_HEIGHT",
 ]
 
-#: Height of the adsorption layer (units of h_a).
-LAYER_HEIGHT = 1.0
 #: Contact-angle fit window: the outer part of the cap where
 #: ``h - 1 >= DEFAULT_FIT_WINDOW * (h_max - 1)``, from the apex outwards.
 DEFAULT_FIT_WINDOW = 0.5
-
-
-def front_position(x: np.ndarray, h: np.ndarray) -> float:
-    """Position of the inflection point of h at the advancing (outermost) front.
-
-    The front is the outermost place where h falls through half-way between the
-    adsorption layer and h_max; the inflection point is the zero of the second
-    difference of h nearest below it in steepness, i.e. where the slope
-    |h_x| is largest, refined by fitting a parabola to |h_x| at the three faces
-    around its maximum (sub-grid accurate).  NaN if there is no film.
-    """
-    x, h = np.asarray(x, float), np.asarray(h, float)
-    top = h.max()
-    if top < LAYER_HEIGHT + 0.5:
-        return float("nan")
-    level = LAYER_HEIGHT + 0.5 * (top - LAYER_HEIGHT)
-    above = np.flatnonzero(h >= level)
-    edge = int(above[-1])
-    # Search the steepest descent in a neighbourhood of the half-height crossing.
-    xf = 0.5 * (x[1:] + x[:-1])
-    slope = -np.diff(h) / np.diff(x)
-    reach = top / 0.5  # the front cannot be wider than a few h_max / theta
-    lo = max(0, int(np.searchsorted(xf, x[edge] - reach)))
-    hi = min(slope.size, int(np.searchsorted(xf, x[edge] + reach)) + 1)
-    k = lo + int(np.argmax(slope[lo:hi]))
-    if 0 < k < slope.size - 1:
-        x0, x1, x2 = xf[k - 1:k + 2]
-        s0, s1, s2 = slope[k - 1:k + 2]
-        # Vertex of the parabola through the three (x, slope) points.
-        denom = (x0 - x1) * (x0 - x2) * (x1 - x2)
-        a = (x2 * (s1 - s0) + x1 * (s0 - s2) + x0 * (s2 - s1)) / denom
-        b = (x2**2 * (s0 - s1) + x1**2 * (s2 - s0) + x0**2 * (s1 - s2)) / denom
-        if a < 0:
-            vertex = -b / (2 * a)
-            if x0 <= vertex <= x2:
-                return float(vertex)
-    return float(xf[k])
 
 
 def contact_angle(x: np.ndarray, h: np.ndarray, window: float = DEFAULT_FIT_WINDOW) -> float:

@@ -76,7 +76,8 @@ def netcdf_attrs(values: dict, prefix: str = "") -> dict:
 
 
 def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
-                  params: Parameters, attrs: dict | None = None) -> xr.Dataset:
+                  params: Parameters, attrs: dict | None = None,
+                  scalars: dict[str, np.ndarray] | None = None) -> xr.Dataset:
     """Assemble a result Dataset.
 
     Parameters
@@ -90,6 +91,10 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
     params : Parameters
     attrs : dict
         Extra global attributes (grid, solver settings and statistics, status).
+    scalars : dict, optional
+        Per-time integrals (volume, biomass, free_energy, grand_potential,
+        exchanged_volume) computed elsewhere (on the computational grids); by
+        default they are computed from ``fields`` on ``grid``.
     """
     times = np.asarray(times, dtype=float)
     h, psi, xi = (np.asarray(fields[k], dtype=float) for k in ("h", "psi", "xi"))
@@ -113,14 +118,15 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
     for name, values in data.items():
         long_name, units = FIELD_META[name]
         ds[name] = (("time", "x"), values, {"long_name": long_name, "units": units})
-    scalars = {
-        "free_energy": physics.free_energy(grid, h, psi, xi, params),
-        "grand_potential": physics.grand_potential(grid, h, psi, xi, params),
-        "volume": grid.integrate(h),
-        "biomass": grid.integrate(psi),
-    }
-    if "exchange" in data:
-        scalars["exchanged_volume"] = grid.integrate(data["exchange"])
+    if scalars is None:
+        scalars = {
+            "free_energy": physics.free_energy(grid, h, psi, xi, params),
+            "grand_potential": physics.grand_potential(grid, h, psi, xi, params),
+            "volume": grid.integrate(h),
+            "biomass": grid.integrate(psi),
+        }
+        if "exchange" in data:
+            scalars["exchanged_volume"] = grid.integrate(data["exchange"])
     for name, values in scalars.items():
         long_name, units = SCALAR_META[name]
         ds[name] = ("time", np.asarray(values, dtype=float),

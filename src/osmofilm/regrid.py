@@ -1,0 +1,112 @@
+"""Regridding that follows the front: when to regrid, the new grid, and the transfer.
+
+A spreading film carries its contact line (and the wetting ridge with it) far
+beyond where it started, so the fine band of the grid must move along.  The
+driver asks :meth:`RegridPolicy.needs_regrid` every few steps; when the front
+has moved ``trigger * band`` away from the band centre, a new grid centred on
+the front is built and the state is moved onto it by :func:`transfer`, which
+keeps int h and int Psi to round-off and h > 0, 0 < phi < 1.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .grid import Grid, refined_grid
+from .initial import State
+
+__all__ = ["RegridPolicy", "transfer", "interpolate_conservative"]
+
+
+@dataclass(frozen=True)
+class RegridPolicy:
+    """How the moving fine band is laid out and when it moves.
+
+    Attributes
+    ----------
+    fine_spacing : float
+        Spacing in the band around the front (units of L).
+    band : float
+        Half-width of the fine band (units of L).
+    max_spacing, growth : float
+        Coarsest spacing and largest neighbour ratio outside the band.
+    trigger : float
+        Regrid once |front - centre| > trigger * band, in (0, 1).
+    check_every : int
+        Internal steps between front checks.
+    """
+
+    fine_spacing: float = 0.25
+    band: float = 30.0
+    max_spacing: float = 4.0
+    growth: float = 1.05
+    trigger: float = 0.5
+    check_every: int = 10
+
+    def __post_init__(self) -> None:
+        for name in ("fine_spacing", "band", "max_spacing"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be > 0 and finite, got {value!r}")
+        if not (0.0 < self.trigger < 1.0):
+            raise ValueError(f"trigger must be in (0, 1), got {self.trigger!r}")
+        if not (isinstance(self.check_every, int) and self.check_every >= 1):
+            raise ValueError(f"check_every must be an int >= 1, got {self.check_every!r}")
+        if self.trigger * self.band < 4 * self.fine_spacing:
+            raise ValueError(f"trigger * band ({self.trigger * self.band!r}) must exceed "
+                             f"4 fine spacings ({4 * self.fine_spacing!r})")
+
+    def grid_for(self, length: float, centre: float) -> Grid:
+        """The grid refined around ``centre`` on [0, length]."""
+        return refined_grid(length, centres=[centre], fine_spacing=self.fine_spacing,
+                            band=self.band, max_spacing=self.max_spacing, growth=self.growth)
+
+    def needs_regrid(self, front: float, centre: float) -> bool:
+        return bool(np.isfinite(front)) and abs(front - centre) > self.trigger * self.band
+
+    def output_grid(self, length: float, centres) -> Grid:
+        """One grid that resolves every band used: fine around all ``centres``."""
+        return refined_grid(length, centres=sorted(set(float(c) for c in centres)),
+                            fine_spacing=self.fine_spacing, band=self.band,
+                            max_spacing=self.max_spacing, growth=self.growth)
+
+    def as_dict(self) -> dict:
+        return {"fine_spacing": self.fine_spacing, "band": self.band,
+                "max_spacing": self.max_spacing, "growth": self.growth,
+                "trigger": self.trigger, "check_every": self.check_every}
+
+
+def interpolate_conservative(old: Grid, new: Grid, values: np.ndarray,
+                             multiplicative: bool) -> np.ndarray:
+    """Linear interpolation from ``old`` to ``new`` nodes, corrected to keep the integral.
+
+    The correction is a factor (``multiplicative=True``: keeps the sign, for
+    positive fields) or a constant (otherwise); it is of the size of the
+    interpolation error, O(dx^2).
+    """
+    target = old.integrate(values)
+    out = np.interp(new.nodes, old.nodes, values)
+    got = new.integrate(out)
+    if multiplicative:
+        if got != 0.0:
+            out *= target / got
+    else:
+        out += (target - got) / new.length
+    return out
+
+
+def transfer(old: Grid, new: Grid, state: State) -> State:
+    """Move (h, Psi, xi) from ``old`` to ``new``, keeping int h and int Psi.
+
+    h and Psi are interpolated linearly and rescaled to their old integrals;
+    Psi is then capped at (1 - 1e-12) h (interpolation can only push phi out of
+    (0, 1) where it is already within round-off of the bounds).  xi is not a
+    conserved quantity and is interpolated linearly.
+    """
+    h = interpolate_conservative(old, new, state.h, multiplicative=True)
+    psi = interpolate_conservative(old, new, state.psi, multiplicative=True)
+    xi = np.interp(new.nodes, old.nodes, state.xi)
+    return State(h=h, psi=np.minimum(psi, (1.0 - 1e-12) * h), xi=xi)
