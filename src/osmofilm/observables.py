@@ -7,15 +7,17 @@ loaded from netCDF) and returns a Dataset over ``time``.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import xarray as xr
 
-from .front import LAYER_HEIGHT, front_position
+from .front import LAYER_HEIGHT, front_position, stationary_front
 from .parameters import Parameters
 
 __all__ = [
     "front_position", "contact_angle", "apex_contact_angle", "ridge", "observables",
-    "DEFAULT_FIT_WINDOW", "LAYER_HEIGHT",
+    "spreading_speed", "classify", "SpreadingSpeed", "DEFAULT_FIT_WINDOW", "LAYER_HEIGHT",
 ]
 
 #: Contact-angle fit window: the outer part of the cap where
@@ -30,6 +32,11 @@ def contact_angle(x: np.ndarray, h: np.ndarray, window: float = DEFAULT_FIT_WIND
     the connected region ending at the front where
     ``h - 1 >= window * (h_max - 1)``, and returns ``theta_h = 2 sqrt(a c)``
     (the slope where the parabola meets h = 0, as the paper defines it).
+
+    For a pancake (a spreading film with a long plateau) only the front region
+    is fitted: points within ``2 (h_max - 1) / s_max`` of the front, where
+    ``s_max`` is the steepest slope there; for a cap-shaped drop that span
+    covers the whole window.
     """
     x, h = np.asarray(x, float), np.asarray(h, float)
     top = h.max()
@@ -41,6 +48,11 @@ def contact_angle(x: np.ndarray, h: np.ndarray, window: float = DEFAULT_FIT_WIND
     first = last
     while first > 0 and above[first - 1]:
         first -= 1
+    front = front_position(x, h)
+    steepest = np.max(-np.diff(h) / np.diff(x))
+    if np.isfinite(front) and steepest > 0:
+        reach = 2.0 * (top - LAYER_HEIGHT) / steepest
+        first = max(first, int(np.searchsorted(x, front - reach)))
     sel = slice(first, last + 1)
     xs, hs = x[sel], h[sel]
     if xs.size < 5:
@@ -124,3 +136,93 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
     result.attrs = dict(ds.attrs)
     result.attrs["contact_angle_window"] = float(window)
     return result
+
+
+@dataclass(frozen=True)
+class SpreadingSpeed:
+    """A fitted front speed (units of L/T) over ``[window_start, window_end]``.
+
+    ``steady`` is True when the slopes fitted separately to the two halves of
+    the window differ by at most ``steadiness`` (relative) of the overall slope;
+    ``error`` is the larger of the slope's standard error and half that
+    difference.
+    """
+
+    speed: float
+    error: float
+    steady: bool
+    window_start: float
+    window_end: float
+    samples: int
+
+
+def _slope(t, r):
+    A = np.vstack([t, np.ones_like(t)]).T
+    coef, residual, *_ = np.linalg.lstsq(A, r, rcond=None)
+    dof = max(t.size - 2, 1)
+    sigma2 = float(residual[0]) / dof if residual.size else 0.0
+    stderr = np.sqrt(sigma2 / max(np.sum((t - t.mean()) ** 2), 1e-300))
+    return float(coef[0]), float(stderr)
+
+
+def spreading_speed(obs: xr.Dataset, window: float = 0.5, steadiness: float = 0.05) -> SpreadingSpeed:
+    """Slope of front_position(t) over the late window ``t >= (1 - window) t_last``.
+
+    Parameters
+    ----------
+    obs : xarray.Dataset
+        Output of :func:`observables` (needs ``front_position`` over ``time``).
+    window : float
+        Fraction of the elapsed time, at its end, used for the fit, in (0, 1].
+    steadiness : float
+        Largest relative difference between the half-window slopes for ``steady``.
+    """
+    if not (0 < window <= 1):
+        raise ValueError(f"window must be in (0, 1], got {window!r}")
+    t = obs["time"].values.astype(float)
+    r = obs["front_position"].values.astype(float)
+    ok = np.isfinite(r)
+    t, r = t[ok], r[ok]
+    if t.size < 4:
+        return SpreadingSpeed(float("nan"), float("nan"), False, float("nan"), float("nan"), int(t.size))
+    late = t >= (1.0 - window) * t[-1]
+    tl, rl = t[late], r[late]
+    if tl.size < 4:
+        return SpreadingSpeed(float("nan"), float("nan"), False, float(tl[0]), float(t[-1]), int(tl.size))
+    speed, stderr = _slope(tl, rl)
+    mid = 0.5 * (tl[0] + tl[-1])
+    first, second = tl <= mid, tl >= mid
+    if np.count_nonzero(first) >= 2 and np.count_nonzero(second) >= 2:
+        v1, _ = _slope(tl[first], rl[first])
+        v2, _ = _slope(tl[second], rl[second])
+        spread = abs(v2 - v1)
+    else:
+        spread = float("inf")
+    steady = bool(np.isfinite(spread) and spread <= steadiness * abs(speed) and speed != 0)
+    return SpreadingSpeed(speed, max(stderr, 0.5 * spread), steady, float(tl[0]), float(tl[-1]),
+                          int(tl.size))
+
+
+def classify(obs: xr.Dataset, arrest_tolerance: float = 1e-3, min_advance: float = 0.02,
+             min_time: float = 1e6) -> str:
+    """'spreading', 'arrested' or 'undecided' from the front position over time.
+
+    - 'arrested': the front stayed within ``arrest_tolerance * r`` of its final
+      position over the last 2/3 of the elapsed time
+      (:func:`osmofilm.front.stationary_front`).
+    - 'spreading': the run ended because the front reached the domain end, or the
+      late-window speed (:func:`spreading_speed`) is steady, positive, and moved
+      the front by more than ``min_advance * r`` across the window.
+    - 'undecided': neither (e.g. a front still slowing down, or a run too short).
+    """
+    t = obs["time"].values.astype(float)
+    r = obs["front_position"].values.astype(float)
+    if obs.attrs.get("status") == "front_reached_end":
+        return "spreading"
+    if stationary_front(t, r, tolerance=arrest_tolerance, min_time=min_time):
+        return "arrested"
+    fit = spreading_speed(obs)
+    if (fit.steady and fit.speed > 0
+            and fit.speed * (fit.window_end - fit.window_start) > min_advance * abs(r[-1])):
+        return "spreading"
+    return "undecided"
