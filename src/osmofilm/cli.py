@@ -17,7 +17,7 @@ from .parameters import Parameters
 
 #: The README's main job: an active film on a soft substrate (Fig. 3b of the paper).
 DEFAULT_RUN = {"softness": 1e4, "growth_rate": 5.3e-6}
-DEFAULT_T_END = 1e7
+DEFAULT_T_END = 4e7
 
 
 class _Parser(argparse.ArgumentParser):

@@ -172,7 +172,10 @@ def save(ds: xr.Dataset, path) -> Path:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4")
+        # Lossless zlib compression: profiles are smooth and the adsorption layer is flat.
+        encoding = {name: {"zlib": True, "complevel": 4, "shuffle": True}
+                    for name, var in ds.data_vars.items() if var.dtype.kind == "f"}
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
         with open(tmp, "rb+") as handle:
             os.fsync(handle.fileno())
         os.replace(tmp, path)
