@@ -8,7 +8,7 @@ from osmofilm.results import parameters_of
 
 def test_dataset_layout(short_active_run):
     ds = short_active_run
-    assert set(ds.dims) == {"time", "x", "regrid"}
+    assert set(ds.dims) == {"time", "x", "regrid", "requested_time", "checkpoint_node"}
     for name in ("h", "psi", "xi", "phi", "pressure", "chemical_potential", "osmotic_flux",
                  "growth"):
         assert ds[name].dims == ("time", "x")

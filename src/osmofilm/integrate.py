@@ -10,6 +10,7 @@ stop times (see :meth:`_Run.advance`).
 from __future__ import annotations
 
 import math
+import os
 import time as _time
 import warnings
 from dataclasses import dataclass, field
@@ -27,9 +28,9 @@ from .grid import Grid, refined_grid
 from .initial import State, drop_radius, parabolic_drop
 from .parameters import Parameters
 from .regrid import RegridPolicy, interpolate_conservative, transfer
-from .results import build_dataset
+from .results import build_dataset, netcdf_attrs
 
-__all__ = ["simulate", "SimulationError", "SolverSettings", "default_times"]
+__all__ = ["simulate", "resume", "SimulationError", "SolverSettings", "default_times"]
 
 
 class SimulationError(RuntimeError):
@@ -185,13 +186,15 @@ class _Run:
             "free_energy", "grand_potential", "volume", "biomass", "exchanged_volume")}
         self.regrids: list[tuple[float, float, float, int]] = []
         self.centres: list[float] = []
+        self.wall_before = 0.0  # wall time spent before a resume
         self.steps = self.nfev = self.njev = 0
         self._slow_steps, self._slow_start = 0, 0.0
         self._solver_nfev = self._solver_njev = 0  # counts of the current IDA object
         self.t = 0.0
 
     # -- one IDA integration on one grid ------------------------------------------
-    def start(self, grid: Grid, state: State, t: float, exchange=None) -> None:
+    def start(self, grid: Grid, state: State, t: float, exchange=None,
+              centre: float | None = None) -> None:
         self.finish_stats()
         self.dae = FilmDAE(self.params, grid, track_exchange=self.track_exchange)
         y0, yp0 = self.dae.consistent_initial(state)
@@ -202,9 +205,38 @@ class _Run:
             self.solver = IDA(self.dae.residual, **self.settings.ida_options(self.dae))
         self.solver.init_step(t, y0, yp0)
         self.t, self.y = t, y0
-        self.centre = _grid_centre(grid, state)
-        self.centres.append(self.centre)
+        self.centre = _grid_centre(grid, state) if centre is None else centre
+        if not self.centres or self.centres[-1] != self.centre:
+            self.centres.append(self.centre)
 
+    def restore(self, ds: xr.Dataset) -> Grid:
+        """Take over the output and statistics of a checkpoint written by this module;
+        returns the computational grid of the checkpoint state."""
+        grid = Grid(ds["x"].values, settings={"kind": "output"})
+        names = [n for n in ("h", "psi", "xi", "pressure", "chemical_potential", "exchange")
+                 if n in ds]
+        for k, t in enumerate(ds["time"].values):
+            self.samples.append((float(t), grid, {n: ds[n].values[k] for n in names}))
+        self.fronts = list(ds["tracked_front"].values)
+        for name in self.scalars:
+            if name in ds:
+                self.scalars[name] = list(ds[name].values)
+        self.regrids = [tuple(row) for row in np.stack(
+            [ds[f"regrid_{k}"].values for k in ("time", "old_centre", "new_centre", "nodes")],
+            axis=1)]
+        self.centres = list(np.atleast_1d(ds.attrs["run_centres"]))
+        self.steps = int(ds.attrs["stats_steps"])
+        self.nfev = int(ds.attrs["stats_residual_evaluations"])
+        self.njev = int(ds.attrs["stats_jacobian_evaluations"])
+        self.wall_before = float(ds.attrs["stats_wall_time_s"])
+        fields = {n: ds[f"checkpoint_{n}"].values for n in ("h", "psi", "xi", "exchange")
+                  if f"checkpoint_{n}" in ds}
+        native = Grid(ds["checkpoint_x"].values,
+                      settings={k[16:]: v for k, v in ds.attrs.items()
+                                if k.startswith("checkpoint_grid_")})
+        self.last_native = (float(ds.attrs["checkpoint_time"]), native, fields,
+                            float(ds.attrs["checkpoint_centre"]))
+        return native
     def _fields(self, y=None) -> dict:
         return {k: np.array(v) for k, v in self.dae.unpack(self.y if y is None else y).items()}
 
@@ -213,6 +245,7 @@ class _Run:
         grid, fields = self.dae.grid, self._fields(y)
         h, psi, xi = fields["h"], fields["psi"], fields["xi"]
         self.samples.append((float(t), grid, fields))
+        self.last_native = (float(t), grid, fields, self.centre)
         self.fronts.append(front_position(grid.nodes, h))
         sc = self.scalars
         sc["free_energy"].append(physics.free_energy(grid, h, psi, xi, self.params))
@@ -230,9 +263,7 @@ class _Run:
         exchange = (interpolate_conservative(old, new, fields["exchange"], multiplicative=False)
                     if self.track_exchange else None)
         self.regrids.append((self.t, self.centre, float(front), new.size))
-        self.start(new, state, self.t, exchange)
-        self.centre = float(front)
-        self.centres[-1] = self.centre
+        self.start(new, state, self.t, exchange, centre=float(front))
 
     # -- stepping ------------------------------------------------------------------
     def advance(self, t_out: float, stop_front: float | None) -> str | None:
@@ -310,13 +341,66 @@ def _grid_centre(grid: Grid, state: State) -> float:
     return front_position(grid.nodes, state.h)
 
 
+@dataclass(frozen=True)
+class _RunConfig:
+    """Everything, besides the state, that a run needs to continue after a checkpoint."""
+
+    params: Parameters
+    settings: SolverSettings
+    policy: RegridPolicy | None
+    track_exchange: bool
+    stop_distance: float | None
+    stop_when_arrested: bool
+    arrest_tolerance: float
+    times: np.ndarray  # requested output times, 0 included
+
+    @property
+    def t_end(self) -> float:
+        return float(self.times[-1])
+
+    def attrs(self) -> dict:
+        s = self.settings
+        return {
+            "t_end_requested": self.t_end,
+            "regrid": self.policy.as_dict() if self.policy is not None else {"enabled": 0},
+            "solver": {"library": "SUNDIALS IDA via scikit-sundae", "rtol": s.rtol,
+                       "atol": s.atol, "atol_potentials": s.atol_potentials,
+                       "jacobian": s.jacobian, "max_step": s.max_step,
+                       "stall_steps": s.stall_steps, "stall_fraction": s.stall_fraction},
+            "run": {"track_exchange": self.track_exchange,
+                    "stop_distance": -1.0 if self.stop_distance is None else self.stop_distance,
+                    "stop_when_arrested": self.stop_when_arrested,
+                    "arrest_tolerance": self.arrest_tolerance},
+        }
+
+    @classmethod
+    def from_dataset(cls, ds: xr.Dataset) -> "_RunConfig":
+        from .results import parameters_of
+
+        a = ds.attrs
+        settings = SolverSettings(
+            rtol=float(a["solver_rtol"]), atol=float(a["solver_atol"]),
+            atol_potentials=float(a["solver_atol_potentials"]), jacobian=str(a["solver_jacobian"]),
+            max_step=float(a["solver_max_step"]), stall_steps=int(a["solver_stall_steps"]),
+            stall_fraction=float(a["solver_stall_fraction"]))
+        policy = None
+        if "regrid_band" in a:
+            policy = RegridPolicy(**{k: (int(a[f"regrid_{k}"]) if k == "check_every"
+                                         else float(a[f"regrid_{k}"]))
+                                     for k in RegridPolicy().as_dict()})
+        stop = float(a["run_stop_distance"])
+        return cls(parameters_of(ds), settings, policy, bool(a["run_track_exchange"]),
+                   None if stop < 0 else stop, bool(a["run_stop_when_arrested"]),
+                   float(a["run_arrest_tolerance"]), ds["requested_time"].values.copy())
+
+
 def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
              length: float = 2000.0, grid: Grid | None = None, initial: State | None = None,
              rtol: float = 1e-6, atol: float = 1e-8, *, fine_spacing: float = 0.25,
              jacobian: str = "band", settings: SolverSettings | None = None,
              regrid: bool | RegridPolicy = True, stop_distance: float | None = 50.0,
              stop_when_arrested: bool = False, arrest_tolerance: float = 1e-3,
-             track_exchange: bool = False,
+             track_exchange: bool = False, checkpoint=None, checkpoint_every: float = 60.0,
              progress: Callable[[float, float, int], None] | None = None) -> xr.Dataset:
     """Integrate the model from ``initial`` to ``t_end`` and return the result Dataset.
 
@@ -355,6 +439,10 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     track_exchange : bool
         Integrate the cumulative osmotic exchange per node (variables ``exchange``,
         ``exchanged_volume``), for budget checks.
+    checkpoint : path, optional
+        Write the result so far (status 'running') to this netCDF file at output
+        times, at most every ``checkpoint_every`` wall-clock seconds, and the final
+        result at the end.  Writes are atomic.  Continue with :func:`resume`.
     progress : callable, optional
         Called as ``progress(t, t_end, steps)`` after every output time.
 
@@ -375,7 +463,6 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     if not isinstance(params, Parameters):
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
     out_times = _validated_times(t_end, times)
-    t_end = float(out_times[-1])
     settings = settings or SolverSettings(rtol=rtol, atol=atol, atol_potentials=atol,
                                           jacobian=jacobian)
     if isinstance(regrid, RegridPolicy):
@@ -390,6 +477,7 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
         raise ValueError(f"stop_distance must be >= 0 and finite or None, got {stop_distance!r}")
     if not (math.isfinite(arrest_tolerance) and arrest_tolerance > 0):
         raise ValueError(f"arrest_tolerance must be > 0, got {arrest_tolerance!r}")
+    _check_checkpoint(checkpoint, checkpoint_every)
     if grid is None:
         if initial is not None:
             raise ValueError("initial was given without grid: pass the grid its arrays live on")
@@ -403,60 +491,134 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     elif not isinstance(initial, State):
         raise ValueError(f"initial must be an osmofilm State, got {type(initial).__name__}")
     initial.check_grid(grid)
-    stop_front = None if stop_distance is None else grid.nodes[-1] - stop_distance
 
-    run = _Run(params, settings, policy, track_exchange, progress)
-    wall_start = _time.perf_counter()
+    config = _RunConfig(params, settings, policy, bool(track_exchange), stop_distance,
+                        bool(stop_when_arrested), float(arrest_tolerance), out_times)
+    run = _Run(params, settings, policy, config.track_exchange, progress)
     run.start(grid, initial, float(out_times[0]))
     run.record(out_times[0])
+    return _execute(run, config, out_times[1:], grid, checkpoint, checkpoint_every)
+
+
+def resume(path, t_end: float | None = None, checkpoint="same", checkpoint_every: float = 60.0,
+           progress: Callable[[float, float, int], None] | None = None) -> xr.Dataset:
+    """Continue a run from its checkpoint file (see ``simulate(checkpoint=...)``).
+
+    Parameters
+    ----------
+    path : path
+        A checkpoint or final result written by :func:`simulate` with ``checkpoint``.
+    t_end : float, optional
+        Run to this time instead of the originally requested one (must be later
+        than the checkpoint); extra output times are added as by :func:`default_times`.
+    checkpoint : path, 'same' or None
+        Where to keep checkpointing (default: ``path`` itself).
+
+    Returns
+    -------
+    xarray.Dataset
+        The whole run, as an uninterrupted :func:`simulate` would have returned it
+        (to the integration tolerance).
+    """
+    from .results import load
+
+    ds = load(path)
+    if "checkpoint_h" not in ds:
+        raise ValueError(f"{path} holds no checkpoint state: it was not written by "
+                         f"simulate(..., checkpoint=...)")
+    config = _RunConfig.from_dataset(ds)
+    t0 = float(ds.attrs["checkpoint_time"])
+    times = config.times
+    if t_end is not None:
+        t_end = float(t_end)
+        if not (math.isfinite(t_end) and t_end > t0):
+            raise ValueError(f"t_end must be later than the checkpoint time {t0:g}, got {t_end!r}")
+        if t_end > times[-1]:
+            extra = default_times(t_end)
+            times = np.union1d(times, extra[extra > times[-1]])
+        else:
+            times = np.union1d(times[times < t_end], [t_end])
+        config = _RunConfig(**{**config.__dict__, "times": times})
+    remaining = times[times > t0 * (1 + 1e-12)]
+    checkpoint = path if checkpoint == "same" else checkpoint
+    _check_checkpoint(checkpoint, checkpoint_every)
+    state = State(ds["checkpoint_h"].values, ds["checkpoint_psi"].values,
+                  ds["checkpoint_xi"].values)
+    run = _Run(config.params, config.settings, config.policy, config.track_exchange, progress)
+    grid = run.restore(ds)
+    exchange = ds["checkpoint_exchange"].values if config.track_exchange else None
+    run.start(grid, state, t0, exchange, centre=float(ds.attrs["checkpoint_centre"]))
+    return _execute(run, config, remaining, grid, checkpoint, checkpoint_every,
+                    initial_grid_attrs={k[5:]: v for k, v in ds.attrs.items()
+                                        if k.startswith("grid_")})
+
+
+def _check_checkpoint(checkpoint, every) -> None:
+    if checkpoint is not None and not isinstance(checkpoint, (str, os.PathLike)):
+        raise ValueError(f"checkpoint must be a path or None, got {checkpoint!r}")
+    if not (isinstance(every, (int, float)) and math.isfinite(every) and every >= 0):
+        raise ValueError(f"checkpoint_every must be >= 0 seconds, got {every!r}")
+
+
+def _execute(run: _Run, config: _RunConfig, out_times, grid: Grid, checkpoint,
+             checkpoint_every: float, initial_grid_attrs: dict | None = None) -> xr.Dataset:
+    """Advance ``run`` through ``out_times``, checkpointing, and build the result."""
+    from .results import save
+
+    stop_front = (None if config.stop_distance is None
+                  else grid.nodes[-1] - config.stop_distance)
+    wall_start = _time.perf_counter()
+    last_checkpoint = wall_start
+    grid_attrs = initial_grid_attrs or dict(grid.settings, nodes=grid.size)
+
+    def dataset(status: str, message: str) -> xr.Dataset:
+        run.finish_stats()
+        attrs = {"status": status, "status_message": message, "grid": grid_attrs,
+                 **config.attrs(), "osmofilm_version": __version__}
+        attrs["solver"].update(neq=run.dae.size, lband=run.dae.lband, uband=run.dae.uband)
+        attrs["stats"] = {"steps": run.steps, "residual_evaluations": run.nfev,
+                          "jacobian_evaluations": run.njev, "regrids": len(run.regrids),
+                          "wall_time_s": run.wall_before + _time.perf_counter() - wall_start}
+        return _to_dataset(run, config, attrs)
+
     status, message, failure = "completed", "", None
     try:
-        for t_out in out_times[1:]:
+        for t_out in out_times:
             terminal = run.advance(float(t_out), stop_front)
             if terminal is not None:
-                status, message = terminal, f"front within {stop_distance} of the domain end"
+                status = terminal
+                message = f"front within {config.stop_distance} of the domain end"
                 run.record(run.t)
                 break
             run.record(t_out, run.y_out)
-            if progress is not None:
-                progress(float(t_out), t_end, run.steps)
-            if stop_when_arrested and stationary_front(
-                    [s[0] for s in run.samples], run.fronts, tolerance=arrest_tolerance):
-                status, message = "arrested", (f"front stationary to {arrest_tolerance:g} "
-                                               f"over [t/3, t]")
+            if run.progress is not None:
+                run.progress(float(t_out), config.t_end, run.steps)
+            if config.stop_when_arrested and stationary_front(
+                    [s[0] for s in run.samples], run.fronts, tolerance=config.arrest_tolerance):
+                status = "arrested"
+                message = f"front stationary to {config.arrest_tolerance:g} over [t/3, t]"
                 break
+            now = _time.perf_counter()
+            if checkpoint is not None and now - last_checkpoint >= checkpoint_every:
+                save(dataset("running", f"checkpoint at t = {float(t_out):.6g}"), checkpoint)
+                last_checkpoint = _time.perf_counter()
     except SimulationError as exc:
         status, message, failure = exc.status, str(exc), exc
         if run.t > run.samples[-1][0]:
             run.record(run.t)  # the last good state, between output times
-    run.finish_stats()
-    wall = _time.perf_counter() - wall_start
-
-    attrs = {
-        "status": status, "status_message": message,
-        "t_end_requested": t_end,
-        "grid": dict(grid.settings, nodes=grid.size),
-        "regrid": policy.as_dict() if policy is not None else {"enabled": 0},
-        "solver": {"library": "SUNDIALS IDA via scikit-sundae", "rtol": settings.rtol,
-                   "atol": settings.atol, "atol_potentials": settings.atol_potentials,
-                   "jacobian": settings.jacobian, "max_step": settings.max_step,
-                   "neq": run.dae.size, "lband": run.dae.lband, "uband": run.dae.uband},
-        "stats": {"steps": run.steps, "residual_evaluations": run.nfev,
-                  "jacobian_evaluations": run.njev, "regrids": len(run.regrids),
-                  "wall_time_s": wall},
-        "stop_distance": stop_distance,
-        "osmofilm_version": __version__,
-    }
-    ds = _to_dataset(run, params, attrs)
+    ds = dataset(status, message)
+    if checkpoint is not None:
+        save(ds, checkpoint)
     if failure is not None:
         failure.dataset = ds
         raise failure
     return ds
 
 
-def _to_dataset(run: _Run, params: Parameters, attrs: dict) -> xr.Dataset:
+def _to_dataset(run: _Run, config: _RunConfig, attrs: dict) -> xr.Dataset:
     grids = [s[1] for s in run.samples]
-    if all(g is grids[0] for g in grids):
+    same = all(g is grids[0] or np.array_equal(g.nodes, grids[0].nodes) for g in grids)
+    if same:
         out_grid = grids[0]
     else:
         out_grid = run.policy.output_grid(grids[0].length, run.centres)
@@ -466,26 +628,38 @@ def _to_dataset(run: _Run, params: Parameters, attrs: dict) -> xr.Dataset:
         rows = []
         for _, grid, values in run.samples:
             v = values[name]
-            rows.append(v if grid is out_grid else np.interp(out_grid.nodes, grid.nodes, v))
+            rows.append(v if same else np.interp(out_grid.nodes, grid.nodes, v))
         fields[name] = np.stack(rows)
     scalars = {k: np.array(v) for k, v in run.scalars.items() if v}
-    ds = build_dataset(out_grid, np.array([s[0] for s in run.samples]), fields, params, attrs,
-                       scalars=scalars)
-    if out_grid is not grids[0]:
+    attrs = dict(attrs, run={**attrs.get("run", {}), "centres": np.array(run.centres)})
+    ds = build_dataset(out_grid, np.array([s[0] for s in run.samples]), fields, config.params,
+                       attrs, scalars=scalars)
+    if not same:
         ds.attrs["output_grid_note"] = (
             "profiles linearly interpolated onto one grid fine around every band position "
             "used; integrals computed on the computational grids")
-        ds.attrs.update({f"output_grid_{k}": v for k, v in _attr_safe(out_grid.settings).items()})
+        ds.attrs.update(netcdf_attrs(out_grid.settings, prefix="output_grid_"))
+    ds["tracked_front"] = ("time", np.array(run.fronts, dtype=float),
+                           {"long_name": "front position found on the computational grid "
+                                         "during the run", "units": "L"})
     ev = np.array(run.regrids, dtype=float).reshape(-1, 4)
     ds["regrid_time"] = ("regrid", ev[:, 0], {"long_name": "time of regrid", "units": "T"})
     ds["regrid_old_centre"] = ("regrid", ev[:, 1], {"long_name": "band centre before", "units": "L"})
     ds["regrid_new_centre"] = ("regrid", ev[:, 2], {"long_name": "band centre after", "units": "L"})
     ds["regrid_nodes"] = ("regrid", ev[:, 3].astype(np.int64),
                           {"long_name": "nodes of the new grid", "units": "1"})
+    ds["requested_time"] = ("requested_time", np.asarray(config.times, dtype=float),
+                            {"long_name": "output times requested", "units": "T"})
+    # The exact state the run can continue from (resume), on its computational grid.
+    t_state, grid, current, centre = run.last_native
+    ds = ds.assign_coords(checkpoint_x=("checkpoint_node", grid.nodes,
+                                        {"long_name": "computational grid at checkpoint_time",
+                                         "units": "L"}))
+    for name in ("h", "psi", "xi") + (("exchange",) if run.track_exchange else ()):
+        ds[f"checkpoint_{name}"] = ("checkpoint_node", np.array(current[name]),
+                                    {"long_name": f"{name} at checkpoint_time",
+                                     "units": ds[name].attrs["units"]})
+    ds.attrs["checkpoint_time"] = t_state
+    ds.attrs["checkpoint_centre"] = float(centre)
+    ds.attrs.update(netcdf_attrs(grid.settings, prefix="checkpoint_grid_"))
     return ds
-
-
-def _attr_safe(values: dict) -> dict:
-    from .results import netcdf_attrs
-
-    return netcdf_attrs(values)

@@ -1,0 +1,94 @@
+"""Checkpoints: atomic, loadable after SIGKILL, and resume equals an uninterrupted run."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+
+import osmofilm
+from osmofilm import Parameters, load, observables, parabolic_drop
+from osmofilm.initial import drop_radius
+from osmofilm.integrate import resume
+from osmofilm.regrid import RegridPolicy
+
+PARAMS = Parameters(softness=1.0, growth_rate=1e-5)
+POLICY = RegridPolicy(fine_spacing=0.5, band=10.0)
+TIMES = np.linspace(0, 1.2e6, 7)[1:]
+
+
+def _grid():
+    return POLICY.grid_for(200.0, drop_radius(20.0))
+
+
+@pytest.fixture(scope="module")
+def uninterrupted():
+    g = _grid()
+    return osmofilm.simulate(PARAMS, TIMES[-1], times=TIMES, grid=g,
+                             initial=parabolic_drop(g, PARAMS), regrid=POLICY,
+                             track_exchange=True)
+
+
+def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
+    g = _grid()
+    path = tmp_path / "ck.nc"
+    first = osmofilm.simulate(PARAMS, TIMES[-1], times=TIMES[:3], grid=g,
+                              initial=parabolic_drop(g, PARAMS), regrid=POLICY,
+                              track_exchange=True, checkpoint=path, checkpoint_every=0)
+    assert load(path).attrs["checkpoint_time"] == pytest.approx(TIMES[2])
+    assert first.attrs["stats_regrids"] >= 1
+    resumed = resume(path, t_end=TIMES[-1])
+    assert resumed.attrs["status"] == "completed"
+    at = resumed.sel(time=TIMES)
+    r_res = observables(at).front_position.values
+    r_full = observables(uninterrupted).front_position.values[1:]
+    np.testing.assert_allclose(r_res, r_full, rtol=2e-4)
+    np.testing.assert_allclose(at.volume.values, uninterrupted.volume.values[1:], rtol=1e-5)
+    # The budget still closes across the resume.
+    v = resumed.volume.values
+    np.testing.assert_allclose(v - v[0], resumed.exchanged_volume.values, atol=1e-9 * v.max())
+    assert resumed.attrs["stats_steps"] > first.attrs["stats_steps"]
+
+
+def test_resume_rejects_files_without_state(tmp_path, uninterrupted):
+    path = osmofilm.save(uninterrupted.drop_vars(["checkpoint_h"]), tmp_path / "x.nc")
+    with pytest.raises(ValueError, match="no checkpoint state"):
+        resume(path)
+
+
+def test_checkpoint_survives_sigkill(tmp_path):
+    path = tmp_path / "run.nc"
+    script = tmp_path / "long_run.py"
+    script.write_text(textwrap.dedent(f"""
+        import numpy as np, osmofilm
+        from osmofilm.initial import drop_radius
+        p = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+        pol = osmofilm.regrid.RegridPolicy(fine_spacing=0.5, band=10.0)
+        g = pol.grid_for(300.0, drop_radius(20.0))
+        osmofilm.simulate(p, 1e8, times=np.linspace(0, 1e8, 4001)[1:], grid=g,
+                          initial=osmofilm.parabolic_drop(g, p), regrid=pol,
+                          checkpoint={str(path)!r}, checkpoint_every=0)
+    """))
+    proc = subprocess.Popen([sys.executable, str(script)])
+    deadline = time.monotonic() + 120
+    writes = 0
+    last = None
+    # Kill it at an arbitrary moment after several checkpoints were written.
+    while time.monotonic() < deadline and writes < 6:
+        if path.exists():
+            stamp = path.stat().st_mtime_ns
+            if stamp != last:
+                writes, last = writes + 1, stamp
+        time.sleep(0.01)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert writes >= 6
+    ds = load(path)                    # never a broken file
+    assert ds.attrs["status"] == "running"
+    t_ck = ds.attrs["checkpoint_time"]
+    done = resume(path, t_end=t_ck + 2e5)
+    assert float(done.time[-1]) == pytest.approx(t_ck + 2e5)
+    assert done.attrs["status"] == "completed"
