@@ -29,3 +29,43 @@ def test_misspelt_option_gets_a_suggestion():
                           capture_output=True, text=True)
     assert proc.returncode == 2
     assert "did you mean --softness" in proc.stderr
+
+
+def test_axis_syntax():
+    import numpy as np
+    import pytest
+
+    from osmofilm.cli import _axis
+
+    assert np.allclose(_axis("softness", "log:2:4:3"), [1e2, 1e3, 1e4])
+    assert np.allclose(_axis("phi_eq", "lin:0.3:0.5:3"), [0.3, 0.4, 0.5])
+    assert np.allclose(_axis("softness", "1,10"), [1.0, 10.0])
+    with pytest.raises(ValueError, match="--softness"):
+        _axis("softness", "log:2:x:3")
+
+
+def test_sweep_command_runs_and_resumes(tmp_path, capsys):
+    store = tmp_path / "store"
+    argv = ["sweep", "--softness", "1,1e4", "--growth_rate", "5.3e-6", "--t-end", "1e5",
+            "--length", "300", "--store", str(store), "--quiet"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert str((store / "sweep.nc").resolve()) in out
+    assert len(list(store.glob("point-*.nc"))) == 2
+    assert main(argv) == 0  # resumes: nothing left to run
+    assert main(["info", str(store / "sweep.nc")]) == 0
+    assert "sweep over softness" in capsys.readouterr().out
+
+
+def test_unknown_scenario_suggests(capsys):
+    assert main(["scenario", "fig22"]) == 2
+    assert "did you mean 'fig2'" in capsys.readouterr().err
+
+
+def test_resume_command(tmp_path, capsys):
+    ck = tmp_path / "ck.nc"
+    assert main(["run", "--t-end", "50", "--length", "300", "--fine-spacing", "0.5",
+                 "--outputs", "4", "-o", str(tmp_path / "a.nc"), "--checkpoint", str(ck),
+                 "--quiet"]) == 0
+    assert main(["resume", str(ck), "--t-end", "100", "--quiet"]) == 0
+    assert "t = 100" in capsys.readouterr().out

@@ -1,0 +1,296 @@
+"""The paper's figures as named, documented studies.
+
+Each scenario runs its simulations (through :func:`osmofilm.sweep.sweep`, so
+points are parallel, resumable and shared between scenarios with equal
+settings), reduces them to the quantities the figure shows, and writes one
+netCDF dataset ``<name>.nc``; :mod:`osmofilm.plot` draws the figure from it.
+Every scenario has a ``quick`` resolution (minutes on 2 cores) and a ``full``
+one (the paper's parameter ranges).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import xarray as xr
+
+from .parameters import Parameters, Scales
+from .sweep import SweepSettings, sweep
+
+__all__ = ["SCENARIOS", "Scenario", "run_scenario", "fit_power_law"]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    figure: str
+    description: str
+    build: Callable[[bool, Path, int, bool], xr.Dataset]
+
+
+def _store(out: Path, quick: bool) -> Path:
+    return out / "store" / ("quick" if quick else "full")
+
+
+def fit_power_law(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """(exponent, prefactor) of the least-squares fit y = a x^b in log-log space."""
+    ok = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0)
+    if np.count_nonzero(ok) < 2:
+        return float("nan"), float("nan")
+    b, loga = np.polyfit(np.log(x[ok]), np.log(y[ok]), 1)
+    return float(b), float(np.exp(loga))
+
+
+# -- Fig. 2 and S1 -----------------------------------------------------------------
+PASSIVE_REGIMES = {"rigid": (0.0, 1.0), "soft": (10.0, 1e4), "very_soft": (1e5, math.inf)}
+
+
+def _fig2(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
+    softness = (np.array([1e-2, 1e-1, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7]) if quick
+                else np.logspace(-2, 7, 19))
+    settings = SweepSettings(t_end=1e7, h0max=100.0, fine_spacing=0.5 if quick else 0.25,
+                             stop_when_arrested=False, outputs=30)
+    sw = sweep(Parameters(growth_rate=0.0), store=_store(out, quick), settings=settings,
+               workers=workers, progress=progress, softness=softness)
+    last = sw.isel(sample_time=-1)
+    ds = xr.Dataset(coords={"softness": sw.softness, "profile_x": sw.profile_x})
+    ds["ridge_height"] = last.ridge_height
+    ds["volume"] = last.volume
+    ds["volume_initial"] = sw.volume.isel(sample_time=0)
+    ds["contact_angle"] = last.contact_angle
+    ds["h"] = sw.final_h
+    ds["xi"] = sw.final_xi
+    ds["status"] = sw.status
+    s, ridge = sw.softness.values, last.ridge_height.values
+    fits = {}
+    for regime, (lo, hi) in PASSIVE_REGIMES.items():
+        sel = (s >= lo) & (s <= hi)
+        fits[regime] = fit_power_law(s[sel], ridge[sel])
+        ds.attrs[f"exponent_{regime}"] = fits[regime][0]
+        ds.attrs[f"prefactor_{regime}"] = fits[regime][1]
+    # Transition softness: where neighbouring power laws cross.
+    for a, b in (("rigid", "soft"), ("soft", "very_soft")):
+        (ea, pa), (eb, pb) = fits[a], fits[b]
+        ds.attrs[f"transition_{a}_{b}"] = (float(np.exp(np.log(pb / pa) / (ea - eb)))
+                                           if np.isfinite(ea + eb) and ea != eb else float("nan"))
+    ds.attrs["time"] = float(sw.sample_time[-1])
+    ds.attrs["note"] = ("passive drops (g = 0), h0max = 100 on [0, 2000], observables at "
+                        "t = 1e7 (quasi-equilibrium); ridge height depends on the domain "
+                        "for s >~ 1e6")
+    return ds
+
+
+# -- Fig. 3 and S2 -----------------------------------------------------------------
+FIG3_TIMES = {"arrest": [0, 5.49e6, 1.37e7, 3.16e7, 4.44e8],
+              "spread": [0, 1.3e6, 3.1e6, 1e7, 3e7, 5e7, 7e7, 9e7]}
+
+
+def _fig3(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
+    from .integrate import default_times, simulate
+    from .observables import classify, observables, spreading_speed
+
+    runs = {"arrest": 1.3e-6, "spread": 5.3e-6}
+    t_end = {"arrest": 1e8 if quick else 4.44e8, "spread": 3e7 if quick else 9e7}
+    ds = xr.Dataset()
+    for name, g in runs.items():
+        snaps = [t for t in FIG3_TIMES[name] if t <= t_end[name]]
+        times = np.union1d(default_times(t_end[name], 60), snaps[1:])
+        run = simulate(Parameters(softness=1e4, growth_rate=g), t_end[name], times=times,
+                       fine_spacing=0.5 if quick else 0.25)
+        obs = observables(run)
+        dim = f"time_{name}"
+        for var in ("front_position", "volume", "biomass", "h_max", "ridge_height",
+                    "contact_angle"):
+            ds[f"{var}_{name}"] = (dim, obs[var].values, dict(obs[var].attrs))
+        ds = ds.assign_coords({dim: (dim, obs.time.values, {"units": "T"})})
+        snap = run.sel(time=snaps, method="nearest")
+        xdim = f"x_{name}"
+        ds = ds.assign_coords({xdim: (xdim, run.x.values, {"units": "L"}),
+                               f"snapshot_{name}": (f"snapshot_{name}", snap.time.values)})
+        for var in ("h", "xi", "psi"):
+            ds[f"{var}_{name}"] = ((f"snapshot_{name}", xdim), snap[var].values,
+                                   dict(run[var].attrs))
+        fit = spreading_speed(obs)
+        ds.attrs[f"regime_{name}"] = classify(obs)
+        ds.attrs[f"speed_{name}"] = fit.speed
+        ds.attrs[f"speed_error_{name}"] = fit.error
+        ds.attrs[f"front_final_{name}"] = float(obs.front_position[-1])
+        ds.attrs[f"h_max_final_{name}"] = float(obs.h_max[-1])
+        ds.attrs[f"wall_time_s_{name}"] = float(run.attrs["stats_wall_time_s"])
+        ds.attrs[f"steps_{name}"] = int(run.attrs["stats_steps"])
+        ds.attrs[f"regrids_{name}"] = int(run.attrs["stats_regrids"])
+    ds.attrs["note"] = "s = 1e4 from the h0max = 20 drop on [0, 2000]"
+    return ds
+
+
+# -- Fig. 4 and S3 -----------------------------------------------------------------
+def _phase_axes(quick: bool):
+    softness = np.logspace(-2, 7, 10) if quick else np.logspace(-2, 7, 13)
+    growth = np.array([5e-7, 1e-6, 1.3e-6, 2e-6, 3e-6, 5.3e-6, 8e-6, 1.2e-5])
+    return softness, growth
+
+
+def _phase_settings(quick: bool) -> SweepSettings:
+    return SweepSettings(t_end=3e7 if quick else 1e8, fine_spacing=0.5 if quick else 0.25,
+                         stop_when_arrested=True, outputs=60)
+
+
+def _phase_sweep(quick, out, workers, progress):
+    softness, growth = _phase_axes(quick)
+    return sweep(Parameters(), store=_store(out, quick), settings=_phase_settings(quick),
+                 workers=workers, progress=progress, softness=softness, growth_rate=growth)
+
+
+def _fig4(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
+    sw = _phase_sweep(quick, out, workers, progress)
+    ds = xr.Dataset(coords={"softness": sw.softness, "growth_rate": sw.growth_rate,
+                            "profile_x": sw.profile_x})
+    for var in ("speed", "speed_error", "regime", "status", "t_final"):
+        ds[var] = sw[var]
+    ds["front_final"] = sw.front_position.ffill("sample_time").isel(sample_time=-1)
+    ds["osmotic_flux"] = sw.final_osmotic_flux
+    ds["h"] = sw.final_h
+    ds.attrs["note"] = ("speed: late-window slope of the front position (L/T), meaningful "
+                        "where regime == 'spreading'")
+    return ds
+
+
+def _figS3(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
+    sw = _phase_sweep(quick, out, workers, progress)
+    last = sw.ridge_height.ffill("sample_time").isel(sample_time=-1)
+    ds = xr.Dataset({"ridge_height": last, "regime": sw.regime})
+    ds.attrs["note"] = "wetting ridge height max(xi) - xi(2000) at the end of each run"
+    return ds
+
+
+# -- Fig. 5 ---------------------------------------------------------------------------
+def _fig5(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
+    softness = np.array([1e2, 1e3, 9e3, 1e5]) if quick else np.array([1e1, 1e2, 1e3, 3e3, 9e3, 3e4, 1e5])
+    settings = SweepSettings(t_end=2e8 if quick else 5e8, fine_spacing=0.5 if quick else 0.25,
+                             stop_when_arrested=True, outputs=60, profile_spacing=0.25)
+    sw = sweep(Parameters(growth_rate=1.3e-6), store=_store(out, quick), settings=settings,
+               workers=workers, progress=progress, softness=softness)
+    p = Parameters(growth_rate=1.3e-6)
+    phi = sw.final_phi
+    entropic = (np.log1p(-p.phi_eq) - np.log1p(-phi)) / p.wetting_parameter
+    total = sw.final_osmotic_flux / p.osmotic_mobility
+    ds = xr.Dataset(coords={"softness": sw.softness, "profile_x": sw.profile_x})
+    ds["osmotic_pressure_difference"] = total
+    ds["osmotic_pressure_entropic"] = entropic
+    ds["osmotic_pressure_interface"] = total - entropic
+    ds["h"] = sw.final_h
+    ds["front_position"] = sw.front_position.ffill("sample_time").isel(sample_time=-1)
+    ds["at_front"] = sw.osmotic_pressure_difference.ffill("sample_time").isel(sample_time=-1)
+    ds["regime"] = sw.regime
+    ds.attrs["note"] = "g = 1.3e-6; profiles at the end of each run (arrest where reached)"
+    return ds
+
+
+# -- Fig. 6 ---------------------------------------------------------------------------
+HYDROGEL_PATHS = {
+    "fixed_phi_eq": "G' varied at phi_eq = 0.5 (PAA, cross-linker)",
+    "linear": "G' proportional to phi_eq (PAA concentration)",
+    "power_3": "G' proportional to phi_eq^3 (agar)",
+}
+
+
+def _fig6(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
+    phi_eq = np.array([0.3, 0.4, 0.5, 0.6, 0.7]) if quick else np.linspace(0.3, 0.7, 9)
+    softness = np.logspace(2, 5, 6) if quick else np.logspace(1, 6, 11)
+    settings = _phase_settings(quick)
+    sw = sweep(Parameters(growth_rate=5.3e-6), store=_store(out, quick), settings=settings,
+               workers=workers, progress=progress, phi_eq=phi_eq, softness=softness)
+    scales = Scales()
+    speed = sw.speed.where(sw.regime == "spreading")
+    ds = xr.Dataset(coords={"phi_eq": sw.phi_eq, "softness": sw.softness})
+    ds["speed"] = speed
+    ds["regime"] = sw.regime
+    ds["shear_modulus"] = ("softness", scales.shear_modulus(sw.softness.values),
+                           {"units": "Pa", "long_name": "G' = (s G') / s"})
+    ds["speed_si"] = speed * scales.velocity * 1e6 * 60
+    ds["speed_si"].attrs = {"units": "um/min", "long_name": "spreading speed"}
+    # The three hydrogel paths through the (phi_eq, G') plane, G'_ref = 5 kPa at phi_eq = 0.5.
+    g_ref, phi_ref = 5e3, 0.5
+    phi_path = np.linspace(phi_eq.min(), phi_eq.max(), 41)
+    log_s = np.log10(sw.softness.values)
+    table = ds["speed_si"].values  # (phi_eq, softness)
+    paths = {"fixed_phi_eq": (np.full_like(phi_path, phi_ref),
+                              np.geomspace(scales.shear_modulus(softness.max()),
+                                           scales.shear_modulus(softness.min()), 41)),
+             "linear": (phi_path, g_ref * phi_path / phi_ref),
+             "power_3": (phi_path, g_ref * (phi_path / phi_ref) ** 3)}
+    ds = ds.assign_coords(path_point=np.arange(41))
+    for name, (phis, moduli) in paths.items():
+        s_path = np.log10(scales.softness(moduli))
+        v = _bilinear(phi_eq, log_s, table, phis, s_path)
+        ds[f"{name}_modulus"] = ("path_point", moduli, {"units": "Pa"})
+        ds[f"{name}_phi_eq"] = ("path_point", phis)
+        ds[f"{name}_speed"] = ("path_point", v, {"units": "um/min",
+                                                 "long_name": HYDROGEL_PATHS[name]})
+        finite = np.isfinite(v)
+        ds.attrs[f"trend_{name}"] = _trend(moduli[finite], v[finite])
+    ds.attrs["calibration"] = (f"s G' = {scales.softness_modulus:.3g} Pa, "
+                               f"L/T = {scales.velocity * 1e3:.3g} mm/s (paper)")
+    ds.attrs["note"] = "g = 5.3e-6; speed only where the film spreads"
+    return ds
+
+
+def _bilinear(xs, ys, table, x, y):
+    """Bilinear interpolation of table[i, j] at (xs[i], ys[j]); NaN outside or on NaN cells."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    f = RegularGridInterpolator((xs, ys), table, bounds_error=False, fill_value=np.nan)
+    return f(np.column_stack([x, y]))
+
+
+def _trend(x: np.ndarray, v: np.ndarray) -> str:
+    """'rising', 'falling' or 'non-monotonic' (an interior maximum beyond 2 %)."""
+    if v.size < 3:
+        return "undetermined"
+    order = np.argsort(x)
+    v = v[order]
+    k = int(np.argmax(v))
+    if 0 < k < v.size - 1 and v[k] > 1.02 * max(v[0], v[-1]):
+        return "non-monotonic"
+    return "rising" if v[-1] > v[0] else "falling"
+
+
+SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
+    Scenario("fig2", "Fig. 2, S1", "passive equilibria: profiles, ridge height and volume vs s "
+             "with fitted exponents per regime", _fig2),
+    Scenario("fig3", "Fig. 3, S2", "time evolution at s = 1e4 for g = 1.3e-6 (arrest) and "
+             "g = 5.3e-6 (spreading)", _fig3),
+    Scenario("fig4", "Fig. 4", "(s, g) phase diagram of the spreading speed; v(s); j_o(x)", _fig4),
+    Scenario("figS3", "Fig. S3", "ridge height of active films vs s and g (shares fig4's runs)",
+             _figS3),
+    Scenario("fig5", "Fig. 5", "osmotic pressure difference and its parts across the contact "
+             "line at g = 1.3e-6", _fig5),
+    Scenario("fig6", "Fig. 6", "(phi_eq, s) phase diagram at g = 5.3e-6, mapped to G'; three "
+             "hydrogel scenarios", _fig6),
+]}
+
+
+def run_scenario(name: str, quick: bool = True, out="data", workers: int = 2,
+                 progress: bool = True) -> tuple[xr.Dataset, Path]:
+    """Run scenario ``name`` and write ``out/<name>-<quick|full>.nc``; returns (dataset, path)."""
+    from . import __version__
+    from .results import save
+
+    if name not in SCENARIOS:
+        import difflib
+
+        close = difflib.get_close_matches(name, SCENARIOS, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ValueError(f"unknown scenario {name!r}{hint} (known: {', '.join(SCENARIOS)})")
+    scenario = SCENARIOS[name]
+    out = Path(out)
+    ds = scenario.build(quick, out, workers, progress)
+    ds.attrs.update(scenario=name, figure=scenario.figure, description=scenario.description,
+                    resolution="quick" if quick else "full", osmofilm_version=__version__,
+                    Conventions="CF-1.8")
+    path = save(ds, out / f"{name}-{'quick' if quick else 'full'}.nc")
+    return ds, path
