@@ -45,12 +45,27 @@ def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
     at = resumed.sel(time=TIMES)
     r_res = observables(at).front_position.values
     r_full = observables(uninterrupted).front_position.values[1:]
-    np.testing.assert_allclose(r_res, r_full, rtol=2e-4)
+    # With regridding the two runs regrid at different steps (IDA restarts with a
+    # fresh step history), so they differ by the regridding error (~1e-4 here,
+    # below the 3e-3 agreement with a uniformly fine grid), not just by rtol.
+    np.testing.assert_allclose(r_res, r_full, rtol=1e-3)
     np.testing.assert_allclose(at.volume.values, uninterrupted.volume.values[1:], rtol=1e-5)
     # The budget still closes across the resume.
     v = resumed.volume.values
     np.testing.assert_allclose(v - v[0], resumed.exchanged_volume.values, atol=1e-9 * v.max())
     assert resumed.attrs["stats_steps"] > first.attrs["stats_steps"]
+
+
+def test_resume_on_a_fixed_grid_agrees_to_the_tolerance(tmp_path):
+    g = POLICY.grid_for(200.0, drop_radius(20.0))
+    kwargs = dict(grid=g, initial=parabolic_drop(g, PARAMS), regrid=False, rtol=1e-7, atol=1e-9)
+    times = np.linspace(0, 2e5, 5)[1:]
+    full = osmofilm.simulate(PARAMS, times[-1], times=times, **kwargs)
+    osmofilm.simulate(PARAMS, times[-1], times=times[:2], checkpoint=tmp_path / "c.nc", **kwargs)
+    resumed = resume(tmp_path / "c.nc", t_end=times[-1]).sel(time=times[-1])
+    final = full.sel(time=times[-1])
+    assert np.abs(resumed.h.values - final.h.values).max() < 1e-4 * float(final.h.max())
+    assert float(resumed.volume) == pytest.approx(float(final.volume), rel=1e-7)
 
 
 def test_resume_rejects_files_without_state(tmp_path, uninterrupted):

@@ -89,3 +89,17 @@ def test_state_validation():
         State(h=np.ones(3), psi=np.full(4, 0.5), xi=np.zeros(3))
     with pytest.raises(ValueError, match="h0max"):
         parabolic_drop(refined_grid(100.0, centres=[10.0]), h0max=0.5)
+
+
+@pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, True)])
+def test_fast_residual_equals_the_reference_assembly(growth_rate, track_exchange):
+    params = Parameters(softness=1e2, growth_rate=growth_rate)
+    grid = refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0, max_spacing=4.0)
+    dae = FilmDAE(params, grid, track_exchange=track_exchange)
+    rng = np.random.default_rng(5)
+    y = _perturbed_state(dae, rng)
+    yp = rng.standard_normal(dae.size)
+    fast = np.empty(dae.size)
+    dae.residual(0.0, y, yp, fast)
+    ref = dae.reference_residual(y, yp)
+    np.testing.assert_allclose(fast, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())

@@ -45,6 +45,48 @@ H_FLOOR = 1e-2
 PHI_EPS = 1e-12
 
 
+class _Constants:
+    """Numbers the residual needs at every call, computed once."""
+
+    def __init__(self, params: Parameters, grid: Grid):
+        self.ratio = params.viscosity_ratio - 1.0
+        self.wd = params.wetting_parameter * params.diffusivity
+        self.qo = params.osmotic_mobility
+        self.inv_wm = 1.0 / params.wetting_parameter
+        self.log_solvent_eq = float(np.log1p(-params.phi_eq))
+        self.growth = params.growth_rate != 0.0
+        self.g = params.growth_rate
+        self.psi_onset = params.onset_height * params.phi_eq
+        self.inv_psi_max = 1.0 / (params.max_height * params.phi_eq)
+        self.phi_eq = params.phi_eq
+        self.k = params.substrate_mobility
+        self.sigma = params.tension_ratio
+        self.inv_s = 1.0 / params.softness
+        self.inv_dx = grid.inverse_spacing
+        self.inv_vol = grid.inverse_volumes
+        self.half_inv_vol = 0.5 * grid.inverse_volumes
+
+
+def _neg_half_divergence(twice_neg_flux: np.ndarray, half_inv_vol: np.ndarray,
+                         out: np.ndarray) -> None:
+    """out = divergence of the face flux F, given -2F (no-flux ends)."""
+    out[0] = -twice_neg_flux[0]
+    out[1:-1] = twice_neg_flux[:-1] - twice_neg_flux[1:]
+    out[-1] = twice_neg_flux[-1]
+    out *= half_inv_vol
+
+
+def _laplacian(u: np.ndarray, inv_dx: np.ndarray, inv_vol: np.ndarray) -> np.ndarray:
+    """Grid Laplacian with zero-slope ends (as Grid.laplacian, inlined for speed)."""
+    grad = (u[1:] - u[:-1]) * inv_dx
+    out = np.empty_like(u)
+    out[0] = grad[0]
+    out[1:-1] = grad[1:] - grad[:-1]
+    out[-1] = -grad[-1]
+    out *= inv_vol
+    return out
+
+
 class FilmDAE:
     """Residual, Jacobian and consistent initial values of the discretised model.
 
@@ -70,6 +112,7 @@ class FilmDAE:
         self._k = params.substrate_mobility
         self._log_solvent_eq = float(np.log1p(-params.phi_eq))
         self._pattern = None
+        self._constants = _Constants(params, grid)
 
     # -- layout ---------------------------------------------------------------
     def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
@@ -142,19 +185,69 @@ class FilmDAE:
         return {"flux_h": flux_h, "flux_psi": flux_psi, "osmotic_flux": j_o, "growth": j_g}
 
     def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
-        """IDA residual callback: fills ``res`` (NEQ,) in place."""
+        """IDA residual callback: fills ``res`` (NEQ,) in place.
+
+        This is the hot path (called once or twice per step and 2 * band + 1 times
+        per difference-quotient Jacobian), so it is written out with few
+        temporaries; :meth:`reference_residual` states the same equations through
+        :meth:`rates` and the grid operators, and the tests hold the two equal.
+        """
+        c = self._constants
+        n = self.nvar
+        h = np.maximum(y[H::n], H_FLOOR)
+        phi = y[PSI::n] / h
+        np.clip(phi, PHI_EPS, 1.0 - PHI_EPS, out=phi)
+        xi, p, m = y[XI::n], y[P::n], y[M::n]
+        hh = h * h
+        inv_h3 = 1.0 / (hh * h)
+        fw1 = inv_h3 - inv_h3 * inv_h3                       # f_w'(h)
+        inv_eta = 1.0 / (1.0 + c.ratio * phi)
+        q_conv = hh * h * inv_eta                            # h^3 / eta
+        q_cross = q_conv * phi                               # h^2 Psi / eta
+        q_diff = (c.wd * h) * phi * inv_eta                  # Wm D Psi / eta
+        inv_dx = c.inv_dx
+        dp = (p[1:] - p[:-1]) * inv_dx
+        dm = (m[1:] - m[:-1]) * inv_dx
+        flux_h = (q_conv[1:] + q_conv[:-1]) * dp             # = -2 j_conv
+        flux_psi = (q_cross[1:] + q_cross[:-1]) * dp
+        flux_psi += (q_diff[1:] + q_diff[:-1]) * dm
+        log_solvent = np.log1p(-phi)
+        j_o = c.qo * (-p - (log_solvent - c.log_solvent_eq) * c.inv_wm)
+        out = res[H::n]
+        _neg_half_divergence(flux_h, c.half_inv_vol, out)
+        out += yp[H::n]
+        out -= j_o
+        out = res[PSI::n]
+        _neg_half_divergence(flux_psi, c.half_inv_vol, out)
+        out += yp[PSI::n]
+        if c.growth:
+            psi = phi * h
+            out -= (c.g * (psi - c.psi_onset) * (1.0 - phi) * (1.0 - psi * c.inv_psi_max)
+                    * -np.expm1(c.phi_eq - psi))
+        surface = h + xi
+        res[XI::n] = yp[XI::n] - c.k * (fw1 - p + c.sigma * _laplacian(xi, inv_dx, c.inv_vol)
+                                        - xi * c.inv_s)
+        res[P::n] = p - fw1 + _laplacian(surface, inv_dx, c.inv_vol)
+        res[M::n] = m - (np.log(phi) - log_solvent) * c.inv_wm
+        if self.track_exchange:
+            res[E::n] = yp[E::n] - j_o
+
+    def reference_residual(self, y: np.ndarray, yp: np.ndarray) -> np.ndarray:
+        """The residual assembled from :meth:`rates` and the grid operators (for tests)."""
         g, prm, n = self.grid, self.params, self.nvar
         h, psi, phi, xi, p, m = self._fields(y)
         r = self.rates(y)
-        lap_xi = g.laplacian(xi)
+        res = np.empty(self.size)
         res[H::n] = yp[H::n] + g.divergence(r["flux_h"]) - r["osmotic_flux"]
         res[PSI::n] = yp[PSI::n] + g.divergence(r["flux_psi"]) - r["growth"]
         res[XI::n] = yp[XI::n] - self._k * (physics.disjoining_slope(h) - p
-                                            + prm.tension_ratio * lap_xi - xi / prm.softness)
+                                            + prm.tension_ratio * g.laplacian(xi)
+                                            - xi / prm.softness)
         res[P::n] = p - physics.disjoining_slope(h) + g.laplacian(h + xi)
         res[M::n] = m - (np.log(phi) - np.log1p(-phi)) / prm.wetting_parameter
         if self.track_exchange:
             res[E::n] = yp[E::n] - r["osmotic_flux"]
+        return res
 
     def rhs_residual(self, y: np.ndarray) -> np.ndarray:
         """The residual at yp = 0 (handy for checks): -(rates) and algebraic defects."""
