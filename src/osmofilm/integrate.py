@@ -66,7 +66,11 @@ class SolverSettings:
     atol : float
         Absolute tolerance on h, Psi, xi and the exchange (units of h_a).
     atol_potentials : float
-        Absolute tolerance on the algebraic p and mu_Psi.
+        Absolute tolerance on the algebraic p and mu_Psi.  They are functions of
+        (h, Psi, xi), so their error is already controlled; IDA (through
+        scikit-sundae) cannot exclude them from the error test, and a tight value
+        only shrinks the steps: 1e-4 instead of 1e-8 cut the steps of the s = 1e4
+        arrest run by 1.7x and moved its front by 3e-6 (relative).
     jacobian : {'band', 'sparse'}
         'band': SUNDIALS' banded difference-quotient Jacobian and band LU;
         'sparse': the analytic Jacobian with SuperLU_MT.
@@ -79,7 +83,7 @@ class SolverSettings:
 
     rtol: float = 1e-6
     atol: float = 1e-8
-    atol_potentials: float = 1e-8
+    atol_potentials: float = 1e-4
     jacobian: str = "band"
     max_step: float = 0.0
     stall_steps: int = 2000
@@ -420,7 +424,8 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     initial : State, optional
         Default: :func:`parabolic_drop` with h0max = 20 on ``grid``.
     rtol, atol : float
-        IDA tolerances (``atol`` on h, Psi, xi; see :class:`SolverSettings`).
+        IDA tolerances: ``atol`` on h, Psi, xi and ``1e4 * atol`` on the algebraic
+        potentials (see :class:`SolverSettings`).
     fine_spacing : float
         Spacing at the contact line (units of L) of the default grid and regrid policy.
     jacobian : {'band', 'sparse'}
@@ -463,7 +468,7 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     if not isinstance(params, Parameters):
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
     out_times = _validated_times(t_end, times)
-    settings = settings or SolverSettings(rtol=rtol, atol=atol, atol_potentials=atol,
+    settings = settings or SolverSettings(rtol=rtol, atol=atol, atol_potentials=1e4 * atol,
                                           jacobian=jacobian)
     if isinstance(regrid, RegridPolicy):
         policy = regrid

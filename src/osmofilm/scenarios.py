@@ -129,7 +129,7 @@ def _fig3(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
 
 # -- Fig. 4 and S3 -----------------------------------------------------------------
 def _phase_axes(quick: bool):
-    softness = np.logspace(-2, 7, 10) if quick else np.logspace(-2, 7, 13)
+    softness = np.logspace(-2, 7, 10)
     growth = np.array([5e-7, 1e-6, 1.3e-6, 2e-6, 3e-6, 5.3e-6, 8e-6, 1.2e-5])
     return softness, growth
 
@@ -199,8 +199,8 @@ HYDROGEL_PATHS = {
 
 
 def _fig6(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
-    phi_eq = np.array([0.3, 0.4, 0.5, 0.6, 0.7]) if quick else np.linspace(0.3, 0.7, 9)
-    softness = np.logspace(2, 5, 6) if quick else np.logspace(1, 6, 11)
+    phi_eq = np.array([0.3, 0.4, 0.5, 0.6, 0.7]) if quick else np.linspace(0.3, 0.7, 7)
+    softness = np.logspace(2, 5, 6) if quick else np.logspace(1, 6, 8)
     settings = _phase_settings(quick)
     sw = sweep(Parameters(growth_rate=5.3e-6), store=_store(out, quick), settings=settings,
                workers=workers, progress=progress, phi_eq=phi_eq, softness=softness)

@@ -1,0 +1,207 @@
+"""osmofilm's speed, measured against a hand-written scipy baseline in the same process.
+
+Run:  .venv/bin/python -m pytest benchmarks --benchmark-only -s
+Smoke test (short runs, no timing):  OSMOFILM_BENCH_QUICK=1 .venv/bin/python -m pytest
+benchmarks --benchmark-disable
+
+Wall-clock numbers on a shared machine are noisy; every speed claim is a ratio of
+two measurements taken in this one process (``benchmark.extra_info``), printed at
+the end of each test with ``-s``.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.linalg.lapack as lapack
+
+import osmofilm
+from osmofilm.dae import FilmDAE
+from osmofilm.initial import drop_radius, parabolic_drop
+from osmofilm.integrate import SolverSettings
+from osmofilm.regrid import RegridPolicy
+from osmofilm.sweep import SweepSettings, sweep
+
+sys.path.insert(0, str(Path(__file__).parent))
+from baseline import scipy_run  # noqa: E402
+
+QUICK = os.environ.get("OSMOFILM_BENCH_QUICK") == "1"
+HEADLINE = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+ARREST = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
+T_HEADLINE = 2e6 if QUICK else 4e7
+T_ARREST = 2e6 if QUICK else 4e8
+RESULTS = Path(__file__).parent / "results"
+
+
+def _report(name, info):
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / f"{name}.json").write_text(json.dumps(info, indent=1, default=float))
+    print(f"\n{name}: " + ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
+                                   for k, v in info.items()))
+
+
+def _solver_grid():
+    """The grid the solver really uses: the moving band around the contact line."""
+    return RegridPolicy().grid_for(2000.0, drop_radius(20.0))
+
+
+def _state_vector(dae):
+    y, yp = dae.consistent_initial(parabolic_drop(dae.grid, dae.params))
+    return y, yp
+
+
+def test_residual_evaluation(benchmark):
+    dae = FilmDAE(HEADLINE, _solver_grid())
+    y, yp = _state_vector(dae)
+    res = np.empty(dae.size)
+    benchmark(dae.residual, 0.0, y, yp, res)
+    benchmark.extra_info.update(nodes=dae.grid.size, neq=dae.size)
+
+
+def test_analytic_jacobian_evaluation(benchmark):
+    dae = FilmDAE(HEADLINE, _solver_grid())
+    y, yp = _state_vector(dae)
+    dae.sparsity()
+    jj = np.empty(dae.sparsity().nnz)
+    res = np.empty(dae.size)
+    benchmark(dae.jacobian_sparse, 0.0, y, yp, res, 1.0, jj)
+    benchmark.extra_info.update(nnz=int(jj.size), neq=dae.size)
+
+
+def _floor_seconds(neq: int, kl: int, ku: int, repeats: int = 50) -> float:
+    """One banded LU factorisation plus one solve (LAPACK dgbtrf/dgbtrs)."""
+    rng = np.random.default_rng(0)
+    ab = np.zeros((2 * kl + ku + 1, neq))
+    ab[kl:, :] = rng.random((kl + ku + 1, neq))
+    ab[kl + ku, :] += kl + ku + 2.0  # diagonally dominant
+    b = rng.random(neq)
+    best = np.inf
+    for _ in range(repeats):
+        work = ab.copy()
+        t0 = time.perf_counter()
+        lu, piv, info = lapack.dgbtrf(work, kl, ku)
+        lapack.dgbtrs(lu, kl, ku, b, piv)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def test_banded_lu_floor(benchmark):
+    dae = FilmDAE(HEADLINE, _solver_grid())
+    benchmark(_floor_seconds, dae.size, dae.lband, dae.uband, 5)
+    benchmark.extra_info.update(neq=dae.size, lband=dae.lband, uband=dae.uband)
+
+
+def _progress_recorder(log):
+    start = time.perf_counter()
+
+    def progress(t, t_end, steps):
+        log.append((t, time.perf_counter() - start, steps))
+    return progress
+
+
+def test_headline_run_against_scipy_baseline(benchmark):
+    """s = 1e4, g = 5.3e-6 from the h0max = 20 drop; same grid policy, tolerances, state."""
+    log = []
+
+    def run():
+        return osmofilm.simulate(HEADLINE, T_HEADLINE, progress=_progress_recorder(log))
+
+    t0 = time.perf_counter()
+    ds = benchmark.pedantic(run, rounds=1, iterations=1)
+    wall = time.perf_counter() - t0
+    front = float(osmofilm.observables(ds.isel(time=[-1])).front_position[0])
+    base = scipy_run(HEADLINE, T_HEADLINE)
+    floor = _floor_seconds(int(ds.attrs["solver_neq"]), 8, 8)
+    steps = int(ds.attrs["stats_steps"])
+    info = {
+        "t_end": T_HEADLINE, "osmofilm_wall_s": wall, "osmofilm_steps": steps,
+        "osmofilm_regrids": int(ds.attrs["stats_regrids"]), "osmofilm_front": front,
+        "scipy_wall_s": base["wall_s"], "scipy_steps": base["steps"], "scipy_lu": base["nlu"],
+        "scipy_front": base["front"], "speedup_vs_scipy": base["wall_s"] / wall,
+        "front_rel_diff": abs(base["front"] / front - 1.0),
+        "cost_per_step_ms": 1e3 * wall / steps, "banded_lu_floor_ms": 1e3 * floor,
+        "cost_per_step_over_floor": wall / steps / floor,
+        "wall_vs_t": [(t, w) for t, w, _ in log[:: max(1, len(log) // 12)]],
+    }
+    benchmark.extra_info.update(info)
+    _report("headline", info)
+    # Speed is never bought with accuracy: both reach the same front.
+    assert info["front_rel_diff"] < 5e-3
+
+
+def test_arrest_run(benchmark):
+    ds = benchmark.pedantic(lambda: osmofilm.simulate(ARREST, T_ARREST, times=[1e6, T_ARREST]),
+                            rounds=1, iterations=1)
+    info = {"t_end": T_ARREST, "steps": int(ds.attrs["stats_steps"]),
+            "regrids": int(ds.attrs["stats_regrids"]), "wall_s": float(ds.attrs["stats_wall_time_s"]),
+            "front": float(osmofilm.observables(ds).front_position[-1])}
+    benchmark.extra_info.update(info)
+    _report("arrest", info)
+
+
+def test_passive_run(benchmark):
+    params = osmofilm.Parameters(softness=1e2, growth_rate=0.0)
+    t_end = 1e6 if QUICK else 1e8
+    ds = benchmark.pedantic(lambda: osmofilm.simulate(params, t_end, times=[1e6, t_end]),
+                            rounds=1, iterations=1)
+    info = {"t_end": t_end, "steps": int(ds.attrs["stats_steps"]),
+            "wall_s": float(ds.attrs["stats_wall_time_s"])}
+    benchmark.extra_info.update(info)
+    _report("passive", info)
+
+
+def test_small_sweep(benchmark, tmp_path):
+    settings = SweepSettings(t_end=1e6 if QUICK else 1e7, fine_spacing=0.5, outputs=20)
+    counter = iter(range(100))
+
+    def run():
+        return sweep(osmofilm.Parameters(growth_rate=5.3e-6), store=tmp_path / f"s{next(counter)}",
+                     settings=settings, workers=2, progress=False, softness=[1.0, 1e2, 1e4, 1e6])
+
+    ds = benchmark.pedantic(run, rounds=1, iterations=1)
+    info = {"points": 4, "workers": 2, "t_end": settings.t_end,
+            "point_wall_s_sum": float(ds.wall_time_s.sum()),
+            "parallel_efficiency": float(ds.wall_time_s.sum()) / benchmark.stats.stats.max / 2}
+    benchmark.extra_info.update(info)
+    _report("sweep", info)
+    assert set(ds.status.values.ravel()) <= {"completed", "front_reached_end", "arrested"}
+
+
+def test_cost_per_step_scales_linearly_with_neq(benchmark):
+    """Cost per step on ever longer domains (same band, so more coarse nodes)."""
+    rows = []
+
+    def run():
+        for length in (1000.0, 2000.0, 4000.0, 8000.0):
+            pol = RegridPolicy(max_spacing=1.0)
+            g = pol.grid_for(length, drop_radius(20.0))
+            t_end = 2e5 if QUICK else 1e6
+            t0 = time.perf_counter()
+            ds = osmofilm.simulate(HEADLINE, t_end, times=[t_end], grid=g,
+                                   initial=parabolic_drop(g, HEADLINE), regrid=pol)
+            wall = time.perf_counter() - t0
+            rows.append((int(ds.attrs["solver_neq"]), wall / int(ds.attrs["stats_steps"])))
+        return rows
+
+    benchmark.pedantic(run, rounds=1, iterations=1)
+    neq, per_step = np.array(rows).T
+    slope = float(np.polyfit(np.log(neq), np.log(per_step), 1)[0])
+    info = {"neq": neq.tolist(), "cost_per_step_ms": (1e3 * per_step).tolist(),
+            "log_log_slope": slope}
+    benchmark.extra_info.update(info)
+    _report("scaling", info)
+
+
+def test_peak_memory_of_headline_run():
+    code = (f"import osmofilm, resource; "
+            f"osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), {T_HEADLINE}); "
+            f"print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    rss_mb = int(out.stdout.split()[-1]) / 1024
+    _report("memory", {"peak_rss_mb": rss_mb, "t_end": T_HEADLINE})
