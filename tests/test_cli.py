@@ -69,3 +69,24 @@ def test_resume_command(tmp_path, capsys):
                  "--quiet"]) == 0
     assert main(["resume", str(ck), "--t-end", "100", "--quiet"]) == 0
     assert "t = 100" in capsys.readouterr().out
+
+
+def test_failed_run_writes_partial_result_and_exits_nonzero(tmp_path, capsys, monkeypatch):
+    from osmofilm.integrate import SimulationError, _Run
+
+    real = _Run._check_physical
+
+    def failing(self, t, y):
+        if t > 20.0:
+            raise SimulationError(f"forced failure at t = {t}", status="positivity", time=t)
+        real(self, t, y)
+
+    monkeypatch.setattr(_Run, "_check_physical", failing)
+    out = tmp_path / "fail.nc"
+    code = main(["run", "--t-end", "100", "--length", "300", "--fine-spacing", "0.5",
+                 "--outputs", "8", "-o", str(out), "--quiet"])
+    assert code == 3
+    assert "forced failure" in capsys.readouterr().err
+    ds = load(out)
+    assert ds.attrs["status"] == "positivity"
+    assert 0 < float(ds.time[-1]) <= 100.0 and ds.sizes["time"] >= 2

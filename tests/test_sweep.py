@@ -28,6 +28,10 @@ def _fake_point(params_dict, settings_dict, path):
         raise RuntimeError("forced failure")
     if params_dict["softness"] == 17.0:
         time.sleep(30)
+    flag = Path(path).parent / "killed-once"
+    if params_dict["softness"] == 19.0 and not flag.exists():
+        flag.touch()
+        os.kill(os.getpid(), signal.SIGKILL)
     ds = _failure_record(Parameters(**params_dict), SweepSettings(**settings_dict), "completed", "")
     ds.attrs["regime"] = "spreading"
     ds.attrs["speed"] = params_dict["softness"] * 1e-6
@@ -76,6 +80,16 @@ def test_point_over_time_limit_is_recorded(tmp_path):
     ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False, time_limit=2.0,
                _point_runner=_fake_point, softness=[11.0, 17.0])
     assert list(ds.status.values) == ["completed", "timeout"]
+
+
+def test_killed_worker_is_recorded_and_rerun_on_restart(tmp_path):
+    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
+               _point_runner=_fake_point, softness=[11.0, 19.0])
+    assert list(ds.status.values) == ["completed", "killed"]
+    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
+               _point_runner=_fake_point, softness=[11.0, 19.0])
+    assert list(ds.status.values) == ["completed", "completed"]
+    assert _ran(tmp_path) == [11.0, 19.0, 19.0]
 
 
 def test_killed_sweep_resumes_without_redoing_points(tmp_path):

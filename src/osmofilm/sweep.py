@@ -283,15 +283,21 @@ def sweep(base_params: Parameters | None = None, *, store="osmofilm-sweep",
     return result
 
 
+#: Statuses of points that did not fail by themselves (killed from outside): a
+#: restarted sweep runs them again.
+INTERRUPTED = ("killed",)
+
+
 def _needs_run(path: Path, retry_failed: bool) -> bool:
     if not path.exists():
         return True
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             failed = ds.attrs.get("regime") == "failed"
+            interrupted = ds.attrs.get("status") in INTERRUPTED
     except Exception:
         return True  # an unreadable file is as good as none
-    return failed and retry_failed
+    return interrupted or (failed and retry_failed)
 
 
 def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -> None:
@@ -327,13 +333,18 @@ def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -
                 else:
                     proc.join()
                     if not paths[index].exists():
-                        save(_failure_record(params, settings, "crashed",
-                                             f"worker exited with code {proc.exitcode} "
-                                             f"without writing a result"), paths[index])
+                        code = proc.exitcode
+                        status = "killed" if code is not None and code < 0 else "crashed"
+                        save(_failure_record(params, settings, status,
+                                             f"worker exited with code {code} without writing "
+                                             f"a result" + (" (killed by a signal; a restarted "
+                                                            "sweep runs it again)"
+                                                            if status == "killed" else "")),
+                             paths[index])
                 del running[index]
                 done += 1
                 if _needs_run(paths[index], retry_failed=True):
-                    failed += 1
+                    failed += 1  # failed, crashed, timed out or killed
                 bar.show(done, len(running), failed)
     finally:
         for proc, _, _ in running.values():  # interrupted: leave no orphan workers
