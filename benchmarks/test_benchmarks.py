@@ -92,9 +92,21 @@ def _floor_seconds(neq: int, kl: int, ku: int, repeats: int = 50) -> float:
 
 
 def test_banded_lu_floor(benchmark):
+    """One LAPACK band LU factorisation and solve at the solver's NEQ and bandwidth."""
     dae = FilmDAE(HEADLINE, _solver_grid())
-    benchmark(_floor_seconds, dae.size, dae.lband, dae.uband, 5)
-    benchmark.extra_info.update(neq=dae.size, lband=dae.lband, uband=dae.uband)
+    kl = ku = dae.lband
+    rng = np.random.default_rng(0)
+    ab = np.zeros((2 * kl + ku + 1, dae.size))
+    ab[kl:, :] = rng.random((kl + ku + 1, dae.size))
+    ab[kl + ku, :] += kl + ku + 2.0
+    b = rng.random(dae.size)
+
+    def factor_and_solve(work):
+        lu, piv, _ = lapack.dgbtrf(work, kl, ku)
+        return lapack.dgbtrs(lu, kl, ku, b, piv)
+
+    benchmark.pedantic(factor_and_solve, setup=lambda: ((ab.copy(),), {}), rounds=200)
+    benchmark.extra_info.update(neq=dae.size, lband=kl, uband=ku)
 
 
 def _progress_recorder(log):
@@ -198,10 +210,13 @@ def test_cost_per_step_scales_linearly_with_neq(benchmark):
     _report("scaling", info)
 
 
-def test_peak_memory_of_headline_run():
+def test_peak_memory_of_headline_run(benchmark):
     code = (f"import osmofilm, resource; "
             f"osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), {T_HEADLINE}); "
             f"print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    out = benchmark.pedantic(subprocess.run, args=([sys.executable, "-c", code],),
+                             kwargs=dict(capture_output=True, text=True, check=True),
+                             rounds=1, iterations=1)
     rss_mb = int(out.stdout.split()[-1]) / 1024
+    benchmark.extra_info.update(peak_rss_mb=rss_mb)
     _report("memory", {"peak_rss_mb": rss_mb, "t_end": T_HEADLINE})

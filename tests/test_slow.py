@@ -1,0 +1,47 @@
+"""Long checks of the paper-level results (minutes each): ``pytest -m slow``."""
+import numpy as np
+import pytest
+
+import osmofilm
+from osmofilm.observables import classify, spreading_speed
+
+pytestmark = pytest.mark.slow
+
+
+def _arrest(fine_spacing, rtol=1e-6, atol=1e-8):
+    ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6), 4.4e8,
+                           fine_spacing=fine_spacing, rtol=rtol, atol=atol)
+    return osmofilm.observables(ds)
+
+
+def _spread(fine_spacing, rtol=1e-6, atol=1e-8):
+    ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), 4e7,
+                           fine_spacing=fine_spacing, rtol=rtol, atol=atol)
+    return osmofilm.observables(ds)
+
+
+def test_arrested_front_is_converged_in_space_and_time():
+    base = _arrest(0.25)
+    assert classify(base) == "arrested"
+    r = float(base.front_position[-1])
+    for other in (_arrest(0.125), _arrest(0.25, rtol=1e-7, atol=1e-9)):
+        assert float(other.front_position[-1]) == pytest.approx(r, rel=5e-3)
+
+
+def test_spreading_speed_is_converged_in_space_and_time():
+    base = spreading_speed(_spread(0.25))
+    assert base.steady and base.speed > 0
+    for other in (_spread(0.125), _spread(0.25, rtol=1e-7, atol=1e-9)):
+        assert spreading_speed(other).speed == pytest.approx(base.speed, rel=5e-3)
+
+
+@pytest.mark.parametrize("softness", [1e-2, 1e0, 1e2, 1e4, 1e5, 1e6, 1e7])
+def test_passive_drops_reach_their_equilibrium_ridge(softness):
+    params = osmofilm.Parameters(softness=softness, growth_rate=0.0)
+    grid = osmofilm.regrid.RegridPolicy().grid_for(2000.0, osmofilm.initial.drop_radius(100.0))
+    ds = osmofilm.simulate(params, 1e7, grid=grid,
+                           initial=osmofilm.parabolic_drop(grid, params, h0max=100.0))
+    assert ds.attrs["status"] == "completed"
+    obs = osmofilm.observables(ds)
+    ridge = obs.ridge_height.sel(time=[3e6, 1e7], method="nearest").values
+    assert abs(ridge[1] - ridge[0]) <= 0.01 * abs(ridge[1]) + 1e-6
