@@ -135,7 +135,9 @@ def _phase_axes(quick: bool):
 
 
 def _phase_settings(quick: bool) -> SweepSettings:
-    return SweepSettings(t_end=3e7 if quick else 1e8, fine_spacing=0.5 if quick else 0.25,
+    # The full diagram keeps the fine spacing 0.5, enough for spreading speeds to
+    # ~0.1 % (see data/convergence), and runs 5x longer to tell arrest from spreading.
+    return SweepSettings(t_end=3e7 if quick else 1.5e8, fine_spacing=0.5,
                          stop_when_arrested=True, outputs=60)
 
 
@@ -199,8 +201,9 @@ HYDROGEL_PATHS = {
 
 
 def _fig6(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
-    phi_eq = np.array([0.3, 0.4, 0.5, 0.6, 0.7]) if quick else np.linspace(0.3, 0.7, 7)
-    softness = np.logspace(2, 5, 6) if quick else np.logspace(1, 6, 8)
+    # Integer powers of ten, so that the phi_eq = 0.5 row is shared with fig4.
+    phi_eq = np.array([0.3, 0.4, 0.5, 0.6, 0.7])
+    softness = np.logspace(2, 5, 4) if quick else np.logspace(1, 6, 6)
     settings = _phase_settings(quick)
     sw = sweep(Parameters(growth_rate=5.3e-6), store=_store(out, quick), settings=settings,
                workers=workers, progress=progress, phi_eq=phi_eq, softness=softness)
