@@ -137,11 +137,6 @@ class FilmDAE:
         n, N = self.nvar, self.grid.size
         return np.sort(np.concatenate([np.arange(P, N * n, n), np.arange(M, N * n, n)]))
 
-    def positive_indices(self) -> np.ndarray:
-        """Indices of h and Psi (constrained > 0 in IDA)."""
-        n, N = self.nvar, self.grid.size
-        return np.sort(np.concatenate([np.arange(H, N * n, n), np.arange(PSI, N * n, n)]))
-
     # -- consistent initial values ----------------------------------------------
     def consistent_initial(self, state: State) -> tuple[np.ndarray, np.ndarray]:
         """(y0, yp0) with the algebraic unknowns solved exactly from (h, Psi, xi)."""
@@ -247,12 +242,6 @@ class FilmDAE:
         res[M::n] = m - (np.log(phi) - np.log1p(-phi)) / prm.wetting_parameter
         if self.track_exchange:
             res[E::n] = yp[E::n] - r["osmotic_flux"]
-        return res
-
-    def rhs_residual(self, y: np.ndarray) -> np.ndarray:
-        """The residual at yp = 0 (handy for checks): -(rates) and algebraic defects."""
-        res = np.empty(self.size)
-        self.residual(0.0, y, np.zeros(self.size), res)
         return res
 
     # -- Jacobian -------------------------------------------------------------------

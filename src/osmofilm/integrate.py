@@ -22,7 +22,7 @@ from sksundae.ida import IDA
 
 from . import __version__
 from . import physics
-from .dae import FilmDAE, H, PSI
+from .dae import E, FilmDAE, H, PSI
 from .front import front_position, stationary_front
 from .grid import Grid, refined_grid
 from .initial import State, drop_radius, parabolic_drop
@@ -203,7 +203,7 @@ class _Run:
         self.dae = FilmDAE(self.params, grid, track_exchange=self.track_exchange)
         y0, yp0 = self.dae.consistent_initial(state)
         if exchange is not None:
-            y0[5::6] = exchange
+            y0[E::self.dae.nvar] = exchange
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message="Custom sparse Jacobian")
             self.solver = IDA(self.dae.residual, **self.settings.ida_options(self.dae))
