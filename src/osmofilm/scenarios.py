@@ -203,6 +203,10 @@ def _fig5(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
 
 
 # -- Fig. 6 ---------------------------------------------------------------------------
+#: G' at phi_eq = 0.5 (Pa) of the plotted paths (one common reference).
+HYDROGEL_REF = {"fixed_phi_eq": 1e4, "linear": 1e4, "power_3": 1e4}
+HYDROGEL_REF_SCAN = (2e3, 5e3, 1e4, 2e4, 5e4)
+
 HYDROGEL_PATHS = {
     "fixed_phi_eq": "G' varied at phi_eq = 0.5 (PAA, cross-linker)",
     "linear": "G' proportional to phi_eq (PAA concentration)",
@@ -227,25 +231,39 @@ def _fig6(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
     ds["speed_si"] = speed * scales.velocity * 1e6 * 60
     ds["speed_si"].attrs = {"units": "um/min", "long_name": "spreading speed"}
     # The three hydrogel paths through the (phi_eq, G') plane, G'_ref = 5 kPa at phi_eq = 0.5.
-    g_ref, phi_ref = 5e3, 0.5
+    # Each hydrogel path passes through G'_ref at phi_eq = 0.5.  Where it lies
+    # decides the trend (the speed depends strongly on G' only on soft gels,
+    # G' <~ 2e4 Pa, while phi_eq always slows spreading), so the trend of every
+    # path is tabulated for several G'_ref; the plotted paths use HYDROGEL_REF.
+    phi_ref = 0.5
     phi_path = np.linspace(phi_eq.min(), phi_eq.max(), 41)
     log_s = np.log10(sw.softness.values)
     table = ds["speed_si"].values  # (phi_eq, softness)
-    paths = {"fixed_phi_eq": (np.full_like(phi_path, phi_ref),
-                              np.geomspace(scales.shear_modulus(softness.max()),
-                                           scales.shear_modulus(softness.min()), 41)),
-             "linear": (phi_path, g_ref * phi_path / phi_ref),
-             "power_3": (phi_path, g_ref * (phi_path / phi_ref) ** 3)}
+    moduli_range = scales.shear_modulus(np.array([softness.max(), softness.min()]))
+
+    def path(name, g_ref):
+        if name == "fixed_phi_eq":
+            span = np.geomspace(max(g_ref / 30, moduli_range[0]), min(g_ref * 30, moduli_range[1]), 41)
+            return np.full_like(phi_path, phi_ref), span
+        exponent = {"linear": 1.0, "power_3": 3.0}[name]
+        return phi_path, g_ref * (phi_path / phi_ref) ** exponent
+
     ds = ds.assign_coords(path_point=np.arange(41))
-    for name, (phis, moduli) in paths.items():
-        s_path = np.log10(scales.softness(moduli))
-        v = _bilinear(phi_eq, log_s, table, phis, s_path)
+    for name in HYDROGEL_PATHS:
+        for g_ref in HYDROGEL_REF_SCAN:
+            phis, moduli = path(name, g_ref)
+            v = _bilinear(phi_eq, log_s, table, phis, np.log10(scales.softness(moduli)))
+            finite = np.isfinite(v)
+            ds.attrs[f"trend_{name}_at_{g_ref:.0f}Pa"] = _trend(moduli[finite], v[finite])
+        phis, moduli = path(name, HYDROGEL_REF[name])
+        v = _bilinear(phi_eq, log_s, table, phis, np.log10(scales.softness(moduli)))
         ds[f"{name}_modulus"] = ("path_point", moduli, {"units": "Pa"})
         ds[f"{name}_phi_eq"] = ("path_point", phis)
         ds[f"{name}_speed"] = ("path_point", v, {"units": "um/min",
                                                  "long_name": HYDROGEL_PATHS[name]})
         finite = np.isfinite(v)
         ds.attrs[f"trend_{name}"] = _trend(moduli[finite], v[finite])
+        ds.attrs[f"reference_modulus_{name}"] = HYDROGEL_REF[name]
     ds.attrs["calibration"] = (f"s G' = {scales.softness_modulus:.3g} Pa, "
                                f"L/T = {scales.velocity * 1e3:.3g} mm/s (paper)")
     ds.attrs["note"] = "g = 5.3e-6; speed only where the film spreads"
