@@ -22,15 +22,3 @@ def test_trend_words():
     assert _trend(x, -x) == "falling"
     assert _trend(x, -(x - 5) ** 2) == "non-monotonic"
 
-
-def test_last_finite_takes_the_last_sample_of_each_run():
-    import xarray as xr
-
-    from osmofilm.scenarios import last_finite
-
-    da = xr.DataArray([[1.0, 2.0, np.nan], [4.0, np.nan, np.nan], [np.nan] * 3],
-                      dims=("softness", "sample_time"), coords={"softness": [1.0, 2.0, 3.0]})
-    out = last_finite(da)
-    assert out.dims == ("softness",)
-    np.testing.assert_array_equal(out.values[:2], [2.0, 4.0])
-    assert np.isnan(out.values[2])

@@ -51,6 +51,9 @@ def test_real_sweep_layout(tmp_path):
     assert ds.final_h.dims == ("softness", "growth_rate", "profile_x")
     assert set(ds.status.values.ravel()) == {"completed"}
     assert np.all(np.isfinite(ds.front_position.isel(sample_time=-1).values))
+    # The value at the end of each run is kept, also for runs that stop early.
+    np.testing.assert_array_equal(ds.final_front_position.values,
+                                  ds.front_position.isel(sample_time=-1).values)
     # The more rigid substrate spreads further.
     r = ds.front_position.isel(sample_time=-1, growth_rate=0).values
     assert r[0] > r[1]

@@ -36,17 +36,6 @@ def _store(out: Path, quick: bool) -> Path:
     return out / "store" / ("quick" if quick else "full")
 
 
-def last_finite(da: xr.DataArray, dim: str = "sample_time") -> xr.DataArray:
-    """The last finite value along ``dim`` (runs that stopped early end in NaN)."""
-    values = np.moveaxis(da.values, da.get_axis_num(dim), -1)
-    finite = np.isfinite(values)
-    index = values.shape[-1] - 1 - np.argmax(finite[..., ::-1], axis=-1)
-    out = np.take_along_axis(values, index[..., None], axis=-1)[..., 0]
-    out = np.where(finite.any(axis=-1), out, np.nan)
-    return xr.DataArray(out, dims=[d for d in da.dims if d != dim],
-                        coords={d: da[d] for d in da.dims if d != dim}, attrs=da.attrs)
-
-
 def fit_power_law(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     """(exponent, prefactor) of the least-squares fit y = a x^b in log-log space."""
     ok = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0)
@@ -68,10 +57,10 @@ def _fig2(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
     sw = sweep(Parameters(growth_rate=0.0), store=_store(out, quick), settings=settings,
                workers=workers, progress=progress, softness=softness)
     ds = xr.Dataset(coords={"softness": sw.softness, "profile_x": sw.profile_x})
-    ds["ridge_height"] = last_finite(sw.ridge_height)
-    ds["volume"] = last_finite(sw.volume)
+    ds["ridge_height"] = sw.final_ridge_height
+    ds["volume"] = sw.final_volume
     ds["volume_initial"] = sw.volume.isel(sample_time=0)
-    ds["contact_angle"] = last_finite(sw.contact_angle)
+    ds["contact_angle"] = sw.final_contact_angle
     ds["h"] = sw.final_h
     ds["xi"] = sw.final_xi
     ds["status"] = sw.status
@@ -163,7 +152,7 @@ def _fig4(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
                             "profile_x": sw.profile_x})
     for var in ("speed", "speed_error", "regime", "status", "t_final"):
         ds[var] = sw[var]
-    ds["front_final"] = last_finite(sw.front_position)
+    ds["front_final"] = sw.final_front_position
     ds["osmotic_flux"] = sw.final_osmotic_flux
     ds["h"] = sw.final_h
     ds.attrs["note"] = ("speed: late-window slope of the front position (L/T), meaningful "
@@ -173,7 +162,7 @@ def _fig4(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
 
 def _figS3(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
     sw = _phase_sweep(quick, out, workers, progress)
-    last = last_finite(sw.ridge_height)
+    last = sw.final_ridge_height
     ds = xr.Dataset({"ridge_height": last, "regime": sw.regime})
     ds.attrs["note"] = "wetting ridge height max(xi) - xi(2000) at the end of each run"
     return ds
@@ -195,8 +184,8 @@ def _fig5(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
     ds["osmotic_pressure_entropic"] = entropic
     ds["osmotic_pressure_interface"] = total - entropic
     ds["h"] = sw.final_h
-    ds["front_position"] = last_finite(sw.front_position)
-    ds["at_front"] = last_finite(sw.osmotic_pressure_difference)
+    ds["front_position"] = sw.final_front_position
+    ds["at_front"] = sw.final_osmotic_pressure_difference
     ds["regime"] = sw.regime
     ds.attrs["note"] = "g = 1.3e-6; profiles at the end of each run (arrest where reached)"
     return ds

@@ -244,8 +244,10 @@ def sweep(base_params: Parameters | None = None, *, store="osmofilm-sweep",
     xarray.Dataset
         Dims: the axes (in the order given), plus ``sample_time`` and
         ``profile_x``; variables ``speed``, ``speed_error``, ``regime``,
-        ``status``, ``error``, the observables over ``sample_time`` and the
-        final profiles.  Also written to ``store/sweep.nc``.
+        ``status``, ``error``, the observables over ``sample_time`` (a run that
+        stopped between output times has its last sample only in ``final_*``),
+        their values at the end of each run (``final_<name>``) and the final
+        profiles.  Also written to ``store/sweep.nc``.
     """
     base_params = base_params or Parameters()
     if not isinstance(base_params, Parameters):
@@ -391,7 +393,7 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
     scalars = {k: np.full(shape, np.nan) for k in ("speed", "speed_error", "t_final",
                                                    "wall_time_s")}
     strings = {k: np.full(shape, "", dtype=object) for k in ("regime", "status", "error")}
-    series, profiles = {}, {}
+    series, profiles, finals = {}, {}, {}
     for index, params in points:
         with xr.open_dataset(paths[index], engine="netcdf4") as ds:
             ds = ds.load()
@@ -403,6 +405,9 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
             if ds[name].dims == ("sample_time",):
                 arr = series.setdefault(name, np.full(shape + (sample_times.size,), np.nan))
                 vals = ds[name].values
+                # The last sample (a run that stopped early ends between output times).
+                last = finals.setdefault(name, np.full(shape, np.nan))
+                last[index] = vals[-1] if vals.size else np.nan
                 # Runs that stopped early hold fewer samples; align on the time values.
                 pos = np.searchsorted(sample_times, ds["sample_time"].values)
                 ok = (pos < sample_times.size)
@@ -428,6 +433,10 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
         out[k] = (dims, v.astype(str), {"long_name": {"regime": "spreading, arrested, undecided or failed",
                                                      "status": "how the run ended",
                                                      "error": "error message of a failed point"}[k]})
+    for name, arr in finals.items():
+        attrs = dict(series.get(name + "__attrs", {}))
+        attrs["long_name"] = attrs.get("long_name", name) + " at the end of the run"
+        out[f"final_{name}"] = (dims, arr, attrs)
     for store_ in (series, profiles):
         for name, arr in store_.items():
             if name.endswith("__attrs"):
