@@ -10,13 +10,16 @@ __version__ = "0.1.0"
 from . import initial, physics  # noqa: E402
 from .grid import Grid, refined_grid, uniform_grid  # noqa: E402
 from .initial import State, parabolic_drop  # noqa: E402
-from .integrate import SimulationError, SolverSettings, simulate  # noqa: E402
-from .observables import observables  # noqa: E402
+from .integrate import SimulationError, SolverSettings, resume, simulate  # noqa: E402
+from .observables import classify, observables, spreading_speed  # noqa: E402
 from .parameters import Parameters, Scales  # noqa: E402
+from .regrid import RegridPolicy  # noqa: E402
 from .results import load, save  # noqa: E402
+from .sweep import SweepSettings, sweep  # noqa: E402
 
 __all__ = [
-    "Grid", "Parameters", "Scales", "SimulationError", "SolverSettings", "State",
-    "initial", "load", "observables", "parabolic_drop", "physics", "refined_grid",
-    "save", "simulate", "uniform_grid", "__version__",
+    "Grid", "Parameters", "RegridPolicy", "Scales", "SimulationError", "SolverSettings",
+    "State", "SweepSettings", "classify", "initial", "load", "observables", "parabolic_drop",
+    "physics", "refined_grid", "resume", "save", "simulate", "spreading_speed", "sweep",
+    "uniform_grid", "__version__",
 ]
