@@ -38,7 +38,8 @@ def front_position(x: np.ndarray, h: np.ndarray) -> float:
     # Search the steepest descent in a neighbourhood of the half-height crossing.
     xf = 0.5 * (x[1:] + x[:-1])
     slope = -np.diff(h) / np.diff(x)
-    reach = top / 0.5  # the front cannot be wider than a few h_max / theta
+    # A front of height h_max whose steepest slope exceeds 1/2 is narrower than 2 h_max.
+    reach = 2.0 * top
     lo = max(0, int(np.searchsorted(xf, x[edge] - reach)))
     hi = min(slope.size, int(np.searchsorted(xf, x[edge] + reach)) + 1)
     k = lo + int(np.argmax(slope[lo:hi]))
@@ -54,8 +55,6 @@ def front_position(x: np.ndarray, h: np.ndarray) -> float:
             if x0 <= vertex <= x2:
                 return float(vertex)
     return float(xf[k])
-
-
 
 
 def stationary_front(times, fronts, tolerance: float = 1e-3, min_time: float = 1e6) -> bool:
