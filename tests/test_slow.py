@@ -9,7 +9,9 @@ pytestmark = pytest.mark.slow
 
 
 def _arrest(fine_spacing, rtol=1e-6, atol=1e-8):
-    ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6), 4.4e8,
+    # To 1e9: at 4.4e8 the front still creeps by 1 % over the last half of the run.
+    ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6), 1e9,
+                           times=osmofilm.integrate.default_times(1e9, 80),
                            fine_spacing=fine_spacing, rtol=rtol, atol=atol)
     return osmofilm.observables(ds)
 
@@ -23,9 +25,11 @@ def _spread(fine_spacing, rtol=1e-6, atol=1e-8):
 def test_arrested_front_is_converged_in_space_and_time():
     base = _arrest(0.25)
     assert classify(base) == "arrested"
-    r = float(base.front_position[-1])
     for other in (_arrest(0.125), _arrest(0.25, rtol=1e-7, atol=1e-9)):
-        assert float(other.front_position[-1]) == pytest.approx(r, rel=5e-3)
+        for t in (4.4e8, 1e9):
+            r = float(base.front_position.sel(time=t, method="nearest"))
+            assert float(other.front_position.sel(time=t, method="nearest")) == pytest.approx(
+                r, rel=5e-3)
 
 
 def test_spreading_speed_is_converged_in_space_and_time():
