@@ -43,9 +43,10 @@ def test_spreading_speed_is_converged_in_space_and_time():
 def test_passive_drops_reach_their_equilibrium_ridge(softness):
     params = osmofilm.Parameters(softness=softness, growth_rate=0.0)
     grid = osmofilm.regrid.RegridPolicy().grid_for(2000.0, osmofilm.initial.drop_radius(100.0))
-    ds = osmofilm.simulate(params, 1e7, grid=grid,
+    ds = osmofilm.simulate(params, 3e7, times=[1e6, 1e7, 3e7], grid=grid,
                            initial=osmofilm.parabolic_drop(grid, params, h0max=100.0))
     assert ds.attrs["status"] == "completed"
     obs = osmofilm.observables(ds)
-    ridge = obs.ridge_height.sel(time=[3e6, 1e7], method="nearest").values
+    # Soft substrates keep adjusting until ~1e7 (the ridge grows ~10 % after 3e6).
+    ridge = obs.ridge_height.sel(time=[1e7, 3e7]).values
     assert abs(ridge[1] - ridge[0]) <= 0.01 * abs(ridge[1]) + 1e-6
