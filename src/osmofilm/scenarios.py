@@ -162,9 +162,23 @@ def _fig4(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
 
 def _figS3(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
     sw = _phase_sweep(quick, out, workers, progress)
-    last = sw.final_ridge_height
-    ds = xr.Dataset({"ridge_height": last, "regime": sw.regime})
-    ds.attrs["note"] = "wetting ridge height max(xi) - xi(2000) at the end of each run"
+    # "xi at the far end" is only the undisturbed level while the front is far
+    # from it: take the last sample with the front in the inner 3/4 of the domain.
+    length = _phase_settings(quick).length
+    ridge = sw.ridge_height.values
+    inner = np.isfinite(ridge) & (sw.front_position.values < 0.75 * length)
+    last = inner.shape[-1] - 1 - np.argmax(inner[..., ::-1], axis=-1)
+    picked = np.take_along_axis(ridge, last[..., None], axis=-1)[..., 0]
+    picked = np.where(inner.any(axis=-1), picked, np.nan)
+    when = np.where(inner.any(axis=-1), sw.sample_time.values[last], np.nan)
+    dims = ("softness", "growth_rate")
+    ds = xr.Dataset({"ridge_height": (dims, picked, {"long_name": "wetting ridge height",
+                                                      "units": "h_a"}),
+                     "ridge_time": (dims, when, {"long_name": "time of that sample", "units": "T"}),
+                     "regime": sw.regime},
+                    coords={"softness": sw.softness, "growth_rate": sw.growth_rate})
+    ds.attrs["note"] = ("wetting ridge height max(xi) - xi(2000) at the last sample with the "
+                        "front in the inner 3/4 of the domain")
     return ds
 
 
