@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .parameters import require_positive
+
 __all__ = ["Grid", "refined_grid", "uniform_grid"]
 
 
@@ -128,8 +130,8 @@ class Grid:
 
 def uniform_grid(length: float, spacing: float) -> Grid:
     """Uniform grid on [0, length] with spacing at most ``spacing``."""
-    _positive("length", length)
-    _positive("spacing", spacing)
+    require_positive("length", length)
+    require_positive("spacing", spacing)
     n = max(2, int(math.ceil(length / spacing)))
     return Grid(np.linspace(0.0, length, n + 1),
                 settings={"kind": "uniform", "length": float(length), "spacing": float(spacing)})
@@ -158,9 +160,9 @@ def refined_grid(length: float = 2000.0, centres=(50.0,), fine_spacing: float = 
     growth : float
         Largest ratio of neighbouring spacings, in (1, 1.5].
     """
-    _positive("length", length)
-    _positive("fine_spacing", fine_spacing)
-    _positive("max_spacing", max_spacing)
+    require_positive("length", length)
+    require_positive("fine_spacing", fine_spacing)
+    require_positive("max_spacing", max_spacing)
     if not (band >= 0 and math.isfinite(band)):
         raise ValueError(f"band must be >= 0 and finite, got {band!r}")
     if not (1.0 < growth <= 1.5):
@@ -183,12 +185,3 @@ def refined_grid(length: float = 2000.0, centres=(50.0,), fine_spacing: float = 
                                  "centres": [float(c) for c in centres],
                                  "fine_spacing": float(fine_spacing), "band": float(band),
                                  "max_spacing": float(max_spacing), "growth": float(growth)})
-
-
-def _positive(name: str, value) -> None:
-    try:
-        ok = float(value) > 0 and math.isfinite(float(value))
-    except (TypeError, ValueError):
-        ok = False
-    if not ok:
-        raise ValueError(f"{name} must be > 0 and finite, got {value!r}")

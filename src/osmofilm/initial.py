@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .grid import Grid
-from .parameters import Parameters
+from .parameters import Parameters, require_positive
 from .physics import equilibrium_contact_angle
 
 __all__ = ["State", "parabolic_drop", "drop_radius"]
@@ -77,8 +77,7 @@ def parabolic_drop(grid: Grid, params: Parameters | None = None, h0max: float = 
     params = params or Parameters()
     if not (isinstance(h0max, (int, float)) and math.isfinite(h0max) and h0max > 1.0):
         raise ValueError(f"h0max must be a finite number > 1 (the adsorption layer), got {h0max!r}")
-    if not (isinstance(smoothing, (int, float)) and math.isfinite(smoothing) and smoothing > 0):
-        raise ValueError(f"smoothing must be > 0 and finite, got {smoothing!r}")
+    require_positive("smoothing", smoothing)
     theta = equilibrium_contact_angle()
     x = grid.nodes
     cap = h0max - theta**2 * x**2 / (4.0 * h0max) - 1.0

@@ -26,7 +26,7 @@ from .dae import E, FilmDAE, H, PSI
 from .front import front_position, stationary_front
 from .grid import Grid, refined_grid
 from .initial import State, drop_radius, parabolic_drop
-from .parameters import Parameters
+from .parameters import Parameters, require_positive
 from .regrid import RegridPolicy, interpolate_conservative, transfer
 from .results import build_dataset, netcdf_attrs
 
@@ -91,9 +91,7 @@ class SolverSettings:
 
     def __post_init__(self) -> None:
         for name in ("rtol", "atol", "atol_potentials"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be > 0 and finite, got {value!r}")
+            require_positive(name, getattr(self, name))
         if not self.rtol < 0.1:
             raise ValueError(f"rtol must be < 0.1, got {self.rtol!r}")
         if self.jacobian not in ("band", "sparse"):

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, fields, replace
 
-__all__ = ["Parameters", "Scales"]
+__all__ = ["Parameters", "Scales", "require_positive"]
 
 
 def _check(name: str, value, allowed: str, ok) -> None:
@@ -21,6 +21,14 @@ def _check(name: str, value, allowed: str, ok) -> None:
         raise ValueError(f"{name} must be a real number ({allowed}), got {value!r}") from None
     if not math.isfinite(number) or not ok(number):
         raise ValueError(f"{name} must be {allowed}, got {value!r}")
+
+
+def require_positive(name: str, value) -> None:
+    """Raise ``ValueError`` naming ``name`` unless ``value`` is a finite number > 0.
+
+    The one validation helper every layer uses for lengths, times, tolerances, ...
+    """
+    _check(name, value, "> 0 and finite", lambda v: v > 0)
 
 
 @dataclass(frozen=True)

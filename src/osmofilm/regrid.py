@@ -10,13 +10,13 @@ keeps int h and int Psi to round-off and h > 0, 0 < phi < 1.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from .grid import Grid, refined_grid
 from .initial import State
+from .parameters import require_positive
 
 __all__ = ["RegridPolicy", "transfer", "interpolate_conservative"]
 
@@ -48,9 +48,7 @@ class RegridPolicy:
 
     def __post_init__(self) -> None:
         for name in ("fine_spacing", "band", "max_spacing"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be > 0 and finite, got {value!r}")
+            require_positive(name, getattr(self, name))
         if not (0.0 < self.trigger < 1.0):
             raise ValueError(f"trigger must be in (0, 1), got {self.trigger!r}")
         if not (isinstance(self.check_every, int) and self.check_every >= 1):

@@ -29,7 +29,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
-from .parameters import Parameters
+from .parameters import Parameters, require_positive
 
 __all__ = ["sweep", "SweepSettings", "load_sweep", "point_name"]
 
@@ -65,9 +65,7 @@ class SweepSettings:
     def __post_init__(self) -> None:
         for name in ("t_end", "length", "h0max", "fine_spacing", "rtol", "atol",
                      "profile_spacing"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be > 0 and finite, got {value!r}")
+            require_positive(name, getattr(self, name))
         if not (isinstance(self.outputs, int) and self.outputs >= 4):
             raise ValueError(f"outputs must be an int >= 4, got {self.outputs!r}")
 
