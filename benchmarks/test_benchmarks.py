@@ -40,8 +40,9 @@ RESULTS = Path(__file__).parent / "results"
 
 
 def _report(name, info):
-    RESULTS.mkdir(exist_ok=True)
-    (RESULTS / f"{name}.json").write_text(json.dumps(info, indent=1, default=float))
+    if not QUICK:  # the smoke test must not overwrite the measured results
+        RESULTS.mkdir(exist_ok=True)
+        (RESULTS / f"{name}.json").write_text(json.dumps(info, indent=1, default=float))
     print(f"\n{name}: " + ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
                                    for k, v in info.items()))
 
@@ -160,7 +161,7 @@ def test_arrest_run(benchmark):
 def test_passive_run(benchmark):
     params = osmofilm.Parameters(softness=1e2, growth_rate=0.0)
     t_end = 1e6 if QUICK else 1e8
-    ds = benchmark.pedantic(lambda: osmofilm.simulate(params, t_end, times=[1e6, t_end]),
+    ds = benchmark.pedantic(lambda: osmofilm.simulate(params, t_end, times=[t_end / 100, t_end]),
                             rounds=1, iterations=1)
     info = {"t_end": t_end, "steps": int(ds.attrs["stats_steps"]),
             "wall_s": float(ds.attrs["stats_wall_time_s"])}
@@ -176,10 +177,12 @@ def test_small_sweep(benchmark, tmp_path):
         return sweep(osmofilm.Parameters(growth_rate=5.3e-6), store=tmp_path / f"s{next(counter)}",
                      settings=settings, workers=2, progress=False, softness=[1.0, 1e2, 1e4, 1e6])
 
+    t0 = time.perf_counter()
     ds = benchmark.pedantic(run, rounds=1, iterations=1)
-    info = {"points": 4, "workers": 2, "t_end": settings.t_end,
+    wall = time.perf_counter() - t0
+    info = {"points": 4, "workers": 2, "t_end": settings.t_end, "wall_s": wall,
             "point_wall_s_sum": float(ds.wall_time_s.sum()),
-            "parallel_efficiency": float(ds.wall_time_s.sum()) / benchmark.stats.stats.max / 2}
+            "parallel_efficiency": float(ds.wall_time_s.sum()) / wall / 2}
     benchmark.extra_info.update(info)
     _report("sweep", info)
     assert set(ds.status.values.ravel()) <= {"completed", "front_reached_end", "arrested"}
