@@ -140,3 +140,19 @@ def test_bad_sweeps_are_rejected_before_running(tmp_path, axes, match):
     with pytest.raises(ValueError, match=match):
         sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False, **axes)
     assert not (tmp_path / "ran.log").exists()
+
+
+def test_sweep_on_a_dask_cluster(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False, client=client,
+                   softness=[1.0, 1e4], growth_rate=[5.3e-6])
+    assert list(ds.status.values.ravel()) == ["completed", "completed"]
+    assert len(list(tmp_path.glob("point-*.nc"))) == 2
+    # The same store resumes locally: nothing is run again.
+    again = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
+                  _point_runner=_fake_point, softness=[1.0, 1e4], growth_rate=[5.3e-6])
+    assert _ran(tmp_path) == []
+    np.testing.assert_array_equal(again.speed.values, ds.speed.values)
