@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from scipy.integrate import solve_ivp
 
 from osmofilm import physics
-from osmofilm.dae import FilmDAE
+from osmofilm.dae import H, PSI, XI, FilmDAE
 from osmofilm.front import front_position
 from osmofilm.initial import State, drop_radius, parabolic_drop
 from osmofilm.regrid import RegridPolicy, transfer
@@ -30,7 +30,7 @@ class OdeForm:
         self.dae = FilmDAE(params, grid)
         self.grid = grid
         n, N = self.dae.nvar, grid.size
-        self.diff = np.sort(np.concatenate([np.arange(k, N * n, n) for k in (0, 1, 2)]))
+        self.diff = np.sort(np.concatenate([np.arange(k, N * n, n) for k in (H, PSI, XI)]))
         self.alg = self.dae.algebraic_indices
         self._res = np.empty(self.dae.size)
         self._zeros = np.zeros(self.dae.size)

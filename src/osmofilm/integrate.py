@@ -102,10 +102,8 @@ class SolverSettings:
             raise ValueError(f"stall_steps must be a positive int, got {self.stall_steps!r}")
 
     def ida_options(self, dae: FilmDAE) -> dict:
-        n = dae.nvar
         atol = np.full(dae.size, float(self.atol))
-        atol[3::n] = self.atol_potentials
-        atol[4::n] = self.atol_potentials
+        atol[dae.algebraic_indices] = self.atol_potentials
         options = dict(
             rtol=self.rtol, atol=atol, algebraic_idx=dae.algebraic_indices,
             # No IDA constraints: scikit-sundae 1.2.0 leaves the unconstrained entries
