@@ -18,13 +18,11 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pytest
 import scipy.linalg.lapack as lapack
 
 import osmofilm
 from osmofilm.dae import FilmDAE
 from osmofilm.initial import drop_radius, parabolic_drop
-from osmofilm.integrate import SolverSettings
 from osmofilm.regrid import RegridPolicy
 from osmofilm.sweep import SweepSettings, sweep
 

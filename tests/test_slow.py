@@ -1,5 +1,4 @@
 """Long checks of the paper-level results (minutes each): ``pytest -m slow``."""
-import numpy as np
 import pytest
 
 import osmofilm

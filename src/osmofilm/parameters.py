@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, fields, replace
 
-__all__ = ["Parameters", "Scales", "require_positive"]
+__all__ = ["Parameters", "Scales", "require_positive", "unknown_parameter_message"]
 
 
 def _check(name: str, value, allowed: str, ok) -> None:
@@ -111,7 +111,7 @@ class Parameters:
         """A copy with some fields changed (validated again)."""
         unknown = set(changes) - set(self.names())
         if unknown:
-            raise ValueError(_unknown_message(sorted(unknown)[0]))
+            raise ValueError(unknown_parameter_message(sorted(unknown)[0]))
         return replace(self, **changes)
 
     @classmethod
@@ -124,11 +124,12 @@ class Parameters:
         """Build from a mapping, ignoring nothing: unknown keys raise ``ValueError``."""
         unknown = set(values) - set(cls.names())
         if unknown:
-            raise ValueError(_unknown_message(sorted(unknown)[0]))
+            raise ValueError(unknown_parameter_message(sorted(unknown)[0]))
         return cls(**values)
 
 
-def _unknown_message(name: str) -> str:
+def unknown_parameter_message(name: str) -> str:
+    """'unknown parameter ...; did you mean ...?' for a misspelt Parameters field."""
     import difflib
 
     close = difflib.get_close_matches(name, Parameters.names(), n=1)

@@ -12,13 +12,11 @@ message and never stops the others.
 
 from __future__ import annotations
 
-import difflib
 import hashlib
 import itertools
 import json
 import math
 import multiprocessing as mp
-import os
 import sys
 import time
 import traceback
@@ -29,7 +27,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
-from .parameters import Parameters, require_positive
+from .parameters import Parameters, require_positive, unknown_parameter_message
 
 __all__ = ["sweep", "SweepSettings", "load_sweep", "point_name"]
 
@@ -82,10 +80,6 @@ def point_name(params: Parameters, settings: SweepSettings) -> str:
 # -- one point ----------------------------------------------------------------------
 def run_point(params: Parameters, settings: SweepSettings) -> xr.Dataset:
     """Run one point and reduce it to observables and final profiles (never raises)."""
-    from .grid import uniform_grid
-    from .initial import drop_radius, parabolic_drop
-    from .integrate import SimulationError, default_times, simulate
-    from .regrid import RegridPolicy
 
     started = time.perf_counter()
     try:
@@ -174,10 +168,7 @@ def _validated_axes(axes: dict) -> dict[str, np.ndarray]:
     out = {}
     for name, values in axes.items():
         if name not in Parameters.names():
-            close = difflib.get_close_matches(name, Parameters.names(), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ValueError(f"unknown sweep axis {name!r}{hint} "
-                             f"(known: {', '.join(Parameters.names())})")
+            raise ValueError(f"sweep axis: {unknown_parameter_message(name)}")
         arr = np.atleast_1d(np.asarray(values, dtype=float))
         if arr.ndim != 1 or arr.size == 0:
             raise ValueError(f"sweep axis {name!r} must be a non-empty 1-D sequence")
