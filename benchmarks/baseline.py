@@ -16,7 +16,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from osmofilm import physics
-from osmofilm.dae import H, PSI, XI, FilmDAE
+from osmofilm.dae import EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, H, M, P, PSI, XI, FilmDAE
 from osmofilm.front import front_position
 from osmofilm.initial import State, drop_radius, parabolic_drop
 from osmofilm.regrid import RegridPolicy, transfer
@@ -29,8 +29,14 @@ class OdeForm:
         self.dae = FilmDAE(params, grid)
         self.grid = grid
         n, N = self.dae.nvar, grid.size
-        self.diff = np.sort(np.concatenate([np.arange(k, N * n, n) for k in (H, PSI, XI)]))
-        self.alg = self.dae.algebraic_indices
+
+        def interleaved(positions):  # node-major indices, in the order given per node
+            return (np.arange(N)[:, None] * n + np.array(positions)[None, :]).ravel()
+
+        # u = [h, Psi, xi] per node; the algebraic pair in the order (p, m) for both
+        # unknowns and equations, so that dF_alg/dy_alg is the identity.
+        self.diff, self.diff_eq = interleaved([H, PSI, XI]), interleaved([EQ_H, EQ_PSI, EQ_XI])
+        self.alg, self.alg_eq = interleaved([P, M]), interleaved([EQ_P, EQ_M])
         self._res = np.empty(self.dae.size)
         self._zeros = np.zeros(self.dae.size)
         self.steps = 0
@@ -45,14 +51,14 @@ class OdeForm:
 
     def rhs(self, t, u):
         self.dae.residual(t, self.full_state(u), self._zeros, self._res)
-        return -self._res[self.diff]
+        return -self._res[self.diff_eq]
 
     def jac(self, t, u):
         J = self.dae.jacobian_matrix(self.full_state(u), 0.0).tocsr()
-        d, a = self.diff, self.alg
-        J_dd = J[d][:, d]
-        J_da = J[d][:, a]
-        J_ad = J[a][:, d]
+        d, a, d_eq, a_eq = self.diff, self.alg, self.diff_eq, self.alg_eq
+        J_dd = J[d_eq][:, d]
+        J_da = J[d_eq][:, a]
+        J_ad = J[a_eq][:, d]
         return (-J_dd + J_da @ J_ad).tocsc()
 
     def pack(self, state: State):

@@ -93,7 +93,7 @@ def _floor_seconds(neq: int, kl: int, ku: int, repeats: int = 50) -> float:
 def test_banded_lu_floor(benchmark):
     """One LAPACK band LU factorisation and solve at the solver's NEQ and bandwidth."""
     dae = FilmDAE(HEADLINE, _solver_grid())
-    kl = ku = dae.lband
+    kl, ku = dae.lband, dae.uband
     rng = np.random.default_rng(0)
     ab = np.zeros((2 * kl + ku + 1, dae.size))
     ab[kl:, :] = rng.random((kl + ku + 1, dae.size))
@@ -128,7 +128,8 @@ def test_headline_run_against_scipy_baseline(benchmark):
     wall = time.perf_counter() - t0
     front = float(osmofilm.observables(ds.isel(time=[-1])).front_position[0])
     base = scipy_run(HEADLINE, T_HEADLINE)
-    floor = _floor_seconds(int(ds.attrs["solver_neq"]), 8, 8)
+    floor = _floor_seconds(int(ds.attrs["solver_neq"]), int(ds.attrs["solver_lband"]),
+                           int(ds.attrs["solver_uband"]))
     steps = int(ds.attrs["stats_steps"])
     info = {
         "t_end": T_HEADLINE, "osmofilm_wall_s": wall, "osmofilm_steps": steps,

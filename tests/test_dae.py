@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from osmofilm import Parameters, State, parabolic_drop, refined_grid
-from osmofilm.dae import FilmDAE
+from osmofilm.dae import H, PSI, XI, P, M, FilmDAE
 from osmofilm.physics import disjoining_slope
 
 
@@ -11,10 +11,10 @@ def _perturbed_state(dae, rng):
     y0, _ = dae.consistent_initial(st)
     n, N = dae.nvar, dae.grid.size
     y = y0.copy()
-    y[2::n] += 0.1 * rng.standard_normal(N)
-    y[1::n] *= 1 + 0.2 * rng.random(N)
-    y[3::n] += 0.01 * rng.standard_normal(N)
-    y[4::n] += 0.1 * rng.standard_normal(N)
+    y[XI::n] += 0.1 * rng.standard_normal(N)
+    y[PSI::n] *= 1 + 0.2 * rng.random(N)
+    y[P::n] += 0.01 * rng.standard_normal(N)
+    y[M::n] += 0.1 * rng.standard_normal(N)
     return y
 
 
@@ -75,9 +75,10 @@ def test_flat_film_is_stationary_up_to_the_disjoining_pressure():
     assert expected == pytest.approx(-5.787e-9, rel=1e-3)
     assert np.all(rates["growth"] == 0.0)
     np.testing.assert_allclose(rates["osmotic_flux"], expected, rtol=1e-12)
-    np.testing.assert_allclose(yp0[0::5], expected, rtol=1e-12)   # dh/dt = j_o
-    assert np.all(yp0[1::5] == 0.0)                                # dPsi/dt = 0
-    assert np.abs(yp0[2::5]).max() < 1e-20                         # dxi/dt = 0
+    np.testing.assert_allclose(yp0[H::5], expected, rtol=1e-12)   # dh/dt = j_o
+    assert np.all(yp0[PSI::5] == 0.0)                              # dPsi/dt = 0
+    assert np.abs(yp0[XI::5]).max() < 1e-20                        # dxi/dt = 0
+    assert np.all(yp0[P::5] == 0.0) and np.all(yp0[M::5] == 0.0)   # algebraic
 
 
 def test_state_validation():

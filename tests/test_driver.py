@@ -48,3 +48,24 @@ def test_a_failing_run_keeps_its_partial_output():
     assert exc.dataset.attrs["status"] == "stalled"
     assert exc.dataset.sizes["time"] >= 2
     assert 0 < float(exc.dataset.time[-1]) < 1e4
+
+
+def test_positivity_check_names_the_first_bad_node():
+    from osmofilm.dae import FilmDAE, H, PSI
+    from osmofilm.integrate import _positivity_violation
+
+    grid = refined_grid(100.0, centres=[30.0], fine_spacing=0.5)
+    dae = FilmDAE(Parameters(), grid)
+    y, _ = dae.consistent_initial(parabolic_drop(grid, dae.params))
+    n = dae.nvar
+    assert _positivity_violation(dae, y) is None
+    h = y[H::n]
+    # (field, node, unknown, new value as a function of the local h)
+    for field, node, index, value in [("h", 7, H, lambda h: -1e-3), ("h", 3, H, lambda h: np.nan),
+                                      ("phi", 11, PSI, lambda h: 1.5 * h),
+                                      ("phi", 5, PSI, lambda h: 0.0),
+                                      ("phi", 9, PSI, lambda h: np.nan)]:
+        bad = y.copy()
+        for k in (node, node + 20):  # only the first one is reported
+            bad[k * n + index] = value(h[k])
+        assert _positivity_violation(dae, bad) == (field, node)

@@ -1,9 +1,12 @@
 """The semi-discrete model as a DAE ``F(t, y, y') = 0`` for SUNDIALS IDA.
 
-Unknowns are interleaved per node so that the Jacobian is block tridiagonal
-(half-bandwidth 8 with five unknowns per node)::
-
-    y = [h_0, Psi_0, xi_0, p_0, m_0,  h_1, Psi_1, ...]
+Unknowns and equations are interleaved per node so that the Jacobian is block
+tridiagonal.  Within a node the unknowns are stored as ``(m, Psi, p, h, xi)`` and
+the equations as ``(Psi, h, xi, p, m)``: of all 120 x 120 orderings this one gives
+the narrowest band (lower 5, upper 8; the natural order h, Psi, xi, p, m has 8 + 8),
+which cuts the difference-quotient Jacobian from 17 to 14 residual evaluations and
+halves the band LU work.  Code never relies on the order: it indexes with the
+position constants ``H, PSI, XI, P, M, E`` (unknowns) and ``EQ_H, ...`` (equations).
 
 h, Psi, xi are differential; the pressure ``p = f_w'(h) - (h+xi)_xx`` and the
 biomass chemical potential ``m = mu_Psi = ln(phi/(1-phi))/Wm`` are algebraic.
@@ -34,9 +37,31 @@ from .grid import Grid
 from .initial import State
 from .parameters import Parameters
 
-__all__ = ["FilmDAE", "H", "PSI", "XI", "P", "M", "E"]
+__all__ = ["FilmDAE", "H", "PSI", "XI", "P", "M", "E",
+           "EQ_H", "EQ_PSI", "EQ_XI", "EQ_P", "EQ_M", "EQ_E"]
 
-H, PSI, XI, P, M, E = range(6)
+#: Positions of the unknowns within a node's block of ``y`` (see module docstring).
+M, PSI, P, H, XI, E = range(6)
+#: Positions of the equations within a node's block of ``F``.
+EQ_PSI, EQ_H, EQ_XI, EQ_P, EQ_M, EQ_E = range(6)
+
+#: Which unknowns each equation couples to, at the nodes i-1, i, i+1.
+_COUPLING = {
+    EQ_H: ((H, PSI, P), (H, PSI, P), (H, PSI, P)),
+    EQ_PSI: ((H, PSI, P, M), (H, PSI, P, M), (H, PSI, P, M)),
+    EQ_XI: ((XI,), (H, P, XI), (XI,)),
+    EQ_P: ((H, XI), (H, XI, P), (H, XI)),
+    EQ_M: ((), (H, PSI, M), ()),
+    EQ_E: ((), (E, H, PSI, P), ()),
+}
+
+
+def _bandwidths(nvar: int) -> tuple[int, int]:
+    """(lower, upper) half-bandwidths of the Jacobian for ``nvar`` unknowns per node."""
+    offsets = [(offset - 1) * nvar + var - eq
+               for eq, stencil in _COUPLING.items() if eq < nvar
+               for offset, variables in enumerate(stencil) for var in variables]
+    return -min(offsets), max(offsets)
 
 #: Evaluation floors: the residual is evaluated at h >= H_FLOOR and
 #: PHI_EPS <= phi <= 1 - PHI_EPS so that trial Newton iterates outside the
@@ -104,9 +129,7 @@ class FilmDAE:
         self.track_exchange = bool(track_exchange)
         self.nvar = 6 if track_exchange else 5
         self.size = grid.size * self.nvar
-        # Widest couplings: the h and Psi rows reach p, m of the next node; the p row
-        # reaches h of the previous node.
-        self.lband = self.uband = self.nvar + 3
+        self.lband, self.uband = _bandwidths(self.nvar)
         lower, diagonal, upper = grid.laplacian_stencil()
         self._lap = (lower, diagonal, upper)
         self._k = params.substrate_mobility
@@ -149,8 +172,10 @@ class FilmDAE:
         res = np.empty(self.size)
         self.residual(0.0, y0, yp0, res)
         # With yp = 0 the differential residuals are -(right-hand side).
-        yp0 = -res
-        yp0[self.algebraic_indices] = 0.0
+        n = self.nvar
+        pairs = [(H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)] + ([(E, EQ_E)] if self.track_exchange else [])
+        for var, eq in pairs:
+            yp0[var::n] = -res[eq::n]
         return y0, yp0
 
     # -- residual -----------------------------------------------------------------
@@ -208,11 +233,11 @@ class FilmDAE:
         flux_psi += (q_diff[1:] + q_diff[:-1]) * dm
         log_solvent = np.log1p(-phi)
         j_o = c.qo * (-p - (log_solvent - c.log_solvent_eq) * c.inv_wm)
-        out = res[H::n]
+        out = res[EQ_H::n]
         _neg_half_divergence(flux_h, c.half_inv_vol, out)
         out += yp[H::n]
         out -= j_o
-        out = res[PSI::n]
+        out = res[EQ_PSI::n]
         _neg_half_divergence(flux_psi, c.half_inv_vol, out)
         out += yp[PSI::n]
         if c.growth:
@@ -220,12 +245,12 @@ class FilmDAE:
             out -= (c.g * (psi - c.psi_onset) * (1.0 - phi) * (1.0 - psi * c.inv_psi_max)
                     * -np.expm1(c.phi_eq - psi))
         surface = h + xi
-        res[XI::n] = yp[XI::n] - c.k * (fw1 - p + c.sigma * _laplacian(xi, inv_dx, c.inv_vol)
+        res[EQ_XI::n] = yp[XI::n] - c.k * (fw1 - p + c.sigma * _laplacian(xi, inv_dx, c.inv_vol)
                                         - xi * c.inv_s)
-        res[P::n] = p - fw1 + _laplacian(surface, inv_dx, c.inv_vol)
-        res[M::n] = m - (np.log(phi) - log_solvent) * c.inv_wm
+        res[EQ_P::n] = p - fw1 + _laplacian(surface, inv_dx, c.inv_vol)
+        res[EQ_M::n] = m - (np.log(phi) - log_solvent) * c.inv_wm
         if self.track_exchange:
-            res[E::n] = yp[E::n] - j_o
+            res[EQ_E::n] = yp[E::n] - j_o
 
     def reference_residual(self, y: np.ndarray, yp: np.ndarray) -> np.ndarray:
         """The residual assembled from :meth:`rates` and the grid operators (for tests)."""
@@ -233,15 +258,15 @@ class FilmDAE:
         h, psi, phi, xi, p, m = self._fields(y)
         r = self.rates(y)
         res = np.empty(self.size)
-        res[H::n] = yp[H::n] + g.divergence(r["flux_h"]) - r["osmotic_flux"]
-        res[PSI::n] = yp[PSI::n] + g.divergence(r["flux_psi"]) - r["growth"]
-        res[XI::n] = yp[XI::n] - self._k * (physics.disjoining_slope(h) - p
+        res[EQ_H::n] = yp[H::n] + g.divergence(r["flux_h"]) - r["osmotic_flux"]
+        res[EQ_PSI::n] = yp[PSI::n] + g.divergence(r["flux_psi"]) - r["growth"]
+        res[EQ_XI::n] = yp[XI::n] - self._k * (physics.disjoining_slope(h) - p
                                             + prm.tension_ratio * g.laplacian(xi)
                                             - xi / prm.softness)
-        res[P::n] = p - physics.disjoining_slope(h) + g.laplacian(h + xi)
-        res[M::n] = m - (np.log(phi) - np.log1p(-phi)) / prm.wetting_parameter
+        res[EQ_P::n] = p - physics.disjoining_slope(h) + g.laplacian(h + xi)
+        res[EQ_M::n] = m - (np.log(phi) - np.log1p(-phi)) / prm.wetting_parameter
         if self.track_exchange:
-            res[E::n] = yp[E::n] - r["osmotic_flux"]
+            res[EQ_E::n] = yp[E::n] - r["osmotic_flux"]
         return res
 
     # -- Jacobian -------------------------------------------------------------------
@@ -302,7 +327,7 @@ class FilmDAE:
         blocks = np.zeros((3, N, n, n))
         inv_vol = g.inverse_volumes
         # Divergence: row i gets +F_{i}/V_i (face right of i) and -F_{i-1}/V_i.
-        for eq, (dL, dR) in ((H, fh), (PSI, fpsi)):
+        for eq, (dL, dR) in ((EQ_H, fh), (EQ_PSI, fpsi)):
             blocks[1, :-1, eq, :] += dL * inv_vol[:-1, None]
             blocks[2, :-1, eq, :] += dR * inv_vol[:-1, None]
             blocks[1, 1:, eq, :] -= dR * inv_vol[1:, None]
@@ -311,9 +336,9 @@ class FilmDAE:
         # Local sources.
         Qo, Wm = prm.osmotic_mobility, prm.wetting_parameter
         djo_dphi = Qo / (Wm * (1.0 - phi))
-        blocks[1, :, H, P] += Qo                        # - dj_o/dp
-        blocks[1, :, H, H] -= djo_dphi * (-phi / h)
-        blocks[1, :, H, PSI] -= djo_dphi / h
+        blocks[1, :, EQ_H, P] += Qo                        # - dj_o/dp
+        blocks[1, :, EQ_H, H] -= djo_dphi * (-phi / h)
+        blocks[1, :, EQ_H, PSI] -= djo_dphi / h
         if prm.growth_rate != 0.0:
             c = prm.onset_height * prm.phi_eq
             ps = prm.max_height * prm.phi_eq
@@ -323,36 +348,36 @@ class FilmDAE:
             gr = prm.growth_rate
             djg_dpsi = gr * (b * cc * e - a * cc * e / h - a * b * e / ps + a * b * cc * ex)
             djg_dh = gr * a * cc * e * phi / h
-            blocks[1, :, PSI, PSI] -= djg_dpsi
-            blocks[1, :, PSI, H] -= djg_dh
+            blocks[1, :, EQ_PSI, PSI] -= djg_dpsi
+            blocks[1, :, EQ_PSI, H] -= djg_dh
 
         lower, diagonal, upper = self._lap
         k, sigma, s = self._k, prm.tension_ratio, prm.softness
         fw2 = physics.disjoining_curvature(h)
         # xi equation.
-        blocks[1, :, XI, H] = -k * fw2
-        blocks[1, :, XI, P] = k
-        blocks[1, :, XI, XI] = -k * (sigma * diagonal - 1.0 / s)
-        blocks[0, :, XI, XI] = -k * sigma * lower
-        blocks[2, :, XI, XI] = -k * sigma * upper
+        blocks[1, :, EQ_XI, H] = -k * fw2
+        blocks[1, :, EQ_XI, P] = k
+        blocks[1, :, EQ_XI, XI] = -k * (sigma * diagonal - 1.0 / s)
+        blocks[0, :, EQ_XI, XI] = -k * sigma * lower
+        blocks[2, :, EQ_XI, XI] = -k * sigma * upper
         # pressure equation.
-        blocks[1, :, P, P] = 1.0
-        blocks[1, :, P, H] = -fw2 + diagonal
-        blocks[1, :, P, XI] = diagonal
-        blocks[0, :, P, H] = blocks[0, :, P, XI] = lower
-        blocks[2, :, P, H] = blocks[2, :, P, XI] = upper
+        blocks[1, :, EQ_P, P] = 1.0
+        blocks[1, :, EQ_P, H] = -fw2 + diagonal
+        blocks[1, :, EQ_P, XI] = diagonal
+        blocks[0, :, EQ_P, H] = blocks[0, :, EQ_P, XI] = lower
+        blocks[2, :, EQ_P, H] = blocks[2, :, EQ_P, XI] = upper
         # chemical potential equation.
-        blocks[1, :, M, M] = 1.0
-        blocks[1, :, M, H] = 1.0 / (Wm * (1.0 - phi) * h)
-        blocks[1, :, M, PSI] = -1.0 / (Wm * (1.0 - phi) * psi)
+        blocks[1, :, EQ_M, M] = 1.0
+        blocks[1, :, EQ_M, H] = 1.0 / (Wm * (1.0 - phi) * h)
+        blocks[1, :, EQ_M, PSI] = -1.0 / (Wm * (1.0 - phi) * psi)
         # d/dy' terms.
-        for var in (H, PSI, XI):
-            blocks[1, :, var, var] += cj
+        for eq, var in ((EQ_H, H), (EQ_PSI, PSI), (EQ_XI, XI)):
+            blocks[1, :, eq, var] += cj
         if self.track_exchange:
-            blocks[1, :, E, E] = cj
-            blocks[1, :, E, P] = Qo
-            blocks[1, :, E, H] = -djo_dphi * (-phi / h)
-            blocks[1, :, E, PSI] = -djo_dphi / h
+            blocks[1, :, EQ_E, E] = cj
+            blocks[1, :, EQ_E, P] = Qo
+            blocks[1, :, EQ_E, H] = -djo_dphi * (-phi / h)
+            blocks[1, :, EQ_E, PSI] = -djo_dphi / h
         return blocks
 
     def _block_coordinates(self):

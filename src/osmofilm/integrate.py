@@ -164,12 +164,12 @@ def _positivity_violation(dae: FilmDAE, y: np.ndarray):
     """(field, node) of the first unphysical value in ``y``, or None."""
     n = dae.nvar
     h, psi = y[H::n], y[PSI::n]
-    if np.any(h <= 0):
-        return "h", int(np.argmax(h <= 0))
+    # Reductions first (this runs after every step); NaN fails every comparison.
+    if not h.min() > 0:
+        return "h", int(np.argmax(~(h > 0)))
     phi = psi / h
-    bad = (phi <= 0) | (phi >= 1) | ~np.isfinite(phi)
-    if np.any(bad):
-        return "phi", int(np.argmax(bad))
+    if not (phi.min() > 0 and phi.max() < 1):
+        return "phi", int(np.argmax(~((phi > 0) & (phi < 1))))
     return None
 
 
