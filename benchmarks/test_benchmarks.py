@@ -18,11 +18,13 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 import scipy.linalg.lapack as lapack
 
 import osmofilm
 from osmofilm.dae import FilmDAE
 from osmofilm.initial import drop_radius, parabolic_drop
+from osmofilm.kernels import compiled_residual, numba_available
 from osmofilm.regrid import RegridPolicy
 from osmofilm.sweep import SweepSettings, sweep
 
@@ -55,12 +57,18 @@ def _state_vector(dae):
     return y, yp
 
 
-def test_residual_evaluation(benchmark):
+BACKENDS = ["numpy"] + (["numba"] if numba_available() else [])
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_residual_evaluation(benchmark, backend):
     dae = FilmDAE(HEADLINE, _solver_grid())
     y, yp = _state_vector(dae)
     res = np.empty(dae.size)
-    benchmark(dae.residual, 0.0, y, yp, res)
-    benchmark.extra_info.update(nodes=dae.grid.size, neq=dae.size)
+    residual = dae.residual if backend == "numpy" else compiled_residual(dae)
+    residual(0.0, y, yp, res)  # compile (or load the cached machine code) first
+    benchmark(residual, 0.0, y, yp, res)
+    benchmark.extra_info.update(nodes=dae.grid.size, neq=dae.size, backend=backend)
 
 
 def test_analytic_jacobian_evaluation(benchmark):
@@ -119,20 +127,29 @@ def _progress_recorder(log):
 def test_headline_run_against_scipy_baseline(benchmark):
     """s = 1e4, g = 5.3e-6 from the h0max = 20 drop; same grid policy, tolerances, state."""
     log = []
+    backend = BACKENDS[-1]  # what residual='auto' picks here
 
     def run():
-        return osmofilm.simulate(HEADLINE, T_HEADLINE, progress=_progress_recorder(log))
+        return osmofilm.simulate(HEADLINE, T_HEADLINE, residual=backend,
+                                 progress=_progress_recorder(log))
 
     t0 = time.perf_counter()
     ds = benchmark.pedantic(run, rounds=1, iterations=1)
     wall = time.perf_counter() - t0
     front = float(osmofilm.observables(ds.isel(time=[-1])).front_position[0])
     base = scipy_run(HEADLINE, T_HEADLINE)
+    others = {}
+    for other in BACKENDS[:-1]:  # the numpy residual, for the record
+        t1 = time.perf_counter()
+        ds_other = osmofilm.simulate(HEADLINE, T_HEADLINE, residual=other)
+        others[other] = (time.perf_counter() - t1, int(ds_other.attrs["stats_steps"]),
+                         float(osmofilm.observables(ds_other.isel(time=[-1])).front_position[0]))
     floor = _floor_seconds(int(ds.attrs["solver_neq"]), int(ds.attrs["solver_lband"]),
                            int(ds.attrs["solver_uband"]))
     steps = int(ds.attrs["stats_steps"])
     info = {
-        "t_end": T_HEADLINE, "osmofilm_wall_s": wall, "osmofilm_steps": steps,
+        "t_end": T_HEADLINE, "osmofilm_residual": backend,
+        "osmofilm_wall_s": wall, "osmofilm_steps": steps,
         "osmofilm_regrids": int(ds.attrs["stats_regrids"]), "osmofilm_front": front,
         "scipy_wall_s": base["wall_s"], "scipy_steps": base["steps"], "scipy_lu": base["nlu"],
         "scipy_front": base["front"], "speedup_vs_scipy": base["wall_s"] / wall,
@@ -141,6 +158,10 @@ def test_headline_run_against_scipy_baseline(benchmark):
         "cost_per_step_over_floor": wall / steps / floor,
         "wall_vs_t": [(t, w) for t, w, _ in log[:: max(1, len(log) // 12)]],
     }
+    for other, (other_wall, other_steps, other_front) in others.items():
+        info.update({f"{other}_residual_wall_s": other_wall, f"{other}_residual_steps": other_steps,
+                     f"{other}_residual_front": other_front,
+                     f"{other}_residual_speedup_vs_scipy": base["wall_s"] / other_wall})
     benchmark.extra_info.update(info)
     _report("headline", info)
     # Speed is never bought with accuracy: both reach the same front.
@@ -212,13 +233,15 @@ def test_cost_per_step_scales_linearly_with_neq(benchmark):
     _report("scaling", info)
 
 
-def test_peak_memory_of_headline_run(benchmark):
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_peak_memory_of_headline_run(benchmark, backend):
     code = (f"import osmofilm, resource; "
-            f"osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), {T_HEADLINE}); "
+            f"osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), {T_HEADLINE}, "
+            f"residual={backend!r}); "
             f"print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
     out = benchmark.pedantic(subprocess.run, args=([sys.executable, "-c", code],),
                              kwargs=dict(capture_output=True, text=True, check=True),
                              rounds=1, iterations=1)
     rss_mb = int(out.stdout.split()[-1]) / 1024
-    benchmark.extra_info.update(peak_rss_mb=rss_mb)
-    _report("memory", {"peak_rss_mb": rss_mb, "t_end": T_HEADLINE})
+    benchmark.extra_info.update(peak_rss_mb=rss_mb, backend=backend)
+    _report(f"memory_{backend}", {"peak_rss_mb": rss_mb, "t_end": T_HEADLINE, "residual": backend})

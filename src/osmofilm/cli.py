@@ -110,6 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance (default 1e-6)")
     run.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default 1e-8)")
     run.add_argument("--outputs", type=int, default=60, help="number of output times (default 60)")
+    run.add_argument("--residual", choices=("auto", "numpy", "numba"), default="auto",
+                     help="residual implementation: compiled with numba (the 'fast' extra) "
+                          "or numpy; default auto (numba if installed)")
     run.add_argument("-o", "--output", type=Path, default=Path("osmofilm-run.nc"),
                      help="netCDF file to write (default ./osmofilm-run.nc)")
     run.add_argument("--checkpoint", type=Path, default=None,
@@ -217,8 +220,8 @@ def _cmd_run(args) -> int:
     try:
         ds = simulate(params, args.t_end, times=default_times(args.t_end, args.outputs),
                       grid=grid, initial=initial, rtol=args.rtol, atol=args.atol,
-                      fine_spacing=args.fine_spacing, checkpoint=args.checkpoint,
-                      progress=bar)
+                      fine_spacing=args.fine_spacing, residual=args.residual,
+                      checkpoint=args.checkpoint, progress=bar)
     except SimulationError as exc:
         ds, code = exc.dataset, 3
         if bar:

@@ -26,6 +26,7 @@ from .dae import E, FilmDAE, H, PSI
 from .front import front_position, stationary_front
 from .grid import Grid, refined_grid
 from .initial import State, drop_radius, parabolic_drop
+from .kernels import compiled_residual, resolve_backend
 from .parameters import Parameters, require_positive
 from .regrid import RegridPolicy, interpolate_conservative, transfer
 from .results import build_dataset, netcdf_attrs
@@ -74,6 +75,11 @@ class SolverSettings:
     jacobian : {'band', 'sparse'}
         'band': SUNDIALS' banded difference-quotient Jacobian and band LU;
         'sparse': the analytic Jacobian with SuperLU_MT.
+    residual : {'auto', 'numpy', 'numba'}
+        Implementation of the residual (same equations, equal to round-off):
+        'numba' is the compiled loop of :mod:`osmofilm.kernels` (needs the
+        ``fast`` extra; active runs about 1.4x faster), 'auto' takes it when numba
+        is installed and numpy otherwise.
     max_step : float
         Largest step (0: unbounded).
     stall_steps : int
@@ -85,6 +91,7 @@ class SolverSettings:
     atol: float = 1e-8
     atol_potentials: float = 1e-4
     jacobian: str = "band"
+    residual: str = "auto"
     max_step: float = 0.0
     stall_steps: int = 2000
     stall_fraction: float = 1e-8
@@ -96,6 +103,7 @@ class SolverSettings:
             raise ValueError(f"rtol must be < 0.1, got {self.rtol!r}")
         if self.jacobian not in ("band", "sparse"):
             raise ValueError(f"jacobian must be 'band' or 'sparse', got {self.jacobian!r}")
+        resolve_backend(self.residual)  # ValueError for unknown values or missing numba
         if not (math.isfinite(self.max_step) and self.max_step >= 0):
             raise ValueError(f"max_step must be >= 0 and finite, got {self.max_step!r}")
         if not (isinstance(self.stall_steps, int) and self.stall_steps > 0):
@@ -202,12 +210,17 @@ class _Run:
             y0[E::self.dae.nvar] = exchange
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message="Custom sparse Jacobian")
-            self.solver = IDA(self.dae.residual, **self.settings.ida_options(self.dae))
+            self.solver = IDA(self._residual_function(), **self.settings.ida_options(self.dae))
         self.solver.init_step(t, y0, yp0)
         self.t, self.y = t, y0
         self.centre = _grid_centre(grid, state) if centre is None else centre
         if not self.centres or self.centres[-1] != self.centre:
             self.centres.append(self.centre)
+
+    def _residual_function(self):
+        if resolve_backend(self.settings.residual) == "numba":
+            return compiled_residual(self.dae)
+        return self.dae.residual
 
     def restore(self, ds: xr.Dataset) -> Grid:
         """Take over the output and statistics of a checkpoint written by this module;
@@ -365,7 +378,8 @@ class _RunConfig:
             "regrid": self.policy.as_dict() if self.policy is not None else {"enabled": 0},
             "solver": {"library": "SUNDIALS IDA via scikit-sundae", "rtol": s.rtol,
                        "atol": s.atol, "atol_potentials": s.atol_potentials,
-                       "jacobian": s.jacobian, "max_step": s.max_step,
+                       "jacobian": s.jacobian, "residual": s.residual,
+                       "residual_backend": resolve_backend(s.residual), "max_step": s.max_step,
                        "stall_steps": s.stall_steps, "stall_fraction": s.stall_fraction},
             "run": {"track_exchange": self.track_exchange,
                     "stop_distance": -1.0 if self.stop_distance is None else self.stop_distance,
@@ -381,6 +395,9 @@ class _RunConfig:
         settings = SolverSettings(
             rtol=float(a["solver_rtol"]), atol=float(a["solver_atol"]),
             atol_potentials=float(a["solver_atol_potentials"]), jacobian=str(a["solver_jacobian"]),
+            # Files written before the residual option existed used numpy; 'auto'
+            # resolves again here (the backends agree to round-off).
+            residual=str(a.get("solver_residual", "auto")),
             max_step=float(a["solver_max_step"]), stall_steps=int(a["solver_stall_steps"]),
             stall_fraction=float(a["solver_stall_fraction"]))
         policy = None
@@ -397,7 +414,8 @@ class _RunConfig:
 def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
              length: float = 2000.0, grid: Grid | None = None, initial: State | None = None,
              rtol: float = 1e-6, atol: float = 1e-8, *, fine_spacing: float = 0.25,
-             jacobian: str = "band", settings: SolverSettings | None = None,
+             jacobian: str = "band", residual: str = "auto",
+             settings: SolverSettings | None = None,
              regrid: bool | RegridPolicy = True, stop_distance: float | None = 50.0,
              stop_when_arrested: bool = False, arrest_tolerance: float = 1e-3,
              track_exchange: bool = False, checkpoint=None, checkpoint_every: float = 60.0,
@@ -425,7 +443,9 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     fine_spacing : float
         Spacing at the contact line (units of L) of the default grid and regrid policy.
     jacobian : {'band', 'sparse'}
-        See :class:`SolverSettings`; ``settings`` overrides rtol, atol and jacobian.
+    residual : {'auto', 'numpy', 'numba'}
+        See :class:`SolverSettings`; ``settings`` overrides rtol, atol, jacobian and
+        residual.
     regrid : bool or RegridPolicy
         Follow the front with the fine band (True: ``RegridPolicy(fine_spacing)``).
         With regridding, profiles are mapped onto one output grid that is fine
@@ -465,7 +485,7 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
     out_times = _validated_times(t_end, times)
     settings = settings or SolverSettings(rtol=rtol, atol=atol, atol_potentials=1e4 * atol,
-                                          jacobian=jacobian)
+                                          jacobian=jacobian, residual=residual)
     if isinstance(regrid, RegridPolicy):
         policy = regrid
     elif regrid is True:

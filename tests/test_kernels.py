@@ -1,0 +1,63 @@
+"""The numba residual against the numpy one, and the choice between them."""
+import numpy as np
+import pytest
+
+from osmofilm import Parameters, SolverSettings, refined_grid, simulate
+from osmofilm import kernels
+from osmofilm.dae import FilmDAE, H, M, P, PSI, XI
+
+
+def _random_state(dae, rng):
+    from osmofilm import parabolic_drop
+
+    y, _ = dae.consistent_initial(parabolic_drop(dae.grid, dae.params))
+    n, N = dae.nvar, dae.grid.size
+    y[XI::n] += 0.1 * rng.standard_normal(N)
+    y[PSI::n] *= 1 + 0.2 * rng.random(N)
+    y[P::n] += 0.01 * rng.standard_normal(N)
+    y[M::n] += 0.1 * rng.standard_normal(N)
+    return y, rng.standard_normal(dae.size)
+
+
+@pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, False),
+                                                          (5.3e-6, True)])
+def test_compiled_residual_equals_the_numpy_residual(growth_rate, track_exchange):
+    pytest.importorskip("numba")
+    params = Parameters(softness=1e2, growth_rate=growth_rate)
+    grid = refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0, max_spacing=4.0)
+    dae = FilmDAE(params, grid, track_exchange=track_exchange)
+    y, yp = _random_state(dae, np.random.default_rng(3))
+    y[H] = 1e-3  # h at node 0 below the evaluation floor of h: the floors must agree too
+    expected, compiled = np.empty(dae.size), np.full(dae.size, np.nan)
+    dae.residual(0.0, y, yp, expected)
+    kernels.compiled_residual(dae)(0.0, y, yp, compiled)
+    np.testing.assert_allclose(compiled, expected, rtol=1e-12,
+                               atol=1e-13 * np.abs(expected).max())
+
+
+def test_backends_give_the_same_run():
+    pytest.importorskip("numba")
+    params = Parameters(softness=1e4, growth_rate=5.3e-6)
+    grid = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
+    runs = {r: simulate(params, 1e5, grid=grid, times=[1e4, 1e5], residual=r)
+            for r in ("numpy", "numba")}
+    assert runs["numba"].attrs["solver_residual_backend"] == "numba"
+    assert runs["numpy"].attrs["solver_residual_backend"] == "numpy"
+    h_numpy, h_numba = (runs[r].h.values[-1] for r in ("numpy", "numba"))
+    # Equal residuals; the step sequences may differ at round-off, so the runs agree
+    # to the integration tolerance.
+    assert np.abs(h_numba - h_numpy).max() < 1e-4 * h_numpy.max()
+
+
+def test_backend_choice_and_errors(monkeypatch):
+    with pytest.raises(ValueError, match="residual must be one of"):
+        SolverSettings(residual="fortran")
+    with pytest.raises(ValueError, match="residual must be one of"):
+        simulate(Parameters(), 10.0, residual="cython")
+    monkeypatch.setattr(kernels, "numba_available", lambda: False)
+    assert kernels.resolve_backend("auto") == "numpy"
+    assert kernels.resolve_backend("numpy") == "numpy"
+    with pytest.raises(ValueError, match=r"osmofilm\[fast\]"):
+        SolverSettings(residual="numba")
+    monkeypatch.setattr(kernels, "numba_available", lambda: True)
+    assert kernels.resolve_backend("auto") == "numba"
