@@ -116,6 +116,34 @@ def test_banded_lu_floor(benchmark):
     benchmark.extra_info.update(neq=dae.size, lband=kl, uband=ku)
 
 
+def test_ida_cost_per_step_with_a_trivial_residual(benchmark):
+    """IDA's own cost per step at the solver's NEQ and band: a linear DAE whose
+    residual costs ~5 us.  No residual, however fast, makes a step cheaper than this."""
+    from sksundae.ida import IDA
+
+    dae = FilmDAE(HEADLINE, _solver_grid())
+    rates = np.geomspace(1e-3, 1e3, dae.size)
+    steps = 500 if QUICK else 3000
+
+    def residual(t, y, yp, res):
+        np.add(yp, rates * (y - np.cos(1e-2 * t)), out=res)
+
+    def run():
+        solver = IDA(residual, linsolver="band", lband=dae.lband, uband=dae.uband, rtol=1e-6,
+                     atol=1e-8, max_num_steps=100000, first_step=1e-4)
+        solver.init_step(0.0, np.ones(dae.size), np.zeros(dae.size))
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            result = solver.step(1e9, method="onestep")
+        return (time.perf_counter() - t0) / steps, result.nfev / steps
+
+    per_step, residuals_per_step = benchmark.pedantic(run, rounds=1, iterations=1)
+    info = {"neq": dae.size, "lband": dae.lband, "uband": dae.uband,
+            "ida_ms_per_step": 1e3 * per_step, "residuals_per_step": residuals_per_step}
+    benchmark.extra_info.update(info)
+    _report("ida_overhead", info)
+
+
 def _progress_recorder(log):
     start = time.perf_counter()
 
@@ -235,13 +263,16 @@ def test_cost_per_step_scales_linearly_with_neq(benchmark):
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_peak_memory_of_headline_run(benchmark, backend):
-    code = (f"import osmofilm, resource; "
+    # VmHWM of the child, not getrusage's ru_maxrss: Linux carries ru_maxrss over
+    # fork and execve, so a child of this (large) pytest process would report the
+    # parent's peak.
+    code = (f"import osmofilm; "
             f"osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), {T_HEADLINE}, "
             f"residual={backend!r}); "
-            f"print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+            f"print([l for l in open('/proc/self/status') if l.startswith('VmHWM')][0])")
     out = benchmark.pedantic(subprocess.run, args=([sys.executable, "-c", code],),
                              kwargs=dict(capture_output=True, text=True, check=True),
                              rounds=1, iterations=1)
-    rss_mb = int(out.stdout.split()[-1]) / 1024
+    rss_mb = int(out.stdout.split()[-2]) / 1024  # "VmHWM:  123456 kB"
     benchmark.extra_info.update(peak_rss_mb=rss_mb, backend=backend)
     _report(f"memory_{backend}", {"peak_rss_mb": rss_mb, "t_end": T_HEADLINE, "residual": backend})

@@ -200,7 +200,8 @@ def _summary(ds) -> str:
             f"front r = {r:.2f}, V = {float(ds.volume[-1]):.5g}, "
             f"h_max = {float(obs.h_max[-1]):.4g}, ridge = {float(obs.ridge_height[-1]):.4g}, "
             f"{ds.attrs.get('stats_steps', '?')} steps, "
-            f"{float(ds.attrs.get('stats_wall_time_s', float('nan'))):.1f} s")
+            f"{float(ds.attrs.get('stats_wall_time_s', float('nan'))):.1f} s "
+            f"({ds.attrs.get('solver_residual_backend', 'numpy')} residual)")
 
 
 def _cmd_run(args) -> int:
