@@ -107,3 +107,21 @@ def test_checkpoint_survives_sigkill(tmp_path):
     done = resume(path, t_end=t_ck + 2e5)
     assert float(done.time[-1]) == pytest.approx(t_ck + 2e5)
     assert done.attrs["status"] == "completed"
+
+
+def test_a_numba_checkpoint_resumes_where_numba_is_missing(tmp_path, monkeypatch):
+    from osmofilm import kernels
+
+    g = POLICY.grid_for(200.0, drop_radius(20.0))
+    kwargs = dict(grid=g, initial=parabolic_drop(g, PARAMS), regrid=False)
+    times = np.linspace(0, 1e5, 3)[1:]
+    path = tmp_path / "c.nc"
+    osmofilm.simulate(PARAMS, times[-1], times=times[:1], checkpoint=path, **kwargs)
+    # Mark the checkpoint as written by a run that asked for numba explicitly.
+    ds = load(path)
+    ds.attrs["solver_residual"] = "numba"
+    osmofilm.save(ds, path)
+    monkeypatch.setattr(kernels, "numba_available", lambda: False)
+    resumed = resume(path, t_end=times[-1])
+    assert resumed.attrs["status"] == "completed"
+    assert resumed.attrs["solver_residual_backend"] == "numpy"

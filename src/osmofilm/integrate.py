@@ -26,6 +26,7 @@ from .dae import E, FilmDAE, H, PSI
 from .front import front_position, stationary_front
 from .grid import Grid, refined_grid
 from .initial import State, drop_radius, parabolic_drop
+from . import kernels
 from .kernels import compiled_residual, resolve_backend
 from .parameters import Parameters, require_positive
 from .regrid import RegridPolicy, interpolate_conservative, transfer
@@ -78,7 +79,7 @@ class SolverSettings:
     residual : {'auto', 'numpy', 'numba'}
         Implementation of the residual (same equations, equal to round-off):
         'numba' is the compiled loop of :mod:`osmofilm.kernels` (needs the
-        ``fast`` extra; active runs about 1.4x faster), 'auto' takes it when numba
+        ``fast`` extra; active runs about 1.5x faster), 'auto' takes it when numba
         is installed and numpy otherwise.
     max_step : float
         Largest step (0: unbounded).
@@ -395,9 +396,7 @@ class _RunConfig:
         settings = SolverSettings(
             rtol=float(a["solver_rtol"]), atol=float(a["solver_atol"]),
             atol_potentials=float(a["solver_atol_potentials"]), jacobian=str(a["solver_jacobian"]),
-            # Files written before the residual option existed used numpy; 'auto'
-            # resolves again here (the backends agree to round-off).
-            residual=str(a.get("solver_residual", "auto")),
+            residual=_resumable_residual(str(a.get("solver_residual", "auto"))),
             max_step=float(a["solver_max_step"]), stall_steps=int(a["solver_stall_steps"]),
             stall_fraction=float(a["solver_stall_fraction"]))
         policy = None
@@ -409,6 +408,13 @@ class _RunConfig:
         return cls(parameters_of(ds), settings, policy, bool(a["run_track_exchange"]),
                    None if stop < 0 else stop, bool(a["run_stop_when_arrested"]),
                    float(a["run_arrest_tolerance"]), ds["requested_time"].values.copy())
+
+
+def _resumable_residual(requested: str) -> str:
+    """The residual backend a resumed run uses: the original request, except that a
+    run asked for numba continues with numpy where numba is missing (the two agree
+    to round-off, so a checkpoint never becomes unusable on another machine)."""
+    return "auto" if requested == "numba" and not kernels.numba_available() else requested
 
 
 def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
