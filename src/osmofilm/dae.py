@@ -70,8 +70,12 @@ H_FLOOR = 1e-2
 PHI_EPS = 1e-12
 
 
-class _Constants:
-    """Numbers the residual needs at every call, computed once."""
+class ResidualConstants:
+    """Numbers the residual needs at every call, computed once per grid.
+
+    Shared by :meth:`FilmDAE.residual` and the compiled residual of
+    :mod:`osmofilm.kernels`; per-face arrays have shape (N-1,), per-node (N,).
+    """
 
     def __init__(self, params: Parameters, grid: Grid):
         self.ratio = params.viscosity_ratio - 1.0
@@ -135,7 +139,7 @@ class FilmDAE:
         self._k = params.substrate_mobility
         self._log_solvent_eq = float(np.log1p(-params.phi_eq))
         self._pattern = None
-        self._constants = _Constants(params, grid)
+        self.constants = ResidualConstants(params, grid)
 
     # -- layout ---------------------------------------------------------------
     def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
@@ -212,7 +216,7 @@ class FilmDAE:
         temporaries; :meth:`reference_residual` states the same equations through
         :meth:`rates` and the grid operators, and the tests hold the two equal.
         """
-        c = self._constants
+        c = self.constants
         n = self.nvar
         h = np.maximum(y[H::n], H_FLOOR)
         phi = y[PSI::n] / h

@@ -128,7 +128,7 @@ def _build_kernel():
 
 
 def _constants_array(dae: FilmDAE) -> np.ndarray:
-    c = dae._constants
+    c = dae.constants
     return np.array([c.ratio, c.wd, c.qo, c.inv_wm, c.log_solvent_eq, c.g, c.psi_onset,
                      c.inv_psi_max, c.phi_eq, c.k, c.sigma, c.inv_s, H_FLOOR, PHI_EPS])
 
@@ -144,9 +144,9 @@ def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, 
         _kernel = _build_kernel()
     kernel = _kernel
     layout = np.array([dae.nvar, H, PSI, XI, P, M, E, EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E,
-                       int(dae.track_exchange), int(dae._constants.growth)], dtype=np.int64)
+                       int(dae.track_exchange), int(dae.constants.growth)], dtype=np.int64)
     constants = _constants_array(dae)
-    c = dae._constants
+    c = dae.constants
     inv_dx, half_inv_vol, inv_vol = (np.ascontiguousarray(a, dtype=float)
                                      for a in (c.inv_dx, c.half_inv_vol, c.inv_vol))
     work = np.empty((7, dae.grid.size))
