@@ -47,9 +47,10 @@ def test_analytic_jacobian_matches_finite_differences(growth_rate, track_exchang
     numeric = _fd_jacobian(dae, y, yp, cj)
     scale = np.abs(numeric).max()
     assert np.abs(analytic - numeric).max() <= 1e-6 * scale
-    # The declared band holds every nonzero.
+    # The declared band holds every nonzero and is no wider than needed (the
+    # per-node ordering of unknowns and equations is chosen for that).
     rows, cols = np.nonzero(numeric)
-    assert (rows - cols).max() <= dae.lband and (cols - rows).max() <= dae.uband
+    assert (rows - cols).max() == dae.lband and (cols - rows).max() == dae.uband
 
 
 def test_consistent_initial_values_solve_the_algebraic_equations():

@@ -4,8 +4,8 @@ Same equations, same floors and the same order of floating-point operations as
 :meth:`osmofilm.dae.FilmDAE.residual` (the tests hold the two equal to
 round-off), written as one loop over the nodes.  The numpy residual is a chain of
 about 45 array operations on ~800-element arrays, so its cost is mostly
-per-call overhead (76 us at 790 nodes); the loop costs 28 us, most of it the
-three logarithms/exponentials per node.  IDA calls the residual 3-4 times per
+per-call overhead (65-76 us at 790 nodes); the loop costs 22-28 us, most of it
+the three logarithms/exponentials per node.  IDA calls the residual 3-4 times per
 step (including the difference-quotient Jacobian), so this is the largest single
 saving left on top of SUNDIALS' own per-step cost.
 
