@@ -61,3 +61,22 @@ def test_backend_choice_and_errors(monkeypatch):
         SolverSettings(residual="numba")
     monkeypatch.setattr(kernels, "numba_available", lambda: True)
     assert kernels.resolve_backend("auto") == "numba"
+
+
+def test_kernel_compiles_without_a_writable_cache(monkeypatch):
+    numba = pytest.importorskip("numba")
+    real_njit = numba.njit
+
+    def njit(*args, cache=False, **kwargs):
+        if cache:
+            raise RuntimeError("cannot cache function 'residual_kernel': no locator available")
+        return real_njit(*args, **kwargs)
+
+    monkeypatch.setattr(numba, "njit", njit)
+    monkeypatch.setattr(kernels, "_kernel", None)
+    dae = FilmDAE(Parameters(), refined_grid(100.0, centres=[30.0], fine_spacing=0.5))
+    y, yp = _random_state(dae, np.random.default_rng(1))
+    expected, compiled = np.empty(dae.size), np.empty(dae.size)
+    dae.residual(0.0, y, yp, expected)
+    kernels.compiled_residual(dae)(0.0, y, yp, compiled)
+    np.testing.assert_allclose(compiled, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max())

@@ -54,7 +54,6 @@ def _build_kernel():
 
     import numba
 
-    @numba.njit(cache=True)
     def residual_kernel(y, yp, res, layout, constants, inv_dx, half_inv_vol, inv_vol, work):
         # layout: nvar, positions of (h, Psi, xi, p, m, e), rows of their equations,
         # track_exchange, growth on/off (see FilmDAE); constants: see _constants_array.
@@ -124,7 +123,12 @@ def _build_kernel():
                 res[b + r_e] = yp[b + i_e] - j_o
             left_h, left_psi, left_xi, left_surface = right_h, right_psi, right_xi, right_surface
 
-    return residual_kernel
+    try:
+        return numba.njit(cache=True)(residual_kernel)
+    except RuntimeError:
+        # numba refuses to cache where neither the package folder nor a user cache
+        # folder is writable; compile on every start (about 1 s) rather than fail.
+        return numba.njit(cache=False)(residual_kernel)
 
 
 def _constants_array(dae: FilmDAE) -> np.ndarray:
