@@ -177,7 +177,9 @@ class FilmDAE:
         self.residual(0.0, y0, yp0, res)
         # With yp = 0 the differential residuals are -(right-hand side).
         n = self.nvar
-        pairs = [(H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)] + ([(E, EQ_E)] if self.track_exchange else [])
+        pairs = [(H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)]
+        if self.track_exchange:
+            pairs.append((E, EQ_E))
         for var, eq in pairs:
             yp0[var::n] = -res[eq::n]
         return y0, yp0
@@ -211,8 +213,8 @@ class FilmDAE:
     def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
         """IDA residual callback: fills ``res`` (NEQ,) in place.
 
-        This is the hot path (called once or twice per step and 2 * band + 1 times
-        per difference-quotient Jacobian), so it is written out with few
+        This is the hot path (called once or twice per step and lband + uband + 1 = 14
+        times per difference-quotient Jacobian), so it is written out with few
         temporaries; :meth:`reference_residual` states the same equations through
         :meth:`rates` and the grid operators, and the tests hold the two equal.
         """
