@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from osmofilm import Parameters, parabolic_drop, refined_grid, simulate
+from osmofilm.dae import M, P, PSI, XI, FilmDAE
 from osmofilm.initial import drop_radius
 
 
@@ -22,3 +23,25 @@ def short_active_run():
     grid = refined_grid(400.0, centres=[drop_radius(20.0)], fine_spacing=0.5, max_spacing=4.0)
     return simulate(params, 1e4, grid=grid, initial=parabolic_drop(grid, params),
                     times=np.geomspace(1.0, 1e4, 12), track_exchange=True)
+
+
+def _perturbed_problem(params, seed, track_exchange=False, grid=None):
+    """(dae, y, yp): a drop state with every field perturbed, and a random yp, for
+    comparing residuals and Jacobians away from any special structure."""
+    grid = grid or refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0,
+                                max_spacing=4.0)
+    dae = FilmDAE(params, grid, track_exchange=track_exchange)
+    rng = np.random.default_rng(seed)
+    y, _ = dae.consistent_initial(parabolic_drop(grid, params))
+    n, N = dae.nvar, grid.size
+    y[XI::n] += 0.1 * rng.standard_normal(N)
+    y[PSI::n] *= 1 + 0.2 * rng.random(N)
+    y[P::n] += 0.01 * rng.standard_normal(N)
+    y[M::n] += 0.1 * rng.standard_normal(N)
+    return dae, y, rng.standard_normal(dae.size)
+
+
+@pytest.fixture
+def perturbed_problem():
+    """Factory fixture: ``perturbed_problem(params, seed, track_exchange=False, grid=None)``."""
+    return _perturbed_problem

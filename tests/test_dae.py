@@ -6,18 +6,6 @@ from osmofilm.dae import H, PSI, XI, P, M, FilmDAE
 from osmofilm.physics import disjoining_slope
 
 
-def _perturbed_state(dae, rng):
-    st = parabolic_drop(dae.grid, dae.params)
-    y0, _ = dae.consistent_initial(st)
-    n, N = dae.nvar, dae.grid.size
-    y = y0.copy()
-    y[XI::n] += 0.1 * rng.standard_normal(N)
-    y[PSI::n] *= 1 + 0.2 * rng.random(N)
-    y[P::n] += 0.01 * rng.standard_normal(N)
-    y[M::n] += 0.1 * rng.standard_normal(N)
-    return y
-
-
 def _fd_jacobian(dae, y, yp, cj):
     def res(yy, yq):
         out = np.empty(dae.size)
@@ -35,13 +23,10 @@ def _fd_jacobian(dae, y, yp, cj):
 
 @pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, False),
                                                           (5.3e-6, True)])
-def test_analytic_jacobian_matches_finite_differences(growth_rate, track_exchange):
-    params = Parameters(softness=1e2, growth_rate=growth_rate)
-    grid = refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0, max_spacing=4.0)
-    dae = FilmDAE(params, grid, track_exchange=track_exchange)
-    rng = np.random.default_rng(0)
-    y = _perturbed_state(dae, rng)
-    yp = rng.standard_normal(dae.size)
+def test_analytic_jacobian_matches_finite_differences(growth_rate, track_exchange,
+                                                      perturbed_problem):
+    dae, y, yp = perturbed_problem(Parameters(softness=1e2, growth_rate=growth_rate), 0,
+                                   track_exchange)
     cj = 3.7
     analytic = dae.jacobian_matrix(y, cj).toarray()
     numeric = _fd_jacobian(dae, y, yp, cj)
@@ -94,13 +79,10 @@ def test_state_validation():
 
 
 @pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, True)])
-def test_fast_residual_equals_the_reference_assembly(growth_rate, track_exchange):
-    params = Parameters(softness=1e2, growth_rate=growth_rate)
-    grid = refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0, max_spacing=4.0)
-    dae = FilmDAE(params, grid, track_exchange=track_exchange)
-    rng = np.random.default_rng(5)
-    y = _perturbed_state(dae, rng)
-    yp = rng.standard_normal(dae.size)
+def test_fast_residual_equals_the_reference_assembly(growth_rate, track_exchange,
+                                                     perturbed_problem):
+    dae, y, yp = perturbed_problem(Parameters(softness=1e2, growth_rate=growth_rate), 5,
+                                   track_exchange)
     fast = np.empty(dae.size)
     dae.residual(0.0, y, yp, fast)
     ref = dae.reference_residual(y, yp)

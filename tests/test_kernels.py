@@ -4,29 +4,16 @@ import pytest
 
 from osmofilm import Parameters, SolverSettings, refined_grid, simulate
 from osmofilm import kernels
-from osmofilm.dae import FilmDAE, H, M, P, PSI, XI
-
-
-def _random_state(dae, rng):
-    from osmofilm import parabolic_drop
-
-    y, _ = dae.consistent_initial(parabolic_drop(dae.grid, dae.params))
-    n, N = dae.nvar, dae.grid.size
-    y[XI::n] += 0.1 * rng.standard_normal(N)
-    y[PSI::n] *= 1 + 0.2 * rng.random(N)
-    y[P::n] += 0.01 * rng.standard_normal(N)
-    y[M::n] += 0.1 * rng.standard_normal(N)
-    return y, rng.standard_normal(dae.size)
+from osmofilm.dae import H
 
 
 @pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, False),
                                                           (5.3e-6, True)])
-def test_compiled_residual_equals_the_numpy_residual(growth_rate, track_exchange):
+def test_compiled_residual_equals_the_numpy_residual(growth_rate, track_exchange,
+                                                    perturbed_problem):
     pytest.importorskip("numba")
-    params = Parameters(softness=1e2, growth_rate=growth_rate)
-    grid = refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0, max_spacing=4.0)
-    dae = FilmDAE(params, grid, track_exchange=track_exchange)
-    y, yp = _random_state(dae, np.random.default_rng(3))
+    dae, y, yp = perturbed_problem(Parameters(softness=1e2, growth_rate=growth_rate), 3,
+                                   track_exchange)
     y[H] = 1e-3  # h at node 0 below the evaluation floor of h: the floors must agree too
     expected, compiled = np.empty(dae.size), np.full(dae.size, np.nan)
     dae.residual(0.0, y, yp, expected)
@@ -63,7 +50,7 @@ def test_backend_choice_and_errors(monkeypatch):
     assert kernels.resolve_backend("auto") == "numba"
 
 
-def test_kernel_compiles_without_a_writable_cache(monkeypatch):
+def test_kernel_compiles_without_a_writable_cache(monkeypatch, perturbed_problem):
     numba = pytest.importorskip("numba")
     real_njit = numba.njit
 
@@ -74,8 +61,8 @@ def test_kernel_compiles_without_a_writable_cache(monkeypatch):
 
     monkeypatch.setattr(numba, "njit", njit)
     monkeypatch.setattr(kernels, "_kernel", None)
-    dae = FilmDAE(Parameters(), refined_grid(100.0, centres=[30.0], fine_spacing=0.5))
-    y, yp = _random_state(dae, np.random.default_rng(1))
+    dae, y, yp = perturbed_problem(Parameters(), 1,
+                                   grid=refined_grid(100.0, centres=[30.0], fine_spacing=0.5))
     expected, compiled = np.empty(dae.size), np.empty(dae.size)
     dae.residual(0.0, y, yp, expected)
     kernels.compiled_residual(dae)(0.0, y, yp, compiled)
