@@ -25,14 +25,14 @@ def short_active_run():
                     times=np.geomspace(1.0, 1e4, 12), track_exchange=True)
 
 
-def _perturbed_problem(params, seed, track_exchange=False, grid=None):
+def _perturbed_problem(params, seed, track_exchange=False, grid=None, h0max=20.0):
     """(dae, y, yp): a drop state with every field perturbed, and a random yp, for
     comparing residuals and Jacobians away from any special structure."""
     grid = grid or refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0,
                                 max_spacing=4.0)
     dae = FilmDAE(params, grid, track_exchange=track_exchange)
     rng = np.random.default_rng(seed)
-    y, _ = dae.consistent_initial(parabolic_drop(grid, params))
+    y, _ = dae.consistent_initial(parabolic_drop(grid, params, h0max=h0max))
     n, N = dae.nvar, grid.size
     y[XI::n] += 0.1 * rng.standard_normal(N)
     y[PSI::n] *= 1 + 0.2 * rng.random(N)
@@ -43,5 +43,6 @@ def _perturbed_problem(params, seed, track_exchange=False, grid=None):
 
 @pytest.fixture
 def perturbed_problem():
-    """Factory fixture: ``perturbed_problem(params, seed, track_exchange=False, grid=None)``."""
+    """Factory fixture: ``perturbed_problem(params, seed, track_exchange=False, grid=None,
+    h0max=20.0)``."""
     return _perturbed_problem

@@ -52,7 +52,7 @@ def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
     np.testing.assert_allclose(at.volume.values, uninterrupted.volume.values[1:], rtol=1e-5)
     # The budget still closes across the resume.
     v = resumed.volume.values
-    np.testing.assert_allclose(v - v[0], resumed.exchanged_volume.values, atol=1e-9 * v.max())
+    np.testing.assert_allclose(v - v[0], resumed.exchanged_volume.values, atol=1e-13 * v.max())
     assert resumed.attrs["stats_steps"] > first.attrs["stats_steps"]
 
 

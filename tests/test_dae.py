@@ -1,41 +1,127 @@
+"""The DAE: its analytic Jacobian, its tie to the free energy, and its layout."""
 import numpy as np
 import pytest
 
-from osmofilm import Parameters, State, parabolic_drop, refined_grid
-from osmofilm.dae import H, PSI, XI, P, M, FilmDAE
+from osmofilm import Parameters, State, model, parabolic_drop, physics, refined_grid
+from osmofilm.dae import EQ_P, EQ_XI, H, M, P, PSI, XI, FilmDAE
 from osmofilm.physics import disjoining_slope
+
+# Parameters chosen so that every term of the Jacobian matters in its row: growth and
+# osmotic exchange strong, a soft substrate with tension.  Correctness of a derivative
+# does not depend on the size of its term; the check's power to see it does.
+STRONG = Parameters(softness=30.0, growth_rate=0.05, osmotic_mobility=2.0, tension_ratio=0.7,
+                    viscosity_ratio=20.0, diffusivity=3.0)
+
+
+def _residual(dae, y, yp):
+    out = np.empty(dae.size)
+    dae.residual(0.0, y, yp, out)
+    return out
 
 
 def _fd_jacobian(dae, y, yp, cj):
-    def res(yy, yq):
-        out = np.empty(dae.size)
-        dae.residual(0.0, yy, yq, out)
-        return out
-
+    """dF/dy + cj dF/dy' by central differences of the residual."""
     jac = np.zeros((dae.size, dae.size))
     for j in range(dae.size):
-        eps = 1e-7 * max(1.0, abs(y[j]))
+        eps = 1e-6 * max(1.0, abs(y[j]))
         e = np.zeros(dae.size)
         e[j] = eps
-        jac[:, j] = (res(y + e, yp + cj * e) - res(y - e, yp - cj * e)) / (2 * eps)
+        jac[:, j] = (_residual(dae, y + e, yp + cj * e) - _residual(dae, y - e, yp - cj * e)) / (2 * eps)
     return jac
 
 
-@pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, False),
-                                                          (5.3e-6, True)])
-def test_analytic_jacobian_matches_finite_differences(growth_rate, track_exchange,
-                                                      perturbed_problem):
-    dae, y, yp = perturbed_problem(Parameters(softness=1e2, growth_rate=growth_rate), 0,
-                                   track_exchange)
+def jacobian_error(analytic, numeric):
+    """Largest row-relative error: max_ij |A_ij - N_ij| / max_j |N_ij| over rows i."""
+    scale = np.abs(numeric).max(axis=1)
+    return float((np.abs(analytic - numeric).max(axis=1) / scale).max())
+
+
+def _strong_problem(perturbed_problem, geometry, track_exchange=False):
+    grid = refined_grid(60.0, centres=[20.0], fine_spacing=0.5, band=3.0, max_spacing=2.0)
+    return perturbed_problem(STRONG, 1, track_exchange, grid=grid.with_geometry(geometry),
+                             h0max=6.0)
+
+
+@pytest.mark.parametrize("geometry", ["planar", "radial"])
+@pytest.mark.parametrize("track_exchange", [False, True])
+def test_analytic_jacobian_matches_finite_differences_row_by_row(geometry, track_exchange,
+                                                                 perturbed_problem):
+    dae, y, yp = _strong_problem(perturbed_problem, geometry, track_exchange)
     cj = 3.7
-    analytic = dae.jacobian_matrix(y, cj).toarray()
     numeric = _fd_jacobian(dae, y, yp, cj)
-    scale = np.abs(numeric).max()
-    assert np.abs(analytic - numeric).max() <= 1e-6 * scale
+    assert jacobian_error(dae.jacobian_matrix(y, cj).toarray(), numeric) < 1e-6
     # The declared band holds every nonzero and is no wider than needed (the
     # per-node ordering of unknowns and equations is chosen for that).
     rows, cols = np.nonzero(numeric)
     assert (rows - cols).max() == dae.lband and (cols - rows).max() == dae.uband
+
+
+# Every derivative of osmofilm.model, by (function, output index).
+DERIVATIVES = ([("mobility_derivatives", k) for k in range(6)]
+               + [("osmotic_flux_derivatives", k) for k in range(3)]
+               + [("growth_flux_derivatives", k) for k in range(2)]
+               + [("biomass_potential_derivatives", k) for k in range(2)]
+               + [("disjoining_curvature", None)])
+
+
+@pytest.mark.parametrize("name, index", DERIVATIVES)
+def test_the_jacobian_check_sees_every_single_derivative(name, index, perturbed_problem,
+                                                         monkeypatch):
+    """Deleting any one term's derivative makes the check above fail."""
+    dae, y, yp = _strong_problem(perturbed_problem, "planar", track_exchange=False)
+    cj = 3.7
+    numeric = _fd_jacobian(dae, y, yp, cj)
+    original = getattr(model, name)
+
+    def without_one_term(*args):
+        values = original(*args)
+        if index is None:
+            return 0.0 * values
+        return tuple(0.0 * v if k == index else v for k, v in enumerate(values))
+
+    monkeypatch.setattr(model, name, without_one_term)
+    assert jacobian_error(dae.jacobian_matrix(y, cj).toarray(), numeric) > 1e-4
+
+
+@pytest.mark.parametrize("geometry", ["planar", "radial"])
+def test_residual_potentials_are_the_variational_derivatives_of_the_free_energy(geometry):
+    """dF/dh_i / V_i = mu_h = p + ln(1-phi)/Wm, dF/dPsi_i / V_i = mu_Psi = m and
+    dF/dxi_i / V_i = mu_xi, with p, m from the residual's algebraic equations and
+    mu_xi from its substrate equation: the equations are the gradient dynamics of
+    physics.free_energy."""
+    params = Parameters(softness=50.0, tension_ratio=0.3)
+    grid = refined_grid(80.0, centres=[25.0], fine_spacing=0.5, band=3.0,
+                        max_spacing=2.0).with_geometry(geometry)
+    rng = np.random.default_rng(4)
+    drop = parabolic_drop(grid, params, h0max=8.0)
+    state = State(drop.h, drop.psi * (1 + 0.3 * rng.random(grid.size)),
+                  0.2 * rng.standard_normal(grid.size))
+    dae = FilmDAE(params, grid)
+    y, _ = dae.consistent_initial(state)
+    n = dae.nvar
+    res = _residual(dae, y, np.zeros(dae.size))
+    assert np.abs(res[EQ_P::n]).max() < 1e-10   # p solves its equation
+    phi = state.psi / state.h
+    mu_h = y[P::n] + np.log1p(-phi) / params.wetting_parameter
+    mu_psi = y[M::n]
+    mu_xi = res[EQ_XI::n] / params.substrate_mobility  # residual = -rate = k mu_xi
+
+    def energy(h, psi, xi):
+        return physics.free_energy(grid, h, psi, xi, params)
+
+    for field, expected in (("h", mu_h), ("psi", mu_psi), ("xi", mu_xi)):
+        derivative = np.empty(grid.size)
+        for i in range(grid.size):
+            # F is a sum over the domain (~1e4 in the radial case): a step this large
+            # keeps its round-off below the O(eps^2) truncation error.
+            eps = 1e-4
+            up = {k: getattr(state, k).copy() for k in ("h", "psi", "xi")}
+            down = {k: v.copy() for k, v in up.items()}
+            up[field][i] += eps
+            down[field][i] -= eps
+            derivative[i] = (energy(**up) - energy(**down)) / (2 * eps)
+        np.testing.assert_allclose(derivative / grid.volumes, expected, rtol=1e-6,
+                                   atol=1e-7 * np.abs(expected).max(), err_msg=field)
 
 
 def test_consistent_initial_values_solve_the_algebraic_equations():
@@ -43,8 +129,7 @@ def test_consistent_initial_values_solve_the_algebraic_equations():
     grid = refined_grid(200.0, centres=[50.0], fine_spacing=0.5)
     dae = FilmDAE(params, grid)
     y0, yp0 = dae.consistent_initial(parabolic_drop(grid, params))
-    res = np.empty(dae.size)
-    dae.residual(0.0, y0, yp0, res)
+    res = _residual(dae, y0, yp0)
     assert np.abs(res).max() < 1e-12
 
 
@@ -76,14 +161,3 @@ def test_state_validation():
         State(h=np.ones(3), psi=np.full(4, 0.5), xi=np.zeros(3))
     with pytest.raises(ValueError, match="h0max"):
         parabolic_drop(refined_grid(100.0, centres=[10.0]), h0max=0.5)
-
-
-@pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, True)])
-def test_fast_residual_equals_the_reference_assembly(growth_rate, track_exchange,
-                                                     perturbed_problem):
-    dae, y, yp = perturbed_problem(Parameters(softness=1e2, growth_rate=growth_rate), 5,
-                                   track_exchange)
-    fast = np.empty(dae.size)
-    dae.residual(0.0, y, yp, fast)
-    ref = dae.reference_residual(y, yp)
-    np.testing.assert_allclose(fast, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())

@@ -7,13 +7,16 @@ from osmofilm import kernels
 from osmofilm.dae import H
 
 
-@pytest.mark.parametrize("growth_rate, track_exchange", [(0.0, False), (5.3e-6, False),
-                                                          (5.3e-6, True)])
-def test_compiled_residual_equals_the_numpy_residual(growth_rate, track_exchange,
+@pytest.mark.parametrize("growth_rate, track_exchange, geometry", [
+    (0.0, False, "planar"), (5.3e-6, False, "planar"), (5.3e-6, True, "planar"),
+    (5.3e-6, True, "radial")])
+def test_compiled_residual_equals_the_numpy_residual(growth_rate, track_exchange, geometry,
                                                     perturbed_problem):
     pytest.importorskip("numba")
+    grid = refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0,
+                        max_spacing=4.0).with_geometry(geometry)
     dae, y, yp = perturbed_problem(Parameters(softness=1e2, growth_rate=growth_rate), 3,
-                                   track_exchange)
+                                   track_exchange, grid=grid)
     y[H] = 1e-3  # h at node 0 below the evaluation floor of h: the floors must agree too
     expected, compiled = np.empty(dae.size), np.full(dae.size, np.nan)
     dae.residual(0.0, y, yp, expected)

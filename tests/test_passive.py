@@ -21,8 +21,10 @@ def test_contact_angle_on_rigid_substrate_is_sqrt_3_5(passive_rigid_run):
 
 
 def test_biomass_is_conserved(passive_rigid_run):
+    # The divergence is a difference of face fluxes: int Psi is kept to round-off
+    # (measured 2.2e-16 relative over the run; N eps is 7e-14 for its 300 nodes).
     b = passive_rigid_run.biomass.values
-    assert np.abs(b / b[0] - 1).max() <= 1e-8
+    assert np.abs(b / b[0] - 1).max() <= 1e-13
 
 
 def test_volume_changes_by_the_integrated_osmotic_flux(passive_rigid_run):
@@ -31,8 +33,9 @@ def test_volume_changes_by_the_integrated_osmotic_flux(passive_rigid_run):
     change = v - v[0]
     # The drop does exchange solvent (it expels some) ...
     assert np.abs(change).max() > 1e-3 * v[0]
-    # ... and exactly as much as the osmotic flux carried, to the tolerance.
-    np.testing.assert_allclose(change, ds.exchanged_volume.values, atol=1e-6 * v[0])
+    # ... and exactly as much as the osmotic flux carried: e' = j_o is integrated by the
+    # same BDF steps as h, so the budget closes to round-off (measured 2.6e-16 V0).
+    np.testing.assert_allclose(change, ds.exchanged_volume.values, atol=1e-13 * v[0])
 
 
 def test_grand_potential_never_increases(passive_rigid_run):

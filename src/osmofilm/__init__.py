@@ -7,7 +7,7 @@ spreading*, integrated as a DAE with SUNDIALS IDA (scikit-sundae).
 
 __version__ = "0.1.0"
 
-from . import initial, physics  # noqa: E402
+from . import initial, model, physics  # noqa: E402
 from .grid import Grid, refined_grid, uniform_grid  # noqa: E402
 from .initial import State, parabolic_drop  # noqa: E402
 from .integrate import SimulationError, SolverSettings, resume, simulate  # noqa: E402
@@ -20,6 +20,6 @@ from .sweep import SweepSettings, sweep  # noqa: E402
 __all__ = [
     "Grid", "Parameters", "RegridPolicy", "Scales", "SimulationError", "SolverSettings",
     "State", "SweepSettings", "classify", "initial", "load", "observables", "parabolic_drop",
-    "physics", "refined_grid", "resume", "save", "simulate", "spreading_speed", "sweep",
+    "model", "physics", "refined_grid", "resume", "save", "simulate", "spreading_speed", "sweep",
     "uniform_grid", "__version__",
 ]

@@ -7,6 +7,13 @@ the boundary faces carry no flux (mirror / Neumann ends).  Because the
 divergence is a difference of face fluxes, ``sum(volumes * divergence(F))`` is
 zero to round-off for any face flux: the budgets of h and Psi are exact.
 
+The geometry decides what a volume and a face are.  ``'planar'``: volumes are
+lengths (units of L) and faces have area 1.  ``'radial'`` (axisymmetric, x is
+the radius r, node 0 at r = 0): a cell is the annulus between its face radii,
+volume pi (r_out^2 - r_in^2) (units of L^2), and a face at radius r has the
+circumference 2 pi r as its area, so the operators are (1/r) d/dr (r d/dr) as
+finite volumes and integrals are int 2 pi r (...) dr.
+
 On a grid that is the image of a smooth mapping of a uniform grid the operators
 are second-order accurate; :func:`refined_grid` builds such grids.
 """
@@ -33,10 +40,13 @@ class Grid:
         Node positions (units of L).
     settings : dict
         How the grid was built (kept in output files to reproduce it).
+    geometry : {'planar', 'radial'}
+        See the module docstring; 'radial' needs ``nodes[0] == 0``.
     """
 
     nodes: np.ndarray
     settings: dict = field(default_factory=dict)
+    geometry: str = "planar"
 
     def __post_init__(self) -> None:
         nodes = np.array(self.nodes, dtype=float)
@@ -53,11 +63,23 @@ class Grid:
         nodes.setflags(write=False)
         object.__setattr__(self, "nodes", nodes)
         spacing = steps
-        volumes = np.empty_like(nodes)
-        volumes[1:-1] = 0.5 * (spacing[1:] + spacing[:-1])
-        volumes[0] = 0.5 * spacing[0]
-        volumes[-1] = 0.5 * spacing[-1]
-        for name, arr in [("spacing", spacing), ("volumes", volumes)]:
+        if self.geometry == "planar":
+            volumes = np.empty_like(nodes)
+            volumes[1:-1] = 0.5 * (spacing[1:] + spacing[:-1])
+            volumes[0] = 0.5 * spacing[0]
+            volumes[-1] = 0.5 * spacing[-1]
+            face_areas = np.ones(nodes.size - 1)
+        elif self.geometry == "radial":
+            if nodes[0] != 0.0:
+                raise ValueError(f"a radial grid must start at r = 0 (the colony centre), "
+                                 f"got nodes[0] = {float(nodes[0])}")
+            faces = np.concatenate([[0.0], 0.5 * (nodes[1:] + nodes[:-1]), [nodes[-1]]])
+            volumes = np.pi * np.diff(faces**2)
+            face_areas = 2.0 * np.pi * faces[1:-1]
+        else:
+            raise ValueError(f"geometry must be 'planar' or 'radial', got {self.geometry!r}")
+        for name, arr in [("spacing", spacing), ("volumes", volumes),
+                          ("face_areas", face_areas)]:
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "inverse_spacing", 1.0 / spacing)
@@ -98,7 +120,10 @@ class Grid:
         return np.diff(values) * self.inverse_spacing
 
     def divergence(self, flux: np.ndarray) -> np.ndarray:
-        """Divergence of a face flux (N-1,) over the control volumes, zero flux at the ends."""
+        """Divergence of a face flux density (N-1,) over the control volumes, zero flux at
+        the ends (the flux through a face is the density times the face area)."""
+        if self.geometry != "planar":
+            flux = flux * self.face_areas
         out = np.empty(self.size)
         out[0] = flux[0]
         out[1:-1] = flux[1:] - flux[:-1]
@@ -116,15 +141,19 @@ class Grid:
         ``laplacian(u)[i] = lower[i] u[i-1] + diagonal[i] u[i] + upper[i] u[i+1]``
         (``lower[0]`` and ``upper[-1]`` are zero).
         """
-        inv_dx = self.inverse_spacing
+        inv_dx = self.inverse_spacing * self.face_areas
         lower = np.zeros(self.size)
         upper = np.zeros(self.size)
         lower[1:] = inv_dx * self.inverse_volumes[1:]
         upper[:-1] = inv_dx * self.inverse_volumes[:-1]
         return lower, -(lower + upper), upper
 
+    def with_geometry(self, geometry: str) -> "Grid":
+        """The same nodes in another geometry ('planar' or 'radial')."""
+        return Grid(self.nodes, settings=dict(self.settings), geometry=geometry)
+
     def describe(self) -> str:
-        return (f"{self.size} nodes on [{self.nodes[0]:g}, {self.nodes[-1]:g}], spacing "
+        return (f"{self.geometry} grid, {self.size} nodes on [{self.nodes[0]:g}, {self.nodes[-1]:g}], spacing "
                 f"{self.spacing.min():.3g}..{self.spacing.max():.3g}, max ratio {self.max_ratio:.3f}")
 
 

@@ -1,28 +1,32 @@
 """The DAE residual compiled with numba (optional: ``pip install 'osmofilm[fast]'``).
 
-Same equations, same floors and the same order of floating-point operations as
-:meth:`osmofilm.dae.FilmDAE.residual` (the tests hold the two equal to
-round-off), written as one loop over the nodes.  The numpy residual is a chain of
-about 45 array operations on ~800-element arrays, so its cost is mostly
-per-call overhead (65-76 us at 790 nodes); the loop costs 22-28 us, most of it
-the three logarithms/exponentials per node.  IDA calls the residual 3-4 times per
-step (including the difference-quotient Jacobian), so this is the largest single
-saving left on top of SUNDIALS' own per-step cost.
+The terms are the functions of :mod:`osmofilm.model`, compiled by numba and
+called from one loop over the nodes; only the loop (the order in which faces and
+nodes are visited) is written here, so this residual equals the numpy one of
+:meth:`osmofilm.dae.FilmDAE.residual` to round-off by construction (the tests
+check it).  The numpy residual is a chain of about 45 array operations on
+~800-element arrays, so its cost is mostly per-call overhead; the loop costs
+about a third of that, most of it the three logarithms/exponentials per node.
 
 numba is imported only when a compiled residual is first asked for, so that
-``import osmofilm`` stays light; the machine code is cached on disk
-(``cache=True``) and compiles once per installation (about 1 s).
+``import osmofilm`` stays light.  The machine code is cached on disk in a folder
+named after a hash of this file and of :mod:`osmofilm.model` (numba's own cache
+check looks only at the file that defines the kernel, so an edited model would
+otherwise run stale code); it compiles once per installation and model version.
 """
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
+import os
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from .dae import (E, EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, H, H_FLOOR, M, P, PHI_EPS, PSI, XI,
-                  FilmDAE)
+from . import model
+from .dae import E, EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, H, M, P, PSI, XI, FilmDAE
 
 __all__ = ["numba_available", "compiled_residual", "resolve_backend", "BACKENDS"]
 
@@ -30,6 +34,11 @@ __all__ = ["numba_available", "compiled_residual", "resolve_backend", "BACKENDS"
 BACKENDS = ("auto", "numpy", "numba")
 
 _kernel = None  # the compiled kernel, built on first use
+
+# The compiled model terms; set by _build_kernel before the kernel is compiled (numba
+# resolves these globals at compile time).
+_evaluation_point = _disjoining_slope = _mobilities = _osmotic_flux = None
+_growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = None
 
 
 def numba_available() -> bool:
@@ -49,92 +58,108 @@ def resolve_backend(requested: str) -> str:
     return requested
 
 
-def _build_kernel():
-    import math
+def residual_kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_vol, work):
+    """One pass over the nodes; the arguments are prepared by :func:`compiled_residual`.
 
+    layout: nvar, positions of (h, Psi, xi, p, m, e), rows of their equations,
+    track_exchange, growth on/off, radial on/off; c: :func:`osmofilm.model.constants`.
+    """
+    n = layout[0]
+    i_h, i_psi, i_xi, i_p, i_m, i_e = (layout[1], layout[2], layout[3], layout[4],
+                                       layout[5], layout[6])
+    r_h, r_psi, r_xi, r_p, r_m, r_e = (layout[7], layout[8], layout[9], layout[10],
+                                       layout[11], layout[12])
+    track, growth, radial = layout[13], layout[14], layout[15]
+    size = inv_vol.size
+    h_node, phi_node = work[0], work[1]
+    q_conv, q_cross, q_diff = work[2], work[3], work[4]
+    disjoining, log_solvent = work[5], work[6]
+    for i in range(size):
+        b = i * n
+        h, phi = _evaluation_point(y[b + i_h], y[b + i_psi], c)
+        h_node[i] = h
+        phi_node[i] = phi
+        q_conv[i], q_cross[i], q_diff[i] = _mobilities(h, phi, c)
+        disjoining[i] = _disjoining_slope(h)
+        log_solvent[i] = np.log1p(-phi)
+    # Sweep the nodes carrying the flux through the face on the left (zero at the
+    # no-flux ends).
+    left_h = left_psi = left_xi = left_surface = 0.0
+    for i in range(size):
+        b = i * n
+        if i < size - 1:
+            e = b + n
+            inv = inv_dx[i]
+            right_h, right_psi = _face_fluxes(
+                q_conv[i], q_conv[i + 1], q_cross[i], q_cross[i + 1], q_diff[i], q_diff[i + 1],
+                (y[e + i_p] - y[b + i_p]) * inv, (y[e + i_m] - y[b + i_m]) * inv)
+            if radial:
+                right_h *= face_area[i]
+                right_psi *= face_area[i]
+            weight = face_weight[i]
+            right_xi = (y[e + i_xi] - y[b + i_xi]) * weight
+            right_surface = ((h_node[i + 1] + y[e + i_xi]) - (h_node[i] + y[b + i_xi])) * weight
+        else:
+            right_h = right_psi = right_xi = right_surface = 0.0
+        h, phi = h_node[i], phi_node[i]
+        p, m, xi = y[b + i_p], y[b + i_m], y[b + i_xi]
+        j_o = _osmotic_flux(p, log_solvent[i], c)
+        res[b + r_h] = (right_h - left_h) * inv_vol[i] + yp[b + i_h] - j_o
+        value = (right_psi - left_psi) * inv_vol[i] + yp[b + i_psi]
+        if growth:
+            value -= _growth_flux(h, phi, c)
+        res[b + r_psi] = value
+        laplacian_xi = (right_xi - left_xi) * inv_vol[i]
+        laplacian_surface = (right_surface - left_surface) * inv_vol[i]
+        res[b + r_xi] = yp[b + i_xi] - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
+        res[b + r_p] = p - disjoining[i] + laplacian_surface
+        res[b + r_m] = m - _biomass_potential(phi, log_solvent[i], c)
+        if track:
+            res[b + r_e] = yp[b + i_e] - j_o
+        left_h, left_psi, left_xi, left_surface = right_h, right_psi, right_xi, right_surface
+
+
+def _source_hash() -> str:
+    digest = hashlib.sha1()
+    for path in (Path(__file__), Path(model.__file__)):
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _cache_dir() -> str | None:
+    """A writable folder for the compiled code, or None (compile without caching)."""
+    base = os.environ.get("OSMOFILM_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
+        "osmofilm")
+    folder = os.path.join(base, f"numba-{_source_hash()}")
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError:
+        return None
+    return folder if os.access(folder, os.W_OK) else None
+
+
+def _build_kernel():
     import numba
 
-    def residual_kernel(y, yp, res, layout, constants, inv_dx, half_inv_vol, inv_vol, work):
-        # layout: nvar, positions of (h, Psi, xi, p, m, e), rows of their equations,
-        # track_exchange, growth on/off (see FilmDAE); constants: see _constants_array.
-        n = layout[0]
-        i_h, i_psi, i_xi, i_p, i_m, i_e = (layout[1], layout[2], layout[3], layout[4],
-                                           layout[5], layout[6])
-        r_h, r_psi, r_xi, r_p, r_m, r_e = (layout[7], layout[8], layout[9], layout[10],
-                                           layout[11], layout[12])
-        track, growth = layout[13], layout[14]
-        ratio, wd, qo, inv_wm, log_solvent_eq = (constants[0], constants[1], constants[2],
-                                                 constants[3], constants[4])
-        g, psi_onset, inv_psi_max, phi_eq = constants[5], constants[6], constants[7], constants[8]
-        k, sigma, inv_s = constants[9], constants[10], constants[11]
-        h_floor, phi_eps = constants[12], constants[13]
-        size = inv_vol.size
-        h_node, phi_node = work[0], work[1]
-        q_conv, q_cross, q_diff = work[2], work[3], work[4]
-        disjoining, log_solvent = work[5], work[6]
-        for i in range(size):
-            b = i * n
-            h = max(y[b + i_h], h_floor)
-            phi = y[b + i_psi] / h
-            phi = min(max(phi, phi_eps), 1.0 - phi_eps)
-            hh = h * h
-            inv_h3 = 1.0 / (hh * h)
-            inv_eta = 1.0 / (1.0 + ratio * phi)
-            h_node[i] = h
-            phi_node[i] = phi
-            q_conv[i] = hh * h * inv_eta
-            q_cross[i] = q_conv[i] * phi
-            q_diff[i] = (wd * h) * phi * inv_eta
-            disjoining[i] = inv_h3 - inv_h3 * inv_h3
-            log_solvent[i] = math.log1p(-phi)
-        # Sweep the nodes carrying the flux through the face on the left (zero at the
-        # no-flux ends); fluxes are kept as -2 F like the numpy residual.
-        left_h = left_psi = left_xi = left_surface = 0.0
-        for i in range(size):
-            b = i * n
-            if i < size - 1:
-                c = b + n
-                inv = inv_dx[i]
-                dp = (y[c + i_p] - y[b + i_p]) * inv
-                dm = (y[c + i_m] - y[b + i_m]) * inv
-                right_h = (q_conv[i + 1] + q_conv[i]) * dp
-                right_psi = (q_cross[i + 1] + q_cross[i]) * dp + (q_diff[i + 1] + q_diff[i]) * dm
-                right_xi = (y[c + i_xi] - y[b + i_xi]) * inv
-                right_surface = ((h_node[i + 1] + y[c + i_xi]) - (h_node[i] + y[b + i_xi])) * inv
-            else:
-                right_h = right_psi = right_xi = right_surface = 0.0
-            h, phi = h_node[i], phi_node[i]
-            p, m, xi = y[b + i_p], y[b + i_m], y[b + i_xi]
-            j_o = qo * (-p - (log_solvent[i] - log_solvent_eq) * inv_wm)
-            res[b + r_h] = (left_h - right_h) * half_inv_vol[i] + yp[b + i_h] - j_o
-            value = (left_psi - right_psi) * half_inv_vol[i] + yp[b + i_psi]
-            if growth:
-                psi = phi * h
-                value -= (g * (psi - psi_onset) * (1.0 - phi) * (1.0 - psi * inv_psi_max)
-                          * -math.expm1(phi_eq - psi))
-            res[b + r_psi] = value
-            laplacian_xi = (right_xi - left_xi) * inv_vol[i]
-            laplacian_surface = (right_surface - left_surface) * inv_vol[i]
-            res[b + r_xi] = yp[b + i_xi] - k * (disjoining[i] - p + sigma * laplacian_xi
-                                                - xi * inv_s)
-            res[b + r_p] = p - disjoining[i] + laplacian_surface
-            res[b + r_m] = m - (math.log(phi) - log_solvent[i]) * inv_wm
-            if track:
-                res[b + r_e] = yp[b + i_e] - j_o
-            left_h, left_psi, left_xi, left_surface = right_h, right_psi, right_xi, right_surface
-
+    module = globals()
+    jit = numba.njit(inline="always")
+    for name in ("evaluation_point", "disjoining_slope", "mobilities", "osmotic_flux",
+                 "growth_flux", "biomass_potential", "substrate_rate", "face_fluxes"):
+        module[f"_{name}"] = jit(getattr(model, name))
+    folder = _cache_dir()
+    if folder is None:
+        return numba.njit(cache=False)(residual_kernel)
+    # numba reads its cache folder when a function is decorated; point it at the
+    # hash-named folder for this one decoration only.
+    previous = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = folder
     try:
         return numba.njit(cache=True)(residual_kernel)
     except RuntimeError:
-        # numba refuses to cache where neither the package folder nor a user cache
-        # folder is writable; compile on every start (about 1 s) rather than fail.
         return numba.njit(cache=False)(residual_kernel)
-
-
-def _constants_array(dae: FilmDAE) -> np.ndarray:
-    c = dae.constants
-    return np.array([c.ratio, c.wd, c.qo, c.inv_wm, c.log_solvent_eq, c.g, c.psi_onset,
-                     c.inv_psi_max, c.phi_eq, c.k, c.sigma, c.inv_s, H_FLOOR, PHI_EPS])
+    finally:
+        numba.config.CACHE_DIR = previous
 
 
 def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, np.ndarray], None]:
@@ -147,15 +172,18 @@ def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, 
     if _kernel is None:
         _kernel = _build_kernel()
     kernel = _kernel
+    grid = dae.grid
     layout = np.array([dae.nvar, H, PSI, XI, P, M, E, EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E,
-                       int(dae.track_exchange), int(dae.constants.growth)], dtype=np.int64)
-    constants = _constants_array(dae)
-    c = dae.constants
-    inv_dx, half_inv_vol, inv_vol = (np.ascontiguousarray(a, dtype=float)
-                                     for a in (c.inv_dx, c.half_inv_vol, c.inv_vol))
-    work = np.empty((7, dae.grid.size))
+                       int(dae.track_exchange), int(dae.growth),
+                       int(grid.geometry != "planar")], dtype=np.int64)
+    c = np.ascontiguousarray(dae.constants, dtype=float)
+    inv_dx = np.ascontiguousarray(grid.inverse_spacing, dtype=float)
+    face_area = np.ascontiguousarray(grid.face_areas, dtype=float)
+    face_weight = inv_dx * face_area if grid.geometry != "planar" else inv_dx
+    inv_vol = np.ascontiguousarray(grid.inverse_volumes, dtype=float)
+    work = np.empty((7, grid.size))
 
     def residual(t, y, yp, res):
-        kernel(y, yp, res, layout, constants, inv_dx, half_inv_vol, inv_vol, work)
+        kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_vol, work)
 
     return residual

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from . import physics
 from .front import LAYER_HEIGHT, front_position, stationary_front
 from .parameters import Parameters
 
@@ -97,7 +98,6 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
         "front_position", "contact_angle", "apex_contact_angle", "ridge_height",
         "ridge_position", "h_max", "osmotic_pressure_difference", "osmotic_pressure_entropic",
         "osmotic_pressure_interface")}
-    log_eq = np.log1p(-params.phi_eq)
     for i in range(n):
         r = front_position(x, h[i])
         out["front_position"][i] = r
@@ -109,10 +109,10 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
         if np.isfinite(r):
             phi_r = np.interp(r, x, phi[i])
             p_r = np.interp(r, x, p[i])
-            entropic = (log_eq - np.log1p(-phi_r)) / params.wetting_parameter
+            entropic, interface = physics.osmotic_pressure_parts(p_r, phi_r, params)
             out["osmotic_pressure_entropic"][i] = entropic
-            out["osmotic_pressure_interface"][i] = -p_r
-            out["osmotic_pressure_difference"][i] = entropic - p_r
+            out["osmotic_pressure_interface"][i] = interface
+            out["osmotic_pressure_difference"][i] = entropic + interface
     meta = {
         "front_position": ("front position r (inflection point of h)", "L"),
         "contact_angle": (f"contact angle 2 sqrt(a c) of the parabola fit (window {window})", "h_a/L"),
@@ -171,12 +171,15 @@ def spreading_speed(obs: xr.Dataset, window: float = 0.5, steadiness: float = 0.
     Parameters
     ----------
     obs : xarray.Dataset
-        Output of :func:`observables` (needs ``front_position`` over ``time``).
+        Output of :func:`observables` (``front_position`` over ``time``), or a
+        simulation result, whose observables are taken first.
     window : float
         Fraction of the elapsed time, at its end, used for the fit, in (0, 1].
     steadiness : float
         Largest relative difference between the half-window slopes for ``steady``.
     """
+    if "front_position" not in obs:  # a simulation result: take its observables first
+        obs = observables(obs)
     if not (0 < window <= 1):
         raise ValueError(f"window must be in (0, 1], got {window!r}")
     t = obs["time"].values.astype(float)
@@ -215,6 +218,8 @@ def classify(obs: xr.Dataset, arrest_tolerance: float = 1e-3, min_advance: float
       the front by more than ``min_advance * r`` across the window.
     - 'undecided': neither (e.g. a front still slowing down, or a run too short).
     """
+    if "front_position" not in obs:  # a simulation result: take its observables first
+        obs = observables(obs)
     t = obs["time"].values.astype(float)
     r = obs["front_position"].values.astype(float)
     if obs.attrs.get("status") == "front_reached_end":

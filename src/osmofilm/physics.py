@@ -1,11 +1,15 @@
-"""Model physics: energies, mobilities, potentials and fluxes as pure array functions.
+"""Model physics for users: energies, potentials and fluxes as functions of fields.
 
 Every function takes dimensionless node arrays of one shape (or broadcastable
-shapes) and returns an array of that shape; functions that need spatial
-derivatives take a :class:`~osmofilm.grid.Grid`.  Heights are in units of the
-adsorption layer h_a, lengths in L, times in T (see :mod:`osmofilm.parameters`).
+shapes) and a :class:`~osmofilm.parameters.Parameters`, and returns an array of
+that shape; functions that need spatial derivatives take a
+:class:`~osmofilm.grid.Grid` (planar or radial).  The terms of the equations are
+those of :mod:`osmofilm.model` (the one definition the solver uses); this module
+adds the free energy and the grand potential, of which the equations are the
+gradient dynamics (docs/model.md), and convenience signatures.  Heights are in
+units of the adsorption layer h_a, lengths in L, times in T.
 
-Free energy (MODEL.md)::
+Free energy::
 
     F = int [ (h+xi)_x^2 / 2 + sigma xi_x^2 / 2 + xi^2 / (2 s) + f_w(h)
               + (h / Wm) (phi ln phi + (1 - phi) ln(1 - phi)) ] dx
@@ -15,15 +19,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import model
 from .grid import Grid
+from .model import disjoining_curvature, disjoining_slope
 from .parameters import Parameters
 
 __all__ = [
-    "wetting_energy", "disjoining_slope", "disjoining_curvature", "viscosity",
-    "mixing_energy", "convective_mobility", "cross_mobility", "diffusive_mobility",
-    "pressure", "biomass_potential", "film_potential", "substrate_potential",
-    "osmotic_flux", "osmotic_pressure_parts", "growth_flux", "free_energy",
-    "grand_potential", "equilibrium_contact_angle",
+    "wetting_energy", "disjoining_slope", "disjoining_curvature", "mixing_energy",
+    "pressure", "biomass_potential", "osmotic_flux", "osmotic_pressure_parts", "growth_flux",
+    "free_energy", "grand_potential", "equilibrium_contact_angle",
 ]
 
 
@@ -33,48 +37,14 @@ def wetting_energy(h):
     return -0.5 * inv2 + 0.2 * inv2 * inv2 / h
 
 
-def disjoining_slope(h):
-    """f_w'(h) = 1/h^3 - 1/h^6 (minus the disjoining pressure)."""
-    inv3 = 1.0 / (h * h * h)
-    return inv3 - inv3 * inv3
-
-
-def disjoining_curvature(h):
-    """f_w''(h) = -3/h^4 + 6/h^7."""
-    inv = 1.0 / h
-    inv4 = inv**4
-    return -3.0 * inv4 + 6.0 * inv4 * inv**3
-
-
 def equilibrium_contact_angle() -> float:
     """Contact angle on a rigid substrate, sqrt(-2 f_w(1)) = sqrt(3/5)."""
     return float(np.sqrt(-2.0 * wetting_energy(1.0)))
 
 
-def viscosity(phi, viscosity_ratio: float):
-    """Mixture viscosity eta = 1 - phi + mu phi (units of the solvent viscosity)."""
-    return 1.0 + (viscosity_ratio - 1.0) * phi
-
-
 def mixing_energy(h, phi, wetting_parameter: float):
     """Entropic mixing energy per area, (h/Wm) (phi ln phi + (1-phi) ln(1-phi))."""
     return h / wetting_parameter * (phi * np.log(phi) + (1.0 - phi) * np.log1p(-phi))
-
-
-def convective_mobility(h, psi, viscosity_ratio: float):
-    """Q_hh = h^3 / eta."""
-    return h**3 / viscosity(psi / h, viscosity_ratio)
-
-
-def cross_mobility(h, psi, viscosity_ratio: float):
-    """Q_hPsi = h^2 Psi / eta (the biomass carried by the convective flux)."""
-    return h * h * psi / viscosity(psi / h, viscosity_ratio)
-
-
-def diffusive_mobility(h, psi, params: Parameters):
-    """Wm D Psi / eta: the mobility of biomass diffusion against d(mu_Psi)/dx."""
-    return (params.wetting_parameter * params.diffusivity * psi
-            / viscosity(psi / h, params.viscosity_ratio))
 
 
 def pressure(grid: Grid, h, xi):
@@ -84,24 +54,16 @@ def pressure(grid: Grid, h, xi):
 
 def biomass_potential(phi, wetting_parameter: float):
     """mu_Psi = dF/dPsi = ln(phi / (1 - phi)) / Wm."""
-    return (np.log(phi) - np.log1p(-phi)) / wetting_parameter
-
-
-def film_potential(grid: Grid, h, psi, xi, params: Parameters):
-    """mu_h = dF/dh = p + ln(1 - phi) / Wm; the film osmotic pressure is Pi = -mu_h."""
-    return pressure(grid, h, xi) + np.log1p(-psi / h) / params.wetting_parameter
-
-
-def substrate_potential(grid: Grid, h, xi, params: Parameters):
-    """mu_xi = dF/dxi = -(h+xi)_xx - sigma xi_xx + xi / s."""
-    return (-grid.laplacian(h + xi) - params.tension_ratio * grid.laplacian(xi)
-            + xi / params.softness)
+    phi = np.asarray(phi, dtype=float)
+    c = np.zeros(model.N_CONSTANTS)
+    c[model.C_INV_WM] = 1.0 / wetting_parameter
+    return model.biomass_potential(phi, np.log1p(-phi), c)
 
 
 def osmotic_flux(p, phi, params: Parameters):
     """j_o = Qo (Pi - Pi_s) = Qo [-p - ln((1 - phi)/(1 - phi_eq)) / Wm] (into the film > 0)."""
-    return params.osmotic_mobility * (
-        -p - (np.log1p(-phi) - np.log1p(-params.phi_eq)) / params.wetting_parameter)
+    return model.osmotic_flux(np.asarray(p, dtype=float), np.log1p(-np.asarray(phi, dtype=float)),
+                              model.constants(params))
 
 
 def osmotic_pressure_parts(p, phi, params: Parameters):
@@ -109,34 +71,32 @@ def osmotic_pressure_parts(p, phi, params: Parameters):
 
     entropic = [ln(1 - phi_eq) - ln(1 - phi)] / Wm, interfacial = (h+xi)_xx - f_w'(h) = -p.
     """
-    entropic = (np.log1p(-params.phi_eq) - np.log1p(-phi)) / params.wetting_parameter
-    return entropic, -np.asarray(p)
+    entropic = (np.log1p(-params.phi_eq) - np.log1p(-np.asarray(phi, dtype=float))
+                ) / params.wetting_parameter
+    return entropic, -np.asarray(p, dtype=float)
 
 
 def growth_flux(h, psi, params: Parameters):
-    """Logistic biomass production j_g (per unit area and time).
-
-    j_g = g Psi (1 - phi) (1 - Psi/(h* phi_eq)) (1 - h_u phi_eq / Psi) (1 - exp(phi_eq - Psi)),
-    written with ``Psi (1 - h_u phi_eq / Psi) = Psi - h_u phi_eq`` so that it stays finite.
-    """
+    """Logistic biomass production j_g (per unit area and time), see
+    :func:`osmofilm.model.growth_flux`."""
+    h, psi = np.broadcast_arrays(np.asarray(h, dtype=float), np.asarray(psi, dtype=float))
     if params.growth_rate == 0.0:
-        return np.zeros(np.broadcast(h, psi).shape)
-    phi = psi / h
-    return (params.growth_rate * (psi - params.onset_height * params.phi_eq) * (1.0 - phi)
-            * (1.0 - psi / (params.max_height * params.phi_eq))
-            * -np.expm1(params.phi_eq - psi))
+        return np.zeros(h.shape)
+    return model.growth_flux(h, psi / h, model.constants(params))
 
 
 def free_energy(grid: Grid, h, psi, xi, params: Parameters):
     """Total free energy F of each state; h, psi, xi of shape (..., N) give shape (...).
 
-    The gradient terms are summed over faces, which makes the grid Laplacian
-    the exact variational derivative of the discrete energy.
+    The gradient terms are summed over faces (each weighted by its area times its
+    length), which makes the grid Laplacian the exact variational derivative of
+    this discrete energy: dF/du_i = -V_i L(u)_i for the gradient terms.
     """
     h, psi, xi = np.asarray(h), np.asarray(psi), np.asarray(xi)
     surface = np.diff(h + xi, axis=-1) * grid.inverse_spacing
     solid = np.diff(xi, axis=-1) * grid.inverse_spacing
-    gradient = 0.5 * (surface**2 + params.tension_ratio * solid**2) @ grid.spacing
+    gradient = 0.5 * (surface**2 + params.tension_ratio * solid**2) @ (
+        grid.spacing * grid.face_areas)
     local = (xi**2 / (2.0 * params.softness) + wetting_energy(h)
              + mixing_energy(h, psi / h, params.wetting_parameter))
     return gradient + local @ grid.volumes

@@ -18,6 +18,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
+from . import physics
 from .parameters import Parameters, Scales
 from .sweep import SweepSettings, sweep
 
@@ -191,7 +192,7 @@ def _fig5(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
                workers=workers, progress=progress, softness=softness)
     p = Parameters(growth_rate=1.3e-6)
     phi = sw.final_phi
-    entropic = (np.log1p(-p.phi_eq) - np.log1p(-phi)) / p.wetting_parameter
+    entropic, _ = physics.osmotic_pressure_parts(0.0, phi, p)
     total = sw.final_osmotic_flux / p.osmotic_mobility
     ds = xr.Dataset(coords={"softness": sw.softness, "profile_x": sw.profile_x})
     ds["osmotic_pressure_difference"] = total
