@@ -1,0 +1,132 @@
+"""Every committed data file renders to a PNG whose panels are labelled (quick: no simulation)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+matplotlib = pytest.importorskip("matplotlib")
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from osmofilm.plot import plot_dataset, plot_file, spreading_onset  # noqa: E402
+from osmofilm.results import load  # noqa: E402
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+FILES = sorted(DATA.glob("*.nc")) + sorted(DATA.glob("convergence/*.nc"))
+
+#: Smallest number of data panels (axes with an x label) of each scenario's figure.
+PANELS = {"fig2": 3, "fig3": 10, "fig4": 9, "figS3": 2, "fig5": 4, "fig6": 5}
+
+
+def _data_axes(fig):
+    """Axes that show data: not colour bars, not twin axes, not insets."""
+    axes = []
+    for ax in fig.axes:
+        if ax.get_label() == "<colorbar>":
+            continue
+        if ax.get_xlabel() == "" and ax.get_ylabel() != "":  # twin y axis
+            continue
+        axes.append(ax)
+    return axes
+
+
+@pytest.mark.parametrize("path", FILES, ids=[str(p.relative_to(DATA)) for p in FILES])
+def test_committed_file_renders_with_labelled_panels(path, tmp_path):
+    ds = load(path)
+    fig = plot_dataset(ds)
+    try:
+        scenario = ds.attrs.get("scenario")
+        panels = [ax for ax in _data_axes(fig) if ax.get_xlabel()]
+        assert len(panels) >= PANELS.get(scenario, 3)
+        for ax in panels:
+            assert ax.get_xlabel().strip(), f"panel {ax.get_title()!r} has no x label"
+            assert ax.get_ylabel().strip(), f"panel {ax.get_title()!r} has no y label"
+            assert ax.get_title().strip() or scenario is None
+            assert ax.has_data()
+        out = tmp_path / "figure.png"
+        fig.savefig(out, dpi=40)
+        assert out.stat().st_size > 1000
+    finally:
+        plt.close(fig)
+
+
+@pytest.mark.parametrize("name", ["fig3-quick.nc"])
+def test_plot_file_writes_png_beside_or_to_output(name, tmp_path):
+    out = plot_file(DATA / name, tmp_path / "sub" / "f.png")
+    assert out == tmp_path / "sub" / "f.png" and out.stat().st_size > 1000
+    plt.close("all")
+
+
+def test_fig3_spreading_row_is_linear_with_onset_line():
+    ds = load(DATA / "fig3-quick.nc")
+    fig = plot_dataset(ds)
+    try:
+        rows = [ax for ax in _data_axes(fig) if ax.get_xlabel()]
+        linear = [ax for ax in rows if ax.get_xscale() == "linear" and "t /" in ax.get_xlabel()]
+        log = [ax for ax in rows if ax.get_xscale() == "log" and "t /" in ax.get_xlabel()]
+        assert len(linear) == 3 and len(log) == 3
+        # Separate axes for r and for the heights.
+        ylabels = [ax.get_ylabel() for ax in rows]
+        assert sum("front position" in y for y in ylabels) == 2
+        # The onset of steady spreading is drawn (a vertical line) on the linear axes.
+        assert all(any(np.ptp(line.get_xdata()) == 0 and len(line.get_xdata()) == 2
+                       for line in ax.get_lines()) for ax in linear)
+        # Biomass profiles are drawn.
+        assert sum("Ψ" in y for y in ylabels) >= 2
+    finally:
+        plt.close(fig)
+
+
+def test_fig4_marks_undecided_points_and_has_error_bars():
+    ds = load(DATA / "fig4-quick.nc")
+    fig = plot_dataset(ds)
+    try:
+        axes = _data_axes(fig)
+        diagram = next(ax for ax in axes if ax.get_title().startswith("(g)"))
+        labels = [t.get_text() for t in diagram.get_legend().get_texts()]
+        assert "undecided" in labels
+        speeds = next(ax for ax in axes if ax.get_title().startswith("(h)"))
+        assert speeds.containers, "v(s) has no error bars"
+    finally:
+        plt.close(fig)
+
+
+def test_spreading_onset():
+    t = np.linspace(0, 10, 101)
+    r = np.where(t < 4, t**2 / 8, 2 + (t - 4))  # speed 1 from t = 4 on
+    onset = spreading_onset(t, r, 1.0)
+    assert 3.5 <= onset <= 4.5
+    assert np.isnan(spreading_onset(t, r, float("nan")))
+    assert np.isnan(spreading_onset(t, r, 5.0))
+
+
+def test_sweep_plot_shows_regimes_and_error_bars():
+    s = np.array([1e-2, 1.0, 1e2, 1e4])
+    ds = xr.Dataset(
+        {"speed": ("softness", [3e-5, 3e-5, 2e-5, 1e-7]),
+         "speed_error": ("softness", [1e-7, 1e-7, 2e-7, 5e-8]),
+         "regime": ("softness", np.array(["spreading", "spreading", "undecided", "arrested"]))},
+        coords={"softness": s}, attrs={"swept": "softness"})
+    fig = plot_dataset(ds)
+    try:
+        ax = fig.axes[0]
+        assert ax.containers and ax.get_xlabel() and ax.get_ylabel()
+        labels = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert {"spreading", "undecided", "arrested"} <= set(labels)
+    finally:
+        plt.close(fig)
+
+
+def test_single_run_figure():
+    import osmofilm
+
+    ds = osmofilm.simulate(osmofilm.Parameters(growth_rate=5.3e-6), t_end=2e3, fine_spacing=0.5)
+    fig = plot_dataset(ds)
+    try:
+        panels = _data_axes(fig)
+        assert len(panels) == 6
+        assert all(ax.get_xlabel() and ax.get_ylabel() for ax in panels)
+    finally:
+        plt.close(fig)
