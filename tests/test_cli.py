@@ -19,9 +19,12 @@ def test_run_writes_a_file_and_says_where(tmp_path, capsys):
 
 
 def test_bad_parameter_value_is_an_error_naming_it(tmp_path, capsys):
-    code = main(["run", "--phi_eq", "1.5", "-o", str(tmp_path / "x.nc")])
-    assert code == 2
-    assert "phi_eq" in capsys.readouterr().err
+    import pytest
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["run", "--phi_eq", "1.5", "-o", str(tmp_path / "x.nc")])
+    assert exit_.value.code == 2
+    assert "--phi_eq" in capsys.readouterr().err
 
 
 def test_misspelt_option_gets_a_suggestion():
@@ -90,3 +93,242 @@ def test_failed_run_writes_partial_result_and_exits_nonzero(tmp_path, capsys, mo
     ds = load(out)
     assert ds.attrs["status"] == "positivity"
     assert 0 < float(ds.time[-1]) <= 100.0 and ds.sizes["time"] >= 2
+
+
+# -- validation before any computation ---------------------------------------------------
+import os  # noqa: E402
+import signal  # noqa: E402
+import time  # noqa: E402
+import warnings  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
+
+
+@pytest.mark.parametrize("argv, option, says", [
+    (["--t-end", "0"], "--t-end", "> 0"),
+    (["--t-end", "inf"], "--t-end", "finite"),
+    (["--t-end=nan"], "--t-end", "finite"),
+    (["--t-end", "-5"], "--t-end", "> 0"),
+    (["--h0max", "0.5"], "--h0max", "> 1"),
+    (["--h0max", "1"], "--h0max", "> 1"),
+    (["--length", "10"], "--length", "radius"),
+    (["--length", "120"], "--length", "radius"),
+    (["--h0max", "60", "--length", "200"], "--length", "h0max = 60"),
+    (["--outputs", "0"], "--outputs", ">= 1"),
+    (["--softness", "1e4x"], "--softness", "not a number"),
+    (["--softness", "-1"], "--softness", "got -1.0"),
+    (["--fine-spacing", "0"], "--fine-spacing", "> 0"),
+    (["--checkpoint-every", "-1"], "--checkpoint-every", ">= 0"),
+])
+def test_bad_run_options_are_argparse_errors(tmp_path, capsys, monkeypatch, argv, option, says):
+    import osmofilm.integrate
+
+    def no_simulation(*args, **kwargs):
+        raise AssertionError("computed before rejecting the input")
+
+    monkeypatch.setattr(osmofilm.integrate, "simulate", no_simulation)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # e.g. no RuntimeWarning from numpy on inf
+        with pytest.raises(SystemExit) as exit_:
+            main(["run", *argv, "-o", str(tmp_path / "x.nc"), "--quiet"])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {option}" in err and says in err
+    assert "np.float64" not in err and "Traceback" not in err
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_default_drop_fits_the_default_domain():
+    from osmofilm.cli import STOP_DISTANCE
+    from osmofilm.initial import drop_radius
+
+    assert drop_radius(20.0) + 2 * STOP_DISTANCE < 2000.0
+    assert drop_radius(20.0) + 2 * STOP_DISTANCE < 300.0  # the small runs of these tests
+
+
+# -- help, version, python -m ------------------------------------------------------------
+def _help(*words):
+    proc = subprocess.run([sys.executable, "-m", "osmofilm", *words, "--help"],
+                          capture_output=True, text=True, env={**os.environ, "COLUMNS": "200"})
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout
+
+
+def _option_help(text: str, option: str) -> str:
+    """The help entry of ``option`` (its lines joined, whitespace collapsed)."""
+    lines = text.splitlines()
+    start = next(i for i, l in enumerate(lines) if l.strip().startswith(option + " ")
+                 or l.strip() == option or l.strip().startswith(option + ","))
+    block = [lines[start]]
+    for l in lines[start + 1:]:
+        if l.strip().startswith("-") or not l.startswith("   ") or not l.strip():
+            break
+        block.append(l)
+    return " ".join(" ".join(block).split())
+
+
+def test_help_has_no_markup_and_explains_every_option():
+    from osmofilm.parameters import PARAMETER_INFO
+
+    top, run, sweep = _help(), _help("run"), _help("sweep")
+    for text in (top, run, sweep, _help("resume")):
+        assert "``" not in text and "`" not in text
+    for name, info in PARAMETER_INFO.items():
+        entry = _option_help(run, f"--{name}")
+        assert " ".join(info["meaning"].split())[:30] in entry, entry
+        assert f"symbol {info['symbol']}" in entry
+        assert ("dimensionless" if info["unit"] == "1" else f"unit {info['unit']}") in entry
+        assert f"symbol {info['symbol']}" in _option_help(sweep, f"--{name}")
+    outputs = _option_help(run, "--outputs")
+    assert "N/2" in outputs and "90" in outputs
+    for option in ("--t-end", "--workers", "--store", "--time-limit", "--residual"):
+        entry = _option_help(sweep, option)
+        assert len(entry.split()) > 4, entry  # has a help text
+    # The API and CLI defaults differ, and --help says so.
+    assert "PASSIVE" in run and "1e6" in run and "4e7" in run
+    assert "--checkpoint-every" in run and "--checkpoint-every" in _help("resume")
+
+
+def test_version_and_python_dash_m():
+    from osmofilm import __version__
+
+    proc = subprocess.run([sys.executable, "-m", "osmofilm", "--version"], capture_output=True,
+                          text=True)
+    assert proc.returncode == 0 and proc.stdout.strip() == f"osmofilm {__version__}"
+    proc = subprocess.run([sys.executable, "-m", "osmofilm", "rnu"], capture_output=True,
+                          text=True)
+    assert proc.returncode == 2 and "invalid choice" in proc.stderr
+
+
+def test_run_stores_the_chosen_fields(tmp_path, capsys):
+    base = ["run", "--t-end", "50", "--length", "300", "--fine-spacing", "0.5", "--outputs", "4",
+            "--quiet"]
+    assert main(base + ["-o", str(tmp_path / "d.nc")]) == 0
+    assert main(base + ["-o", str(tmp_path / "a.nc"), "--fields", "all"]) == 0
+    assert "growth" not in load(tmp_path / "d.nc") and "growth" in load(tmp_path / "a.nc")
+    assert "front_position" in load(tmp_path / "d.nc")
+
+
+# -- interrupts --------------------------------------------------------------------------
+def _one_message(stderr: str) -> str:
+    lines = [l for l in stderr.splitlines() if l.strip()]
+    assert "Traceback" not in stderr, stderr
+    assert len(lines) == 1, stderr
+    return lines[0]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_interrupted_run_exits_130_with_one_line(tmp_path, sig):
+    from osmofilm import integrate
+
+    out, ck = tmp_path / "out.nc", tmp_path / "ck.nc"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "osmofilm", "run", "--t-end", "1e8", "--length", "300",
+         "--fine-spacing", "0.5", "--outputs", "2000", "-o", str(out), "--checkpoint", str(ck),
+         "--checkpoint-every", "0", "--quiet"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not ck.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    proc.send_signal(sig)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    line = _one_message(stderr)
+    assert line.startswith("osmofilm: interrupted") and "osmofilm resume" in line
+    assert str(ck) in line or str(out) in line
+    assert load(ck).attrs["checkpoint_time"] > 0  # resumable
+    if not hasattr(integrate, "SimulationInterrupted"):
+        pytest.skip("simulate does not raise SimulationInterrupted yet: no partial output file")
+    ds = load(out)
+    assert ds.attrs["status"] == "interrupted"
+    assert "partial result written" in line
+
+
+def test_run_without_checkpoint_says_nothing_was_saved(tmp_path, monkeypatch, capsys):
+    import osmofilm.integrate
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(osmofilm.integrate, "simulate", interrupted)
+    code = main(["run", "--t-end", "50", "--length", "300", "-o", str(tmp_path / "x.nc"),
+                 "--quiet"])
+    assert code == 130
+    line = _one_message(capsys.readouterr().err)
+    assert "nothing was saved" in line and "--checkpoint" in line
+
+
+def test_interrupt_with_a_partial_result_writes_it(tmp_path, monkeypatch, capsys,
+                                                   short_active_run):
+    import osmofilm.integrate
+
+    class Interrupted(KeyboardInterrupt):
+        def __init__(self, dataset):
+            super().__init__("interrupted")
+            self.dataset = dataset
+
+    partial = short_active_run.copy()
+    partial.attrs["status"] = "interrupted"
+
+    def interrupted(*args, **kwargs):
+        raise Interrupted(partial)
+
+    monkeypatch.setattr(osmofilm.integrate, "simulate", interrupted)
+    out = tmp_path / "x.nc"
+    assert main(["run", "--t-end", "50", "--length", "300", "-o", str(out), "--quiet"]) == 130
+    line = _one_message(capsys.readouterr().err)
+    assert f"partial result written to {out}" in line and f"osmofilm resume {out}" in line
+    assert load(out).attrs["status"] == "interrupted"
+
+
+def test_checkpoint_every_reaches_simulate(tmp_path, monkeypatch):
+    import osmofilm.integrate
+
+    seen = {}
+    real = osmofilm.integrate.simulate
+
+    def spy(*args, **kwargs):
+        seen.update(kwargs)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(osmofilm.integrate, "simulate", spy)
+    assert main(["run", "--t-end", "20", "--length", "300", "--fine-spacing", "0.5",
+                 "--outputs", "3", "-o", str(tmp_path / "x.nc"), "--checkpoint",
+                 str(tmp_path / "c.nc"), "--checkpoint-every", "7.5", "--quiet"]) == 0
+    assert seen["checkpoint_every"] == 7.5
+
+
+def _processes_with(text: str) -> list[int]:
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                if text in (entry / "cmdline").read_bytes().decode(errors="replace"):
+                    pids.append(int(entry.name))
+            except OSError:
+                pass
+    return pids
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc to find workers")
+def test_interrupted_sweep_stops_its_workers_and_says_how_to_resume(tmp_path):
+    store = tmp_path / "store-interrupt"
+    argv = [sys.executable, "-m", "osmofilm", "sweep", "--softness", "1,10,100,1000",
+            "--growth_rate", "5.3e-6", "--t-end", "1e8", "--length", "300", "--store",
+            str(store), "--workers", "2", "--quiet"]
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while len(_processes_with(str(store))) < 3 and time.monotonic() < deadline:
+        time.sleep(0.1)  # the parent and its two workers
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=30)
+    assert proc.returncode == 130, stderr
+    line = _one_message(stderr)
+    assert "sweep interrupted" in line and "0 of 4 points" in line
+    assert f"--store {store}" in line and "same command" in line
+    time.sleep(0.5)
+    assert _processes_with(str(store)) == []  # no orphaned workers
+    assert not list(store.glob("point-*.nc"))  # abandoned points are not recorded

@@ -62,3 +62,39 @@ def test_scales_from_material_follow_definitions():
         Scales.from_material(hamaker=-1.0)
     with pytest.raises(ValueError, match="kind"):
         sc.to_si(1.0, "furlongs")
+
+
+@pytest.mark.parametrize("value", ["1e4", b"1e4", True, False, [1.0], None])
+def test_non_numbers_are_rejected_naming_the_parameter(value):
+    with pytest.raises(ValueError, match=r"softness must be a real number .* of type"):
+        Parameters(softness=value)
+
+
+def test_messages_show_plain_numbers():
+    import numpy as np
+
+    with pytest.raises(ValueError) as err:
+        Parameters(softness=np.float64(-1.0))
+    assert "got -1.0" in str(err.value) and "np." not in str(err.value)
+    with pytest.raises(ValueError) as err:
+        Parameters(onset_height=np.float64(50.0), max_height=np.float64(40.0))
+    assert "np." not in str(err.value) and "40.0" in str(err.value)
+    # numpy numbers and 0-d arrays are numbers
+    assert Parameters(softness=np.float32(3.0), growth_rate=np.array(1e-6)).softness == 3.0
+    assert type(Parameters(softness=np.int64(5)).softness) is float
+
+
+def test_every_parameter_has_meaning_symbol_and_unit():
+    from osmofilm.parameters import PARAMETER_INFO
+
+    assert list(PARAMETER_INFO) == list(Parameters.names())
+    for name, info in PARAMETER_INFO.items():
+        assert info["meaning"] and info["symbol"] and info["unit"], name
+
+
+def test_pressure_scale():
+    sc = Scales()
+    assert sc.pressure == pytest.approx(sc.surface_tension * sc.height / sc.length**2)
+    assert sc.to_si(2.0, "pressure") == pytest.approx(2 * sc.pressure)
+    material = Scales.from_material(hamaker=1e-18, adsorption_height=1e-7)
+    assert material.pressure == pytest.approx(1e-18 / 1e-21)  # A / h_a^3

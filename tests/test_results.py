@@ -13,6 +13,9 @@ def test_dataset_layout(short_active_run):
                  "growth"):
         assert ds[name].dims == ("time", "x")
         assert ds[name].attrs["units"] and ds[name].attrs["long_name"]
+    for name in ("h", "psi", "xi"):
+        assert ds[name].attrs["units"] == "1"
+        assert ds[name].attrs["scale"].startswith("h_a")
     for name in ("free_energy", "grand_potential", "volume", "biomass"):
         assert ds[name].dims == ("time",)
     for coord in ("time", "x"):
@@ -29,9 +32,11 @@ def test_dataset_layout(short_active_run):
 
 
 def test_netcdf_round_trip_is_exact(short_active_run, tmp_path):
-    path = save(short_active_run, tmp_path / "run.nc")
+    from osmofilm.results import _for_file
+
+    path = save(short_active_run, tmp_path / "run.nc", fields="all")
     back = load(path)
-    xr.testing.assert_identical(back, short_active_run)
+    xr.testing.assert_identical(back, _for_file(short_active_run, "all"))
     for name in short_active_run.data_vars:
         assert np.array_equal(back[name].values, short_active_run[name].values)
     # Any netCDF reader opens it: read it with netCDF4 directly.
@@ -61,3 +66,139 @@ def test_truncated_file_gives_clear_error(short_active_run, tmp_path):
     path.write_bytes(data[: len(data) // 2])
     with pytest.raises(ValueError, match="truncated or corrupted"):
         load(path)
+
+
+# -- CF-valid units ---------------------------------------------------------------------
+#: Units strings of earlier versions, which UDUNITS reads as something else or nothing.
+OLD_UNITS = {"h_a", "L", "T", "h_a / T", "h_a/T", "h_a L", "L/T", "h_a/L", "1/T",
+             "gamma_h h_a / L^2", "gamma_h h_a^2 / L"}
+
+
+def _all_units(path):
+    import netCDF4
+
+    with netCDF4.Dataset(path) as nc:
+        return {name: var.getncattr("units") for name, var in nc.variables.items()
+                if "units" in var.ncattrs()}
+
+
+def test_no_units_string_is_a_model_scale(short_active_run, tmp_path):
+    path = save(short_active_run, tmp_path / "run.nc", fields="all")
+    units = _all_units(path)
+    assert {"h", "x", "time", "pressure", "tracked_front", "checkpoint_h"} <= set(units)
+    bad = {name: u for name, u in units.items() if u in OLD_UNITS}
+    assert not bad
+    back = load(path)
+    assert back["pressure"].attrs["scale"].startswith("gamma_h h_a / L^2")
+    assert back["checkpoint_h"].attrs["scale"].startswith("h_a")
+    # The time coordinate is dimensionless, not a calendar time.
+    assert "standard_name" not in back["time"].attrs and "since" not in back["time"].attrs["units"]
+
+
+def test_every_units_string_parses_with_udunits(short_active_run, tmp_path):
+    cf_units = pytest.importorskip("cf_units")
+    from osmofilm.results import to_si
+
+    path = save(short_active_run, tmp_path / "run.nc", fields="all")
+    si = save(to_si(load(path)), tmp_path / "si.nc")
+    for file in (path, si):
+        for name, units in _all_units(file).items():
+            unit = cf_units.Unit(units)  # raises ValueError for strings UDUNITS cannot read
+            assert not unit.is_time_reference(), name
+    assert cf_units.Unit(load(si)["pressure"].attrs["units"]) == cf_units.Unit("Pa")
+
+
+def test_no_fill_value_on_coordinates_and_no_int64(short_active_run, tmp_path):
+    import netCDF4
+
+    path = save(short_active_run, tmp_path / "run.nc")
+    with netCDF4.Dataset(path) as nc:
+        for name, var in nc.variables.items():
+            assert var.dtype != np.int64, name
+            if name in nc.dimensions or name == "checkpoint_x":
+                assert "_FillValue" not in var.ncattrs(), name
+        for key in nc.ncattrs():
+            assert np.asarray(nc.getncattr(key)).dtype != np.int64, key
+
+
+def test_to_si_converts_with_the_scales(short_active_run):
+    from osmofilm import Scales
+    from osmofilm.results import to_si
+
+    sc = Scales()
+    si = to_si(short_active_run, sc)
+    ds = short_active_run
+    np.testing.assert_allclose(si.x.values, ds.x.values * sc.length)
+    np.testing.assert_allclose(si.time.values, ds.time.values * sc.time)
+    np.testing.assert_allclose(si.h.values, ds.h.values * sc.height)
+    np.testing.assert_allclose(si.pressure.values, ds.pressure.values * sc.pressure)
+    np.testing.assert_allclose(si.osmotic_flux.values,
+                               ds.osmotic_flux.values * sc.height / sc.time)
+    np.testing.assert_allclose(si.volume.values, ds.volume.values * sc.height * sc.length)
+    assert (si.x.attrs["units"], si.time.attrs["units"], si.h.attrs["units"],
+            si.pressure.attrs["units"], si.osmotic_flux.attrs["units"]) == (
+        "m", "s", "m", "Pa", "m s-1")
+    np.testing.assert_array_equal(si.phi.values, ds.phi.values)  # dimensionless: unchanged
+    assert si.phi.attrs["units"] == "1"
+    assert si.attrs["osmofilm_units"] == "SI"
+    assert not [n for n in si.variables if str(n).startswith("checkpoint_")]
+    # Observables (in-memory model units) convert too: speeds in m/s.
+    from osmofilm import observables
+
+    obs_si = to_si(observables(ds), sc)
+    np.testing.assert_allclose(obs_si.front_position.values,
+                               observables(ds).front_position.values * sc.length)
+    with pytest.raises(ValueError, match="already in SI"):
+        to_si(si)
+
+
+def test_default_file_stores_prognostic_fields_and_observables(short_active_run, tmp_path):
+    from osmofilm import observables, spreading_speed
+    from osmofilm.results import DERIVED_FIELDS
+
+    small = load(save(short_active_run, tmp_path / "small.nc"))
+    full = load(save(short_active_run, tmp_path / "full.nc", fields="all"))
+    for name in ("h", "psi", "xi", "phi", "pressure", "exchange", "checkpoint_h"):
+        assert name in small
+    for name in DERIVED_FIELDS:
+        assert name not in small and name in full
+    assert small.attrs["omitted_fields"] == " ".join(DERIVED_FIELDS)
+    assert set(small.attrs["stored_fields"].split()) == {"h", "psi", "xi", "phi", "pressure",
+                                                         "exchange"}
+    # Observables over time are in the file, equal to those of the full result.
+    obs = observables(short_active_run)
+    for name in ("front_position", "contact_angle", "ridge_height", "h_max",
+                 "osmotic_pressure_difference"):
+        np.testing.assert_array_equal(small[name].values, obs[name].values)
+    # load computes nothing by itself; derived=True adds the left-out fields exactly.
+    again = load(tmp_path / "small.nc", derived=True)
+    for name in ("osmotic_flux", "growth"):
+        np.testing.assert_allclose(again[name].values, short_active_run[name].values,
+                                   rtol=1e-12, atol=0)
+    # mu_Psi is the DAE's algebraic unknown: its identity holds to atol_potentials.
+    np.testing.assert_allclose(again["chemical_potential"].values,
+                               short_active_run["chemical_potential"].values, rtol=0,
+                               atol=short_active_run.attrs["solver_atol_potentials"])
+    assert (tmp_path / "small.nc").stat().st_size < (tmp_path / "full.nc").stat().st_size
+    assert _same(spreading_speed(small), spreading_speed(obs))
+    with pytest.raises(ValueError, match="h, psi and xi"):
+        save(short_active_run, tmp_path / "x.nc", fields=["h", "psi"])
+    with pytest.raises(ValueError, match="no profile named"):
+        save(short_active_run, tmp_path / "x.nc", fields=["h", "psi", "xi", "velocity"])
+    only = load(save(short_active_run, tmp_path / "o.nc", fields=["h", "psi", "xi", "pressure"]))
+    assert "phi" not in only and "growth" not in only
+
+
+def test_spreading_speed_and_classify_take_a_simulation_result(short_active_run):
+    from osmofilm import classify, observables, spreading_speed
+
+    obs = observables(short_active_run)
+    assert _same(spreading_speed(short_active_run), spreading_speed(obs))
+    assert classify(short_active_run) == classify(obs)
+
+
+def _same(a, b) -> bool:
+    import dataclasses
+
+    return all(x == y or (x != x and y != y)
+               for x, y in zip(dataclasses.astuple(a), dataclasses.astuple(b)))

@@ -1,4 +1,4 @@
-"""Command line interface: ``osmofilm run | resume | sweep | scenario | plot | info``.
+"""Command line interface: osmofilm run | resume | sweep | scenario | plot | info.
 
 This is the only module that knows about ``sys.argv``.
 """
@@ -7,13 +7,24 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import math
+import signal
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
-from .parameters import Parameters
+from .parameters import PARAMETER_INFO, Parameters
+
+DESCRIPTION = ("Biofilm spreading on soft, osmotically active substrates "
+               "(thin-film model of Pietz, John & Thiele; SUNDIALS IDA).")
+
+#: Exit code of a run or sweep ended by SIGINT/SIGTERM (128 + SIGINT, as shells use).
+EXIT_INTERRUPTED = 130
+#: simulate() stops when the front is this close to the domain end (its default).
+STOP_DISTANCE = 50.0
 
 #: The README's main job: an active film on a soft substrate (Fig. 3b of the paper).
 DEFAULT_RUN = {"softness": 1e4, "growth_rate": 5.3e-6}
@@ -80,51 +91,182 @@ class ProgressBar:
         self.stream.flush()
 
 
+def _parameter_help(name: str) -> str:
+    info = PARAMETER_INFO[name]
+    unit = "dimensionless" if info["unit"] == "1" else f"unit {info['unit']}"
+    return f"{info['meaning']}; symbol {info['symbol']}, {unit}"
+
+
+def _parameter_value(name: str):
+    """argparse type of a model parameter: a number, checked by Parameters."""
+    # max_height > onset_height is checked once both are known (in Parameters).
+    others = {"onset_height": {"max_height": 1e300},
+              "max_height": {"onset_height": 1.0 + 1e-9}}.get(name, {})
+
+    def convert(text: str) -> float:
+        value = _finite_float(text)
+        try:
+            Parameters(**{name: value, **others})
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc).replace(f"{name} ", "", 1)) from None
+        return value
+    convert.__name__ = "number"
+    return convert
+
+
 def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict) -> None:
-    group = parser.add_argument_group("model parameters (dimensionless, Table S1)")
+    group = parser.add_argument_group(
+        "model parameters (dimensionless model of Table S1: lengths in L, heights in h_a, "
+        "times in T)")
     base = Parameters()
     for name in Parameters.names():
         flags = [f"--{name}"]
         if "_" in name:
             flags.append(f"--{name.replace('_', '-')}")
         default = defaults.get(name, getattr(base, name))
-        group.add_argument(*flags, dest=name, type=float, default=default,
-                           help=f"(default {default:g})")
+        group.add_argument(*flags, dest=name, type=_parameter_value(name), default=default,
+                           metavar="X", help=f"{_parameter_help(name)} (default {default:g})")
+
+
+# -- argparse types: bad values are errors naming the option, before any computation --
+def _finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return value
+
+
+def _positive(text: str) -> float:
+    value = _finite_float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text}")
+    return value
+
+
+_positive.__name__ = "positive number"
+
+
+def _non_negative(text: str) -> float:
+    value = _finite_float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return value
+
+
+def _drop_height(text: str) -> float:
+    value = _finite_float(text)
+    if value <= 1.0:
+        raise argparse.ArgumentTypeError(
+            f"must be > 1 (the adsorption layer h = 1), got {text}")
+    return value
+
+
+def _int_at_least(minimum: int):
+    def convert(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {text}")
+        return value
+    convert.__name__ = "integer"
+    return convert
+
+
+def _check_drop_fits(parser: argparse.ArgumentParser, length: float, h0max: float) -> None:
+    """Reject a domain in which the initial drop leaves too little room to spread."""
+    from .initial import drop_radius
+
+    radius = drop_radius(h0max)
+    need = radius + 2 * STOP_DISTANCE
+    if length < need:
+        parser.error(f"argument --length: the initial drop (h0max = {h0max:g}) has radius "
+                     f"{radius:.1f}; the domain must be at least {need:.0f} long (radius + "
+                     f"{2 * STOP_DISTANCE:g}, the run stops when the front is within "
+                     f"{STOP_DISTANCE:g} of the end), got {length:g}")
+
+
+def _drop_radius(h0max: float) -> float:
+    from .initial import drop_radius
+
+    return drop_radius(h0max)
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="osmofilm", description=__doc__.splitlines()[0], allow_abbrev=False)
+    parser = _Parser(prog="osmofilm", description=DESCRIPTION, allow_abbrev=False)
+    parser.add_argument("--version", action="version", version=f"osmofilm {_version()}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    run = sub.add_parser("run", allow_abbrev=False, help="simulate one film and write a netCDF file",
-                         description="Simulate one biofilm (default: s = 1e4, g = 5.3e-6 from "
-                                     "the h0max = 20 drop) and write the result to netCDF.")
+    run = sub.add_parser(
+        "run", allow_abbrev=False, help="simulate one film and write a netCDF file",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Simulate one biofilm from the parabolic drop of height h0max and\n"
+                    "write the result to netCDF.\n\n"
+                    "The defaults differ from the Python API: this command runs the README's\n"
+                    "main job, an ACTIVE film (softness 1e4, growth_rate 5.3e-6) to t_end 4e7,\n"
+                    "while osmofilm.simulate() defaults to a PASSIVE film (Parameters():\n"
+                    "growth_rate 0) and t_end 1e6.\n\n"
+                    "Ctrl-C or SIGTERM ends the run cleanly (exit code 130), writing what was\n"
+                    "reached; with --checkpoint, 'osmofilm resume FILE' continues it.")
     _add_parameter_options(run, DEFAULT_RUN)
-    run.add_argument("--t-end", "--t_end", dest="t_end", type=float, default=DEFAULT_T_END,
-                     help=f"final time in units of T (default {DEFAULT_T_END:g})")
-    run.add_argument("--length", type=float, default=2000.0,
-                     help="domain [0, length] in units of L (default 2000)")
-    run.add_argument("--h0max", type=float, default=20.0, help="initial drop height (default 20)")
-    run.add_argument("--fine-spacing", "--fine_spacing", dest="fine_spacing", type=float,
-                     default=0.25, help="grid spacing at the contact line (default 0.25)")
-    run.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance (default 1e-6)")
-    run.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default 1e-8)")
-    run.add_argument("--outputs", type=int, default=60, help="number of output times (default 60)")
+    run.add_argument("--t-end", "--t_end", dest="t_end", type=_positive, default=DEFAULT_T_END,
+                     metavar="T", help="final time in units of T (default 4e7; "
+                                       "osmofilm.simulate's default is 1e6)")
+    run.add_argument("--length", type=_positive, default=2000.0, metavar="X",
+                     help="domain [0, length] in units of L; must leave room for the drop to "
+                          "spread (default 2000)")
+    run.add_argument("--h0max", type=_drop_height, default=20.0, metavar="H",
+                     help="apex height of the initial drop in units of h_a, > 1 (default 20, "
+                          f"a drop of radius {_drop_radius(20.0):.1f} L)")
+    run.add_argument("--fine-spacing", "--fine_spacing", dest="fine_spacing", type=_positive,
+                     default=0.25, metavar="DX",
+                     help="grid spacing at the contact line in units of L (default 0.25)")
+    run.add_argument("--rtol", type=_positive, default=1e-6,
+                     help="relative tolerance of IDA (default 1e-6)")
+    run.add_argument("--atol", type=_positive, default=1e-8,
+                     help="absolute tolerance of IDA on h, Psi, xi (default 1e-8)")
+    run.add_argument("--outputs", type=_int_at_least(1), default=60, metavar="N",
+                     help="N log-spaced output times, merged with N/2 evenly spaced ones "
+                          "(about 1.5 N times in the file: 90 for the default 60)")
     run.add_argument("--residual", choices=("auto", "numpy", "numba"), default="auto",
                      help="residual implementation: compiled with numba (the 'fast' extra) "
                           "or numpy; default auto (numba if installed)")
+    run.add_argument("--fields", choices=("default", "all"), default="default",
+                     help="profiles to store: 'default' leaves out chemical_potential, "
+                          "osmotic_flux and growth (pointwise functions of the stored "
+                          "fields), 'all' keeps them")
     run.add_argument("-o", "--output", type=Path, default=Path("osmofilm-run.nc"),
                      help="netCDF file to write (default ./osmofilm-run.nc)")
-    run.add_argument("--checkpoint", type=Path, default=None,
-                     help="also checkpoint to this file (continue with `osmofilm resume`)")
+    run.add_argument("--checkpoint", type=Path, default=None, metavar="FILE",
+                     help="also checkpoint to this file (continue with: osmofilm resume FILE)")
+    run.add_argument("--checkpoint-every", "--checkpoint_every", dest="checkpoint_every",
+                     type=_non_negative, default=60.0, metavar="SECONDS",
+                     help="wall-clock seconds between checkpoints (default 60; 0: at every "
+                          "output time); needs --checkpoint")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
 
     res = sub.add_parser("resume", allow_abbrev=False, help="continue a checkpointed run",
-                         description="Continue a run written with --checkpoint; the file "
-                                     "is updated in place.")
+                         description="Continue a run written with --checkpoint (or any "
+                                     "result file of 'osmofilm run'); the file is updated in "
+                                     "place.  Ctrl-C or SIGTERM saves the state reached "
+                                     "(exit code 130).")
     res.add_argument("file", type=Path)
-    res.add_argument("--t-end", "--t_end", dest="t_end", type=float, default=None,
-                     help="run to this time instead of the original one")
+    res.add_argument("--t-end", "--t_end", dest="t_end", type=_positive, default=None,
+                     metavar="T", help="run to this time (units of T) instead of the original "
+                                       "one")
+    res.add_argument("--checkpoint-every", "--checkpoint_every", dest="checkpoint_every",
+                     type=_non_negative, default=60.0, metavar="SECONDS",
+                     help="wall-clock seconds between checkpoints (default 60)")
     res.add_argument("--quiet", action="store_true", help="no progress bar")
 
     sw = sub.add_parser("sweep", allow_abbrev=False, help="run a parameter sweep",
@@ -132,21 +274,36 @@ def build_parser() -> argparse.ArgumentParser:
                                     "An axis is a parameter given a list 'a,b,c' or "
                                     "'log:START:STOP:N' (powers of ten) or 'lin:START:STOP:N'; "
                                     "a single value fixes a parameter.  Finished points are "
-                                    "kept in --store, so an interrupted sweep resumes.")
-    group = sw.add_argument_group("parameters (values or axes)")
+                                    "kept in --store, so an interrupted sweep (Ctrl-C, SIGTERM: "
+                                    "exit code 130) resumes when the same command is run again.")
+    group = sw.add_argument_group("model parameters (values or axes; see 'osmofilm run "
+                                  "--help' for defaults)")
     for name in Parameters.names():
         flags = [f"--{name}"] + ([f"--{name.replace('_', '-')}"] if "_" in name else [])
-        group.add_argument(*flags, dest=name, type=str, default=None)
-    sw.add_argument("--t-end", "--t_end", dest="t_end", type=float, default=3e7)
-    sw.add_argument("--fine-spacing", "--fine_spacing", dest="fine_spacing", type=float,
-                    default=0.5)
-    sw.add_argument("--length", type=float, default=2000.0)
-    sw.add_argument("--workers", type=int, default=2)
-    sw.add_argument("--time-limit", "--time_limit", dest="time_limit", type=float, default=None,
-                    help="wall seconds per point")
+        group.add_argument(*flags, dest=name, type=str, default=None, metavar="VALUES",
+                           help=_parameter_help(name))
+    sw.add_argument("--t-end", "--t_end", dest="t_end", type=_positive, default=3e7, metavar="T",
+                    help="final time of every point in units of T (default 3e7; arrested "
+                         "points stop earlier)")
+    sw.add_argument("--fine-spacing", "--fine_spacing", dest="fine_spacing", type=_positive,
+                    default=0.5, metavar="DX",
+                    help="grid spacing at the contact line in units of L (default 0.5)")
+    sw.add_argument("--length", type=_positive, default=2000.0, metavar="X",
+                    help="domain [0, length] in units of L (default 2000)")
+    sw.add_argument("--residual", choices=("auto", "numpy", "numba"), default="auto",
+                    help="residual implementation of every point (default auto: numba if "
+                         "installed); part of the point key")
+    sw.add_argument("--jacobian", choices=("band", "sparse"), default="band",
+                    help="IDA Jacobian: banded difference quotients or the analytic sparse "
+                         "one (default band)")
+    sw.add_argument("--workers", type=_int_at_least(1), default=2, metavar="N",
+                    help="worker processes, one point each (default 2)")
+    sw.add_argument("--time-limit", "--time_limit", dest="time_limit", type=_positive,
+                    default=None, metavar="SECONDS",
+                    help="wall seconds per point; a point over it is recorded as 'timeout'")
     sw.add_argument("--store", type=Path, default=Path("osmofilm-sweep"),
                     help="folder for the per-point results (default ./osmofilm-sweep)")
-    sw.add_argument("--quiet", action="store_true")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
 
     sc = sub.add_parser("scenario", allow_abbrev=False, help="reproduce a figure of the paper",
                         description="Run one of the paper's figures as a named study.")
@@ -157,10 +314,11 @@ def build_parser() -> argparse.ArgumentParser:
     level.add_argument("--full", dest="quick", action="store_false",
                        help="the paper's ranges and resolution (long)")
     sc.add_argument("--out", type=Path, default=Path("data"), help="output folder (default data)")
-    sc.add_argument("--workers", type=int, default=2)
+    sc.add_argument("--workers", type=_int_at_least(1), default=2,
+                    help="worker processes (default 2)")
     sc.add_argument("--no-plot", dest="plot", action="store_false",
                     help="do not draw the figure")
-    sc.add_argument("--quiet", action="store_true")
+    sc.add_argument("--quiet", action="store_true", help="no progress bar")
 
     pl = sub.add_parser("plot", allow_abbrev=False, help="draw the figure of a result file")
     pl.add_argument("file", type=Path)
@@ -204,6 +362,44 @@ def _summary(ds) -> str:
             f"({ds.attrs.get('solver_residual_backend', 'numpy')} residual)")
 
 
+def _interrupted_error():
+    """The exception simulate/resume raise on Ctrl-C: SimulationInterrupted (a
+    KeyboardInterrupt carrying the partial result) where available."""
+    from . import integrate
+
+    return getattr(integrate, "SimulationInterrupted", KeyboardInterrupt)
+
+
+def _say(message: str) -> None:
+    print(f"osmofilm: {message}", file=sys.stderr, flush=True)
+
+
+def _interrupted_run(exc: BaseException, output: Path | None, checkpoint: Path | None,
+                     fields: str = "default") -> int:
+    """Save what an interrupted run carries and say in one line how to go on."""
+    from .results import save
+
+    ds = getattr(exc, "dataset", None)
+    if ds is not None and output is not None:
+        try:
+            path = save(ds, output, fields=fields)
+        except BaseException as err:  # a second Ctrl-C or a full disk: say so, briefly
+            _say(f"interrupted; could not write the partial result to {output}: "
+                 f"{type(err).__name__}")
+            return EXIT_INTERRUPTED
+        t = float(ds.time[-1])
+        again = checkpoint if checkpoint is not None and checkpoint.exists() else path
+        _say(f"interrupted at t = {t:.4g}: partial result written to {path} (status "
+             f"'{ds.attrs.get('status', 'interrupted')}'); continue with: "
+             f"osmofilm resume {again}")
+    elif checkpoint is not None and checkpoint.exists():
+        _say(f"interrupted: the last checkpoint is in {checkpoint}; continue with: "
+             f"osmofilm resume {checkpoint}")
+    else:
+        _say("interrupted: nothing was saved (give --checkpoint FILE to be able to resume)")
+    return EXIT_INTERRUPTED
+
+
 def _cmd_run(args) -> int:
     from .grid import refined_grid
     from .initial import drop_radius, parabolic_drop
@@ -211,27 +407,27 @@ def _cmd_run(args) -> int:
     from .results import save
 
     params = Parameters(**{name: getattr(args, name) for name in Parameters.names()})
-    if args.outputs < 1:
-        raise ValueError(f"--outputs must be >= 1, got {args.outputs}")
     grid = refined_grid(args.length, centres=[drop_radius(args.h0max)],
                         fine_spacing=args.fine_spacing)
     initial = parabolic_drop(grid, params, h0max=args.h0max)
     bar = None if args.quiet else ProgressBar("osmofilm run")
     code = 0
     try:
-        ds = simulate(params, args.t_end, times=default_times(args.t_end, args.outputs),
-                      grid=grid, initial=initial, rtol=args.rtol, atol=args.atol,
-                      fine_spacing=args.fine_spacing, residual=args.residual,
-                      checkpoint=args.checkpoint, progress=bar)
+        try:
+            ds = simulate(params, args.t_end, times=default_times(args.t_end, args.outputs),
+                          grid=grid, initial=initial, rtol=args.rtol, atol=args.atol,
+                          fine_spacing=args.fine_spacing, residual=args.residual,
+                          checkpoint=args.checkpoint, checkpoint_every=args.checkpoint_every,
+                          progress=bar)
+        finally:
+            if bar:
+                bar.close()
+    except KeyboardInterrupt as exc:
+        return _interrupted_run(exc, args.output, args.checkpoint, args.fields)
     except SimulationError as exc:
         ds, code = exc.dataset, 3
-        if bar:
-            bar.close()
-            bar = None
-        print(f"osmofilm: simulation failed: {exc}", file=sys.stderr)
-    if bar:
-        bar.close()
-    path = save(ds, args.output)
+        _say(f"simulation failed: {exc}")
+    path = save(ds, args.output, fields=args.fields)
     print(f"wrote {path.resolve()}")
     print(_summary(ds))
     return code
@@ -243,18 +439,27 @@ def _cmd_resume(args) -> int:
     bar = None if args.quiet else ProgressBar("osmofilm resume")
     code = 0
     try:
-        ds = resume(args.file, t_end=args.t_end, progress=bar)
+        try:
+            ds = resume(args.file, t_end=args.t_end, checkpoint_every=args.checkpoint_every,
+                        progress=bar)
+        finally:
+            if bar:
+                bar.close()
+    except KeyboardInterrupt as exc:
+        # resume checkpoints into the file itself; SimulationInterrupted has written it.
+        output = args.file if getattr(exc, "dataset", None) is not None else None
+        return _interrupted_run(exc, output, args.file)
     except SimulationError as exc:
         ds, code = exc.dataset, 3
-        print(f"\nosmofilm: simulation failed: {exc}", file=sys.stderr)
-    if bar:
-        bar.close()
+        _say(f"simulation failed: {exc}")
     print(f"wrote {Path(args.file).resolve()}")
     print(_summary(ds))
     return code
 
 
 def _cmd_sweep(args) -> int:
+    from .integrate import SolverSettings
+    from .regrid import RegridPolicy
     from .sweep import SweepSettings, sweep
 
     fixed, axes = {}, {}
@@ -269,9 +474,19 @@ def _cmd_sweep(args) -> int:
             axes[name] = values
     if not axes:
         raise ValueError("give at least one parameter as an axis, e.g. --softness log:2:5:4")
-    settings = SweepSettings(t_end=args.t_end, fine_spacing=args.fine_spacing, length=args.length)
-    ds = sweep(Parameters(**fixed), store=args.store, settings=settings, workers=args.workers,
-               time_limit=args.time_limit, progress=not args.quiet, **axes)
+    settings = SweepSettings(t_end=args.t_end, fine_spacing=args.fine_spacing, length=args.length,
+                             solver=SolverSettings(residual=args.residual, jacobian=args.jacobian),
+                             regrid=RegridPolicy(fine_spacing=args.fine_spacing))
+    try:
+        ds = sweep(Parameters(**fixed), store=args.store, settings=settings,
+                   workers=args.workers, time_limit=args.time_limit, progress=not args.quiet,
+                   **axes)
+    except KeyboardInterrupt as exc:
+        done, total = getattr(exc, "done", None), getattr(exc, "total", None)
+        count = f"{done} of {total} points" if done is not None else "the finished points"
+        _say(f"sweep interrupted: {count} kept in {args.store}; to resume, run the same "
+             f"command again with --store {args.store}")
+        return EXIT_INTERRUPTED
     path = (args.store / "sweep.nc").resolve()
     print(f"wrote {path}")
     counts = {r: int((ds.regime == r).sum()) for r in ("spreading", "arrested", "undecided",
@@ -322,15 +537,47 @@ def _cmd_info(args) -> int:
     return 0
 
 
+def _raise_interrupt(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+@contextmanager
+def _sigterm_interrupts():
+    """SIGTERM (kill, a batch system's time limit) ends a command like Ctrl-C does."""
+    try:
+        previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    except ValueError:  # not in the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        return {"run": _cmd_run, "resume": _cmd_resume, "sweep": _cmd_sweep,
-                "scenario": _cmd_scenario, "plot": _cmd_plot, "info": _cmd_info}[args.command](args)
-    except (ValueError, FileNotFoundError, ImportError) as exc:
-        print(f"osmofilm: error: {exc}", file=sys.stderr)
-        return 2
+    if args.command == "run":
+        _check_drop_fits(_subparser(parser, "run"), args.length, args.h0max)
+    commands = {"run": _cmd_run, "resume": _cmd_resume, "sweep": _cmd_sweep,
+                "scenario": _cmd_scenario, "plot": _cmd_plot, "info": _cmd_info}
+    with _sigterm_interrupts():
+        try:
+            return commands[args.command](args)
+        except KeyboardInterrupt:  # outside a run (e.g. while loading or writing)
+            _say("interrupted")
+            return EXIT_INTERRUPTED
+        except (ValueError, FileNotFoundError, ImportError) as exc:
+            _say(f"error: {exc}")
+            return 2
+
+
+def _subparser(parser: argparse.ArgumentParser, name: str) -> argparse.ArgumentParser:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices[name]
+    raise KeyError(name)
 
 
 if __name__ == "__main__":

@@ -9,18 +9,37 @@ adsorption-layer thickness ``H = h_a``, lateral lengths in
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import asdict, dataclass, fields, replace
 
-__all__ = ["Parameters", "Scales", "require_positive", "unknown_parameter_message"]
+import numpy as np
+
+__all__ = ["Parameters", "Scales", "PARAMETER_INFO", "require_positive",
+           "unknown_parameter_message"]
+
+
+def _plain(value) -> str:
+    """``value`` for an error message: numbers as plain Python numbers (-1.0, never
+    ``np.float64(-1.0)``), anything else by its repr."""
+    if isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)):
+        try:
+            return repr(float(value)) if not isinstance(value, numbers.Integral) else repr(int(value))
+        except (TypeError, ValueError, OverflowError):
+            pass
+    return repr(value)
 
 
 def _check(name: str, value, allowed: str, ok) -> None:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number ({allowed}), got {value!r}") from None
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value.item()
+    # Strings ("1e4") and booleans are not numbers here, although float() takes them:
+    # a parameter given as text is a mistake, not something to guess at.
+    if isinstance(value, (str, bytes, bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a real number ({allowed}), got {_plain(value)} "
+                         f"of type {type(value).__name__}")
+    number = float(value)
     if not math.isfinite(number) or not ok(number):
-        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+        raise ValueError(f"{name} must be {allowed}, got {_plain(value)}")
 
 
 def require_positive(name: str, value) -> None:
@@ -29,6 +48,34 @@ def require_positive(name: str, value) -> None:
     The one validation helper every layer uses for lengths, times, tolerances, ...
     """
     _check(name, value, "> 0 and finite", lambda v: v > 0)
+
+
+#: Meaning, symbol and unit of every :class:`Parameters` field (for help texts and
+#: file metadata).  Units are those of the dimensionless model: ``1`` is a pure
+#: number, ``T`` the time scale, ``h_a`` the adsorption-layer thickness.
+PARAMETER_INFO: dict[str, dict[str, str]] = {
+    "softness": {"meaning": "substrate softness L_ec^2 / L^2 (1e-2 nearly rigid, 1e7 very soft)",
+                 "symbol": "s", "unit": "1"},
+    "growth_rate": {"meaning": "biomass growth rate constant (0: a passive film)",
+                    "symbol": "g", "unit": "1/T"},
+    "wetting_parameter": {"meaning": "wettability A a^3 / (k_B T h_a^3); scales the mixing "
+                                     "free energy by 1/Wm", "symbol": "Wm", "unit": "1"},
+    "viscosity_ratio": {"meaning": "viscosity of pure biomass over that of the solvent",
+                        "symbol": "eta_ratio", "unit": "1"},
+    "diffusivity": {"meaning": "biomass diffusion constant", "symbol": "D",
+                    "unit": "1 (scaled)"},
+    "osmotic_mobility": {"meaning": "mobility of the solvent exchange with the substrate",
+                         "symbol": "Qo", "unit": "1 (scaled)"},
+    "phi_eq": {"meaning": "biomass fraction in osmotic equilibrium with the substrate; sets "
+                          "Pi_s = -ln(1 - phi_eq) / Wm", "symbol": "phi_eq", "unit": "1"},
+    "relaxation_time": {"meaning": "substrate relaxation time", "symbol": "tau", "unit": "T"},
+    "tension_ratio": {"meaning": "solid-liquid over liquid-vapour surface tension",
+                      "symbol": "sigma", "unit": "1"},
+    "max_height": {"meaning": "film height at which net biomass production stops "
+                              "(> onset_height)", "symbol": "h*", "unit": "h_a"},
+    "onset_height": {"meaning": "critical film height for biomass production (> 1)",
+                     "symbol": "h_u", "unit": "h_a"},
+}
 
 
 @dataclass(frozen=True)
@@ -87,7 +134,7 @@ class Parameters:
         _check("onset_height", self.onset_height, "> 1 (the adsorption layer) and finite",
                lambda v: v > 1)
         _check("max_height", self.max_height,
-               f"> onset_height ({self.onset_height}) and finite",
+               f"> onset_height ({_plain(self.onset_height)}) and finite",
                lambda v: v > float(self.onset_height))
         # Store plain floats so that equality, hashing and netCDF attributes behave.
         for field in fields(self):
@@ -203,6 +250,12 @@ class Scales:
         return self.length / self.time
 
     @property
+    def pressure(self) -> float:
+        """Pressure scale gamma_h H / L**2 in Pa (of the film pressure p, chemical
+        potentials and osmotic pressures; equal to A / h_a**3 for material scales)."""
+        return self.surface_tension * self.height / self.length**2
+
+    @property
     def softness_modulus(self) -> float:
         """s G' = gamma_h d / L**2 in Pa."""
         return self.surface_tension * self.gel_thickness / self.length**2
@@ -217,9 +270,10 @@ class Scales:
 
     def to_si(self, value, kind: str):
         """Convert a dimensionless ``value`` of ``kind`` ('length', 'height', 'time',
-        'velocity', 'rate') to SI units (m, m, s, m/s, 1/s)."""
+        'velocity', 'rate', 'pressure') to SI units (m, m, s, m/s, 1/s, Pa)."""
         factor = {"length": self.length, "height": self.height, "time": self.time,
-                  "velocity": self.velocity, "rate": 1.0 / self.time}
+                  "velocity": self.velocity, "rate": 1.0 / self.time,
+                  "pressure": self.pressure}
         if kind not in factor:
             raise ValueError(f"kind must be one of {sorted(factor)}, got {kind!r}")
         return value * factor[kind]

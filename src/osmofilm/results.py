@@ -6,6 +6,38 @@ parameter (``param_<name>``), the grid and solver settings (``grid_*``,
 ``solver_*``), the osmofilm version and ``Conventions``.  Attributes are kept
 to netCDF-native types (str, float, int, 1-D arrays) so that a save/load round
 trip is exact.
+
+Units (CF-1.8)
+--------------
+The model is dimensionless.  Every dimensionless variable has ``units = "1"``
+(a valid UDUNITS unit) and a ``scale`` attribute naming the model scale it is
+measured in, e.g. ``scale = "h_a (adsorption-layer thickness)"``; the time
+coordinate is a plain dimensionless coordinate (no calendar, no "since").
+:func:`to_si` returns a copy in SI units ("m", "s", "Pa", "m s-1", ...) through
+:class:`osmofilm.Scales`.
+
+What a file stores
+------------------
+``save(ds, path)`` (``fields="default"``) writes
+
+- the prognostic profiles ``h``, ``psi``, ``xi`` (and ``exchange`` when tracked),
+  and ``phi`` and ``pressure``, which :func:`osmofilm.observables` and
+  :func:`osmofilm.resume` read (the pressure is the DAE's algebraic unknown on
+  the computational grid and cannot be recovered from profiles interpolated
+  onto the output grid);
+- the per-time integrals (``volume``, ``biomass``, ``free_energy``,
+  ``grand_potential``, ``exchanged_volume``) and the observables over time
+  (``front_position``, ``contact_angle``, ``ridge_height``, ``h_max``, the
+  osmotic pressure difference at the contact line, ...; see
+  :func:`osmofilm.observables`);
+- the run record (``tracked_front``, ``regrid_*``, ``requested_time``) and the
+  ``checkpoint_*`` state that :func:`osmofilm.resume` continues from.
+
+``chemical_potential``, ``osmotic_flux`` and ``growth`` are pointwise functions
+of the stored fields and are left out unless ``fields="all"``.  :func:`load`
+returns exactly what the file holds and computes nothing; ``load(path,
+derived=True)`` or :func:`derive` adds the left-out fields explicitly.  The
+attributes ``stored_fields`` and ``omitted_fields`` of a file say which is which.
 """
 
 from __future__ import annotations
@@ -13,17 +45,40 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 import xarray as xr
 
 from . import __version__, physics
 from .grid import Grid
-from .parameters import Parameters
+from .parameters import Parameters, Scales
 
-__all__ = ["build_dataset", "save", "load", "parameters_of", "netcdf_attrs"]
+__all__ = ["build_dataset", "save", "load", "derive", "to_si", "parameters_of", "netcdf_attrs",
+           "cf_units", "MODEL_SCALES", "DEFAULT_FIELDS", "DERIVED_FIELDS"]
 
 CONVENTIONS = "CF-1.8"
+
+#: The model's scales: a variable measured in the scale ``key`` has ``units = "1"``
+#: and ``scale = description`` in a file; :func:`to_si` multiplies it by
+#: ``factor(scales)`` and labels it with the UDUNITS string ``si_units``.
+#: Keys are written without spaces ("h_a/T").
+MODEL_SCALES: dict[str, tuple[str, Callable[[Scales], float], str]] = {
+    "h_a": ("h_a (adsorption-layer thickness)", lambda sc: sc.height, "m"),
+    "L": ("L = sqrt(gamma_h/A) h_a^2 (lateral length scale)", lambda sc: sc.length, "m"),
+    "T": ("T = 3 eta_0 gamma_h h_a^5 / A^2 (time scale)", lambda sc: sc.time, "s"),
+    "1/T": ("1/T (rate scale)", lambda sc: 1.0 / sc.time, "s-1"),
+    "L/T": ("L/T (velocity scale)", lambda sc: sc.velocity, "m s-1"),
+    "h_a/T": ("h_a/T (film height per time)", lambda sc: sc.height / sc.time, "m s-1"),
+    "h_a/L": ("h_a/L (slope)", lambda sc: sc.height / sc.length, "1"),
+    "h_aL": ("h_a L (area of a profile per unit width)",
+             lambda sc: sc.height * sc.length, "m2"),
+    "gamma_hh_a/L^2": ("gamma_h h_a / L^2 (pressure scale, = A / h_a^3)",
+                       lambda sc: sc.pressure, "Pa"),
+    "gamma_hh_a^2/L": ("gamma_h h_a^2 / L (energy per unit width)",
+                       lambda sc: sc.surface_tension * sc.height**2 / sc.length, "J m-1"),
+}
+_SCALE_BY_DESCRIPTION = {desc: key for key, (desc, _, _) in MODEL_SCALES.items()}
 
 FIELD_META = {
     "h": ("film height", "h_a"),
@@ -45,6 +100,36 @@ SCALAR_META = {
     "biomass": ("biomass int Psi dx", "h_a L"),
     "exchanged_volume": ("cumulative osmotic exchange int int j_o dx dt", "h_a L"),
 }
+
+#: Profiles a file keeps by default (``save(fields="default")``); see the module docstring.
+DEFAULT_FIELDS = ("h", "psi", "xi", "phi", "pressure", "exchange")
+#: Profiles left out by default: pointwise functions of the stored ones (:func:`derive`).
+DERIVED_FIELDS = ("chemical_potential", "osmotic_flux", "growth")
+
+
+def cf_units(model_units: str) -> dict:
+    """CF attributes for a quantity measured in the model scale ``model_units``:
+    ``{"units": "1", "scale": ...}`` for a model scale, else ``{"units": model_units}``."""
+    key = str(model_units).replace(" ", "")
+    if key in MODEL_SCALES:
+        return {"units": "1", "scale": MODEL_SCALES[key][0]}
+    return {"units": model_units}
+
+
+def _scale_key(attrs) -> str | None:
+    """The MODEL_SCALES key of a variable, from a ``scale`` attribute or old-style units."""
+    if "scale" in attrs and attrs["scale"] in _SCALE_BY_DESCRIPTION:
+        return _SCALE_BY_DESCRIPTION[attrs["scale"]]
+    key = str(attrs.get("units", "")).replace(" ", "")
+    return key if key in MODEL_SCALES else None
+
+
+def _cf_attrs(attrs: dict) -> dict:
+    """``attrs`` with model-scale units turned into ``units = "1"`` plus ``scale``."""
+    key = _scale_key(attrs)
+    if key is None or attrs.get("units") == "1":
+        return dict(attrs)
+    return {**attrs, **cf_units(key)}
 
 
 def netcdf_attrs(values: dict, prefix: str = "") -> dict:
@@ -86,8 +171,8 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
         The nodes, used as the ``x`` coordinate.
     times : ndarray, shape (T,)
     fields : dict
-        ``h``, ``psi``, ``xi``, ``pressure``, ``chemical_potential`` (and optionally
-        ``exchange``), each of shape (T, N).
+        ``h``, ``psi``, ``xi``, ``pressure``, optionally ``chemical_potential``
+        (default: computed from phi) and ``exchange``, each of shape (T, N).
     params : Parameters
     attrs : dict
         Extra global attributes (grid, solver settings and statistics, status).
@@ -102,22 +187,29 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
     phi = psi / h
     data = {
         "h": h, "psi": psi, "xi": xi, "phi": phi, "pressure": p,
-        "chemical_potential": np.asarray(fields["chemical_potential"], dtype=float),
+        # A run resumed from a file saved with the default fields has no stored
+        # chemical potential: it is a pointwise function of phi (which the DAE
+        # satisfies to its tolerance atol_potentials).
+        "chemical_potential": (np.asarray(fields["chemical_potential"], dtype=float)
+                               if "chemical_potential" in fields else
+                               physics.biomass_potential(phi, params.wetting_parameter)),
         "osmotic_flux": physics.osmotic_flux(p, phi, params),
         "growth": physics.growth_flux(h, psi, params),
     }
     if "exchange" in fields:
         data["exchange"] = np.asarray(fields["exchange"], dtype=float)
+    # A dimensionless time: no standard_name 'time' and no axis 'T', which would make
+    # CF readers expect a calendar time 'units since epoch'.
     ds = xr.Dataset(coords={
-        "time": ("time", times, {"units": "T", "long_name": "time", "standard_name": "time",
-                                 "axis": "T"}),
+        "time": ("time", times, {"long_name": "time (dimensionless, in units of T)",
+                                 **cf_units("T")}),
         "x": ("x", np.asarray(grid.nodes, dtype=float),
-              {"units": "L", "long_name": "distance from the drop centre (mirror end at 0)",
-               "axis": "X"}),
+              {"long_name": "distance from the drop centre (mirror end at 0)",
+               **cf_units("L"), "axis": "X"}),
     })
     for name, values in data.items():
         long_name, units = FIELD_META[name]
-        ds[name] = (("time", "x"), values, {"long_name": long_name, "units": units})
+        ds[name] = (("time", "x"), values, {"long_name": long_name, **cf_units(units)})
     if scalars is None:
         scalars = {
             "free_energy": physics.free_energy(grid, h, psi, xi, params),
@@ -130,7 +222,7 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
     for name, values in scalars.items():
         long_name, units = SCALAR_META[name]
         ds[name] = ("time", np.asarray(values, dtype=float),
-                    {"long_name": long_name, "units": units})
+                    {"long_name": long_name, **cf_units(units)})
     ds.attrs.update({
         "title": "osmofilm simulation of a biofilm on an osmotically active soft substrate",
         "Conventions": CONVENTIONS,
@@ -138,8 +230,9 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
         "osmofilm_version": __version__,
         "references": "A. Pietz, K. John, U. Thiele, The role of substrate mechanics in "
                       "osmotic biofilm spreading",
-        "units_note": "dimensionless: heights in h_a, lengths in L = sqrt(gamma_h/A) h_a^2, "
-                      "times in T = 3 eta_0 gamma_h h_a^5 / A^2",
+        "units_note": "dimensionless (units \"1\"; each variable's 'scale' attribute names "
+                      "its model scale): heights in h_a, lengths in L = sqrt(gamma_h/A) h_a^2, "
+                      "times in T = 3 eta_0 gamma_h h_a^5 / A^2; osmofilm.to_si converts to SI",
     })
     ds.attrs.update(netcdf_attrs(params.as_dict(), prefix="param_"))
     ds.attrs.update(netcdf_attrs(attrs or {}))
@@ -157,16 +250,111 @@ def parameters_of(ds: xr.Dataset) -> Parameters:
     return Parameters(**values)
 
 
-def save(ds: xr.Dataset, path) -> Path:
+def _is_run(ds: xr.Dataset) -> bool:
+    """A simulation result (profiles over time and x), as opposed to sweeps, scenarios, ..."""
+    return "h" in ds and ds["h"].dims == ("time", "x")
+
+
+def _selected_fields(ds: xr.Dataset, fields) -> list[str]:
+    """Names of the profile variables (dims time, x) of ``ds`` to drop for ``fields``."""
+    profiles = [n for n in ds.data_vars if ds[n].dims == ("time", "x")]
+    if isinstance(fields, str):
+        if fields == "all":
+            return []
+        if fields == "default":
+            return [n for n in profiles if n in DERIVED_FIELDS]
+        raise ValueError(f"fields must be 'default', 'all' or a list of field names, "
+                         f"got {fields!r}")
+    keep = list(fields)
+    unknown = [n for n in keep if n not in profiles]
+    if unknown:
+        raise ValueError(f"fields: no profile named {unknown[0]!r} in the dataset "
+                         f"(profiles: {', '.join(profiles)})")
+    required = [n for n in ("h", "psi", "xi") if n not in keep]
+    if required:
+        raise ValueError(f"fields must include h, psi and xi (missing {', '.join(required)})")
+    return [n for n in profiles if n not in keep]
+
+
+def _with_observables(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` plus the observables over time (front position, contact angle, ...)."""
+    if "front_position" in ds or not all(n in ds for n in ("phi", "pressure")):
+        return ds
+    from .observables import observables
+
+    obs = observables(ds)
+    new = {n: obs[n] for n in obs.data_vars if n not in ds}
+    return ds.assign(new) if new else ds
+
+
+def _for_file(ds: xr.Dataset, fields="default") -> xr.Dataset:
+    """The Dataset as :func:`save` writes it: fields chosen, CF units, no int64."""
+    out = ds.copy()
+    if _is_run(out):
+        out = _with_observables(out)
+        drop = _selected_fields(out, fields)
+        stored = [n for n in out.data_vars if out[n].dims == ("time", "x") and n not in drop]
+        out = out.drop_vars(drop)
+        out.attrs["stored_fields"] = " ".join(stored)
+        out.attrs["omitted_fields"] = " ".join(drop) if drop else "none"
+        if drop:
+            out.attrs["omitted_fields_note"] = ("pointwise functions of the stored fields; "
+                                                "osmofilm.load(path, derived=True) adds them")
+    elif not isinstance(fields, str) or fields not in ("default", "all"):
+        raise ValueError("fields applies to simulation results only")
+    for name in list(out.variables):
+        var = out.variables[name]
+        attrs = _cf_attrs(var.attrs)
+        base = str(name)[len("checkpoint_"):]
+        if (str(name).startswith("checkpoint_") and "scale" not in attrs and base in out
+                and "scale" in out[base].attrs and attrs.get("units") == "1"):
+            attrs["scale"] = out[base].attrs["scale"]  # the state has the field's scale
+        if var.dtype == np.int64 or var.dtype == np.uint64 or var.dtype.kind == "b":
+            values = var.values
+            if values.size and (values.min() < np.iinfo(np.int32).min
+                                or values.max() > np.iinfo(np.int32).max):
+                raise ValueError(f"variable {name!r} does not fit a 32-bit integer")
+            var = var.astype(np.int32)
+        var.attrs = attrs
+        if name in out.coords:
+            out = out.assign_coords({name: var})
+        else:
+            out[name] = var
+    out.attrs = {k: _attr_int32(v) for k, v in out.attrs.items()}
+    return out
+
+
+def _attr_int32(value):
+    """netCDF4 writes Python ints as 64-bit attributes; keep them 32-bit where they fit."""
+    if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+        if np.iinfo(np.int32).min <= int(value) <= np.iinfo(np.int32).max:
+            return np.int32(value)
+    return value
+
+
+def save(ds: xr.Dataset, path, fields="default") -> Path:
     """Write ``ds`` to netCDF4 at ``path`` atomically; returns the path.
 
     The file is written to a temporary file in the same folder, flushed to disk
     and then renamed over ``path``, so a crash leaves either the old or the new
     file, never a truncated one.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+    path : path
+    fields : 'default', 'all' or list of str
+        Which profiles of a simulation result to store (see the module
+        docstring): 'default' leaves out ``chemical_potential``,
+        ``osmotic_flux`` and ``growth``; 'all' stores every profile; a list
+        names the profiles to keep (must include h, psi and xi).  The
+        observables over time and the ``checkpoint_*`` state are always stored.
+        Other datasets (sweeps, scenarios) are written whole.
     """
     path = Path(path)
     if not isinstance(ds, xr.Dataset):
         raise TypeError(f"save expects an xarray.Dataset, got {type(ds).__name__}")
+    ds = _for_file(ds, fields)
     folder = path.parent if str(path.parent) else Path(".")
     folder.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
@@ -175,6 +363,9 @@ def save(ds: xr.Dataset, path) -> Path:
         # Lossless zlib compression: profiles are smooth and the adsorption layer is flat.
         encoding = {name: {"zlib": True, "complevel": 4, "shuffle": True}
                     for name, var in ds.data_vars.items() if var.dtype.kind == "f"}
+        # CF: coordinate variables carry no _FillValue (xarray adds NaN by default).
+        for name in ds.coords:
+            encoding[name] = {"_FillValue": None}
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
         with open(tmp, "rb+") as handle:
             os.fsync(handle.fileno())
@@ -190,8 +381,12 @@ def save(ds: xr.Dataset, path) -> Path:
     return path
 
 
-def load(path) -> xr.Dataset:
+def load(path, derived: bool = False) -> xr.Dataset:
     """Read an osmofilm result written by :func:`save` (fully into memory).
+
+    Returns exactly what the file holds (see the module docstring for what
+    :func:`save` stores); nothing is recomputed unless ``derived=True``, which
+    adds the profiles left out at saving (:func:`derive`).
 
     Raises
     ------
@@ -211,4 +406,84 @@ def load(path) -> xr.Dataset:
     if "osmofilm_version" not in ds.attrs:
         raise ValueError(f"{path} is a netCDF file but not osmofilm output "
                          f"(no 'osmofilm_version' attribute)")
-    return ds
+    return derive(ds) if derived else ds
+
+
+def derive(ds: xr.Dataset) -> xr.Dataset:
+    """A copy of a simulation result with the profiles :func:`save` leaves out by
+    default (``chemical_potential``, ``osmotic_flux``, ``growth``, and ``phi``)
+    computed from the stored ``h``, ``psi`` and ``pressure`` by pointwise identities
+    of the model (no derivatives).  ``osmotic_flux`` and ``growth`` come out as
+    the run computed them; ``chemical_potential`` is the DAE's algebraic unknown,
+    which satisfies its identity to the integration tolerance ``atol_potentials``,
+    so the derived one differs from the run's by at most about that."""
+    if not _is_run(ds):
+        raise ValueError("derive needs a simulation result (variable h over time and x)")
+    if ds.attrs.get("osmofilm_units") == "SI":
+        raise ValueError("derive needs the dimensionless result, not an SI copy (to_si)")
+    params = parameters_of(ds)
+    out = ds.copy()
+    h, psi = out["h"].values, out["psi"].values
+    phi = out["phi"].values if "phi" in out else psi / h
+    made = {}
+    if "phi" not in out:
+        made["phi"] = phi
+    if "chemical_potential" not in out:
+        made["chemical_potential"] = physics.biomass_potential(phi, params.wetting_parameter)
+    if "osmotic_flux" not in out and "pressure" in out:
+        made["osmotic_flux"] = physics.osmotic_flux(out["pressure"].values, phi, params)
+    if "growth" not in out:
+        made["growth"] = physics.growth_flux(h, psi, params)
+    for name, values in made.items():
+        long_name, units = FIELD_META[name]
+        out[name] = (("time", "x"), np.asarray(values, dtype=float),
+                     {"long_name": long_name, **cf_units(units),
+                      "comment": "computed from the stored fields by osmofilm.results.derive"})
+    return out
+
+
+def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
+    """A copy of ``ds`` (a result, its observables, a sweep, ...) in SI units.
+
+    Every variable and coordinate measured in a model scale (``scale``
+    attribute, or the model units of an in-memory Dataset) is multiplied by that
+    scale from ``scales`` (default :class:`osmofilm.Scales`, the paper's
+    calibration): heights by H = h_a, lengths by L, times by T, pressures by
+    gamma_h h_a / L^2, fluxes and speeds accordingly; its ``units`` become
+    UDUNITS strings ("m", "s", "Pa", "m s-1", ...).  Dimensionless quantities
+    (phi, softness, ...) and the ``param_*`` attributes are unchanged.  The copy
+    has no ``checkpoint_*`` state (it is for reading, not for
+    :func:`osmofilm.resume`) and carries ``osmofilm_units = "SI"`` and the scales
+    used (``si_scale_*`` attributes).
+    """
+    scales = Scales() if scales is None else scales
+    if not isinstance(scales, Scales):
+        raise ValueError(f"scales must be an osmofilm.Scales, got {type(scales).__name__}")
+    if not isinstance(ds, xr.Dataset):
+        raise TypeError(f"to_si expects an xarray.Dataset, got {type(ds).__name__}")
+    if ds.attrs.get("osmofilm_units") == "SI":
+        raise ValueError("dataset is already in SI units")
+    state = [n for n in ds.variables if str(n).startswith("checkpoint_")]
+    out = ds.drop_vars(state)
+    for name in list(out.variables):
+        var = out.variables[name]
+        key = _scale_key(var.attrs)
+        if key is None:
+            continue
+        _, factor, si_units = MODEL_SCALES[key]
+        attrs = {k: v for k, v in var.attrs.items() if k != "scale"}
+        attrs.update(units=si_units, model_scale=MODEL_SCALES[key][0])
+        new = var.astype(float) * factor(scales)
+        new.attrs = attrs
+        if name in out.coords:
+            out = out.assign_coords({name: new})
+        else:
+            out[name] = new
+    out.attrs = {k: v for k, v in out.attrs.items() if not k.startswith("checkpoint_")}
+    out.attrs.update(osmofilm_units="SI",
+                     units_note="SI units (osmofilm.to_si); param_* attributes stay "
+                                "dimensionless; 'model_scale' names each variable's model scale",
+                     si_scale_length_m=scales.length, si_scale_time_s=scales.time,
+                     si_scale_height_m=scales.height, si_scale_pressure_Pa=scales.pressure,
+                     si_scale_surface_tension_N_per_m=scales.surface_tension)
+    return out

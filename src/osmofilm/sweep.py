@@ -29,7 +29,8 @@ import xarray as xr
 
 from .parameters import Parameters, require_positive, unknown_parameter_message
 
-__all__ = ["sweep", "SweepSettings", "load_sweep", "point_name"]
+__all__ = ["sweep", "SweepSettings", "SweepInterrupted", "load_sweep", "point_name",
+           "point_key"]
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,17 @@ class SweepSettings:
         Output times per run (:func:`osmofilm.integrate.default_times`).
     profile_spacing : float
         Spacing of the common x grid of the final profiles kept in the result.
+    solver : SolverSettings, optional
+        IDA settings of every point (residual backend, Jacobian, tolerances),
+        passed as ``simulate(settings=...)``; default
+        ``SolverSettings(rtol=rtol, atol=atol, atol_potentials=1e4 * atol)``.  When
+        given, its tolerances replace ``rtol`` and ``atol``.
+    regrid : RegridPolicy, optional
+        How the fine band follows the front, passed as ``simulate(regrid=...)``;
+        default ``RegridPolicy(fine_spacing=fine_spacing)``.  When given, its
+        ``fine_spacing`` replaces ``fine_spacing``.
+
+    Every setting is part of the key of a point in the store (:func:`point_name`).
     """
 
     t_end: float = 4e7
@@ -59,22 +71,107 @@ class SweepSettings:
     stop_when_arrested: bool = True
     outputs: int = 60
     profile_spacing: float = 1.0
+    solver: "SolverSettings | None" = None
+    regrid: "RegridPolicy | None" = None
 
     def __post_init__(self) -> None:
+        from .integrate import SolverSettings
+        from .regrid import RegridPolicy
+
+        if isinstance(self.solver, dict):  # from as_dict(), e.g. in a worker
+            object.__setattr__(self, "solver", SolverSettings(**self.solver))
+        if isinstance(self.regrid, dict):
+            object.__setattr__(self, "regrid", RegridPolicy(**self.regrid))
+        if self.solver is not None:
+            if not isinstance(self.solver, SolverSettings):
+                raise ValueError(f"solver must be an osmofilm.SolverSettings, got "
+                                 f"{type(self.solver).__name__}")
+            object.__setattr__(self, "rtol", self.solver.rtol)
+            object.__setattr__(self, "atol", self.solver.atol)
+        if self.regrid is not None:
+            if not isinstance(self.regrid, RegridPolicy):
+                raise ValueError(f"regrid must be an osmofilm.RegridPolicy, got "
+                                 f"{type(self.regrid).__name__}")
+            object.__setattr__(self, "fine_spacing", self.regrid.fine_spacing)
         for name in ("t_end", "length", "h0max", "fine_spacing", "rtol", "atol",
                      "profile_spacing"):
             require_positive(name, getattr(self, name))
         if not (isinstance(self.outputs, int) and self.outputs >= 4):
             raise ValueError(f"outputs must be an int >= 4, got {self.outputs!r}")
+        if self.h0max <= 1:
+            raise ValueError(f"h0max must be > 1 (the adsorption layer), got {self.h0max!r}")
+
+    def solver_settings(self) -> "SolverSettings":
+        """The IDA settings every point runs with."""
+        from .integrate import SolverSettings
+
+        return self.solver or SolverSettings(rtol=self.rtol, atol=self.atol,
+                                             atol_potentials=1e4 * self.atol)
+
+    def regrid_policy(self) -> "RegridPolicy":
+        """The regrid policy every point runs with."""
+        from .regrid import RegridPolicy
+
+        return self.regrid or RegridPolicy(fine_spacing=self.fine_spacing)
 
     def as_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+        """All settings as plain values (``solver`` and ``regrid`` as dicts or None);
+        ``SweepSettings(**settings.as_dict())`` rebuilds it."""
+        import dataclasses
+
+        out = {k: getattr(self, k) for k in self.__dataclass_fields__}
+        out["solver"] = dataclasses.asdict(self.solver) if self.solver is not None else None
+        out["regrid"] = self.regrid.as_dict() if self.regrid is not None else None
+        return out
+
+    def effective(self) -> dict:
+        """Every setting that changes results, with the solver and regrid policy
+        actually used and the residual backend it resolves to on this machine."""
+        import dataclasses
+
+        from .kernels import resolve_backend
+
+        out = self.as_dict()
+        solver = self.solver_settings()
+        out["solver"] = dataclasses.asdict(solver)
+        out["solver"]["residual_backend"] = resolve_backend(solver.residual)
+        out["regrid"] = self.regrid_policy().as_dict()
+        return out
+
+
+def point_key(params: Parameters, settings: SweepSettings) -> dict:
+    """Everything that changes the result of a point: all parameters, all run,
+    solver (with the residual backend actually used) and regrid settings, and the
+    osmofilm version."""
+    from . import __version__
+
+    return {"params": params.as_dict(), "settings": settings.effective(),
+            "osmofilm_version": __version__}
 
 
 def point_name(params: Parameters, settings: SweepSettings) -> str:
-    """File name of a point: a hash of every parameter and run setting."""
-    key = json.dumps({"params": params.as_dict(), "settings": settings.as_dict()}, sort_keys=True)
+    """File name of a point: a hash of :func:`point_key`."""
+    key = json.dumps(point_key(params, settings), sort_keys=True)
     return "point-" + hashlib.sha1(key.encode()).hexdigest()[:16] + ".nc"
+
+
+def versions(backend: str | None = None) -> dict[str, str]:
+    """Versions of the software a point ran with (numba only if it ran the residual)."""
+    from importlib import metadata
+
+    from . import __version__
+
+    out = {"osmofilm": __version__, "numpy": np.__version__}
+    for name, dist in (("scikit_sundae", "scikit-sundae"), ("xarray", "xarray")):
+        try:
+            out[name] = metadata.version(dist)
+        except metadata.PackageNotFoundError:  # pragma: no cover
+            out[name] = "unknown"
+    if backend == "numba":
+        import numba
+
+        out["numba"] = numba.__version__
+    return out
 
 
 # -- one point ----------------------------------------------------------------------
@@ -94,19 +191,19 @@ def run_point(params: Parameters, settings: SweepSettings) -> xr.Dataset:
 def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
     """Simulate one point; keep observables over time and the final profiles."""
     from .grid import uniform_grid
+    from .results import cf_units
     from .initial import drop_radius, parabolic_drop
     from .integrate import SimulationError, default_times, simulate
     from .observables import classify, observables, spreading_speed
-    from .regrid import RegridPolicy
 
     error = ""
     try:
-        policy = RegridPolicy(fine_spacing=settings.fine_spacing)
+        policy = settings.regrid_policy()
         grid = policy.grid_for(settings.length, drop_radius(settings.h0max))
         ds = simulate(params, settings.t_end,
                       times=default_times(settings.t_end, settings.outputs), grid=grid,
                       initial=parabolic_drop(grid, params, h0max=settings.h0max),
-                      rtol=settings.rtol, atol=settings.atol, regrid=policy,
+                      settings=settings.solver_settings(), regrid=policy,
                       stop_when_arrested=settings.stop_when_arrested)
     except SimulationError as exc:
         ds, error = exc.dataset, str(exc)
@@ -121,13 +218,17 @@ def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
         out[f"final_{name}"] = ("profile_x", np.interp(x, ds.x.values, ds[name].values[-1]),
                                 {"long_name": f"{ds[name].attrs['long_name']} at the last time",
                                  "units": ds[name].attrs["units"]})
-    out = out.assign_coords(profile_x=("profile_x", x, {"units": "L"}))
+    out = out.assign_coords(profile_x=("profile_x", x, {"long_name": "position",
+                                                        **cf_units("L")}))
     status = ds.attrs["status"]
     out.attrs.update(speed=fit.speed, speed_error=fit.error, speed_steady=int(fit.steady),
                      regime=classify(obs) if not error else "failed",
                      t_final=float(ds.time[-1]), steps=int(ds.attrs["stats_steps"]),
                      regrids=int(ds.attrs["stats_regrids"]))
     out.attrs.update(_point_attrs(params, settings, status, error))
+    out.attrs["residual_backend"] = str(ds.attrs.get("solver_residual_backend", "numpy"))
+    out.attrs.update({f"version_{k}": v for k, v in
+                      versions(out.attrs["residual_backend"]).items()})
     return out
 
 
@@ -144,9 +245,11 @@ def _point_attrs(params: Parameters, settings: SweepSettings, status: str, error
     from . import __version__
     from .results import netcdf_attrs
 
-    attrs = {"status": status, "error": error, "osmofilm_version": __version__}
+    attrs = {"status": status, "error": error, "osmofilm_version": __version__,
+             "point_key": json.dumps(point_key(params, settings), sort_keys=True)}
     attrs.update(netcdf_attrs(params.as_dict(), prefix="param_"))
-    attrs.update(netcdf_attrs(settings.as_dict(), prefix="sweep_"))
+    attrs.update(netcdf_attrs(settings.effective(), prefix="sweep_"))
+    attrs.update({f"version_{k}": v for k, v in versions().items()})
     return attrs
 
 
@@ -173,31 +276,115 @@ def _validated_axes(axes: dict) -> dict[str, np.ndarray]:
         if arr.ndim != 1 or arr.size == 0:
             raise ValueError(f"sweep axis {name!r} must be a non-empty 1-D sequence")
         if not np.all(np.isfinite(arr)):
-            raise ValueError(f"sweep axis {name!r} must be finite, got {arr!r}")
+            raise ValueError(f"sweep axis {name!r} must be finite, got {arr.tolist()}")
         if np.unique(arr).size != arr.size:
-            raise ValueError(f"sweep axis {name!r} has repeated values: {arr!r}")
+            raise ValueError(f"sweep axis {name!r} has repeated values: {arr.tolist()}")
         out[name] = arr
     return out
 
 
+class SweepInterrupted(KeyboardInterrupt):
+    """A sweep ended by Ctrl-C or SIGTERM: no new points were started, running
+    points were abandoned (their workers terminated, so a restarted sweep runs them
+    again) and finished points are kept in ``store``.
+
+    Attributes: ``store`` (Path), ``done`` and ``total`` (points finished / all).
+    """
+
+    def __init__(self, store: Path, done: int, total: int):
+        super().__init__(f"sweep interrupted: {done} of {total} points finished in {store}")
+        self.store, self.done, self.total = store, done, total
+
+
+def _duration(seconds: float) -> str:
+    if not math.isfinite(seconds):
+        return "?"
+    seconds = int(round(seconds))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}h{m:02d}m" if h else (f"{m}m{s:02d}s" if m else f"{s}s")
+
+
 @dataclass
 class _Progress:
+    """Points done / running / failed and a wall-clock ETA.
+
+    The ETA comes from the mean wall time of the points finished in this session:
+    the pending points' share plus what the running ones still need (the mean
+    less their elapsed time), spread over the workers.  On a terminal the line is
+    a tqdm bar; in a log it is one line per change.
+    """
+
     total: int
+    workers: int = 1
     stream: object = field(default_factory=lambda: sys.stderr)
     enabled: bool = True
+    durations: list = field(default_factory=list)
 
-    def show(self, done: int, running: int, failed: int) -> None:
+    def __post_init__(self) -> None:
+        self._bar = None
+        self._last = None
+        self.interactive = bool(getattr(self.stream, "isatty", lambda: False)())
+
+    def finished(self, seconds: float) -> None:
+        """Record the wall time of a point that finished in this session."""
+        if math.isfinite(seconds) and seconds >= 0:
+            self.durations.append(float(seconds))
+
+    def eta(self, pending: int, running_elapsed) -> float:
+        if not self.durations:
+            return float("nan")
+        mean = sum(self.durations) / len(self.durations)
+        left = pending * mean + sum(max(mean - e, 0.0) for e in running_elapsed)
+        return left / max(self.workers, 1)
+
+    def text(self, done: int, running: int, failed: int, eta: float) -> str:
+        return (f"{done}/{self.total} done, {running} running, {failed} failed, "
+                f"ETA {_duration(eta)}")
+
+    def show(self, done: int, running: int, failed: int, pending: int = 0,
+             running_elapsed=()) -> None:
         if not self.enabled:
             return
-        width = 30
-        filled = int(round(width * done / max(self.total, 1)))
-        line = (f"sweep [{'#' * filled}{'.' * (width - filled)}] {done}/{self.total} done, "
-                f"{running} running, {failed} failed")
-        interactive = getattr(self.stream, "isatty", lambda: False)()
-        self.stream.write(("\r" + line) if interactive else (line + "\n"))
-        if interactive and done == self.total:
-            self.stream.write("\n")
+        eta = 0.0 if done >= self.total else self.eta(pending, list(running_elapsed))
+        if self.interactive:
+            from tqdm import tqdm
+
+            if self._bar is None:
+                self._bar = tqdm(total=self.total, initial=done, file=self.stream,
+                                 desc="sweep", dynamic_ncols=True, leave=True,
+                                 bar_format="{desc} {bar} {postfix}")
+            self._bar.n = done
+            self._bar.set_postfix_str(self.text(done, running, failed, eta), refresh=True)
+            if done >= self.total:
+                self.close()
+            return
+        key = (done, running, failed)
+        if key == self._last:
+            return
+        self._last = key
+        self.stream.write(f"sweep: {self.text(done, running, failed, eta)}\n")
         self.stream.flush()
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+
+
+def _locked_store(store: Path):
+    """An exclusive lock on ``store`` (``store/.lock``): a second sweep into the same
+    folder fails at once instead of mixing its points with the running one's."""
+    from filelock import FileLock, Timeout
+
+    lock = FileLock(str(store / ".lock"))
+    try:
+        lock.acquire(timeout=0)
+    except Timeout:
+        raise ValueError(f"the sweep store {store} is in use by another sweep (lock "
+                         f"{store / '.lock'}); wait for it to finish or give another "
+                         f"store") from None
+    return lock
 
 
 def sweep(base_params: Parameters | None = None, *, store="osmofilm-sweep",
@@ -258,25 +445,38 @@ def sweep(base_params: Parameters | None = None, *, store="osmofilm-sweep",
         points.append((index, params))
     store = Path(store)
     store.mkdir(parents=True, exist_ok=True)
-    paths = {index: store / point_name(params, settings) for index, params in points}
-    todo = [(i, p) for i, p in points if _needs_run(paths[i], retry_failed)]
-    bar = _Progress(total=len(points), enabled=progress)
-    runner = _point_runner or _worker
-    if todo:
-        if client is not None:
-            _run_dask(client, todo, paths, settings, bar, len(points))
-        else:
-            _run_local(runner, todo, paths, settings, workers, time_limit, bar, len(points))
-    result = _combine(axes, points, paths, settings)
-    from .results import save
+    lock = _locked_store(store)
+    try:
+        paths = {index: store / point_name(params, settings) for index, params in points}
+        todo = [(i, p) for i, p in points if _needs_run(paths[i], retry_failed)]
+        bar = _Progress(total=len(points), workers=workers if client is None else
+                        max(len(todo), 1), enabled=progress)
+        runner = _point_runner or _worker
+        try:
+            if todo:
+                if client is not None:
+                    _run_dask(client, todo, paths, settings, bar, len(points))
+                else:
+                    _run_local(runner, todo, paths, settings, workers, time_limit, bar,
+                               len(points))
+        except KeyboardInterrupt:
+            bar.close()
+            done = sum(1 for i, _ in points if not _needs_run(paths[i], retry_failed))
+            raise SweepInterrupted(store, done, len(points)) from None
+        finally:
+            bar.close()
+        result = _combine(axes, points, paths, settings)
+        from .results import save
 
-    save(result, store / "sweep.nc")
+        save(result, store / "sweep.nc")
+    finally:
+        lock.release()
     return result
 
 
 #: Statuses of points that did not fail by themselves (killed from outside): a
 #: restarted sweep runs them again.
-INTERRUPTED = ("killed",)
+INTERRUPTED = ("killed", "interrupted")
 
 
 def _needs_run(path: Path, retry_failed: bool) -> bool:
@@ -291,6 +491,16 @@ def _needs_run(path: Path, retry_failed: bool) -> bool:
     return interrupted or (failed and retry_failed)
 
 
+def _child(runner, params_dict, settings_dict, path) -> None:
+    """A worker process: Ctrl-C goes to the parent, which ends the workers itself;
+    SIGTERM kills it (the parent's SIGTERM handler is not inherited)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    runner(params_dict, settings_dict, path)
+
+
 def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -> None:
     from .results import save
 
@@ -299,16 +509,24 @@ def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -
     running: dict = {}
     failed = 0
     done = total - len(todo)
-    bar.show(done, 0, failed)
+
+    def show():
+        now = time.monotonic()
+        bar.show(done, len(running), failed, pending=len(pending),
+                 running_elapsed=[now - r[2] for r in running.values()])
+
+    show()
     try:
         while pending or running:
             while pending and len(running) < workers:
                 index, params = pending.pop(0)
-                proc = ctx.Process(target=runner,
-                                   args=(params.as_dict(), settings.as_dict(), str(paths[index])),
+                proc = ctx.Process(target=_child,
+                                   args=(runner, params.as_dict(), settings.as_dict(),
+                                         str(paths[index])),
                                    daemon=True)
                 proc.start()
                 running[index] = (proc, params, time.monotonic())
+                show()
             time.sleep(0.05)
             for index in list(running):
                 proc, params, started = running[index]
@@ -336,9 +554,17 @@ def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -
                 done += 1
                 if _needs_run(paths[index], retry_failed=True):
                     failed += 1  # failed, crashed, timed out or killed
-                bar.show(done, len(running), failed)
+                else:
+                    bar.finished(time.monotonic() - started)
+                show()
     finally:
-        for proc, _, _ in running.values():  # interrupted: leave no orphan workers
+        # Interrupted (or an error): start nothing more and end the running workers;
+        # their points have no file, so a restarted sweep runs them again.
+        for proc, _, _ in running.values():
+            if proc.is_alive():
+                proc.terminate()
+        for proc, _, _ in running.values():
+            proc.join(timeout=5)
             if proc.is_alive():
                 proc.kill()
                 proc.join()
@@ -352,23 +578,39 @@ def _run_dask(client, todo, paths, settings, bar, total) -> None:
                           "pip install 'osmofilm[dask]'") from exc
     from .results import save
 
-    if isinstance(client, str):
+    own = isinstance(client, str)
+    if own:
         client = Client(client)
+    started = time.monotonic()
     futures = {client.submit(run_point, params, settings, pure=False): index
                for index, params in todo}
     done, failed = total - len(todo), 0
     bar.show(done, len(futures), failed)
-    for future in as_completed(futures):
-        index = futures[future]
-        try:
-            ds = future.result()
-        except Exception as exc:
-            params = dict(todo)[index]
-            ds = _failure_record(params, settings, "crashed", f"{type(exc).__name__}: {exc}")
-        save(ds, paths[index])
-        done += 1
-        failed += ds.attrs.get("regime") == "failed"
-        bar.show(done, total - done, failed)
+    try:
+        for future in as_completed(futures):
+            index = futures[future]
+            try:
+                ds = future.result()
+            except Exception as exc:
+                params = dict(todo)[index]
+                ds = _failure_record(params, settings, "crashed",
+                                     f"{type(exc).__name__}: {exc}")
+            # The client process writes the point files: workers need no shared disk.
+            save(ds, paths[index])
+            done += 1
+            if ds.attrs.get("regime") == "failed":
+                failed += 1
+            else:
+                bar.finished(float(ds.attrs.get("wall_time_s", time.monotonic() - started)))
+            left = total - done
+            bar.show(done, left, failed, pending=0,
+                     running_elapsed=[time.monotonic() - started] * left)
+    except KeyboardInterrupt:
+        client.cancel(list(futures))  # pending and running tasks of this sweep
+        raise
+    finally:
+        if own:
+            client.close()
 
 
 def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
@@ -443,7 +685,7 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
     out.attrs.update(title="osmofilm parameter sweep", Conventions="CF-1.8",
                      osmofilm_version=__version__, swept=" ".join(axes))
     out.attrs.update(netcdf_attrs(base, prefix="param_"))
-    out.attrs.update(netcdf_attrs(settings.as_dict(), prefix="sweep_"))
+    out.attrs.update(netcdf_attrs(settings.effective(), prefix="sweep_"))
     return out
 
 
