@@ -59,6 +59,22 @@ def test_real_sweep_layout(tmp_path):
     assert r[0] > r[1]
     back = load(tmp_path / "sweep.nc")
     assert back.attrs["swept"] == "softness growth_rate"
+    # CF-valid units in the combined file and in every point file.
+    import netCDF4
+
+    from test_results import OLD_UNITS
+
+    cf_units = pytest.importorskip("cf_units")
+    for path in [tmp_path / "sweep.nc", *tmp_path.glob("point-*.nc")]:
+        with netCDF4.Dataset(path) as nc:
+            for name, var in nc.variables.items():
+                if "units" in var.ncattrs():
+                    units = var.getncattr("units")
+                    assert units not in OLD_UNITS, (path.name, name, units)
+                    cf_units.Unit(units)
+    point = load(next(tmp_path.glob("point-*.nc")))
+    assert point.attrs["version_osmofilm"] and point.attrs["residual_backend"]
+    assert back.growth_rate.attrs["scale"].startswith("1/T")
 
 
 def test_failing_point_is_isolated_and_resume_skips_finished(tmp_path):
@@ -156,3 +172,120 @@ def test_sweep_on_a_dask_cluster(tmp_path):
                   _point_runner=_fake_point, softness=[1.0, 1e4], growth_rate=[5.3e-6])
     assert _ran(tmp_path) == []
     np.testing.assert_array_equal(again.speed.values, ds.speed.values)
+
+
+# -- the store: keys, versions, lock ---------------------------------------------------
+def test_point_key_covers_everything_that_changes_results(monkeypatch):
+    import osmofilm
+    from osmofilm import RegridPolicy, SolverSettings
+    from osmofilm.sweep import point_key
+
+    p = Parameters()
+    base = point_name(p, QUICK)
+    variants = [
+        SweepSettings(**{**QUICK.as_dict(), "solver": SolverSettings(residual="numpy")}),
+        SweepSettings(**{**QUICK.as_dict(), "solver": SolverSettings(jacobian="sparse")}),
+        SweepSettings(**{**QUICK.as_dict(), "regrid": RegridPolicy(fine_spacing=0.5, band=20.0)}),
+        SweepSettings(**{**QUICK.as_dict(), "h0max": 25.0}),
+        SweepSettings(**{**QUICK.as_dict(), "stop_when_arrested": False}),
+    ]
+    names = {point_name(p, s) for s in variants}
+    assert base not in names and len(names) == len(variants)
+    assert point_name(p.replace(tension_ratio=0.2), QUICK) != base
+    key = point_key(p, QUICK)
+    assert key["settings"]["solver"]["residual_backend"] in ("numpy", "numba")
+    assert key["settings"]["regrid"]["fine_spacing"] == QUICK.fine_spacing
+    # The backend 'auto' resolves to is part of the key: a store never mixes numba and
+    # numpy points.
+    from osmofilm import kernels
+
+    monkeypatch.setattr(kernels, "numba_available", lambda: False)
+    assert point_key(p, QUICK)["settings"]["solver"]["residual_backend"] == "numpy"
+    numpy_name = point_name(p, QUICK)
+    monkeypatch.setattr(osmofilm, "__version__", "999.0")
+    assert point_name(p, QUICK) != numpy_name
+
+
+def test_settings_carry_solver_and_regrid_to_simulate(monkeypatch):
+    import osmofilm.integrate
+    from osmofilm import RegridPolicy, SolverSettings
+    from osmofilm.sweep import run_point
+
+    seen = {}
+    real = osmofilm.integrate.simulate
+
+    def spy(*args, **kwargs):
+        seen.update(kwargs)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(osmofilm.integrate, "simulate", spy)
+    solver = SolverSettings(rtol=1e-5, atol=1e-8, residual="numpy", jacobian="sparse")
+    policy = RegridPolicy(fine_spacing=0.5, band=12.0)
+    settings = SweepSettings(t_end=1e3, length=300.0, outputs=4, solver=solver, regrid=policy)
+    assert (settings.rtol, settings.fine_spacing) == (1e-5, 0.5)
+    out = run_point(Parameters(softness=1e4, growth_rate=5.3e-6), settings)
+    assert out.attrs["status"] == "completed", out.attrs["error"]
+    assert seen["settings"] == solver and seen["regrid"] == policy
+    assert out.attrs["residual_backend"] == "numpy"
+    assert out.attrs["sweep_solver_jacobian"] == "sparse"
+    assert out.attrs["sweep_regrid_band"] == 12.0
+    # Versions of what ran are recorded in the point.
+    import numpy
+
+    assert out.attrs["version_numpy"] == numpy.__version__
+    assert out.attrs["version_osmofilm"] and out.attrs["version_scikit_sundae"]
+    assert "version_numba" not in out.attrs  # numba did not run this point
+    # Settings survive the trip to a worker (as_dict -> SweepSettings(**...)).
+    assert SweepSettings(**settings.as_dict()) == settings
+
+
+def test_a_store_in_use_is_locked(tmp_path):
+    from filelock import FileLock
+
+    with FileLock(str(tmp_path / ".lock")):
+        with pytest.raises(ValueError, match="in use by another sweep"):
+            sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
+                  _point_runner=_fake_point, softness=[11.0])
+    assert _ran(tmp_path) == []
+    sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
+          _point_runner=_fake_point, softness=[11.0])  # released: runs
+    assert _ran(tmp_path) == [11.0]
+
+
+# -- progress ------------------------------------------------------------------------
+def test_progress_shows_done_running_failed_and_eta():
+    import io
+
+    from osmofilm.sweep import _Progress
+
+    log = io.StringIO()
+    bar = _Progress(total=6, workers=2, stream=log)
+    bar.show(0, 2, 0, pending=4, running_elapsed=[1.0, 1.0])
+    assert "0/6 done, 2 running, 0 failed, ETA ?" in log.getvalue()
+    bar.finished(10.0)
+    bar.finished(20.0)
+    # mean 15 s: 3 pending points and one running for 5 s, over 2 workers.
+    assert bar.eta(3, [5.0]) == pytest.approx((3 * 15 + 10) / 2)
+    bar.show(2, 1, 1, pending=3, running_elapsed=[5.0])
+    assert "2/6 done, 1 running, 1 failed, ETA 28s" in log.getvalue()
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    term = Terminal()
+    bar = _Progress(total=3, workers=1, stream=term)
+    bar.finished(65.0)
+    bar.show(1, 1, 0, pending=1, running_elapsed=[5.0])
+    bar.show(3, 0, 0)
+    text = term.getvalue()
+    assert "1/3 done, 1 running, 0 failed, ETA 2m05s" in text and "3/3 done" in text
+
+
+def test_sweep_reports_progress_lines(tmp_path, capsys, monkeypatch):
+    import sys as _sys
+
+    sweep(Parameters(), store=tmp_path, settings=QUICK, progress=True,
+          _point_runner=_fake_point, softness=[11.0, 12.0])
+    err = capsys.readouterr().err
+    assert "sweep: 2/2 done, 0 running, 0 failed" in err and "ETA" in err

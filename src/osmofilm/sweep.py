@@ -677,8 +677,12 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
     from . import __version__
     from .results import netcdf_attrs
 
+    from .parameters import PARAMETER_INFO
+    from .results import cf_units
+
     for name in axes:
-        out[name].attrs["long_name"] = f"swept parameter {name}"
+        out[name].attrs.update(long_name=f"swept parameter {name}",
+                               **cf_units(PARAMETER_INFO[name]["unit"].split()[0]))
     base = dict(points[0][1].as_dict())
     for name in axes:
         base.pop(name)
