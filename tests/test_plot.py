@@ -119,7 +119,7 @@ def test_sweep_plot_shows_regimes_and_error_bars():
         plt.close(fig)
 
 
-def test_single_run_figure():
+def test_single_run_figure(tmp_path):
     import osmofilm
 
     ds = osmofilm.simulate(osmofilm.Parameters(growth_rate=5.3e-6), t_end=2e3, fine_spacing=0.5)
@@ -130,3 +130,10 @@ def test_single_run_figure():
         assert all(ax.get_xlabel() and ax.get_ylabel() for ax in panels)
     finally:
         plt.close(fig)
+    # A saved run keeps fewer fields (no j_o by default): the figure still renders.
+    path = osmofilm.save(ds.drop_vars([v for v in ("osmotic_flux", "growth",
+                                                    "chemical_potential") if v in ds]),
+                         tmp_path / "run.nc")
+    out = plot_file(path, tmp_path / "run.png")
+    assert out.stat().st_size > 1000
+    plt.close("all")

@@ -143,11 +143,18 @@ def _run(ds):
     r_max = np.nanmax(obs.front_position.values)
     xmax = min(float(ds.x[-1]), 1.3 * r_max + 50) if np.isfinite(r_max) else float(ds.x[-1])
     colours = plt.cm.viridis(np.linspace(0, 0.9, pick.size))
+    if "osmotic_flux" in ds:
+        j_o = ds.osmotic_flux.values
+    else:  # files keep only the prognostic fields, phi and p by default
+        from .physics import osmotic_flux
+        from .results import parameters_of
+
+        j_o = osmotic_flux(ds.pressure.values, ds.phi.values, parameters_of(ds))
     for c, k in zip(colours, pick):
         axes[0, 0].plot(ds.x, ds.h[k] + ds.xi[k], color=c, label=f"t = {times[k]:.3g}")
         axes[0, 0].plot(ds.x, ds.xi[k], "--", color=c, lw=0.8)
         axes[0, 1].plot(ds.x, ds.psi[k], color=c)
-        axes[0, 2].plot(ds.x, ds.osmotic_flux[k], color=c)
+        axes[0, 2].plot(ds.x, j_o[k], color=c)
     axes[0, 0].set(xlim=(0, xmax), xlabel=X_LABEL, ylabel="height / h_a",
                    title="film surface h + xi (solid), substrate xi (dashed)")
     axes[0, 0].legend(fontsize=7)
