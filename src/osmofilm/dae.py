@@ -86,11 +86,28 @@ class FilmDAE:
         Nodes and geometry (planar or radial).
     track_exchange : bool
         Add the per-node cumulative osmotic exchange ``e`` (see module docstring).
+    mesh : MovingMesh, optional
+        Moving nodes (ALE): ``grid`` is then the mesh at ``start`` and the unknowns
+        of h, Psi (and e) are the cell contents scaled by its volumes (see
+        :mod:`osmofilm.model`).
+    start : float
+        Time of ``grid`` on a moving mesh.
     """
 
-    def __init__(self, params: Parameters, grid: Grid, track_exchange: bool = False):
+    def __init__(self, params: Parameters, grid: Grid, track_exchange: bool = False,
+                 mesh=None, start: float = 0.0):
+        self.start = float(start)
         self.params = params
         self.grid = grid
+        self.mesh = mesh
+        self.moving = mesh is not None
+        if self.moving:
+            grid0 = mesh.grid(start)
+            if grid0.size != grid.size or not np.allclose(grid0.nodes, grid.nodes, rtol=0,
+                                                          atol=1e-9):
+                raise ValueError("grid must be the moving mesh at the start time")
+            self.reference_volumes = grid0.volumes
+            self.inverse_reference_volumes = grid0.inverse_volumes
         self.track_exchange = bool(track_exchange)
         self.nvar = 6 if track_exchange else 5
         self.size = grid.size * self.nvar
@@ -123,6 +140,24 @@ class FilmDAE:
         n, N = self.nvar, self.grid.size
         return np.sort(np.concatenate([np.arange(P, N * n, n), np.arange(M, N * n, n)]))
 
+    def geometry(self, t: float) -> tuple[Grid, np.ndarray | None]:
+        """(grid, node velocities or None) at time t."""
+        if not self.moving:
+            return self.grid, None
+        return self.mesh.grid(t), self.mesh.at(t)[1]
+
+    def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
+        """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``."""
+        out = {k: np.array(v) for k, v in self.unpack(y).items()}
+        grid = self.mesh.at(t)[0] if self.moving else self.grid
+        if self.moving:
+            to_node = self.reference_volumes / grid.volumes
+            for name in ("h", "psi", "exchange"):
+                if name in out:
+                    out[name] *= to_node
+        out["x"] = np.array(grid.nodes)
+        return out
+
     # -- consistent initial values ----------------------------------------------
     def consistent_initial(self, state: State) -> tuple[np.ndarray, np.ndarray]:
         """(y0, yp0) with the algebraic unknowns solved exactly from (h, Psi, xi)."""
@@ -133,7 +168,7 @@ class FilmDAE:
         y0 = self.pack(h, psi, xi, p, m)
         yp0 = np.zeros(self.size)
         res = np.empty(self.size)
-        self.residual(0.0, y0, yp0, res)
+        self.residual(self.start, y0, yp0, res)
         # With yp = 0 the differential residuals are -(right-hand side).
         n = self.nvar
         pairs = [(H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)]
@@ -164,6 +199,9 @@ class FilmDAE:
         per difference-quotient Jacobian): the terms come from :mod:`osmofilm.model`,
         evaluated on whole arrays; only the discrete operators are written here.
         """
+        if self.moving:
+            self._moving_residual(t, y, yp, res)
+            return
         c, n, grid = self.constants, self.nvar, self.grid
         h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
         xi, p, m = y[XI::n], y[P::n], y[M::n]
@@ -197,6 +235,51 @@ class FilmDAE:
         if self.track_exchange:
             res[EQ_E::n] = yp[E::n] - j_o
 
+    def _moving_residual(self, t, y, yp, res) -> None:
+        """:meth:`residual` on the moving mesh: conserved unknowns, mesh fluxes and the
+        node-following derivative of xi (see :mod:`osmofilm.model`)."""
+        c, n = self.constants, self.nvar
+        grid, w = self.mesh.at(t)
+        to_node = self.reference_volumes * grid.inverse_volumes      # V0 / V
+        h, phi = model.evaluation_point(y[H::n] * to_node, y[PSI::n] * to_node, c)
+        psi = phi * h
+        xi, p, m = y[XI::n], y[P::n], y[M::n]
+        disjoining = model.disjoining_slope(h)
+        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
+        log_solvent = np.log1p(-phi)
+        j_o = model.osmotic_flux(p, log_solvent, c)
+        inv_dx, inv_vol = grid.inverse_spacing, grid.inverse_volumes
+        flux_h, flux_psi = model.face_fluxes(
+            q_conv[:-1], q_conv[1:], q_cross[:-1], q_cross[1:], q_diff[:-1], q_diff[1:],
+            (p[1:] - p[:-1]) * inv_dx, (m[1:] - m[:-1]) * inv_dx)
+        w_face = 0.5 * (w[1:] + w[:-1])
+        flux_h += model.mesh_flux(w_face, h[:-1], h[1:])
+        flux_psi += model.mesh_flux(w_face, psi[:-1], psi[1:])
+        radial = grid.geometry != "planar"
+        if radial:
+            flux_h *= grid.face_areas
+            flux_psi *= grid.face_areas
+        inv_ref = self.inverse_reference_volumes
+        to_cell = grid.volumes * inv_ref                                # V / V0
+        out = res[EQ_H::n]
+        _divergence(flux_h, inv_ref, out)
+        out += yp[H::n]
+        out -= j_o * to_cell
+        out = res[EQ_PSI::n]
+        _divergence(flux_psi, inv_ref, out)
+        out += yp[PSI::n]
+        if self.growth:
+            out -= model.growth_flux(h, phi, c) * to_cell
+        face_weight = inv_dx * grid.face_areas if radial else inv_dx
+        slope_xi = np.zeros_like(xi)
+        slope_xi[1:-1] = (xi[2:] - xi[:-2]) / (grid.nodes[2:] - grid.nodes[:-2])
+        res[EQ_XI::n] = yp[XI::n] - w * slope_xi - model.substrate_rate(
+            disjoining, p, _laplacian(xi, face_weight, inv_vol), xi, c)
+        res[EQ_P::n] = p - disjoining + _laplacian(h + xi, face_weight, inv_vol)
+        res[EQ_M::n] = m - model.biomass_potential(phi, log_solvent, c)
+        if self.track_exchange:
+            res[EQ_E::n] = yp[E::n] - j_o * to_cell
+
     # -- Jacobian -------------------------------------------------------------------
     def jacobian_blocks(self, y: np.ndarray, cj: float) -> np.ndarray:
         """dF/dy + cj dF/dy' as blocks, shape (3, N, nvar, nvar).
@@ -206,6 +289,9 @@ class FilmDAE:
         entry is the derivative of a term of :mod:`osmofilm.model` (the evaluation
         floors are ignored).
         """
+        if self.moving:
+            raise NotImplementedError("the analytic Jacobian is for fixed grids; the moving "
+                                      "mesh uses IDA's banded difference quotients")
         c, grid, n, N = self.constants, self.grid, self.nvar, self.grid.size
         h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
         p, m = y[P::n], y[M::n]

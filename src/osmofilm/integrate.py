@@ -28,6 +28,7 @@ from .grid import Grid, refined_grid
 from .initial import State, drop_radius, parabolic_drop
 from . import kernels
 from .kernels import compiled_residual, resolve_backend
+from .mesh import BandController, BandMapping, BandMotion, MovingMesh
 from .parameters import Parameters, require_positive
 from .regrid import RegridPolicy, interpolate_conservative, transfer
 from .results import build_dataset, netcdf_attrs
@@ -186,8 +187,11 @@ class _Run:
     """State of one integration: the current grid, DAE and IDA object, and the output."""
 
     def __init__(self, params: Parameters, settings: SolverSettings, policy: RegridPolicy | None,
-                 track_exchange: bool, progress):
+                 track_exchange: bool, progress, mesh: str = "regrid"):
         self.params, self.settings, self.policy = params, settings, policy
+        self.mesh_mode = mesh
+        self.mesh: MovingMesh | None = None
+        self.controller: BandController | None = None
         self.track_exchange, self.progress = track_exchange, progress
         self.samples: list[tuple[float, Grid, dict]] = []
         self.fronts: list[float] = []
@@ -205,7 +209,8 @@ class _Run:
     def start(self, grid: Grid, state: State, t: float, exchange=None,
               centre: float | None = None) -> None:
         self.finish_stats()
-        self.dae = FilmDAE(self.params, grid, track_exchange=self.track_exchange)
+        self.dae = FilmDAE(self.params, grid, track_exchange=self.track_exchange,
+                           mesh=self.mesh, start=t)
         y0, yp0 = self.dae.consistent_initial(state)
         if exchange is not None:
             y0[E::self.dae.nvar] = exchange
@@ -217,6 +222,16 @@ class _Run:
         self.centre = _grid_centre(grid, state) if centre is None else centre
         if not self.centres or self.centres[-1] != self.centre:
             self.centres.append(self.centre)
+
+    def attach_mesh(self, length: float, geometry: str, motion: BandMotion,
+                    cells: int = 0) -> None:
+        """Use a moving mesh laid out like the regrid policy's grids, moving as ``motion``."""
+        pol = self.policy
+        mapping = BandMapping(length=length, fine_spacing=pol.fine_spacing, band=pol.band,
+                              max_spacing=pol.max_spacing, growth=pol.growth,
+                              behind_spacing=max(pol.behind_spacing, pol.max_spacing))
+        self.mesh = MovingMesh(mapping, motion, cells=cells, geometry=geometry)
+        self.controller = BandController(band=pol.band)
 
     def _residual_function(self):
         if resolve_backend(self.settings.residual) == "numba":
@@ -251,13 +266,19 @@ class _Run:
         self.last_native = (float(ds.attrs["checkpoint_time"]), native, fields,
                             float(ds.attrs["checkpoint_centre"]))
         return native
-    def _fields(self, y=None) -> dict:
-        return {k: np.array(v) for k, v in self.dae.unpack(self.y if y is None else y).items()}
+    def _fields(self, y=None, t=None) -> dict:
+        fields = self.dae.fields(self.t if t is None else t, self.y if y is None else y)
+        fields.pop("x")
+        return fields
 
     def record(self, t: float, y: np.ndarray | None = None) -> None:
         """Keep the state ``y`` (default: the current one) as the output at time ``t``."""
-        grid, fields = self.dae.grid, self._fields(y)
+        grid, _ = self.dae.geometry(t)
+        fields = self._fields(y, t)
         h, psi, xi = fields["h"], fields["psi"], fields["xi"]
+        if self.mesh is not None:
+            self.centre = self.mesh.motion.position(t)[0]
+            self.centres.append(self.centre)
         self.samples.append((float(t), grid, fields))
         self.last_native = (float(t), grid, fields, self.centre)
         self.fronts.append(front_position(grid.nodes, h))
@@ -315,11 +336,17 @@ class _Run:
             since_check += 1
             if since_check >= (self.policy.check_every if self.policy else 10):
                 since_check = 0
-                front = front_position(self.dae.grid.nodes, y[H::self.dae.nvar])
+                if self.mesh is not None:
+                    fields = self.dae.fields(t, y)
+                    front = front_position(fields["x"], fields["h"])
+                    self.controller.update(self.mesh.motion, t, front)
+                else:
+                    front = front_position(self.dae.grid.nodes, y[H::self.dae.nvar])
                 if stop_front is not None and np.isfinite(front) and front >= stop_front:
                     self.y_out = y
                     return "front_reached_end"
-                if self.policy is not None and self.policy.needs_regrid(front, self.centre):
+                if (self.mesh is None and self.policy is not None
+                        and self.policy.needs_regrid(front, self.centre)):
                     self.regrid(front)
         if self.t == t_out:
             self.y_out = self.y
@@ -335,7 +362,7 @@ class _Run:
         bad = _positivity_violation(self.dae, y)
         if bad is not None:
             name, node = bad
-            x = float(self.dae.grid.nodes[node])
+            x = float((self.mesh.at(t)[0] if self.mesh is not None else self.dae.grid).nodes[node])
             raise SimulationError(
                 f"{name} left its physical range at t = {t:.6g}, x = {x:.6g} "
                 f"(node {node}): h > 0 and 0 < phi < 1 are required",
@@ -367,6 +394,7 @@ class _RunConfig:
     stop_when_arrested: bool
     arrest_tolerance: float
     times: np.ndarray  # requested output times, 0 included
+    mesh: str = "regrid"
 
     @property
     def t_end(self) -> float:
@@ -385,7 +413,7 @@ class _RunConfig:
             "run": {"track_exchange": self.track_exchange,
                     "stop_distance": -1.0 if self.stop_distance is None else self.stop_distance,
                     "stop_when_arrested": self.stop_when_arrested,
-                    "arrest_tolerance": self.arrest_tolerance},
+                    "arrest_tolerance": self.arrest_tolerance, "mesh": self.mesh},
         }
 
     @classmethod
@@ -401,13 +429,15 @@ class _RunConfig:
             stall_fraction=float(a["solver_stall_fraction"]))
         policy = None
         if "regrid_band" in a:
+            defaults = RegridPolicy().as_dict()
             policy = RegridPolicy(**{k: (int(a[f"regrid_{k}"]) if k == "check_every"
-                                         else float(a[f"regrid_{k}"]))
-                                     for k in RegridPolicy().as_dict()})
+                                         else float(a.get(f"regrid_{k}", defaults[k])))
+                                     for k in defaults})
         stop = float(a["run_stop_distance"])
         return cls(parameters_of(ds), settings, policy, bool(a["run_track_exchange"]),
                    None if stop < 0 else stop, bool(a["run_stop_when_arrested"]),
-                   float(a["run_arrest_tolerance"]), ds["requested_time"].values.copy())
+                   float(a["run_arrest_tolerance"]), ds["requested_time"].values.copy(),
+                   str(a.get("run_mesh", "regrid")))
 
 
 def _resumable_residual(requested: str) -> str:
@@ -425,7 +455,8 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
              regrid: bool | RegridPolicy = True, stop_distance: float | None = 50.0,
              stop_when_arrested: bool = False, arrest_tolerance: float = 1e-3,
              track_exchange: bool = False, checkpoint=None, checkpoint_every: float = 60.0,
-             progress: Callable[[float, float, int], None] | None = None) -> xr.Dataset:
+             progress: Callable[[float, float, int], None] | None = None,
+             mesh: str = "regrid") -> xr.Dataset:
     """Integrate the model from ``initial`` to ``t_end`` and return the result Dataset.
 
     Parameters
@@ -472,6 +503,13 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
         result at the end.  Writes are atomic.  Continue with :func:`resume`.
     progress : callable, optional
         Called as ``progress(t, t_end, steps)`` after every output time.
+    mesh : {'regrid', 'moving'}
+        How the fine band follows the front.  'regrid': a new grid centred on the
+        front whenever it has moved ``trigger * band`` (IDA restarts, the state is
+        transferred conservatively).  'moving': the nodes move with the front
+        (:mod:`osmofilm.mesh`, ALE form of the equations; the band layout is that of
+        the regrid policy, ``grid`` and ``initial`` only supply the initial state,
+        which is moved onto the mesh conservatively).  Ignored with ``regrid=False``.
 
     Returns
     -------
@@ -518,10 +556,25 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     elif not isinstance(initial, State):
         raise ValueError(f"initial must be an osmofilm State, got {type(initial).__name__}")
     initial.check_grid(grid)
+    if mesh not in ("regrid", "moving"):
+        raise ValueError(f"mesh must be 'regrid' or 'moving', got {mesh!r}")
+    if policy is None:
+        mesh = "regrid"  # a fixed grid: nothing moves
+    if mesh == "moving" and settings.jacobian != "band":
+        raise ValueError("mesh='moving' needs jacobian='band' (the analytic Jacobian is "
+                         "written for fixed grids)")
 
     config = _RunConfig(params, settings, policy, bool(track_exchange), stop_distance,
-                        bool(stop_when_arrested), float(arrest_tolerance), out_times)
-    run = _Run(params, settings, policy, config.track_exchange, progress)
+                        bool(stop_when_arrested), float(arrest_tolerance), out_times, mesh)
+    run = _Run(params, settings, policy, config.track_exchange, progress, mesh=mesh)
+    if mesh == "moving":
+        centre = front_position(grid.nodes, initial.h)
+        if not math.isfinite(centre):
+            centre = 0.0
+        run.attach_mesh(grid.length, grid.geometry, BandMotion(start=float(out_times[0]),
+                                                               centre=float(centre)))
+        moved = run.mesh.grid(float(out_times[0]))
+        initial, grid = transfer(grid, moved, initial), moved
     run.start(grid, initial, float(out_times[0]))
     run.record(out_times[0])
     return _execute(run, config, out_times[1:], grid, checkpoint, checkpoint_every)
@@ -571,8 +624,15 @@ def resume(path, t_end: float | None = None, checkpoint="same", checkpoint_every
     _check_checkpoint(checkpoint, checkpoint_every)
     state = State(ds["checkpoint_h"].values, ds["checkpoint_psi"].values,
                   ds["checkpoint_xi"].values)
-    run = _Run(config.params, config.settings, config.policy, config.track_exchange, progress)
+    run = _Run(config.params, config.settings, config.policy, config.track_exchange, progress,
+               mesh=config.mesh)
     grid = run.restore(ds)
+    if config.mesh == "moving":
+        motion = BandMotion(**{k: float(ds.attrs[f"checkpoint_motion_{k}"])
+                               for k in BandMotion().as_dict()})
+        run.attach_mesh(grid.length, grid.geometry, motion,
+                        cells=int(ds.attrs["checkpoint_mesh_cells"]))
+        grid = run.mesh.grid(t0)
     exchange = ds["checkpoint_exchange"].values if config.track_exchange else None
     run.start(grid, state, t0, exchange, centre=float(ds.attrs["checkpoint_centre"]))
     return _execute(run, config, remaining, grid, checkpoint, checkpoint_every,
@@ -688,5 +748,10 @@ def _to_dataset(run: _Run, config: _RunConfig, attrs: dict) -> xr.Dataset:
                                      "units": ds[name].attrs["units"]})
     ds.attrs["checkpoint_time"] = t_state
     ds.attrs["checkpoint_centre"] = float(centre)
+    if run.mesh is not None:
+        ds.attrs.update(netcdf_attrs(run.mesh.motion.plan_at(t_state).as_dict(),
+                                     prefix="checkpoint_motion_"))
+        ds.attrs["checkpoint_mesh_cells"] = int(run.mesh.cells)
+        ds.attrs["run_band_replans"] = int(run.controller.replans)
     ds.attrs.update(netcdf_attrs(grid.settings, prefix="checkpoint_grid_"))
     return ds

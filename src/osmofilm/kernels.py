@@ -38,7 +38,7 @@ _kernel = None  # the compiled kernel, built on first use
 # The compiled model terms; set by _build_kernel before the kernel is compiled (numba
 # resolves these globals at compile time).
 _evaluation_point = _disjoining_slope = _mobilities = _osmotic_flux = None
-_growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = None
+_growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = _mesh_flux = None
 
 
 def numba_available() -> bool:
@@ -58,25 +58,31 @@ def resolve_backend(requested: str) -> str:
     return requested
 
 
-def residual_kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_vol, work):
+def residual_kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_vol, work,
+                    to_node, to_cell, inv_ref, w, x):
     """One pass over the nodes; the arguments are prepared by :func:`compiled_residual`.
 
     layout: nvar, positions of (h, Psi, xi, p, m, e), rows of their equations,
-    track_exchange, growth on/off, radial on/off; c: :func:`osmofilm.model.constants`.
+    track_exchange, growth on/off, radial on/off, moving on/off; c:
+    :func:`osmofilm.model.constants`; to_node = V0/V, to_cell = V/V0, inv_ref = 1/V0,
+    w and x the node velocities and positions (moving mesh only).
     """
     n = layout[0]
     i_h, i_psi, i_xi, i_p, i_m, i_e = (layout[1], layout[2], layout[3], layout[4],
                                        layout[5], layout[6])
     r_h, r_psi, r_xi, r_p, r_m, r_e = (layout[7], layout[8], layout[9], layout[10],
                                        layout[11], layout[12])
-    track, growth, radial = layout[13], layout[14], layout[15]
+    track, growth, radial, moving = layout[13], layout[14], layout[15], layout[16]
     size = inv_vol.size
     h_node, phi_node = work[0], work[1]
     q_conv, q_cross, q_diff = work[2], work[3], work[4]
     disjoining, log_solvent = work[5], work[6]
     for i in range(size):
         b = i * n
-        h, phi = _evaluation_point(y[b + i_h], y[b + i_psi], c)
+        if moving:
+            h, phi = _evaluation_point(y[b + i_h] * to_node[i], y[b + i_psi] * to_node[i], c)
+        else:
+            h, phi = _evaluation_point(y[b + i_h], y[b + i_psi], c)
         h_node[i] = h
         phi_node[i] = phi
         q_conv[i], q_cross[i], q_diff[i] = _mobilities(h, phi, c)
@@ -93,6 +99,11 @@ def residual_kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_v
             right_h, right_psi = _face_fluxes(
                 q_conv[i], q_conv[i + 1], q_cross[i], q_cross[i + 1], q_diff[i], q_diff[i + 1],
                 (y[e + i_p] - y[b + i_p]) * inv, (y[e + i_m] - y[b + i_m]) * inv)
+            if moving:
+                w_face = 0.5 * (w[i + 1] + w[i])
+                right_h += _mesh_flux(w_face, h_node[i], h_node[i + 1])
+                right_psi += _mesh_flux(w_face, phi_node[i] * h_node[i],
+                                        phi_node[i + 1] * h_node[i + 1])
             if radial:
                 right_h *= face_area[i]
                 right_psi *= face_area[i]
@@ -104,18 +115,31 @@ def residual_kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_v
         h, phi = h_node[i], phi_node[i]
         p, m, xi = y[b + i_p], y[b + i_m], y[b + i_xi]
         j_o = _osmotic_flux(p, log_solvent[i], c)
-        res[b + r_h] = (right_h - left_h) * inv_vol[i] + yp[b + i_h] - j_o
-        value = (right_psi - left_psi) * inv_vol[i] + yp[b + i_psi]
-        if growth:
-            value -= _growth_flux(h, phi, c)
-        res[b + r_psi] = value
         laplacian_xi = (right_xi - left_xi) * inv_vol[i]
         laplacian_surface = (right_surface - left_surface) * inv_vol[i]
-        res[b + r_xi] = yp[b + i_xi] - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
+        if moving:
+            j_o_cell = j_o * to_cell[i]
+            res[b + r_h] = (right_h - left_h) * inv_ref[i] + yp[b + i_h] - j_o_cell
+            value = (right_psi - left_psi) * inv_ref[i] + yp[b + i_psi]
+            if growth:
+                value -= _growth_flux(h, phi, c) * to_cell[i]
+            slope = 0.0
+            if 0 < i < size - 1:
+                slope = (y[b + n + i_xi] - y[b - n + i_xi]) / (x[i + 1] - x[i - 1])
+            res[b + r_xi] = (yp[b + i_xi] - w[i] * slope
+                             - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c))
+        else:
+            j_o_cell = j_o
+            res[b + r_h] = (right_h - left_h) * inv_vol[i] + yp[b + i_h] - j_o
+            value = (right_psi - left_psi) * inv_vol[i] + yp[b + i_psi]
+            if growth:
+                value -= _growth_flux(h, phi, c)
+            res[b + r_xi] = yp[b + i_xi] - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
+        res[b + r_psi] = value
         res[b + r_p] = p - disjoining[i] + laplacian_surface
         res[b + r_m] = m - _biomass_potential(phi, log_solvent[i], c)
         if track:
-            res[b + r_e] = yp[b + i_e] - j_o
+            res[b + r_e] = yp[b + i_e] - j_o_cell
         left_h, left_psi, left_xi, left_surface = right_h, right_psi, right_xi, right_surface
 
 
@@ -145,7 +169,8 @@ def _build_kernel():
     module = globals()
     jit = numba.njit(inline="always")
     for name in ("evaluation_point", "disjoining_slope", "mobilities", "osmotic_flux",
-                 "growth_flux", "biomass_potential", "substrate_rate", "face_fluxes"):
+                 "growth_flux", "biomass_potential", "substrate_rate", "face_fluxes",
+                 "mesh_flux"):
         module[f"_{name}"] = jit(getattr(model, name))
     folder = _cache_dir()
     if folder is None:
@@ -173,17 +198,37 @@ def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, 
         _kernel = _build_kernel()
     kernel = _kernel
     grid = dae.grid
+    radial = grid.geometry != "planar"
     layout = np.array([dae.nvar, H, PSI, XI, P, M, E, EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E,
-                       int(dae.track_exchange), int(dae.growth),
-                       int(grid.geometry != "planar")], dtype=np.int64)
+                       int(dae.track_exchange), int(dae.growth), int(radial),
+                       int(dae.moving)], dtype=np.int64)
     c = np.ascontiguousarray(dae.constants, dtype=float)
-    inv_dx = np.ascontiguousarray(grid.inverse_spacing, dtype=float)
-    face_area = np.ascontiguousarray(grid.face_areas, dtype=float)
-    face_weight = inv_dx * face_area if grid.geometry != "planar" else inv_dx
-    inv_vol = np.ascontiguousarray(grid.inverse_volumes, dtype=float)
     work = np.empty((7, grid.size))
 
-    def residual(t, y, yp, res):
-        kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_vol, work)
+    def arrays(grid, velocity):
+        inv_dx = np.ascontiguousarray(grid.inverse_spacing, dtype=float)
+        face_area = np.ascontiguousarray(grid.face_areas, dtype=float)
+        face_weight = inv_dx * face_area if radial else inv_dx
+        inv_vol = np.ascontiguousarray(grid.inverse_volumes, dtype=float)
+        if not dae.moving:
+            return (inv_dx, face_weight, face_area, inv_vol, work, inv_vol, inv_vol, inv_vol,
+                    inv_vol, inv_vol)
+        inv_ref = dae.inverse_reference_volumes
+        return (inv_dx, face_weight, face_area, inv_vol, work, dae.reference_volumes * inv_vol,
+                grid.volumes * inv_ref, inv_ref, np.ascontiguousarray(velocity, dtype=float),
+                np.ascontiguousarray(grid.nodes, dtype=float))
+
+    if not dae.moving:
+        fixed = arrays(grid, None)
+
+        def residual(t, y, yp, res):
+            kernel(y, yp, res, layout, c, *fixed)
+    else:
+        cache = [None, None]
+
+        def residual(t, y, yp, res):
+            if cache[0] != t:
+                cache[0], cache[1] = t, arrays(*dae.mesh.at(t))
+            kernel(y, yp, res, layout, c, *cache[1])
 
     return residual

@@ -13,13 +13,17 @@ variational derivatives of :func:`osmofilm.physics.free_energy`.
 The equations (see docs/model.md; D is the face-flux divergence, L the Laplacian,
 both taken with the cell volumes V and face areas A of the geometry)::
 
-    h'   + D[A (F_h   - w h)]   - j_o = 0,   F_h   = -Q_hh dp/dx
-    Psi' + D[A (F_Psi - w Psi)] - j_g = 0,   F_Psi = -Q_hPsi dp/dx - Q_diff dm/dx
+    (V h)'   / V0 + D0[A (F_h   - w h)]   - j_o V/V0 = 0,   F_h   = -Q_hh dp/dx
+    (V Psi)' / V0 + D0[A (F_Psi - w Psi)] - j_g V/V0 = 0,   F_Psi = -Q_hPsi dp/dx - Q_diff dm/dx
     xi'  - w dxi/dx - k (f_w'(h) - p + sigma L xi - xi/s) = 0,    k = sqrt(s)/tau
     p    - f_w'(h) + L(h + xi) = 0
     m    - ln(phi/(1-phi))/Wm  = 0
 
-with w the node (mesh) velocity, zero on a fixed grid.  The xi equation uses
+with w the node (mesh) velocity, zero on a fixed grid.  On a moving mesh the
+conserved unknowns are the cell contents V h and V Psi scaled by the volumes V0
+at the start of the integration (D0 is the divergence over V0), so int h and
+int Psi change only through the sources, to round-off, however the cells move;
+on a fixed grid V = V0 and the unknowns are h and Psi themselves.  The xi equation uses
 ``(h+xi)_xx = f_w'(h) - p`` so that it is local in h and p, which keeps the band
 narrow.  Face mobilities are arithmetic means of node values.  Residuals are
 evaluated at ``h >= H_FLOOR`` and ``PHI_EPS <= phi <= 1 - PHI_EPS`` so that trial
@@ -41,7 +45,7 @@ __all__ = [
     "H_FLOOR", "PHI_EPS", "constants", "evaluation_point", "disjoining_slope",
     "disjoining_curvature", "mobilities", "mobility_derivatives", "osmotic_flux",
     "osmotic_flux_derivatives", "growth_flux", "growth_flux_derivatives", "biomass_potential",
-    "biomass_potential_derivatives", "face_fluxes", "substrate_rate",
+    "biomass_potential_derivatives", "face_fluxes", "substrate_rate", "mesh_flux",
 ]
 
 #: Evaluation floors of the residual (see module docstring).
@@ -183,3 +187,9 @@ def face_fluxes(q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_diff_r, dp
     flux_h = -0.5 * (q_conv_r + q_conv_l) * dp
     flux_psi = -0.5 * ((q_cross_r + q_cross_l) * dp + (q_diff_r + q_diff_l) * dm)
     return flux_h, flux_psi
+
+
+def mesh_flux(w_face, u_left, u_right):
+    """Flux density of a conserved field through a face moving at w_face (ALE):
+    -w (u_left + u_right) / 2; the flux relative to the moving cell is F - w u."""
+    return -0.5 * w_face * (u_left + u_right)

@@ -37,6 +37,9 @@ class RegridPolicy:
         Regrid once |front - centre| > trigger * band, in (0, 1).
     check_every : int
         Internal steps between front checks.
+    behind_spacing : float
+        Moving mesh only (``simulate(mesh='moving')``): the largest spacing behind
+        the front, inside the film (see :class:`osmofilm.mesh.BandMapping`).
     """
 
     fine_spacing: float = 0.25
@@ -45,6 +48,7 @@ class RegridPolicy:
     growth: float = 1.05
     trigger: float = 0.5
     check_every: int = 10
+    behind_spacing: float = 16.0
 
     def __post_init__(self) -> None:
         for name in ("fine_spacing", "band", "max_spacing"):
@@ -74,7 +78,8 @@ class RegridPolicy:
     def as_dict(self) -> dict:
         return {"fine_spacing": self.fine_spacing, "band": self.band,
                 "max_spacing": self.max_spacing, "growth": self.growth,
-                "trigger": self.trigger, "check_every": self.check_every}
+                "trigger": self.trigger, "check_every": self.check_every,
+                "behind_spacing": self.behind_spacing}
 
 
 def interpolate_conservative(old: Grid, new: Grid, values: np.ndarray,
