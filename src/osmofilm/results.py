@@ -205,7 +205,7 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
                                  **cf_units("T")}),
         "x": ("x", np.asarray(grid.nodes, dtype=float),
               {"long_name": "distance from the drop centre (mirror end at 0)",
-               **cf_units("L"), "axis": "X"}),
+               **cf_units("L")}),  # no axis "X": CF tools would take it for a longitude
     })
     for name, values in data.items():
         long_name, units = FIELD_META[name]
@@ -321,6 +321,11 @@ def _for_file(ds: xr.Dataset, fields="default") -> xr.Dataset:
         else:
             out[name] = var
     out.attrs = {k: _attr_int32(v) for k, v in out.attrs.items()}
+    if "history" not in out.attrs:
+        from datetime import datetime, timezone
+
+        stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+        out.attrs["history"] = f"{stamp} written by osmofilm {__version__}"
     return out
 
 
