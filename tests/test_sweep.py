@@ -289,3 +289,25 @@ def test_sweep_reports_progress_lines(tmp_path, capsys, monkeypatch):
           _point_runner=_fake_point, softness=[11.0, 12.0])
     err = capsys.readouterr().err
     assert "sweep: 2/2 done, 0 running, 0 failed" in err and "ETA" in err
+
+
+def _interrupted_point(params_dict, settings_dict, path):
+    """A worker whose simulation is interrupted (as by SimulationInterrupted)."""
+    import sys
+
+    module = sys.modules["osmofilm.sweep"]  # osmofilm.sweep is also the function
+
+    def interrupted(params, settings):
+        raise KeyboardInterrupt
+
+    module.run_point = interrupted
+    module._worker(params_dict, settings_dict, path)
+
+
+def test_an_interrupted_worker_is_rerun_on_restart(tmp_path):
+    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
+               _point_runner=_interrupted_point, softness=[11.0])
+    assert list(ds.status.values) == ["interrupted"]
+    sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
+          _point_runner=_fake_point, softness=[11.0])
+    assert _ran(tmp_path) == [11.0]

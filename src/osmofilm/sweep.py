@@ -17,6 +17,7 @@ import itertools
 import json
 import math
 import multiprocessing as mp
+import os
 import sys
 import time
 import traceback
@@ -206,6 +207,8 @@ def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
                       settings=settings.solver_settings(), regrid=policy,
                       stop_when_arrested=settings.stop_when_arrested)
     except SimulationError as exc:
+        if isinstance(exc, KeyboardInterrupt):  # SimulationInterrupted: not a result
+            raise
         ds, error = exc.dataset, str(exc)
     obs = observables(ds)
     fit = spreading_speed(obs)
@@ -238,7 +241,11 @@ def _worker(params_dict: dict, settings_dict: dict, path: str) -> None:
 
     params = Parameters(**params_dict)
     settings = SweepSettings(**settings_dict)
-    save(run_point(params, settings), path)
+    try:
+        result = run_point(params, settings)
+    except KeyboardInterrupt:  # abandoned: no file, the parent records 'interrupted'
+        os._exit(EXIT_INTERRUPTED)
+    save(result, path)
 
 
 def _point_attrs(params: Parameters, settings: SweepSettings, status: str, error: str) -> dict:
@@ -474,6 +481,9 @@ def sweep(base_params: Parameters | None = None, *, store="osmofilm-sweep",
     return result
 
 
+#: Exit code of a worker whose point was interrupted (it writes no file).
+EXIT_INTERRUPTED = 130
+
 #: Statuses of points that did not fail by themselves (killed from outside): a
 #: restarted sweep runs them again.
 INTERRUPTED = ("killed", "interrupted")
@@ -543,7 +553,8 @@ def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -
                     proc.join()
                     if not paths[index].exists():
                         code = proc.exitcode
-                        status = "killed" if code is not None and code < 0 else "crashed"
+                        status = ("killed" if code is not None and code < 0 else
+                                  "interrupted" if code == EXIT_INTERRUPTED else "crashed")
                         save(_failure_record(params, settings, status,
                                              f"worker exited with code {code} without writing "
                                              f"a result" + (" (killed by a signal; a restarted "
