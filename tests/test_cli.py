@@ -15,7 +15,9 @@ def test_run_writes_a_file_and_says_where(tmp_path, capsys):
     ds = load(out)
     assert float(ds.time[-1]) == 100.0
     assert main(["info", str(out)]) == 0
-    assert "softness = 10000" in capsys.readouterr().out
+    info = capsys.readouterr().out
+    assert "softness = 10000" in info
+    assert "stored profiles: h psi xi phi pressure" in info and "left out: chemical_potential" in info
 
 
 def test_bad_parameter_value_is_an_error_naming_it(tmp_path, capsys):
@@ -233,7 +235,12 @@ def test_interrupted_run_exits_130_with_one_line(tmp_path, sig):
         time.sleep(0.05)
     time.sleep(0.5)
     proc.send_signal(sig)
-    stdout, stderr = proc.communicate(timeout=60)
+    try:
+        stdout, stderr = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:  # a hang (e.g. in a netCDF write): fail, leave nothing
+        proc.kill()
+        proc.communicate()
+        raise
     assert proc.returncode == 130, stderr
     line = _one_message(stderr)
     assert line.startswith("osmofilm: interrupted") and "osmofilm resume" in line
@@ -324,7 +331,12 @@ def test_interrupted_sweep_stops_its_workers_and_says_how_to_resume(tmp_path):
         time.sleep(0.1)  # the parent and its two workers
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=30)
+    try:
+        stdout, stderr = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        raise
     assert proc.returncode == 130, stderr
     line = _one_message(stderr)
     assert "sweep interrupted" in line and "0 of 4 points" in line
@@ -332,3 +344,9 @@ def test_interrupted_sweep_stops_its_workers_and_says_how_to_resume(tmp_path):
     time.sleep(0.5)
     assert _processes_with(str(store)) == []  # no orphaned workers
     assert not list(store.glob("point-*.nc"))  # abandoned points are not recorded
+
+
+def test_sigterm_handler_is_restored_after_main(tmp_path):
+    before = signal.getsignal(signal.SIGTERM)
+    assert main(["info", str(tmp_path / "missing.nc")]) == 2
+    assert signal.getsignal(signal.SIGTERM) is before

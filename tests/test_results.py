@@ -202,3 +202,27 @@ def _same(a, b) -> bool:
 
     return all(x == y or (x != x and y != y)
                for x, y in zip(dataclasses.astuple(a), dataclasses.astuple(b)))
+
+
+def test_an_interrupt_during_save_comes_after_the_file_is_whole(short_active_run, tmp_path,
+                                                                monkeypatch):
+    """Ctrl-C inside to_netcdf could leave xarray's file lock held (a hang at close)."""
+    import os
+    import signal
+    import time
+
+    real = xr.Dataset.to_netcdf
+
+    def interrupted_write(self, *args, **kwargs):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.05)  # the Python-level handler runs here, mid-write
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", interrupted_write)
+    path = tmp_path / "run.nc"
+    with pytest.raises(KeyboardInterrupt):
+        save(short_active_run, path)
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", real)
+    assert load(path)["h"].shape == short_active_run["h"].shape  # written whole
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert not list(tmp_path.glob(".run.nc.*.tmp"))

@@ -527,6 +527,10 @@ def _cmd_info(args) -> int:
         print(f"{args.file}: osmofilm {ds.attrs.get('osmofilm_version')} run, "
               f"{ds.sizes['time']} times x {ds.sizes['x']} nodes")
         print("parameters: " + ", ".join(f"{k} = {v:g}" for k, v in params.items()))
+        if "stored_fields" in ds.attrs:
+            print(f"stored profiles: {ds.attrs['stored_fields']} (left out: "
+                  f"{ds.attrs.get('omitted_fields', 'none')}); units: dimensionless, see "
+                  f"each variable's 'scale' (osmofilm.to_si converts to SI)")
         print(_summary(ds))
     else:
         kind = ds.attrs.get("scenario") or ("sweep over " + ds.attrs["swept"]

@@ -43,7 +43,10 @@ attributes ``stored_fields`` and ``omitted_fields`` of a file say which is which
 from __future__ import annotations
 
 import os
+import signal
 import tempfile
+import threading
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Callable
 
@@ -282,7 +285,12 @@ def _with_observables(ds: xr.Dataset) -> xr.Dataset:
         return ds
     from .observables import observables
 
-    obs = observables(ds)
+    try:
+        obs = observables(ds)
+    except Exception as exc:  # never let a checkpoint write fail over a derived quantity
+        out = ds.copy()
+        out.attrs["observables_note"] = f"observables not stored: {type(exc).__name__}: {exc}"
+        return out
     new = {n: obs[n] for n in obs.data_vars if n not in ds}
     return ds.assign(new) if new else ds
 
@@ -337,6 +345,46 @@ def _attr_int32(value):
     return value
 
 
+@contextmanager
+def _signals_deferred():
+    """Hold SIGINT and SIGTERM until the block is done, then act on them.
+
+    A KeyboardInterrupt raised inside ``to_netcdf`` can leave xarray's (non-reentrant)
+    file lock held, and closing the file then waits on it for ever; so a write is
+    finished (or abandoned cleanly) first and the interrupt comes right after.
+    Only the main thread can change signal handlers; elsewhere this does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received: list[int] = []
+
+    def hold(signum, frame):
+        received.append(signum)
+
+    previous = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        handler = signal.getsignal(sig)
+        if handler in (signal.SIG_IGN, None):
+            continue
+        try:
+            previous[sig] = signal.signal(sig, hold)
+        except (ValueError, OSError):  # pragma: no cover - e.g. an embedded interpreter
+            pass
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        if received:
+            sig = received[0]
+            handler = previous.get(sig)
+            if callable(handler):
+                handler(sig, None)  # e.g. raises KeyboardInterrupt, now that the file is whole
+            else:
+                os.kill(os.getpid(), sig)  # SIG_DFL: end as the signal would have
+
+
 def save(ds: xr.Dataset, path, fields="default") -> Path:
     """Write ``ds`` to netCDF4 at ``path`` atomically; returns the path.
 
@@ -362,6 +410,13 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     ds = _for_file(ds, fields)
     folder = path.parent if str(path.parent) else Path(".")
     folder.mkdir(parents=True, exist_ok=True)
+    with _signals_deferred():
+        _write(ds, path, folder)
+    return path
+
+
+def _write(ds: xr.Dataset, path: Path, folder: Path) -> None:
+    """Write ``ds`` to a temporary file in ``folder``, fsync it and rename it to ``path``."""
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     os.close(fd)
     try:
@@ -383,7 +438,6 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
-    return path
 
 
 def load(path, derived: bool = False) -> xr.Dataset:
