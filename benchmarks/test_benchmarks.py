@@ -276,3 +276,54 @@ def test_peak_memory_of_headline_run(benchmark, backend):
     rss_mb = int(out.stdout.split()[-2]) / 1024  # "VmHWM:  123456 kB"
     benchmark.extra_info.update(peak_rss_mb=rss_mb, backend=backend)
     _report(f"memory_{backend}", {"peak_rss_mb": rss_mb, "t_end": T_HEADLINE, "residual": backend})
+
+
+def _front_at(ds, t):
+    obs = osmofilm.observables(ds.sel(time=[t], method="nearest"))
+    return float(obs.front_position[0]), float(obs.h_max[0]), float(obs.ridge_height[0])
+
+
+def test_moving_mesh_against_regridding(benchmark):
+    """The headline run 0 -> 4e7 and the arrest run with mesh='moving' against
+    mesh='regrid', same grid layout, tolerances and residual, in this one process."""
+    backend = BACKENDS[-1]
+    check_times = [1e7, 2e7, 4e7] if not QUICK else [T_HEADLINE]
+    times = np.union1d(osmofilm.default_times(T_HEADLINE), check_times)
+    runs, walls = {}, {}
+    for mesh in ("regrid", "moving"):
+        t0 = time.perf_counter()
+        if mesh == "moving":
+            runs[mesh] = benchmark.pedantic(
+                lambda: osmofilm.simulate(HEADLINE, T_HEADLINE, times=times, residual=backend,
+                                          mesh="moving"), rounds=1, iterations=1)
+        else:
+            runs[mesh] = osmofilm.simulate(HEADLINE, T_HEADLINE, times=times, residual=backend,
+                                           mesh="regrid")
+        walls[mesh] = time.perf_counter() - t0
+    info = {"t_end": T_HEADLINE, "residual": backend}
+    for mesh, ds in runs.items():
+        info[f"{mesh}_steps"] = int(ds.attrs["stats_steps"])
+        info[f"{mesh}_wall_s"] = walls[mesh]
+    info["step_ratio"] = info["regrid_steps"] / info["moving_steps"]
+    info["wall_ratio"] = walls["regrid"] / walls["moving"]
+    for t in check_times:
+        regrid, moving = _front_at(runs["regrid"], t), _front_at(runs["moving"], t)
+        for k, name in enumerate(("front", "h_max", "ridge")):
+            info[f"{name}_rel_diff_{t:g}"] = moving[k] / regrid[k] - 1.0
+    # Arrest (s = 1e4, g = 1.3e-6): moving mesh to 1e9; regridding to 4e8 only (its
+    # benchmark above), both compared at 4e8.
+    t_arrest = 2e6 if QUICK else 4e8
+    t0 = time.perf_counter()
+    arrest_moving = osmofilm.simulate(ARREST, 2.5 * t_arrest, times=[1e6, t_arrest, 2.5 * t_arrest],
+                                      residual=backend, mesh="moving")
+    info["arrest_moving_wall_s_to_%g" % (2.5 * t_arrest)] = time.perf_counter() - t0
+    info["arrest_moving_steps"] = int(arrest_moving.attrs["stats_steps"])
+    t0 = time.perf_counter()
+    arrest_regrid = osmofilm.simulate(ARREST, t_arrest, times=[1e6, t_arrest], residual=backend)
+    info["arrest_regrid_wall_s_to_%g" % t_arrest] = time.perf_counter() - t0
+    info["arrest_regrid_steps"] = int(arrest_regrid.attrs["stats_steps"])
+    info["arrest_front_rel_diff_%g" % t_arrest] = (_front_at(arrest_moving, t_arrest)[0]
+                                                  / _front_at(arrest_regrid, t_arrest)[0] - 1.0)
+    benchmark.extra_info.update(info)
+    _report("moving_mesh", info)
+    assert abs(info[f"front_rel_diff_{check_times[-1]:g}"]) < 1e-2

@@ -69,3 +69,13 @@ def test_positivity_check_names_the_first_bad_node():
         for k in (node, node + 20):  # only the first one is reported
             bad[k * n + index] = value(h[k])
         assert _positivity_violation(dae, bad) == (field, node)
+
+
+def test_progress_true_shows_a_bar_and_bad_progress_is_rejected(capsys):
+    from osmofilm import simulate
+
+    ds = simulate(Parameters(), 1e3, progress=True)
+    assert ds.attrs["status"] == "completed"
+    assert "osmofilm" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="progress must be"):
+        simulate(Parameters(), 1e3, progress="yes")

@@ -10,16 +10,17 @@ __version__ = "0.1.0"
 from . import initial, model, physics  # noqa: E402
 from .grid import Grid, refined_grid, uniform_grid  # noqa: E402
 from .initial import State, parabolic_drop  # noqa: E402
-from .integrate import SimulationError, SolverSettings, resume, simulate  # noqa: E402
+from .integrate import (SimulationError, SimulationInterrupted, SolverSettings,  # noqa: E402
+                        default_times, resume, simulate)
 from .observables import classify, observables, spreading_speed  # noqa: E402
 from .parameters import Parameters, Scales  # noqa: E402
 from .regrid import RegridPolicy  # noqa: E402
-from .results import load, save  # noqa: E402
+from .results import load, save, to_si  # noqa: E402
 from .sweep import SweepSettings, sweep  # noqa: E402
 
 __all__ = [
     "Grid", "Parameters", "RegridPolicy", "Scales", "SimulationError", "SolverSettings",
-    "State", "SweepSettings", "classify", "initial", "load", "observables", "parabolic_drop",
-    "model", "physics", "refined_grid", "resume", "save", "simulate", "spreading_speed", "sweep",
+    "SimulationInterrupted", "State", "SweepSettings", "default_times", "classify", "initial", "load", "observables", "parabolic_drop",
+    "model", "physics", "refined_grid", "resume", "save", "simulate", "spreading_speed", "sweep", "to_si",
     "uniform_grid", "__version__",
 ]

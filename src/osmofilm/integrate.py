@@ -33,7 +33,8 @@ from .parameters import Parameters, require_positive
 from .regrid import RegridPolicy, interpolate_conservative, transfer
 from .results import build_dataset, netcdf_attrs
 
-__all__ = ["simulate", "resume", "SimulationError", "SolverSettings", "default_times"]
+__all__ = ["simulate", "resume", "SimulationError", "SimulationInterrupted", "SolverSettings",
+           "default_times"]
 
 
 class SimulationError(RuntimeError):
@@ -56,6 +57,15 @@ class SimulationError(RuntimeError):
         self.status = status
         self.time = time
         self.position = position
+
+
+class SimulationInterrupted(SimulationError, KeyboardInterrupt):
+    """The run was interrupted (Ctrl-C, or SIGTERM turned into KeyboardInterrupt).
+
+    ``dataset`` holds everything reached (status 'interrupted'); when the run had a
+    checkpoint file, that file was written with it and :func:`resume` continues.
+    It is a KeyboardInterrupt too, so code that stops on Ctrl-C keeps doing so.
+    """
 
 
 @dataclass(frozen=True)
@@ -501,8 +511,11 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
         Write the result so far (status 'running') to this netCDF file at output
         times, at most every ``checkpoint_every`` wall-clock seconds, and the final
         result at the end.  Writes are atomic.  Continue with :func:`resume`.
-    progress : callable, optional
-        Called as ``progress(t, t_end, steps)`` after every output time.
+    progress : callable or bool, optional
+        Called as ``progress(t, t_end, steps)`` after every output time; ``True``
+        shows a tqdm bar over simulated time with a wall-clock ETA (late times of
+        these runs cost about the same per unit time, so linear time is the better
+        proxy for the cost than log time).
     mesh : {'regrid', 'moving'}
         How the fine band follows the front.  'regrid': a new grid centred on the
         front whenever it has moved ``trigger * band`` (IDA restarts, the state is
@@ -564,6 +577,7 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
         raise ValueError("mesh='moving' needs jacobian='band' (the analytic Jacobian is "
                          "written for fixed grids)")
 
+    progress = _progress_callback(progress)
     config = _RunConfig(params, settings, policy, bool(track_exchange), stop_distance,
                         bool(stop_when_arrested), float(arrest_tolerance), out_times, mesh)
     run = _Run(params, settings, policy, config.track_exchange, progress, mesh=mesh)
@@ -624,8 +638,8 @@ def resume(path, t_end: float | None = None, checkpoint="same", checkpoint_every
     _check_checkpoint(checkpoint, checkpoint_every)
     state = State(ds["checkpoint_h"].values, ds["checkpoint_psi"].values,
                   ds["checkpoint_xi"].values)
-    run = _Run(config.params, config.settings, config.policy, config.track_exchange, progress,
-               mesh=config.mesh)
+    run = _Run(config.params, config.settings, config.policy, config.track_exchange,
+               _progress_callback(progress), mesh=config.mesh)
     grid = run.restore(ds)
     if config.mesh == "moving":
         motion = BandMotion(**{k: float(ds.attrs[f"checkpoint_motion_{k}"])
@@ -638,6 +652,35 @@ def resume(path, t_end: float | None = None, checkpoint="same", checkpoint_every
     return _execute(run, config, remaining, grid, checkpoint, checkpoint_every,
                     initial_grid_attrs={k[5:]: v for k, v in ds.attrs.items()
                                         if k.startswith("grid_")})
+
+
+class _TqdmProgress:
+    """progress=True: a tqdm bar over simulated time."""
+
+    def __init__(self):
+        self.bar = None
+
+    def __call__(self, t: float, t_end: float, steps: int) -> None:
+        from tqdm.auto import tqdm
+
+        if self.bar is None:
+            self.bar = tqdm(total=t_end, unit="T", unit_scale=True, desc="osmofilm",
+                            bar_format="{l_bar}{bar}| t = {n:.3g}/{total:.3g} [{elapsed}<{remaining}]{postfix}")
+        self.bar.n = min(t, t_end)
+        self.bar.set_postfix_str(f"{steps} steps", refresh=False)
+        self.bar.refresh()
+        if t >= t_end:
+            self.bar.close()
+
+
+def _progress_callback(progress):
+    if progress is True:
+        return _TqdmProgress()
+    if progress in (None, False):
+        return None
+    if not callable(progress):
+        raise ValueError(f"progress must be a callable, True or None, got {progress!r}")
+    return progress
 
 
 def _check_checkpoint(checkpoint, every) -> None:
@@ -655,7 +698,7 @@ def _execute(run: _Run, config: _RunConfig, out_times, grid: Grid, checkpoint,
     stop_front = (None if config.stop_distance is None
                   else grid.nodes[-1] - config.stop_distance)
     wall_start = _time.perf_counter()
-    last_checkpoint = wall_start
+    last_checkpoint = -math.inf  # the first checkpoint comes at the first output time
     grid_attrs = initial_grid_attrs or dict(grid.settings, nodes=grid.size)
 
     def dataset(status: str, message: str) -> xr.Dataset:
@@ -693,6 +736,12 @@ def _execute(run: _Run, config: _RunConfig, out_times, grid: Grid, checkpoint,
         status, message, failure = exc.status, str(exc), exc
         if run.t > run.samples[-1][0]:
             run.record(run.t)  # the last good state, between output times
+    except KeyboardInterrupt:
+        status = "interrupted"
+        message = f"interrupted at t = {run.t:.6g}"
+        failure = SimulationInterrupted(message, status=status, time=run.t)
+        if run.t > run.samples[-1][0]:
+            run.record(run.t)
     ds = dataset(status, message)
     if checkpoint is not None:
         save(ds, checkpoint)

@@ -285,8 +285,8 @@ class BandController:
 
     band: float = 30.0
     window: float = 0.3
-    relax: float = 0.3
-    ramp: float = 0.1
+    relax: float = 0.2
+    ramp: float = 0.05
     tolerance: float = 0.125
     t0: float = 1e3
     times: list = field(default_factory=list)
@@ -313,6 +313,10 @@ class BandController:
         # IDA a few short steps.
         slack = self.tolerance * self.band
         if abs(offset) < slack and abs(offset + (speed - motion.target) * horizon) < slack:
+            return False
+        # Let a ramp finish before planning the next one (a ramp restarted every check
+        # never gets off its flat start), unless the front is leaving the band.
+        if t < motion.start + motion.ramp and abs(offset) < 0.5 * self.band:
             return False
         target = speed + offset / horizon
         if True:  # noqa: SIM108 (kept as a block: the re-plan and its bookkeeping)
