@@ -77,16 +77,16 @@ def test_resume_command(tmp_path, capsys):
 
 
 def test_failed_run_writes_partial_result_and_exits_nonzero(tmp_path, capsys, monkeypatch):
-    from osmofilm.integrate import SimulationError, _Run
+    from osmofilm.stepper import IDAStepper, SimulationError
 
-    real = _Run._check_physical
+    real = IDAStepper._check_physical
 
     def failing(self, t, y):
         if t > 20.0:
             raise SimulationError(f"forced failure at t = {t}", status="positivity", time=t)
         real(self, t, y)
 
-    monkeypatch.setattr(_Run, "_check_physical", failing)
+    monkeypatch.setattr(IDAStepper, "_check_physical", failing)
     out = tmp_path / "fail.nc"
     code = main(["run", "--t-end", "100", "--length", "300", "--fine-spacing", "0.5",
                  "--outputs", "8", "-o", str(out), "--quiet"])

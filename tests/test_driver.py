@@ -52,7 +52,7 @@ def test_a_failing_run_keeps_its_partial_output():
 
 def test_positivity_check_names_the_first_bad_node():
     from osmofilm.dae import FilmDAE, H, PSI
-    from osmofilm.integrate import _positivity_violation
+    from osmofilm.stepper import positivity_violation as _positivity_violation
 
     grid = refined_grid(100.0, centres=[30.0], fine_spacing=0.5)
     dae = FilmDAE(Parameters(), grid)

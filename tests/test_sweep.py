@@ -202,7 +202,7 @@ def test_point_key_covers_everything_that_changes_results(monkeypatch):
     monkeypatch.setattr(kernels, "numba_available", lambda: False)
     assert point_key(p, QUICK)["settings"]["solver"]["residual_backend"] == "numpy"
     numpy_name = point_name(p, QUICK)
-    monkeypatch.setattr(osmofilm, "__version__", "999.0")
+    monkeypatch.setattr(osmofilm.version, "__version__", "999.0")
     assert point_name(p, QUICK) != numpy_name
 
 

@@ -5,7 +5,7 @@ Pietz, John & Thiele, *The role of substrate mechanics in osmotic biofilm
 spreading*, integrated as a DAE with SUNDIALS IDA (scikit-sundae).
 """
 
-__version__ = "0.1.0"
+from .version import __version__  # noqa: E402
 
 from . import initial, model, physics  # noqa: E402
 from .grid import Grid, refined_grid, uniform_grid  # noqa: E402

@@ -197,7 +197,7 @@ def _drop_radius(h0max: float) -> float:
 
 
 def _version() -> str:
-    from . import __version__
+    from .version import __version__
 
     return __version__
 

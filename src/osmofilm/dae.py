@@ -146,6 +146,10 @@ class FilmDAE:
             return self.grid, None
         return self.mesh.grid(t), self.mesh.at(t)[1]
 
+    def nodes(self, t: float) -> np.ndarray:
+        """Node positions (N,) at time t."""
+        return self.mesh.at(t)[0].nodes if self.moving else self.grid.nodes
+
     def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
         """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``."""
         out = {k: np.array(v) for k, v in self.unpack(y).items()}

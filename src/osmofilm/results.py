@@ -53,7 +53,8 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
-from . import __version__, physics
+from . import physics
+from .version import __version__
 from .grid import Grid
 from .parameters import Parameters, Scales
 

@@ -312,7 +312,7 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
 def run_scenario(name: str, quick: bool = True, out="data", workers: int = 2,
                  progress: bool = True) -> tuple[xr.Dataset, Path]:
     """Run scenario ``name`` and write ``out/<name>-<quick|full>.nc``; returns (dataset, path)."""
-    from . import __version__
+    from .version import __version__
     from .results import save
 
     if name not in SCENARIOS:

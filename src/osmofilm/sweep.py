@@ -144,7 +144,7 @@ def point_key(params: Parameters, settings: SweepSettings) -> dict:
     """Everything that changes the result of a point: all parameters, all run,
     solver (with the residual backend actually used) and regrid settings, and the
     osmofilm version."""
-    from . import __version__
+    from .version import __version__
 
     return {"params": params.as_dict(), "settings": settings.effective(),
             "osmofilm_version": __version__}
@@ -160,7 +160,7 @@ def versions(backend: str | None = None) -> dict[str, str]:
     """Versions of the software a point ran with (numba only if it ran the residual)."""
     from importlib import metadata
 
-    from . import __version__
+    from .version import __version__
 
     out = {"osmofilm": __version__, "numpy": np.__version__}
     for name, dist in (("scikit_sundae", "scikit-sundae"), ("xarray", "xarray")):
@@ -249,7 +249,7 @@ def _worker(params_dict: dict, settings_dict: dict, path: str) -> None:
 
 
 def _point_attrs(params: Parameters, settings: SweepSettings, status: str, error: str) -> dict:
-    from . import __version__
+    from .version import __version__
     from .results import netcdf_attrs
 
     attrs = {"status": status, "error": error, "osmofilm_version": __version__,
@@ -685,7 +685,7 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
                 continue
             dim = "sample_time" if store_ is series else "profile_x"
             out[name] = (dims + (dim,), arr, store_.get(name + "__attrs", {}))
-    from . import __version__
+    from .version import __version__
     from .results import netcdf_attrs
 
     from .parameters import PARAMETER_INFO

@@ -1,0 +1,213 @@
+"""One IDA integration of one DAE: solver settings, stepping, failure detection.
+
+The driver (:mod:`osmofilm.integrate`) advances IDA one internal step at a time
+(``step(t, 'onestep')``), so that it can count steps, check positivity after every
+step, let trackers act between steps, notice a stalled integration, and keep
+everything reached so far when the solver fails.  Output times are interpolated
+by IDA, never imposed as stop times (stop times force step cuts and Jacobian
+updates that made runs ~10x slower).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from sksundae.ida import IDA
+
+from .dae import H, PSI, FilmDAE
+from .kernels import compiled_residual, resolve_backend
+from .parameters import require_positive
+
+__all__ = ["SimulationError", "SimulationInterrupted", "SolverSettings", "IDAStepper",
+           "positivity_violation"]
+
+
+class SimulationError(RuntimeError):
+    """The integration failed; ``dataset`` holds everything reached before the failure.
+
+    Attributes
+    ----------
+    dataset : xarray.Dataset or None
+        Output up to the last good time (``status`` attribute says why it ended).
+    status : str
+        Short machine-readable reason ('solver_failure', 'positivity', 'stalled', ...).
+    time, position : float or None
+        Where the failure was detected (units of T and L), if known.
+    """
+
+    def __init__(self, message: str, dataset: xr.Dataset | None = None, status: str = "failed",
+                 time: float | None = None, position: float | None = None):
+        super().__init__(message)
+        self.dataset = dataset
+        self.status = status
+        self.time = time
+        self.position = position
+
+
+class SimulationInterrupted(SimulationError, KeyboardInterrupt):
+    """The run was interrupted (Ctrl-C, or SIGTERM turned into KeyboardInterrupt).
+
+    ``dataset`` holds everything reached (status 'interrupted'); when the run had a
+    checkpoint file, that file was written with it and :func:`resume` continues.
+    It is a KeyboardInterrupt too, so code that stops on Ctrl-C keeps doing so.
+    """
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    """Tolerances and options handed to IDA.
+
+    Attributes
+    ----------
+    rtol : float
+        Relative tolerance.
+    atol : float
+        Absolute tolerance on h, Psi, xi and the exchange (units of h_a).
+    atol_potentials : float
+        Absolute tolerance on the algebraic p and mu_Psi.  They are functions of
+        (h, Psi, xi), so their error is already controlled; IDA (through
+        scikit-sundae) cannot exclude them from the error test, and a tight value
+        only shrinks the steps: 1e-4 instead of 1e-8 cut the steps of the s = 1e4
+        arrest run by 1.7x and moved its front by 3e-6 (relative).
+    jacobian : {'band', 'sparse'}
+        'band': SUNDIALS' banded difference-quotient Jacobian and band LU;
+        'sparse': the analytic Jacobian with SuperLU_MT.
+    residual : {'auto', 'numpy', 'numba'}
+        Implementation of the residual (same equations, equal to round-off):
+        'numba' is the compiled loop of :mod:`osmofilm.kernels` (needs the
+        ``fast`` extra; active runs about 1.5x faster), 'auto' takes it when numba
+        is installed and numpy otherwise.
+    max_step : float
+        Largest step (0: unbounded).
+    stall_steps : int
+        Fail as 'stalled' if this many consecutive steps advance t by less than
+        ``stall_fraction`` of t in total.
+    """
+
+    rtol: float = 1e-6
+    atol: float = 1e-8
+    atol_potentials: float = 1e-4
+    jacobian: str = "band"
+    residual: str = "auto"
+    max_step: float = 0.0
+    stall_steps: int = 2000
+    stall_fraction: float = 1e-8
+
+    def __post_init__(self) -> None:
+        for name in ("rtol", "atol", "atol_potentials"):
+            require_positive(name, getattr(self, name))
+        if not self.rtol < 0.1:
+            raise ValueError(f"rtol must be < 0.1, got {self.rtol!r}")
+        if self.jacobian not in ("band", "sparse"):
+            raise ValueError(f"jacobian must be 'band' or 'sparse', got {self.jacobian!r}")
+        resolve_backend(self.residual)  # ValueError for unknown values or missing numba
+        if not (math.isfinite(self.max_step) and self.max_step >= 0):
+            raise ValueError(f"max_step must be >= 0 and finite, got {self.max_step!r}")
+        if not (isinstance(self.stall_steps, int) and self.stall_steps > 0):
+            raise ValueError(f"stall_steps must be a positive int, got {self.stall_steps!r}")
+
+    def ida_options(self, dae: FilmDAE) -> dict:
+        atol = np.full(dae.size, float(self.atol))
+        atol[dae.algebraic_indices] = self.atol_potentials
+        options = dict(
+            rtol=self.rtol, atol=atol, algebraic_idx=dae.algebraic_indices,
+            # No IDA constraints: scikit-sundae 1.2.0 leaves the unconstrained entries
+            # of its constraints vector uninitialised (N_VNew_Serial), which either
+            # fails IDASetConstraints or silently constrains random unknowns.  The
+            # residual clips instead and every step is checked (positivity_violation).
+            max_num_steps=100000, max_step=self.max_step,
+        )
+        if self.jacobian == "band":
+            options.update(linsolver="band", lband=dae.lband, uband=dae.uband)
+        else:
+            options.update(linsolver="sparse", sparsity=dae.sparsity(), jacfn=dae.jacobian_sparse)
+        return options
+
+
+def positivity_violation(dae: FilmDAE, y: np.ndarray):
+    """(field, node) of the first unphysical value in ``y``, or None."""
+    n = dae.nvar
+    h, psi = y[H::n], y[PSI::n]
+    # Reductions first (this runs after every step); NaN fails every comparison.
+    if not h.min() > 0:
+        return "h", int(np.argmax(~(h > 0)))
+    phi = psi / h
+    if not (phi.min() > 0 and phi.max() < 1):
+        return "phi", int(np.argmax(~((phi > 0) & (phi < 1))))
+    return None
+
+
+
+
+class IDAStepper:
+    """IDA on one DAE from one consistent state; raises :class:`SimulationError` on
+    solver failure, unphysical values or a stall.
+
+    Attributes
+    ----------
+    t, y : float, ndarray (NEQ,)
+        Time and state after the last internal step.
+    steps, nfev, njev : int
+        Internal steps taken and residual / Jacobian evaluations reported by IDA.
+    """
+
+    def __init__(self, dae: FilmDAE, settings: SolverSettings, t: float, y0: np.ndarray,
+                 yp0: np.ndarray):
+        self.dae, self.settings = dae, settings
+        if resolve_backend(settings.residual) == "numba":
+            residual = compiled_residual(dae)
+        else:
+            residual = dae.residual
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Custom sparse Jacobian")
+            self.solver = IDA(residual, **settings.ida_options(dae))
+        self.solver.init_step(t, y0, yp0)
+        self.t, self.y = float(t), y0
+        self.steps = self.nfev = self.njev = 0
+        self._slow_steps, self._slow_start = 0, float(t)
+
+    def step(self, t_out: float) -> None:
+        """One internal step towards (and possibly past) ``t_out``."""
+        result = self.solver.step(t_out, method="onestep")
+        self.nfev, self.njev = result.nfev, result.njev
+        if not result.success:
+            raise SimulationError(
+                f"IDA failed at t = {self.t:.6g}: {result.message} (status {result.status})",
+                status="solver_failure", time=self.t)
+        self.steps += 1
+        t = float(np.ravel(result.t)[-1])
+        y = np.ravel(result.y)
+        self._check_physical(t, y)
+        # A stalled run crawls: many steps that together advance t negligibly.
+        settings = self.settings
+        self._slow_steps += 1
+        if t - self._slow_start > settings.stall_fraction * max(t, 1.0):
+            self._slow_steps, self._slow_start = 0, t
+        elif self._slow_steps >= settings.stall_steps:
+            raise SimulationError(
+                f"IDA stalled near t = {t:.6g}: {self._slow_steps} steps advanced t by "
+                f"{t - self._slow_start:.3g}", status="stalled", time=t)
+        self.t, self.y = t, y
+
+    def interpolate(self, t_out: float) -> np.ndarray:
+        """The state at ``t_out`` (within the last step), without a new step."""
+        if t_out == self.t:
+            return self.y
+        result = self.solver.step(t_out, method="normal")
+        if not result.success:
+            raise SimulationError(f"IDA could not interpolate to t = {t_out:.6g}: "
+                                  f"{result.message}", status="solver_failure", time=self.t)
+        return np.ravel(result.y)
+
+    def _check_physical(self, t: float, y: np.ndarray) -> None:
+        bad = positivity_violation(self.dae, y)
+        if bad is not None:
+            name, node = bad
+            x = float(self.dae.nodes(t)[node])
+            raise SimulationError(
+                f"{name} left its physical range at t = {t:.6g}, x = {x:.6g} "
+                f"(node {node}): h > 0 and 0 < phi < 1 are required",
+                status="positivity", time=t, position=x)
