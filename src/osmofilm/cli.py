@@ -241,6 +241,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--residual", choices=("auto", "numpy", "numba"), default="auto",
                      help="residual implementation: compiled with numba (the 'fast' extra) "
                           "or numpy; default auto (numba if installed)")
+    run.add_argument("--mesh", choices=("regrid", "moving"), default="regrid",
+                     help="how the fine band follows the front: a new grid when the front "
+                          "has left it (regrid), or nodes that move with it (moving; "
+                          "several times fewer steps); default regrid")
     run.add_argument("--fields", choices=("default", "all"), default="default",
                      help="profiles to store: 'default' leaves out chemical_potential, "
                           "osmotic_flux and growth (pointwise functions of the stored "
@@ -293,6 +297,9 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--residual", choices=("auto", "numpy", "numba"), default="auto",
                     help="residual implementation of every point (default auto: numba if "
                          "installed); part of the point key")
+    sw.add_argument("--mesh", choices=("regrid", "moving"), default="regrid",
+                    help="how the fine band follows the front (see 'osmofilm run --help'); "
+                         "part of the point key")
     sw.add_argument("--jacobian", choices=("band", "sparse"), default="band",
                     help="IDA Jacobian: banded difference quotients or the analytic sparse "
                          "one (default band)")
@@ -401,14 +408,15 @@ def _interrupted_run(exc: BaseException, output: Path | None, checkpoint: Path |
 
 
 def _cmd_run(args) -> int:
-    from .grid import refined_grid
+    from .regrid import RegridPolicy
     from .initial import drop_radius, parabolic_drop
     from .integrate import SimulationError, default_times, simulate
     from .results import save
 
     params = Parameters(**{name: getattr(args, name) for name in Parameters.names()})
-    grid = refined_grid(args.length, centres=[drop_radius(args.h0max)],
-                        fine_spacing=args.fine_spacing)
+    # The first grid is the one simulate would build: the regrid policy's band.
+    policy = RegridPolicy(fine_spacing=args.fine_spacing)
+    grid = policy.grid_for(args.length, drop_radius(args.h0max))
     initial = parabolic_drop(grid, params, h0max=args.h0max)
     bar = None if args.quiet else ProgressBar("osmofilm run")
     code = 0
@@ -416,7 +424,7 @@ def _cmd_run(args) -> int:
         try:
             ds = simulate(params, args.t_end, times=default_times(args.t_end, args.outputs),
                           grid=grid, initial=initial, rtol=args.rtol, atol=args.atol,
-                          fine_spacing=args.fine_spacing, residual=args.residual,
+                          regrid=policy, mesh=args.mesh, residual=args.residual,
                           checkpoint=args.checkpoint, checkpoint_every=args.checkpoint_every,
                           progress=bar)
         finally:
@@ -476,7 +484,7 @@ def _cmd_sweep(args) -> int:
         raise ValueError("give at least one parameter as an axis, e.g. --softness log:2:5:4")
     settings = SweepSettings(t_end=args.t_end, fine_spacing=args.fine_spacing, length=args.length,
                              solver=SolverSettings(residual=args.residual, jacobian=args.jacobian),
-                             regrid=RegridPolicy(fine_spacing=args.fine_spacing))
+                             regrid=RegridPolicy(fine_spacing=args.fine_spacing), mesh=args.mesh)
     try:
         ds = sweep(Parameters(**fixed), store=args.store, settings=settings,
                    workers=args.workers, time_limit=args.time_limit, progress=not args.quiet,

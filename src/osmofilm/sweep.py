@@ -59,6 +59,8 @@ class SweepSettings:
         How the fine band follows the front, passed as ``simulate(regrid=...)``;
         default ``RegridPolicy(fine_spacing=fine_spacing)``.  When given, its
         ``fine_spacing`` replaces ``fine_spacing``.
+    mesh : {'regrid', 'moving'}
+        How the band follows the front, passed as ``simulate(mesh=...)``.
 
     Every setting is part of the key of a point in the store (:func:`point_name`).
     """
@@ -74,6 +76,7 @@ class SweepSettings:
     profile_spacing: float = 1.0
     solver: "SolverSettings | None" = None
     regrid: "RegridPolicy | None" = None
+    mesh: str = "regrid"
 
     def __post_init__(self) -> None:
         from .integrate import SolverSettings
@@ -99,6 +102,8 @@ class SweepSettings:
             require_positive(name, getattr(self, name))
         if not (isinstance(self.outputs, int) and self.outputs >= 4):
             raise ValueError(f"outputs must be an int >= 4, got {self.outputs!r}")
+        if self.mesh not in ("regrid", "moving"):
+            raise ValueError(f"mesh must be 'regrid' or 'moving', got {self.mesh!r}")
         if self.h0max <= 1:
             raise ValueError(f"h0max must be > 1 (the adsorption layer), got {self.h0max!r}")
 
@@ -205,7 +210,7 @@ def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
                       times=default_times(settings.t_end, settings.outputs), grid=grid,
                       initial=parabolic_drop(grid, params, h0max=settings.h0max),
                       settings=settings.solver_settings(), regrid=policy,
-                      stop_when_arrested=settings.stop_when_arrested)
+                      mesh=settings.mesh, stop_when_arrested=settings.stop_when_arrested)
     except SimulationError as exc:
         if isinstance(exc, KeyboardInterrupt):  # SimulationInterrupted: not a result
             raise
