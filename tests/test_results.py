@@ -36,7 +36,10 @@ def test_netcdf_round_trip_is_exact(short_active_run, tmp_path):
 
     path = save(short_active_run, tmp_path / "run.nc", fields="all")
     back = load(path)
-    xr.testing.assert_identical(back, _for_file(short_active_run, "all"))
+    expected = _for_file(short_active_run, "all")
+    # 'history' carries the wall-clock second of writing: compare it by form only.
+    assert back.attrs.pop("history").endswith(expected.attrs.pop("history").split(" ", 1)[1])
+    xr.testing.assert_identical(back, expected)
     for name in short_active_run.data_vars:
         assert np.array_equal(back[name].values, short_active_run[name].values)
     # Any netCDF reader opens it: read it with netCDF4 directly.
