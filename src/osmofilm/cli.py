@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import defaults
 from .parameters import PARAMETER_INFO, Parameters
 
 DESCRIPTION = ("Biofilm spreading on soft, osmotically active substrates "
@@ -27,8 +28,8 @@ EXIT_INTERRUPTED = 130
 STOP_DISTANCE = 50.0
 
 #: The README's main job: an active film on a soft substrate (Fig. 3b of the paper).
-DEFAULT_RUN = {"softness": 1e4, "growth_rate": 5.3e-6}
-DEFAULT_T_END = 4e7
+DEFAULT_RUN = dict(defaults.MAIN_JOB)
+DEFAULT_T_END = defaults.MAIN_JOB_T_END
 
 
 class _Parser(argparse.ArgumentParser):
@@ -222,15 +223,16 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--t-end", "--t_end", dest="t_end", type=_positive, default=DEFAULT_T_END,
                      metavar="T", help="final time in units of T (default 4e7; "
                                        "osmofilm.simulate's default is 1e6)")
-    run.add_argument("--length", type=_positive, default=2000.0, metavar="X",
+    run.add_argument("--length", type=_positive, default=defaults.DOMAIN_LENGTH, metavar="X",
                      help="domain [0, length] in units of L; must leave room for the drop to "
                           "spread (default 2000)")
-    run.add_argument("--h0max", type=_drop_height, default=20.0, metavar="H",
+    run.add_argument("--h0max", type=_drop_height, default=defaults.ACTIVE_H0MAX, metavar="H",
                      help="apex height of the initial drop in units of h_a, > 1 (default 20, "
                           f"a drop of radius {_drop_radius(20.0):.1f} L)")
     run.add_argument("--fine-spacing", "--fine_spacing", dest="fine_spacing", type=_positive,
-                     default=0.25, metavar="DX",
-                     help="grid spacing at the contact line in units of L (default 0.25)")
+                     default=defaults.FINE_SPACING, metavar="DX",
+                     help=f"grid spacing at the contact line in units of L (default "
+                          f"{defaults.FINE_SPACING})")
     run.add_argument("--rtol", type=_positive, default=1e-6,
                      help="relative tolerance of IDA (default 1e-6)")
     run.add_argument("--atol", type=_positive, default=1e-8,
@@ -292,7 +294,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--fine-spacing", "--fine_spacing", dest="fine_spacing", type=_positive,
                     default=0.5, metavar="DX",
                     help="grid spacing at the contact line in units of L (default 0.5)")
-    sw.add_argument("--length", type=_positive, default=2000.0, metavar="X",
+    sw.add_argument("--length", type=_positive, default=defaults.DOMAIN_LENGTH, metavar="X",
                     help="domain [0, length] in units of L (default 2000)")
     sw.add_argument("--residual", choices=("auto", "numpy", "numba"), default="auto",
                     help="residual implementation of every point (default auto: numba if "

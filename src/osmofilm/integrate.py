@@ -18,6 +18,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
+from . import defaults
 from .checkpoint import (CheckpointState, RunConfig, add_state, config_attrs,
                          config_from_dataset, is_checkpoint, read_state)
 from .dae import E, FilmDAE
@@ -37,9 +38,7 @@ from .version import __version__
 __all__ = ["simulate", "resume", "Run", "SimulationError", "SimulationInterrupted",
            "SolverSettings", "default_times"]
 
-#: Default domain [0, DEFAULT_LENGTH] (units of L) and apex height of the initial drop.
-DEFAULT_LENGTH = 2000.0
-DEFAULT_H0MAX = 20.0
+DEFAULT_LENGTH, DEFAULT_H0MAX = defaults.DOMAIN_LENGTH, defaults.ACTIVE_H0MAX
 
 
 def default_times(t_end: float, count: int = 60) -> np.ndarray:

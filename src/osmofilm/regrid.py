@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .defaults import FINE_SPACING
 from .grid import Grid, refined_grid
 from .initial import State
 from .parameters import require_positive
@@ -42,7 +43,7 @@ class RegridPolicy:
         the front, inside the film (see :class:`osmofilm.mesh.BandMapping`).
     """
 
-    fine_spacing: float = 0.25
+    fine_spacing: float = FINE_SPACING
     band: float = 30.0
     max_spacing: float = 4.0
     growth: float = 1.05

@@ -28,6 +28,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
+from .defaults import ACTIVE_H0MAX, DOMAIN_LENGTH, FINE_SPACING
 from .parameters import Parameters, require_positive, unknown_parameter_message
 
 __all__ = ["sweep", "SweepSettings", "SweepInterrupted", "load_sweep", "point_name",
@@ -66,9 +67,9 @@ class SweepSettings:
     """
 
     t_end: float = 4e7
-    length: float = 2000.0
-    h0max: float = 20.0
-    fine_spacing: float = 0.25
+    length: float = DOMAIN_LENGTH
+    h0max: float = ACTIVE_H0MAX
+    fine_spacing: float = FINE_SPACING
     rtol: float = 1e-6
     atol: float = 1e-8
     stop_when_arrested: bool = True
