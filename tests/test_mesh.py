@@ -71,7 +71,7 @@ def test_budgets_hold_to_round_off_on_a_moving_mesh(geometry):
     y, yp = dae.consistent_initial(state)
     solver = IDA(dae.residual, **SolverSettings(residual="numpy").ida_options(dae))
     solver.init_step(0.0, y, yp)
-    t, n = 0.0, dae.nvar
+    t = 0.0
     while t < 1e4:
         result = solver.step(1e4, method="onestep")
         assert result.success

@@ -283,8 +283,6 @@ def test_progress_shows_done_running_failed_and_eta():
 
 
 def test_sweep_reports_progress_lines(tmp_path, capsys, monkeypatch):
-    import sys as _sys
-
     sweep(Parameters(), store=tmp_path, settings=QUICK, progress=True,
           _point_runner=_fake_point, softness=[11.0, 12.0])
     err = capsys.readouterr().err

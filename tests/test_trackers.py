@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from osmofilm import (Parameters, RegridPolicy, SolverSettings, parabolic_drop, refined_grid,
-                      simulate, uniform_grid)
+from osmofilm import (Parameters, RegridPolicy, SolverSettings, parabolic_drop, simulate,
+                      uniform_grid)
 from osmofilm.checkpoint import config_from_dataset, read_state
 from osmofilm.initial import drop_radius
 from osmofilm.integrate import resume

@@ -10,7 +10,6 @@ import difflib
 import math
 import signal
 import sys
-import time
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -59,37 +58,6 @@ def _all_options(parser: argparse.ArgumentParser) -> list[str]:
             for sub in action.choices.values():
                 options.extend(_all_options(sub))
     return options
-
-
-class ProgressBar:
-    """A one-line text progress bar on stderr, in log time (the runs span decades)."""
-
-    def __init__(self, label: str, width: int = 30, stream=None):
-        self.label, self.width = label, width
-        self.stream = stream or sys.stderr
-        self.start = time.perf_counter()
-        # On a terminal the bar redraws in place; in a log it prints every 10 %.
-        self.interactive = bool(getattr(self.stream, "isatty", lambda: False)())
-        self.last_tenth = -1
-
-    def __call__(self, t: float, t_end: float, steps: int) -> None:
-        frac = min(max(np.log1p(t) / np.log1p(t_end), 0.0), 1.0) if t_end > 0 else 1.0
-        tenth = int(frac * 10)
-        if not self.interactive and tenth == self.last_tenth:
-            return
-        self.last_tenth = tenth
-        filled = int(round(self.width * frac))
-        bar = "#" * filled + "." * (self.width - filled)
-        line = (f"{self.label} [{bar}] t = {t:.3e} / {t_end:.3e}  "
-                f"steps {steps}  {time.perf_counter() - self.start:.0f} s")
-        self.stream.write(f"\r{line}" if self.interactive else f"{line}\n")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if not self.interactive:
-            return
-        self.stream.write("\n")
-        self.stream.flush()
 
 
 def _parameter_help(name: str) -> str:
@@ -420,18 +388,13 @@ def _cmd_run(args) -> int:
     policy = RegridPolicy(fine_spacing=args.fine_spacing)
     grid = policy.grid_for(args.length, drop_radius(args.h0max))
     initial = parabolic_drop(grid, params, h0max=args.h0max)
-    bar = None if args.quiet else ProgressBar("osmofilm run")
     code = 0
     try:
-        try:
-            ds = simulate(params, args.t_end, times=default_times(args.t_end, args.outputs),
-                          grid=grid, initial=initial, rtol=args.rtol, atol=args.atol,
-                          regrid=policy, mesh=args.mesh, residual=args.residual,
-                          checkpoint=args.checkpoint, checkpoint_every=args.checkpoint_every,
-                          progress=bar)
-        finally:
-            if bar:
-                bar.close()
+        ds = simulate(params, args.t_end, times=default_times(args.t_end, args.outputs),
+                      grid=grid, initial=initial, rtol=args.rtol, atol=args.atol,
+                      regrid=policy, mesh=args.mesh, residual=args.residual,
+                      checkpoint=args.checkpoint, checkpoint_every=args.checkpoint_every,
+                      progress=not args.quiet)
     except KeyboardInterrupt as exc:
         return _interrupted_run(exc, args.output, args.checkpoint, args.fields)
     except SimulationError as exc:
@@ -446,15 +409,10 @@ def _cmd_run(args) -> int:
 def _cmd_resume(args) -> int:
     from .integrate import SimulationError, resume
 
-    bar = None if args.quiet else ProgressBar("osmofilm resume")
     code = 0
     try:
-        try:
-            ds = resume(args.file, t_end=args.t_end, checkpoint_every=args.checkpoint_every,
-                        progress=bar)
-        finally:
-            if bar:
-                bar.close()
+        ds = resume(args.file, t_end=args.t_end, checkpoint_every=args.checkpoint_every,
+                    progress=not args.quiet)
     except KeyboardInterrupt as exc:
         # resume checkpoints into the file itself; SimulationInterrupted has written it.
         output = args.file if getattr(exc, "dataset", None) is not None else None

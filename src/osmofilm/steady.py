@@ -121,7 +121,6 @@ def newton(dae: FilmDAE, y0: np.ndarray, tol: float = 1e-3, max_iter: int = 200,
         h, psi = y[H::n], y[PSI::n]
         return h.min() > 0 and bool(np.all((psi > 0) & (psi < h)))
 
-    scale = _row_scales(dae, y0)
     y = y0.copy()
     norm = _scaled_residual(dae, y, residual(y))
     history = [norm]

@@ -15,6 +15,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+import xarray as xr
 from sksundae.ida import IDA
 
 from .dae import H, PSI, FilmDAE

@@ -29,6 +29,8 @@ import numpy as np
 import xarray as xr
 
 from .defaults import ACTIVE_H0MAX, DOMAIN_LENGTH, FINE_SPACING
+from .regrid import RegridPolicy
+from .stepper import SolverSettings
 from .parameters import Parameters, require_positive, unknown_parameter_message
 
 __all__ = ["sweep", "SweepSettings", "SweepInterrupted", "load_sweep", "point_name",
@@ -75,14 +77,11 @@ class SweepSettings:
     stop_when_arrested: bool = True
     outputs: int = 60
     profile_spacing: float = 1.0
-    solver: "SolverSettings | None" = None
-    regrid: "RegridPolicy | None" = None
+    solver: SolverSettings | None = None
+    regrid: RegridPolicy | None = None
     mesh: str = "regrid"
 
     def __post_init__(self) -> None:
-        from .integrate import SolverSettings
-        from .regrid import RegridPolicy
-
         if isinstance(self.solver, dict):  # from as_dict(), e.g. in a worker
             object.__setattr__(self, "solver", SolverSettings(**self.solver))
         if isinstance(self.regrid, dict):
@@ -108,17 +107,13 @@ class SweepSettings:
         if self.h0max <= 1:
             raise ValueError(f"h0max must be > 1 (the adsorption layer), got {self.h0max!r}")
 
-    def solver_settings(self) -> "SolverSettings":
+    def solver_settings(self) -> SolverSettings:
         """The IDA settings every point runs with."""
-        from .integrate import SolverSettings
-
         return self.solver or SolverSettings(rtol=self.rtol, atol=self.atol,
                                              atol_potentials=1e4 * self.atol)
 
-    def regrid_policy(self) -> "RegridPolicy":
+    def regrid_policy(self) -> RegridPolicy:
         """The regrid policy every point runs with."""
-        from .regrid import RegridPolicy
-
         return self.regrid or RegridPolicy(fine_spacing=self.fine_spacing)
 
     def as_dict(self) -> dict:

@@ -19,6 +19,7 @@ use its public methods only.
 from __future__ import annotations
 
 import math
+import sys
 import time as _time
 from typing import Callable
 
@@ -57,6 +58,11 @@ class ProgressTracker(Tracker):
     def output(self, run, t):
         self.callback(float(t), run.config.t_end, run.counts()[0])
 
+    def finish(self, run, status):
+        close = getattr(self.callback, "close", None)
+        if close is not None:
+            close()
+
 
 class TqdmProgress:
     """``simulate(progress=True)``: a tqdm bar over simulated time with a wall-clock
@@ -71,12 +77,14 @@ class TqdmProgress:
 
         if self.bar is None:
             self.bar = tqdm(total=t_end, unit="T", unit_scale=True, desc="osmofilm",
+                            mininterval=0.5, file=sys.stderr,
                             bar_format="{l_bar}{bar}| t = {n:.3g}/{total:.3g} "
                                        "[{elapsed}<{remaining}]{postfix}")
-        self.bar.n = min(t, t_end)
         self.bar.set_postfix_str(f"{steps} steps", refresh=False)
-        self.bar.refresh()
-        if t >= t_end:
+        self.bar.update(min(t, t_end) - self.bar.n)
+
+    def close(self) -> None:
+        if self.bar is not None:
             self.bar.close()
 
 
