@@ -26,7 +26,7 @@ from osmofilm.dae import FilmDAE
 from osmofilm.initial import drop_radius, parabolic_drop
 from osmofilm.kernels import compiled_residual, numba_available
 from osmofilm.regrid import RegridPolicy
-from osmofilm.sweep import SweepSettings, sweep
+from osmofilm.sweeps import SweepSettings, sweep
 
 sys.path.insert(0, str(Path(__file__).parent))
 from baseline import scipy_run  # noqa: E402

@@ -129,7 +129,7 @@ def test_bad_run_options_are_argparse_errors(tmp_path, capsys, monkeypatch, argv
     def no_simulation(*args, **kwargs):
         raise AssertionError("computed before rejecting the input")
 
-    monkeypatch.setattr(osmofilm.integrate, "simulate", no_simulation)
+    monkeypatch.setattr(osmofilm.cli, "simulate", no_simulation)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # e.g. no RuntimeWarning from numpy on inf
         with pytest.raises(SystemExit) as exit_:
@@ -259,7 +259,7 @@ def test_run_without_checkpoint_says_nothing_was_saved(tmp_path, monkeypatch, ca
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(osmofilm.integrate, "simulate", interrupted)
+    monkeypatch.setattr(osmofilm.cli, "simulate", interrupted)
     code = main(["run", "--t-end", "50", "--length", "300", "-o", str(tmp_path / "x.nc"),
                  "--quiet"])
     assert code == 130
@@ -282,7 +282,7 @@ def test_interrupt_with_a_partial_result_writes_it(tmp_path, monkeypatch, capsys
     def interrupted(*args, **kwargs):
         raise Interrupted(partial)
 
-    monkeypatch.setattr(osmofilm.integrate, "simulate", interrupted)
+    monkeypatch.setattr(osmofilm.cli, "simulate", interrupted)
     out = tmp_path / "x.nc"
     assert main(["run", "--t-end", "50", "--length", "300", "-o", str(out), "--quiet"]) == 130
     line = _one_message(capsys.readouterr().err)
@@ -300,7 +300,7 @@ def test_checkpoint_every_reaches_simulate(tmp_path, monkeypatch):
         seen.update(kwargs)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(osmofilm.integrate, "simulate", spy)
+    monkeypatch.setattr(osmofilm.cli, "simulate", spy)
     assert main(["run", "--t-end", "20", "--length", "300", "--fine-spacing", "0.5",
                  "--outputs", "3", "-o", str(tmp_path / "x.nc"), "--checkpoint",
                  str(tmp_path / "c.nc"), "--checkpoint-every", "7.5", "--quiet"]) == 0

@@ -3,7 +3,7 @@ import pytest
 import xarray as xr
 
 from osmofilm.front import stationary_front
-from osmofilm.observables import classify, contact_angle, front_position, ridge, spreading_speed
+from osmofilm.analysis import classify, contact_angle, front_position, ridge, spreading_speed
 
 
 def test_contact_angle_of_a_parabola():

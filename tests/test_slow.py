@@ -2,7 +2,7 @@
 import pytest
 
 import osmofilm
-from osmofilm.observables import classify, spreading_speed
+from osmofilm.analysis import classify, spreading_speed
 
 pytestmark = pytest.mark.slow
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from osmofilm import Parameters, load
-from osmofilm.sweep import SweepSettings, point_name, sweep
+from osmofilm.sweeps import SweepSettings, point_name, sweep
 
 QUICK = SweepSettings(t_end=2e5, length=300.0, fine_spacing=0.5, outputs=10)
 
@@ -18,7 +18,7 @@ QUICK = SweepSettings(t_end=2e5, length=300.0, fine_spacing=0.5, outputs=10)
 def _fake_point(params_dict, settings_dict, path):
     """A stand-in for a simulation: instant, records that it ran, fails for s = 13."""
     from osmofilm import Parameters
-    from osmofilm.sweep import SweepSettings, _failure_record
+    from osmofilm.sweeps import SweepSettings, _failure_record
     from osmofilm.results import save
 
     marks = Path(path).parent / "ran.log"
@@ -119,7 +119,7 @@ def test_killed_sweep_resumes_without_redoing_points(tmp_path):
         from test_sweep import _fake_point, QUICK
         import test_sweep
         from osmofilm import Parameters
-        from osmofilm.sweep import sweep
+        from osmofilm.sweeps import sweep
 
         def slow_point(p, s, path):
             time.sleep(0.5 if p["softness"] < 3 else 60)
@@ -178,7 +178,7 @@ def test_sweep_on_a_dask_cluster(tmp_path):
 def test_point_key_covers_everything_that_changes_results(monkeypatch):
     import osmofilm
     from osmofilm import RegridPolicy, SolverSettings
-    from osmofilm.sweep import point_key
+    from osmofilm.sweeps import point_key
 
     p = Parameters()
     base = point_name(p, QUICK)
@@ -209,7 +209,7 @@ def test_point_key_covers_everything_that_changes_results(monkeypatch):
 def test_settings_carry_solver_and_regrid_to_simulate(monkeypatch):
     import osmofilm.integrate
     from osmofilm import RegridPolicy, SolverSettings
-    from osmofilm.sweep import run_point
+    from osmofilm.sweeps import run_point
 
     seen = {}
     real = osmofilm.integrate.simulate
@@ -218,7 +218,7 @@ def test_settings_carry_solver_and_regrid_to_simulate(monkeypatch):
         seen.update(kwargs)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(osmofilm.integrate, "simulate", spy)
+    monkeypatch.setattr(osmofilm.sweeps, "simulate", spy)
     solver = SolverSettings(rtol=1e-5, atol=1e-8, residual="numpy", jacobian="sparse")
     policy = RegridPolicy(fine_spacing=0.5, band=12.0)
     settings = SweepSettings(t_end=1e3, length=300.0, outputs=4, solver=solver, regrid=policy)
@@ -256,7 +256,7 @@ def test_a_store_in_use_is_locked(tmp_path):
 def test_progress_shows_done_running_failed_and_eta():
     import io
 
-    from osmofilm.sweep import _Progress
+    from osmofilm.sweeps import _Progress
 
     log = io.StringIO()
     bar = _Progress(total=6, workers=2, stream=log)
@@ -293,7 +293,7 @@ def _interrupted_point(params_dict, settings_dict, path):
     """A worker whose simulation is interrupted (as by SimulationInterrupted)."""
     import sys
 
-    module = sys.modules["osmofilm.sweep"]  # osmofilm.sweep is also the function
+    module = sys.modules["osmofilm.sweeps"]
 
     def interrupted(params, settings):
         raise KeyboardInterrupt

@@ -147,7 +147,7 @@ def run_spec(mesh: str, fine: float, top: float, behind: float, slope: float,
     import osmofilm
     import osmofilm.integrate as integ
     from osmofilm.front import front_position
-    from osmofilm.observables import spreading_speed
+    from osmofilm.analysis import spreading_speed
 
     policy = osmofilm.RegridPolicy(fine_spacing=fine, band=BAND, max_spacing=top,
                                    growth=1.0 + slope, behind_spacing=behind)

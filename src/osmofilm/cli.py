@@ -16,7 +16,17 @@ from pathlib import Path
 import numpy as np
 
 from . import defaults
+from .analysis import observables
+from .initial import drop_radius, parabolic_drop
+from .integrate import SimulationError, default_times, resume, simulate
 from .parameters import PARAMETER_INFO, Parameters
+from .plot import plot_file
+from .regrid import RegridPolicy
+from .results import load, save
+from .scenarios import SCENARIOS, run_scenario
+from .stepper import SolverSettings
+from .sweeps import SweepSettings, sweep
+from .version import __version__
 
 DESCRIPTION = ("Biofilm spreading on soft, osmotically active substrates "
                "(thin-film model of Pietz, John & Thiele; SUNDIALS IDA).")
@@ -148,7 +158,6 @@ def _int_at_least(minimum: int):
 
 def _check_drop_fits(parser: argparse.ArgumentParser, length: float, h0max: float) -> None:
     """Reject a domain in which the initial drop leaves too little room to spread."""
-    from .initial import drop_radius
 
     radius = drop_radius(h0max)
     need = radius + 2 * STOP_DISTANCE
@@ -160,13 +169,11 @@ def _check_drop_fits(parser: argparse.ArgumentParser, length: float, h0max: floa
 
 
 def _drop_radius(h0max: float) -> float:
-    from .initial import drop_radius
 
     return drop_radius(h0max)
 
 
 def _version() -> str:
-    from .version import __version__
 
     return __version__
 
@@ -307,7 +314,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _scenario_names():
-    from .scenarios import SCENARIOS
 
     return list(SCENARIOS)
 
@@ -327,7 +333,6 @@ def _axis(name: str, text: str) -> np.ndarray:
 
 
 def _summary(ds) -> str:
-    from .observables import observables
 
     obs = observables(ds.isel(time=[-1]))
     r = float(obs.front_position[-1])
@@ -339,14 +344,6 @@ def _summary(ds) -> str:
             f"({ds.attrs.get('solver_residual_backend', 'numpy')} residual)")
 
 
-def _interrupted_error():
-    """The exception simulate/resume raise on Ctrl-C: SimulationInterrupted (a
-    KeyboardInterrupt carrying the partial result) where available."""
-    from . import integrate
-
-    return getattr(integrate, "SimulationInterrupted", KeyboardInterrupt)
-
-
 def _say(message: str) -> None:
     print(f"osmofilm: {message}", file=sys.stderr, flush=True)
 
@@ -354,7 +351,6 @@ def _say(message: str) -> None:
 def _interrupted_run(exc: BaseException, output: Path | None, checkpoint: Path | None,
                      fields: str = "default") -> int:
     """Save what an interrupted run carries and say in one line how to go on."""
-    from .results import save
 
     ds = getattr(exc, "dataset", None)
     if ds is not None and output is not None:
@@ -378,10 +374,6 @@ def _interrupted_run(exc: BaseException, output: Path | None, checkpoint: Path |
 
 
 def _cmd_run(args) -> int:
-    from .regrid import RegridPolicy
-    from .initial import drop_radius, parabolic_drop
-    from .integrate import SimulationError, default_times, simulate
-    from .results import save
 
     params = Parameters(**{name: getattr(args, name) for name in Parameters.names()})
     # The first grid is the one simulate would build: the regrid policy's band.
@@ -407,7 +399,6 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_resume(args) -> int:
-    from .integrate import SimulationError, resume
 
     code = 0
     try:
@@ -426,9 +417,6 @@ def _cmd_resume(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .integrate import SolverSettings
-    from .regrid import RegridPolicy
-    from .sweep import SweepSettings, sweep
 
     fixed, axes = {}, {}
     for name in Parameters.names():
@@ -464,14 +452,12 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_scenario(args) -> int:
-    from .scenarios import run_scenario
 
     ds, path = run_scenario(args.name, quick=args.quick, out=args.out, workers=args.workers,
                             progress=not args.quiet)
     print(f"wrote {path.resolve()}")
     if args.plot:
         try:
-            from .plot import plot_file
 
             print(f"wrote {plot_file(path).resolve()}")
         except ImportError as exc:
@@ -480,14 +466,12 @@ def _cmd_scenario(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    from .plot import plot_file
 
     print(f"wrote {plot_file(args.file, args.output).resolve()}")
     return 0
 
 
 def _cmd_info(args) -> int:
-    from .results import load
 
     ds = load(args.file)
     params = {k[6:]: v for k, v in ds.attrs.items() if k.startswith("param_")}

@@ -8,13 +8,14 @@ adsorption-layer thickness ``H = h_a``, lateral lengths in
 
 from __future__ import annotations
 
+import difflib
 import math
 import numbers
 from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
-__all__ = ["Parameters", "Scales", "PARAMETER_INFO", "require_positive",
+__all__ = ["Parameters", "Scales", "PARAMETER_INFO", "parameters_of", "require_positive",
            "unknown_parameter_message"]
 
 
@@ -177,7 +178,6 @@ class Parameters:
 
 def unknown_parameter_message(name: str) -> str:
     """'unknown parameter ...; did you mean ...?' for a misspelt Parameters field."""
-    import difflib
 
     close = difflib.get_close_matches(name, Parameters.names(), n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
@@ -281,3 +281,14 @@ class Scales:
     def from_si(self, value, kind: str):
         """Inverse of :meth:`to_si`."""
         return value / self.to_si(1.0, kind)
+
+
+def parameters_of(ds) -> Parameters:
+    """The :class:`Parameters` stored in the attributes of a result Dataset ``ds``."""
+    values = {}
+    for name in Parameters.names():
+        key = f"param_{name}"
+        if key not in ds.attrs:
+            raise ValueError(f"dataset lacks attribute {key!r}: not an osmofilm result")
+        values[name] = float(ds.attrs[key])
+    return Parameters(**values)

@@ -17,6 +17,12 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .analysis import observables
+from .parameters import parameters_of
+from .physics import osmotic_flux
+from .results import load
+from .scenarios import HYDROGEL_PATHS, PASSIVE_REGIMES
+
 __all__ = ["plot_file", "plot_dataset", "spreading_onset"]
 
 #: Marker styles of the three regimes (and of failed points) in every figure.
@@ -49,7 +55,6 @@ def _pyplot():
 
 def plot_file(path, output=None) -> Path:
     """Draw the figure for an osmofilm netCDF file; returns the PNG path (default: beside it)."""
-    from .results import load
 
     path = Path(path)
     ds = load(path)
@@ -133,7 +138,6 @@ def spreading_onset(t, r, speed, tolerance: float = 0.05) -> float:
 
 # -- a single run ----------------------------------------------------------------------
 def _run(ds):
-    from .observables import observables
 
     plt = _pyplot()
     obs = observables(ds)
@@ -146,8 +150,6 @@ def _run(ds):
     if "osmotic_flux" in ds:
         j_o = ds.osmotic_flux.values
     else:  # files keep only the prognostic fields, phi and p by default
-        from .physics import osmotic_flux
-        from .results import parameters_of
 
         j_o = osmotic_flux(ds.pressure.values, ds.phi.values, parameters_of(ds))
     for c, k in zip(colours, pick):
@@ -262,7 +264,6 @@ def _fig2(ds):
                 title="passive equilibria (solid: h + xi, dashed: xi)")
     axes[0].legend(fontsize=7)
     axes[1].loglog(s, ds.ridge_height, "o", label="osmofilm")
-    from .scenarios import PASSIVE_REGIMES
 
     for regime, (lo, hi) in PASSIVE_REGIMES.items():
         b, a = ds.attrs[f"exponent_{regime}"], ds.attrs[f"prefactor_{regime}"]
@@ -461,7 +462,6 @@ def _fig4(ds):
 # -- Fig. S3 ---------------------------------------------------------------------------
 def _regime_shading(ax):
     """Shade the fit ranges of the passive scaling regimes (scenarios.PASSIVE_REGIMES)."""
-    from .scenarios import PASSIVE_REGIMES
 
     shades = {"rigid": "#efefef", "soft": "#e3eefa", "very_soft": "#fbebe0"}
     lo_ax, hi_ax = ax.get_xlim()
@@ -488,7 +488,6 @@ def _figS3(ds):
     """(a) ridge height vs s per g with the passive scaling regimes and s^1, s^1/2,
     s^-1 guide lines, (b) ridge height vs g per s; markers by regime."""
     plt = _pyplot()
-    from .scenarios import PASSIVE_REGIMES
 
     fig, axes = plt.subplots(1, 2, figsize=(14, 6.2))
     softness, growth = ds.softness.values, ds.growth_rate.values
@@ -607,7 +606,6 @@ def _fig6(ds):
     """(a) v in the (s, phi_eq) plane, (b) v in um/min in the (G', phi_eq) plane with
     the three hydrogel paths, (c-e) v along each path."""
     plt = _pyplot()
-    from .scenarios import HYDROGEL_PATHS
 
     fig = plt.figure(figsize=(18, 10))
     grid = fig.add_gridspec(2, 6, height_ratios=[1.1, 1])

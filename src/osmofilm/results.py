@@ -54,9 +54,10 @@ import numpy as np
 import xarray as xr
 
 from . import physics
-from .version import __version__
+from .analysis import observables
 from .grid import Grid
-from .parameters import Parameters, Scales
+from .parameters import Parameters, Scales, parameters_of
+from .version import __version__
 
 __all__ = ["build_dataset", "save", "load", "derive", "to_si", "parameters_of", "netcdf_attrs",
            "cf_units", "MODEL_SCALES", "DEFAULT_FIELDS", "DERIVED_FIELDS"]
@@ -243,17 +244,6 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
     return ds
 
 
-def parameters_of(ds: xr.Dataset) -> Parameters:
-    """The :class:`Parameters` stored in a result's attributes."""
-    values = {}
-    for name in Parameters.names():
-        key = f"param_{name}"
-        if key not in ds.attrs:
-            raise ValueError(f"dataset lacks attribute {key!r}: not an osmofilm result")
-        values[name] = float(ds.attrs[key])
-    return Parameters(**values)
-
-
 def _is_run(ds: xr.Dataset) -> bool:
     """A simulation result (profiles over time and x), as opposed to sweeps, scenarios, ..."""
     return "h" in ds and ds["h"].dims == ("time", "x")
@@ -284,7 +274,6 @@ def _with_observables(ds: xr.Dataset) -> xr.Dataset:
     """``ds`` plus the observables over time (front position, contact angle, ...)."""
     if "front_position" in ds or not all(n in ds for n in ("phi", "pressure")):
         return ds
-    from .observables import observables
 
     try:
         obs = observables(ds)

@@ -1,6 +1,6 @@
 """The paper's figures as named, documented studies.
 
-Each scenario runs its simulations (through :func:`osmofilm.sweep.sweep`, so
+Each scenario runs its simulations (through :func:`osmofilm.sweeps.sweep`, so
 points are parallel, resumable and shared between scenarios with equal
 settings), reduces them to the quantities the figure shows, and writes one
 netCDF dataset ``<name>.nc``; :mod:`osmofilm.plot` draws the figure from it.
@@ -10,6 +10,7 @@ one (the paper's parameter ranges).
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,8 +20,12 @@ import numpy as np
 import xarray as xr
 
 from . import physics
+from .analysis import classify, observables, spreading_speed
+from .integrate import default_times, simulate
 from .parameters import Parameters, Scales
-from .sweep import SweepSettings, sweep
+from .results import save
+from .sweeps import SweepSettings, sweep
+from .version import __version__
 
 __all__ = ["SCENARIOS", "Scenario", "run_scenario", "fit_power_law"]
 
@@ -90,8 +95,6 @@ FIG3_TIMES = {"arrest": [0, 5.49e6, 1.37e7, 3.16e7, 4.44e8],
 
 
 def _fig3(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
-    from .integrate import default_times, simulate
-    from .observables import classify, observables, spreading_speed
 
     runs = {"arrest": 1.3e-6, "spread": 5.3e-6}
     t_end = {"arrest": 1e8 if quick else 4.44e8, "spread": 3e7 if quick else 9e7}
@@ -312,11 +315,8 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
 def run_scenario(name: str, quick: bool = True, out="data", workers: int = 2,
                  progress: bool = True) -> tuple[xr.Dataset, Path]:
     """Run scenario ``name`` and write ``out/<name>-<quick|full>.nc``; returns (dataset, path)."""
-    from .version import __version__
-    from .results import save
 
     if name not in SCENARIOS:
-        import difflib
 
         close = difflib.get_close_matches(name, SCENARIOS, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""

@@ -31,6 +31,7 @@ from .checkpoint import read_state
 from .dae import EQ_H, EQ_PSI, EQ_XI, H, M, P, PSI, XI, FilmDAE
 from .grid import Grid
 from .initial import State
+from .integrate import simulate
 from .parameters import Parameters
 from .results import build_dataset
 
@@ -163,7 +164,6 @@ def newton(dae: FilmDAE, y0: np.ndarray, tol: float = 1e-3, max_iter: int = 200,
 
 
 def _guess(params: Parameters, t_guess: float, mesh: str):
-    from .integrate import simulate
 
     ds = simulate(params, t_guess, times=[t_guess / 100, t_guess], mesh=mesh)
     return ds

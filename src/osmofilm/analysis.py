@@ -14,7 +14,7 @@ import xarray as xr
 
 from . import physics
 from .front import LAYER_HEIGHT, front_position, stationary_front
-from .parameters import Parameters
+from .parameters import Parameters, parameters_of
 
 __all__ = [
     "front_position", "contact_angle", "apex_contact_angle", "ridge", "observables",
@@ -87,7 +87,6 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
     free_energy and the osmotic pressure difference at the contact line
     (osmotic_pressure_difference and its entropic and interfacial parts).
     """
-    from .results import parameters_of
 
     params: Parameters = parameters_of(ds)
     x = ds["x"].values

@@ -12,12 +12,14 @@ message and never stops the others.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import itertools
 import json
 import math
 import multiprocessing as mp
 import os
+import signal
 import sys
 import time
 import traceback
@@ -28,10 +30,17 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
+from . import version
+from .analysis import classify, observables, spreading_speed
 from .defaults import ACTIVE_H0MAX, DOMAIN_LENGTH, FINE_SPACING
+from .grid import uniform_grid
+from .initial import drop_radius, parabolic_drop
+from .integrate import SimulationError, default_times, simulate
+from .kernels import resolve_backend
+from .parameters import PARAMETER_INFO, Parameters, require_positive, unknown_parameter_message
 from .regrid import RegridPolicy
+from .results import cf_units, load, netcdf_attrs, save
 from .stepper import SolverSettings
-from .parameters import Parameters, require_positive, unknown_parameter_message
 
 __all__ = ["sweep", "SweepSettings", "SweepInterrupted", "load_sweep", "point_name",
            "point_key"]
@@ -119,7 +128,6 @@ class SweepSettings:
     def as_dict(self) -> dict:
         """All settings as plain values (``solver`` and ``regrid`` as dicts or None);
         ``SweepSettings(**settings.as_dict())`` rebuilds it."""
-        import dataclasses
 
         out = {k: getattr(self, k) for k in self.__dataclass_fields__}
         out["solver"] = dataclasses.asdict(self.solver) if self.solver is not None else None
@@ -129,9 +137,7 @@ class SweepSettings:
     def effective(self) -> dict:
         """Every setting that changes results, with the solver and regrid policy
         actually used and the residual backend it resolves to on this machine."""
-        import dataclasses
 
-        from .kernels import resolve_backend
 
         out = self.as_dict()
         solver = self.solver_settings()
@@ -145,10 +151,9 @@ def point_key(params: Parameters, settings: SweepSettings) -> dict:
     """Everything that changes the result of a point: all parameters, all run,
     solver (with the residual backend actually used) and regrid settings, and the
     osmofilm version."""
-    from .version import __version__
 
     return {"params": params.as_dict(), "settings": settings.effective(),
-            "osmofilm_version": __version__}
+            "osmofilm_version": version.__version__}
 
 
 def point_name(params: Parameters, settings: SweepSettings) -> str:
@@ -161,9 +166,8 @@ def versions(backend: str | None = None) -> dict[str, str]:
     """Versions of the software a point ran with (numba only if it ran the residual)."""
     from importlib import metadata
 
-    from .version import __version__
 
-    out = {"osmofilm": __version__, "numpy": np.__version__}
+    out = {"osmofilm": version.__version__, "numpy": np.__version__}
     for name, dist in (("scikit_sundae", "scikit-sundae"), ("xarray", "xarray")):
         try:
             out[name] = metadata.version(dist)
@@ -192,11 +196,6 @@ def run_point(params: Parameters, settings: SweepSettings) -> xr.Dataset:
 
 def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
     """Simulate one point; keep observables over time and the final profiles."""
-    from .grid import uniform_grid
-    from .results import cf_units
-    from .initial import drop_radius, parabolic_drop
-    from .integrate import SimulationError, default_times, simulate
-    from .observables import classify, observables, spreading_speed
 
     error = ""
     try:
@@ -238,7 +237,6 @@ def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
 
 def _worker(params_dict: dict, settings_dict: dict, path: str) -> None:
     """Entry point of a worker process: run one point and write its file."""
-    from .results import save
 
     params = Parameters(**params_dict)
     settings = SweepSettings(**settings_dict)
@@ -250,10 +248,8 @@ def _worker(params_dict: dict, settings_dict: dict, path: str) -> None:
 
 
 def _point_attrs(params: Parameters, settings: SweepSettings, status: str, error: str) -> dict:
-    from .version import __version__
-    from .results import netcdf_attrs
 
-    attrs = {"status": status, "error": error, "osmofilm_version": __version__,
+    attrs = {"status": status, "error": error, "osmofilm_version": version.__version__,
              "point_key": json.dumps(point_key(params, settings), sort_keys=True)}
     attrs.update(netcdf_attrs(params.as_dict(), prefix="param_"))
     attrs.update(netcdf_attrs(settings.effective(), prefix="sweep_"))
@@ -474,7 +470,6 @@ def sweep(base_params: Parameters | None = None, *, store="osmofilm-sweep",
         finally:
             bar.close()
         result = _combine(axes, points, paths, settings)
-        from .results import save
 
         save(result, store / "sweep.nc")
     finally:
@@ -505,7 +500,6 @@ def _needs_run(path: Path, retry_failed: bool) -> bool:
 def _child(runner, params_dict, settings_dict, path) -> None:
     """A worker process: Ctrl-C goes to the parent, which ends the workers itself;
     SIGTERM kills it (the parent's SIGTERM handler is not inherited)."""
-    import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
@@ -513,7 +507,6 @@ def _child(runner, params_dict, settings_dict, path) -> None:
 
 
 def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -> None:
-    from .results import save
 
     ctx = mp.get_context("fork" if sys.platform.startswith("linux") else "spawn")
     pending = list(todo)
@@ -588,7 +581,6 @@ def _run_dask(client, todo, paths, settings, bar, total) -> None:
     except ImportError as exc:  # pragma: no cover - optional extra
         raise ImportError("running a sweep on a cluster needs the 'dask' extra: "
                           "pip install 'osmofilm[dask]'") from exc
-    from .results import save
 
     own = isinstance(client, str)
     if own:
@@ -626,8 +618,6 @@ def _run_dask(client, todo, paths, settings, bar, total) -> None:
 
 
 def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
-    from .integrate import default_times
-    from .grid import uniform_grid
 
     shape = tuple(v.size for v in axes.values())
     dims = tuple(axes)
@@ -686,11 +676,7 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
                 continue
             dim = "sample_time" if store_ is series else "profile_x"
             out[name] = (dims + (dim,), arr, store_.get(name + "__attrs", {}))
-    from .version import __version__
-    from .results import netcdf_attrs
 
-    from .parameters import PARAMETER_INFO
-    from .results import cf_units
 
     for name in axes:
         out[name].attrs.update(long_name=f"swept parameter {name}",
@@ -699,7 +685,7 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
     for name in axes:
         base.pop(name)
     out.attrs.update(title="osmofilm parameter sweep", Conventions="CF-1.8",
-                     osmofilm_version=__version__, swept=" ".join(axes))
+                     osmofilm_version=version.__version__, swept=" ".join(axes))
     out.attrs.update(netcdf_attrs(base, prefix="param_"))
     out.attrs.update(netcdf_attrs(settings.effective(), prefix="sweep_"))
     return out
@@ -707,7 +693,6 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
 
 def load_sweep(path) -> xr.Dataset:
     """Read a combined sweep file (``store/sweep.nc``)."""
-    from .results import load
 
     ds = load(path)
     if "swept" not in ds.attrs:

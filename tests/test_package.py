@@ -1,0 +1,40 @@
+"""Packaging: the public API, no module shadowed by a function, no import cycle."""
+import importlib
+import subprocess
+import sys
+import types
+
+import osmofilm
+
+
+def test_every_public_name_exists_and_no_function_shadows_a_module():
+    for name in osmofilm.__all__:
+        assert hasattr(osmofilm, name), name
+    assert osmofilm.sweeps.load_sweep is osmofilm.load_sweep
+    assert osmofilm.analysis.spreading_speed is osmofilm.spreading_speed
+    for module in ("analysis", "sweeps", "steady", "model", "physics", "trackers"):
+        assert isinstance(getattr(osmofilm, module), types.ModuleType), module
+    pkg = importlib.import_module("osmofilm")
+    for name, value in vars(pkg).items():
+        if callable(value) and not isinstance(value, type):
+            try:
+                importlib.import_module(f"osmofilm.{name}")
+            except ModuleNotFoundError:
+                continue
+            raise AssertionError(f"osmofilm.{name} is a function shadowing a module")
+
+
+def test_every_module_imports_in_a_fresh_interpreter():
+    """No import cycle: every module imports, in dependency order, in a fresh process."""
+    modules = ["version", "defaults", "parameters", "grid", "model", "physics", "dae",
+               "kernels", "mesh", "stepper", "results", "history", "checkpoint", "trackers",
+               "integrate", "steady", "analysis", "sweeps", "scenarios", "plot", "cli"]
+    code = "; ".join(f"import osmofilm.{m}" for m in modules)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-1000:]
+
+
+def test_version_lives_in_its_own_module():
+    from osmofilm.version import __version__
+
+    assert osmofilm.__version__ == __version__
