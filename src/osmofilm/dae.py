@@ -201,52 +201,19 @@ class FilmDAE:
 
         The hot path (called once or twice per step and lband + uband + 1 = 14 times
         per difference-quotient Jacobian): the terms come from :mod:`osmofilm.model`,
-        evaluated on whole arrays; only the discrete operators are written here.
+        evaluated on whole arrays; only the discrete operators are written here.  On a
+        moving mesh the cells are those at time t, the h and Psi unknowns are cell
+        contents (scaled by the start volumes V0), the face fluxes are taken
+        relative to the moving faces and xi' follows the nodes.
         """
-        if self.moving:
-            self._moving_residual(t, y, yp, res)
-            return
-        c, n, grid = self.constants, self.nvar, self.grid
-        h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
-        xi, p, m = y[XI::n], y[P::n], y[M::n]
-        disjoining = model.disjoining_slope(h)
-        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
-        log_solvent = np.log1p(-phi)
-        j_o = model.osmotic_flux(p, log_solvent, c)
-        inv_dx, inv_vol = grid.inverse_spacing, grid.inverse_volumes
-        flux_h, flux_psi = model.face_fluxes(
-            q_conv[:-1], q_conv[1:], q_cross[:-1], q_cross[1:], q_diff[:-1], q_diff[1:],
-            (p[1:] - p[:-1]) * inv_dx, (m[1:] - m[:-1]) * inv_dx)
-        radial = grid.geometry != "planar"
-        if radial:
-            area = grid.face_areas
-            flux_h *= area
-            flux_psi *= area
-        out = res[EQ_H::n]
-        _divergence(flux_h, inv_vol, out)
-        out += yp[H::n]
-        out -= j_o
-        out = res[EQ_PSI::n]
-        _divergence(flux_psi, inv_vol, out)
-        out += yp[PSI::n]
-        if self.growth:
-            out -= model.growth_flux(h, phi, c)
-        face_weight = inv_dx * grid.face_areas if radial else inv_dx
-        res[EQ_XI::n] = yp[XI::n] - model.substrate_rate(
-            disjoining, p, _laplacian(xi, face_weight, inv_vol), xi, c)
-        res[EQ_P::n] = p - disjoining + _laplacian(h + xi, face_weight, inv_vol)
-        res[EQ_M::n] = m - model.biomass_potential(phi, log_solvent, c)
-        if self.track_exchange:
-            res[EQ_E::n] = yp[E::n] - j_o
-
-    def _moving_residual(self, t, y, yp, res) -> None:
-        """:meth:`residual` on the moving mesh: conserved unknowns, mesh fluxes and the
-        node-following derivative of xi (see :mod:`osmofilm.model`)."""
         c, n = self.constants, self.nvar
-        grid, w = self.mesh.at(t)
-        to_node = self.reference_volumes * grid.inverse_volumes      # V0 / V
-        h, phi = model.evaluation_point(y[H::n] * to_node, y[PSI::n] * to_node, c)
-        psi = phi * h
+        if self.moving:
+            grid, w = self.mesh.at(t)
+            to_node = self.reference_volumes * grid.inverse_volumes      # V0 / V
+            h, phi = model.evaluation_point(y[H::n] * to_node, y[PSI::n] * to_node, c)
+        else:
+            grid, w = self.grid, None
+            h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
         xi, p, m = y[XI::n], y[P::n], y[M::n]
         disjoining = model.disjoining_slope(h)
         q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
@@ -256,33 +223,43 @@ class FilmDAE:
         flux_h, flux_psi = model.face_fluxes(
             q_conv[:-1], q_conv[1:], q_cross[:-1], q_cross[1:], q_diff[:-1], q_diff[1:],
             (p[1:] - p[:-1]) * inv_dx, (m[1:] - m[:-1]) * inv_dx)
-        w_face = 0.5 * (w[1:] + w[:-1])
-        flux_h += model.mesh_flux(w_face, h[:-1], h[1:])
-        flux_psi += model.mesh_flux(w_face, psi[:-1], psi[1:])
+        if w is not None:
+            w_face = 0.5 * (w[1:] + w[:-1])
+            psi = phi * h
+            flux_h += model.mesh_flux(w_face, h[:-1], h[1:])
+            flux_psi += model.mesh_flux(w_face, psi[:-1], psi[1:])
         radial = grid.geometry != "planar"
         if radial:
             flux_h *= grid.face_areas
             flux_psi *= grid.face_areas
-        inv_ref = self.inverse_reference_volumes
-        to_cell = grid.volumes * inv_ref                                # V / V0
+        # Sources are per unit area of the current cells: per unit of V0 they scale by V/V0.
+        if self.moving:
+            inv_content = self.inverse_reference_volumes
+            to_cell = grid.volumes * inv_content                            # V / V0
+            j_o_cell = j_o * to_cell
+        else:
+            inv_content, to_cell, j_o_cell = inv_vol, None, j_o
         out = res[EQ_H::n]
-        _divergence(flux_h, inv_ref, out)
+        _divergence(flux_h, inv_content, out)
         out += yp[H::n]
-        out -= j_o * to_cell
+        out -= j_o_cell
         out = res[EQ_PSI::n]
-        _divergence(flux_psi, inv_ref, out)
+        _divergence(flux_psi, inv_content, out)
         out += yp[PSI::n]
         if self.growth:
-            out -= model.growth_flux(h, phi, c) * to_cell
+            growth = model.growth_flux(h, phi, c)
+            out -= growth if to_cell is None else growth * to_cell
         face_weight = inv_dx * grid.face_areas if radial else inv_dx
-        slope_xi = np.zeros_like(xi)
-        slope_xi[1:-1] = (xi[2:] - xi[:-2]) / (grid.nodes[2:] - grid.nodes[:-2])
-        res[EQ_XI::n] = yp[XI::n] - w * slope_xi - model.substrate_rate(
-            disjoining, p, _laplacian(xi, face_weight, inv_vol), xi, c)
+        rate_xi = model.substrate_rate(disjoining, p, _laplacian(xi, face_weight, inv_vol), xi, c)
+        if w is not None:
+            slope_xi = np.zeros_like(xi)
+            slope_xi[1:-1] = (xi[2:] - xi[:-2]) / (grid.nodes[2:] - grid.nodes[:-2])
+            rate_xi += w * slope_xi
+        res[EQ_XI::n] = yp[XI::n] - rate_xi
         res[EQ_P::n] = p - disjoining + _laplacian(h + xi, face_weight, inv_vol)
         res[EQ_M::n] = m - model.biomass_potential(phi, log_solvent, c)
         if self.track_exchange:
-            res[EQ_E::n] = yp[E::n] - j_o * to_cell
+            res[EQ_E::n] = yp[E::n] - j_o_cell
 
     # -- Jacobian -------------------------------------------------------------------
     def jacobian_blocks(self, y: np.ndarray, cj: float) -> np.ndarray:
