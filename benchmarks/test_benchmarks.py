@@ -40,6 +40,8 @@ RESULTS = Path(__file__).parent / "results"
 
 
 def _report(name, info):
+    info = {"taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            "osmofilm_version": osmofilm.__version__, **info}
     if not QUICK:  # the smoke test must not overwrite the measured results
         RESULTS.mkdir(exist_ok=True)
         (RESULTS / f"{name}.json").write_text(json.dumps(info, indent=1, default=float))
