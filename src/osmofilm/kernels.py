@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
+import math
 import os
+import types
 from pathlib import Path
 from typing import Callable
 
@@ -87,7 +89,7 @@ def residual_kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_v
         phi_node[i] = phi
         q_conv[i], q_cross[i], q_diff[i] = _mobilities(h, phi, c)
         disjoining[i] = _disjoining_slope(h)
-        log_solvent[i] = np.log1p(-phi)
+        log_solvent[i] = math.log1p(-phi)
     # Sweep the nodes carrying the flux through the face on the left (zero at the
     # no-flux ends).
     left_h = left_psi = left_xi = left_surface = 0.0
@@ -163,6 +165,18 @@ def _cache_dir() -> str | None:
     return folder if os.access(folder, os.W_OK) else None
 
 
+def _scalar_version(function):
+    """``function`` (a term of osmofilm.model) with numpy's ufuncs replaced by their
+    scalar ``math`` / builtin equivalents: the same operations on one float, which
+    numba compiles to plain calls (with numpy's ufuncs the node loop ran 2x slower)."""
+    scalar = types.ModuleType("scalar_numpy")
+    scalar.log, scalar.log1p, scalar.exp, scalar.expm1 = math.log, math.log1p, math.exp, math.expm1
+    scalar.maximum, scalar.minimum = max, min
+    namespace = dict(function.__globals__, np=scalar)
+    return types.FunctionType(function.__code__, namespace, function.__name__,
+                              function.__defaults__, function.__closure__)
+
+
 def _build_kernel():
     import numba
 
@@ -171,7 +185,7 @@ def _build_kernel():
     for name in ("evaluation_point", "disjoining_slope", "mobilities", "osmotic_flux",
                  "growth_flux", "biomass_potential", "substrate_rate", "face_fluxes",
                  "mesh_flux"):
-        module[f"_{name}"] = jit(getattr(model, name))
+        module[f"_{name}"] = jit(_scalar_version(getattr(model, name)))
     folder = _cache_dir()
     if folder is None:
         return numba.njit(cache=False)(residual_kernel)

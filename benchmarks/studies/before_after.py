@@ -1,0 +1,40 @@
+"""The headline run (s = 1e4, g = 5.3e-6, 0 -> 4e7, regrid, numba) with the code of an
+earlier commit and with the working tree, alternating, each in a fresh process.
+
+    python benchmarks/studies/before_after.py REV [ROUNDS]
+
+Prints one JSON line per run: wall time, steps, ms per step, final tracked front.
+"""
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+RUN = r"""
+import sys, time, json
+sys.path.insert(0, sys.argv[1]) if sys.argv[1] else None
+import osmofilm
+p = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+osmofilm.simulate(p, 1e3, residual="numba")   # warm-up: imports, numba cache
+t0 = time.perf_counter()
+ds = osmofilm.simulate(p, 4e7, residual="numba")
+w = time.perf_counter() - t0
+steps = int(ds.attrs["stats_steps"])
+print(json.dumps({"code": sys.argv[2], "wall_s": round(w, 2), "steps": steps,
+                  "ms_per_step": round(1e3 * w / steps, 4),
+                  "front": float(ds.tracked_front[-1]), "osmofilm": osmofilm.__version__,
+                  "taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}))
+"""
+
+rev = sys.argv[1]
+rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 2
+root = Path(__file__).resolve().parents[2]
+with tempfile.TemporaryDirectory() as tmp:
+    archive = subprocess.run(["git", "-C", str(root), "archive", rev, "src"],
+                             check=True, capture_output=True).stdout
+    subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
+    for _ in range(rounds):
+        for code, path in ((rev, str(Path(tmp) / "src")), ("working tree", "")):
+            subprocess.run([sys.executable, "-c", RUN, path, code], check=True)
