@@ -133,9 +133,10 @@ def test_consistent_initial_values_solve_the_algebraic_equations():
     assert np.abs(res).max() < 1e-12
 
 
-def test_flat_film_is_stationary_up_to_the_disjoining_pressure():
+@pytest.mark.parametrize("geometry", ["planar", "radial"])
+def test_flat_film_is_stationary_up_to_the_disjoining_pressure(geometry):
     params = Parameters(softness=1e4, growth_rate=5.3e-6)
-    grid = refined_grid(200.0, centres=[50.0], fine_spacing=0.5)
+    grid = refined_grid(200.0, centres=[50.0], fine_spacing=0.5).with_geometry(geometry)
     hstar = params.max_height
     N = grid.size
     state = State(h=np.full(N, hstar), psi=np.full(N, hstar * params.phi_eq), xi=np.zeros(N))

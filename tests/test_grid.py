@@ -77,3 +77,52 @@ def test_uniform_grid():
     g = uniform_grid(10.0, 0.5)
     assert g.size == 21 and np.allclose(g.spacing, 0.5)
     assert g.integrate(np.ones(g.size)) == pytest.approx(10.0)
+
+
+# -- radial geometry -------------------------------------------------------------------
+def _radial(fine, centre=30.0, length=100.0):
+    return refined_grid(length, centres=[centre], fine_spacing=fine, band=5.0,
+                        max_spacing=8 * fine, growth=1.0 + 0.2 * fine).with_geometry("radial")
+
+
+def test_radial_volumes_are_annuli_and_integrals_are_area_weighted():
+    g = _radial(0.5)
+    assert g.volumes.sum() == pytest.approx(np.pi * 100.0**2, rel=1e-14)
+    # int 2 pi r h dr of h = 1 - (r/100)^2 is pi 100^2 / 2, second order in the spacing.
+    assert g.integrate(1.0 - (g.nodes / 100.0) ** 2) == pytest.approx(np.pi * 1e4 / 2, rel=1e-3)
+
+
+def test_radial_laplacian_is_exact_for_r_squared_except_at_the_outer_wall():
+    """(1/r)(r u')' = 4 for u = r^2: the finite volumes give exactly 4 at every node,
+    the one at r = 0 included (its cell is a disc: no inner face); the outer node
+    sees the no-flux wall instead of the slope 2R."""
+    g = _radial(0.5)
+    lap = g.laplacian(g.nodes**2)
+    np.testing.assert_allclose(lap[:-1], 4.0, rtol=1e-11)
+    assert lap[-1] < 0
+
+
+def test_radial_laplacian_converges_at_second_order_on_graded_grids():
+    """u = cos(pi r / R): zero slope at r = 0 and r = R, (1/r)(r u')' known; the
+    error (max over the nodes, r = 0 included) falls 4x per halving of the whole
+    mapping.  The outer node's half cell at the no-flux wall has a first-order
+    truncation error (measured: halves per halving), as at the ends of planar grids,
+    and is checked separately."""
+    def error(fine):
+        g = _radial(fine)
+        r, k = g.nodes, np.pi / 100.0
+        with np.errstate(invalid="ignore", divide="ignore"):
+            exact = np.where(r > 0, -k**2 * np.cos(k * r) - k * np.sin(k * r) / r, -2 * k**2)
+        e = np.abs(g.laplacian(np.cos(k * r)) - exact)
+        return e[:-1].max(), e[-1]
+
+    interior, wall = np.array([error(f) for f in (1.0, 0.5, 0.25)]).T
+    assert np.all(np.log2(interior[:-1] / interior[1:]) > 1.8), interior
+    assert np.all(np.log2(wall[:-1] / wall[1:]) > 0.9), wall
+
+
+def test_a_radial_grid_must_start_at_the_centre():
+    with pytest.raises(ValueError, match="r = 0"):
+        Grid(np.array([1.0, 2.0, 3.0]), geometry="radial")
+    with pytest.raises(ValueError, match="geometry"):
+        Grid(np.array([0.0, 1.0, 2.0]), geometry="spherical")
