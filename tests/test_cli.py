@@ -322,8 +322,10 @@ def _processes_with(text: str) -> list[int]:
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc to find workers")
 def test_interrupted_sweep_stops_its_workers_and_says_how_to_resume(tmp_path):
     store = tmp_path / "store-interrupt"
-    argv = [sys.executable, "-m", "osmofilm", "sweep", "--softness", "1,10,100,1000",
-            "--growth_rate", "5.3e-6", "--t-end", "1e8", "--length", "300", "--store",
+    # Long enough (8 points to t = 1e9) that it cannot finish before the signal, even
+    # when the workers are slow to show up on a loaded machine.
+    argv = [sys.executable, "-m", "osmofilm", "sweep", "--softness", "1,10,100,1e3,1e4,1e5,1e6,1e7",
+            "--growth_rate", "5.3e-6", "--t-end", "1e9", "--length", "300", "--store",
             str(store), "--workers", "2", "--quiet"]
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 30
@@ -339,7 +341,7 @@ def test_interrupted_sweep_stops_its_workers_and_says_how_to_resume(tmp_path):
         raise
     assert proc.returncode == 130, stderr
     line = _one_message(stderr)
-    assert "sweep interrupted" in line and "0 of 4 points" in line
+    assert "sweep interrupted" in line and "0 of 8 points" in line
     assert f"--store {store}" in line and "same command" in line
     time.sleep(0.5)
     assert _processes_with(str(store)) == []  # no orphaned workers
