@@ -220,6 +220,14 @@ def _one_message(stderr: str) -> str:
     return lines[0]
 
 
+
+def _default_signals():
+    """Children start with SIGINT and SIGTERM at their defaults: a process launched in
+    the background of a non-interactive shell (nohup ... &, some CI runners) has SIGINT
+    ignored, which children inherit, and Python then installs no KeyboardInterrupt."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_interrupted_run_exits_130_with_one_line(tmp_path, sig):
     from osmofilm import integrate
@@ -229,7 +237,8 @@ def test_interrupted_run_exits_130_with_one_line(tmp_path, sig):
         [sys.executable, "-m", "osmofilm", "run", "--t-end", "1e8", "--length", "300",
          "--fine-spacing", "0.5", "--outputs", "2000", "-o", str(out), "--checkpoint", str(ck),
          "--checkpoint-every", "0", "--quiet"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        preexec_fn=_default_signals)
     deadline = time.monotonic() + 60
     while not ck.exists() and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -327,7 +336,8 @@ def test_interrupted_sweep_stops_its_workers_and_says_how_to_resume(tmp_path):
     argv = [sys.executable, "-m", "osmofilm", "sweep", "--softness", "1,10,100,1e3,1e4,1e5,1e6,1e7",
             "--growth_rate", "5.3e-6", "--t-end", "1e9", "--length", "300", "--store",
             str(store), "--workers", "2", "--quiet"]
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_signals)
     deadline = time.monotonic() + 30
     while len(_processes_with(str(store))) < 3 and time.monotonic() < deadline:
         time.sleep(0.1)  # the parent and its two workers

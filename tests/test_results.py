@@ -222,10 +222,17 @@ def test_an_interrupt_during_save_comes_after_the_file_is_whole(short_active_run
         return real(self, *args, **kwargs)
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", interrupted_write)
+    # Python's own Ctrl-C handler, whatever this process inherited (SIGINT is ignored
+    # in processes started in the background of a non-interactive shell).
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
     path = tmp_path / "run.nc"
-    with pytest.raises(KeyboardInterrupt):
-        save(short_active_run, path)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            save(short_active_run, path)
+    finally:
+        restored = signal.getsignal(signal.SIGINT)
+        signal.signal(signal.SIGINT, inherited)
     monkeypatch.setattr(xr.Dataset, "to_netcdf", real)
     assert load(path)["h"].shape == short_active_run["h"].shape  # written whole
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert restored is signal.default_int_handler
     assert not list(tmp_path.glob(".run.nc.*.tmp"))
