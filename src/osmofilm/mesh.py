@@ -304,7 +304,7 @@ class BandController:
         if np.count_nonzero(recent) < 3 or np.ptp(times[recent]) <= 0:
             return False  # too little history to estimate the front speed
         speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
-        centre, current = motion.position(t)
+        centre, _ = motion.position(t)
         scale = t + self.t0
         horizon = self.relax * scale
         offset = front - centre
@@ -318,13 +318,10 @@ class BandController:
         # never gets off its flat start), unless the front is leaving the band.
         if t < motion.start + motion.ramp and abs(offset) < 0.5 * self.band:
             return False
-        target = speed + offset / horizon
-        if True:  # noqa: SIM108 (kept as a block: the re-plan and its bookkeeping)
-            motion.replan(t, target, self.ramp * scale)
-            self.replans += 1
-            # Keep the history short: only the fitting window is ever used.
-            keep = times >= t - 2 * self.window * scale
-            self.times = list(times[keep])
-            self.fronts = list(np.asarray(self.fronts)[keep])
-            return True
-        return False
+        motion.replan(t, speed + offset / horizon, self.ramp * scale)
+        self.replans += 1
+        # Keep the history short: only the fitting window is ever used.
+        keep = times >= t - 2 * self.window * scale
+        self.times = list(times[keep])
+        self.fronts = list(np.asarray(self.fronts)[keep])
+        return True

@@ -85,7 +85,7 @@ def newton(dae: FilmDAE, y0: np.ndarray, tol: float = 1e-3, max_iter: int = 200,
     L along it, and a linear step that long leaves the physical range.  So each
     outer iteration is a backward-Euler step of length dtau of the model's own
     dynamics, M (y - y_k)/dtau + F(y, 0) = 0, solved by Newton with the analytic
-    Jacobian J + M/dtau (M: 1 on the differential rows); dtau starts at
+    Jacobian J + M/dtau (M = dF/dy', see :func:`mass_matrix`); dtau starts at
     ``pseudo_step`` (units of T), grows 4x after every converged step and is cut
     4x after a failed one.  Once dtau is far beyond the slowest time scale this
     is Newton's method on F(y, 0) = 0 itself.
