@@ -22,7 +22,7 @@ def test_contact_angle_on_rigid_substrate_is_sqrt_3_5(passive_rigid_run):
 
 def test_biomass_is_conserved(passive_rigid_run):
     # The divergence is a difference of face fluxes: int Psi is kept to round-off
-    # (measured 2.2e-16 relative over the run; N eps is 7e-14 for its 300 nodes).
+    # (2.2e-16 relative over the run, benchmarks/studies/round_off.py; N eps is 7e-14).
     b = passive_rigid_run.biomass.values
     assert np.abs(b / b[0] - 1).max() <= 1e-13
 

@@ -65,7 +65,8 @@ def test_regridded_run_agrees_with_uniformly_fine_run(regridded_and_uniform):
 def test_budgets_hold_across_regrids(regridded_and_uniform):
     moving, _ = regridded_and_uniform
     v = moving.volume.values
-    # The transfer keeps int h and int e to round-off (measured 1.5e-15 over 23 regrids).
+    # The transfer keeps int h and int e to round-off (5e-16 over 23 regrids, measured by
+    # benchmarks/studies/round_off.py).
     np.testing.assert_allclose(v - v[0], moving.exchanged_volume.values, atol=1e-13 * v.max())
     # One x coordinate for all times: whole profiles at every time.
     assert not np.any(np.isnan(moving.h.values))
