@@ -329,3 +329,15 @@ def test_moving_mesh_against_regridding(benchmark):
     benchmark.extra_info.update(info)
     _report("moving_mesh", info)
     assert abs(info[f"front_rel_diff_{check_times[-1]:g}"]) < 1e-2
+
+
+def test_moving_mesh_geometry_cost(benchmark):
+    """The cells and node velocities of the moving mesh at a new time (800 nodes)."""
+    from osmofilm.mesh import BandMapping, BandMotion, MovingMesh
+
+    mesh = MovingMesh(BandMapping(behind_spacing=16.0), BandMotion(0.0, 400.0, 1e-5, 1e-5, 1.0))
+    times = iter(np.linspace(1.0, 2.0, 10**7))
+    benchmark(lambda: mesh.at(next(times)))
+    info = {"nodes": mesh.cells + 1, "us_per_new_time": 1e6 * benchmark.stats.stats.min}
+    benchmark.extra_info.update(info)
+    _report("mesh_geometry", info)
