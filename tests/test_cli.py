@@ -362,3 +362,16 @@ def test_sigterm_handler_is_restored_after_main(tmp_path):
     before = signal.getsignal(signal.SIGTERM)
     assert main(["info", str(tmp_path / "missing.nc")]) == 2
     assert signal.getsignal(signal.SIGTERM) is before
+
+
+def test_scenarios_never_write_into_the_committed_data_by_default():
+    import inspect
+
+    from osmofilm import defaults
+    from osmofilm.cli import build_parser
+    from osmofilm.scenarios import run_scenario
+
+    args = build_parser().parse_args(["scenario", "fig2"])
+    assert args.out == Path(defaults.SCENARIO_OUT) != Path("data")
+    assert inspect.signature(run_scenario).parameters["out"].default == defaults.SCENARIO_OUT
+    assert build_parser().parse_args(["scenario", "fig2", "--out", "data"]).out == Path("data")

@@ -297,7 +297,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help="reduced resolution, minutes (default)")
     level.add_argument("--full", dest="quick", action="store_false",
                        help="the paper's ranges and resolution (long)")
-    sc.add_argument("--out", type=Path, default=Path("data"), help="output folder (default data)")
+    sc.add_argument("--out", type=Path, default=Path(defaults.SCENARIO_OUT),
+                    help=f"output folder (default ./{defaults.SCENARIO_OUT}; the committed "
+                         f"results in data/ are regenerated with --out data)")
     sc.add_argument("--workers", type=_int_at_least(1), default=2,
                     help="worker processes (default 2)")
     sc.add_argument("--no-plot", dest="plot", action="store_false",

@@ -20,6 +20,7 @@ import numpy as np
 import xarray as xr
 
 from . import physics
+from .defaults import SCENARIO_OUT
 from .analysis import classify, observables, spreading_speed
 from .integrate import default_times, simulate
 from .parameters import Parameters, Scales
@@ -312,7 +313,7 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
 ]}
 
 
-def run_scenario(name: str, quick: bool = True, out="data", workers: int = 2,
+def run_scenario(name: str, quick: bool = True, out=SCENARIO_OUT, workers: int = 2,
                  progress: bool = True) -> tuple[xr.Dataset, Path]:
     """Run scenario ``name`` and write ``out/<name>-<quick|full>.nc``; returns (dataset, path)."""
 
