@@ -34,7 +34,7 @@ DESCRIPTION = ("Biofilm spreading on soft, osmotically active substrates "
 #: Exit code of a run or sweep ended by SIGINT/SIGTERM (128 + SIGINT, as shells use).
 EXIT_INTERRUPTED = 130
 #: simulate() stops when the front is this close to the domain end (its default).
-STOP_DISTANCE = 50.0
+STOP_DISTANCE = defaults.STOP_DISTANCE
 
 #: The README's main job: an active film on a soft substrate (Fig. 3b of the paper).
 DEFAULT_RUN = dict(defaults.MAIN_JOB)

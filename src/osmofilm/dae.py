@@ -150,6 +150,13 @@ class FilmDAE:
         """Node positions (N,) at time t."""
         return self.mesh.at(t)[0].nodes if self.moving else self.grid.nodes
 
+    def height(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(nodes, film height h) of a state ``y`` at time t; h a copy, shapes (N,)."""
+        if not self.moving:
+            return self.grid.nodes, np.array(y[H::self.nvar])
+        cells, _ = self.mesh.at(t)
+        return cells.nodes, y[H::self.nvar] * self.reference_volumes * cells.inverse_volumes
+
     def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
         """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``."""
         out = {k: np.array(v) for k, v in self.unpack(y).items()}
@@ -252,9 +259,8 @@ class FilmDAE:
         face_weight = inv_dx * grid.face_areas if radial else inv_dx
         rate_xi = model.substrate_rate(disjoining, p, _laplacian(xi, face_weight, inv_vol), xi, c)
         if w is not None:
-            slope_xi = np.zeros_like(xi)
-            slope_xi[1:-1] = (xi[2:] - xi[:-2]) / (grid.nodes[2:] - grid.nodes[:-2])
-            rate_xi += w * slope_xi
+            # Central slope at interior nodes; w = 0 at both (fixed) ends.
+            rate_xi[1:-1] += w[1:-1] * ((xi[2:] - xi[:-2]) / (grid.nodes[2:] - grid.nodes[:-2]))
         res[EQ_XI::n] = yp[XI::n] - rate_xi
         res[EQ_P::n] = p - disjoining + _laplacian(h + xi, face_weight, inv_vol)
         res[EQ_M::n] = m - model.biomass_potential(phi, log_solvent, c)

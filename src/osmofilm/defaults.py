@@ -12,6 +12,8 @@ FINE_SPACING = 0.25
 #: The README's main job (`osmofilm run`): an active film on a soft substrate (Fig. 3b).
 MAIN_JOB = {"softness": 1e4, "growth_rate": 5.3e-6}
 MAIN_JOB_T_END = 4e7
+#: A run stops when its front comes this close to the far end of the domain.
+STOP_DISTANCE = 50.0
 #: Where `osmofilm scenario` writes unless told otherwise: an untracked folder, so that a
 #: user's run never overwrites the committed data/ (maintainers pass --out data).
 SCENARIO_OUT = "osmofilm-scenarios"

@@ -38,7 +38,6 @@ from .version import __version__
 __all__ = ["simulate", "resume", "Run", "SimulationError", "SimulationInterrupted",
            "SolverSettings", "default_times"]
 
-DEFAULT_LENGTH, DEFAULT_H0MAX = defaults.DOMAIN_LENGTH, defaults.ACTIVE_H0MAX
 
 
 def default_times(t_end: float, count: int = 60) -> np.ndarray:
@@ -194,8 +193,7 @@ class Run:
     # -- stepping -------------------------------------------------------------------
     def front(self) -> float:
         """The front position on the current mesh (NaN without a film)."""
-        fields = self.dae.fields(self.t, self.y)
-        return front_position(fields["x"], fields["h"])
+        return front_position(*self.dae.height(self.t, self.y))
 
     def advance(self, t_out: float):
         """Step past ``t_out``; returns (y at t_out, None) or (y, (status, message)) when
@@ -314,13 +312,13 @@ def _regrid_policy(regrid, fine_spacing) -> RegridPolicy | None:
 
 
 def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
-             length: float = DEFAULT_LENGTH, grid: Grid | None = None,
+             length: float = defaults.DOMAIN_LENGTH, grid: Grid | None = None,
              initial: State | None = None, rtol: float | None = None,
              atol: float | None = None, *, fine_spacing: float | None = None,
              jacobian: str | None = None, residual: str | None = None,
              settings: SolverSettings | None = None,
              regrid: bool | RegridPolicy = True, mesh: str = "regrid",
-             stop_distance: float | None = 50.0, stop_when_arrested: bool = False,
+             stop_distance: float | None = defaults.STOP_DISTANCE, stop_when_arrested: bool = False,
              arrest_tolerance: float = 1e-3, track_exchange: bool = False,
              checkpoint=None, checkpoint_every: float = 60.0,
              progress: Callable[[float, float, int], None] | bool | None = None,
@@ -419,13 +417,13 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     if grid is None:
         if initial is not None:
             raise ValueError("initial was given without grid: pass the grid its arrays live on")
-        radius = drop_radius(DEFAULT_H0MAX)
+        radius = drop_radius(defaults.ACTIVE_H0MAX)
         grid = (policy.grid_for(length, radius) if policy is not None
                 else refined_grid(length, centres=[radius]))
     elif not isinstance(grid, Grid):
         raise ValueError(f"grid must be an osmofilm Grid, got {type(grid).__name__}")
     if initial is None:
-        initial = parabolic_drop(grid, params, h0max=DEFAULT_H0MAX)
+        initial = parabolic_drop(grid, params, h0max=defaults.ACTIVE_H0MAX)
     elif not isinstance(initial, State):
         raise ValueError(f"initial must be an osmofilm State, got {type(initial).__name__}")
     initial.check_grid(grid)

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .defaults import DOMAIN_LENGTH, FINE_SPACING
 from .grid import Grid
 from .parameters import require_positive
 
@@ -54,8 +55,8 @@ class BandMapping:
         on its cells longer (and saves unknowns).
     """
 
-    length: float = 2000.0
-    fine_spacing: float = 0.25
+    length: float = DOMAIN_LENGTH
+    fine_spacing: float = FINE_SPACING
     band: float = 30.0
     max_spacing: float = 4.0
     growth: float = 1.05
