@@ -155,7 +155,7 @@ class FilmDAE:
         if not self.moving:
             return self.grid.nodes, np.array(y[H::self.nvar])
         cells, _ = self.mesh.at(t)
-        return cells.nodes, y[H::self.nvar] * self.reference_volumes * cells.inverse_volumes
+        return cells.nodes, y[H::self.nvar] * (self.reference_volumes / cells.volumes)
 
     def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
         """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``."""
