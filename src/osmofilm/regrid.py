@@ -35,7 +35,7 @@ class RegridPolicy:
     max_spacing, growth : float
         Coarsest spacing and largest neighbour ratio outside the band.
     trigger : float
-        Regrid once |front - centre| > trigger * band, in (0, 1).
+        Regrid once ``|front - centre|`` > trigger * band, in (0, 1).
     check_every : int
         Internal steps between front checks.
     behind_spacing : float

@@ -1,0 +1,82 @@
+"""Sphinx configuration of the osmofilm documentation.
+
+Build with ``python -m sphinx -W -b html docs docs/_build/html`` (after
+``pip install '.[docs]'``); no network access is needed.  The gallery executes
+``examples/plot_*.py``; set ``OSMOFILM_EXAMPLES_QUICK=1`` for short runs (what
+the test suite does) and ``OSMOFILM_DOCS_GALLERY=0`` to leave the gallery out.
+"""
+
+import os
+
+import osmofilm
+
+project = "osmofilm"
+author = "osmofilm developers"
+copyright = "2026, osmofilm developers"
+release = osmofilm.__version__
+version = release
+
+extensions = [
+    "myst_parser",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+    "sphinx.ext.intersphinx",
+]
+
+# The gallery is on unless switched off (docstring-only builds while editing).
+GALLERY = os.environ.get("OSMOFILM_DOCS_GALLERY", "1") != "0"
+if GALLERY:
+    extensions.append("sphinx_gallery.gen_gallery")
+    sphinx_gallery_conf = {
+        "examples_dirs": "../examples",
+        "gallery_dirs": "auto_examples",
+        "filename_pattern": r"/plot_",
+        # A failing example fails the build.
+        "abort_on_example_error": True,
+        "only_warn_on_example_error": False,
+        "download_all_examples": False,
+        "remove_config_comments": True,
+        "within_subsection_order": "FileNameSortKey",
+        "matplotlib_animations": False,
+        "image_scrapers": ("matplotlib",),
+        "capture_repr": ("_repr_html_", "__repr__"),
+        "show_memory": False,
+        "reset_modules": ("matplotlib",),
+        "run_stale_examples": True,
+    }
+
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
+if not GALLERY:
+    # The gallery's pages do not exist then; the index still lists them.
+    exclude_patterns += ["auto_examples/**"]
+    suppress_warnings = ["toc.excluded", "toc.not_readable", "ref.doc"]
+
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+root_doc = "index"
+
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
+myst_heading_anchors = 3
+
+autodoc_member_order = "bysource"
+autodoc_typehints = "description"
+autodoc_typehints_format = "short"
+# Members where they are defined, not where __all__ re-exports them (one target each).
+autodoc_default_options = {"members": True, "show-inheritance": True, "ignore-module-all": True}
+napoleon_numpy_docstring = True
+napoleon_google_docstring = False
+napoleon_use_rtype = False
+
+# Intersphinx inventories need the network; offline builds use none unless a
+# local inventory is supplied (the build must not need network access).
+intersphinx_mapping = {}
+intersphinx_disabled_reftypes = ["*"]
+
+html_theme = "furo"
+html_title = f"osmofilm {release}"
+html_static_path = []
+autosummary_generate = False
+autosummary_generate = False

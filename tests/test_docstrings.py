@@ -1,0 +1,68 @@
+"""The public API's docstrings: each carries an example, and every example runs.
+
+The examples are doctests of the installed package (``doctest.testmod``), so a
+docstring that no longer matches the code fails here, not in a user's hands.
+"""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import inspect
+
+import pytest
+
+import osmofilm
+
+# Modules whose every public function and class is user API.  The others
+# (dae, kernels, mesh, stepper, regrid, history, checkpoint, cli) are the
+# machinery behind it; of those only the names osmofilm re-exports count.
+USER_MODULES = ["parameters", "grid", "initial", "physics", "model", "analysis", "front",
+                "integrate", "trackers", "steady", "sweeps", "scenarios", "results", "plot"]
+ALL_MODULES = USER_MODULES + ["defaults", "dae", "kernels", "mesh", "stepper", "regrid",
+                              "history", "checkpoint", "cli"]
+
+
+def _defined_here(module):
+    for name, obj in vars(module).items():
+        if name.startswith("_") or not (inspect.isfunction(obj) or inspect.isclass(obj)):
+            continue
+        if getattr(obj, "__module__", None) == module.__name__:
+            yield f"{module.__name__}.{name}", obj
+
+
+def public_api():
+    """(qualified name, object) of every function and class users are meant to call."""
+    seen = {}
+    for name in USER_MODULES:
+        seen.update(_defined_here(importlib.import_module(f"osmofilm.{name}")))
+    for name in osmofilm.__all__:
+        obj = getattr(osmofilm, name)
+        if inspect.isfunction(obj) or inspect.isclass(obj):
+            seen.setdefault(f"{obj.__module__}.{name}", obj)
+    return sorted(seen.items())
+
+
+def test_the_public_api_is_what_the_reference_documents():
+    names = [n for n, _ in public_api()]
+    assert "osmofilm.integrate.simulate" in names and "osmofilm.stepper.SolverSettings" in names
+    assert len(names) > 50
+
+
+@pytest.mark.parametrize("name,obj", public_api(), ids=[n for n, _ in public_api()])
+def test_every_public_function_and_class_has_an_example(name, obj):
+    doc = inspect.getdoc(obj) or ""
+    assert "Examples\n--------" in doc, f"{name}: no 'Examples' section in its docstring"
+    assert ">>> " in doc.split("Examples\n--------", 1)[1], f"{name}: its Examples section has no >>> line"
+
+
+@pytest.mark.parametrize("module", ALL_MODULES)
+def test_docstring_examples_run(module, tmp_path, monkeypatch):
+    # Examples that write files write them to the working directory: keep it clean.
+    monkeypatch.chdir(tmp_path)
+    mod = importlib.import_module(f"osmofilm.{module}")
+    flags = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
+    result = doctest.testmod(mod, optionflags=flags, report=True, verbose=False)
+    assert result.failed == 0, f"{result.failed} of {result.attempted} examples in osmofilm.{module} failed"
+    if module in USER_MODULES:
+        assert result.attempted > 0
