@@ -38,3 +38,17 @@ def test_version_lives_in_its_own_module():
     from osmofilm.version import __version__
 
     assert osmofilm.__version__ == __version__
+
+
+def test_ci_runs_exactly_the_readme_test_command():
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[1]
+    ci = [line for line in (root / ".ci" / "run").read_text().splitlines()
+          if line and not line.startswith("#")][-1]
+    readme_commands = [line.strip() for line in (root / "README.md").read_text().splitlines()
+                       if line.startswith("    python3 -m venv")]
+    assert ci in readme_commands, f".ci/run runs {ci!r}, which the README does not give"
+    # The docs module list and the package's modules agree (every module has an API page).
+    pages = {p.stem for p in (root / "docs" / "api").glob("*.rst")}
+    modules = {p.stem for p in (root / "src" / "osmofilm").glob("*.py")} - {"__init__", "__main__", "version"}
+    assert pages == modules, f"API pages missing: {modules - pages}, stale: {pages - modules}"
