@@ -41,8 +41,39 @@ __all__ = ["simulate", "resume", "Run", "SimulationError", "SimulationInterrupte
 
 
 def default_times(t_end: float, count: int = 60) -> np.ndarray:
-    """0, then ``count`` log-spaced times from min(1, t_end/1e6) to t_end merged with
-    ``count // 2`` evenly spaced ones (late times need even sampling to fit speeds)."""
+    """The default output times of a run to ``t_end``.
+
+    0, then ``count`` log-spaced times from min(1, t_end/1e6) to t_end merged with
+    ``count // 2`` evenly spaced ones (late times need even sampling to fit speeds).
+    Times closer than 1e-3 (relative) to the previous one are dropped, and the
+    last time is exactly ``t_end``.
+
+    Parameters
+    ----------
+    t_end : float
+        Final time (units of T), > 0.
+    count : int
+        Number of log-spaced times; ``count // 2`` evenly spaced ones are added.
+
+    Returns
+    -------
+    numpy.ndarray, shape (K,)
+        Strictly increasing times (units of T) from 0 to ``t_end``, with
+        K <= 1 + count + count // 2 (91 for the default ``count = 60``, fewer
+        where the two sets share values).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.integrate import default_times
+    >>> t = default_times(1e3, count=8)
+    >>> t.size, float(t[0]), float(t[-1])
+    (12, 0.0, 1000.0)
+    >>> np.round(t[-4:], 1)  # the evenly spaced late samples
+    array([ 250.,  500.,  750., 1000.])
+    >>> bool(np.all(np.diff(t) > 0))
+    True
+    """
     start = min(1.0, t_end * 1e-6)
     log = np.geomspace(start, t_end, count)
     even = np.linspace(0.0, t_end, count // 2 + 1)[1:]
@@ -86,6 +117,71 @@ class Run:
 
     Trackers act on it through :meth:`regrid`, :attr:`mesh`, :meth:`dataset` and
     the read-only attributes ``t``, ``steps``, ``centre``, ``length``.
+    :func:`simulate` and :func:`resume` build one; users meet it as the ``run``
+    argument of the hooks of a :class:`~osmofilm.trackers.Tracker`.
+
+    Parameters
+    ----------
+    config : osmofilm.checkpoint.RunConfig
+        Parameters, solver settings, regrid policy, stop rules and the requested
+        output times (units of T).
+    trackers : list of Tracker
+        Run-time hooks, called in this order (see :mod:`osmofilm.trackers`).
+    checkpoint : path, optional
+        File that receives the final (or failed, or interrupted) result.
+
+    Attributes
+    ----------
+    config : osmofilm.checkpoint.RunConfig
+        As given.
+    params : Parameters
+        Model parameters (``config.params``).
+    settings : osmofilm.stepper.SolverSettings
+        IDA settings (``config.settings``).
+    policy : osmofilm.regrid.RegridPolicy or None
+        Layout and motion of the fine band (None: fixed grid).
+    history : osmofilm.history.History
+        Output samples recorded so far.
+    dae : osmofilm.dae.FilmDAE
+        The DAE on the current grid (replaced at every regrid).
+    stepper : osmofilm.stepper.IDAStepper
+        IDA on ``dae`` (replaced at every regrid).
+    mesh : osmofilm.mesh.MovingMesh or None
+        The moving mesh (``mesh='moving'`` only).
+    t : float
+        Time reached by the solver (units of T); between output times it is
+        ahead of the last output.
+    y : numpy.ndarray, shape (NEQ,)
+        State at ``t``: ``dae.nvar`` (5, or 6 with the exchange) unknowns per
+        node, interleaved (see :mod:`osmofilm.dae`).
+    centre : float
+        Centre of the fine band (units of L).
+    length : float
+        Domain length (units of L).
+    steps, nfev, njev : int
+        Internal steps and residual / Jacobian evaluations of the steppers
+        replaced so far; :meth:`counts` adds those of the current one.
+
+    Examples
+    --------
+    A tracker that keeps the run it is handed:
+
+    >>> import osmofilm
+    >>> from osmofilm.integrate import Run
+    >>> from osmofilm.trackers import Tracker
+    >>> class Keep(Tracker):
+    ...     def output(self, run, t):
+    ...         self.run = run
+    >>> keep = Keep()
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300, trackers=[keep])
+    >>> run = keep.run
+    >>> isinstance(run, Run), run.t >= 1e3, run.length
+    (True, True, 300.0)
+    >>> run.y.shape == (5 * run.dae.grid.size,)
+    True
+    >>> run.counts()[0] == ds.attrs["stats_steps"]
+    True
     """
 
     def __init__(self, config: RunConfig, trackers: list[Tracker], checkpoint=None):
@@ -196,8 +292,10 @@ class Run:
         return front_position(*self.dae.height(self.t, self.y))
 
     def advance(self, t_out: float):
-        """Step past ``t_out``; returns (y at t_out, None) or (y, (status, message)) when
-        a tracker ends the run between steps."""
+        """Step past ``t_out`` (units of T).
+
+        Returns (y at t_out, None), or (y, (status, message)) when a tracker's
+        ``check`` ends the run between steps; y has shape (NEQ,)."""
         check_every = self.policy.check_every if self.policy else 10
         while self.t < t_out:
             self.stepper.step(t_out)
@@ -325,6 +423,9 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
              trackers: list[Tracker] | None = None) -> xr.Dataset:
     """Integrate the model from ``initial`` to ``t_end`` and return the result Dataset.
 
+    All quantities are dimensionless: heights in h_a, lengths in L, times in T
+    (:doc:`/model`, "Fields and scales").
+
     Parameters
     ----------
     params : Parameters
@@ -366,7 +467,10 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     stop_when_arrested : bool
         Stop (status 'arrested') at an output time where the front has been
         stationary to ``arrest_tolerance`` (relative) over the last 2/3 of the
-        elapsed time (:func:`osmofilm.front.stationary_front`).
+        elapsed time (:func:`osmofilm.front.stationary_front`; never before
+        t = 1e6).
+    arrest_tolerance : float
+        Relative tolerance of ``stop_when_arrested``, > 0.
     track_exchange : bool
         Integrate the cumulative osmotic exchange per node (variables ``exchange``,
         ``exchanged_volume``), for budget checks.
@@ -375,6 +479,8 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
         output time, then at most every ``checkpoint_every`` wall-clock seconds, and
         the final (or failed, or interrupted) result at the end.  Writes are atomic.
         Continue with :func:`resume`.
+    checkpoint_every : float
+        Least wall-clock time between checkpoint writes (seconds), >= 0.
     progress : callable or bool, optional
         Called as ``progress(t, t_end, steps)`` after every output time; ``True``
         shows a tqdm bar with a wall-clock ETA.
@@ -385,7 +491,30 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
     -------
     xarray.Dataset
         See :mod:`osmofilm.results`; ``attrs['status']`` is 'completed',
-        'front_reached_end' or 'arrested' (or a tracker's own status).
+        'front_reached_end' or 'arrested' (or a tracker's own status), with
+        ``attrs['status_message']`` saying why.  Dims ``(time, x)``: ``time``
+        the output times reached (units of T), ``x`` the output grid (units of
+        L; the computational grid if it never changed).  Variables:
+
+        - profiles over (time, x): ``h``, ``psi``, ``xi`` (h_a), ``phi`` (1),
+          ``pressure``, ``chemical_potential`` (gamma_h h_a / L^2),
+          ``osmotic_flux``, ``growth`` (h_a / T) and, with ``track_exchange``,
+          ``exchange`` (h_a);
+        - integrals over (time,), taken on the computational grids: ``volume``,
+          ``biomass`` (h_a L), ``free_energy``, ``grand_potential``
+          (gamma_h h_a^2 / L) and ``exchanged_volume``;
+        - the run record: ``tracked_front`` (time,) (L), ``regrid_time``,
+          ``regrid_old_centre``, ``regrid_new_centre``, ``regrid_nodes`` over
+          (regrid,), ``requested_time`` (requested_time,);
+        - the checkpoint state for :func:`resume`: ``checkpoint_h``,
+          ``checkpoint_psi``, ``checkpoint_xi`` over (checkpoint_node,) with
+          coordinate ``checkpoint_x`` (the computational grid at the last time).
+
+        Attributes: ``status``, ``status_message``, every parameter
+        (``param_<name>``), ``grid_*``, ``solver_*``, ``regrid_*``, ``run_*``,
+        ``stats_*`` (``steps``, ``residual_evaluations``,
+        ``jacobian_evaluations``, ``regrids``, ``wall_time_s``),
+        ``checkpoint_*`` and ``osmofilm_version``.
 
     Raises
     ------
@@ -395,6 +524,32 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
         The solver failed; ``.dataset`` holds the output reached so far.
     SimulationInterrupted
         Ctrl-C (or SIGTERM turned into KeyboardInterrupt); ``.dataset`` as above.
+
+    See Also
+    --------
+    resume : continue from a checkpoint file.
+    osmofilm.analysis.observables : front position, contact angle, ... over time.
+
+    Examples
+    --------
+    An active film on a soft substrate, on a short domain for a short time:
+
+    >>> import osmofilm
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> ds = osmofilm.simulate(params, t_end=1e3, length=300)
+    >>> ds.attrs["status"], ds.h.dims, float(ds.time[-1])
+    ('completed', ('time', 'x'), 1000.0)
+    >>> float(ds.x[-1]), round(float(ds.h.isel(time=0).max()), 3)
+    (300.0, 20.0)
+    >>> front = osmofilm.observables(ds).front_position
+    >>> 47 < float(front[-1]) < 49
+    True
+
+    Output times of one's own choosing:
+
+    >>> ds = osmofilm.simulate(params, t_end=1e3, times=[10.0, 100.0, 1e3], length=300)
+    >>> ds.time.values.tolist()
+    [0.0, 10.0, 100.0, 1000.0]
     """
     params = Parameters() if params is None else params
     if not isinstance(params, Parameters):
@@ -471,6 +626,8 @@ def resume(path, t_end: float | None = None, checkpoint="same", checkpoint_every
         than the checkpoint); extra output times are added as by :func:`default_times`.
     checkpoint : path, 'same' or None
         Where to keep checkpointing (default: ``path`` itself).
+    checkpoint_every : float
+        Least wall-clock time between checkpoint writes (seconds), >= 0.
     progress : callable or bool, optional
         As in :func:`simulate`.
 
@@ -478,7 +635,41 @@ def resume(path, t_end: float | None = None, checkpoint="same", checkpoint_every
     -------
     xarray.Dataset
         The whole run, as an uninterrupted :func:`simulate` would have returned it
-        (to the integration tolerance).
+        (to the integration tolerance): dims (time, x), the same variables and
+        attributes (the ``stats_*`` counts and wall time include the part before
+        the checkpoint).
+
+    Raises
+    ------
+    ValueError
+        ``path`` holds no checkpoint state, or ``t_end`` is not later than it.
+
+    Notes
+    -----
+    The run continues with the configuration stored in the file (parameters,
+    solver settings, regrid policy, stop rules); extra ``trackers`` given to
+    :func:`simulate` are not stored and do not come back.
+
+    Examples
+    --------
+    A run interrupted at t = 100 (a tracker stands in for Ctrl-C) and continued:
+
+    >>> import osmofilm
+    >>> from osmofilm.trackers import Tracker
+    >>> class CtrlC(Tracker):
+    ...     def output(self, run, t):
+    ...         if t >= 100:
+    ...             raise KeyboardInterrupt
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> try:
+    ...     osmofilm.simulate(params, t_end=1e3, length=300, checkpoint="run.nc",
+    ...                       trackers=[CtrlC()])
+    ... except osmofilm.SimulationInterrupted as exc:
+    ...     print(exc.dataset.attrs["status"], float(exc.dataset.time[-1]) < 1e3)
+    interrupted True
+    >>> ds = osmofilm.resume("run.nc")
+    >>> ds.attrs["status"], float(ds.time[-1]), float(ds.time[0])
+    ('completed', 1000.0, 0.0)
     """
     ds = load(path)
     if not is_checkpoint(ds):

@@ -26,6 +26,10 @@ __all__ = ["RegridPolicy", "transfer", "interpolate_conservative"]
 class RegridPolicy:
     """How the moving fine band is laid out and when it moves.
 
+    Passed as ``osmofilm.simulate(regrid=...)`` (``regrid=True`` means
+    ``RegridPolicy()``); the grids are :func:`osmofilm.grid.refined_grid` with
+    one band centred on the front.
+
     Attributes
     ----------
     fine_spacing : float
@@ -33,14 +37,38 @@ class RegridPolicy:
     band : float
         Half-width of the fine band (units of L).
     max_spacing, growth : float
-        Coarsest spacing and largest neighbour ratio outside the band.
+        Coarsest spacing (units of L) and largest neighbour ratio (in (1, 1.5])
+        outside the band.
     trigger : float
         Regrid once ``|front - centre|`` > trigger * band, in (0, 1).
     check_every : int
         Internal steps between front checks.
     behind_spacing : float
         Moving mesh only (``simulate(mesh='moving')``): the largest spacing behind
-        the front, inside the film (see :class:`osmofilm.mesh.BandMapping`).
+        the front, inside the film (units of L; see
+        :class:`osmofilm.mesh.BandMapping`).
+
+    Raises
+    ------
+    ValueError
+        Non-positive spacings or band, ``trigger`` outside (0, 1), ``check_every``
+        not an int >= 1, or ``trigger * band`` below 4 fine spacings.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> policy = osmofilm.RegridPolicy(fine_spacing=0.5)
+    >>> grid = policy.grid_for(300.0, centre=50.0)
+    >>> round(grid.min_spacing, 2), float(grid.nodes[-1])  # fine around x = 50
+    (0.5, 300.0)
+    >>> policy.needs_regrid(front=60.0, centre=50.0)  # 10 < trigger * band = 15
+    False
+    >>> policy.needs_regrid(front=70.0, centre=50.0)
+    True
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300, regrid=policy)
+    >>> ds.attrs["regrid_fine_spacing"], ds.attrs["regrid_band"]
+    (0.5, 30.0)
     """
 
     fine_spacing: float = FINE_SPACING
@@ -63,11 +91,13 @@ class RegridPolicy:
                              f"4 fine spacings ({4 * self.fine_spacing!r})")
 
     def grid_for(self, length: float, centre: float) -> Grid:
-        """The grid refined around ``centre`` on [0, length]."""
+        """The grid refined around ``centre`` on [0, length] (units of L)."""
         return refined_grid(length, centres=[centre], fine_spacing=self.fine_spacing,
                             band=self.band, max_spacing=self.max_spacing, growth=self.growth)
 
     def needs_regrid(self, front: float, centre: float) -> bool:
+        """Whether a finite ``front`` is more than ``trigger * band`` from the band
+        ``centre`` (both units of L)."""
         return bool(np.isfinite(front)) and abs(front - centre) > self.trigger * self.band
 
     def output_grid(self, length: float, centres) -> Grid:
@@ -77,6 +107,7 @@ class RegridPolicy:
                             max_spacing=self.max_spacing, growth=self.growth)
 
     def as_dict(self) -> dict:
+        """All settings by name (plain floats and ints); ``RegridPolicy(**d)`` rebuilds it."""
         return {"fine_spacing": self.fine_spacing, "band": self.band,
                 "max_spacing": self.max_spacing, "growth": self.growth,
                 "trigger": self.trigger, "check_every": self.check_every,

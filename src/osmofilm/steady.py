@@ -40,7 +40,44 @@ __all__ = ["arrested_state", "SteadyStateError", "NewtonResult", "newton", "stab
 
 
 class SteadyStateError(RuntimeError):
-    """Newton did not converge; ``state`` is the last iterate, ``residual`` its norm."""
+    """Newton did not converge; ``state`` is the last iterate, ``residual`` its norm.
+
+    Parameters
+    ----------
+    message : str
+        What failed, with the residual norm reached.
+    state : numpy.ndarray, shape (NEQ,), optional
+        The last (physical) iterate, laid out as the DAE's ``y``.
+    residual : float
+        Its scaled residual norm (see :func:`newton`).
+
+    Attributes
+    ----------
+    state : numpy.ndarray, shape (NEQ,) or None
+        As given.
+    residual : float
+        As given (NaN if unknown).
+
+    Examples
+    --------
+    Three Newton iterations are not enough from a fresh drop:
+
+    >>> import osmofilm
+    >>> from osmofilm.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.steady import SteadyStateError, newton
+    >>> try:
+    ...     newton(dae, y0, conserve_biomass=True, max_iter=3)
+    ... except SteadyStateError as exc:
+    ...     print(exc.residual > 1e-3, exc.state.shape == y0.shape)
+    ...     print(str(exc)[:50])
+    True True
+    steady solver did not converge in 3 Newton iterati
+    """
 
     def __init__(self, message: str, state=None, residual: float = math.nan):
         super().__init__(message)
@@ -49,7 +86,40 @@ class SteadyStateError(RuntimeError):
 
 @dataclass(frozen=True)
 class NewtonResult:
-    """y, its scaled residual norm, the iterations taken and the norm after each."""
+    """y, its scaled residual norm, the iterations taken and the norm after each.
+
+    Returned by :func:`newton`.
+
+    Attributes
+    ----------
+    y : numpy.ndarray, shape (NEQ,)
+        The steady state, laid out as the DAE's ``y`` (see :mod:`osmofilm.dae`;
+        read it with ``dae.fields(0.0, y)``).
+    residual : float
+        Its scaled residual norm (1: the rates would change the state by its own
+        size over 1e9 T).
+    iterations : int
+        Newton iterations taken in all (of every backward-Euler step).
+    history : tuple of float
+        The scaled residual norm of the initial iterate and after every accepted
+        backward-Euler step.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.steady import newton
+    >>> result = newton(dae, y0, conserve_biomass=True)
+    >>> result.y.shape == y0.shape, result.residual < 1e-3
+    (True, True)
+    >>> result.history[0] > 1.0 > 1e-3 > result.history[-1] == result.residual
+    True
+    """
 
     y: np.ndarray
     residual: float
@@ -90,10 +160,69 @@ def newton(dae: FilmDAE, y0: np.ndarray, tol: float = 1e-3, max_iter: int = 200,
     4x after a failed one.  Once dtau is far beyond the slowest time scale this
     is Newton's method on F(y, 0) = 0 itself.
 
-    ``tol`` bounds the scaled residual (:func:`_scaled_residual`: 1 means the rates
-    change the state by its own size over 1e9 T).  With ``conserve_biomass`` the
+    ``tol`` bounds the scaled residual max_i ``|F_i|`` / scale_i (1 means the rates
+    change the state by its own size over 1e9 T: the scale of a differential row
+    is (``|y_i|`` + 1) 1e-9, that of an algebraic row the largest ``|p|`` plus the
+    largest ``|mu_Psi|``).  With ``conserve_biomass`` the
     last biomass equation is replaced by sum(V Psi) = sum(V Psi0).  ``max_iter``
     caps the total number of Newton iterations.
+
+    Parameters
+    ----------
+    dae : osmofilm.dae.FilmDAE
+        The discretised model on a fixed grid, without the exchange variable.
+    y0 : numpy.ndarray, shape (NEQ,)
+        Initial iterate (e.g. from ``dae.consistent_initial(state)``); h, Psi, xi
+        in units of h_a.
+    tol : float
+        Tolerance on the scaled residual.
+    max_iter : int
+        Cap on the Newton iterations of all steps together.
+    conserve_biomass : bool
+        Fix int Psi dx at its value in ``y0`` (needed for g = 0, whose steady
+        states form a family parametrised by the biomass).
+    pseudo_step : float
+        First backward-Euler step length dtau (units of T).
+
+    Returns
+    -------
+    NewtonResult
+        The steady state ``y`` (NEQ,), its scaled residual, the iterations and the
+        residual history.
+
+    Raises
+    ------
+    SteadyStateError
+        No convergence within ``max_iter`` iterations, or the backward-Euler
+        steps fail down to dtau < 1e-3.
+    ValueError
+        ``dae`` tracks the exchange.
+
+    Examples
+    --------
+    The equilibrium of a passive drop on a nearly rigid substrate, straight from
+    the initial parabola (biomass conserved; no time stepping):
+
+    >>> import osmofilm
+    >>> from osmofilm.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> import numpy as np
+    >>> from osmofilm.steady import newton
+    >>> result = newton(dae, y0, conserve_biomass=True)
+    >>> result.residual < 1e-3, result.iterations < 200
+    (True, True)
+    >>> fields = dae.fields(0.0, result.y)
+    >>> float(np.ptp(fields["pressure"])) < 1e-6  # equilibrium: uniform pressure
+    True
+    >>> biomass = grid.integrate(fields["psi"]), grid.integrate(dae.fields(0.0, y0)["psi"])
+    >>> bool(abs(biomass[0] - biomass[1]) < 1e-9)
+    True
+    >>> 8.5 < float(fields["h"].max()) < 9.5  # the drop lost solvent to the substrate
+    True
     """
     if dae.track_exchange:
         raise ValueError("steady states are computed without the exchange variable")
@@ -177,6 +306,8 @@ def arrested_state(params: Parameters, guess: xr.Dataset | None = None, *,
     Parameters
     ----------
     params : Parameters
+        Model parameters; g = 0 fixes the biomass of ``guess`` (passive films
+        have a family of steady states).
     guess : Dataset, optional
         A result of :func:`osmofilm.simulate` (its last computational state is the
         initial iterate, on its computational grid); default: a run to ``t_guess``.
@@ -191,14 +322,48 @@ def arrested_state(params: Parameters, guess: xr.Dataset | None = None, *,
     -------
     xarray.Dataset
         One time (``time = inf``) shaped like a simulation result, so that
-        :func:`osmofilm.observables` works on it; attributes ``steady_residual``
-        (scaled residual norm), ``steady_iterations``, ``steady_guess_time``, and
-        ``steady_stable`` / ``steady_leading_growth_rate`` (see :func:`stability`).
+        :func:`osmofilm.observables` works on it: dims (time: 1, x: N) with ``x``
+        the computational grid of the guess (units of L); profiles ``h``,
+        ``psi``, ``xi`` (h_a), ``phi``, ``pressure``, ``chemical_potential``,
+        ``osmotic_flux``, ``growth`` over (time, x) and ``volume``, ``biomass``,
+        ``free_energy``, ``grand_potential`` over (time,), in the units of
+        :func:`osmofilm.simulate` (no ``tracked_front``, ``regrid_*`` or
+        ``checkpoint_*``: it cannot be resumed).  Attributes ``status =
+        'steady'``, ``kind = 'arrested_state'``, ``param_*``, ``grid_*``,
+        ``steady_residual`` (scaled residual norm), ``steady_iterations``,
+        ``steady_guess_time`` (units of T), and ``steady_stable`` (1 or 0) /
+        ``steady_leading_growth_rate`` (units of 1/T; see :func:`stability`).
 
     Raises
     ------
     SteadyStateError
         Newton failed; the message gives the residual norm reached.
+    ValueError
+        ``params`` is not a Parameters, or ``guess`` has no checkpoint state.
+
+    Examples
+    --------
+    A passive drop (g = 0) on a nearly rigid substrate, run briefly on a small
+    grid and then solved for its equilibrium:
+
+    >>> import osmofilm
+    >>> from osmofilm.steady import arrested_state
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> run = osmofilm.simulate(params, t_end=1e4, times=[1e4], grid=grid, regrid=False,
+    ...                         initial=osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> steady = arrested_state(params, guess=run)
+    >>> steady.attrs["status"], steady.sizes["time"], steady.sizes["x"] == grid.size
+    ('steady', 1, True)
+    >>> steady.attrs["steady_residual"] < 1e-3, steady.attrs["steady_stable"]
+    (True, 1)
+    >>> float(abs(steady.osmotic_flux).max()) < 1e-10  # no exchange with the substrate
+    True
+    >>> r_run = float(osmofilm.observables(run).front_position[-1])
+    >>> r_steady = float(osmofilm.observables(steady).front_position[0])
+    >>> r_steady < r_run  # the front still recedes at t = 1e4
+    True
     """
     if not isinstance(params, Parameters):
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
@@ -227,7 +392,37 @@ def arrested_state(params: Parameters, guess: xr.Dataset | None = None, *,
 
 def mass_matrix(dae: FilmDAE, y: np.ndarray) -> sp.csc_matrix:
     """M = dF/dy': 1 where a differential equation meets its unknown (the rows and
-    columns are interleaved in different orders, so M is not diagonal)."""
+    columns are interleaved in different orders, so M is not diagonal).
+
+    Parameters
+    ----------
+    dae : osmofilm.dae.FilmDAE
+        The discretised model.
+    y : numpy.ndarray, shape (NEQ,)
+        A state (M does not depend on it on a fixed grid).
+
+    Returns
+    -------
+    scipy.sparse.csc_matrix, shape (NEQ, NEQ)
+        Ones at (equation, unknown) of h, Psi and xi (and the exchange) at every
+        node, zero rows for the algebraic p and mu_Psi.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.steady import mass_matrix
+    >>> M = mass_matrix(dae, y0)
+    >>> M.shape == (5 * grid.size, 5 * grid.size), int(M.count_nonzero()) == 3 * grid.size
+    (True, True)
+    >>> float(M.sum()) == 3 * grid.size
+    True
+    """
     return sp.csc_matrix(dae.jacobian_matrix(y, 1.0) - dae.jacobian_matrix(y, 0.0))
 
 
@@ -241,6 +436,40 @@ def stability(dae: FilmDAE, y: np.ndarray, count: int = 6, shift: float = 1e-6) 
     (for an arrested front the translation of the contact line).  The shift keeps
     the factorised matrix regular when J is singular (g = 0: the conserved biomass
     gives sigma = 0, which is skipped).  < 0 means linearly stable.
+
+    Parameters
+    ----------
+    dae : osmofilm.dae.FilmDAE
+        The discretised model.
+    y : numpy.ndarray, shape (NEQ,)
+        The steady state (e.g. ``newton(dae, y0).y``).
+    count : int
+        Eigenvalues computed (those nearest ``shift``).
+    shift : float
+        Shift of the shift-invert (units of 1/T).
+
+    Returns
+    -------
+    float
+        The largest real part of the computed sigma (units of 1/T).
+
+    Examples
+    --------
+    The equilibrium drop of :func:`newton` is stable; its slowest mode decays
+    at a rate of order 1e-8 / T:
+
+    >>> import osmofilm
+    >>> from osmofilm.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.steady import newton, stability
+    >>> y = newton(dae, y0, conserve_biomass=True).y
+    >>> sigma = stability(dae, y)
+    >>> -1e-6 < sigma < 0
+    True
     """
     jac = dae.jacobian_matrix(y, 0.0)
     mass = mass_matrix(dae, y)

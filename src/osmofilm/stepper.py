@@ -29,14 +29,46 @@ __all__ = ["SimulationError", "SimulationInterrupted", "SolverSettings", "IDASte
 class SimulationError(RuntimeError):
     """The integration failed; ``dataset`` holds everything reached before the failure.
 
+    Raised by :func:`osmofilm.simulate` and :func:`osmofilm.resume` (the
+    exception is re-exported as ``osmofilm.SimulationError``).
+
+    Parameters
+    ----------
+    message : str
+        What happened, where and when.
+    dataset : xarray.Dataset, optional
+        The result so far (set by the driver before it raises).
+    status : str
+        Short machine-readable reason.
+    time, position : float, optional
+        Where the failure was detected (units of T and L).
+
     Attributes
     ----------
     dataset : xarray.Dataset or None
-        Output up to the last good time (``status`` attribute says why it ended).
+        Output up to the last good time (``status`` attribute says why it ended):
+        a result like that of :func:`osmofilm.simulate`, dims (time, x), whose
+        last time is the last good state (possibly between output times).
     status : str
         Short machine-readable reason ('solver_failure', 'positivity', 'stalled', ...).
     time, position : float or None
         Where the failure was detected (units of T and L), if known.
+
+    Examples
+    --------
+    Settings that call every step a stall (one step advancing t by less than
+    t itself) make the run fail at once:
+
+    >>> import osmofilm
+    >>> hopeless = osmofilm.SolverSettings(stall_steps=1, stall_fraction=1.0)
+    >>> try:
+    ...     osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                       t_end=1e3, length=300, settings=hopeless)
+    ... except osmofilm.SimulationError as exc:
+    ...     print(exc.status, exc.dataset.attrs["status"], float(exc.dataset.time[-1]))
+    ...     print(str(exc)[:16])
+    stalled stalled 0.0
+    IDA stalled near
     """
 
     def __init__(self, message: str, dataset: xr.Dataset | None = None, status: str = "failed",
@@ -52,8 +84,38 @@ class SimulationInterrupted(SimulationError, KeyboardInterrupt):
     """The run was interrupted (Ctrl-C, or SIGTERM turned into KeyboardInterrupt).
 
     ``dataset`` holds everything reached (status 'interrupted'); when the run had a
-    checkpoint file, that file was written with it and :func:`resume` continues.
+    checkpoint file, that file was written with it and
+    :func:`osmofilm.integrate.resume` continues.
     It is a KeyboardInterrupt too, so code that stops on Ctrl-C keeps doing so.
+
+    Parameters
+    ----------
+    message : str
+        E.g. ``"interrupted at t = 100.4"``.
+    dataset, status, time, position :
+        As in :class:`SimulationError`; the driver sets ``status = 'interrupted'``
+        and ``time`` (units of T).
+
+    Attributes
+    ----------
+    dataset : xarray.Dataset or None
+        The result up to the interruption (dims (time, x), status 'interrupted').
+    status : str
+        'interrupted'.
+    time, position : float or None
+        Time (units of T) of the interruption; position is None.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> exc = osmofilm.SimulationInterrupted("interrupted at t = 100", status="interrupted",
+    ...                                      time=100.0)
+    >>> isinstance(exc, KeyboardInterrupt), isinstance(exc, osmofilm.SimulationError)
+    (True, True)
+    >>> exc.status, exc.time, exc.dataset is None
+    ('interrupted', 100.0, True)
+
+    :func:`osmofilm.integrate.resume` shows a run that raises it and its continuation.
     """
 
 
@@ -82,10 +144,37 @@ class SolverSettings:
         ``fast`` extra; active runs about 1.5x faster), 'auto' takes it when numba
         is installed and numpy otherwise.
     max_step : float
-        Largest step (0: unbounded).
+        Largest step (units of T; 0: unbounded).
     stall_steps : int
         Fail as 'stalled' if this many consecutive steps advance t by less than
         ``stall_fraction`` of t in total.
+    stall_fraction : float
+        Relative advance below which consecutive steps count as stalled
+        (relative to max(t, 1), t in units of T).
+
+    Raises
+    ------
+    ValueError
+        A tolerance is not positive, ``rtol >= 0.1``, an unknown ``jacobian`` or
+        ``residual`` (or 'numba' without numba installed), a negative
+        ``max_step`` or a non-positive ``stall_steps``.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> settings = osmofilm.SolverSettings(rtol=1e-5, atol=1e-7, atol_potentials=1e-3)
+    >>> settings.jacobian, settings.max_step
+    ('band', 0.0)
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300, settings=settings)
+    >>> ds.attrs["solver_rtol"], ds.attrs["solver_jacobian"]
+    (1e-05, 'band')
+
+    :func:`osmofilm.simulate` builds one from its shorthands ``rtol``, ``atol``,
+    ``jacobian`` and ``residual`` (with ``atol_potentials = 1e4 atol``):
+
+    >>> ds.attrs["solver_atol_potentials"]
+    0.001
     """
 
     rtol: float = 1e-6
@@ -111,6 +200,10 @@ class SolverSettings:
             raise ValueError(f"stall_steps must be a positive int, got {self.stall_steps!r}")
 
     def ida_options(self, dae: FilmDAE) -> dict:
+        """Keyword arguments of :class:`sksundae.ida.IDA` for ``dae``: tolerances (the
+        absolute one per unknown, shape (NEQ,)), the algebraic indices and the
+        linear solver (band with ``dae.lband``, ``dae.uband``, or sparse with the
+        analytic Jacobian)."""
         atol = np.full(dae.size, float(self.atol))
         atol[dae.algebraic_indices] = self.atol_potentials
         options = dict(
