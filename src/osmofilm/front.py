@@ -1,6 +1,6 @@
 """Locating the advancing front of a film profile, and judging whether it has stopped.
 
-Kept apart from :mod:`observables` because the integration driver needs it
+Kept apart from :mod:`osmofilm.analysis` because the integration driver needs it
 too (regridding follows the front; a run can stop when the front is stationary).
 """
 
@@ -23,10 +23,34 @@ def front_position(x: np.ndarray, h: np.ndarray) -> float:
     through -h_x at the three faces around the steepest one.  NaN if there is
     no film (h_max < 1.5).
 
+    In detail: with ``level = 1 + (h_max - 1) / 2``, the steepest descent is
+    searched on the faces within ``2 h_max`` of the outermost node with
+    ``h >= level``; if the parabola through it and its two neighbours opens
+    downwards and has its vertex between them, that vertex is returned,
+    otherwise the midpoint of the steepest face.
+
     Parameters
     ----------
-    x, h : ndarray, shape (N,)
-        Nodes and film height.
+    x : array_like, shape (N,)
+        Nodes (units of L), increasing.
+    h : array_like, shape (N,)
+        Film height on the nodes (units of h_a).
+
+    Returns
+    -------
+    float
+        The front position r (units of L), or NaN if ``h.max() < 1.5``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.front import front_position
+    >>> x = np.linspace(0.0, 300.0, 601)
+    >>> h = 1.0 + 9.5 * (1.0 - np.tanh((x - 120.0) / 3.0))  # a front at x = 120
+    >>> round(front_position(x, h), 6)
+    120.0
+    >>> front_position(x, np.ones_like(x))  # only the adsorption layer
+    nan
     """
     x, h = np.asarray(x, float), np.asarray(h, float)
     top = h.max()
@@ -66,10 +90,38 @@ def stationary_front(times, fronts, tolerance: float = 1e-3, min_time: float = 1
     creep for ~1e8 time units before they settle; a short window calls a creeping
     front arrested.
 
+    False as well when there are fewer than 3 samples, fewer than 3 in the
+    window, the first of them later than ``t/2``, or ``r(t)`` is not finite.
+
     Parameters
     ----------
-    times, fronts : array_like, shape (K,)
-        Increasing times and the front positions at those times.
+    times : array_like, shape (K,)
+        Increasing output times (units of T).
+    fronts : array_like, shape (K,)
+        The front positions at those times (units of L; NaN where there is no
+        front).
+    tolerance : float
+        Allowed deviation relative to ``r(t)`` (dimensionless).  Default 1e-3.
+    min_time : float
+        Earliest time (units of T) at which a front may be called stationary.
+        Default 1e6.
+
+    Returns
+    -------
+    bool
+        Whether the front is stationary.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.front import stationary_front
+    >>> t = np.linspace(0.0, 3e6, 31)
+    >>> stationary_front(t, np.full(t.size, 120.0))
+    True
+    >>> stationary_front(t, 100.0 + 1e-5 * t)  # creeping by 20 over the window
+    False
+    >>> stationary_front(t[:5], np.full(5, 120.0))  # t = 4e5 < min_time
+    False
     """
     times = np.asarray(times, dtype=float)
     fronts = np.asarray(fronts, dtype=float)
