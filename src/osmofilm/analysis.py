@@ -271,9 +271,10 @@ class SpreadingSpeed:
     ``steady`` is True when the slopes fitted separately to the two halves of
     the window differ by at most ``steadiness`` (relative) of the overall slope;
     ``error`` is the larger of the slope's standard error and half that
-    difference.  Returned by :func:`spreading_speed`; all fields are scalars.
+    difference.  Returned by :func:`spreading_speed`; all fields are scalars
+    and attributes of the same name.
 
-    Attributes
+    Parameters
     ----------
     speed : float
         Least-squares slope of the front position over the window (units of
@@ -283,8 +284,10 @@ class SpreadingSpeed:
     steady : bool
         Whether the two half-window slopes agree to ``steadiness`` (and the
         speed is not zero).
-    window_start, window_end : float
-        Times of the first and last sample in the fit (units of T).
+    window_start : float
+        Time of the first sample in the fit (units of T).
+    window_end : float
+        Time of the last sample in the fit (units of T).
     samples : int
         Number of samples (finite front positions) in the fit.
 

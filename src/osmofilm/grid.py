@@ -40,16 +40,26 @@ class Grid:
     (``eq=False``).  Build the usual grids with :func:`uniform_grid` and
     :func:`refined_grid`.
 
-    Attributes
+    Parameters
     ----------
-    nodes : ndarray, shape (N,)
-        Node positions (units of L), N >= 3, strictly increasing, finite.
+    nodes : array_like, shape (N,)
+        Node positions (units of L), N >= 3, strictly increasing, finite; kept
+        as the attribute ``nodes``, a read-only float array.
     settings : dict
         How the grid was built (kept in output files to reproduce it); default
         empty.
     geometry : {'planar', 'radial'}
         See the module docstring; 'radial' needs ``nodes[0] == 0``.  Default
         'planar'.
+
+    Raises
+    ------
+    ValueError
+        If ``nodes`` is not a 1-D array of at least 3 finite, strictly increasing
+        points, if ``geometry`` is unknown, or if a radial grid does not start at 0.
+
+    Attributes
+    ----------
     spacing : ndarray, shape (N - 1,)
         Interval lengths ``nodes[i + 1] - nodes[i]`` on the faces (units of L).
     volumes : ndarray, shape (N,)
@@ -64,20 +74,15 @@ class Grid:
     inverse_volumes : ndarray, shape (N,)
         ``1 / volumes``.
 
-    Raises
-    ------
-    ValueError
-        If ``nodes`` is not a 1-D array of at least 3 finite, strictly increasing
-        points, if ``geometry`` is unknown, or if a radial grid does not start at 0.
-
     Examples
     --------
+    >>> import numpy as np
     >>> from osmofilm.grid import Grid
     >>> grid = Grid([0.0, 1.0, 3.0])
     >>> grid.volumes.tolist(), grid.spacing.tolist()  # half cells at the ends
     ([0.5, 1.5, 1.0], [1.0, 2.0])
     >>> disc = Grid([0.0, 1.0, 2.0, 3.0], geometry="radial")
-    >>> round(float(disc.volumes.sum()), 6) == round(3.141592653589793 * 3.0**2, 6)  # pi R^2
+    >>> bool(np.isclose(disc.volumes.sum(), np.pi * 3.0**2))  # the disc's area pi R^2
     True
     """
 
@@ -191,7 +196,7 @@ class Grid:
         -------
         ndarray, shape (...)
             The integral, in the unit of ``values`` times L (planar) or L^2
-            (radial); a 0-d array (a number) for 1-D ``values``.
+            (radial); a numpy float for 1-D ``values``.
 
         Examples
         --------
@@ -456,9 +461,12 @@ def refined_grid(length: float = 2000.0, centres=(50.0,), fine_spacing: float = 
         Positions that need the fine spacing (contact line, wetting ridge), in
         units of L; non-empty, finite.  Default ``(50.0,)``, near the edge of
         the h0max = 20 drop.
-    fine_spacing, band, max_spacing : float
-        Spacing inside the bands (> 0), band half-width (>= 0) and largest
-        spacing (>= fine_spacing), all in units of L.  Defaults 0.25, 15, 4.
+    fine_spacing : float
+        Spacing inside the bands (units of L), > 0.  Default 0.25.
+    band : float
+        Half-width of each band around a centre (units of L), >= 0.  Default 15.
+    max_spacing : float
+        Largest spacing (units of L), >= fine_spacing.  Default 4.
     growth : float
         Growth factor of neighbouring spacings (dimensionless), in (1, 1.5].
         Default 1.05.

@@ -22,17 +22,17 @@ class State:
     takes them (``initial=``).  The constructor stores each field as a float
     copy of what it is given and validates the state; a State is frozen (its
     fields cannot be rebound, the arrays stay writeable) and compares by
-    identity.
+    identity.  Each parameter is also an attribute of the same name.
 
-    Attributes
+    Parameters
     ----------
-    h : ndarray, shape (N,)
+    h : array_like, shape (N,)
         Film height on the nodes (units of h_a), > 0 (h = 1 is the adsorption
         layer).
-    psi : ndarray, shape (N,)
+    psi : array_like, shape (N,)
         Effective biomass height Psi on the nodes (units of h_a), with
         0 < Psi / h < 1.
-    xi : ndarray, shape (N,)
+    xi : array_like, shape (N,)
         Vertical substrate displacement on the nodes (units of h_a), any sign.
 
     Raises

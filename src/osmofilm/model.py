@@ -117,8 +117,11 @@ def evaluation_point(h, psi, c):
 
     Parameters
     ----------
-    h, psi : float or ndarray
-        Film and biomass height on the nodes (units of h_a), broadcastable.
+    h : float or ndarray
+        Film height on the nodes (units of h_a).
+    psi : float or ndarray
+        Effective biomass height Psi on the nodes (units of h_a),
+        broadcastable with ``h``.
     c : ndarray, shape (N_CONSTANTS,)
         From :func:`constants`.
 
@@ -561,12 +564,19 @@ def face_fluxes(q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_diff_r, dp
 
     Parameters
     ----------
-    q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_diff_r : float or ndarray
-        Q_hh, Q_hPsi and Q_diff (:func:`mobilities`) at the nodes left and right
-        of each face (units of h_a^3 / (3 eta_0)), shape (N - 1,) on the faces.
-    dp, dm : float or ndarray
-        Face gradients of p and m = mu_Psi (units of gamma_h h_a / L^3),
+    q_conv_l, q_conv_r : float or ndarray
+        Q_hh (:func:`mobilities`) at the nodes left and right of each face
+        (units of h_a^3 / (3 eta_0)), shape (N - 1,) on the faces.
+    q_cross_l, q_cross_r : float or ndarray
+        Q_hPsi at the nodes left and right of each face, likewise.
+    q_diff_l, q_diff_r : float or ndarray
+        Q_diff at the nodes left and right of each face, likewise.
+    dp : float or ndarray
+        Face gradient of the pressure p (units of gamma_h h_a / L^3),
         shape (N - 1,).
+    dm : float or ndarray
+        Face gradient of the biomass potential m = mu_Psi (units of
+        gamma_h h_a / L^3), shape (N - 1,).
 
     Returns
     -------
@@ -594,8 +604,8 @@ def mesh_flux(w_face, u_left, u_right):
     w_face : float or ndarray
         Velocity of each face (units of L / T), shape (N - 1,).
     u_left, u_right : float or ndarray
-        The conserved field (h or Psi, units of h_a) at the nodes left and right
-        of each face, shape (N - 1,).
+        The conserved field (h or Psi, units of h_a) at the node left,
+        respectively right, of each face, shape (N - 1,).
 
     Returns
     -------

@@ -119,8 +119,9 @@ class Parameters:
     construction and stored as a plain ``float``; the instance is frozen (use
     :meth:`replace` for a changed copy).  All values are dimensionless scalars:
     pure numbers unless a scale (T, h_a) is named (docs/model.md, "Parameters").
+    Each parameter is also an attribute of the same name.
 
-    Attributes
+    Parameters
     ----------
     softness : float
         Substrate softness s = L_ec**2 / L**2 (> 0), dimensionless. 1e-2 is nearly
@@ -391,8 +392,9 @@ class Scales:
     The defaults are that calibration (the same as :meth:`calibrated` with its
     defaults).  Every field is a keyword argument of the constructor and must be
     a finite scalar > 0 (``ValueError`` otherwise); the instance is frozen.
+    Each parameter is also an attribute of the same name.
 
-    Attributes
+    Parameters
     ----------
     surface_tension : float
         gamma_h in N/m.  Default 70e-3.

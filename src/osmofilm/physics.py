@@ -125,8 +125,10 @@ def pressure(grid: Grid, h, xi):
     ----------
     grid : Grid
         The nodes the fields live on (N nodes).
-    h, xi : ndarray, shape (N,)
-        Film height and substrate displacement on the nodes (units of h_a).
+    h : ndarray, shape (N,)
+        Film height on the nodes (units of h_a).
+    xi : ndarray, shape (N,)
+        Substrate displacement on the nodes (units of h_a).
 
     Returns
     -------
@@ -173,9 +175,9 @@ def biomass_potential(phi, wetting_parameter: float):
 
     Returns
     -------
-    ndarray
-        mu_Psi (units of gamma_h h_a / L^2), the shape of ``phi`` (0-d for a
-        scalar); zero at phi = 1/2.
+    float or ndarray
+        mu_Psi (units of gamma_h h_a / L^2), the shape of ``phi`` (a numpy
+        float for a scalar); zero at phi = 1/2.
 
     Examples
     --------
@@ -207,7 +209,7 @@ def osmotic_flux(p, phi, params: Parameters):
 
     Returns
     -------
-    ndarray
+    float or ndarray
         j_o (units of h_a / T, a height per time; > 0 into the film), the
         broadcast shape of ``p`` and ``phi``.
 
@@ -246,10 +248,10 @@ def osmotic_pressure_parts(p, phi, params: Parameters):
 
     Returns
     -------
-    entropic : ndarray
-        ΔPi_entropic (units of gamma_h h_a / L^2), the shape of ``phi``.
-    interfacial : ndarray
-        ΔPi_interface = -p (units of gamma_h h_a / L^2), the shape of ``p``.
+    entropic : float or ndarray
+        The entropic part of Pi - Pi_s (units of gamma_h h_a / L^2), the shape of ``phi``.
+    interfacial : float or ndarray
+        The interfacial part, -p (units of gamma_h h_a / L^2), the shape of ``p``.
 
     Examples
     --------
@@ -291,7 +293,7 @@ def growth_flux(h, psi, params: Parameters):
 
     Returns
     -------
-    ndarray
+    float or ndarray
         j_g (units of h_a / T, a biomass height per time), the broadcast shape of
         ``h`` and ``psi``.
 
@@ -328,9 +330,13 @@ def free_energy(grid: Grid, h, psi, xi, params: Parameters):
     ----------
     grid : Grid
         The nodes the fields live on (N nodes, planar or radial).
-    h, psi, xi : array_like, shape (..., N)
-        Film height, biomass height and substrate displacement (units of h_a),
-        the last axis on the nodes (e.g. the ``(time, x)`` arrays of a result).
+    h : array_like, shape (..., N)
+        Film height (units of h_a), the last axis on the nodes (e.g. the
+        ``(time, x)`` arrays of a result).
+    psi : array_like, shape (..., N)
+        Effective biomass height Psi (units of h_a), like ``h``.
+    xi : array_like, shape (..., N)
+        Substrate displacement (units of h_a), like ``h``.
     params : Parameters
         Supplies sigma, s and Wm.
 
@@ -338,7 +344,7 @@ def free_energy(grid: Grid, h, psi, xi, params: Parameters):
     -------
     ndarray, shape (...)
         F (energy per area, gamma_h h_a^2 / L^2, integrated over x in L; over
-        the disc, in L^2, on a radial grid); a 0-d array for 1-D fields.
+        the disc, in L^2, on a radial grid); a numpy float for 1-D fields.
 
     Examples
     --------
@@ -375,8 +381,12 @@ def grand_potential(grid: Grid, h, psi, xi, params: Parameters):
     ----------
     grid : Grid
         The nodes the fields live on (N nodes, planar or radial).
-    h, psi, xi : array_like, shape (..., N)
-        Film height, biomass height and substrate displacement (units of h_a).
+    h : array_like, shape (..., N)
+        Film height (units of h_a), the last axis on the nodes.
+    psi : array_like, shape (..., N)
+        Effective biomass height Psi (units of h_a), like ``h``.
+    xi : array_like, shape (..., N)
+        Substrate displacement (units of h_a), like ``h``.
     params : Parameters
         Supplies sigma, s, Wm and phi_eq.
 
