@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
 
 from .grid import Grid
-from .parameters import Parameters, require_positive
+from .parameters import Parameters, _plain, require_positive
 from .physics import equilibrium_contact_angle
 
 __all__ = ["State", "parabolic_drop", "drop_radius"]
@@ -73,13 +74,13 @@ class State:
                              f"{self.psi.shape}, {self.xi.shape}")
         if np.any(self.h <= 0):
             i = int(np.argmax(self.h <= 0))
-            raise ValueError(f"initial h must be > 0 everywhere; h[{i}] = {self.h[i]!r}")
+            raise ValueError(f"initial h must be > 0 everywhere; h[{i}] = {_plain(self.h[i])}")
         phi = self.psi / self.h
         bad = (phi <= 0) | (phi >= 1)
         if np.any(bad):
             i = int(np.argmax(bad))
-            raise ValueError(f"initial phi = psi/h must lie in (0, 1); phi[{i}] = {phi[i]!r} "
-                             f"(psi = {self.psi[i]!r}, h = {self.h[i]!r})")
+            raise ValueError(f"initial phi = psi/h must lie in (0, 1); phi[{i}] = {_plain(phi[i])} "
+                             f"(psi = {_plain(self.psi[i])}, h = {_plain(self.h[i])})")
 
     def check_grid(self, grid: Grid) -> None:
         """Raise ``ValueError`` unless the state has one value per node of ``grid``.
@@ -193,8 +194,9 @@ def parabolic_drop(grid: Grid, params: Parameters | None = None, h0max: float = 
     True
     """
     params = params or Parameters()
-    if not (isinstance(h0max, (int, float)) and math.isfinite(h0max) and h0max > 1.0):
-        raise ValueError(f"h0max must be a finite number > 1 (the adsorption layer), got {h0max!r}")
+    if not (isinstance(h0max, numbers.Real) and not isinstance(h0max, (bool, np.bool_))
+            and math.isfinite(h0max) and h0max > 1.0):
+        raise ValueError(f"h0max must be a finite number > 1 (the adsorption layer), got {_plain(h0max)}")
     require_positive("smoothing", smoothing)
     theta = equilibrium_contact_angle()
     x = grid.nodes

@@ -94,7 +94,7 @@ PARAMETER_INFO: dict[str, dict[str, str]] = {
     "wetting_parameter": {"meaning": "wettability A a^3 / (k_B T h_a^3); scales the mixing "
                                      "free energy by 1/Wm", "symbol": "Wm", "unit": "1"},
     "viscosity_ratio": {"meaning": "viscosity of pure biomass over that of the solvent",
-                        "symbol": "eta_ratio", "unit": "1"},
+                        "symbol": "mu", "unit": "1"},
     "diffusivity": {"meaning": "biomass diffusion constant", "symbol": "D",
                     "unit": "1 (scaled)"},
     "osmotic_mobility": {"meaning": "mobility of the solvent exchange with the substrate",
@@ -104,8 +104,8 @@ PARAMETER_INFO: dict[str, dict[str, str]] = {
     "relaxation_time": {"meaning": "substrate relaxation time", "symbol": "tau", "unit": "T"},
     "tension_ratio": {"meaning": "solid-liquid over liquid-vapour surface tension",
                       "symbol": "sigma", "unit": "1"},
-    "max_height": {"meaning": "film height at which net biomass production stops "
-                              "(> onset_height)", "symbol": "h*", "unit": "h_a"},
+    "max_height": {"meaning": "maximal biofilm height: net biomass production stops at "
+                              "Psi = max_height * phi_eq (> onset_height)", "symbol": "h*", "unit": "h_a"},
     "onset_height": {"meaning": "critical film height for biomass production (> 1)",
                      "symbol": "h_u", "unit": "h_a"},
 }
