@@ -98,3 +98,16 @@ def test_pressure_scale():
     assert sc.to_si(2.0, "pressure") == pytest.approx(2 * sc.pressure)
     material = Scales.from_material(hamaker=1e-18, adsorption_height=1e-7)
     assert material.pressure == pytest.approx(1e-18 / 1e-21)  # A / h_a^3
+
+
+def test_the_initial_drop_takes_numpy_numbers_and_says_what_is_wrong_in_plain_numbers():
+    from osmofilm import State, parabolic_drop, refined_grid
+
+    grid = refined_grid(length=300.0)
+    assert parabolic_drop(grid, h0max=np.int64(20)).h[0] == pytest.approx(20.0)
+    for bad in (np.float64(0.5), True, "20"):
+        with pytest.raises(ValueError, match="h0max must be a finite number") as err:
+            parabolic_drop(grid, h0max=bad)
+        assert "np." not in str(err.value)
+    with pytest.raises(ValueError, match=r"h\[1\] = 0.0$"):
+        State(np.array([1.0, 0.0]), np.array([0.5, 0.5]), np.zeros(2))
