@@ -101,6 +101,8 @@ def test_pressure_scale():
 
 
 def test_the_initial_drop_takes_numpy_numbers_and_says_what_is_wrong_in_plain_numbers():
+    import numpy as np
+
     from osmofilm import State, parabolic_drop, refined_grid
 
     grid = refined_grid(length=300.0)
