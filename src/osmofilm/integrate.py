@@ -315,7 +315,7 @@ class Run:
 
     def execute(self, out_times) -> xr.Dataset:
         """Advance through ``out_times`` and return the result; failures raise
-        :class:`SimulationError` with the result so far in ``.dataset``."""
+        :class:`~osmofilm.stepper.SimulationError` with the result so far in ``.dataset``."""
         status, message, failure = "completed", "", None
         for tracker in self.trackers:
             tracker.start(self)
@@ -441,7 +441,7 @@ def simulate(params: Parameters | None = None, t_end: float = 1e6, times=None,
         Initial grid (planar or radial); default: the regrid policy's grid around the
         contact line of the h0max = 20 drop.
     initial : State, optional
-        Default: :func:`parabolic_drop` with h0max = 20 on ``grid``.
+        Default: :func:`~osmofilm.initial.parabolic_drop` with h0max = 20 on ``grid``.
     rtol, atol, jacobian, residual :
         Shorthands for ``settings=SolverSettings(rtol, atol, atol_potentials=1e4 atol,
         jacobian, residual)`` (defaults 1e-6, 1e-8, 'band', 'auto'); giving one of

@@ -54,7 +54,38 @@ def _pyplot():
 
 
 def plot_file(path, output=None) -> Path:
-    """Draw the figure for an osmofilm netCDF file; returns the PNG path (default: beside it)."""
+    """Draw the figure for an osmofilm netCDF file; returns the PNG path (default: beside it).
+
+    The figure is the one :func:`plot_dataset` draws for the file's contents
+    (run, observables, sweep or scenario), saved at 110 dpi.
+
+    Parameters
+    ----------
+    path : path
+        A file written by :func:`osmofilm.save <osmofilm.results.save>`,
+        :func:`osmofilm.sweep <osmofilm.sweeps.sweep>` or
+        :func:`osmofilm.scenarios.run_scenario`.
+    output : path, optional
+        The PNG to write (default: ``path`` with the suffix ``.png``); missing
+        folders are created.
+
+    Returns
+    -------
+    pathlib.Path
+        The PNG written.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import osmofilm
+    >>> from osmofilm.plot import plot_file
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> png = plot_file(osmofilm.save(ds, "run.nc"))
+    >>> png.name, png.stat().st_size > 10_000  # beside the file
+    ('run.png', True)
+    """
 
     path = Path(path)
     ds = load(path)
@@ -67,7 +98,58 @@ def plot_file(path, output=None) -> Path:
 
 
 def plot_dataset(ds: xr.Dataset):
-    """A matplotlib Figure for a run result, a sweep or a scenario dataset."""
+    """A matplotlib Figure for a run result, a sweep or a scenario dataset.
+
+    Which figure is decided by the dataset: a ``scenario`` attribute (fig2,
+    fig3, fig4, figS3, fig5, fig6) gives the paper's figure of that name, a
+    ``swept`` attribute the speed over the swept axes (a line for one axis, a
+    map for two), observables without an ``x`` dim their time series, and a
+    run with profiles over (time, x) a 2 x 3 panel figure: film surface and
+    substrate, biomass and osmotic flux at six times, then the front position,
+    heights, and volume and biomass over time.  Axes are labelled in the
+    model's scales (x / L, t / T, heights / h_a, ...).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A result of :func:`osmofilm.simulate <osmofilm.integrate.simulate>` (or
+        :func:`osmofilm.load <osmofilm.results.load>`), of
+        :func:`osmofilm.observables <osmofilm.analysis.observables>`,
+        :func:`osmofilm.sweep <osmofilm.sweeps.sweep>` or
+        :func:`osmofilm.scenarios.run_scenario`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not shown, not saved; close it when done).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> import osmofilm
+    >>> from osmofilm.plot import plot_dataset
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> fig = plot_dataset(ds)
+    >>> len(fig.axes), fig.axes[1].get_title()
+    (6, 'biomass Psi')
+    >>> fig.axes[0].get_xlabel()
+    'x / L'
+    >>> plt.close(fig)
+
+    A sweep over one axis (here made up by hand) is drawn as speed over it:
+
+    >>> import xarray as xr
+    >>> sweep = xr.Dataset({"speed": ("softness", [0.0, 2e-3]),
+    ...                     "regime": ("softness", ["arrested", "spreading"])},
+    ...                    coords={"softness": [1e2, 1e4]}, attrs={"swept": "softness"})
+    >>> fig = plot_dataset(sweep)
+    >>> len(fig.axes), fig.axes[0].get_xscale(), fig.axes[0].get_ylabel()
+    (1, 'log', 'speed v / (L/T)')
+    >>> plt.close(fig)
+    """
     scenario = ds.attrs.get("scenario")
     if scenario:
         return {"fig2": _fig2, "fig3": _fig3, "fig4": _fig4, "figS3": _figS3, "fig5": _fig5,
@@ -121,7 +203,38 @@ def spreading_onset(t, r, speed, tolerance: float = 0.05) -> float:
     """Onset of steady spreading: the first sample time from which on the local front
     speed dr/dt (finite differences of the samples) stays within ``tolerance``
     (relative) of ``speed``.  NaN if ``speed`` is not a positive number or the
-    series never settles."""
+    series never settles.
+
+    Parameters
+    ----------
+    t, r : array_like, shape (K,)
+        Sample times (units of T) and front positions (units of L); pairs with
+        a non-finite entry are left out.
+    speed : float
+        The steady spreading speed (units of L/T), e.g. from
+        :func:`osmofilm.spreading_speed <osmofilm.analysis.spreading_speed>`.
+    tolerance : float
+        Largest relative deviation of the local speed from ``speed``.
+
+    Returns
+    -------
+    float
+        The onset time (units of T), or NaN (fewer than 3 samples, no positive
+        speed, or the last local speed is off).
+
+    Examples
+    --------
+    A front that creeps at 0.5 and from t = 40 on spreads at 2:
+
+    >>> import numpy as np
+    >>> from osmofilm.plot import spreading_onset
+    >>> t = np.linspace(0.0, 100.0, 11)
+    >>> r = np.where(t < 40, 0.5 * t, 20 + 2 * (t - 40))
+    >>> spreading_onset(t, r, speed=2.0)  # the sample at 40 still sees the kink
+    50.0
+    >>> spreading_onset(t, r, speed=3.0)
+    nan
+    """
     t, r = np.asarray(t, float), np.asarray(r, float)
     ok = np.isfinite(t) & np.isfinite(r)
     t, r = t[ok], r[ok]

@@ -14,24 +14,26 @@ The model is dimensionless.  Every dimensionless variable has ``units = "1"``
 measured in, e.g. ``scale = "h_a (adsorption-layer thickness)"``; the time
 coordinate is a plain dimensionless coordinate (no calendar, no "since").
 :func:`to_si` returns a copy in SI units ("m", "s", "Pa", "m s-1", ...) through
-:class:`osmofilm.Scales`.
+:class:`osmofilm.Scales <osmofilm.parameters.Scales>`.
 
 What a file stores
 ------------------
 ``save(ds, path)`` (``fields="default"``) writes
 
 - the prognostic profiles ``h``, ``psi``, ``xi`` (and ``exchange`` when tracked),
-  and ``phi`` and ``pressure``, which :func:`osmofilm.observables` and
-  :func:`osmofilm.resume` read (the pressure is the DAE's algebraic unknown on
-  the computational grid and cannot be recovered from profiles interpolated
-  onto the output grid);
+  and ``phi`` and ``pressure``, which
+  :func:`osmofilm.observables <osmofilm.analysis.observables>` and
+  :func:`osmofilm.resume <osmofilm.integrate.resume>` read (the pressure is the DAE's
+  algebraic unknown on the computational grid and cannot be recovered from profiles
+  interpolated onto the output grid);
 - the per-time integrals (``volume``, ``biomass``, ``free_energy``,
   ``grand_potential``, ``exchanged_volume``) and the observables over time
   (``front_position``, ``contact_angle``, ``ridge_height``, ``h_max``, the
   osmotic pressure difference at the contact line, ...; see
-  :func:`osmofilm.observables`);
+  :func:`osmofilm.observables <osmofilm.analysis.observables>`);
 - the run record (``tracked_front``, ``regrid_*``, ``requested_time``) and the
-  ``checkpoint_*`` state that :func:`osmofilm.resume` continues from.
+  ``checkpoint_*`` state that :func:`osmofilm.resume <osmofilm.integrate.resume>`
+  continues from.
 
 ``chemical_potential``, ``osmotic_flux`` and ``growth`` are pointwise functions
 of the stored fields and are left out unless ``fields="all"``.  :func:`load`
@@ -114,7 +116,30 @@ DERIVED_FIELDS = ("chemical_potential", "osmotic_flux", "growth")
 
 def cf_units(model_units: str) -> dict:
     """CF attributes for a quantity measured in the model scale ``model_units``:
-    ``{"units": "1", "scale": ...}`` for a model scale, else ``{"units": model_units}``."""
+    ``{"units": "1", "scale": ...}`` for a model scale, else ``{"units": model_units}``.
+
+    Parameters
+    ----------
+    model_units : str
+        A key of :data:`MODEL_SCALES` ("h_a", "L", "T", "1/T", "L/T", "h_a/T",
+        "h_a/L", "h_a L", "gamma_h h_a / L^2", "gamma_h h_a^2 / L"; spaces are
+        ignored) or any other units string (e.g. "1", "Pa").
+
+    Returns
+    -------
+    dict
+        ``units`` and, for a model scale, ``scale`` (its description).
+
+    Examples
+    --------
+    >>> from osmofilm.results import cf_units
+    >>> cf_units("h_a")
+    {'units': '1', 'scale': 'h_a (adsorption-layer thickness)'}
+    >>> cf_units("gamma_h h_a / L^2")["scale"]
+    'gamma_h h_a / L^2 (pressure scale, = A / h_a^3)'
+    >>> cf_units("Pa")
+    {'units': 'Pa'}
+    """
     key = str(model_units).replace(" ", "")
     if key in MODEL_SCALES:
         return {"units": "1", "scale": MODEL_SCALES[key][0]}
@@ -138,7 +163,37 @@ def _cf_attrs(attrs: dict) -> dict:
 
 
 def netcdf_attrs(values: dict, prefix: str = "") -> dict:
-    """Flatten ``values`` into netCDF-native attributes (bool -> int, lists -> arrays)."""
+    """Flatten ``values`` into netCDF-native attributes (bool -> int, lists -> arrays).
+
+    Nested dicts become ``<key>_<subkey>`` names, None becomes ``"none"``,
+    numbers become float or int, length-1 sequences a float (netCDF reads them
+    back as scalars), longer numeric ones a 1-D float array and anything else
+    its ``str``.
+
+    Parameters
+    ----------
+    values : dict
+        Attribute values, possibly nested.
+    prefix : str
+        Prepended to every name.
+
+    Returns
+    -------
+    dict
+        Flat ``{name: str, int, float or 1-D numpy.ndarray}``.
+
+    Examples
+    --------
+    >>> from osmofilm.results import netcdf_attrs
+    >>> attrs = netcdf_attrs({"solver": {"rtol": 1e-6, "jacobian": "band"}, "stable": True,
+    ...                       "centres": [50.0], "limit": None}, prefix="run_")
+    >>> sorted(attrs)
+    ['run_centres', 'run_limit', 'run_solver_jacobian', 'run_solver_rtol', 'run_stable']
+    >>> attrs["run_solver_rtol"], attrs["run_stable"], attrs["run_centres"], attrs["run_limit"]
+    (1e-06, 1, 50.0, 'none')
+    >>> netcdf_attrs({"times": [0, 1, 2]})["times"]
+    array([0., 1., 2.])
+    """
     out = {}
     for key, value in values.items():
         name = f"{prefix}{key}"
@@ -173,18 +228,55 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
     Parameters
     ----------
     grid : Grid
-        The nodes, used as the ``x`` coordinate.
-    times : ndarray, shape (T,)
+        The nodes, used as the ``x`` coordinate (units of L), N of them.
+    times : array_like, shape (K,)
+        Output times (units of T).
     fields : dict
-        ``h``, ``psi``, ``xi``, ``pressure``, optionally ``chemical_potential``
-        (default: computed from phi) and ``exchange``, each of shape (T, N).
+        ``h``, ``psi``, ``xi`` (units of h_a), ``pressure`` (units of
+        gamma_h h_a / L^2), optionally ``chemical_potential`` (default:
+        computed from phi) and ``exchange`` (h_a), each of shape (K, N).
     params : Parameters
+        Model parameters (stored as ``param_*`` attributes; they also give
+        ``osmotic_flux`` and ``growth``).
     attrs : dict
-        Extra global attributes (grid, solver settings and statistics, status).
+        Extra global attributes (grid, solver settings and statistics, status),
+        flattened by :func:`netcdf_attrs`.
     scalars : dict, optional
         Per-time integrals (volume, biomass, free_energy, grand_potential,
-        exchanged_volume) computed elsewhere (on the computational grids); by
-        default they are computed from ``fields`` on ``grid``.
+        exchanged_volume), each of shape (K,), computed elsewhere (on the
+        computational grids); by default they are computed from ``fields`` on
+        ``grid``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (time: K, x: N).  Profiles over (time, x): ``h``, ``psi``, ``xi``,
+        ``phi``, ``pressure``, ``chemical_potential``, ``osmotic_flux`` (j_o),
+        ``growth`` (j_g) and ``exchange`` if given; integrals over (time,):
+        those of ``scalars`` (default ``free_energy``, ``grand_potential``,
+        ``volume``, ``biomass``, and ``exchanged_volume`` with the exchange).
+        Every variable has ``long_name`` and CF units (:func:`cf_units`).
+        Attributes: ``title``, ``Conventions``, ``source``,
+        ``osmofilm_version``, ``references``, ``units_note``, ``param_<name>``
+        and the flattened ``attrs``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.results import build_dataset
+    >>> grid = osmofilm.uniform_grid(10.0, 1.0)
+    >>> h = np.ones((2, grid.size))  # the bare adsorption layer at two times
+    >>> fields = {"h": h, "psi": 0.5 * h, "xi": np.zeros_like(h), "pressure": np.zeros_like(h)}
+    >>> ds = build_dataset(grid, [0.0, 1.0], fields, osmofilm.Parameters(), {"status": "made"})
+    >>> ds.h.dims, ds.sizes["time"], ds.sizes["x"]
+    (('time', 'x'), 2, 11)
+    >>> ds.volume.values.tolist(), float(ds.phi.max())
+    ([10.0, 10.0], 0.5)
+    >>> ds.h.attrs["units"], ds.h.attrs["scale"]
+    ('1', 'h_a (adsorption-layer thickness)')
+    >>> ds.attrs["status"], ds.attrs["param_softness"]
+    ('made', 10000.0)
     """
     times = np.asarray(times, dtype=float)
     h, psi, xi = (np.asarray(fields[k], dtype=float) for k in ("h", "psi", "xi"))
@@ -382,10 +474,19 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     and then renamed over ``path``, so a crash leaves either the old or the new
     file, never a truncated one.
 
+    A simulation result gets the observables over time
+    (:func:`osmofilm.observables <osmofilm.analysis.observables>`: ``front_position``,
+    ``contact_angle``, ..., dims (time,)) added, and the attributes ``stored_fields`` and
+    ``omitted_fields``; every variable gets CF units (:func:`cf_units`) and a ``history``
+    attribute records the writing.
+
     Parameters
     ----------
     ds : xarray.Dataset
+        A simulation result (:func:`osmofilm.simulate <osmofilm.integrate.simulate>`), or
+        a sweep or scenario dataset.
     path : path
+        Target file (netCDF4); missing folders are created.
     fields : 'default', 'all' or list of str
         Which profiles of a simulation result to store (see the module
         docstring): 'default' leaves out ``chemical_potential``,
@@ -393,6 +494,36 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
         names the profiles to keep (must include h, psi and xi).  The
         observables over time and the ``checkpoint_*`` state are always stored.
         Other datasets (sweeps, scenarios) are written whole.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    TypeError
+        ``ds`` is not a Dataset.
+    ValueError
+        Unknown ``fields``, or ``fields`` other than 'default'/'all' for a
+        non-simulation dataset.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> str(osmofilm.save(ds, "run.nc"))
+    'run.nc'
+    >>> stored = osmofilm.load("run.nc")
+    >>> stored.attrs["stored_fields"]
+    'h psi xi phi pressure'
+    >>> "front_position" in stored, "osmotic_flux" in stored
+    (True, False)
+    >>> str(osmofilm.save(ds, "all.nc", fields="all"))
+    'all.nc'
+    >>> "osmotic_flux" in osmofilm.load("all.nc")
+    True
     """
     path = Path(path)
     if not isinstance(ds, xr.Dataset):
@@ -437,12 +568,42 @@ def load(path, derived: bool = False) -> xr.Dataset:
     :func:`save` stores); nothing is recomputed unless ``derived=True``, which
     adds the profiles left out at saving (:func:`derive`).
 
+    Parameters
+    ----------
+    path : path
+        A netCDF file written by :func:`save` (a run, a sweep, a scenario).
+    derived : bool
+        Add ``chemical_potential``, ``osmotic_flux`` and ``growth`` if the file
+        left them out (simulation results only).
+
+    Returns
+    -------
+    xarray.Dataset
+        For a run: dims (time, x) with the stored profiles (default ``h``,
+        ``psi``, ``xi``, ``phi``, ``pressure``), the integrals and observables
+        over (time,), the run record and the ``checkpoint_*`` state; variables
+        in model scales carry ``units = "1"`` and a ``scale`` attribute.
+
     Raises
     ------
     FileNotFoundError
         ``path`` does not exist.
     ValueError
         The file is not a readable netCDF file, or not osmofilm output.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> path = osmofilm.save(ds, "run.nc")
+    >>> stored = osmofilm.load(path)
+    >>> stored.h.dims, stored.sizes["time"] == ds.sizes["time"]
+    (('time', 'x'), True)
+    >>> bool((stored.h == ds.h).all())  # the round trip is exact
+    True
+    >>> "growth" in stored, "growth" in osmofilm.load(path, derived=True)
+    (False, True)
     """
     path = Path(path)
     if not path.is_file():
@@ -465,7 +626,39 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
     of the model (no derivatives).  ``osmotic_flux`` and ``growth`` come out as
     the run computed them; ``chemical_potential`` is the DAE's algebraic unknown,
     which satisfies its identity to the integration tolerance ``atol_potentials``,
-    so the derived one differs from the run's by at most about that."""
+    so the derived one differs from the run's by at most about that.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dimensionless simulation result (``h`` over (time, x)), e.g. from
+        :func:`load`.
+
+    Returns
+    -------
+    xarray.Dataset
+        A copy with the missing profiles over (time, x): ``phi`` (1),
+        ``chemical_potential`` (gamma_h h_a / L^2), ``osmotic_flux`` (needs
+        ``pressure``) and ``growth`` (h_a / T), each with a ``comment``
+        attribute naming this function.
+
+    Raises
+    ------
+    ValueError
+        ``ds`` is not a simulation result, or is an SI copy (:func:`to_si`).
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> stored = osmofilm.load(osmofilm.save(ds, "run.nc"))
+    >>> full = osmofilm.results.derive(stored)
+    >>> full.osmotic_flux.dims, full.growth.attrs["scale"]
+    (('time', 'x'), 'h_a/T (film height per time)')
+    >>> float(abs(full.growth - ds.growth).max()) < 1e-12  # as the run computed it
+    True
+    """
     if not _is_run(ds):
         raise ValueError("derive needs a simulation result (variable h over time and x)")
     if ds.attrs.get("osmofilm_units") == "SI":
@@ -494,16 +687,51 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
 def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     """A copy of ``ds`` (a result, its observables, a sweep, ...) in SI units.
 
-    Every variable and coordinate measured in a model scale (``scale``
-    attribute, or the model units of an in-memory Dataset) is multiplied by that
-    scale from ``scales`` (default :class:`osmofilm.Scales`, the paper's
+    Every variable and coordinate measured in a model scale (``scale`` attribute, or the
+    model units of an in-memory Dataset) is multiplied by that scale from ``scales``
+    (default :class:`osmofilm.Scales <osmofilm.parameters.Scales>`, the paper's
     calibration): heights by H = h_a, lengths by L, times by T, pressures by
-    gamma_h h_a / L^2, fluxes and speeds accordingly; its ``units`` become
-    UDUNITS strings ("m", "s", "Pa", "m s-1", ...).  Dimensionless quantities
-    (phi, softness, ...) and the ``param_*`` attributes are unchanged.  The copy
-    has no ``checkpoint_*`` state (it is for reading, not for
-    :func:`osmofilm.resume`) and carries ``osmofilm_units = "SI"`` and the scales
-    used (``si_scale_*`` attributes).
+    gamma_h h_a / L^2, fluxes and speeds accordingly; its ``units`` become UDUNITS
+    strings ("m", "s", "Pa", "m s-1", ...).  Dimensionless quantities (phi, softness, ...) and the
+    ``param_*`` attributes are unchanged.  The copy has no ``checkpoint_*`` state (it is
+    for reading, not for :func:`osmofilm.resume <osmofilm.integrate.resume>`) and carries
+    ``osmofilm_units = "SI"`` and the scales used (``si_scale_*`` attributes).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Dimensionless osmofilm output (in memory or loaded from a file).
+    scales : osmofilm.parameters.Scales, optional
+        The model scales in SI units (default ``Scales()``).
+
+    Returns
+    -------
+    xarray.Dataset
+        Same dims and variables (without ``checkpoint_*``); converted variables
+        carry ``units`` (UDUNITS) and ``model_scale`` instead of ``scale``.
+
+    Raises
+    ------
+    ValueError
+        ``ds`` is already in SI units, or ``scales`` is not a Scales.
+    TypeError
+        ``ds`` is not a Dataset.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> si = osmofilm.to_si(ds)
+    >>> si.x.attrs["units"], si.time.attrs["units"], si.pressure.attrs["units"]
+    ('m', 's', 'Pa')
+    >>> scales = osmofilm.Scales()
+    >>> abs(float(si.x[-1]) - 300 * scales.length) < 1e-15
+    True
+    >>> abs(float(si.h[0, 0]) - float(ds.h[0, 0]) * scales.height) < 1e-15
+    True
+    >>> si.attrs["osmofilm_units"], "checkpoint_h" in si
+    ('SI', False)
     """
     scales = Scales() if scales is None else scales
     if not isinstance(scales, Scales):

@@ -33,6 +33,39 @@ __all__ = ["SCENARIOS", "Scenario", "run_scenario", "fit_power_law"]
 
 @dataclass(frozen=True)
 class Scenario:
+    """One of the paper's figures as a study: its name, what it shows and how to
+    compute its dataset.
+
+    The scenarios are the values of :data:`SCENARIOS`; run one with
+    :func:`run_scenario` (or ``osmofilm scenario <name>``) and draw it with
+    :func:`osmofilm.plot.plot_file`.
+
+    Attributes
+    ----------
+    name : str
+        Key in :data:`SCENARIOS` and stem of the output file (``fig2``, ``fig3``,
+        ``fig4``, ``figS3``, ``fig5``, ``fig6``).
+    figure : str
+        The figures of the paper (and its SI) it reproduces, e.g. ``"Fig. 3, S2"``.
+    description : str
+        One line on what is computed.
+    build : callable
+        ``build(quick, out, workers, progress) -> xarray.Dataset``: runs the
+        simulations (sweeps keep their points in ``out/store/quick`` or
+        ``out/store/full``) and reduces them to the figure's quantities.
+
+    Examples
+    --------
+    >>> from osmofilm.scenarios import SCENARIOS, Scenario
+    >>> sorted(SCENARIOS)
+    ['fig2', 'fig3', 'fig4', 'fig5', 'fig6', 'figS3']
+    >>> fig3 = SCENARIOS["fig3"]
+    >>> isinstance(fig3, Scenario), fig3.figure
+    (True, 'Fig. 3, S2')
+    >>> fig3.description
+    'time evolution at s = 1e4 for g = 1.3e-6 (arrest) and g = 5.3e-6 (spreading)'
+    """
+
     name: str
     figure: str
     description: str
@@ -44,7 +77,31 @@ def _store(out: Path, quick: bool) -> Path:
 
 
 def fit_power_law(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
-    """(exponent, prefactor) of the least-squares fit y = a x^b in log-log space."""
+    """(exponent, prefactor) of the least-squares fit y = a x^b in log-log space.
+
+    Used for the scaling regimes of the ridge height with softness (fig2).
+
+    Parameters
+    ----------
+    x, y : numpy.ndarray, shape (K,)
+        Samples; pairs with a non-finite or non-positive entry are left out.
+
+    Returns
+    -------
+    tuple of float
+        (b, a), in the units y / x^b; (NaN, NaN) with fewer than 2 usable pairs.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.scenarios import fit_power_law
+    >>> s = np.array([1e1, 1e2, 1e3, np.nan, 0.0])  # the last two are left out
+    >>> b, a = fit_power_law(s, 3.0 * s**0.5)
+    >>> round(b, 6), round(a, 6)
+    (0.5, 3.0)
+    >>> fit_power_law(np.array([1.0]), np.array([2.0]))
+    (nan, nan)
+    """
     ok = np.isfinite(x) & np.isfinite(y) & (x > 0) & (y > 0)
     if np.count_nonzero(ok) < 2:
         return float("nan"), float("nan")
@@ -298,6 +355,7 @@ def _trend(x: np.ndarray, v: np.ndarray) -> str:
     return "rising" if v[-1] > v[0] else "falling"
 
 
+#: The scenarios by name (fig2, fig3, fig4, figS3, fig5, fig6), see :class:`Scenario`.
 SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
     Scenario("fig2", "Fig. 2, S1", "passive equilibria: profiles, ridge height and volume vs s "
              "with fitted exponents per regime", _fig2),
@@ -315,7 +373,78 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
 
 def run_scenario(name: str, quick: bool = True, out=SCENARIO_OUT, workers: int = 2,
                  progress: bool = True) -> tuple[xr.Dataset, Path]:
-    """Run scenario ``name`` and write ``out/<name>-<quick|full>.nc``; returns (dataset, path)."""
+    """Run scenario ``name`` and write ``out/<name>-<quick|full>.nc``; returns (dataset, path).
+
+    Sweeps keep their points in ``out/store/<quick|full>``, so an interrupted
+    scenario resumes and scenarios with equal settings share runs (fig4 and
+    figS3 share all of them).  ``quick`` takes minutes on 2 cores; ``full``
+    covers the paper's parameter ranges and takes far longer.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SCENARIOS`: 'fig2', 'fig3', 'fig4', 'figS3', 'fig5' or
+        'fig6'.
+    quick : bool
+        The quick resolution (shorter runs and, for most scenarios, fewer points
+        or a coarser fine spacing) instead of the full one.
+    out : path
+        Output folder (default ``osmofilm-scenarios``).
+    workers : int
+        Local worker processes of the sweeps.
+    progress : bool
+        Show the sweeps' progress on stderr.
+
+    Returns
+    -------
+    dataset : xarray.Dataset
+        The figure's data, in the model's units (lengths L, heights h_a, times
+        T, speeds L/T, pressures gamma_h h_a / L^2), with attributes
+        ``scenario``, ``figure``, ``description``, ``resolution``,
+        ``osmofilm_version`` and ``Conventions``:
+
+        - fig2: over (softness): ``ridge_height``, ``volume``,
+          ``volume_initial``, ``contact_angle``, ``status``; ``h``, ``xi`` over
+          (softness, profile_x); fitted ``exponent_<regime>``,
+          ``prefactor_<regime>`` and ``transition_*`` attributes;
+        - fig3: for each run ``<r>`` in (arrest, spread): ``front_position_<r>``,
+          ``volume_<r>``, ``biomass_<r>``, ``h_max_<r>``, ``ridge_height_<r>``,
+          ``contact_angle_<r>`` over ``time_<r>``; ``h_<r>``, ``xi_<r>``,
+          ``psi_<r>`` over (``snapshot_<r>``, ``x_<r>``); ``regime_<r>``,
+          ``speed_<r>``, ... attributes;
+        - fig4: over (softness, growth_rate): ``speed``, ``speed_error``,
+          ``regime``, ``status``, ``t_final``, ``front_final``; ``osmotic_flux``
+          and ``h`` over (softness, growth_rate, profile_x);
+        - figS3: over (softness, growth_rate): ``ridge_height``, ``ridge_time``,
+          ``regime``;
+        - fig5: over (softness, profile_x): ``osmotic_pressure_difference`` and
+          its ``_entropic`` and ``_interface`` parts, ``h``; over (softness):
+          ``front_position``, ``at_front``, ``regime``;
+        - fig6: over (phi_eq, softness): ``speed``, ``speed_si`` (um/min),
+          ``regime``; ``shear_modulus`` (Pa) over (softness); the hydrogel paths
+          ``<path>_modulus``, ``<path>_phi_eq``, ``<path>_speed`` over
+          (path_point) and ``trend_*`` attributes.
+    path : pathlib.Path
+        The file written, ``out/<name>-<quick|full>.nc``.
+
+    Raises
+    ------
+    ValueError
+        Unknown ``name`` (with the nearest known one).
+
+    Examples
+    --------
+    Running a scenario takes minutes even when quick, so only the call is shown
+    (skipped here); a misspelt name fails at once:
+
+    >>> from osmofilm.scenarios import run_scenario
+    >>> ds, path = run_scenario("fig2", quick=True, workers=2)  # doctest: +SKIP
+    >>> try:
+    ...     run_scenario("Fig3")
+    ... except ValueError as exc:
+    ...     print(str(exc).split(" (")[0])
+    unknown scenario 'Fig3'; did you mean 'fig3'?
+    """
 
     if name not in SCENARIOS:
 

@@ -309,8 +309,9 @@ def arrested_state(params: Parameters, guess: xr.Dataset | None = None, *,
         Model parameters; g = 0 fixes the biomass of ``guess`` (passive films
         have a family of steady states).
     guess : Dataset, optional
-        A result of :func:`osmofilm.simulate` (its last computational state is the
-        initial iterate, on its computational grid); default: a run to ``t_guess``.
+        A result of :func:`osmofilm.simulate <osmofilm.integrate.simulate>` (its last
+        computational state is the initial iterate, on its computational grid); default: a
+        run to ``t_guess``.
     t_guess : float
         Length of the default guess run (units of T).
     tol, max_iter :
@@ -322,15 +323,15 @@ def arrested_state(params: Parameters, guess: xr.Dataset | None = None, *,
     -------
     xarray.Dataset
         One time (``time = inf``) shaped like a simulation result, so that
-        :func:`osmofilm.observables` works on it: dims (time: 1, x: N) with ``x``
-        the computational grid of the guess (units of L); profiles ``h``,
-        ``psi``, ``xi`` (h_a), ``phi``, ``pressure``, ``chemical_potential``,
-        ``osmotic_flux``, ``growth`` over (time, x) and ``volume``, ``biomass``,
-        ``free_energy``, ``grand_potential`` over (time,), in the units of
-        :func:`osmofilm.simulate` (no ``tracked_front``, ``regrid_*`` or
-        ``checkpoint_*``: it cannot be resumed).  Attributes ``status =
-        'steady'``, ``kind = 'arrested_state'``, ``param_*``, ``grid_*``,
-        ``steady_residual`` (scaled residual norm), ``steady_iterations``,
+        :func:`osmofilm.observables <osmofilm.analysis.observables>` works on it: dims
+        (time: 1, x: N) with ``x`` the computational grid of the guess (units of L);
+        profiles ``h``, ``psi``, ``xi`` (h_a), ``phi``, ``pressure``,
+        ``chemical_potential``, ``osmotic_flux``, ``growth`` over (time, x) and
+        ``volume``, ``biomass``, ``free_energy``, ``grand_potential`` over (time,), in the
+        units of :func:`osmofilm.simulate <osmofilm.integrate.simulate>` (no
+        ``tracked_front``, ``regrid_*`` or ``checkpoint_*``: it cannot be resumed).
+        Attributes ``status = 'steady'``, ``kind = 'arrested_state'``, ``param_*``,
+        ``grid_*``, ``steady_residual`` (scaled residual norm), ``steady_iterations``,
         ``steady_guess_time`` (units of T), and ``steady_stable`` (1 or 0) /
         ``steady_leading_growth_rate`` (units of 1/T; see :func:`stability`).
 

@@ -29,8 +29,9 @@ __all__ = ["SimulationError", "SimulationInterrupted", "SolverSettings", "IDASte
 class SimulationError(RuntimeError):
     """The integration failed; ``dataset`` holds everything reached before the failure.
 
-    Raised by :func:`osmofilm.simulate` and :func:`osmofilm.resume` (the
-    exception is re-exported as ``osmofilm.SimulationError``).
+    Raised by :func:`osmofilm.simulate <osmofilm.integrate.simulate>` and
+    :func:`osmofilm.resume <osmofilm.integrate.resume>` (the exception is re-exported as
+    ``osmofilm.SimulationError``).
 
     Parameters
     ----------
@@ -46,9 +47,9 @@ class SimulationError(RuntimeError):
     Attributes
     ----------
     dataset : xarray.Dataset or None
-        Output up to the last good time (``status`` attribute says why it ended):
-        a result like that of :func:`osmofilm.simulate`, dims (time, x), whose
-        last time is the last good state (possibly between output times).
+        Output up to the last good time (``status`` attribute says why it ended): a result
+        like that of :func:`osmofilm.simulate <osmofilm.integrate.simulate>`, dims
+        (time, x), whose last time is the last good state (possibly between output times).
     status : str
         Short machine-readable reason ('solver_failure', 'positivity', 'stalled', ...).
     time, position : float or None
@@ -170,8 +171,9 @@ class SolverSettings:
     >>> ds.attrs["solver_rtol"], ds.attrs["solver_jacobian"]
     (1e-05, 'band')
 
-    :func:`osmofilm.simulate` builds one from its shorthands ``rtol``, ``atol``,
-    ``jacobian`` and ``residual`` (with ``atol_potentials = 1e4 atol``):
+    :func:`osmofilm.simulate <osmofilm.integrate.simulate>` builds one from its shorthands
+    ``rtol``, ``atol``, ``jacobian`` and ``residual``, with
+    ``atol_potentials = 1e4 * atol``:
 
     >>> ds.attrs["solver_atol_potentials"]
     0.001

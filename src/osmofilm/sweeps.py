@@ -55,13 +55,18 @@ class SweepSettings:
     t_end : float
         Final time of each run (units of T).
     length, h0max, fine_spacing, rtol, atol :
-        As in :func:`osmofilm.simulate` / :func:`osmofilm.parabolic_drop`.
+        As in :func:`osmofilm.simulate <osmofilm.integrate.simulate>` /
+        :func:`osmofilm.parabolic_drop <osmofilm.initial.parabolic_drop>`: domain length
+        (units of L), apex height of the initial drop (units of h_a, > 1), spacing at the
+        front (units of L), IDA tolerances.
     stop_when_arrested : bool
         Stop arrested runs early (saves most of the time of a phase diagram).
     outputs : int
-        Output times per run (:func:`osmofilm.integrate.default_times`).
+        The ``count`` of :func:`osmofilm.integrate.default_times` (>= 4): each run
+        samples at most 1 + outputs + outputs // 2 times (91 for the default 60).
     profile_spacing : float
-        Spacing of the common x grid of the final profiles kept in the result.
+        Spacing of the common x grid of the final profiles kept in the result
+        (units of L).
     solver : SolverSettings, optional
         IDA settings of every point (residual backend, Jacobian, tolerances),
         passed as ``simulate(settings=...)``; default
@@ -75,6 +80,28 @@ class SweepSettings:
         How the band follows the front, passed as ``simulate(mesh=...)``.
 
     Every setting is part of the key of a point in the store (:func:`point_name`).
+
+    Raises
+    ------
+    ValueError
+        A non-positive length, time, spacing or tolerance, ``outputs`` < 4,
+        ``h0max`` <= 1, an unknown ``mesh``, or ``solver`` / ``regrid`` of the
+        wrong type.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> quick = osmofilm.SweepSettings(t_end=1e3, length=300, outputs=8,
+    ...                                stop_when_arrested=False)
+    >>> quick.solver_settings().atol_potentials
+    0.0001
+    >>> quick.regrid_policy().fine_spacing
+    0.25
+    >>> osmofilm.SweepSettings(**quick.as_dict()) == quick
+    True
+    >>> coarse = osmofilm.SweepSettings(regrid=osmofilm.RegridPolicy(fine_spacing=0.5))
+    >>> coarse.fine_spacing  # the policy's spacing wins
+    0.5
     """
 
     t_end: float = 4e7
@@ -150,20 +177,96 @@ class SweepSettings:
 def point_key(params: Parameters, settings: SweepSettings) -> dict:
     """Everything that changes the result of a point: all parameters, all run,
     solver (with the residual backend actually used) and regrid settings, and the
-    osmofilm version."""
+    osmofilm version.
+
+    Parameters
+    ----------
+    params : Parameters
+        The point's parameters.
+    settings : SweepSettings
+        The sweep's run settings.
+
+    Returns
+    -------
+    dict
+        ``{"params": Parameters.as_dict(), "settings": SweepSettings.effective(),
+        "osmofilm_version": str}``; JSON-serialisable.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.sweeps import point_key
+    >>> key = point_key(osmofilm.Parameters(softness=1e2), osmofilm.SweepSettings())
+    >>> sorted(key)
+    ['osmofilm_version', 'params', 'settings']
+    >>> key["params"]["softness"], key["settings"]["t_end"]
+    (100.0, 40000000.0)
+    >>> key["settings"]["solver"]["residual_backend"] in ("numpy", "numba")
+    True
+    """
 
     return {"params": params.as_dict(), "settings": settings.effective(),
             "osmofilm_version": version.__version__}
 
 
 def point_name(params: Parameters, settings: SweepSettings) -> str:
-    """File name of a point: a hash of :func:`point_key`."""
+    """File name of a point: a hash of :func:`point_key`.
+
+    Parameters
+    ----------
+    params : Parameters
+        The point's parameters.
+    settings : SweepSettings
+        The sweep's run settings.
+
+    Returns
+    -------
+    str
+        ``"point-<16 hex digits>.nc"``: equal for equal parameters, settings,
+        residual backend and osmofilm version, so that a restarted sweep finds
+        the points it has already run.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.sweeps import point_name
+    >>> settings = osmofilm.SweepSettings()
+    >>> name = point_name(osmofilm.Parameters(softness=1e2), settings)
+    >>> name.startswith("point-"), name.endswith(".nc"), len(name)
+    (True, True, 25)
+    >>> name == point_name(osmofilm.Parameters(softness=1e2), settings)
+    True
+    >>> name == point_name(osmofilm.Parameters(softness=1e3), settings)
+    False
+    """
     key = json.dumps(point_key(params, settings), sort_keys=True)
     return "point-" + hashlib.sha1(key.encode()).hexdigest()[:16] + ".nc"
 
 
 def versions(backend: str | None = None) -> dict[str, str]:
-    """Versions of the software a point ran with (numba only if it ran the residual)."""
+    """Versions of the software a point ran with (numba only if it ran the residual).
+
+    Parameters
+    ----------
+    backend : {'numpy', 'numba'}, optional
+        The residual backend the point used; 'numba' adds numba's version.
+
+    Returns
+    -------
+    dict
+        ``{"osmofilm", "numpy", "scikit_sundae", "xarray"[, "numba"]: version
+        string}`` (stored as ``version_*`` attributes of every point).
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.sweeps import versions
+    >>> found = versions()
+    >>> sorted(found)
+    ['numpy', 'osmofilm', 'scikit_sundae', 'xarray']
+    >>> found["osmofilm"] == osmofilm.__version__
+    True
+    """
     from importlib import metadata
 
 
@@ -182,7 +285,46 @@ def versions(backend: str | None = None) -> dict[str, str]:
 
 # -- one point ----------------------------------------------------------------------
 def run_point(params: Parameters, settings: SweepSettings) -> xr.Dataset:
-    """Run one point and reduce it to observables and final profiles (never raises)."""
+    """Run one point and reduce it to observables and final profiles (never raises).
+
+    This is what a sweep's worker runs (in its own process) before writing the
+    point's file; a failed simulation keeps the output reached, any other
+    exception becomes a record with ``regime = 'failed'``.
+
+    Parameters
+    ----------
+    params : Parameters
+        The point's parameters.
+    settings : SweepSettings
+        Run settings (initial drop, domain, solver, regrid policy, ...).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (sample_time, profile_x): the observables over ``sample_time``
+        (units of T) ``front_position`` (L), ``contact_angle`` (h_a/L),
+        ``ridge_height``, ``h_max`` (h_a), ``volume``, ``biomass`` (h_a L) and
+        the osmotic pressure differences at the contact line (gamma_h h_a / L^2);
+        the last profiles ``final_h``, ``final_xi``, ``final_phi``,
+        ``final_osmotic_flux`` on the uniform ``profile_x`` (L).  Attributes
+        ``speed``, ``speed_error`` (L/T), ``speed_steady``, ``regime``,
+        ``status``, ``error``, ``t_final`` (T), ``steps``, ``regrids``,
+        ``wall_time_s``, ``point_key``, ``param_*``, ``sweep_*``,
+        ``residual_backend`` and ``version_*``.  A point that produced no
+        data has these attributes only.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.sweeps import run_point
+    >>> quick = osmofilm.SweepSettings(t_end=1e3, length=300, outputs=8,
+    ...                                stop_when_arrested=False)
+    >>> point = run_point(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), quick)
+    >>> point.attrs["status"], point.attrs["regime"]  # too short to fit a speed
+    ('completed', 'undecided')
+    >>> point.front_position.dims, point.sizes["profile_x"]
+    (('sample_time',), 301)
+    """
 
     started = time.perf_counter()
     try:
@@ -292,7 +434,31 @@ class SweepInterrupted(KeyboardInterrupt):
     points were abandoned (their workers terminated, so a restarted sweep runs them
     again) and finished points are kept in ``store``.
 
-    Attributes: ``store`` (Path), ``done`` and ``total`` (points finished / all).
+    A KeyboardInterrupt, so code that stops on Ctrl-C keeps doing so.
+
+    Parameters
+    ----------
+    store : pathlib.Path
+        The sweep's store folder.
+    done, total : int
+        Points finished (in this or earlier sessions) and points of the sweep.
+
+    Attributes
+    ----------
+    store : pathlib.Path
+        As given.
+    done, total : int
+        As given.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from osmofilm.sweeps import SweepInterrupted
+    >>> exc = SweepInterrupted(Path("osmofilm-sweep"), done=3, total=8)
+    >>> print(exc)
+    sweep interrupted: 3 of 8 points finished in osmofilm-sweep
+    >>> isinstance(exc, KeyboardInterrupt), exc.total - exc.done
+    (True, 5)
     """
 
     def __init__(self, store: Path, done: int, total: int):
@@ -406,7 +572,8 @@ def sweep(base_params: Parameters | None = None, *, store="osmofilm-sweep",
     settings : SweepSettings
         Run settings shared by all points.
     workers : int
-        Local worker processes (ignored when ``client`` is given).
+        Local worker processes (ignored when ``client`` is given); every point
+        runs in a process of its own, also with ``workers=1``.
     client : dask.distributed.Client or str, optional
         Run the points on this cluster (a Client or a scheduler address) instead.
     time_limit : float, optional
@@ -428,6 +595,46 @@ def sweep(base_params: Parameters | None = None, *, store="osmofilm-sweep",
         stopped between output times has its last sample only in ``final_*``),
         their values at the end of each run (``final_<name>``) and the final
         profiles.  Also written to ``store/sweep.nc``.
+
+        In detail, over the axes: ``speed``, ``speed_error`` (L/T),
+        ``t_final`` (T), ``wall_time_s`` (s), ``regime`` ('spreading',
+        'arrested', 'undecided' or 'failed'), ``status``, ``error`` and
+        ``final_<observable>``; over (axes..., sample_time), with
+        ``sample_time`` the :func:`~osmofilm.integrate.default_times` of the
+        settings (NaN where a run had stopped): ``front_position`` (L),
+        ``contact_angle``, ``ridge_height``, ``h_max`` (h_a), ``volume``,
+        ``biomass`` (h_a L) and the osmotic pressure differences; over (axes...,
+        profile_x): ``final_h``, ``final_xi``, ``final_phi`` and
+        ``final_osmotic_flux``.  Attributes ``swept`` (the axis names),
+        ``param_*`` (the parameters not swept), ``sweep_*`` (the effective
+        settings) and ``osmofilm_version``.
+
+    Raises
+    ------
+    ValueError
+        No axis, an unknown parameter, an invalid point, ``workers`` < 1, a
+        non-positive ``time_limit``, or a store in use by another sweep.
+    SweepInterrupted
+        Ctrl-C or SIGTERM; finished points are kept and a restart resumes.
+
+    Examples
+    --------
+    Two softnesses, one point at a time, into a temporary store:
+
+    >>> import tempfile
+    >>> import osmofilm
+    >>> quick = osmofilm.SweepSettings(t_end=1e3, length=300, outputs=8,
+    ...                                stop_when_arrested=False)
+    >>> with tempfile.TemporaryDirectory() as store:
+    ...     result = osmofilm.sweep(osmofilm.Parameters(growth_rate=5.3e-6), store=store,
+    ...                             settings=quick, workers=1, progress=False,
+    ...                             softness=[1e2, 1e4])
+    >>> result.attrs["swept"], result.softness.values.tolist()
+    ('softness', [100.0, 10000.0])
+    >>> result.status.values.tolist()
+    ['completed', 'completed']
+    >>> result.front_position.dims, result.final_h.dims
+    (('softness', 'sample_time'), ('softness', 'profile_x'))
     """
     base_params = base_params or Parameters()
     if not isinstance(base_params, Parameters):
@@ -692,7 +899,38 @@ def _combine(axes: dict, points, paths, settings: SweepSettings) -> xr.Dataset:
 
 
 def load_sweep(path) -> xr.Dataset:
-    """Read a combined sweep file (``store/sweep.nc``)."""
+    """Read a combined sweep file (``store/sweep.nc``).
+
+    Parameters
+    ----------
+    path : path
+        The ``sweep.nc`` that :func:`sweep` writes into its store.
+
+    Returns
+    -------
+    xarray.Dataset
+        The dataset :func:`sweep` returned (dims: the axes, ``sample_time``,
+        ``profile_x``).
+
+    Raises
+    ------
+    ValueError
+        The file is not osmofilm output, or not a sweep result.
+
+    Examples
+    --------
+    >>> import os
+    >>> import tempfile
+    >>> import osmofilm
+    >>> quick = osmofilm.SweepSettings(t_end=1e3, length=300, outputs=8,
+    ...                                stop_when_arrested=False)
+    >>> with tempfile.TemporaryDirectory() as store:
+    ...     _ = osmofilm.sweep(osmofilm.Parameters(growth_rate=5.3e-6), store=store,
+    ...                        settings=quick, workers=1, progress=False, softness=[1e4])
+    ...     result = osmofilm.load_sweep(os.path.join(store, "sweep.nc"))
+    >>> result.attrs["swept"], result.sizes["softness"], str(result.regime.values[0])
+    ('softness', 1, 'undecided')
+    """
 
     ds = load(path)
     if "swept" not in ds.attrs:

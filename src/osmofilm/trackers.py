@@ -337,8 +337,10 @@ class BandTracker(Tracker):
     >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, length=300, mesh="moving")
-    >>> ds.attrs["run_mesh"], ds.attrs["run_band_replans"] >= 0
+    >>> ds.attrs["run_mesh"], ds.attrs["run_band_replans"] > 0  # the band was steered
     ('moving', True)
+    >>> "checkpoint_motion_speed" in ds.attrs  # the planned band motion, for resume
+    True
     """
 
     def __init__(self, controller: BandController):
