@@ -79,3 +79,35 @@ def test_progress_true_shows_a_bar_and_bad_progress_is_rejected(capsys):
     assert "osmofilm" in capsys.readouterr().err
     with pytest.raises(ValueError, match="progress must be"):
         simulate(Parameters(), 1e3, progress="yes")
+
+
+def test_steps_count_only_steps_that_advance_time(monkeypatch):
+    # After an interpolated output IDA's one-step mode first hands back the step it
+    # had already taken; stats_steps must not count those returns.
+    from osmofilm.stepper import IDAStepper
+
+    returns, advances = [], []
+    original = IDAStepper.step
+
+    def spy(self, t_out):
+        before = self.t
+        original(self, t_out)
+        returns.append(1)
+        advances.append(self.t > before)
+
+    monkeypatch.setattr(IDAStepper, "step", spy)
+    ds = simulate(Parameters(softness=1e4, growth_rate=5.3e-6), t_end=1e3, length=300,
+                  times=np.linspace(0.0, 1e3, 60), regrid=False)
+    assert sum(advances) < len(returns), "no repeated return: the test checks nothing"
+    assert ds.attrs["stats_steps"] == sum(advances)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"stall_steps": 0}, "stall_steps"), ({"stall_steps": 2.5}, "stall_steps"),
+    ({"stall_fraction": 0.0}, "stall_fraction"), ({"stall_fraction": -1e-8}, "stall_fraction"),
+    ({"stall_fraction": float("inf")}, "stall_fraction"), ({"stall_fraction": True}, "stall_fraction"),
+    ({"max_step": -1.0}, "max_step"), ({"atol": 0.0}, "atol"),
+])
+def test_bad_solver_settings_are_rejected_naming_the_setting(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        SolverSettings(**kwargs)

@@ -158,7 +158,7 @@ class SolverSettings:
     ValueError
         A tolerance is not positive, ``rtol >= 0.1``, an unknown ``jacobian`` or
         ``residual`` (or 'numba' without numba installed), a negative
-        ``max_step`` or a non-positive ``stall_steps``.
+        ``max_step``, a non-positive ``stall_steps`` or a non-positive ``stall_fraction``.
 
     Examples
     --------
@@ -200,6 +200,9 @@ class SolverSettings:
             raise ValueError(f"max_step must be >= 0 and finite, got {self.max_step!r}")
         if not (isinstance(self.stall_steps, int) and self.stall_steps > 0):
             raise ValueError(f"stall_steps must be a positive int, got {self.stall_steps!r}")
+        if not (isinstance(self.stall_fraction, (int, float)) and not isinstance(self.stall_fraction, bool)
+                and math.isfinite(self.stall_fraction) and self.stall_fraction > 0):
+            raise ValueError(f"stall_fraction must be a finite number > 0, got {self.stall_fraction!r}")
 
     def ida_options(self, dae: FilmDAE) -> dict:
         """Keyword arguments of :class:`sksundae.ida.IDA` for ``dae``: tolerances (the
@@ -273,8 +276,12 @@ class IDAStepper:
             raise SimulationError(
                 f"IDA failed at t = {self.t:.6g}: {result.message} (status {result.status})",
                 status="solver_failure", time=self.t)
-        self.steps += 1
         t = float(np.ravel(result.t)[-1])
+        if t == self.t:
+            # After an interpolated output IDA's one-step mode first returns the step
+            # it had already taken (SUNDIALS: tretlast != tn): not a new step.
+            return
+        self.steps += 1
         y = np.ravel(result.y)
         self._check_physical(t, y)
         # A stalled run crawls: many steps that together advance t negligibly.
