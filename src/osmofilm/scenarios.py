@@ -189,21 +189,23 @@ def _fig3(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
 
 
 # -- Fig. 4 and S3 -----------------------------------------------------------------
-def _phase_axes(quick: bool):
+def _phase_axes():
+    # The quick and the full diagram share the axes; they differ in how long they run.
     softness = np.logspace(-2, 7, 10)
     growth = np.array([5e-7, 1e-6, 1.3e-6, 2e-6, 3e-6, 5.3e-6, 8e-6, 1.2e-5])
     return softness, growth
 
 
 def _phase_settings(quick: bool) -> SweepSettings:
-    # The full diagram keeps the fine spacing 0.5, enough for spreading speeds to
-    # ~0.1 % (see data/convergence), and runs 5x longer to tell arrest from spreading.
+    # Fine spacing 0.5 keeps 80 points affordable; its speeds are 0.4-0.9 % off the
+    # converged ones in the s = 1e4 case (benchmarks/convergence/REPORT.md).  The full
+    # diagram runs 5x longer to tell arrest from spreading.
     return SweepSettings(t_end=3e7 if quick else 1.5e8, fine_spacing=0.5,
                          stop_when_arrested=True, outputs=60)
 
 
 def _phase_sweep(quick, out, workers, progress):
-    softness, growth = _phase_axes(quick)
+    softness, growth = _phase_axes()
     return sweep(Parameters(), store=_store(out, quick), settings=_phase_settings(quick),
                  workers=workers, progress=progress, softness=softness, growth_rate=growth)
 
