@@ -13,7 +13,7 @@ what a run needs to continue exactly:
   ``checkpoint_mesh_cells``;
 - the statistics so far, ``stats_*``.
 
-:func:`config_attrs` / :func:`config_from_attrs` and :func:`add_state` /
+:func:`config_attrs` / :func:`config_from_dataset` and :func:`add_state` /
 :func:`read_state` are inverses of each other (the tests round-trip both).
 """
 

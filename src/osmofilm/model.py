@@ -57,8 +57,11 @@ __all__ = [
     "biomass_potential_derivatives", "face_fluxes", "substrate_rate", "mesh_flux",
 ]
 
-#: Evaluation floors of the residual (see module docstring).
+#: Evaluation floor of the film height (units of h_a): terms are evaluated at
+#: ``max(h, H_FLOOR)`` (see the module docstring).
 H_FLOOR = 1e-2
+#: Evaluation floor of the biomass fraction: terms are evaluated at phi clipped to
+#: ``[PHI_EPS, 1 - PHI_EPS]`` (dimensionless).
 PHI_EPS = 1e-12
 
 # Positions in the constants array (see :func:`constants`).

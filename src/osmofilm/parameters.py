@@ -364,7 +364,7 @@ def unknown_parameter_message(name: str) -> str:
     -------
     str
         The error message: the name, the closest field name if there is one
-        (:func:`difflib.get_close_matches`), and all known names.
+        (``difflib.get_close_matches``), and all known names.
 
     Examples
     --------

@@ -562,7 +562,7 @@ def _write(ds: xr.Dataset, path: Path, folder: Path) -> None:
 
 
 def load(path, derived: bool = False) -> xr.Dataset:
-    """Read an osmofilm result written by :func:`save` (fully into memory).
+    """Read an osmofilm result written by :func:`~osmofilm.results.save` (fully into memory).
 
     Returns exactly what the file holds (see the module docstring for what
     :func:`save` stores); nothing is recomputed unless ``derived=True``, which
