@@ -62,7 +62,7 @@ myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
 myst_heading_anchors = 3
 
 autodoc_member_order = "bysource"
-autodoc_typehints = "description"
+autodoc_typehints = "signature"  # the docstrings carry types, units and shapes
 autodoc_typehints_format = "short"
 # Members where they are defined, not where __all__ re-exports them (one target each).
 autodoc_default_options = {"members": True, "show-inheritance": True, "ignore-module-all": True}
