@@ -14,13 +14,16 @@ import pytest
 
 import osmofilm
 
-# Modules whose every public function and class is user API.  The others
-# (dae, kernels, mesh, stepper, regrid, history, checkpoint, cli) are the
-# machinery behind it; of those only the names osmofilm re-exports count.
+# Every public function and class of every module carries an example: those of the
+# user API, and those of the machinery behind it (INTERNAL_MODULES), which the
+# reference documents just the same and which trackers, checkpoint files and the
+# command line expose.  defaults defines constants only.
 USER_MODULES = ["parameters", "grid", "initial", "physics", "model", "analysis", "front",
                 "integrate", "trackers", "steady", "sweeps", "scenarios", "results", "plot"]
-ALL_MODULES = USER_MODULES + ["defaults", "dae", "kernels", "mesh", "stepper", "regrid",
-                              "history", "checkpoint", "cli"]
+INTERNAL_MODULES = ["dae", "kernels", "mesh", "stepper", "regrid", "history", "checkpoint",
+                    "cli"]
+DOCUMENTED_MODULES = USER_MODULES + INTERNAL_MODULES
+ALL_MODULES = DOCUMENTED_MODULES + ["defaults"]
 
 
 def _defined_here(module):
@@ -32,9 +35,9 @@ def _defined_here(module):
 
 
 def public_api():
-    """(qualified name, object) of every function and class users are meant to call."""
+    """(qualified name, object) of every public function and class of the package."""
     seen = {}
-    for name in USER_MODULES:
+    for name in DOCUMENTED_MODULES:
         seen.update(_defined_here(importlib.import_module(f"osmofilm.{name}")))
     for name in osmofilm.__all__:
         obj = getattr(osmofilm, name)
@@ -46,7 +49,8 @@ def public_api():
 def test_the_public_api_is_what_the_reference_documents():
     names = [n for n, _ in public_api()]
     assert "osmofilm.integrate.simulate" in names and "osmofilm.stepper.SolverSettings" in names
-    assert len(names) > 50
+    assert "osmofilm.dae.FilmDAE" in names and "osmofilm.cli.main" in names
+    assert len(names) > 100
 
 
 @pytest.mark.parametrize("name,obj", public_api(), ids=[n for n, _ in public_api()])
@@ -64,5 +68,5 @@ def test_docstring_examples_run(module, tmp_path, monkeypatch):
     flags = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
     result = doctest.testmod(mod, optionflags=flags, report=True, verbose=False)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples in osmofilm.{module} failed"
-    if module in USER_MODULES:
+    if module in DOCUMENTED_MODULES:
         assert result.attempted > 0

@@ -36,7 +36,7 @@ EXIT_INTERRUPTED = 130
 #: simulate() stops when the front is this close to the domain end (its default).
 STOP_DISTANCE = defaults.STOP_DISTANCE
 
-#: The README's main job: an active film on a soft substrate (Fig. 3b of the paper).
+#: The README's main job, an active film on a soft substrate (Fig. 3b of the paper).
 DEFAULT_RUN = dict(defaults.MAIN_JOB)
 DEFAULT_T_END = defaults.MAIN_JOB_T_END
 
@@ -179,6 +179,38 @@ def _version() -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``osmofilm`` command and its subcommands.
+
+    Subcommands ``run``, ``resume``, ``sweep``, ``scenario``, ``plot`` and
+    ``info`` (see ``osmofilm <command> --help``).  Option values are checked as
+    they are parsed (model parameters by :class:`~osmofilm.parameters.Parameters`,
+    positive times and spacings, ...); a bad value or a misspelt option (with a
+    "did you mean" hint) makes ``parse_args`` print the usage and raise
+    ``SystemExit(2)``.  The ``run`` defaults are the README's main job (an
+    active film, softness 1e4, growth_rate 5.3e-6, to t_end = 4e7), not those
+    of :func:`osmofilm.simulate <osmofilm.integrate.simulate>`.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser; ``parse_args`` gives a namespace with ``command`` and the
+        options of that subcommand (parameters by their Python names, times in
+        units of T, lengths in L, heights in h_a, paths as ``pathlib.Path``).
+
+    Examples
+    --------
+    >>> from osmofilm.cli import build_parser
+    >>> args = build_parser().parse_args(["run", "--softness", "1e3"])
+    >>> args.command, args.softness, args.growth_rate, args.t_end, args.mesh
+    ('run', 1000.0, 5.3e-06, 40000000.0, 'regrid')
+    >>> build_parser().parse_args(["sweep", "--softness", "log:2:5:4"]).softness  # parsed later
+    'log:2:5:4'
+    >>> try:
+    ...     build_parser().parse_args(["run", "--softness", "-1"])  # usage on stderr
+    ... except SystemExit as exit:
+    ...     print("exit code", exit.code)
+    exit code 2
+    """
     parser = _Parser(prog="osmofilm", description=DESCRIPTION, allow_abbrev=False)
     parser.add_argument("--version", action="version", version=f"osmofilm {_version()}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -514,6 +546,58 @@ def _sigterm_interrupts():
 
 
 def main(argv=None) -> int:
+    """Run the ``osmofilm`` command line (``osmofilm ...`` and ``python -m osmofilm ...``).
+
+    Parses ``argv`` with :func:`build_parser` and runs the subcommand.  SIGTERM
+    is handled like Ctrl-C while it runs.  Errors the user can fix (a bad value,
+    a missing file, a missing optional package) are reported in one line on
+    stderr, without a traceback.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit code: 0 success; 1 a sweep with failed points; 2 an error
+        reported on stderr (ValueError, FileNotFoundError, ImportError);
+        3 the simulation failed (the result so far is written); 130 interrupted
+        (Ctrl-C or SIGTERM; what was reached is written where there is a file
+        to write it to, see the message).
+
+    Raises
+    ------
+    SystemExit
+        From argparse: code 0 after ``--help`` or ``--version``, 2 for a usage
+        error (including a domain too short for the initial drop).
+
+    Examples
+    --------
+    A short run on a small domain, then its summary:
+
+    >>> from osmofilm.cli import main
+    >>> main(["run", "--t-end", "1e3", "--length", "300", "--outputs", "4", "--quiet",
+    ...       "-o", "run.nc"])
+    wrote .../run.nc
+    completed: t = 1000, front r = 48.0..., V = 934.3..., h_max = 19.9..., ridge = ...
+    0
+    >>> main(["info", "run.nc"])
+    run.nc: osmofilm ... run, 6 times x 365 nodes
+    parameters: softness = 10000, growth_rate = 5.3e-06, ...
+    stored profiles: h psi xi phi pressure (left out: chemical_potential osmotic_flux growth); ...
+    completed: t = 1000, ...
+    0
+    >>> main(["info", "missing.nc"])  # the message goes to stderr
+    2
+    >>> try:
+    ...     main(["--version"])
+    ... except SystemExit as exit:
+    ...     print("exit code", exit.code)
+    osmofilm ...
+    exit code 0
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if args.command == "run":

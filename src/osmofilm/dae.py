@@ -79,19 +79,82 @@ def _laplacian(u: np.ndarray, face_weight: np.ndarray, inv_vol: np.ndarray) -> n
 class FilmDAE:
     """Residual, Jacobian and consistent initial values of the discretised model.
 
+    The state vector ``y`` (shape (NEQ,), NEQ = ``size`` = N ``nvar``) holds the
+    ``nvar`` unknowns of each of the N nodes, interleaved node by node at the
+    positions ``H, PSI, XI, P, M`` (and ``E``) of this module; the residual ``F``
+    holds the equations likewise at ``EQ_H, ...``.  The Jacobian is banded with
+    half-bandwidths ``lband``, ``uband`` (block tridiagonal, blocks nvar x nvar).
+
     Parameters
     ----------
     params : Parameters
+        The model parameters.
     grid : Grid
-        Nodes and geometry (planar or radial).
+        Nodes and geometry (planar or radial), N nodes.
     track_exchange : bool
-        Add the per-node cumulative osmotic exchange ``e`` (see module docstring).
-    mesh : MovingMesh, optional
-        Moving nodes (ALE): ``grid`` is then the mesh at ``start`` and the unknowns
-        of h, Psi (and e) are the cell contents scaled by its volumes (see
-        :mod:`osmofilm.model`).
+        Add the per-node cumulative osmotic exchange ``e`` (units of h_a; see the
+        module docstring).  Default False.
+    mesh : osmofilm.mesh.MovingMesh, optional
+        Moving nodes (ALE): ``grid`` is then the mesh at ``start`` and the
+        unknowns of h, Psi (and e) are cell contents per unit start volume,
+        ``h V(t) / V0`` with V0 the volumes at ``start`` (see
+        :mod:`osmofilm.model`).  Default None (fixed nodes).
     start : float
-        Time of ``grid`` on a moving mesh.
+        Time of ``grid`` on a moving mesh (units of T).  Default 0.
+
+    Raises
+    ------
+    ValueError
+        With ``mesh``, if ``grid`` is not the mesh at ``start``.
+
+    Attributes
+    ----------
+    params, grid, mesh, start, track_exchange :
+        As given (``start`` a float, ``track_exchange`` a bool).
+    moving : bool
+        Whether there is a moving mesh.
+    nvar : int
+        Unknowns per node: 5 (m, Psi, p, h, xi), or 6 with the exchange e.
+    size : int
+        NEQ = N * nvar, the length of ``y`` and of the residual.
+    lband, uband : int
+        Lower and upper half-bandwidths of the Jacobian: (5, 8), or (6, 9) with
+        the exchange.
+    constants : ndarray, shape (N_CONSTANTS,)
+        :func:`osmofilm.model.constants` of ``params``.
+    growth : bool
+        Whether the growth rate g is non-zero (the growth term is skipped
+        otherwise).
+    reference_volumes, inverse_reference_volumes : ndarray, shape (N,)
+        Moving mesh only: the volumes V0 of the cells at ``start`` (units of L,
+        L^2 radial) and their inverses.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.dae import M, P, FilmDAE
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> dae.nvar, dae.size == 5 * grid.size, (dae.lband, dae.uband)
+    (5, True, (5, 8))
+    >>> y0, yp0 = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> res = np.empty(dae.size)
+    >>> dae.residual(0.0, y0, yp0, res)
+    >>> bool(np.abs(res).max() < 1e-12)  # a consistent state solves F(t, y, y') = 0
+    True
+    >>> fields = dae.unpack(y0)  # views of y, one (N,) array per field
+    >>> fields["h"].shape == (grid.size,), round(float(fields["h"].max()), 6)
+    (True, 20.0)
+    >>> sorted(set(dae.algebraic_indices % dae.nvar)) == sorted([P, M])  # p and m
+    True
+    >>> jac = dae.jacobian_matrix(y0, cj=1.0)  # dF/dy + cj dF/dy', sparse (NEQ, NEQ)
+    >>> rows, cols = jac.nonzero()
+    >>> int((rows - cols).max()) <= dae.lband, int((cols - rows).max()) <= dae.uband
+    (True, True)
+    >>> FilmDAE(params, grid, track_exchange=True).nvar
+    6
     """
 
     def __init__(self, params: Parameters, grid: Grid, track_exchange: bool = False,
@@ -119,6 +182,7 @@ class FilmDAE:
 
     # -- layout ---------------------------------------------------------------
     def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
+        """The state vector (NEQ,) of node fields, each shape (N,) (e: default zeros)."""
         y = np.empty(self.size)
         n = self.nvar
         y[H::n], y[PSI::n], y[XI::n], y[P::n], y[M::n] = h, psi, xi, p, m
@@ -137,6 +201,7 @@ class FilmDAE:
 
     @property
     def algebraic_indices(self) -> np.ndarray:
+        """Sorted positions in ``y`` of the algebraic unknowns p and m, shape (2N,)."""
         n, N = self.nvar, self.grid.size
         return np.sort(np.concatenate([np.arange(P, N * n, n), np.arange(M, N * n, n)]))
 
@@ -206,8 +271,8 @@ class FilmDAE:
     def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
         """IDA residual callback: fills ``res`` (NEQ,) in place.
 
-        The hot path (called once or twice per step and lband + uband + 1 = 14 times
-        per difference-quotient Jacobian): the terms come from :mod:`osmofilm.model`,
+        The hot path (called once or twice per step and lband + uband + 1 = 14 times,
+        16 with the exchange, per difference-quotient Jacobian): the terms come from :mod:`osmofilm.model`,
         evaluated on whole arrays; only the discrete operators are written here.  On a
         moving mesh the cells are those at time t, the h and Psi unknowns are cell
         contents (scaled by the start volumes V0), the face fluxes are taken

@@ -28,7 +28,65 @@ SCALAR_NAMES = ("free_energy", "grand_potential", "volume", "biomass", "exchange
 
 
 class History:
-    """Samples of one run (possibly continued from a checkpoint)."""
+    """Samples of one run (possibly continued from a checkpoint).
+
+    The driver calls :meth:`record` at every output time (and :meth:`add_centre`,
+    :meth:`add_regrid` when the band moves); :meth:`to_dataset` turns the
+    samples into the result Dataset and :meth:`from_dataset` rebuilds a history
+    from one.
+
+    Parameters
+    ----------
+    params : Parameters
+        Model parameters of the run (for the energies and the Dataset).
+    track_exchange : bool
+        Whether the samples carry the exchange ``e`` (then ``exchanged_volume``
+        is integrated too).
+
+    Attributes
+    ----------
+    params, track_exchange :
+        As given.
+    samples : list of (float, Grid, dict)
+        Per output time: the time (units of T), the grid the solver used and the
+        node fields on it (``h``, ``psi``, ``xi``, ``pressure``,
+        ``chemical_potential``, and ``exchange``; each shape (N,) of that grid).
+    fronts : list of float
+        Front position at each sample (units of L; NaN without a film).
+    scalars : dict of str to list of float
+        The integrals of :data:`SCALAR_NAMES` at each sample, taken on the
+        sample's grid (``exchanged_volume`` empty unless ``track_exchange``).
+    regrids : list of (float, float, float, int)
+        Regrid events: time (units of T), old and new band centre (units of L)
+        and node count of the new grid.
+    centres : list of float
+        The band centres used, in order (units of L).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.dae import FilmDAE
+    >>> from osmofilm.history import History
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> fields = dae.fields(0.0, y)
+    >>> x = fields.pop("x")  # the nodes; a sample holds the fields only
+    >>> history = History(params, track_exchange=False)
+    >>> history.record(0.0, grid, fields, centre=50.0)
+    >>> history.record(10.0, grid, fields, centre=50.0)  # the same state, for brevity
+    >>> history.times, history.last_time, history.centres, round(history.fronts[0], 1)
+    ([0.0, 10.0], 10.0, [50.0], 48.9)
+    >>> ds = history.to_dataset({"status": "completed"}, [0.0, 10.0], band_layout=None)
+    >>> ds.sizes["time"], ds.sizes["x"] == grid.size, ds.sizes["regrid"]
+    (2, True, 0)
+    >>> bool(np.isclose(float(ds.volume[1]), grid.integrate(fields["h"])))
+    True
+    >>> History.from_dataset(ds, params, track_exchange=False).times
+    [0.0, 10.0]
+    """
 
     def __init__(self, params: Parameters, track_exchange: bool):
         self.params, self.track_exchange = params, track_exchange
@@ -40,10 +98,12 @@ class History:
 
     @property
     def times(self) -> list[float]:
+        """The sample times (units of T)."""
         return [s[0] for s in self.samples]
 
     @property
     def last_time(self) -> float:
+        """The last sample time (units of T), -inf before the first sample."""
         return self.samples[-1][0] if self.samples else -np.inf
 
     def record(self, t: float, grid: Grid, fields: dict, centre: float | None) -> None:
@@ -62,10 +122,13 @@ class History:
             sc["exchanged_volume"].append(grid.integrate(fields["exchange"]))
 
     def add_centre(self, centre: float) -> None:
+        """Note the band centre ``centre`` (units of L) unless it is the last one noted."""
         if not self.centres or self.centres[-1] != centre:
             self.centres.append(float(centre))
 
     def add_regrid(self, t: float, old_centre: float, new_centre: float, nodes: int) -> None:
+        """Note a regrid at time t (units of T) from ``old_centre`` to ``new_centre``
+        (units of L) onto a grid of ``nodes`` nodes."""
         self.regrids.append((float(t), float(old_centre), float(new_centre), int(nodes)))
 
     # -- the Dataset -----------------------------------------------------------------

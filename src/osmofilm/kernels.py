@@ -44,12 +44,57 @@ _growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = _mesh_flux 
 
 
 def numba_available() -> bool:
-    """True if numba can be imported (without importing it)."""
+    """Whether numba is installed (found without importing it).
+
+    Returns
+    -------
+    bool
+        True if ``import numba`` would find the package (the ``fast`` extra).
+
+    Examples
+    --------
+    >>> import importlib.util
+    >>> from osmofilm import kernels
+    >>> kernels.numba_available() == (importlib.util.find_spec("numba") is not None)
+    True
+    >>> kernels.resolve_backend("auto") == ("numba" if kernels.numba_available() else "numpy")
+    True
+    """
     return importlib.util.find_spec("numba") is not None
 
 
 def resolve_backend(requested: str) -> str:
-    """'numpy' or 'numba' for a requested backend; ValueError if it cannot be had."""
+    """The residual implementation a requested backend stands for: 'numpy' or 'numba'.
+
+    Parameters
+    ----------
+    requested : {'auto', 'numpy', 'numba'}
+        A value of ``SolverSettings.residual`` (see :data:`BACKENDS`); 'auto'
+        means numba if it is installed, else numpy.
+
+    Returns
+    -------
+    str
+        'numpy' or 'numba'.
+
+    Raises
+    ------
+    ValueError
+        If ``requested`` is not in :data:`BACKENDS`, or is 'numba' and numba is
+        not installed.
+
+    Examples
+    --------
+    >>> from osmofilm import kernels
+    >>> kernels.resolve_backend("numpy")
+    'numpy'
+    >>> kernels.resolve_backend("auto") in ("numpy", "numba")
+    True
+    >>> kernels.resolve_backend("fortran")
+    Traceback (most recent call last):
+        ...
+    ValueError: residual must be one of ('auto', 'numpy', 'numba'), got 'fortran'
+    """
     if requested not in BACKENDS:
         raise ValueError(f"residual must be one of {BACKENDS}, got {requested!r}")
     if requested == "auto":
@@ -62,12 +107,75 @@ def resolve_backend(requested: str) -> str:
 
 def residual_kernel(y, yp, res, layout, c, inv_dx, face_weight, face_area, inv_vol, work,
                     to_node, to_cell, inv_ref, w, x):
-    """One pass over the nodes; the arguments are prepared by :func:`compiled_residual`.
+    """The residual of :class:`~osmofilm.dae.FilmDAE` in one pass over the nodes.
 
-    layout: nvar, positions of (h, Psi, xi, p, m, e), rows of their equations,
-    track_exchange, growth on/off, radial on/off, moving on/off; c:
-    :func:`osmofilm.model.constants`; to_node = V0/V, to_cell = V/V0, inv_ref = 1/V0,
-    w and x the node velocities and positions (moving mesh only).
+    The Python source that numba compiles (:func:`compiled_residual` prepares the
+    arguments and calls the compiled kernel).  It calls the terms of
+    :mod:`osmofilm.model` through the module globals ``_evaluation_point``, ...,
+    which :func:`compiled_residual` sets to their compiled scalar versions.
+    N is the number of nodes, NEQ = N nvar.
+
+    Parameters
+    ----------
+    y, yp : ndarray, shape (NEQ,)
+        State and its time derivative, laid out as in :mod:`osmofilm.dae` (h,
+        Psi, xi, e in units of h_a, p and m in gamma_h h_a / L^2; yp per T).
+    res : ndarray, shape (NEQ,)
+        Filled in place with the residual (rows as in :mod:`osmofilm.dae`).
+    layout : ndarray of int, shape (17,)
+        nvar; the positions of (h, Psi, xi, p, m, e) in a node's block; the rows
+        of their equations; then 0/1 flags track_exchange, growth (g != 0),
+        radial, moving.
+    c : ndarray, shape (N_CONSTANTS,)
+        :func:`osmofilm.model.constants`.
+    inv_dx : ndarray, shape (N - 1,)
+        Inverse spacings (units of 1/L).
+    face_weight : ndarray, shape (N - 1,)
+        Face area over spacing (``inv_dx`` on a planar grid).
+    face_area : ndarray, shape (N - 1,)
+        Face areas (1 planar, 2 pi r radial, units of L).
+    inv_vol : ndarray, shape (N,)
+        Inverse control volumes of the current cells.
+    work : ndarray, shape (7, N)
+        Scratch space (overwritten).
+    to_node, to_cell, inv_ref : ndarray, shape (N,)
+        Moving mesh only: V0/V, V/V0 and 1/V0 (V0 the cell volumes at the start
+        time, V the current ones); ignored on a fixed grid.
+    w, x : ndarray, shape (N,)
+        Moving mesh only: node velocities (units of L/T) and positions (units
+        of L); ignored on a fixed grid.
+
+    Examples
+    --------
+    The kernel is plain Python until numba compiles it.  Run with the numpy
+    terms of :mod:`osmofilm.model` in place of the compiled ones, it gives the
+    numpy residual of :meth:`osmofilm.dae.FilmDAE.residual`:
+
+    >>> import types
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm import kernels, model
+    >>> from osmofilm.dae import (E, EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, H, M, P, PSI,
+    ...                           XI, FilmDAE)
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.uniform_grid(100.0, 1.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> yp = np.random.default_rng(0).standard_normal(dae.size)
+    >>> expected = np.empty(dae.size)
+    >>> dae.residual(0.0, y, yp, expected)
+    >>> terms = {f"_{name}": getattr(model, name) for name in (
+    ...     "evaluation_point", "disjoining_slope", "mobilities", "osmotic_flux", "growth_flux",
+    ...     "biomass_potential", "substrate_rate", "face_fluxes", "mesh_flux")}
+    >>> kernel = types.FunctionType(kernels.residual_kernel.__code__, dict(vars(kernels), **terms))
+    >>> layout = np.array([dae.nvar, H, PSI, XI, P, M, E, EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E,
+    ...                    0, 1, 0, 0])  # no exchange, growth, planar, fixed nodes
+    >>> res = np.empty(dae.size)
+    >>> kernel(y, yp, res, layout, dae.constants, grid.inverse_spacing, grid.inverse_spacing,
+    ...        grid.face_areas, grid.inverse_volumes, np.empty((7, grid.size)),
+    ...        None, None, None, None, None)
+    >>> bool(np.allclose(res, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
+    True
     """
     n = layout[0]
     i_h, i_psi, i_xi, i_p, i_m, i_e = (layout[1], layout[2], layout[3], layout[4],
@@ -204,7 +312,48 @@ def _build_kernel():
 def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, np.ndarray], None]:
     """An IDA residual callback ``f(t, y, yp, res)`` for ``dae``, compiled with numba.
 
-    Raises ValueError if numba is not installed.
+    The same equations as :meth:`osmofilm.dae.FilmDAE.residual`, equal to
+    round-off; the kernel is compiled on the first call in a process (or loaded
+    from the on-disk cache, see the module docstring).  On a moving mesh the
+    cell geometry is recomputed whenever t changes.
+
+    Parameters
+    ----------
+    dae : osmofilm.dae.FilmDAE
+        The DAE (fixed grid or moving mesh, planar or radial, with or without
+        the exchange).
+
+    Returns
+    -------
+    callable
+        ``f(t, y, yp, res)`` with t (units of T) and y, yp, res of shape (NEQ,)
+        (``dae.size``); fills ``res`` in place and returns None.
+
+    Raises
+    ------
+    ValueError
+        If numba is not installed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm import kernels
+    >>> from osmofilm.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> yp = np.random.default_rng(1).standard_normal(dae.size)
+    >>> expected, compiled = np.empty(dae.size), np.empty(dae.size)
+    >>> dae.residual(0.0, y, yp, expected)
+    >>> if kernels.numba_available():
+    ...     residual = kernels.compiled_residual(dae)
+    ... else:  # without numba, the numpy residual stands in
+    ...     residual = dae.residual
+    >>> residual(0.0, y, yp, compiled)
+    >>> bool(np.allclose(compiled, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
+    True
     """
     global _kernel
     resolve_backend("numba")

@@ -2,7 +2,7 @@
 
 The nodes are the equidistribution points of a spacing pattern that is fine
 (``fine_spacing``) within ``band`` of the centre c, graded by at most ``growth``
-per cell to ``max_spacing`` outside::
+per cell to ``max_spacing`` outside (``behind_spacing`` behind the centre, x < c)::
 
     spacing(x; c) = min(max_spacing, fine_spacing + (growth - 1) max(|x - c| - band, 0))
     x_i(c): int_0^{x_i} dx / spacing(x; c) = (i / N) int_0^L dx / spacing(x; c)
@@ -10,13 +10,16 @@ per cell to ``max_spacing`` outside::
 with a fixed number of cells N, both ends fixed (x_0 = 0, x_N = L).  The map is
 written in closed form (the integral of 1/spacing is piecewise linear and
 logarithmic), so the nodes and their velocities ``w_i = (dx_i/dc) c'(t)`` cost a
-few array operations per time.  Moving c translates the pattern: the nodes in the
-coarse far field stay where they are (w = 0 where the spacing is ``max_spacing``),
-the fine band travels at c' (1 - fine_spacing/max_spacing) and nodes enter it
-ahead and leave it behind at one per ``max_spacing`` travelled, so the contact
-line stays on the same few cells over a whole run and IDA sees a nearly
-stationary solution.  N is the cell count of the pattern away from the ends; with
-the band near an end the cells are finer than the pattern asks.
+few array operations per time.  Moving c translates the pattern.  With
+``behind_spacing = max_spacing`` the nodes in the coarse far field stay where they
+are (w = 0 where the spacing is ``max_spacing``), the nodes inside the fine band
+travel at c' (1 - fine_spacing/max_spacing) and nodes enter the band ahead and
+leave it behind at one per ``max_spacing`` travelled; a coarser
+``behind_spacing`` slows that drift through the band further (see
+:class:`BandMapping`).  So the contact line stays on the same few cells over a
+whole run and IDA sees a nearly stationary solution.  N is the cell count of the
+pattern away from the ends; with the band near an end the cells are finer than
+the pattern asks.
 
 The centre follows the front through :class:`BandMotion`: c'(t) is piecewise
 constant joined by smooth (C1) ramps, re-planned from the measured front only
@@ -42,17 +45,50 @@ __all__ = ["BandMapping", "BandMotion", "MovingMesh"]
 class BandMapping:
     """The node positions of the moving-band pattern as a function of its centre c.
 
+    A frozen dataclass; the attributes are also the constructor's keyword
+    arguments.  :meth:`nodes` places ``cells + 1`` nodes for a centre c (the
+    map in closed form, see the module docstring), :meth:`node_shift` gives
+    their derivatives dx_i/dc, :meth:`cells` the cell count N a run keeps.
+
     Attributes
     ----------
     length : float
-        Domain [0, length] (units of L).
+        Domain [0, length] (units of L), > 0.  Default 2000.
     fine_spacing, band, max_spacing, growth : float
-        As in :func:`osmofilm.grid.refined_grid` (``max_spacing`` ahead of the front).
+        As in :func:`osmofilm.grid.refined_grid` (units of L, growth
+        dimensionless in (1, 1.5]; ``max_spacing`` ahead of the front).
+        Defaults 0.25, 30, 4, 1.05.
     behind_spacing : float
         Largest spacing behind the front (towards x = 0, inside the film), >=
-        max_spacing.  Nodes drift through the band at c' times the spacing at x = 0
-        over the fine spacing, so a coarse flat film interior keeps the contact line
-        on its cells longer (and saves unknowns).
+        max_spacing (units of L).  Default 4.  Node i drifts backwards through the
+        band at c' fine_spacing ((1 - i/N) / s_0 + (i/N) / s_L), with s_0 and s_L
+        the pattern's spacings at x = 0 and x = L, so a coarse flat film interior
+        keeps the contact line on its cells longer (and saves unknowns).
+
+    Raises
+    ------
+    ValueError
+        Non-positive length, spacings or band, ``growth`` outside (1, 1.5],
+        ``max_spacing < fine_spacing`` or ``behind_spacing < max_spacing``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.mesh import BandMapping
+    >>> mapping = BandMapping(length=300.0, fine_spacing=0.5, band=10.0, behind_spacing=8.0)
+    >>> cells = mapping.cells()  # N, fixed for a run
+    >>> for centre in (60.0, 150.0):
+    ...     x = mapping.nodes(centre, cells)
+    ...     middle = 0.5 * (x[1:] + x[:-1])
+    ...     fine = middle[np.diff(x) < 0.5 + 1e-9]  # where the fine spacing is
+    ...     print(x.size == cells + 1, x[0], x[-1], round(0.5 * (fine.min() + fine.max())))
+    True 0.0 300.0 60
+    True 0.0 300.0 150
+    >>> x = mapping.nodes(150.0, cells)
+    >>> shift = mapping.node_shift(x, 150.0)  # dx_i/dc: w_i = shift_i c'(t)
+    >>> numeric = (mapping.nodes(150.0 + 1e-4, cells) - mapping.nodes(150.0 - 1e-4, cells)) / 2e-4
+    >>> bool(np.allclose(shift, numeric, atol=1e-7)), float(shift[0]), float(shift[-1])
+    (True, 0.0, 0.0)
     """
 
     length: float = DOMAIN_LENGTH
@@ -138,6 +174,7 @@ class BandMapping:
         return shift
 
     def as_dict(self) -> dict:
+        """All settings by name; ``BandMapping(**d)`` rebuilds it."""
         return {"length": self.length, "fine_spacing": self.fine_spacing, "band": self.band,
                 "max_spacing": self.max_spacing, "growth": self.growth,
                 "behind_spacing": self.behind_spacing}
@@ -158,7 +195,38 @@ class BandMotion:
     Each plan starts at ``start`` from the centre and speed the previous plan
     had there and ramps the speed to ``target`` over ``ramp`` (smoothstep), so
     c and c' are continuous for all t.  :meth:`replan` only changes c(t) for
-    t > start: what IDA has already integrated stays consistent.
+    t > start: what IDA has already integrated stays consistent.  The
+    attributes below are the current plan and the constructor's arguments, in
+    this order; :attr:`previous` keeps up to 16 earlier plans for times before
+    ``start``.
+
+    Attributes
+    ----------
+    start : float
+        Time the current plan starts (units of T).  Default 0.
+    centre : float
+        c(start) (units of L).  Default 0.
+    speed : float
+        c'(start) (units of L/T).  Default 0.
+    target : float
+        The speed reached at ``start + ramp`` and kept after it (units of L/T).
+        Default 0.
+    ramp : float
+        Duration of the smoothstep from ``speed`` to ``target`` (units of T),
+        > 0.  Default 1.
+
+    Examples
+    --------
+    >>> from osmofilm.mesh import BandMotion
+    >>> motion = BandMotion(start=0.0, centre=60.0, speed=0.0, target=0.01, ramp=100.0)
+    >>> motion.position(0.0), motion.position(50.0), motion.position(200.0)  # (c, c')
+    ((60.0, 0.0), (60.09375, 0.005), (61.5, 0.01))
+    >>> before = motion.position(150.0)
+    >>> motion.replan(150.0, target=0.0, ramp=100.0)  # stop again, from t = 150 on
+    >>> motion.position(150.0) == before, motion.position(300.0)
+    (True, (61.5, 0.0))
+    >>> motion.position(100.0)  # earlier times keep the earlier plan
+    (60.5, 0.01)
     """
 
     start: float = 0.0
@@ -166,8 +234,9 @@ class BandMotion:
     speed: float = 0.0
     target: float = 0.0
     ramp: float = 1.0
-    #: Earlier plans, (start, centre, speed, target, ramp), newest last: output times
-    #: are interpolated behind the integrator, which may already have re-planned.
+    #: Earlier plans (start, centre, speed, target, ramp), newest last, at most 16.
+    #: Output times are interpolated behind the integrator, which may already have
+    #: re-planned.
     previous: list = field(default_factory=list, repr=False)
 
     def _plan(self, t: float) -> tuple:
@@ -198,6 +267,7 @@ class BandMotion:
         return BandMotion(*self._plan(t))
 
     def as_dict(self) -> dict:
+        """The current plan by name (without ``previous``); ``BandMotion(**d)`` rebuilds it."""
         return {"start": self.start, "centre": self.centre, "speed": self.speed,
                 "target": self.target, "ramp": self.ramp}
 
@@ -206,13 +276,38 @@ class BandMotion:
 class MovingMesh:
     """Nodes x_i(t) and velocities w_i(t) of the moving-band mesh.
 
+    The nodes at time t are ``mapping.nodes(c(t), cells)`` with c(t) from
+    ``motion``; their velocities are ``w_i = mapping.node_shift(x, c) c'(t)``.
+    The attributes are the constructor's arguments.
+
     Attributes
     ----------
     mapping : BandMapping
+        The node pattern as a function of the band centre.
     motion : BandMotion
+        The band centre c(t) (re-planned by a :class:`BandController` during a run).
     cells : int
-        Number of cells N (nodes N + 1), fixed for the whole run.
+        Number of cells N (nodes N + 1), fixed for the whole run; 0 (the
+        default) means ``mapping.cells()``.
     geometry : {'planar', 'radial'}
+        Geometry of the cells (see :mod:`osmofilm.grid`).  Default 'planar'.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.mesh import BandMapping, BandMotion, MovingMesh
+    >>> mesh = MovingMesh(BandMapping(length=300.0, fine_spacing=0.5, band=10.0),
+    ...                   BandMotion(centre=60.0, speed=0.01, target=0.01))
+    >>> for t in (0.0, 5000.0):  # the band moves from c = 60 to c = 110
+    ...     cells, w = mesh.at(t)  # light Cells and node velocities (units of L/T)
+    ...     grid = mesh.grid(t)    # the same nodes as a validated Grid
+    ...     print(cells.size == grid.size == mesh.cells + 1, grid.settings["centre"],
+    ...           round(float(grid.min_spacing), 2), float(w[0]), float(w[-1]))
+    True 60.0 0.5 0.0 0.0
+    True 110.0 0.5 0.0 0.0
+    >>> cells, w = mesh.at(5000.0)
+    >>> bool(np.allclose(cells.volumes, mesh.grid(5000.0).volumes)), bool(w.max() < 0.01)
+    (True, True)
     """
 
     mapping: BandMapping
@@ -249,8 +344,46 @@ class MovingMesh:
 
 
 class Cells:
-    """Node positions with the volumes, face areas and spacings the operators use
-    (as :class:`~osmofilm.grid.Grid`, without its validation; shapes (N,), (N-1,))."""
+    """Node positions with the volumes, face areas and spacings the operators use.
+
+    The attributes of :class:`~osmofilm.grid.Grid` that the residual reads,
+    computed the same way but without validation, read-only flags or
+    ``settings``: what :meth:`MovingMesh.at` returns at every new time.
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (N,)
+        Strictly increasing node positions (units of L); kept, not copied.
+    geometry : {'planar', 'radial'}
+        As for :class:`~osmofilm.grid.Grid` (anything but 'planar' is taken as
+        'radial').
+
+    Attributes
+    ----------
+    nodes, geometry :
+        As given.
+    size : int
+        N.
+    spacing, inverse_spacing : ndarray, shape (N - 1,)
+        Interval lengths (units of L) and their inverses.
+    volumes, inverse_volumes : ndarray, shape (N,)
+        Control volumes (units of L, or L^2 radial) and their inverses.
+    face_areas : ndarray, shape (N - 1,)
+        1 (planar) or 2 pi r at the face radii (radial, units of L).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.grid import Grid
+    >>> from osmofilm.mesh import Cells
+    >>> nodes = np.array([0.0, 1.0, 3.0, 4.0])
+    >>> Cells(nodes, "planar").volumes.tolist()
+    [0.5, 1.5, 1.5, 0.5]
+    >>> disc, grid = Cells(nodes, "radial"), Grid(nodes, geometry="radial")
+    >>> bool(np.allclose(disc.volumes, grid.volumes)), bool(np.allclose(disc.face_areas,
+    ...                                                                 grid.face_areas))
+    (True, True)
+    """
 
     __slots__ = ("nodes", "geometry", "size", "spacing", "inverse_spacing", "volumes",
                  "inverse_volumes", "face_areas")
@@ -277,11 +410,52 @@ class BandController:
 
     At each check the front speed is fitted over the recent ``window`` fraction of
     the elapsed time; the new target speed is that speed plus the offset of the
-    centre from the front divided by ``relax * (t + t0)``, reached over a ramp of
+    front from the centre divided by ``relax * (t + t0)``, reached over a ramp of
     ``ramp * (t + t0)``.  A re-plan happens only when the front is, or at the
     planned speed would within that horizon be, more than ``tolerance * band``
     away from the centre, so c(t) changes rarely and smoothly; the time scales
     grow with t because the front decelerates on the scale of the elapsed time.
+    While a ramp is under way no new one is planned unless the front is more
+    than half a band from the centre.  The attributes are also the
+    constructor's arguments.
+
+    Attributes
+    ----------
+    band : float
+        Half-width of the fine band (units of L).  Default 30.
+    window : float
+        Fraction of the elapsed time (t + t0) over which the front speed is
+        fitted (dimensionless).  Default 0.3.
+    relax : float
+        Horizon ``relax * (t + t0)`` over which an offset is made up
+        (dimensionless).  Default 0.2.
+    ramp : float
+        Ramp duration ``ramp * (t + t0)`` of a new plan (dimensionless).
+        Default 0.05.
+    tolerance : float
+        Offset, as a fraction of ``band``, that triggers a re-plan
+        (dimensionless).  Default 0.125.
+    t0 : float
+        Time offset of the scales above (units of T).  Default 1e3.
+    times, fronts : list of float
+        The recent checks: times (units of T) and front positions (units of L).
+    replans : int
+        Re-plans made so far.
+
+    Examples
+    --------
+    A front moving at 0.02 L/T, checked every 10 T:
+
+    >>> from osmofilm.mesh import BandController, BandMotion
+    >>> controller = BandController(band=10.0, t0=10.0)
+    >>> motion = BandMotion(centre=50.0)
+    >>> for t in range(10, 2000, 10):
+    ...     replanned = controller.update(motion, float(t), 50.0 + 0.02 * t)
+    >>> centre, speed = motion.position(2000.0)
+    >>> controller.replans > 0, abs(centre - 90.0) < controller.tolerance * controller.band
+    (True, True)
+    >>> round(speed, 2)  # the front speed
+    0.02
     """
 
     band: float = 30.0

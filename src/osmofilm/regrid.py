@@ -120,7 +120,44 @@ def interpolate_conservative(old: Grid, new: Grid, values: np.ndarray,
 
     The correction is a factor (``multiplicative=True``: keeps the sign, for
     positive fields) or a constant (otherwise); it is of the size of the
-    interpolation error, O(dx^2).
+    interpolation error, O(dx^2).  The integrals are those of the grids'
+    geometry (:meth:`osmofilm.grid.Grid.integrate`); both grids should cover the
+    same domain (``np.interp`` holds the end values beyond ``old``).
+
+    Parameters
+    ----------
+    old, new : Grid
+        The grid ``values`` live on (M nodes) and the target grid (N nodes).
+    values : ndarray, shape (M,)
+        Node values on ``old`` (any unit, e.g. h in units of h_a).
+    multiplicative : bool
+        Correct by a factor (no correction when the interpolated integral is 0)
+        rather than by a constant.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        Values on ``new`` (unit of ``values``) whose integral over ``new``
+        equals that of ``values`` over ``old`` to round-off.  The constant
+        correction keeps it exactly on a planar grid only: it divides by
+        ``new.length`` rather than the radial grid's area.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.regrid import interpolate_conservative
+    >>> old = osmofilm.refined_grid(length=300.0, centres=(50.0,))
+    >>> new = osmofilm.refined_grid(length=300.0, centres=(80.0,))
+    >>> h = 1.0 + 19.0 * np.maximum(1.0 - (old.nodes / 48.0)**2, 0.0)  # a drop
+    >>> moved = interpolate_conservative(old, new, h, multiplicative=True)
+    >>> moved.shape == new.nodes.shape, bool(moved.min() > 0)
+    (True, True)
+    >>> bool(np.isclose(new.integrate(moved), old.integrate(h), rtol=1e-14, atol=0))
+    True
+    >>> plain = np.interp(new.nodes, old.nodes, h)  # uncorrected: off by O(dx^2)
+    >>> bool(abs(new.integrate(plain) - old.integrate(h)) > 1e-6)
+    True
     """
     target = old.integrate(values)
     out = np.interp(new.nodes, old.nodes, values)
@@ -136,10 +173,41 @@ def interpolate_conservative(old: Grid, new: Grid, values: np.ndarray,
 def transfer(old: Grid, new: Grid, state: State) -> State:
     """Move (h, Psi, xi) from ``old`` to ``new``, keeping int h and int Psi.
 
-    h and Psi are interpolated linearly and rescaled to their old integrals;
-    Psi is then capped at (1 - 1e-12) h (interpolation can only push phi out of
-    (0, 1) where it is already within round-off of the bounds).  xi is not a
-    conserved quantity and is interpolated linearly.
+    h and Psi are interpolated linearly and rescaled to their old integrals
+    (:func:`interpolate_conservative`); Psi is then capped at (1 - 1e-12) h
+    (interpolation can only push phi out of (0, 1) where it is already within
+    round-off of the bounds).  xi is not a conserved quantity and is
+    interpolated linearly.
+
+    Parameters
+    ----------
+    old, new : Grid
+        The grid of ``state`` (M nodes) and the target grid (N nodes) on the
+        same domain.
+    state : State
+        h, Psi, xi on ``old`` (units of h_a), each shape (M,).
+
+    Returns
+    -------
+    State
+        h, Psi, xi on ``new`` (units of h_a), each shape (N,), with h > 0 and
+        0 < phi < 1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.regrid import transfer
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> old = osmofilm.refined_grid(length=300.0, centres=(50.0,))
+    >>> new = osmofilm.refined_grid(length=300.0, centres=(80.0,))
+    >>> state = osmofilm.parabolic_drop(old, params)
+    >>> moved = transfer(old, new, state)
+    >>> moved.h.size == new.size
+    True
+    >>> [bool(np.isclose(new.integrate(a), old.integrate(b), rtol=1e-14, atol=0))
+    ...  for a, b in ((moved.h, state.h), (moved.psi, state.psi))]  # int h, int Psi kept
+    [True, True]
     """
     h = interpolate_conservative(old, new, state.h, multiplicative=True)
     psi = interpolate_conservative(old, new, state.psi, multiplicative=True)

@@ -227,7 +227,45 @@ class SolverSettings:
 
 
 def positivity_violation(dae: FilmDAE, y: np.ndarray):
-    """(field, node) of the first unphysical value in ``y``, or None."""
+    """(field, node) of the first unphysical value in ``y``, or None.
+
+    Checks h > 0 and then 0 < phi = Psi/h < 1 at every node (NaN fails both);
+    called after every internal step.
+
+    Parameters
+    ----------
+    dae : osmofilm.dae.FilmDAE
+        Gives the layout of ``y`` (``dae.nvar`` unknowns per node).
+    y : ndarray, shape (NEQ,)
+        A state vector of ``dae``.  On a moving mesh its h and Psi are cell
+        contents per start volume; the signs of h and Psi/h are those of the
+        node values.
+
+    Returns
+    -------
+    tuple of (str, int) or None
+        ``('h', i)`` for the first node i with h <= 0 (or NaN), else ``('phi',
+        i)`` for the first node with phi outside (0, 1), else None.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.dae import H, PSI, FilmDAE
+    >>> from osmofilm.stepper import positivity_violation
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> positivity_violation(dae, y) is None
+    True
+    >>> bad = y.copy()
+    >>> bad[7 * dae.nvar + PSI] = 2.0 * bad[7 * dae.nvar + H]  # phi = 2 at node 7
+    >>> positivity_violation(dae, bad)
+    ('phi', 7)
+    >>> bad[3 * dae.nvar + H] = float("nan")  # h is checked first
+    >>> positivity_violation(dae, bad)
+    ('h', 3)
+    """
     n = dae.nvar
     h, psi = y[H::n], y[PSI::n]
     # Reductions first (this runs after every step); NaN fails every comparison.
@@ -242,15 +280,54 @@ def positivity_violation(dae: FilmDAE, y: np.ndarray):
 
 
 class IDAStepper:
-    """IDA on one DAE from one consistent state; raises :class:`SimulationError` on
-    solver failure, unphysical values or a stall.
+    """IDA on one DAE from one consistent state, one internal step at a time.
+
+    The constructor builds the ``sksundae.ida.IDA`` solver with the residual
+    of ``settings.residual`` (:func:`osmofilm.kernels.resolve_backend`) and the
+    options of :meth:`SolverSettings.ida_options`, and initialises it at
+    ``(t, y0, yp0)``.  :meth:`step` raises :class:`SimulationError` on solver
+    failure, unphysical values (:func:`positivity_violation`) or a stall.
+
+    Parameters
+    ----------
+    dae : osmofilm.dae.FilmDAE
+        The DAE to integrate.
+    settings : SolverSettings
+        Tolerances, linear solver, residual backend and stall rule.
+    t : float
+        Initial time (units of T).
+    y0, yp0 : ndarray, shape (NEQ,)
+        Consistent initial state and its time derivative (per T), e.g. from
+        :meth:`osmofilm.dae.FilmDAE.consistent_initial`.
 
     Attributes
     ----------
     t, y : float, ndarray (NEQ,)
-        Time and state after the last internal step.
+        Time (units of T) and state after the last internal step.
     steps, nfev, njev : int
         Internal steps taken and residual / Jacobian evaluations reported by IDA.
+    dae, settings :
+        As given.
+    solver : sksundae.ida.IDA
+        The solver.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.dae import FilmDAE
+    >>> from osmofilm.stepper import IDAStepper
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, yp0 = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> stepper = IDAStepper(dae, osmofilm.SolverSettings(), 0.0, y0, yp0)
+    >>> while stepper.t < 1.0:
+    ...     stepper.step(1.0)  # may step past t_out
+    >>> stepper.t >= 1.0, stepper.steps > 0, stepper.nfev >= stepper.steps
+    (True, True, True)
+    >>> y = stepper.interpolate(1.0)  # the state at t = 1, shape (NEQ,)
+    >>> y.shape == (dae.size,), round(float(dae.fields(1.0, y)["h"].max()), 2)
+    (True, 20.0)
     """
 
     def __init__(self, dae: FilmDAE, settings: SolverSettings, t: float, y0: np.ndarray,
