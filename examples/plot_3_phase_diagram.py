@@ -14,7 +14,7 @@ the regime and the spreading speed of each point.
 # Run the sweep
 # -------------
 # :class:`osmofilm.SweepSettings` holds what every point shares.  To keep the
-# example short the domain is [0, 1000] (the default is 2000) and the nodes
+# example short the domain is [0, 800] (the default is 2000) and the nodes
 # follow the front (``mesh="moving"``); runs stop early when the front reaches
 # the domain end or has arrested.  Each finished point is written into the
 # ``store`` folder, here a temporary directory.  ``QUICK`` (set by the test
@@ -34,8 +34,8 @@ import osmofilm
 QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
 SOFTNESS = [1e2, 1e6] if QUICK else [1e2, 1e4, 1e6]
 GROWTH = [1.3e-6, 1.2e-5] if QUICK else [1.3e-6, 5.3e-6, 1.2e-5]
-settings = osmofilm.SweepSettings(t_end=4e6 if QUICK else 1.5e8,
-                                  length=300.0 if QUICK else 1000.0,
+settings = osmofilm.SweepSettings(t_end=4e6 if QUICK else 1.2e8,
+                                  length=300.0 if QUICK else 800.0,
                                   fine_spacing=0.5 if QUICK else 0.25, mesh="moving",
                                   outputs=60)
 
