@@ -20,7 +20,6 @@ extensions = [
     "myst_parser",
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
-    "sphinx.ext.autosummary",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
     "sphinx.ext.viewcode",
@@ -52,7 +51,7 @@ if GALLERY:
 exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
 if not GALLERY:
     # The gallery's pages do not exist then; the index still lists them.
-    exclude_patterns += ["auto_examples/**"]
+    exclude_patterns += ["auto_examples/**", "sg_execution_times.rst"]
     suppress_warnings = ["toc.excluded", "toc.not_readable", "ref.doc"]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
@@ -78,7 +77,6 @@ intersphinx_disabled_reftypes = ["*"]
 html_theme = "furo"
 html_title = f"osmofilm {release}"
 html_static_path = []
-autosummary_generate = False
 autosummary_generate = False
 
 

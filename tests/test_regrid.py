@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from osmofilm import Parameters, observables, parabolic_drop, simulate, uniform_grid
+from osmofilm import Parameters, observables, parabolic_drop, refined_grid, simulate, uniform_grid
 from osmofilm.initial import State, drop_radius
 from osmofilm.regrid import RegridPolicy, transfer
 
@@ -82,3 +82,19 @@ def test_front_reaching_the_end_stops_the_run():
     assert ds.attrs["status"] == "front_reached_end"
     assert float(ds.time[-1]) < 1e7
     assert observables(ds).front_position.values[-1] >= 90.0 - 1.0
+
+
+@pytest.mark.parametrize("geometry", ["planar", "radial"])
+@pytest.mark.parametrize("multiplicative", [True, False])
+def test_conservative_interpolation_keeps_the_integral_in_both_geometries(geometry, multiplicative):
+    from osmofilm.regrid import interpolate_conservative
+
+    old = refined_grid(length=300.0, centres=(50.0,)).with_geometry(geometry)
+    new = refined_grid(length=300.0, centres=(80.0,)).with_geometry(geometry)
+    values = np.sin(old.nodes / 17.0) + 0.5 * np.exp(-old.nodes / 40.0)  # changes sign
+    if multiplicative:
+        values = values + 2.0
+    moved = interpolate_conservative(old, new, values, multiplicative=multiplicative)
+    assert new.integrate(moved) == pytest.approx(old.integrate(values), rel=1e-13, abs=1e-10)
+    plain = np.interp(new.nodes, old.nodes, values)
+    assert abs(new.integrate(plain) - old.integrate(values)) > 1e-6  # the correction matters

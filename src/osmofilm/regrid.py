@@ -138,9 +138,8 @@ def interpolate_conservative(old: Grid, new: Grid, values: np.ndarray,
     -------
     ndarray, shape (N,)
         Values on ``new`` (unit of ``values``) whose integral over ``new``
-        equals that of ``values`` over ``old`` to round-off.  The constant
-        correction keeps it exactly on a planar grid only: it divides by
-        ``new.length`` rather than the radial grid's area.
+        equals that of ``values`` over ``old`` to round-off, on planar and
+        radial grids.
 
     Examples
     --------
@@ -166,7 +165,8 @@ def interpolate_conservative(old: Grid, new: Grid, values: np.ndarray,
         if got != 0.0:
             out *= target / got
     else:
-        out += (target - got) / new.length
+        # Spread over the grid's measure: its length, or its area on a radial grid.
+        out += (target - got) / new.integrate(np.ones_like(out))
     return out
 
 
