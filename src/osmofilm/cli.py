@@ -342,7 +342,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("file", type=Path)
     pl.add_argument("-o", "--output", type=Path, default=None, help="PNG to write")
 
-    info = sub.add_parser("info", help="summarise an osmofilm netCDF file")
+    info = sub.add_parser("info", allow_abbrev=False, help="summarise an osmofilm netCDF file")
     info.add_argument("file", type=Path)
     return parser
 
