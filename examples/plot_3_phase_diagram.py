@@ -34,8 +34,8 @@ import osmofilm
 QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
 SOFTNESS = [1e2, 1e6] if QUICK else [1e2, 1e4, 1e6]
 GROWTH = [1.3e-6, 1.2e-5] if QUICK else [1.3e-6, 5.3e-6, 1.2e-5]
-settings = osmofilm.SweepSettings(t_end=4e6 if QUICK else 1.2e8,
-                                  length=300.0 if QUICK else 800.0,
+settings = osmofilm.SweepSettings(t_end=3e6 if QUICK else 1.2e8,
+                                  length=250.0 if QUICK else 800.0,
                                   fine_spacing=0.5 if QUICK else 0.25, mesh="moving",
                                   outputs=60)
 

@@ -30,7 +30,7 @@ import osmofilm
 from osmofilm.trackers import Tracker
 
 QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
-T_END = 1e6 if QUICK else 1e7
+T_END = 5e5 if QUICK else 1e7
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
 times = osmofilm.default_times(T_END)
 run = dict(length=1000.0, mesh="moving")
