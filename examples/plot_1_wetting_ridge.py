@@ -97,6 +97,7 @@ ax2.axvline(0.0, color="0.6", lw=0.8)
 ax2.set(xlabel="(x - r) / L", ylabel="(xi - xi(far end)) / ridge height",
         title="substrate near the contact line")
 ax2.legend()
+plt.show()
 
 # %%
 # Contact angle and ridge height against softness
@@ -110,6 +111,7 @@ ax1.set(xlabel="softness s", ylabel="contact angle / (h_a / L)")
 ax1.legend()
 ax2.loglog(SOFTNESS, ridge, "s-")
 ax2.set(xlabel="softness s", ylabel="ridge height / h_a")
+plt.show()
 
 # %%
 # How far the drops have relaxed: the change of the contact angle and of the

@@ -88,6 +88,7 @@ for ax, name in zip(axes, runs):
     ax.set(xlim=(0, min(2000.0, 1.3 * r_end + 50)), xlabel="x / L", ylabel="height / h_a",
            title=f"g = {CASES[name][0]:g} ({name})")
     ax.legend(fontsize=8)
+plt.show()
 
 # %%
 # Front position over time
@@ -112,6 +113,7 @@ ax2.plot(t_fit, r_w.mean() + fit.speed * (t_fit - t_w.mean()), "r-", lw=2,
          label=f"fit: {fit.speed:.3g} L/T")
 ax2.set(xlabel="t / T", ylabel="front position r / L", title=f"g = {CASES['spreads'][0]:g}")
 ax2.legend()
+plt.show()
 
 # %%
 # The arresting front in numbers: its position at a few late times.

@@ -113,6 +113,7 @@ for j, g in enumerate(sw.growth_rate.values):
 ax2.set(xscale="log", yscale="log", xlabel="softness s", ylabel="speed / (L/T)",
         title="spreading speed")
 ax2.legend(fontsize=8)
+plt.show()
 
 # %%
 # The final film profiles of each point (from ``final_h``, on the common grid
@@ -127,5 +128,6 @@ for ax, g in zip(axes, sw.growth_rate.values):
     ax.set(xlabel="x / L", title=f"g = {g:g}")
     ax.legend(fontsize=7)
 axes[0].set_ylabel("h / h_a at the end of the run")
+plt.show()
 
 tmp.cleanup()

@@ -114,5 +114,6 @@ axes[1].legend(fontsize=8)
 
 axes[2].plot(t_min, si.front_position * 1e3)
 axes[2].set(xlabel="t / min", ylabel="front position / mm", title="front")
+plt.show()
 
 tmp.cleanup()

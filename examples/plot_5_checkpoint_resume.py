@@ -119,6 +119,7 @@ later = after & (resumed.time.values > t_restart)
 ax3.semilogy(resumed.time[later], np.maximum(dr[later], 1e-12), "r.")
 ax3.set(xlabel="t / T", ylabel="|r_resumed - r_uninterrupted| / L",
         title="after the restart")
+plt.show()
 
 # %%
 # Extending a finished run
