@@ -236,3 +236,20 @@ def test_an_interrupt_during_save_comes_after_the_file_is_whole(short_active_run
     assert load(path)["h"].shape == short_active_run["h"].shape  # written whole
     assert restored is signal.default_int_handler
     assert not list(tmp_path.glob(".run.nc.*.tmp"))
+
+
+def test_integrals_of_a_radial_run_are_labelled_as_over_a_disc():
+    import osmofilm
+    from osmofilm.results import to_si
+
+    params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    planar = osmofilm.simulate(params, t_end=100.0, length=300.0)
+    radial = osmofilm.simulate(params, t_end=100.0,
+                               grid=osmofilm.refined_grid(length=300.0).with_geometry("radial"))
+    assert to_si(planar).volume.attrs["units"] == "m2"
+    assert to_si(planar).free_energy.attrs["units"] == "J m-1"
+    si = to_si(radial)
+    assert si.volume.attrs["units"] == "m3" and si.biomass.attrs["units"] == "m3"
+    assert si.free_energy.attrs["units"] == "J" and "dA" in radial.volume.attrs["long_name"]
+    sc = osmofilm.Scales()
+    assert float(si.volume[0]) == pytest.approx(float(radial.volume[0]) * sc.height * sc.length**2)

@@ -84,6 +84,9 @@ MODEL_SCALES: dict[str, tuple[str, Callable[[Scales], float], str]] = {
                        lambda sc: sc.pressure, "Pa"),
     "gamma_hh_a^2/L": ("gamma_h h_a^2 / L (energy per unit width)",
                        lambda sc: sc.surface_tension * sc.height**2 / sc.length, "J m-1"),
+    # Integrals over a disc (radial geometry).
+    "h_aL^2": ("h_a L^2 (volume)", lambda sc: sc.height * sc.length**2, "m3"),
+    "gamma_hh_a^2": ("gamma_h h_a^2 (energy)", lambda sc: sc.surface_tension * sc.height**2, "J"),
 }
 _SCALE_BY_DESCRIPTION = {desc: key for key, (desc, _, _) in MODEL_SCALES.items()}
 
@@ -107,6 +110,14 @@ SCALAR_META = {
     "biomass": ("biomass int Psi dx", "h_a L"),
     "exchanged_volume": ("cumulative osmotic exchange int int j_o dx dt", "h_a L"),
 }
+#: The same integrals over the disc of a radial grid (dA = 2 pi r dr).
+RADIAL_SCALAR_META = {
+    "free_energy": ("free energy F", "gamma_h h_a^2"),
+    "grand_potential": ("grand potential F + Pi_s int h dA", "gamma_h h_a^2"),
+    "volume": ("film volume int h dA", "h_a L^2"),
+    "biomass": ("biomass int Psi dA", "h_a L^2"),
+    "exchanged_volume": ("cumulative osmotic exchange int int j_o dA dt", "h_a L^2"),
+}
 
 #: Profiles a file keeps by default (``save(fields="default")``); see the module docstring.
 DEFAULT_FIELDS = ("h", "psi", "xi", "phi", "pressure", "exchange")
@@ -122,7 +133,8 @@ def cf_units(model_units: str) -> dict:
     ----------
     model_units : str
         A key of :data:`MODEL_SCALES` ("h_a", "L", "T", "1/T", "L/T", "h_a/T",
-        "h_a/L", "h_a L", "gamma_h h_a / L^2", "gamma_h h_a^2 / L"; spaces are
+        "h_a/L", "h_a L", "gamma_h h_a / L^2", "gamma_h h_a^2 / L", and for
+        integrals over a disc "h_a L^2", "gamma_h h_a^2"; spaces are
         ignored) or any other units string (e.g. "1", "Pa").
 
     Returns
@@ -295,13 +307,15 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
     }
     if "exchange" in fields:
         data["exchange"] = np.asarray(fields["exchange"], dtype=float)
+    radial = getattr(grid, "geometry", "planar") == "radial"
     # A dimensionless time: no standard_name 'time' and no axis 'T', which would make
     # CF readers expect a calendar time 'units since epoch'.
     ds = xr.Dataset(coords={
         "time": ("time", times, {"long_name": "time (dimensionless, in units of T)",
                                  **cf_units("T")}),
         "x": ("x", np.asarray(grid.nodes, dtype=float),
-              {"long_name": "distance from the drop centre (mirror end at 0)",
+              {"long_name": ("radius r from the colony centre" if radial else
+                             "distance from the drop centre (mirror end at 0)"),
                **cf_units("L")}),  # no axis "X": CF tools would take it for a longitude
     })
     for name, values in data.items():
@@ -317,7 +331,7 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
         if "exchange" in data:
             scalars["exchanged_volume"] = grid.integrate(data["exchange"])
     for name, values in scalars.items():
-        long_name, units = SCALAR_META[name]
+        long_name, units = (RADIAL_SCALAR_META if radial else SCALAR_META)[name]
         ds[name] = ("time", np.asarray(values, dtype=float),
                     {"long_name": long_name, **cf_units(units)})
     ds.attrs.update({
