@@ -338,6 +338,8 @@ def test_moving_mesh_geometry_cost(benchmark):
     mesh = MovingMesh(BandMapping(behind_spacing=16.0), BandMotion(0.0, 400.0, 1e-5, 1e-5, 1.0))
     times = iter(np.linspace(1.0, 2.0, 10**7))
     benchmark(lambda: mesh.at(next(times)))
+    if benchmark.stats is None:  # --benchmark-disable (the smoke test): ran once, no timing
+        return
     info = {"nodes": mesh.cells + 1, "us_per_new_time": 1e6 * benchmark.stats.stats.min}
     benchmark.extra_info.update(info)
     _report("mesh_geometry", info)
