@@ -51,6 +51,10 @@ def test_the_public_api_is_what_the_reference_documents():
     assert "osmofilm.integrate.simulate" in names and "osmofilm.stepper.SolverSettings" in names
     assert "osmofilm.dae.FilmDAE" in names and "osmofilm.cli.main" in names
     assert len(names) > 100
+    # A new module joins the lists above (and so the checks below).
+    import pkgutil
+    modules = {m.name for m in pkgutil.iter_modules(osmofilm.__path__)} - {"__main__", "version"}
+    assert modules == set(ALL_MODULES), f"not checked: {modules - set(ALL_MODULES)}"
 
 
 @pytest.mark.parametrize("name,obj", public_api(), ids=[n for n, _ in public_api()])
