@@ -19,7 +19,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 # Everything the pages include or show: the docs, the gallery scripts, the
 # top-level pages (REPRODUCTION, BENCHMARKS, CHANGELOG) and the figures in data/.
-SOURCES = ["docs", "examples", "README.md", "REPRODUCTION.md", "BENCHMARKS.md", "CHANGELOG.md"]
+SOURCES = ["docs", "examples", "REPRODUCTION.md", "BENCHMARKS.md", "CHANGELOG.md"]
 
 
 def _copy_sources(dest: Path) -> Path:

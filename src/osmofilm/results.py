@@ -307,7 +307,7 @@ def build_dataset(grid: Grid, times: np.ndarray, fields: dict[str, np.ndarray],
     }
     if "exchange" in fields:
         data["exchange"] = np.asarray(fields["exchange"], dtype=float)
-    radial = getattr(grid, "geometry", "planar") == "radial"
+    radial = grid.geometry == "radial"
     # A dimensionless time: no standard_name 'time' and no axis 'T', which would make
     # CF readers expect a calendar time 'units since epoch'.
     ds = xr.Dataset(coords={
