@@ -8,6 +8,7 @@ J_aa = I).  Regridding follows the same :class:`RegridPolicy` as osmofilm: a
 terminal event stops the integration when the front leaves the band, the state
 is transferred by the same conservative routine and the integration restarts.
 """
+
 from __future__ import annotations
 
 import time
@@ -15,11 +16,23 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from osmofilm import physics
-from osmofilm.dae import EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, H, M, P, PSI, XI, FilmDAE
-from osmofilm.front import front_position
-from osmofilm.initial import State, drop_radius, parabolic_drop
-from osmofilm.regrid import RegridPolicy, transfer
+from osmofilm.model import physics
+from osmofilm.model.initial import State, drop_radius, parabolic_drop
+from osmofilm.run.front import front_position
+from osmofilm.solve.dae import (
+    EQ_H,
+    EQ_M,
+    EQ_P,
+    EQ_PSI,
+    EQ_XI,
+    PSI,
+    XI,
+    FilmDAE,
+    H,
+    M,
+    P,
+)
+from osmofilm.solve.regrid import RegridPolicy, transfer
 
 
 class OdeForm:
@@ -88,8 +101,17 @@ def scipy_run(params, t_end, length=2000.0, h0max=20.0, policy=None, rtol=1e-6, 
             return abs(r - centre) - policy.trigger * policy.band if np.isfinite(r) else -1.0
 
         leaves_band.terminal = True
-        sol = solve_ivp(ode.rhs, (t, t_end), ode.pack(state), method="BDF", jac=ode.jac,
-                        rtol=rtol, atol=atol, events=leaves_band, t_eval=[t_end])
+        sol = solve_ivp(
+            ode.rhs,
+            (t, t_end),
+            ode.pack(state),
+            method="BDF",
+            jac=ode.jac,
+            rtol=rtol,
+            atol=atol,
+            events=leaves_band,
+            t_eval=[t_end],
+        )
         if sol.status < 0:
             raise RuntimeError(f"scipy BDF failed at t = {t:g}: {sol.message}")
         nfev, njev, nlu = nfev + sol.nfev, njev + sol.njev, nlu + sol.nlu
@@ -105,6 +127,14 @@ def scipy_run(params, t_end, length=2000.0, h0max=20.0, policy=None, rtol=1e-6, 
             t = t_end
             state = ode.state(sol.y[:, -1])
     wall = time.perf_counter() - wall
-    return {"front": front_position(grid.nodes, state.h), "wall_s": wall, "steps": steps,
-            "nfev": nfev, "njev": njev, "nlu": nlu, "regrids": regrids,
-            "volume": grid.integrate(state.h), "nodes": grid.size}
+    return {
+        "front": front_position(grid.nodes, state.h),
+        "wall_s": wall,
+        "steps": steps,
+        "nfev": nfev,
+        "njev": njev,
+        "nlu": nlu,
+        "regrids": regrids,
+        "volume": grid.integrate(state.h),
+        "nodes": grid.size,
+    }

@@ -8,6 +8,7 @@ Wall-clock numbers on a shared machine are noisy; every speed claim is a ratio o
 two measurements taken in this one process (``benchmark.extra_info``), printed at
 the end of each test with ``-s``.
 """
+
 from __future__ import annotations
 
 import json
@@ -22,11 +23,11 @@ import pytest
 import scipy.linalg.lapack as lapack
 
 import osmofilm
-from osmofilm.dae import FilmDAE
-from osmofilm.initial import drop_radius, parabolic_drop
-from osmofilm.kernels import compiled_residual, numba_available
-from osmofilm.regrid import RegridPolicy
-from osmofilm.sweeps import SweepSettings, sweep
+from osmofilm.model.initial import drop_radius, parabolic_drop
+from osmofilm.solve.dae import FilmDAE
+from osmofilm.solve.kernels import compiled_residual, numba_available
+from osmofilm.solve.regrid import RegridPolicy
+from osmofilm.study.sweeps import SweepSettings, sweep
 
 sys.path.insert(0, str(Path(__file__).parent))
 from baseline import scipy_run  # noqa: E402
@@ -40,13 +41,20 @@ RESULTS = Path(__file__).parent / "results"
 
 
 def _report(name, info):
-    info = {"taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-            "osmofilm_version": osmofilm.__version__, **info}
+    info = {
+        "taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "osmofilm_version": osmofilm.__version__,
+        **info,
+    }
     if not QUICK:  # the smoke test must not overwrite the measured results
         RESULTS.mkdir(exist_ok=True)
         (RESULTS / f"{name}.json").write_text(json.dumps(info, indent=1, default=float))
-    print(f"\n{name}: " + ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
-                                   for k, v in info.items()))
+    print(
+        f"\n{name}: "
+        + ", ".join(
+            f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}" for k, v in info.items()
+        )
+    )
 
 
 def _solver_grid():
@@ -131,8 +139,16 @@ def test_ida_cost_per_step_with_a_trivial_residual(benchmark):
         np.add(yp, rates * (y - np.cos(1e-2 * t)), out=res)
 
     def run():
-        solver = IDA(residual, linsolver="band", lband=dae.lband, uband=dae.uband, rtol=1e-6,
-                     atol=1e-8, max_num_steps=100000, first_step=1e-4)
+        solver = IDA(
+            residual,
+            linsolver="band",
+            lband=dae.lband,
+            uband=dae.uband,
+            rtol=1e-6,
+            atol=1e-8,
+            max_num_steps=100000,
+            first_step=1e-4,
+        )
         solver.init_step(0.0, np.ones(dae.size), np.zeros(dae.size))
         t0 = time.perf_counter()
         for _ in range(steps):
@@ -140,8 +156,13 @@ def test_ida_cost_per_step_with_a_trivial_residual(benchmark):
         return (time.perf_counter() - t0) / steps, result.nfev / steps
 
     per_step, residuals_per_step = benchmark.pedantic(run, rounds=1, iterations=1)
-    info = {"neq": dae.size, "lband": dae.lband, "uband": dae.uband,
-            "ida_ms_per_step": 1e3 * per_step, "residuals_per_step": residuals_per_step}
+    info = {
+        "neq": dae.size,
+        "lband": dae.lband,
+        "uband": dae.uband,
+        "ida_ms_per_step": 1e3 * per_step,
+        "residuals_per_step": residuals_per_step,
+    }
     benchmark.extra_info.update(info)
     _report("ida_overhead", info)
 
@@ -151,6 +172,7 @@ def _progress_recorder(log):
 
     def progress(t, t_end, steps):
         log.append((t, time.perf_counter() - start, steps))
+
     return progress
 
 
@@ -160,8 +182,9 @@ def test_headline_run_against_scipy_baseline(benchmark):
     backend = BACKENDS[-1]  # what residual='auto' picks here
 
     def run():
-        return osmofilm.simulate(HEADLINE, T_HEADLINE, residual=backend,
-                                 progress=_progress_recorder(log))
+        return osmofilm.simulate(
+            HEADLINE, T_HEADLINE, residual=backend, progress=_progress_recorder(log)
+        )
 
     t0 = time.perf_counter()
     ds = benchmark.pedantic(run, rounds=1, iterations=1)
@@ -172,26 +195,42 @@ def test_headline_run_against_scipy_baseline(benchmark):
     for other in BACKENDS[:-1]:  # the numpy residual, for the record
         t1 = time.perf_counter()
         ds_other = osmofilm.simulate(HEADLINE, T_HEADLINE, residual=other)
-        others[other] = (time.perf_counter() - t1, int(ds_other.attrs["stats_steps"]),
-                         float(osmofilm.observables(ds_other.isel(time=[-1])).front_position[0]))
-    floor = _floor_seconds(int(ds.attrs["solver_neq"]), int(ds.attrs["solver_lband"]),
-                           int(ds.attrs["solver_uband"]))
+        others[other] = (
+            time.perf_counter() - t1,
+            int(ds_other.attrs["stats_steps"]),
+            float(osmofilm.observables(ds_other.isel(time=[-1])).front_position[0]),
+        )
+    floor = _floor_seconds(
+        int(ds.attrs["solver_neq"]), int(ds.attrs["solver_lband"]), int(ds.attrs["solver_uband"])
+    )
     steps = int(ds.attrs["stats_steps"])
     info = {
-        "t_end": T_HEADLINE, "osmofilm_residual": backend,
-        "osmofilm_wall_s": wall, "osmofilm_steps": steps,
-        "osmofilm_regrids": int(ds.attrs["stats_regrids"]), "osmofilm_front": front,
-        "scipy_wall_s": base["wall_s"], "scipy_steps": base["steps"], "scipy_lu": base["nlu"],
-        "scipy_front": base["front"], "speedup_vs_scipy": base["wall_s"] / wall,
+        "t_end": T_HEADLINE,
+        "osmofilm_residual": backend,
+        "osmofilm_wall_s": wall,
+        "osmofilm_steps": steps,
+        "osmofilm_regrids": int(ds.attrs["stats_regrids"]),
+        "osmofilm_front": front,
+        "scipy_wall_s": base["wall_s"],
+        "scipy_steps": base["steps"],
+        "scipy_lu": base["nlu"],
+        "scipy_front": base["front"],
+        "speedup_vs_scipy": base["wall_s"] / wall,
         "front_rel_diff": abs(base["front"] / front - 1.0),
-        "cost_per_step_ms": 1e3 * wall / steps, "banded_lu_floor_ms": 1e3 * floor,
+        "cost_per_step_ms": 1e3 * wall / steps,
+        "banded_lu_floor_ms": 1e3 * floor,
         "cost_per_step_over_floor": wall / steps / floor,
         "wall_vs_t": [(t, w) for t, w, _ in log[:: max(1, len(log) // 12)]],
     }
     for other, (other_wall, other_steps, other_front) in others.items():
-        info.update({f"{other}_residual_wall_s": other_wall, f"{other}_residual_steps": other_steps,
-                     f"{other}_residual_front": other_front,
-                     f"{other}_residual_speedup_vs_scipy": base["wall_s"] / other_wall})
+        info.update(
+            {
+                f"{other}_residual_wall_s": other_wall,
+                f"{other}_residual_steps": other_steps,
+                f"{other}_residual_front": other_front,
+                f"{other}_residual_speedup_vs_scipy": base["wall_s"] / other_wall,
+            }
+        )
     benchmark.extra_info.update(info)
     _report("headline", info)
     # Speed is never bought with accuracy: both reach the same front.
@@ -199,11 +238,16 @@ def test_headline_run_against_scipy_baseline(benchmark):
 
 
 def test_arrest_run(benchmark):
-    ds = benchmark.pedantic(lambda: osmofilm.simulate(ARREST, T_ARREST, times=[1e6, T_ARREST]),
-                            rounds=1, iterations=1)
-    info = {"t_end": T_ARREST, "steps": int(ds.attrs["stats_steps"]),
-            "regrids": int(ds.attrs["stats_regrids"]), "wall_s": float(ds.attrs["stats_wall_time_s"]),
-            "front": float(osmofilm.observables(ds).front_position[-1])}
+    ds = benchmark.pedantic(
+        lambda: osmofilm.simulate(ARREST, T_ARREST, times=[1e6, T_ARREST]), rounds=1, iterations=1
+    )
+    info = {
+        "t_end": T_ARREST,
+        "steps": int(ds.attrs["stats_steps"]),
+        "regrids": int(ds.attrs["stats_regrids"]),
+        "wall_s": float(ds.attrs["stats_wall_time_s"]),
+        "front": float(osmofilm.observables(ds).front_position[-1]),
+    }
     benchmark.extra_info.update(info)
     _report("arrest", info)
 
@@ -211,10 +255,14 @@ def test_arrest_run(benchmark):
 def test_passive_run(benchmark):
     params = osmofilm.Parameters(softness=1e2, growth_rate=0.0)
     t_end = 1e6 if QUICK else 1e8
-    ds = benchmark.pedantic(lambda: osmofilm.simulate(params, t_end, times=[t_end / 100, t_end]),
-                            rounds=1, iterations=1)
-    info = {"t_end": t_end, "steps": int(ds.attrs["stats_steps"]),
-            "wall_s": float(ds.attrs["stats_wall_time_s"])}
+    ds = benchmark.pedantic(
+        lambda: osmofilm.simulate(params, t_end, times=[t_end / 100, t_end]), rounds=1, iterations=1
+    )
+    info = {
+        "t_end": t_end,
+        "steps": int(ds.attrs["stats_steps"]),
+        "wall_s": float(ds.attrs["stats_wall_time_s"]),
+    }
     benchmark.extra_info.update(info)
     _report("passive", info)
 
@@ -224,15 +272,26 @@ def test_small_sweep(benchmark, tmp_path):
     counter = iter(range(100))
 
     def run():
-        return sweep(osmofilm.Parameters(growth_rate=5.3e-6), store=tmp_path / f"s{next(counter)}",
-                     settings=settings, workers=2, progress=False, softness=[1.0, 1e2, 1e4, 1e6])
+        return sweep(
+            osmofilm.Parameters(growth_rate=5.3e-6),
+            store=tmp_path / f"s{next(counter)}",
+            settings=settings,
+            workers=2,
+            progress=False,
+            softness=[1.0, 1e2, 1e4, 1e6],
+        )
 
     t0 = time.perf_counter()
     ds = benchmark.pedantic(run, rounds=1, iterations=1)
     wall = time.perf_counter() - t0
-    info = {"points": 4, "workers": 2, "t_end": settings.t_end, "wall_s": wall,
-            "point_wall_s_sum": float(ds.wall_time_s.sum()),
-            "parallel_efficiency": float(ds.wall_time_s.sum()) / wall / 2}
+    info = {
+        "points": 4,
+        "workers": 2,
+        "t_end": settings.t_end,
+        "wall_s": wall,
+        "point_wall_s_sum": float(ds.wall_time_s.sum()),
+        "parallel_efficiency": float(ds.wall_time_s.sum()) / wall / 2,
+    }
     benchmark.extra_info.update(info)
     _report("sweep", info)
     assert set(ds.status.values.ravel()) <= {"completed", "front_reached_end", "arrested"}
@@ -248,8 +307,14 @@ def test_cost_per_step_scales_linearly_with_neq(benchmark):
             g = pol.grid_for(length, drop_radius(20.0))
             t_end = 2e5 if QUICK else 1e6
             t0 = time.perf_counter()
-            ds = osmofilm.simulate(HEADLINE, t_end, times=[t_end], grid=g,
-                                   initial=parabolic_drop(g, HEADLINE), regrid=pol)
+            ds = osmofilm.simulate(
+                HEADLINE,
+                t_end,
+                times=[t_end],
+                grid=g,
+                initial=parabolic_drop(g, HEADLINE),
+                regrid=pol,
+            )
             wall = time.perf_counter() - t0
             rows.append((int(ds.attrs["solver_neq"]), wall / int(ds.attrs["stats_steps"])))
         return rows
@@ -257,8 +322,11 @@ def test_cost_per_step_scales_linearly_with_neq(benchmark):
     benchmark.pedantic(run, rounds=1, iterations=1)
     neq, per_step = np.array(rows).T
     slope = float(np.polyfit(np.log(neq), np.log(per_step), 1)[0])
-    info = {"neq": neq.tolist(), "cost_per_step_ms": (1e3 * per_step).tolist(),
-            "log_log_slope": slope}
+    info = {
+        "neq": neq.tolist(),
+        "cost_per_step_ms": (1e3 * per_step).tolist(),
+        "log_log_slope": slope,
+    }
     benchmark.extra_info.update(info)
     _report("scaling", info)
 
@@ -268,13 +336,19 @@ def test_peak_memory_of_headline_run(benchmark, backend):
     # VmHWM of the child, not getrusage's ru_maxrss: Linux carries ru_maxrss over
     # fork and execve, so a child of this (large) pytest process would report the
     # parent's peak.
-    code = (f"import osmofilm; "
-            f"osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), {T_HEADLINE}, "
-            f"residual={backend!r}); "
-            f"print([l for l in open('/proc/self/status') if l.startswith('VmHWM')][0])")
-    out = benchmark.pedantic(subprocess.run, args=([sys.executable, "-c", code],),
-                             kwargs=dict(capture_output=True, text=True, check=True),
-                             rounds=1, iterations=1)
+    code = (
+        f"import osmofilm; "
+        f"osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), {T_HEADLINE}, "
+        f"residual={backend!r}); "
+        f"print([l for l in open('/proc/self/status') if l.startswith('VmHWM')][0])"
+    )
+    out = benchmark.pedantic(
+        subprocess.run,
+        args=([sys.executable, "-c", code],),
+        kwargs=dict(capture_output=True, text=True, check=True),
+        rounds=1,
+        iterations=1,
+    )
     rss_mb = int(out.stdout.split()[-2]) / 1024  # "VmHWM:  123456 kB"
     benchmark.extra_info.update(peak_rss_mb=rss_mb, backend=backend)
     _report(f"memory_{backend}", {"peak_rss_mb": rss_mb, "t_end": T_HEADLINE, "residual": backend})
@@ -296,11 +370,16 @@ def test_moving_mesh_against_regridding(benchmark):
         t0 = time.perf_counter()
         if mesh == "moving":
             runs[mesh] = benchmark.pedantic(
-                lambda: osmofilm.simulate(HEADLINE, T_HEADLINE, times=times, residual=backend,
-                                          mesh="moving"), rounds=1, iterations=1)
+                lambda: osmofilm.simulate(
+                    HEADLINE, T_HEADLINE, times=times, residual=backend, mesh="moving"
+                ),
+                rounds=1,
+                iterations=1,
+            )
         else:
-            runs[mesh] = osmofilm.simulate(HEADLINE, T_HEADLINE, times=times, residual=backend,
-                                           mesh="regrid")
+            runs[mesh] = osmofilm.simulate(
+                HEADLINE, T_HEADLINE, times=times, residual=backend, mesh="regrid"
+            )
         walls[mesh] = time.perf_counter() - t0
     info = {"t_end": T_HEADLINE, "residual": backend}
     for mesh, ds in runs.items():
@@ -316,16 +395,22 @@ def test_moving_mesh_against_regridding(benchmark):
     # benchmark above), both compared at 4e8.
     t_arrest = 2e6 if QUICK else 4e8
     t0 = time.perf_counter()
-    arrest_moving = osmofilm.simulate(ARREST, 2.5 * t_arrest, times=[1e6, t_arrest, 2.5 * t_arrest],
-                                      residual=backend, mesh="moving")
+    arrest_moving = osmofilm.simulate(
+        ARREST,
+        2.5 * t_arrest,
+        times=[1e6, t_arrest, 2.5 * t_arrest],
+        residual=backend,
+        mesh="moving",
+    )
     info["arrest_moving_wall_s_to_%g" % (2.5 * t_arrest)] = time.perf_counter() - t0
     info["arrest_moving_steps"] = int(arrest_moving.attrs["stats_steps"])
     t0 = time.perf_counter()
     arrest_regrid = osmofilm.simulate(ARREST, t_arrest, times=[1e6, t_arrest], residual=backend)
     info["arrest_regrid_wall_s_to_%g" % t_arrest] = time.perf_counter() - t0
     info["arrest_regrid_steps"] = int(arrest_regrid.attrs["stats_steps"])
-    info["arrest_front_rel_diff_%g" % t_arrest] = (_front_at(arrest_moving, t_arrest)[0]
-                                                  / _front_at(arrest_regrid, t_arrest)[0] - 1.0)
+    info["arrest_front_rel_diff_%g" % t_arrest] = (
+        _front_at(arrest_moving, t_arrest)[0] / _front_at(arrest_regrid, t_arrest)[0] - 1.0
+    )
     benchmark.extra_info.update(info)
     _report("moving_mesh", info)
     assert abs(info[f"front_rel_diff_{check_times[-1]:g}"]) < 1e-2
@@ -333,7 +418,7 @@ def test_moving_mesh_against_regridding(benchmark):
 
 def test_moving_mesh_geometry_cost(benchmark):
     """The cells and node velocities of the moving mesh at a new time (800 nodes)."""
-    from osmofilm.mesh import BandMapping, BandMotion, MovingMesh
+    from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
 
     mesh = MovingMesh(BandMapping(behind_spacing=16.0), BandMotion(0.0, 400.0, 1e-5, 1e-5, 1.0))
     times = iter(np.linspace(1.0, 2.0, 10**7))

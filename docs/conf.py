@@ -82,18 +82,19 @@ autosummary_generate = False
 
 def _resolve_reexports(app, env, node, contnode):
     """Link ``osmofilm.simulate`` & co. (names re-exported by the package) to the
-    object where it is defined and documented, ``osmofilm.integrate.simulate``."""
+    object where it is defined and documented, ``osmofilm.run.driver.simulate``."""
     target = node.get("reftarget", "")
     if node.get("refdomain") != "py" or not target.startswith("osmofilm."):
         return None
-    head, _, rest = target[len("osmofilm."):].partition(".")
+    head, _, rest = target[len("osmofilm.") :].partition(".")
     obj = getattr(osmofilm, head, None)
     module = getattr(obj, "__module__", None)
     if obj is None or module in (None, "osmofilm") or not module.startswith("osmofilm."):
         return None
     real = f"{module}.{head}" + (f".{rest}" if rest else "")
-    return env.get_domain("py").resolve_xref(env, node["refdoc"], app.builder, node["reftype"],
-                                             real, node, contnode)
+    return env.get_domain("py").resolve_xref(
+        env, node["refdoc"], app.builder, node["reftype"], real, node, contnode
+    )
 
 
 def setup(app):

@@ -24,8 +24,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import osmofilm
-from osmofilm.initial import drop_radius
-from osmofilm.physics import equilibrium_contact_angle
+from osmofilm.model.initial import drop_radius
+from osmofilm.model.physics import equilibrium_contact_angle
 
 QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
 T_END = 1e5 if QUICK else 1e7
@@ -34,8 +34,9 @@ H0MAX = 100.0
 SOFTNESS = [1e-2, 1e2, 1e4] if QUICK else [1e-2, 1.0, 1e2, 1e3, 1e4, 1e5, 1e6]
 SHOWN = [1e-2, 1e2, 1e4]  # the substrates whose profiles are plotted
 
-grid = osmofilm.refined_grid(2000.0, centres=[drop_radius(H0MAX)], fine_spacing=FINE,
-                             band=15.0, max_spacing=4.0)
+grid = osmofilm.refined_grid(
+    2000.0, centres=[drop_radius(H0MAX)], fine_spacing=FINE, band=15.0, max_spacing=4.0
+)
 print(grid.describe())
 
 # %%
@@ -47,8 +48,9 @@ print(grid.describe())
 runs, obs = {}, {}
 for s in SOFTNESS:
     params = osmofilm.Parameters(softness=s, growth_rate=0.0)
-    ds = osmofilm.simulate(params, T_END, grid=grid,
-                           initial=osmofilm.parabolic_drop(grid, params, h0max=H0MAX))
+    ds = osmofilm.simulate(
+        params, T_END, grid=grid, initial=osmofilm.parabolic_drop(grid, params, h0max=H0MAX)
+    )
     runs[s], obs[s] = ds, osmofilm.observables(ds)
     print(f"s = {s:g}: {ds.attrs['status']}, {ds.attrs['stats_steps']} steps")
 
@@ -56,19 +58,23 @@ for s in SOFTNESS:
 # Contact angle and ridge at the last time
 # ----------------------------------------
 # The contact angle is the SI's parabola fit to the film height h
-# (:func:`osmofilm.analysis.contact_angle`), the ridge height is
+# (:func:`osmofilm.study.analysis.contact_angle`), the ridge height is
 # ``max(xi) - xi(far end)``, and ``xi(0)`` is the substrate under the drop's
 # centre.
 theta_rigid = equilibrium_contact_angle()
 print(f"rigid-substrate contact angle sqrt(3/5) = {theta_rigid:.4f}")
-print(f"{'s':>8} {'theta_h':>8} {'/sqrt(3/5)':>10} {'ridge':>8} {'ridge at x':>10} "
-      f"{'front r':>8} {'xi(0)':>9}")
+print(
+    f"{'s':>8} {'theta_h':>8} {'/sqrt(3/5)':>10} {'ridge':>8} {'ridge at x':>10} "
+    f"{'front r':>8} {'xi(0)':>9}"
+)
 for s in SOFTNESS:
     last = obs[s].isel(time=-1)
-    print(f"{s:8g} {float(last.contact_angle):8.4f} "
-          f"{float(last.contact_angle) / theta_rigid:10.4f} {float(last.ridge_height):8.3f} "
-          f"{float(last.ridge_position):10.2f} {float(last.front_position):8.2f} "
-          f"{float(runs[s].xi[-1, 0]):9.3f}")
+    print(
+        f"{s:8g} {float(last.contact_angle):8.4f} "
+        f"{float(last.contact_angle) / theta_rigid:10.4f} {float(last.ridge_height):8.3f} "
+        f"{float(last.ridge_position):10.2f} {float(last.front_position):8.2f} "
+        f"{float(runs[s].xi[-1, 0]):9.3f}"
+    )
 
 # %%
 # Profiles
@@ -90,12 +96,19 @@ for s, c in zip(SHOWN, colours):
     near = np.abs(x - r) < 60
     height = float(obs[s].ridge_height[-1])
     ax2.plot(x[near] - r, (xi[near] - xi[-1]) / height, color=c, label=f"s = {s:g}")
-ax1.set(xlim=(0, 400), xlabel="x / L", ylabel="height / h_a",
-        title=f"h + xi (solid), xi (dashed) at t = {T_END:g} T")
+ax1.set(
+    xlim=(0, 400),
+    xlabel="x / L",
+    ylabel="height / h_a",
+    title=f"h + xi (solid), xi (dashed) at t = {T_END:g} T",
+)
 ax1.legend()
 ax2.axvline(0.0, color="0.6", lw=0.8)
-ax2.set(xlabel="(x - r) / L", ylabel="(xi - xi(far end)) / ridge height",
-        title="substrate near the contact line")
+ax2.set(
+    xlabel="(x - r) / L",
+    ylabel="(xi - xi(far end)) / ridge height",
+    title="substrate near the contact line",
+)
 ax2.legend()
 plt.show()
 
@@ -120,5 +133,7 @@ for s in SOFTNESS:
     late = obs[s].sel(time=slice(0.5 * T_END, None))
     d_theta = float(late.contact_angle[-1] - late.contact_angle[0])
     d_ridge = float(late.ridge_height[-1] - late.ridge_height[0])
-    print(f"s = {s:g}: over t in [{0.5 * T_END:g}, {T_END:g}] theta_h changed by "
-          f"{d_theta:+.2e}, the ridge height by {d_ridge:+.2e}")
+    print(
+        f"s = {s:g}: over t in [{0.5 * T_END:g}, {T_END:g}] theta_h changed by "
+        f"{d_theta:+.2e}, the ridge height by {d_ridge:+.2e}"
+    )

@@ -39,12 +39,13 @@ FINE = 0.5 if QUICK else 0.25  # grid spacing at the contact line (0.25: the def
 runs, obs = {}, {}
 for name, (g, t_end) in CASES.items():
     params = osmofilm.Parameters(softness=1e4, growth_rate=g)
-    ds = osmofilm.simulate(params, t_end, mesh="moving", fine_spacing=FINE,
-                           stop_when_arrested=True)
+    ds = osmofilm.simulate(params, t_end, mesh="moving", fine_spacing=FINE, stop_when_arrested=True)
     runs[name], obs[name] = ds, osmofilm.observables(ds)
-    print(f"g = {g:g}: status {ds.attrs['status']!r} at t = {float(ds.time[-1]):.3g} "
-          f"(t_end {t_end:g}), {ds.attrs['stats_steps']} IDA steps, "
-          f"{ds.attrs['stats_wall_time_s']:.1f} s")
+    print(
+        f"g = {g:g}: status {ds.attrs['status']!r} at t = {float(ds.time[-1]):.3g} "
+        f"(t_end {t_end:g}), {ds.attrs['stats_steps']} IDA steps, "
+        f"{ds.attrs['stats_wall_time_s']:.1f} s"
+    )
 
 # %%
 # Speed and regime
@@ -56,10 +57,13 @@ for name, (g, t_end) in CASES.items():
 for name, o in obs.items():
     fit = osmofilm.spreading_speed(o)
     last = o.isel(time=-1)
-    print(f"{name}: regime {osmofilm.classify(o)!r}; speed {fit.speed:.4g} +- {fit.error:.2g} L/T "
-          f"over t in [{fit.window_start:.3g}, {fit.window_end:.3g}] (steady: {fit.steady}); "
-          f"final front r = {float(last.front_position):.2f}, h_max = {float(last.h_max):.1f}, "
-          f"ridge {float(last.ridge_height):.1f}")
+    print(
+        f"{name}: regime {osmofilm.classify(o)!r}; speed {fit.speed:.4g} +- {fit.error:.2g} L/T "
+        f"over t in [{fit.window_start:.3g}, {fit.window_end:.3g}] (steady: {fit.steady}); "
+        f"final front r = {float(last.front_position):.2f}, h_max = {float(last.h_max):.1f}, "
+        f"ridge {float(last.ridge_height):.1f}"
+    )
+
 
 # %%
 # Profiles
@@ -85,8 +89,12 @@ for ax, name in zip(axes, runs):
         ax.plot(prof.x, prof.h + prof.xi, color=c, label=f"t = {t:.2g} T")
         ax.plot(prof.x, prof.xi, color=c, ls="--")
     r_end = float(obs[name].front_position[-1])
-    ax.set(xlim=(0, min(2000.0, 1.3 * r_end + 50)), xlabel="x / L", ylabel="height / h_a",
-           title=f"g = {CASES[name][0]:g} ({name})")
+    ax.set(
+        xlim=(0, min(2000.0, 1.3 * r_end + 50)),
+        xlabel="x / L",
+        ylabel="height / h_a",
+        title=f"g = {CASES[name][0]:g} ({name})",
+    )
     ax.legend(fontsize=8)
 plt.show()
 
@@ -109,8 +117,13 @@ ax2.plot(o.time, o.front_position, "o", ms=3, label="front r")
 window = o.sel(time=slice(fit.window_start, fit.window_end))
 t_w, r_w = window.time.values, window.front_position.values
 t_fit = np.array([fit.window_start, fit.window_end])
-ax2.plot(t_fit, r_w.mean() + fit.speed * (t_fit - t_w.mean()), "r-", lw=2,
-         label=f"fit: {fit.speed:.3g} L/T")
+ax2.plot(
+    t_fit,
+    r_w.mean() + fit.speed * (t_fit - t_w.mean()),
+    "r-",
+    lw=2,
+    label=f"fit: {fit.speed:.3g} L/T",
+)
 ax2.set(xlabel="t / T", ylabel="front position r / L", title=f"g = {CASES['spreads'][0]:g}")
 ax2.legend()
 plt.show()

@@ -48,8 +48,16 @@ print("dims:", dict(loaded.sizes))
 print("coords:", list(loaded.coords))
 print("profiles:", [n for n in loaded.data_vars if loaded[n].dims == ("time", "x")])
 print("over time:", [n for n in loaded.data_vars if loaded[n].dims == ("time",)])
-for key in ("status", "param_softness", "param_growth_rate", "grid_geometry",
-            "stats_steps", "stored_fields", "omitted_fields", "Conventions"):
+for key in (
+    "status",
+    "param_softness",
+    "param_growth_rate",
+    "grid_geometry",
+    "stats_steps",
+    "stored_fields",
+    "omitted_fields",
+    "Conventions",
+):
     print(f"  {key} = {loaded.attrs[key]}")
 
 # %%
@@ -62,8 +70,12 @@ for name in ("x", "time", "h", "pressure", "front_position", "volume"):
 # %%
 # The fields that a file leaves out by default (pointwise functions of the
 # stored ones, such as the osmotic flux) are added by ``derived=True``.
-print("osmotic_flux stored:", "osmotic_flux" in loaded,
-      "| with derived=True:", "osmotic_flux" in osmofilm.load(path, derived=True))
+print(
+    "osmotic_flux stored:",
+    "osmotic_flux" in loaded,
+    "| with derived=True:",
+    "osmotic_flux" in osmofilm.load(path, derived=True),
+)
 
 # %%
 # The rich display of the Dataset (in a notebook, or on this page):
@@ -77,8 +89,10 @@ loaded
 # and writes UDUNITS strings into ``units``; dimensionless quantities such as
 # phi are unchanged.
 scales = osmofilm.Scales()
-print(f"L = {scales.length:.3g} m, T = {scales.time:.3g} s, h_a = {scales.height:.3g} m, "
-      f"L/T = {scales.velocity:.3g} m/s, pressure scale {scales.pressure:.3g} Pa")
+print(
+    f"L = {scales.length:.3g} m, T = {scales.time:.3g} s, h_a = {scales.height:.3g} m, "
+    f"L/T = {scales.velocity:.3g} m/s, pressure scale {scales.pressure:.3g} Pa"
+)
 print(f"s = {params.softness:g} is a gel of G' = {scales.shear_modulus(params.softness):.3g} Pa")
 si = osmofilm.to_si(loaded, scales)
 for name in ("x", "time", "h", "pressure", "front_position", "volume", "phi"):
@@ -86,11 +100,15 @@ for name in ("x", "time", "h", "pressure", "front_position", "volume", "phi"):
 
 fit = osmofilm.spreading_speed(loaded)
 v = scales.to_si(fit.speed, "velocity")
-print(f"front speed {fit.speed:.3g} L/T = {v:.3g} m/s = {v * 1e6 * 60:.3g} um/min "
-      f"(fit over the last half of the run, steady: {fit.steady})")
-print(f"final time {float(si.time[-1]):.4g} s = {float(si.time[-1]) / 3600:.3g} h, "
-      f"front at {float(si.front_position[-1]) * 1e3:.3g} mm, "
-      f"h_max = {float(si.h_max[-1]) * 1e6:.3g} um")
+print(
+    f"front speed {fit.speed:.3g} L/T = {v:.3g} m/s = {v * 1e6 * 60:.3g} um/min "
+    f"(fit over the last half of the run, steady: {fit.steady})"
+)
+print(
+    f"final time {float(si.time[-1]):.4g} s = {float(si.time[-1]) / 3600:.3g} h, "
+    f"front at {float(si.front_position[-1]) * 1e3:.3g} mm, "
+    f"h_max = {float(si.h_max[-1]) * 1e6:.3g} um"
+)
 
 # %%
 # Plots in SI units
@@ -106,8 +124,7 @@ picks = np.searchsorted(t_min, np.linspace(0, t_min[-1], 5)[1:])
 colours = plt.cm.viridis(np.linspace(0.0, 0.85, picks.size))
 for i, c in zip(picks, colours):
     prof = si.isel(time=i)
-    axes[1].plot(prof.x * 1e3, (prof.h + prof.xi) * 1e6, color=c,
-                 label=f"{t_min[i]:.1f} min")
+    axes[1].plot(prof.x * 1e3, (prof.h + prof.xi) * 1e6, color=c, label=f"{t_min[i]:.1f} min")
     axes[1].plot(prof.x * 1e3, prof.xi * 1e6, color=c, ls="--")
 axes[1].set(xlabel="x / mm", ylabel="height / um", title="h + xi (solid), xi (dashed)")
 axes[1].legend(fontsize=8)

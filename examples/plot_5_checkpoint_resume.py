@@ -27,7 +27,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import osmofilm
-from osmofilm.trackers import Tracker
+from osmofilm.run.trackers import Tracker
 
 QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
 T_END = 5e5 if QUICK else 1e7
@@ -36,13 +36,16 @@ times = osmofilm.default_times(T_END)
 run = dict(length=1000.0, mesh="moving")
 
 full = osmofilm.simulate(params, T_END, times=times, **run)
-print(f"uninterrupted: {full.attrs['status']}, t = {float(full.time[-1]):g}, "
-      f"{full.attrs['stats_steps']} steps")
+print(
+    f"uninterrupted: {full.attrs['status']}, t = {float(full.time[-1]):g}, "
+    f"{full.attrs['stats_steps']} steps"
+)
+
 
 # %%
 # A run that stops half-way
 # -------------------------
-# Here a tracker (a run-time hook, :mod:`osmofilm.trackers`) ends the run at
+# Here a tracker (a run-time hook, :mod:`osmofilm.run.trackers`) ends the run at
 # the first output time after ``T_END / 2``, standing in for a job's wall-time
 # limit or Ctrl-C.  A run that ends early writes its result, with the state it
 # stopped at, to the checkpoint file (so does a run that fails or is
@@ -62,12 +65,15 @@ class StopAt(Tracker):
 
 tmp = tempfile.TemporaryDirectory()
 path = Path(tmp.name) / "run.nc"
-first = osmofilm.simulate(params, T_END, times=times, **run, checkpoint=path,
-                          trackers=[StopAt(T_END / 2)])
+first = osmofilm.simulate(
+    params, T_END, times=times, **run, checkpoint=path, trackers=[StopAt(T_END / 2)]
+)
 stored = osmofilm.load(path)
 print(f"first part: status {first.attrs['status']!r}, last output t = {float(first.time[-1]):g}")
-print(f"checkpoint file: status {stored.attrs['status']!r}, "
-      f"state at t = {stored.attrs['checkpoint_time']:g}, {stored.sizes['time']} samples")
+print(
+    f"checkpoint file: status {stored.attrs['status']!r}, "
+    f"state at t = {stored.attrs['checkpoint_time']:g}, {stored.sizes['time']} samples"
+)
 
 # %%
 # Resume
@@ -77,9 +83,11 @@ print(f"checkpoint file: status {stored.attrs['status']!r}, "
 # original ``t_end`` (the file is updated as it goes; ``checkpoint=None`` would
 # leave it alone).  The command line does the same: ``osmofilm resume run.nc``.
 resumed = osmofilm.resume(path)
-print(f"resumed: {resumed.attrs['status']}, t = {float(resumed.time[-1]):g}, "
-      f"{resumed.attrs['stats_steps']} steps in all, same output times: "
-      f"{np.array_equal(resumed.time.values, full.time.values)}")
+print(
+    f"resumed: {resumed.attrs['status']}, t = {float(resumed.time[-1]):g}, "
+    f"{resumed.attrs['stats_steps']} steps in all, same output times: "
+    f"{np.array_equal(resumed.time.values, full.time.values)}"
+)
 
 # %%
 # Does the resumed run agree with the uninterrupted one?
@@ -92,11 +100,15 @@ dr = np.abs(obs_res.front_position.values - obs_full.front_position.values)
 dv = np.abs(resumed.volume.values - full.volume.values) / full.volume.values
 h_full = full.h.values[-1]
 h_res = np.interp(full.x.values, resumed.x.values, resumed.h.values[-1])
-print(f"front position: largest difference {np.nanmax(dr):.3g} L "
-      f"(final front {float(obs_full.front_position[-1]):.2f} L)")
+print(
+    f"front position: largest difference {np.nanmax(dr):.3g} L "
+    f"(final front {float(obs_full.front_position[-1]):.2f} L)"
+)
 print(f"volume: largest relative difference {dv.max():.3g}")
-print(f"h at t = {T_END:g}: largest difference {np.abs(h_res - h_full).max():.3g} h_a "
-      f"(h_max {h_full.max():.1f} h_a)")
+print(
+    f"h at t = {T_END:g}: largest difference {np.abs(h_res - h_full).max():.3g} h_a "
+    f"(h_max {h_full.max():.1f} h_a)"
+)
 
 # %%
 # Left: the front of both runs (the resumed one from the restart on) with the
@@ -112,13 +124,16 @@ ax1.set(xlabel="t / T", ylabel="front position r / L")
 ax1.legend()
 ax2.plot(full.x, h_full, "k-", lw=3, alpha=0.3, label="uninterrupted")
 ax2.plot(resumed.x, resumed.h.values[-1], "r--", label="resumed")
-ax2.set(xlim=(0, 1.3 * float(obs_full.front_position[-1])), xlabel="x / L",
-        ylabel="h / h_a", title=f"t = {T_END:g} T")
+ax2.set(
+    xlim=(0, 1.3 * float(obs_full.front_position[-1])),
+    xlabel="x / L",
+    ylabel="h / h_a",
+    title=f"t = {T_END:g} T",
+)
 ax2.legend()
 later = after & (resumed.time.values > t_restart)
 ax3.semilogy(resumed.time[later], np.maximum(dr[later], 1e-12), "r.")
-ax3.set(xlabel="t / T", ylabel="|r_resumed - r_uninterrupted| / L",
-        title="after the restart")
+ax3.set(xlabel="t / T", ylabel="|r_resumed - r_uninterrupted| / L", title="after the restart")
 plt.show()
 
 # %%
@@ -129,7 +144,9 @@ plt.show()
 # would place them.
 longer = osmofilm.resume(path, t_end=1.5 * T_END)
 obs_longer = osmofilm.observables(longer)
-print(f"extended to t = {float(longer.time[-1]):g}: {longer.sizes['time']} samples, "
-      f"front {float(obs_longer.front_position[-1]):.2f} L, status {longer.attrs['status']}")
+print(
+    f"extended to t = {float(longer.time[-1]):g}: {longer.sizes['time']} samples, "
+    f"front {float(obs_longer.front_position[-1]):.2f} L, status {longer.attrs['status']}"
+)
 
 tmp.cleanup()

@@ -27,7 +27,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import osmofilm
-from osmofilm.initial import drop_radius
+from osmofilm.model.initial import drop_radius
 
 QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
 T_END = 3e6 if QUICK else 4e7
@@ -39,9 +39,11 @@ for geometry in ("planar", "radial"):
     grid = planar_grid.with_geometry(geometry)
     ds = osmofilm.simulate(params, T_END, grid=grid, mesh="moving")
     runs[geometry], obs[geometry] = ds, osmofilm.observables(ds)
-    print(f"{geometry}: {ds.attrs['status']}, geometry attribute "
-          f"{ds.attrs['grid_geometry']!r}, {ds.attrs['stats_steps']} steps, "
-          f"{ds.attrs['stats_wall_time_s']:.1f} s")
+    print(
+        f"{geometry}: {ds.attrs['status']}, geometry attribute "
+        f"{ds.attrs['grid_geometry']!r}, {ds.attrs['stats_steps']} steps, "
+        f"{ds.attrs['stats_wall_time_s']:.1f} s"
+    )
 
 # %%
 # Fronts, speeds and regimes
@@ -51,10 +53,12 @@ for geometry in ("planar", "radial"):
 for geometry, o in obs.items():
     fit = osmofilm.spreading_speed(o)
     last = o.isel(time=-1)
-    print(f"{geometry}: regime {osmofilm.classify(o)!r}, speed {fit.speed:.4g} L/T "
-          f"(steady: {fit.steady}) over t in [{fit.window_start:.3g}, {fit.window_end:.3g}], "
-          f"front {float(last.front_position):.1f} L, h_max {float(last.h_max):.1f}, "
-          f"ridge {float(last.ridge_height):.1f}")
+    print(
+        f"{geometry}: regime {osmofilm.classify(o)!r}, speed {fit.speed:.4g} L/T "
+        f"(steady: {fit.steady}) over t in [{fit.window_start:.3g}, {fit.window_end:.3g}], "
+        f"front {float(last.front_position):.1f} L, h_max {float(last.h_max):.1f}, "
+        f"ridge {float(last.ridge_height):.1f}"
+    )
 
 # %%
 # The local speed dr/dt over the last half of the run, from differences
@@ -71,8 +75,10 @@ t = obs["planar"].time.values
 for want in np.geomspace(T_END / 100, T_END, 5):
     i = int(np.argmin(np.abs(t - want)))
     r_p, r_r = (float(obs[g].front_position[i]) for g in ("planar", "radial"))
-    print(f"t = {t[i]:9.3g}: planar r = {r_p:7.2f}, radial r = {r_r:7.2f}, "
-          f"difference {r_r - r_p:+.2f}")
+    print(
+        f"t = {t[i]:9.3g}: planar r = {r_p:7.2f}, radial r = {r_r:7.2f}, "
+        f"difference {r_r - r_p:+.2f}"
+    )
 
 # %%
 # Profiles and fronts
@@ -95,9 +101,12 @@ for ax, (geometry, ds) in zip(top[0], runs.items()):
         ax.plot(prof.x, prof.h + prof.xi, color=c, label=f"t = {t:.2g} T")
         ax.plot(prof.x, prof.xi, color=c, ls="--")
     r_end = float(obs[geometry].front_position[-1])
-    ax.set(xlim=(0, min(1500.0, 1.2 * r_end + 50)), ylabel="height / h_a",
-           xlabel="r / L" if geometry == "radial" else "x / L",
-           title=f"{geometry} ({'circular colony' if geometry == 'radial' else 'straight ridge'})")
+    ax.set(
+        xlim=(0, min(1500.0, 1.2 * r_end + 50)),
+        ylabel="height / h_a",
+        xlabel="r / L" if geometry == "radial" else "x / L",
+        title=f"{geometry} ({'circular colony' if geometry == 'radial' else 'straight ridge'})",
+    )
     ax.legend(fontsize=8)
 
 ax_r, ax_v = top[1]
@@ -106,8 +115,12 @@ for geometry, o in obs.items():
     t, r = o.time.values[ok], o.front_position.values[ok]
     ax_r.plot(t, r, label=geometry)
     late = t > 2e6 if T_END > 2e6 else t > T_END / 10
-    ax_v.plot(0.5 * (t[late][1:] + t[late][:-1]), np.diff(r[late]) / np.diff(t[late]),
-              ".-", label=geometry)
+    ax_v.plot(
+        0.5 * (t[late][1:] + t[late][:-1]),
+        np.diff(r[late]) / np.diff(t[late]),
+        ".-",
+        label=geometry,
+    )
 ax_r.set(xlabel="t / T", ylabel="front position / L")
 ax_r.legend()
 ax_v.set(xlabel="t / T", ylabel="dr/dt / (L/T)")

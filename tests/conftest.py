@@ -2,16 +2,17 @@ import numpy as np
 import pytest
 
 from osmofilm import Parameters, parabolic_drop, refined_grid, simulate
-from osmofilm.dae import M, P, PSI, XI, FilmDAE
-from osmofilm.initial import drop_radius
+from osmofilm.model.initial import drop_radius
+from osmofilm.solve.dae import PSI, XI, FilmDAE, M, P
 
 
 @pytest.fixture(scope="session")
 def passive_rigid_run():
     """A passive drop (h0max = 30) relaxing on a nearly rigid substrate to t = 1e7."""
     params = Parameters(softness=1e-2, growth_rate=0.0)
-    grid = refined_grid(300.0, centres=[drop_radius(30.0)], fine_spacing=0.25, band=15,
-                        max_spacing=2.0)
+    grid = refined_grid(
+        300.0, centres=[drop_radius(30.0)], fine_spacing=0.25, band=15, max_spacing=2.0
+    )
     initial = parabolic_drop(grid, params, h0max=30.0)
     return simulate(params, 1e7, grid=grid, initial=initial, track_exchange=True)
 
@@ -21,15 +22,20 @@ def short_active_run():
     """An active film on s = 1e4 for a short time on a small domain."""
     params = Parameters(softness=1e4, growth_rate=5.3e-6)
     grid = refined_grid(400.0, centres=[drop_radius(20.0)], fine_spacing=0.5, max_spacing=4.0)
-    return simulate(params, 1e4, grid=grid, initial=parabolic_drop(grid, params),
-                    times=np.geomspace(1.0, 1e4, 12), track_exchange=True)
+    return simulate(
+        params,
+        1e4,
+        grid=grid,
+        initial=parabolic_drop(grid, params),
+        times=np.geomspace(1.0, 1e4, 12),
+        track_exchange=True,
+    )
 
 
 def _perturbed_problem(params, seed, track_exchange=False, grid=None, h0max=20.0):
     """(dae, y, yp): a drop state with every field perturbed, and a random yp, for
     comparing residuals and Jacobians away from any special structure."""
-    grid = grid or refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0,
-                                max_spacing=4.0)
+    grid = grid or refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0, max_spacing=4.0)
     dae = FilmDAE(params, grid, track_exchange=track_exchange)
     rng = np.random.default_rng(seed)
     y, _ = dae.consistent_initial(parabolic_drop(grid, params, h0max=h0max))

@@ -1,4 +1,5 @@
 """Checkpoints: atomic, loadable after SIGKILL, and resume equals an uninterrupted run."""
+
 import os
 import signal
 import subprocess
@@ -11,9 +12,9 @@ import pytest
 
 import osmofilm
 from osmofilm import Parameters, load, observables, parabolic_drop
-from osmofilm.initial import drop_radius
-from osmofilm.integrate import resume
-from osmofilm.regrid import RegridPolicy
+from osmofilm.model.initial import drop_radius
+from osmofilm.run.driver import resume
+from osmofilm.solve.regrid import RegridPolicy
 
 PARAMS = Parameters(softness=1.0, growth_rate=1e-5)
 POLICY = RegridPolicy(fine_spacing=0.5, band=10.0)
@@ -27,17 +28,31 @@ def _grid():
 @pytest.fixture(scope="module")
 def uninterrupted():
     g = _grid()
-    return osmofilm.simulate(PARAMS, TIMES[-1], times=TIMES, grid=g,
-                             initial=parabolic_drop(g, PARAMS), regrid=POLICY,
-                             track_exchange=True)
+    return osmofilm.simulate(
+        PARAMS,
+        TIMES[-1],
+        times=TIMES,
+        grid=g,
+        initial=parabolic_drop(g, PARAMS),
+        regrid=POLICY,
+        track_exchange=True,
+    )
 
 
 def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
     g = _grid()
     path = tmp_path / "ck.nc"
-    first = osmofilm.simulate(PARAMS, TIMES[-1], times=TIMES[:3], grid=g,
-                              initial=parabolic_drop(g, PARAMS), regrid=POLICY,
-                              track_exchange=True, checkpoint=path, checkpoint_every=0)
+    first = osmofilm.simulate(
+        PARAMS,
+        TIMES[-1],
+        times=TIMES[:3],
+        grid=g,
+        initial=parabolic_drop(g, PARAMS),
+        regrid=POLICY,
+        track_exchange=True,
+        checkpoint=path,
+        checkpoint_every=0,
+    )
     assert load(path).attrs["checkpoint_time"] == pytest.approx(TIMES[2])
     assert first.attrs["stats_regrids"] >= 1
     resumed = resume(path, t_end=TIMES[-1])
@@ -77,16 +92,18 @@ def test_resume_rejects_files_without_state(tmp_path, uninterrupted):
 def test_checkpoint_survives_sigkill(tmp_path):
     path = tmp_path / "run.nc"
     script = tmp_path / "long_run.py"
-    script.write_text(textwrap.dedent(f"""
+    script.write_text(
+        textwrap.dedent(f"""
         import numpy as np, osmofilm
-        from osmofilm.initial import drop_radius
+        from osmofilm.model.initial import drop_radius
         p = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-        pol = osmofilm.regrid.RegridPolicy(fine_spacing=0.5, band=10.0)
+        pol = osmofilm.solve.regrid.RegridPolicy(fine_spacing=0.5, band=10.0)
         g = pol.grid_for(300.0, drop_radius(20.0))
         osmofilm.simulate(p, 1e8, times=np.linspace(0, 1e8, 4001)[1:], grid=g,
                           initial=osmofilm.parabolic_drop(g, p), regrid=pol,
                           checkpoint={str(path)!r}, checkpoint_every=0)
-    """))
+    """)
+    )
     proc = subprocess.Popen([sys.executable, str(script)])
     deadline = time.monotonic() + 120
     writes = 0
@@ -101,7 +118,7 @@ def test_checkpoint_survives_sigkill(tmp_path):
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert writes >= 6
-    ds = load(path)                    # never a broken file
+    ds = load(path)  # never a broken file
     assert ds.attrs["status"] == "running"
     t_ck = ds.attrs["checkpoint_time"]
     done = resume(path, t_end=t_ck + 2e5)
@@ -110,7 +127,7 @@ def test_checkpoint_survives_sigkill(tmp_path):
 
 
 def test_a_numba_checkpoint_resumes_where_numba_is_missing(tmp_path, monkeypatch):
-    from osmofilm import kernels
+    from osmofilm.solve import kernels
 
     g = POLICY.grid_for(200.0, drop_radius(20.0))
     kwargs = dict(grid=g, initial=parabolic_drop(g, PARAMS), regrid=False)

@@ -7,8 +7,22 @@ from osmofilm.cli import main
 
 def test_run_writes_a_file_and_says_where(tmp_path, capsys):
     out = tmp_path / "run.nc"
-    code = main(["run", "--t-end", "100", "--length", "300", "--fine-spacing", "0.5",
-                 "--outputs", "5", "-o", str(out), "--quiet"])
+    code = main(
+        [
+            "run",
+            "--t-end",
+            "100",
+            "--length",
+            "300",
+            "--fine-spacing",
+            "0.5",
+            "--outputs",
+            "5",
+            "-o",
+            str(out),
+            "--quiet",
+        ]
+    )
     assert code == 0
     text = capsys.readouterr().out
     assert str(out.resolve()) in text and "completed" in text
@@ -17,7 +31,9 @@ def test_run_writes_a_file_and_says_where(tmp_path, capsys):
     assert main(["info", str(out)]) == 0
     info = capsys.readouterr().out
     assert "softness = 10000" in info
-    assert "stored profiles: h psi xi phi pressure" in info and "left out: chemical_potential" in info
+    assert (
+        "stored profiles: h psi xi phi pressure" in info and "left out: chemical_potential" in info
+    )
 
 
 def test_bad_parameter_value_is_an_error_naming_it(tmp_path, capsys):
@@ -30,8 +46,11 @@ def test_bad_parameter_value_is_an_error_naming_it(tmp_path, capsys):
 
 
 def test_misspelt_option_gets_a_suggestion():
-    proc = subprocess.run([sys.executable, "-m", "osmofilm.cli", "run", "--softnes", "3"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "osmofilm.cli", "run", "--softnes", "3"],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 2
     assert "did you mean --softness" in proc.stderr
 
@@ -51,8 +70,20 @@ def test_axis_syntax():
 
 def test_sweep_command_runs_and_resumes(tmp_path, capsys):
     store = tmp_path / "store"
-    argv = ["sweep", "--softness", "1,1e4", "--growth_rate", "5.3e-6", "--t-end", "1e5",
-            "--length", "300", "--store", str(store), "--quiet"]
+    argv = [
+        "sweep",
+        "--softness",
+        "1,1e4",
+        "--growth_rate",
+        "5.3e-6",
+        "--t-end",
+        "1e5",
+        "--length",
+        "300",
+        "--store",
+        str(store),
+        "--quiet",
+    ]
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert str((store / "sweep.nc").resolve()) in out
@@ -69,15 +100,33 @@ def test_unknown_scenario_suggests(capsys):
 
 def test_resume_command(tmp_path, capsys):
     ck = tmp_path / "ck.nc"
-    assert main(["run", "--t-end", "50", "--length", "300", "--fine-spacing", "0.5",
-                 "--outputs", "4", "-o", str(tmp_path / "a.nc"), "--checkpoint", str(ck),
-                 "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                "--t-end",
+                "50",
+                "--length",
+                "300",
+                "--fine-spacing",
+                "0.5",
+                "--outputs",
+                "4",
+                "-o",
+                str(tmp_path / "a.nc"),
+                "--checkpoint",
+                str(ck),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     assert main(["resume", str(ck), "--t-end", "100", "--quiet"]) == 0
     assert "t = 100" in capsys.readouterr().out
 
 
 def test_failed_run_writes_partial_result_and_exits_nonzero(tmp_path, capsys, monkeypatch):
-    from osmofilm.stepper import IDAStepper, SimulationError
+    from osmofilm.solve.stepper import IDAStepper, SimulationError
 
     real = IDAStepper._check_physical
 
@@ -88,8 +137,22 @@ def test_failed_run_writes_partial_result_and_exits_nonzero(tmp_path, capsys, mo
 
     monkeypatch.setattr(IDAStepper, "_check_physical", failing)
     out = tmp_path / "fail.nc"
-    code = main(["run", "--t-end", "100", "--length", "300", "--fine-spacing", "0.5",
-                 "--outputs", "8", "-o", str(out), "--quiet"])
+    code = main(
+        [
+            "run",
+            "--t-end",
+            "100",
+            "--length",
+            "300",
+            "--fine-spacing",
+            "0.5",
+            "--outputs",
+            "8",
+            "-o",
+            str(out),
+            "--quiet",
+        ]
+    )
     assert code == 3
     assert "forced failure" in capsys.readouterr().err
     ds = load(out)
@@ -107,24 +170,27 @@ from pathlib import Path  # noqa: E402
 import pytest  # noqa: E402
 
 
-@pytest.mark.parametrize("argv, option, says", [
-    (["--t-end", "0"], "--t-end", "> 0"),
-    (["--t-end", "inf"], "--t-end", "finite"),
-    (["--t-end=nan"], "--t-end", "finite"),
-    (["--t-end", "-5"], "--t-end", "> 0"),
-    (["--h0max", "0.5"], "--h0max", "> 1"),
-    (["--h0max", "1"], "--h0max", "> 1"),
-    (["--length", "10"], "--length", "radius"),
-    (["--length", "120"], "--length", "radius"),
-    (["--h0max", "60", "--length", "200"], "--length", "h0max = 60"),
-    (["--outputs", "0"], "--outputs", ">= 1"),
-    (["--softness", "1e4x"], "--softness", "not a number"),
-    (["--softness", "-1"], "--softness", "got -1.0"),
-    (["--fine-spacing", "0"], "--fine-spacing", "> 0"),
-    (["--checkpoint-every", "-1"], "--checkpoint-every", ">= 0"),
-])
+@pytest.mark.parametrize(
+    "argv, option, says",
+    [
+        (["--t-end", "0"], "--t-end", "> 0"),
+        (["--t-end", "inf"], "--t-end", "finite"),
+        (["--t-end=nan"], "--t-end", "finite"),
+        (["--t-end", "-5"], "--t-end", "> 0"),
+        (["--h0max", "0.5"], "--h0max", "> 1"),
+        (["--h0max", "1"], "--h0max", "> 1"),
+        (["--length", "10"], "--length", "radius"),
+        (["--length", "120"], "--length", "radius"),
+        (["--h0max", "60", "--length", "200"], "--length", "h0max = 60"),
+        (["--outputs", "0"], "--outputs", ">= 1"),
+        (["--softness", "1e4x"], "--softness", "not a number"),
+        (["--softness", "-1"], "--softness", "got -1.0"),
+        (["--fine-spacing", "0"], "--fine-spacing", "> 0"),
+        (["--checkpoint-every", "-1"], "--checkpoint-every", ">= 0"),
+    ],
+)
 def test_bad_run_options_are_argparse_errors(tmp_path, capsys, monkeypatch, argv, option, says):
-    import osmofilm.integrate
+    import osmofilm.run.driver
 
     def no_simulation(*args, **kwargs):
         raise AssertionError("computed before rejecting the input")
@@ -143,7 +209,7 @@ def test_bad_run_options_are_argparse_errors(tmp_path, capsys, monkeypatch, argv
 
 def test_default_drop_fits_the_default_domain():
     from osmofilm.cli import STOP_DISTANCE
-    from osmofilm.initial import drop_radius
+    from osmofilm.model.initial import drop_radius
 
     assert drop_radius(20.0) + 2 * STOP_DISTANCE < 2000.0
     assert drop_radius(20.0) + 2 * STOP_DISTANCE < 300.0  # the small runs of these tests
@@ -151,8 +217,12 @@ def test_default_drop_fits_the_default_domain():
 
 # -- help, version, python -m ------------------------------------------------------------
 def _help(*words):
-    proc = subprocess.run([sys.executable, "-m", "osmofilm", *words, "--help"],
-                          capture_output=True, text=True, env={**os.environ, "COLUMNS": "200"})
+    proc = subprocess.run(
+        [sys.executable, "-m", "osmofilm", *words, "--help"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "200"},
+    )
     assert proc.returncode == 0, proc.stderr
     return proc.stdout
 
@@ -160,18 +230,23 @@ def _help(*words):
 def _option_help(text: str, option: str) -> str:
     """The help entry of ``option`` (its lines joined, whitespace collapsed)."""
     lines = text.splitlines()
-    start = next(i for i, l in enumerate(lines) if l.strip().startswith(option + " ")
-                 or l.strip() == option or l.strip().startswith(option + ","))
+    start = next(
+        i
+        for i, line in enumerate(lines)
+        if line.strip().startswith(option + " ")
+        or line.strip() == option
+        or line.strip().startswith(option + ",")
+    )
     block = [lines[start]]
-    for l in lines[start + 1:]:
-        if l.strip().startswith("-") or not l.startswith("   ") or not l.strip():
+    for line in lines[start + 1 :]:
+        if line.strip().startswith("-") or not line.startswith("   ") or not line.strip():
             break
-        block.append(l)
+        block.append(line)
     return " ".join(" ".join(block).split())
 
 
 def test_help_has_no_markup_and_explains_every_option():
-    from osmofilm.parameters import PARAMETER_INFO
+    from osmofilm.model.parameters import PARAMETER_INFO
 
     top, run, sweep = _help(), _help("run"), _help("sweep")
     for text in (top, run, sweep, _help("resume")):
@@ -195,17 +270,27 @@ def test_help_has_no_markup_and_explains_every_option():
 def test_version_and_python_dash_m():
     from osmofilm import __version__
 
-    proc = subprocess.run([sys.executable, "-m", "osmofilm", "--version"], capture_output=True,
-                          text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "osmofilm", "--version"], capture_output=True, text=True
+    )
     assert proc.returncode == 0 and proc.stdout.strip() == f"osmofilm {__version__}"
-    proc = subprocess.run([sys.executable, "-m", "osmofilm", "rnu"], capture_output=True,
-                          text=True)
+    proc = subprocess.run([sys.executable, "-m", "osmofilm", "rnu"], capture_output=True, text=True)
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
 
 
 def test_run_stores_the_chosen_fields(tmp_path, capsys):
-    base = ["run", "--t-end", "50", "--length", "300", "--fine-spacing", "0.5", "--outputs", "4",
-            "--quiet"]
+    base = [
+        "run",
+        "--t-end",
+        "50",
+        "--length",
+        "300",
+        "--fine-spacing",
+        "0.5",
+        "--outputs",
+        "4",
+        "--quiet",
+    ]
     assert main(base + ["-o", str(tmp_path / "d.nc")]) == 0
     assert main(base + ["-o", str(tmp_path / "a.nc"), "--fields", "all"]) == 0
     assert "growth" not in load(tmp_path / "d.nc") and "growth" in load(tmp_path / "a.nc")
@@ -214,11 +299,10 @@ def test_run_stores_the_chosen_fields(tmp_path, capsys):
 
 # -- interrupts --------------------------------------------------------------------------
 def _one_message(stderr: str) -> str:
-    lines = [l for l in stderr.splitlines() if l.strip()]
+    lines = [line for line in stderr.splitlines() if line.strip()]
     assert "Traceback" not in stderr, stderr
     assert len(lines) == 1, stderr
     return lines[0]
-
 
 
 def _default_signals():
@@ -228,17 +312,39 @@ def _default_signals():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_interrupted_run_exits_130_with_one_line(tmp_path, sig):
-    from osmofilm import integrate
+    from osmofilm.run import driver as integrate
 
     out, ck = tmp_path / "out.nc", tmp_path / "ck.nc"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "osmofilm", "run", "--t-end", "1e8", "--length", "300",
-         "--fine-spacing", "0.5", "--outputs", "2000", "-o", str(out), "--checkpoint", str(ck),
-         "--checkpoint-every", "0", "--quiet"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        preexec_fn=_default_signals)
+        [
+            sys.executable,
+            "-m",
+            "osmofilm",
+            "run",
+            "--t-end",
+            "1e8",
+            "--length",
+            "300",
+            "--fine-spacing",
+            "0.5",
+            "--outputs",
+            "2000",
+            "-o",
+            str(out),
+            "--checkpoint",
+            str(ck),
+            "--checkpoint-every",
+            "0",
+            "--quiet",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_default_signals,
+    )
     deadline = time.monotonic() + 60
     while not ck.exists() and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -263,22 +369,22 @@ def test_interrupted_run_exits_130_with_one_line(tmp_path, sig):
 
 
 def test_run_without_checkpoint_says_nothing_was_saved(tmp_path, monkeypatch, capsys):
-    import osmofilm.integrate
+    import osmofilm.run.driver
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(osmofilm.cli, "simulate", interrupted)
-    code = main(["run", "--t-end", "50", "--length", "300", "-o", str(tmp_path / "x.nc"),
-                 "--quiet"])
+    code = main(
+        ["run", "--t-end", "50", "--length", "300", "-o", str(tmp_path / "x.nc"), "--quiet"]
+    )
     assert code == 130
     line = _one_message(capsys.readouterr().err)
     assert "nothing was saved" in line and "--checkpoint" in line
 
 
-def test_interrupt_with_a_partial_result_writes_it(tmp_path, monkeypatch, capsys,
-                                                   short_active_run):
-    import osmofilm.integrate
+def test_interrupt_with_a_partial_result_writes_it(tmp_path, monkeypatch, capsys, short_active_run):
+    import osmofilm.run.driver
 
     class Interrupted(KeyboardInterrupt):
         def __init__(self, dataset):
@@ -300,19 +406,39 @@ def test_interrupt_with_a_partial_result_writes_it(tmp_path, monkeypatch, capsys
 
 
 def test_checkpoint_every_reaches_simulate(tmp_path, monkeypatch):
-    import osmofilm.integrate
+    import osmofilm.run.driver
 
     seen = {}
-    real = osmofilm.integrate.simulate
+    real = osmofilm.run.driver.simulate
 
     def spy(*args, **kwargs):
         seen.update(kwargs)
         return real(*args, **kwargs)
 
     monkeypatch.setattr(osmofilm.cli, "simulate", spy)
-    assert main(["run", "--t-end", "20", "--length", "300", "--fine-spacing", "0.5",
-                 "--outputs", "3", "-o", str(tmp_path / "x.nc"), "--checkpoint",
-                 str(tmp_path / "c.nc"), "--checkpoint-every", "7.5", "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                "--t-end",
+                "20",
+                "--length",
+                "300",
+                "--fine-spacing",
+                "0.5",
+                "--outputs",
+                "3",
+                "-o",
+                str(tmp_path / "x.nc"),
+                "--checkpoint",
+                str(tmp_path / "c.nc"),
+                "--checkpoint-every",
+                "7.5",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     assert seen["checkpoint_every"] == 7.5
 
 
@@ -333,11 +459,28 @@ def test_interrupted_sweep_stops_its_workers_and_says_how_to_resume(tmp_path):
     store = tmp_path / "store-interrupt"
     # Long enough (8 points to t = 1e9) that it cannot finish before the signal, even
     # when the workers are slow to show up on a loaded machine.
-    argv = [sys.executable, "-m", "osmofilm", "sweep", "--softness", "1,10,100,1e3,1e4,1e5,1e6,1e7",
-            "--growth_rate", "5.3e-6", "--t-end", "1e9", "--length", "300", "--store",
-            str(store), "--workers", "2", "--quiet"]
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_default_signals)
+    argv = [
+        sys.executable,
+        "-m",
+        "osmofilm",
+        "sweep",
+        "--softness",
+        "1,10,100,1e3,1e4,1e5,1e6,1e7",
+        "--growth_rate",
+        "5.3e-6",
+        "--t-end",
+        "1e9",
+        "--length",
+        "300",
+        "--store",
+        str(store),
+        "--workers",
+        "2",
+        "--quiet",
+    ]
+    proc = subprocess.Popen(
+        argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_default_signals
+    )
     deadline = time.monotonic() + 30
     while len(_processes_with(str(store))) < 3 and time.monotonic() < deadline:
         time.sleep(0.1)  # the parent and its two workers
@@ -369,7 +512,7 @@ def test_scenarios_never_write_into_the_committed_data_by_default():
 
     from osmofilm import defaults
     from osmofilm.cli import build_parser
-    from osmofilm.scenarios import run_scenario
+    from osmofilm.study.scenarios import run_scenario
 
     args = build_parser().parse_args(["scenario", "fig2"])
     assert args.out == Path(defaults.SCENARIO_OUT) != Path("data")

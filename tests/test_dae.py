@@ -1,16 +1,25 @@
 """The DAE: its analytic Jacobian, its tie to the free energy, and its layout."""
+
 import numpy as np
 import pytest
 
-from osmofilm import Parameters, State, model, parabolic_drop, physics, refined_grid
-from osmofilm.dae import EQ_P, EQ_XI, H, M, P, PSI, XI, FilmDAE
-from osmofilm.physics import disjoining_slope
+from osmofilm import Parameters, State, parabolic_drop, refined_grid
+from osmofilm.model import physics
+from osmofilm.model import terms as model
+from osmofilm.model.physics import disjoining_slope
+from osmofilm.solve.dae import EQ_P, EQ_XI, PSI, XI, FilmDAE, H, M, P
 
 # Parameters chosen so that every term of the Jacobian matters in its row: growth and
 # osmotic exchange strong, a soft substrate with tension.  Correctness of a derivative
 # does not depend on the size of its term; the check's power to see it does.
-STRONG = Parameters(softness=30.0, growth_rate=0.05, osmotic_mobility=2.0, tension_ratio=0.7,
-                    viscosity_ratio=20.0, diffusivity=3.0)
+STRONG = Parameters(
+    softness=30.0,
+    growth_rate=0.05,
+    osmotic_mobility=2.0,
+    tension_ratio=0.7,
+    viscosity_ratio=20.0,
+    diffusivity=3.0,
+)
 
 
 def _residual(dae, y, yp):
@@ -26,7 +35,9 @@ def _fd_jacobian(dae, y, yp, cj):
         eps = 1e-6 * max(1.0, abs(y[j]))
         e = np.zeros(dae.size)
         e[j] = eps
-        jac[:, j] = (_residual(dae, y + e, yp + cj * e) - _residual(dae, y - e, yp - cj * e)) / (2 * eps)
+        jac[:, j] = (_residual(dae, y + e, yp + cj * e) - _residual(dae, y - e, yp - cj * e)) / (
+            2 * eps
+        )
     return jac
 
 
@@ -38,14 +49,16 @@ def jacobian_error(analytic, numeric):
 
 def _strong_problem(perturbed_problem, geometry, track_exchange=False):
     grid = refined_grid(60.0, centres=[20.0], fine_spacing=0.5, band=3.0, max_spacing=2.0)
-    return perturbed_problem(STRONG, 1, track_exchange, grid=grid.with_geometry(geometry),
-                             h0max=6.0)
+    return perturbed_problem(
+        STRONG, 1, track_exchange, grid=grid.with_geometry(geometry), h0max=6.0
+    )
 
 
 @pytest.mark.parametrize("geometry", ["planar", "radial"])
 @pytest.mark.parametrize("track_exchange", [False, True])
-def test_analytic_jacobian_matches_finite_differences_row_by_row(geometry, track_exchange,
-                                                                 perturbed_problem):
+def test_analytic_jacobian_matches_finite_differences_row_by_row(
+    geometry, track_exchange, perturbed_problem
+):
     dae, y, yp = _strong_problem(perturbed_problem, geometry, track_exchange)
     cj = 3.7
     numeric = _fd_jacobian(dae, y, yp, cj)
@@ -56,17 +69,20 @@ def test_analytic_jacobian_matches_finite_differences_row_by_row(geometry, track
     assert (rows - cols).max() == dae.lband and (cols - rows).max() == dae.uband
 
 
-# Every derivative of osmofilm.model, by (function, output index).
-DERIVATIVES = ([("mobility_derivatives", k) for k in range(6)]
-               + [("osmotic_flux_derivatives", k) for k in range(3)]
-               + [("growth_flux_derivatives", k) for k in range(2)]
-               + [("biomass_potential_derivatives", k) for k in range(2)]
-               + [("disjoining_curvature", None)])
+# Every derivative of osmofilm.model.terms, by (function, output index).
+DERIVATIVES = (
+    [("mobility_derivatives", k) for k in range(6)]
+    + [("osmotic_flux_derivatives", k) for k in range(3)]
+    + [("growth_flux_derivatives", k) for k in range(2)]
+    + [("biomass_potential_derivatives", k) for k in range(2)]
+    + [("disjoining_curvature", None)]
+)
 
 
 @pytest.mark.parametrize("name, index", DERIVATIVES)
-def test_the_jacobian_check_sees_every_single_derivative(name, index, perturbed_problem,
-                                                         monkeypatch):
+def test_the_jacobian_check_sees_every_single_derivative(
+    name, index, perturbed_problem, monkeypatch
+):
     """Deleting any one term's derivative makes the check above fail."""
     dae, y, yp = _strong_problem(perturbed_problem, "planar", track_exchange=False)
     cj = 3.7
@@ -90,17 +106,19 @@ def test_residual_potentials_are_the_variational_derivatives_of_the_free_energy(
     mu_xi from its substrate equation: the equations are the gradient dynamics of
     physics.free_energy."""
     params = Parameters(softness=50.0, tension_ratio=0.3)
-    grid = refined_grid(80.0, centres=[25.0], fine_spacing=0.5, band=3.0,
-                        max_spacing=2.0).with_geometry(geometry)
+    grid = refined_grid(
+        80.0, centres=[25.0], fine_spacing=0.5, band=3.0, max_spacing=2.0
+    ).with_geometry(geometry)
     rng = np.random.default_rng(4)
     drop = parabolic_drop(grid, params, h0max=8.0)
-    state = State(drop.h, drop.psi * (1 + 0.3 * rng.random(grid.size)),
-                  0.2 * rng.standard_normal(grid.size))
+    state = State(
+        drop.h, drop.psi * (1 + 0.3 * rng.random(grid.size)), 0.2 * rng.standard_normal(grid.size)
+    )
     dae = FilmDAE(params, grid)
     y, _ = dae.consistent_initial(state)
     n = dae.nvar
     res = _residual(dae, y, np.zeros(dae.size))
-    assert np.abs(res[EQ_P::n]).max() < 1e-10   # p solves its equation
+    assert np.abs(res[EQ_P::n]).max() < 1e-10  # p solves its equation
     phi = state.psi / state.h
     mu_h = y[P::n] + np.log1p(-phi) / params.wetting_parameter
     mu_psi = y[M::n]
@@ -120,8 +138,13 @@ def test_residual_potentials_are_the_variational_derivatives_of_the_free_energy(
             up[field][i] += eps
             down[field][i] -= eps
             derivative[i] = (energy(**up) - energy(**down)) / (2 * eps)
-        np.testing.assert_allclose(derivative / grid.volumes, expected, rtol=1e-6,
-                                   atol=1e-7 * np.abs(expected).max(), err_msg=field)
+        np.testing.assert_allclose(
+            derivative / grid.volumes,
+            expected,
+            rtol=1e-6,
+            atol=1e-7 * np.abs(expected).max(),
+            err_msg=field,
+        )
 
 
 def test_consistent_initial_values_solve_the_algebraic_equations():
@@ -147,10 +170,10 @@ def test_flat_film_is_stationary_up_to_the_disjoining_pressure(geometry):
     assert expected == pytest.approx(-5.787e-9, rel=1e-3)
     assert np.all(rates["growth"] == 0.0)
     np.testing.assert_allclose(rates["osmotic_flux"], expected, rtol=1e-12)
-    np.testing.assert_allclose(yp0[H::5], expected, rtol=1e-12)   # dh/dt = j_o
-    assert np.all(yp0[PSI::5] == 0.0)                              # dPsi/dt = 0
-    assert np.abs(yp0[XI::5]).max() < 1e-20                        # dxi/dt = 0
-    assert np.all(yp0[P::5] == 0.0) and np.all(yp0[M::5] == 0.0)   # algebraic
+    np.testing.assert_allclose(yp0[H::5], expected, rtol=1e-12)  # dh/dt = j_o
+    assert np.all(yp0[PSI::5] == 0.0)  # dPsi/dt = 0
+    assert np.abs(yp0[XI::5]).max() < 1e-20  # dxi/dt = 0
+    assert np.all(yp0[P::5] == 0.0) and np.all(yp0[M::5] == 0.0)  # algebraic
 
 
 def test_state_validation():

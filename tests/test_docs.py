@@ -26,8 +26,11 @@ def _copy_sources(dest: Path) -> Path:
     for name in SOURCES:
         src = ROOT / name
         if src.is_dir():
-            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns(
-                "_build", "auto_examples", "__pycache__"))
+            shutil.copytree(
+                src,
+                dest / name,
+                ignore=shutil.ignore_patterns("_build", "auto_examples", "__pycache__"),
+            )
         else:
             shutil.copy2(src, dest / name)
     (dest / "data").mkdir()
@@ -43,16 +46,32 @@ def test_the_documentation_builds_with_warnings_as_errors(tmp_path):
     out = tmp_path / "html"
     env = dict(os.environ, OSMOFILM_EXAMPLES_QUICK="1", MPLBACKEND="Agg", OSMOFILM_DOCS_GALLERY="1")
     proc = subprocess.run(
-        [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html",
-         str(docs), str(out), "-d", str(tmp_path / "doctrees")],
-        env=env, capture_output=True, text=True, timeout=900)
+        [
+            sys.executable,
+            "-m",
+            "sphinx",
+            "-W",
+            "--keep-going",
+            "-q",
+            "-b",
+            "html",
+            str(docs),
+            str(out),
+            "-d",
+            str(tmp_path / "doctrees"),
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert proc.returncode == 0, f"sphinx-build failed:\n{proc.stderr[-6000:]}"
 
     # The pages the issue asks for exist and carry their content.
     model = (out / "model.html").read_text()
     assert "Parameters (Table S1)" in model and "boundary conditions" in model.lower()
-    api = (out / "api" / "integrate.html").read_text()
-    assert 'id="osmofilm.integrate.simulate"' in api
+    api = (out / "api" / "run.driver.html").read_text()
+    assert 'id="osmofilm.run.driver.simulate"' in api
     examples = sorted(p.stem for p in (ROOT / "examples").glob("plot_*.py"))
     assert examples, "no examples/plot_*.py"
     for name in examples:

@@ -18,10 +18,32 @@ import osmofilm
 # user API, and those of the machinery behind it (INTERNAL_MODULES), which the
 # reference documents just the same and which trackers, checkpoint files and the
 # command line expose.  defaults defines constants only.
-USER_MODULES = ["parameters", "grid", "initial", "physics", "model", "analysis", "front",
-                "integrate", "trackers", "steady", "sweeps", "scenarios", "results", "plot"]
-INTERNAL_MODULES = ["dae", "kernels", "mesh", "stepper", "regrid", "history", "checkpoint",
-                    "cli"]
+USER_MODULES = [
+    "model.parameters",
+    "model.grid",
+    "model.initial",
+    "model.physics",
+    "model.terms",
+    "study.analysis",
+    "run.front",
+    "run.driver",
+    "run.trackers",
+    "run.steady",
+    "study.sweeps",
+    "study.scenarios",
+    "io.results",
+    "study.plot",
+]
+INTERNAL_MODULES = [
+    "solve.dae",
+    "solve.kernels",
+    "solve.mesh",
+    "solve.stepper",
+    "solve.regrid",
+    "run.history",
+    "io.checkpoint",
+    "cli",
+]
 DOCUMENTED_MODULES = USER_MODULES + INTERNAL_MODULES
 ALL_MODULES = DOCUMENTED_MODULES + ["defaults"]
 
@@ -48,12 +70,20 @@ def public_api():
 
 def test_the_public_api_is_what_the_reference_documents():
     names = [n for n, _ in public_api()]
-    assert "osmofilm.integrate.simulate" in names and "osmofilm.stepper.SolverSettings" in names
-    assert "osmofilm.dae.FilmDAE" in names and "osmofilm.cli.main" in names
+    assert (
+        "osmofilm.run.driver.simulate" in names and "osmofilm.solve.stepper.SolverSettings" in names
+    )
+    assert "osmofilm.solve.dae.FilmDAE" in names and "osmofilm.cli.main" in names
     assert len(names) > 100
     # A new module joins the lists above (and so the checks below).
     import pkgutil
-    modules = {m.name for m in pkgutil.iter_modules(osmofilm.__path__)} - {"__main__", "version"}
+
+    modules = {
+        m.name.removeprefix("osmofilm.")
+        for m in pkgutil.walk_packages(osmofilm.__path__, "osmofilm.")
+        if not m.ispkg
+    }
+    modules -= {"__main__", "version"}
     assert modules == set(ALL_MODULES), f"not checked: {modules - set(ALL_MODULES)}"
 
 
@@ -61,7 +91,9 @@ def test_the_public_api_is_what_the_reference_documents():
 def test_every_public_function_and_class_has_an_example(name, obj):
     doc = inspect.getdoc(obj) or ""
     assert "Examples\n--------" in doc, f"{name}: no 'Examples' section in its docstring"
-    assert ">>> " in doc.split("Examples\n--------", 1)[1], f"{name}: its Examples section has no >>> line"
+    assert ">>> " in doc.split("Examples\n--------", 1)[1], (
+        f"{name}: its Examples section has no >>> line"
+    )
 
 
 @pytest.mark.parametrize("module", ALL_MODULES)
@@ -71,6 +103,8 @@ def test_docstring_examples_run(module, tmp_path, monkeypatch):
     mod = importlib.import_module(f"osmofilm.{module}")
     flags = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
     result = doctest.testmod(mod, optionflags=flags, report=True, verbose=False)
-    assert result.failed == 0, f"{result.failed} of {result.attempted} examples in osmofilm.{module} failed"
+    assert result.failed == 0, (
+        f"{result.failed} of {result.attempted} examples in osmofilm.{module} failed"
+    )
     if module in DOCUMENTED_MODULES:
         assert result.attempted > 0

@@ -1,17 +1,29 @@
 import numpy as np
 import pytest
 
-from osmofilm import Parameters, SimulationError, SolverSettings, parabolic_drop, refined_grid, simulate
+from osmofilm import (
+    Parameters,
+    SimulationError,
+    SolverSettings,
+    parabolic_drop,
+    refined_grid,
+    simulate,
+)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"t_end": 0.0}, "t_end"), ({"t_end": -5.0}, "t_end"), ({"t_end": float("nan")}, "t_end"),
-    ({"t_end": 10.0, "times": [1.0, 0.5, 2.0]}, "strictly increasing"),
-    ({"t_end": 10.0, "times": [-1.0, 2.0]}, ">= 0"),
-    ({"t_end": 10.0, "times": [1.0, 20.0]}, "exceed t_end"),
-    ({"t_end": 10.0, "rtol": -1.0}, "rtol"),
-    ({"t_end": 10.0, "jacobian": "magic"}, "jacobian"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"t_end": 0.0}, "t_end"),
+        ({"t_end": -5.0}, "t_end"),
+        ({"t_end": float("nan")}, "t_end"),
+        ({"t_end": 10.0, "times": [1.0, 0.5, 2.0]}, "strictly increasing"),
+        ({"t_end": 10.0, "times": [-1.0, 2.0]}, ">= 0"),
+        ({"t_end": 10.0, "times": [1.0, 20.0]}, "exceed t_end"),
+        ({"t_end": 10.0, "rtol": -1.0}, "rtol"),
+        ({"t_end": 10.0, "jacobian": "magic"}, "jacobian"),
+    ],
+)
 def test_bad_driver_input_is_rejected_before_computing(kwargs, match):
     with pytest.raises(ValueError, match=match):
         simulate(Parameters(), **kwargs)
@@ -29,8 +41,9 @@ def test_initial_state_must_match_grid():
 def test_band_and_sparse_jacobians_agree():
     params = Parameters(softness=1e4, growth_rate=5.3e-6)
     grid = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
-    runs = [simulate(params, 1e4, grid=grid, times=[1e3, 1e4], jacobian=j)
-            for j in ("band", "sparse")]
+    runs = [
+        simulate(params, 1e4, grid=grid, times=[1e3, 1e4], jacobian=j) for j in ("band", "sparse")
+    ]
     h_band, h_sparse = (r.h.values[-1] for r in runs)
     assert np.abs(h_band - h_sparse).max() < 1e-4 * h_band.max()
 
@@ -51,8 +64,8 @@ def test_a_failing_run_keeps_its_partial_output():
 
 
 def test_positivity_check_names_the_first_bad_node():
-    from osmofilm.dae import FilmDAE, H, PSI
-    from osmofilm.stepper import positivity_violation as _positivity_violation
+    from osmofilm.solve.dae import PSI, FilmDAE, H
+    from osmofilm.solve.stepper import positivity_violation as _positivity_violation
 
     grid = refined_grid(100.0, centres=[30.0], fine_spacing=0.5)
     dae = FilmDAE(Parameters(), grid)
@@ -61,10 +74,13 @@ def test_positivity_check_names_the_first_bad_node():
     assert _positivity_violation(dae, y) is None
     h = y[H::n]
     # (field, node, unknown, new value as a function of the local h)
-    for field, node, index, value in [("h", 7, H, lambda h: -1e-3), ("h", 3, H, lambda h: np.nan),
-                                      ("phi", 11, PSI, lambda h: 1.5 * h),
-                                      ("phi", 5, PSI, lambda h: 0.0),
-                                      ("phi", 9, PSI, lambda h: np.nan)]:
+    for field, node, index, value in [
+        ("h", 7, H, lambda h: -1e-3),
+        ("h", 3, H, lambda h: np.nan),
+        ("phi", 11, PSI, lambda h: 1.5 * h),
+        ("phi", 5, PSI, lambda h: 0.0),
+        ("phi", 9, PSI, lambda h: np.nan),
+    ]:
         bad = y.copy()
         for k in (node, node + 20):  # only the first one is reported
             bad[k * n + index] = value(h[k])
@@ -84,7 +100,7 @@ def test_progress_true_shows_a_bar_and_bad_progress_is_rejected(capsys):
 def test_steps_count_only_steps_that_advance_time(monkeypatch):
     # After an interpolated output IDA's one-step mode first hands back the step it
     # had already taken; stats_steps must not count those returns.
-    from osmofilm.stepper import IDAStepper
+    from osmofilm.solve.stepper import IDAStepper
 
     returns, advances = [], []
     original = IDAStepper.step
@@ -96,18 +112,30 @@ def test_steps_count_only_steps_that_advance_time(monkeypatch):
         advances.append(self.t > before)
 
     monkeypatch.setattr(IDAStepper, "step", spy)
-    ds = simulate(Parameters(softness=1e4, growth_rate=5.3e-6), t_end=1e3, length=300,
-                  times=np.linspace(0.0, 1e3, 60), regrid=False)
+    ds = simulate(
+        Parameters(softness=1e4, growth_rate=5.3e-6),
+        t_end=1e3,
+        length=300,
+        times=np.linspace(0.0, 1e3, 60),
+        regrid=False,
+    )
     assert sum(advances) < len(returns), "no repeated return: the test checks nothing"
     assert ds.attrs["stats_steps"] == sum(advances)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"stall_steps": 0}, "stall_steps"), ({"stall_steps": 2.5}, "stall_steps"),
-    ({"stall_fraction": 0.0}, "stall_fraction"), ({"stall_fraction": -1e-8}, "stall_fraction"),
-    ({"stall_fraction": float("inf")}, "stall_fraction"), ({"stall_fraction": True}, "stall_fraction"),
-    ({"max_step": -1.0}, "max_step"), ({"atol": 0.0}, "atol"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"stall_steps": 0}, "stall_steps"),
+        ({"stall_steps": 2.5}, "stall_steps"),
+        ({"stall_fraction": 0.0}, "stall_fraction"),
+        ({"stall_fraction": -1e-8}, "stall_fraction"),
+        ({"stall_fraction": float("inf")}, "stall_fraction"),
+        ({"stall_fraction": True}, "stall_fraction"),
+        ({"max_step": -1.0}, "max_step"),
+        ({"atol": 0.0}, "atol"),
+    ],
+)
 def test_bad_solver_settings_are_rejected_naming_the_setting(kwargs, match):
     with pytest.raises(ValueError, match=match):
         SolverSettings(**kwargs)

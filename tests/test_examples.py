@@ -5,6 +5,7 @@ Each script runs in its own interpreter (``sys.executable``) with
 in a temporary working directory, so that a script that wrote into its working
 directory would not touch the repository.
 """
+
 from __future__ import annotations
 
 import os
@@ -27,9 +28,17 @@ def test_the_gallery_has_examples():
 def test_example_runs(script, tmp_path):
     pytest.importorskip("matplotlib")
     env = dict(os.environ, OSMOFILM_EXAMPLES_QUICK="1", MPLBACKEND="Agg")
-    proc = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=env,
-                          capture_output=True, text=True, timeout=300)
-    assert proc.returncode == 0, (f"{script.name} exited with code {proc.returncode}\n"
-                                  f"--- stdout (tail) ---\n{proc.stdout[-3000:]}\n"
-                                  f"--- stderr ---\n{proc.stderr[-6000:]}")
+    proc = subprocess.run(
+        [sys.executable, str(script)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, (
+        f"{script.name} exited with code {proc.returncode}\n"
+        f"--- stdout (tail) ---\n{proc.stdout[-3000:]}\n"
+        f"--- stderr ---\n{proc.stderr[-6000:]}"
+    )
     assert not list(tmp_path.iterdir()), f"{script.name} wrote into its working directory"

@@ -5,8 +5,9 @@ from osmofilm import Grid, refined_grid, uniform_grid
 
 
 def test_refined_grid_is_fine_at_centres_and_graded():
-    g = refined_grid(2000.0, centres=[50.0], fine_spacing=0.25, band=15.0, max_spacing=4.0,
-                     growth=1.05)
+    g = refined_grid(
+        2000.0, centres=[50.0], fine_spacing=0.25, band=15.0, max_spacing=4.0, growth=1.05
+    )
     assert g.nodes[0] == 0.0 and g.nodes[-1] == 2000.0
     band = (g.nodes[:-1] > 36) & (g.nodes[1:] < 64)
     assert g.spacing[band].max() <= 0.25 * 1.01
@@ -22,22 +23,32 @@ def test_multiple_centres_are_all_refined():
         assert g.spacing[near].max() <= 0.5 * 1.01
 
 
-@pytest.mark.parametrize("nodes, match", [
-    ([0.0, 1.0, 1.0, 2.0], "strictly increasing"),
-    ([0.0, 2.0, 1.0, 3.0], "strictly increasing"),
-    ([0.0, 1.0], "at least 3"),
-    ([0.0, np.nan, 2.0], "finite"),
-])
+@pytest.mark.parametrize(
+    "nodes, match",
+    [
+        ([0.0, 1.0, 1.0, 2.0], "strictly increasing"),
+        ([0.0, 2.0, 1.0, 3.0], "strictly increasing"),
+        ([0.0, 1.0], "at least 3"),
+        ([0.0, np.nan, 2.0], "finite"),
+    ],
+)
 def test_bad_nodes_are_rejected(nodes, match):
     with pytest.raises(ValueError, match=match):
         Grid(np.array(nodes))
 
 
-@pytest.mark.parametrize("kwargs, name", [
-    ({"fine_spacing": 0.0}, "fine_spacing"), ({"length": -1.0}, "length"),
-    ({"growth": 1.0}, "growth"), ({"growth": 2.0}, "growth"), ({"band": -1.0}, "band"),
-    ({"max_spacing": 0.1}, "max_spacing"), ({"centres": []}, "centres"),
-])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"fine_spacing": 0.0}, "fine_spacing"),
+        ({"length": -1.0}, "length"),
+        ({"growth": 1.0}, "growth"),
+        ({"growth": 2.0}, "growth"),
+        ({"band": -1.0}, "band"),
+        ({"max_spacing": 0.1}, "max_spacing"),
+        ({"centres": []}, "centres"),
+    ],
+)
 def test_bad_grid_settings_name_themselves(kwargs, name):
     with pytest.raises(ValueError, match=name):
         refined_grid(**kwargs)
@@ -53,8 +64,14 @@ def test_divergence_conserves_exactly():
 def _operator_error(scale):
     """Max error of d/dx(M du/dx) for an even manufactured solution on a refined grid."""
     length = 100.0
-    g = refined_grid(length, centres=[30.0], fine_spacing=1.0 * scale, band=5.0,
-                     max_spacing=4.0 * scale, growth=1 + 0.1 * scale)
+    g = refined_grid(
+        length,
+        centres=[30.0],
+        fine_spacing=1.0 * scale,
+        band=5.0,
+        max_spacing=4.0 * scale,
+        growth=1 + 0.1 * scale,
+    )
     x = g.nodes
     k = 3 * np.pi / length
     u = np.cos(k * x)
@@ -81,8 +98,14 @@ def test_uniform_grid():
 
 # -- radial geometry -------------------------------------------------------------------
 def _radial(fine, centre=30.0, length=100.0):
-    return refined_grid(length, centres=[centre], fine_spacing=fine, band=5.0,
-                        max_spacing=8 * fine, growth=1.0 + 0.2 * fine).with_geometry("radial")
+    return refined_grid(
+        length,
+        centres=[centre],
+        fine_spacing=fine,
+        band=5.0,
+        max_spacing=8 * fine,
+        growth=1.0 + 0.2 * fine,
+    ).with_geometry("radial")
 
 
 def test_radial_volumes_are_annuli_and_integrals_are_area_weighted():
@@ -108,11 +131,12 @@ def test_radial_laplacian_converges_at_second_order_on_graded_grids():
     mapping.  The outer node's half cell at the no-flux wall has a first-order
     truncation error (measured: halves per halving), as at the ends of planar grids,
     and is checked separately."""
+
     def error(fine):
         g = _radial(fine)
         r, k = g.nodes, np.pi / 100.0
         with np.errstate(invalid="ignore", divide="ignore"):
-            exact = np.where(r > 0, -k**2 * np.cos(k * r) - k * np.sin(k * r) / r, -2 * k**2)
+            exact = np.where(r > 0, -(k**2) * np.cos(k * r) - k * np.sin(k * r) / r, -2 * k**2)
         e = np.abs(g.laplacian(np.cos(k * r)) - exact)
         return e[:-1].max(), e[-1]
 

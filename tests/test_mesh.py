@@ -1,12 +1,14 @@
 """The moving mesh: its map, its motion, the ALE residual, budgets and agreement with regridding."""
+
 import numpy as np
 import pytest
 from sksundae.ida import IDA
 
-from osmofilm import Parameters, RegridPolicy, SolverSettings, kernels, observables, simulate
-from osmofilm.dae import FilmDAE
-from osmofilm.initial import State, drop_radius, parabolic_drop
-from osmofilm.mesh import BandMapping, BandMotion, MovingMesh
+from osmofilm import Parameters, RegridPolicy, SolverSettings, observables, simulate
+from osmofilm.model.initial import State, drop_radius, parabolic_drop
+from osmofilm.solve import kernels
+from osmofilm.solve.dae import FilmDAE
+from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
 
 
 @pytest.mark.parametrize("behind", [4.0, 16.0])
@@ -32,17 +34,19 @@ def test_a_replan_keeps_the_centre_and_its_speed_continuous():
     assert motion.position(250.0) == pytest.approx(before, rel=1e-14)
     # Output times behind the re-plan still see the old plan.
     assert motion.position(100.0) == pytest.approx(
-        BandMotion(0.0, 50.0, 0.0, 1e-3, 100.0).position(100.0), rel=1e-14)
+        BandMotion(0.0, 50.0, 0.0, 1e-3, 100.0).position(100.0), rel=1e-14
+    )
     c0, v0 = motion.position(260.0)
     c1, _ = motion.position(260.0 + 1e-3)
     assert (c1 - c0) / 1e-3 == pytest.approx(v0, rel=1e-3)
 
 
 def _moving_dae(params, geometry="planar", speed=0.05, track_exchange=True):
-    mesh = MovingMesh(BandMapping(length=200.0, fine_spacing=0.5, band=8.0, max_spacing=4.0,
-                                  behind_spacing=8.0),
-                      BandMotion(start=0.0, centre=40.0, speed=speed, target=speed),
-                      geometry=geometry)
+    mesh = MovingMesh(
+        BandMapping(length=200.0, fine_spacing=0.5, band=8.0, max_spacing=4.0, behind_spacing=8.0),
+        BandMotion(start=0.0, centre=40.0, speed=speed, target=speed),
+        geometry=geometry,
+    )
     grid = mesh.grid(0.0)
     dae = FilmDAE(params, grid, track_exchange=track_exchange, mesh=mesh)
     return dae, parabolic_drop(grid, params, h0max=10.0)
@@ -53,8 +57,13 @@ def test_compiled_moving_residual_equals_the_numpy_one(geometry):
     pytest.importorskip("numba")
     dae, state = _moving_dae(Parameters(softness=1e2, growth_rate=5.3e-6), geometry)
     rng = np.random.default_rng(2)
-    y, _ = dae.consistent_initial(State(state.h, state.psi * (1 + 0.2 * rng.random(state.h.size)),
-                                        0.1 * rng.standard_normal(state.h.size)))
+    y, _ = dae.consistent_initial(
+        State(
+            state.h,
+            state.psi * (1 + 0.2 * rng.random(state.h.size)),
+            0.1 * rng.standard_normal(state.h.size),
+        )
+    )
     yp = rng.standard_normal(dae.size)
     expected, compiled = np.empty(dae.size), np.empty(dae.size)
     dae.residual(7.0, y, yp, expected)
@@ -93,10 +102,19 @@ def moving_and_regridded():
     times = np.linspace(0, 1.6e6, 9)[1:]
     pol = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0, behind_spacing=8.0)
     g = pol.grid_for(250.0, drop_radius(20.0))
-    runs = {mesh: simulate(params, times[-1], times=times, grid=g,
-                           initial=parabolic_drop(g, params), regrid=pol, mesh=mesh,
-                           track_exchange=True)
-            for mesh in ("moving", "regrid")}
+    runs = {
+        mesh: simulate(
+            params,
+            times[-1],
+            times=times,
+            grid=g,
+            initial=parabolic_drop(g, params),
+            regrid=pol,
+            mesh=mesh,
+            track_exchange=True,
+        )
+        for mesh in ("moving", "regrid")
+    }
     return runs
 
 

@@ -2,8 +2,14 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from osmofilm.front import stationary_front
-from osmofilm.analysis import classify, contact_angle, front_position, ridge, spreading_speed
+from osmofilm.run.front import stationary_front
+from osmofilm.study.analysis import (
+    classify,
+    contact_angle,
+    front_position,
+    ridge,
+    spreading_speed,
+)
 
 
 def test_contact_angle_of_a_parabola():
@@ -36,7 +42,7 @@ def test_no_film_gives_nan():
 
 def test_ridge():
     x = np.linspace(0, 100, 101)
-    xi = 0.1 + 2.0 * np.exp(-((x - 40) / 5) ** 2)
+    xi = 0.1 + 2.0 * np.exp(-(((x - 40) / 5) ** 2))
     height, where = ridge(x, xi)
     assert height == pytest.approx(2.0, rel=1e-6) and where == 40.0
 
@@ -78,6 +84,6 @@ def test_short_runs_are_undecided():
 
 def test_stationary_front_needs_a_long_window():
     t = np.linspace(0, 2e8, 101)
-    r = np.where(t < 1.9e8, 100 + 1e-7 * t, 119.0)   # stopped only for the last 5 %
+    r = np.where(t < 1.9e8, 100 + 1e-7 * t, 119.0)  # stopped only for the last 5 %
     assert not stationary_front(t, r)
     assert stationary_front(t, np.full(t.size, 120.0))

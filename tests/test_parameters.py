@@ -7,20 +7,42 @@ from osmofilm import Parameters, Scales
 
 def test_defaults_are_table_s1():
     p = Parameters()
-    assert (p.wetting_parameter, p.viscosity_ratio, p.osmotic_mobility, p.phi_eq) == (5, 1e4, 0.01, 0.5)
+    assert (p.wetting_parameter, p.viscosity_ratio, p.osmotic_mobility, p.phi_eq) == (
+        5,
+        1e4,
+        0.01,
+        0.5,
+    )
     assert p.diffusivity == pytest.approx(1 / (2 * math.pi))
     assert (p.relaxation_time, p.tension_ratio, p.max_height, p.onset_height) == (7.6, 0.1, 120, 2)
     assert p.substrate_osmotic_pressure == pytest.approx(math.log(2) / 5)
 
 
-@pytest.mark.parametrize("name, value", [
-    ("softness", 0.0), ("softness", -1.0), ("softness", float("inf")), ("softness", float("nan")),
-    ("growth_rate", -1e-6), ("wetting_parameter", 0.0), ("viscosity_ratio", -1.0),
-    ("diffusivity", -0.1), ("osmotic_mobility", -0.01), ("phi_eq", 0.0), ("phi_eq", 1.0),
-    ("phi_eq", 1.5), ("relaxation_time", 0.0), ("tension_ratio", -0.1),
-    ("onset_height", 1.0), ("onset_height", 0.5), ("max_height", 2.0), ("max_height", 1.5),
-    ("softness", "soft"), ("growth_rate", None),
-])
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("softness", 0.0),
+        ("softness", -1.0),
+        ("softness", float("inf")),
+        ("softness", float("nan")),
+        ("growth_rate", -1e-6),
+        ("wetting_parameter", 0.0),
+        ("viscosity_ratio", -1.0),
+        ("diffusivity", -0.1),
+        ("osmotic_mobility", -0.01),
+        ("phi_eq", 0.0),
+        ("phi_eq", 1.0),
+        ("phi_eq", 1.5),
+        ("relaxation_time", 0.0),
+        ("tension_ratio", -0.1),
+        ("onset_height", 1.0),
+        ("onset_height", 0.5),
+        ("max_height", 2.0),
+        ("max_height", 1.5),
+        ("softness", "soft"),
+        ("growth_rate", None),
+    ],
+)
 def test_bad_parameter_names_itself(name, value):
     with pytest.raises(ValueError) as err:
         Parameters(**{name: value})
@@ -42,8 +64,8 @@ def test_replace_and_unknown_name_suggests():
 
 def test_paper_calibration_scales():
     sc = Scales()  # s G' = 2e7 Pa, L/T = 2.8 mm/s, d = 1 mm, gamma_h = 70 mN/m
-    assert sc.length == pytest.approx(1.87e-6, rel=1e-2)      # paper: 1.9 um
-    assert sc.time == pytest.approx(6.7e-4, rel=1e-2)         # paper: "7 s^-4", i.e. 7e-4 s
+    assert sc.length == pytest.approx(1.87e-6, rel=1e-2)  # paper: 1.9 um
+    assert sc.time == pytest.approx(6.7e-4, rel=1e-2)  # paper: "7 s^-4", i.e. 7e-4 s
     assert sc.velocity == pytest.approx(2.8e-3)
     assert sc.softness_modulus == pytest.approx(2e7)
     assert sc.shear_modulus(1e4) == pytest.approx(2e3)
@@ -52,8 +74,9 @@ def test_paper_calibration_scales():
 
 
 def test_scales_from_material_follow_definitions():
-    sc = Scales.from_material(surface_tension=0.07, hamaker=1e-18, adsorption_height=1e-7,
-                              viscosity=1e-3)
+    sc = Scales.from_material(
+        surface_tension=0.07, hamaker=1e-18, adsorption_height=1e-7, viscosity=1e-3
+    )
     assert sc.length == pytest.approx(math.sqrt(0.07 / 1e-18) * 1e-14)
     assert sc.time == pytest.approx(3 * 1e-3 * 0.07 * 1e-35 / 1e-36)
     other = Scales.calibrated(softness_modulus=1e6, velocity_scale=1e-3)
@@ -85,7 +108,7 @@ def test_messages_show_plain_numbers():
 
 
 def test_every_parameter_has_meaning_symbol_and_unit():
-    from osmofilm.parameters import PARAMETER_INFO
+    from osmofilm.model.parameters import PARAMETER_INFO
 
     assert list(PARAMETER_INFO) == list(Parameters.names())
     for name, info in PARAMETER_INFO.items():

@@ -1,9 +1,10 @@
 """Passive films (g = 0): equilibrium, conservation and the Lyapunov functional."""
+
 import numpy as np
 import pytest
 
 from osmofilm import observables
-from osmofilm.physics import equilibrium_contact_angle
+from osmofilm.model.physics import equilibrium_contact_angle
 
 
 def test_contact_angle_on_rigid_substrate_is_sqrt_3_5(passive_rigid_run):

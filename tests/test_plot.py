@@ -10,8 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from osmofilm.plot import plot_dataset, plot_file, spreading_onset  # noqa: E402
-from osmofilm.results import load  # noqa: E402
+from osmofilm.io.results import load  # noqa: E402
+from osmofilm.study.plot import plot_dataset, plot_file, spreading_onset  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 FILES = sorted(DATA.glob("*.nc")) + sorted(DATA.glob("convergence/*.nc"))
@@ -71,8 +71,13 @@ def test_fig3_spreading_row_is_linear_with_onset_line():
         ylabels = [ax.get_ylabel() for ax in rows]
         assert sum("front position" in y for y in ylabels) == 2
         # The onset of steady spreading is drawn (a vertical line) on the linear axes.
-        assert all(any(np.ptp(line.get_xdata()) == 0 and len(line.get_xdata()) == 2
-                       for line in ax.get_lines()) for ax in linear)
+        assert all(
+            any(
+                np.ptp(line.get_xdata()) == 0 and len(line.get_xdata()) == 2
+                for line in ax.get_lines()
+            )
+            for ax in linear
+        )
         # Biomass profiles are drawn.
         assert sum("Ψ" in y for y in ylabels) >= 2
     finally:
@@ -105,10 +110,14 @@ def test_spreading_onset():
 def test_sweep_plot_shows_regimes_and_error_bars():
     s = np.array([1e-2, 1.0, 1e2, 1e4])
     ds = xr.Dataset(
-        {"speed": ("softness", [3e-5, 3e-5, 2e-5, 1e-7]),
-         "speed_error": ("softness", [1e-7, 1e-7, 2e-7, 5e-8]),
-         "regime": ("softness", np.array(["spreading", "spreading", "undecided", "arrested"]))},
-        coords={"softness": s}, attrs={"swept": "softness"})
+        {
+            "speed": ("softness", [3e-5, 3e-5, 2e-5, 1e-7]),
+            "speed_error": ("softness", [1e-7, 1e-7, 2e-7, 5e-8]),
+            "regime": ("softness", np.array(["spreading", "spreading", "undecided", "arrested"])),
+        },
+        coords={"softness": s},
+        attrs={"swept": "softness"},
+    )
     fig = plot_dataset(ds)
     try:
         ax = fig.axes[0]
@@ -131,9 +140,10 @@ def test_single_run_figure(tmp_path):
     finally:
         plt.close(fig)
     # A saved run keeps fewer fields (no j_o by default): the figure still renders.
-    path = osmofilm.save(ds.drop_vars([v for v in ("osmotic_flux", "growth",
-                                                    "chemical_potential") if v in ds]),
-                         tmp_path / "run.nc")
+    path = osmofilm.save(
+        ds.drop_vars([v for v in ("osmotic_flux", "growth", "chemical_potential") if v in ds]),
+        tmp_path / "run.nc",
+    )
     out = plot_file(path, tmp_path / "run.png")
     assert out.stat().st_size > 1000
     plt.close("all")

@@ -1,9 +1,16 @@
 import numpy as np
 import pytest
 
-from osmofilm import Parameters, observables, parabolic_drop, refined_grid, simulate, uniform_grid
-from osmofilm.initial import State, drop_radius
-from osmofilm.regrid import RegridPolicy, transfer
+from osmofilm import (
+    Parameters,
+    observables,
+    parabolic_drop,
+    refined_grid,
+    simulate,
+    uniform_grid,
+)
+from osmofilm.model.initial import State, drop_radius
+from osmofilm.solve.regrid import RegridPolicy, transfer
 
 
 def test_transfer_conserves_and_stays_physical():
@@ -13,8 +20,9 @@ def test_transfer_conserves_and_stays_physical():
     new = pol.grid_for(300.0, 58.0)
     st = parabolic_drop(old, params, h0max=30.0)
     rng = np.random.default_rng(3)
-    st = State(h=st.h, psi=st.psi * (1 + 0.5 * rng.random(old.size)) * 0.6,
-               xi=np.sin(old.nodes / 7.0))
+    st = State(
+        h=st.h, psi=st.psi * (1 + 0.5 * rng.random(old.size)) * 0.6, xi=np.sin(old.nodes / 7.0)
+    )
     moved = transfer(old, new, st)
     assert new.integrate(moved.h) == pytest.approx(old.integrate(st.h), rel=1e-14)
     assert new.integrate(moved.psi) == pytest.approx(old.integrate(st.psi), rel=1e-14)
@@ -42,11 +50,19 @@ def regridded_and_uniform():
     times = np.linspace(0, 1.6e6, 9)[1:]
     pol = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0)
     g = pol.grid_for(250.0, drop_radius(20.0))
-    moving = simulate(params, times[-1], times=times, grid=g, initial=parabolic_drop(g, params),
-                      regrid=pol, track_exchange=True)
+    moving = simulate(
+        params,
+        times[-1],
+        times=times,
+        grid=g,
+        initial=parabolic_drop(g, params),
+        regrid=pol,
+        track_exchange=True,
+    )
     u = uniform_grid(250.0, 0.5)
-    fixed = simulate(params, times[-1], times=times, grid=u, initial=parabolic_drop(u, params),
-                     regrid=False)
+    fixed = simulate(
+        params, times[-1], times=times, grid=u, initial=parabolic_drop(u, params), regrid=False
+    )
     return moving, fixed
 
 
@@ -77,8 +93,9 @@ def test_front_reaching_the_end_stops_the_run():
     params = Parameters(softness=1.0, growth_rate=1e-5)
     pol = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0)
     g = pol.grid_for(120.0, drop_radius(20.0))
-    ds = simulate(params, 1e7, grid=g, initial=parabolic_drop(g, params), regrid=pol,
-                  stop_distance=30.0)
+    ds = simulate(
+        params, 1e7, grid=g, initial=parabolic_drop(g, params), regrid=pol, stop_distance=30.0
+    )
     assert ds.attrs["status"] == "front_reached_end"
     assert float(ds.time[-1]) < 1e7
     assert observables(ds).front_position.values[-1] >= 90.0 - 1.0
@@ -87,7 +104,7 @@ def test_front_reaching_the_end_stops_the_run():
 @pytest.mark.parametrize("geometry", ["planar", "radial"])
 @pytest.mark.parametrize("multiplicative", [True, False])
 def test_conservative_interpolation_keeps_the_integral_in_both_geometries(geometry, multiplicative):
-    from osmofilm.regrid import interpolate_conservative
+    from osmofilm.solve.regrid import interpolate_conservative
 
     old = refined_grid(length=300.0, centres=(50.0,)).with_geometry(geometry)
     new = refined_grid(length=300.0, centres=(80.0,)).with_geometry(geometry)

@@ -3,14 +3,22 @@ import pytest
 import xarray as xr
 
 from osmofilm import Parameters, load, save
-from osmofilm.results import parameters_of
+from osmofilm.io.results import parameters_of
 
 
 def test_dataset_layout(short_active_run):
     ds = short_active_run
     assert set(ds.dims) == {"time", "x", "regrid", "requested_time", "checkpoint_node"}
-    for name in ("h", "psi", "xi", "phi", "pressure", "chemical_potential", "osmotic_flux",
-                 "growth"):
+    for name in (
+        "h",
+        "psi",
+        "xi",
+        "phi",
+        "pressure",
+        "chemical_potential",
+        "osmotic_flux",
+        "growth",
+    ):
         assert ds[name].dims == ("time", "x")
         assert ds[name].attrs["units"] and ds[name].attrs["long_name"]
     for name in ("h", "psi", "xi"):
@@ -22,9 +30,16 @@ def test_dataset_layout(short_active_run):
         assert ds[coord].attrs["units"] and ds[coord].attrs["long_name"]
     assert ds.attrs["Conventions"].startswith("CF-")
     assert ds.attrs["osmofilm_version"]
-    for key in ("stats_steps", "stats_residual_evaluations", "stats_jacobian_evaluations",
-                "stats_wall_time_s", "solver_rtol", "solver_atol", "solver_neq",
-                "grid_fine_spacing"):
+    for key in (
+        "stats_steps",
+        "stats_residual_evaluations",
+        "stats_jacobian_evaluations",
+        "stats_wall_time_s",
+        "solver_rtol",
+        "solver_atol",
+        "solver_neq",
+        "grid_fine_spacing",
+    ):
         assert key in ds.attrs
     assert ds.attrs["stats_steps"] > 0
     assert parameters_of(ds) == Parameters(softness=1e4, growth_rate=5.3e-6)
@@ -32,7 +47,7 @@ def test_dataset_layout(short_active_run):
 
 
 def test_netcdf_round_trip_is_exact(short_active_run, tmp_path):
-    from osmofilm.results import _for_file
+    from osmofilm.io.results import _for_file
 
     path = save(short_active_run, tmp_path / "run.nc", fields="all")
     back = load(path)
@@ -73,16 +88,30 @@ def test_truncated_file_gives_clear_error(short_active_run, tmp_path):
 
 # -- CF-valid units ---------------------------------------------------------------------
 #: Units strings of earlier versions, which UDUNITS reads as something else or nothing.
-OLD_UNITS = {"h_a", "L", "T", "h_a / T", "h_a/T", "h_a L", "L/T", "h_a/L", "1/T",
-             "gamma_h h_a / L^2", "gamma_h h_a^2 / L"}
+OLD_UNITS = {
+    "h_a",
+    "L",
+    "T",
+    "h_a / T",
+    "h_a/T",
+    "h_a L",
+    "L/T",
+    "h_a/L",
+    "1/T",
+    "gamma_h h_a / L^2",
+    "gamma_h h_a^2 / L",
+}
 
 
 def _all_units(path):
     import netCDF4
 
     with netCDF4.Dataset(path) as nc:
-        return {name: var.getncattr("units") for name, var in nc.variables.items()
-                if "units" in var.ncattrs()}
+        return {
+            name: var.getncattr("units")
+            for name, var in nc.variables.items()
+            if "units" in var.ncattrs()
+        }
 
 
 def test_no_units_string_is_a_model_scale(short_active_run, tmp_path):
@@ -100,7 +129,7 @@ def test_no_units_string_is_a_model_scale(short_active_run, tmp_path):
 
 def test_every_units_string_parses_with_udunits(short_active_run, tmp_path):
     cf_units = pytest.importorskip("cf_units")
-    from osmofilm.results import to_si
+    from osmofilm.io.results import to_si
 
     path = save(short_active_run, tmp_path / "run.nc", fields="all")
     si = save(to_si(load(path)), tmp_path / "si.nc")
@@ -126,7 +155,7 @@ def test_no_fill_value_on_coordinates_and_no_int64(short_active_run, tmp_path):
 
 def test_to_si_converts_with_the_scales(short_active_run):
     from osmofilm import Scales
-    from osmofilm.results import to_si
+    from osmofilm.io.results import to_si
 
     sc = Scales()
     si = to_si(short_active_run, sc)
@@ -135,12 +164,15 @@ def test_to_si_converts_with_the_scales(short_active_run):
     np.testing.assert_allclose(si.time.values, ds.time.values * sc.time)
     np.testing.assert_allclose(si.h.values, ds.h.values * sc.height)
     np.testing.assert_allclose(si.pressure.values, ds.pressure.values * sc.pressure)
-    np.testing.assert_allclose(si.osmotic_flux.values,
-                               ds.osmotic_flux.values * sc.height / sc.time)
+    np.testing.assert_allclose(si.osmotic_flux.values, ds.osmotic_flux.values * sc.height / sc.time)
     np.testing.assert_allclose(si.volume.values, ds.volume.values * sc.height * sc.length)
-    assert (si.x.attrs["units"], si.time.attrs["units"], si.h.attrs["units"],
-            si.pressure.attrs["units"], si.osmotic_flux.attrs["units"]) == (
-        "m", "s", "m", "Pa", "m s-1")
+    assert (
+        si.x.attrs["units"],
+        si.time.attrs["units"],
+        si.h.attrs["units"],
+        si.pressure.attrs["units"],
+        si.osmotic_flux.attrs["units"],
+    ) == ("m", "s", "m", "Pa", "m s-1")
     np.testing.assert_array_equal(si.phi.values, ds.phi.values)  # dimensionless: unchanged
     assert si.phi.attrs["units"] == "1"
     assert si.attrs["osmofilm_units"] == "SI"
@@ -149,15 +181,16 @@ def test_to_si_converts_with_the_scales(short_active_run):
     from osmofilm import observables
 
     obs_si = to_si(observables(ds), sc)
-    np.testing.assert_allclose(obs_si.front_position.values,
-                               observables(ds).front_position.values * sc.length)
+    np.testing.assert_allclose(
+        obs_si.front_position.values, observables(ds).front_position.values * sc.length
+    )
     with pytest.raises(ValueError, match="already in SI"):
         to_si(si)
 
 
 def test_default_file_stores_prognostic_fields_and_observables(short_active_run, tmp_path):
     from osmofilm import observables, spreading_speed
-    from osmofilm.results import DERIVED_FIELDS
+    from osmofilm.io.results import DERIVED_FIELDS
 
     small = load(save(short_active_run, tmp_path / "small.nc"))
     full = load(save(short_active_run, tmp_path / "full.nc", fields="all"))
@@ -166,22 +199,37 @@ def test_default_file_stores_prognostic_fields_and_observables(short_active_run,
     for name in DERIVED_FIELDS:
         assert name not in small and name in full
     assert small.attrs["omitted_fields"] == " ".join(DERIVED_FIELDS)
-    assert set(small.attrs["stored_fields"].split()) == {"h", "psi", "xi", "phi", "pressure",
-                                                         "exchange"}
+    assert set(small.attrs["stored_fields"].split()) == {
+        "h",
+        "psi",
+        "xi",
+        "phi",
+        "pressure",
+        "exchange",
+    }
     # Observables over time are in the file, equal to those of the full result.
     obs = observables(short_active_run)
-    for name in ("front_position", "contact_angle", "ridge_height", "h_max",
-                 "osmotic_pressure_difference"):
+    for name in (
+        "front_position",
+        "contact_angle",
+        "ridge_height",
+        "h_max",
+        "osmotic_pressure_difference",
+    ):
         np.testing.assert_array_equal(small[name].values, obs[name].values)
     # load computes nothing by itself; derived=True adds the left-out fields exactly.
     again = load(tmp_path / "small.nc", derived=True)
     for name in ("osmotic_flux", "growth"):
-        np.testing.assert_allclose(again[name].values, short_active_run[name].values,
-                                   rtol=1e-12, atol=0)
+        np.testing.assert_allclose(
+            again[name].values, short_active_run[name].values, rtol=1e-12, atol=0
+        )
     # mu_Psi is the DAE's algebraic unknown: its identity holds to atol_potentials.
-    np.testing.assert_allclose(again["chemical_potential"].values,
-                               short_active_run["chemical_potential"].values, rtol=0,
-                               atol=short_active_run.attrs["solver_atol_potentials"])
+    np.testing.assert_allclose(
+        again["chemical_potential"].values,
+        short_active_run["chemical_potential"].values,
+        rtol=0,
+        atol=short_active_run.attrs["solver_atol_potentials"],
+    )
     assert (tmp_path / "small.nc").stat().st_size < (tmp_path / "full.nc").stat().st_size
     assert _same(spreading_speed(small), spreading_speed(obs))
     with pytest.raises(ValueError, match="h, psi and xi"):
@@ -203,12 +251,15 @@ def test_spreading_speed_and_classify_take_a_simulation_result(short_active_run)
 def _same(a, b) -> bool:
     import dataclasses
 
-    return all(x == y or (x != x and y != y)
-               for x, y in zip(dataclasses.astuple(a), dataclasses.astuple(b)))
+    return all(
+        x == y or (x != x and y != y)
+        for x, y in zip(dataclasses.astuple(a), dataclasses.astuple(b))
+    )
 
 
-def test_an_interrupt_during_save_comes_after_the_file_is_whole(short_active_run, tmp_path,
-                                                                monkeypatch):
+def test_an_interrupt_during_save_comes_after_the_file_is_whole(
+    short_active_run, tmp_path, monkeypatch
+):
     """Ctrl-C inside to_netcdf could leave xarray's file lock held (a hang at close)."""
     import os
     import signal
@@ -240,12 +291,13 @@ def test_an_interrupt_during_save_comes_after_the_file_is_whole(short_active_run
 
 def test_integrals_of_a_radial_run_are_labelled_as_over_a_disc():
     import osmofilm
-    from osmofilm.results import to_si
+    from osmofilm.io.results import to_si
 
     params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     planar = osmofilm.simulate(params, t_end=100.0, length=300.0)
-    radial = osmofilm.simulate(params, t_end=100.0,
-                               grid=osmofilm.refined_grid(length=300.0).with_geometry("radial"))
+    radial = osmofilm.simulate(
+        params, t_end=100.0, grid=osmofilm.refined_grid(length=300.0).with_geometry("radial")
+    )
     assert to_si(planar).volume.attrs["units"] == "m2"
     assert to_si(planar).free_energy.attrs["units"] == "J m-1"
     si = to_si(radial)

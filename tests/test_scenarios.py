@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from osmofilm.scenarios import SCENARIOS, _trend, fit_power_law
+from osmofilm.study.scenarios import SCENARIOS, _trend, fit_power_law
 
 
 def test_every_figure_has_a_scenario():
@@ -20,5 +20,4 @@ def test_trend_words():
     x = np.linspace(1, 10, 10)
     assert _trend(x, x) == "rising"
     assert _trend(x, -x) == "falling"
-    assert _trend(x, -(x - 5) ** 2) == "non-monotonic"
-
+    assert _trend(x, -((x - 5) ** 2)) == "non-monotonic"

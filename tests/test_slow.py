@@ -1,23 +1,34 @@
 """Long checks of the paper-level results (minutes each): ``pytest -m slow``."""
+
 import pytest
 
 import osmofilm
-from osmofilm.analysis import classify, spreading_speed
+from osmofilm.study.analysis import classify, spreading_speed
 
 pytestmark = pytest.mark.slow
 
 
 def _arrest(fine_spacing, rtol=1e-6, atol=1e-8):
     # To 1e9: at 4.4e8 the front still creeps by 1 % over the last half of the run.
-    ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6), 1e9,
-                           times=osmofilm.integrate.default_times(1e9, 80),
-                           fine_spacing=fine_spacing, rtol=rtol, atol=atol)
+    ds = osmofilm.simulate(
+        osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6),
+        1e9,
+        times=osmofilm.run.driver.default_times(1e9, 80),
+        fine_spacing=fine_spacing,
+        rtol=rtol,
+        atol=atol,
+    )
     return osmofilm.observables(ds)
 
 
 def _spread(fine_spacing, rtol=1e-6, atol=1e-8):
-    ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), 4e7,
-                           fine_spacing=fine_spacing, rtol=rtol, atol=atol)
+    ds = osmofilm.simulate(
+        osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+        4e7,
+        fine_spacing=fine_spacing,
+        rtol=rtol,
+        atol=atol,
+    )
     return osmofilm.observables(ds)
 
 
@@ -28,7 +39,8 @@ def test_arrested_front_is_converged_in_space_and_time():
         for t in (4.4e8, 1e9):
             r = float(base.front_position.sel(time=t, method="nearest"))
             assert float(other.front_position.sel(time=t, method="nearest")) == pytest.approx(
-                r, rel=5e-3)
+                r, rel=5e-3
+            )
 
 
 def test_spreading_speed_is_converged_in_space_and_time():
@@ -41,9 +53,16 @@ def test_spreading_speed_is_converged_in_space_and_time():
 @pytest.mark.parametrize("softness", [1e-2, 1e0, 1e2, 1e4, 1e5, 1e6, 1e7])
 def test_passive_drops_reach_their_equilibrium_ridge(softness):
     params = osmofilm.Parameters(softness=softness, growth_rate=0.0)
-    grid = osmofilm.regrid.RegridPolicy().grid_for(2000.0, osmofilm.initial.drop_radius(100.0))
-    ds = osmofilm.simulate(params, 3e7, times=[1e6, 1e7, 3e7], grid=grid,
-                           initial=osmofilm.parabolic_drop(grid, params, h0max=100.0))
+    grid = osmofilm.solve.regrid.RegridPolicy().grid_for(
+        2000.0, osmofilm.model.initial.drop_radius(100.0)
+    )
+    ds = osmofilm.simulate(
+        params,
+        3e7,
+        times=[1e6, 1e7, 3e7],
+        grid=grid,
+        initial=osmofilm.parabolic_drop(grid, params, h0max=100.0),
+    )
     assert ds.attrs["status"] == "completed"
     obs = osmofilm.observables(ds)
     # Soft substrates keep adjusting until ~1e7 (the ridge grows ~10 % after 3e6).

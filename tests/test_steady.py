@@ -1,18 +1,27 @@
 """Steady states by Newton: they solve the steady equations and equal the long-time limit."""
+
 import numpy as np
 import pytest
 
-from osmofilm import Parameters, observables, parabolic_drop, refined_grid, simulate, steady
-from osmofilm.initial import drop_radius
+from osmofilm import Parameters, observables, parabolic_drop, refined_grid, simulate
+from osmofilm.model.initial import drop_radius
+from osmofilm.run import steady
 
 
 @pytest.fixture(scope="module")
 def passive_rigid():
     params = Parameters(softness=1e-2, growth_rate=0.0)
-    grid = refined_grid(200.0, centres=[drop_radius(15.0)], fine_spacing=0.25, band=10,
-                        max_spacing=2.0)
-    run = simulate(params, 1e7, times=[1e5, 1e7], grid=grid,
-                   initial=parabolic_drop(grid, params, h0max=15.0), regrid=False)
+    grid = refined_grid(
+        200.0, centres=[drop_radius(15.0)], fine_spacing=0.25, band=10, max_spacing=2.0
+    )
+    run = simulate(
+        params,
+        1e7,
+        times=[1e5, 1e7],
+        grid=grid,
+        initial=parabolic_drop(grid, params, h0max=15.0),
+        regrid=False,
+    )
     return params, run, steady.arrested_state(params, guess=run)
 
 
@@ -27,7 +36,7 @@ def test_passive_steady_drop_is_the_true_equilibrium(passive_rigid):
     # int Psi is held at the guess's value (g = 0: a one-parameter family).
     assert float(state.biomass[0]) == pytest.approx(float(run.biomass[-1]), rel=1e-12)
     phi = state.phi.values[0]
-    assert np.ptp(phi) < 1e-4 * phi.mean()          # one biomass fraction everywhere
+    assert np.ptp(phi) < 1e-4 * phi.mean()  # one biomass fraction everywhere
     assert abs(float(run.phi[-1, -1]) - params.phi_eq) < 1e-3  # not yet at t = 1e7
     final, steady_obs = observables(run).isel(time=-1), observables(state).isel(time=0)
     assert 0.95 < float(steady_obs.front_position) / float(final.front_position) < 1.0
@@ -37,16 +46,16 @@ def test_passive_steady_drop_is_the_true_equilibrium(passive_rigid):
 
 
 def test_steady_state_solves_the_steady_equations(passive_rigid):
-    from osmofilm.dae import FilmDAE
-    from osmofilm.grid import Grid
+    from osmofilm.model.grid import Grid
+    from osmofilm.solve.dae import FilmDAE
 
     params, _, state = passive_rigid
     dae = FilmDAE(params, Grid(state.x.values))
     n = dae.nvar
-    fields = {k: state[k].values[0] for k in ("h", "psi", "xi", "pressure",
-                                              "chemical_potential")}
-    y = dae.pack(fields["h"], fields["psi"], fields["xi"], fields["pressure"],
-                 fields["chemical_potential"])
+    fields = {k: state[k].values[0] for k in ("h", "psi", "xi", "pressure", "chemical_potential")}
+    y = dae.pack(
+        fields["h"], fields["psi"], fields["xi"], fields["pressure"], fields["chemical_potential"]
+    )
     res = np.empty(dae.size)
     dae.residual(0.0, y, np.zeros(dae.size), res)
     rates = np.abs(res).reshape(-1, n)

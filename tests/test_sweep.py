@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from osmofilm import Parameters, load
-from osmofilm.sweeps import SweepSettings, point_name, sweep
+from osmofilm.study.sweeps import SweepSettings, point_name, sweep
 
 QUICK = SweepSettings(t_end=2e5, length=300.0, fine_spacing=0.5, outputs=10)
 
@@ -18,8 +18,8 @@ QUICK = SweepSettings(t_end=2e5, length=300.0, fine_spacing=0.5, outputs=10)
 def _fake_point(params_dict, settings_dict, path):
     """A stand-in for a simulation: instant, records that it ran, fails for s = 13."""
     from osmofilm import Parameters
-    from osmofilm.sweeps import SweepSettings, _failure_record
-    from osmofilm.results import save
+    from osmofilm.io.results import save
+    from osmofilm.study.sweeps import SweepSettings, _failure_record
 
     marks = Path(path).parent / "ran.log"
     with open(marks, "a") as fh:
@@ -44,16 +44,23 @@ def _ran(store):
 
 
 def test_real_sweep_layout(tmp_path):
-    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-               softness=[1.0, 1e4], growth_rate=[5.3e-6])
+    ds = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        softness=[1.0, 1e4],
+        growth_rate=[5.3e-6],
+    )
     assert ds.speed.dims == ("softness", "growth_rate")
     assert ds.front_position.dims == ("softness", "growth_rate", "sample_time")
     assert ds.final_h.dims == ("softness", "growth_rate", "profile_x")
     assert set(ds.status.values.ravel()) == {"completed"}
     assert np.all(np.isfinite(ds.front_position.isel(sample_time=-1).values))
     # The value at the end of each run is kept, also for runs that stop early.
-    np.testing.assert_array_equal(ds.final_front_position.values,
-                                  ds.front_position.isel(sample_time=-1).values)
+    np.testing.assert_array_equal(
+        ds.final_front_position.values, ds.front_position.isel(sample_time=-1).values
+    )
     # The more rigid substrate spreads further.
     r = ds.front_position.isel(sample_time=-1, growth_rate=0).values
     assert r[0] > r[1]
@@ -79,47 +86,86 @@ def test_real_sweep_layout(tmp_path):
 
 def test_failing_point_is_isolated_and_resume_skips_finished(tmp_path):
     axes = {"softness": [11.0, 12.0, 13.0, 14.0]}
-    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-               _point_runner=_fake_point, **axes)
+    ds = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        **axes,
+    )
     assert list(ds.status.values) == ["completed", "completed", "crashed", "completed"]
     assert "exited with code" in str(ds.error.values[2])
     assert ds.speed.values[3] == pytest.approx(14e-6)
     assert _ran(tmp_path) == [11.0, 12.0, 13.0, 14.0]
     # Again: nothing reruns (the failure is recorded, not retried) ...
-    sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False, _point_runner=_fake_point,
-          **axes)
+    sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        **axes,
+    )
     assert _ran(tmp_path) == [11.0, 12.0, 13.0, 14.0]
     # ... unless asked to retry failures; a new axis value runs only the new point.
-    sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False, _point_runner=_fake_point,
-          retry_failed=True, softness=[11.0, 12.0, 13.0, 14.0, 15.0])
+    sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        retry_failed=True,
+        softness=[11.0, 12.0, 13.0, 14.0, 15.0],
+    )
     assert _ran(tmp_path) == [11.0, 12.0, 13.0, 13.0, 14.0, 15.0]
 
 
 def test_point_over_time_limit_is_recorded(tmp_path):
-    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False, time_limit=2.0,
-               _point_runner=_fake_point, softness=[11.0, 17.0])
+    ds = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        time_limit=2.0,
+        _point_runner=_fake_point,
+        softness=[11.0, 17.0],
+    )
     assert list(ds.status.values) == ["completed", "timeout"]
 
 
 def test_killed_worker_is_recorded_and_rerun_on_restart(tmp_path):
-    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-               _point_runner=_fake_point, softness=[11.0, 19.0])
+    ds = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        softness=[11.0, 19.0],
+    )
     assert list(ds.status.values) == ["completed", "killed"]
-    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-               _point_runner=_fake_point, softness=[11.0, 19.0])
+    ds = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        softness=[11.0, 19.0],
+    )
     assert list(ds.status.values) == ["completed", "completed"]
     assert _ran(tmp_path) == [11.0, 19.0, 19.0]
 
 
 def test_killed_sweep_resumes_without_redoing_points(tmp_path):
     script = tmp_path / "run_sweep.py"
-    script.write_text(textwrap.dedent(f"""
+    script.write_text(
+        textwrap.dedent(f"""
         import sys, time
         sys.path.insert(0, {str(Path(__file__).parent)!r})
         from test_sweep import _fake_point, QUICK
         import test_sweep
         from osmofilm import Parameters
-        from osmofilm.sweeps import sweep
+        from osmofilm.study.sweeps import sweep
 
         def slow_point(p, s, path):
             time.sleep(0.5 if p["softness"] < 3 else 60)
@@ -127,31 +173,42 @@ def test_killed_sweep_resumes_without_redoing_points(tmp_path):
 
         sweep(Parameters(), store={str(tmp_path)!r}, settings=QUICK, workers=2, progress=False,
               _point_runner=slow_point, softness=[1.0, 2.0, 3.0, 4.0])
-    """))
+    """)
+    )
     proc = subprocess.Popen([sys.executable, str(script)], start_new_session=True)
     done = [tmp_path / point_name(Parameters(softness=s), QUICK) for s in (1.0, 2.0)]
     deadline = time.monotonic() + 60
     while not all(p.exists() for p in done) and time.monotonic() < deadline:
         time.sleep(0.1)
-    time.sleep(1.0)                        # points 3 and 4 are now running
-    os.killpg(proc.pid, signal.SIGKILL)   # the parent and its workers
+    time.sleep(1.0)  # points 3 and 4 are now running
+    os.killpg(proc.pid, signal.SIGKILL)  # the parent and its workers
     proc.wait()
     assert _ran(tmp_path) == [1.0, 2.0]
-    assert not any((tmp_path / point_name(Parameters(softness=s), QUICK)).exists()
-                   for s in (3.0, 4.0))
-    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-               _point_runner=_fake_point, softness=[1.0, 2.0, 3.0, 4.0])
-    assert _ran(tmp_path) == [1.0, 2.0, 3.0, 4.0]   # only the unfinished two ran again
+    assert not any(
+        (tmp_path / point_name(Parameters(softness=s), QUICK)).exists() for s in (3.0, 4.0)
+    )
+    ds = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        softness=[1.0, 2.0, 3.0, 4.0],
+    )
+    assert _ran(tmp_path) == [1.0, 2.0, 3.0, 4.0]  # only the unfinished two ran again
     assert list(ds.status.values) == ["completed"] * 4
 
 
-@pytest.mark.parametrize("axes, match", [
-    ({"sofness": [1.0]}, "did you mean 'softness'"),
-    ({"softness": []}, "non-empty"),
-    ({"softness": [1.0, np.nan]}, "finite"),
-    ({"phi_eq": [0.5, 1.2]}, "phi_eq"),
-    ({}, "at least one axis"),
-])
+@pytest.mark.parametrize(
+    "axes, match",
+    [
+        ({"sofness": [1.0]}, "did you mean 'softness'"),
+        ({"softness": []}, "non-empty"),
+        ({"softness": [1.0, np.nan]}, "finite"),
+        ({"phi_eq": [0.5, 1.2]}, "phi_eq"),
+        ({}, "at least one axis"),
+    ],
+)
 def test_bad_sweeps_are_rejected_before_running(tmp_path, axes, match):
     with pytest.raises(ValueError, match=match):
         sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False, **axes)
@@ -160,16 +217,33 @@ def test_bad_sweeps_are_rejected_before_running(tmp_path, axes, match):
 
 def test_sweep_on_a_dask_cluster(tmp_path):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
-        ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False, client=client,
-                   softness=[1.0, 1e4], growth_rate=[5.3e-6])
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        ds = sweep(
+            Parameters(),
+            store=tmp_path,
+            settings=QUICK,
+            progress=False,
+            client=client,
+            softness=[1.0, 1e4],
+            growth_rate=[5.3e-6],
+        )
     assert list(ds.status.values.ravel()) == ["completed", "completed"]
     assert len(list(tmp_path.glob("point-*.nc"))) == 2
     # The same store resumes locally: nothing is run again.
-    again = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-                  _point_runner=_fake_point, softness=[1.0, 1e4], growth_rate=[5.3e-6])
+    again = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        softness=[1.0, 1e4],
+        growth_rate=[5.3e-6],
+    )
     assert _ran(tmp_path) == []
     np.testing.assert_array_equal(again.speed.values, ds.speed.values)
 
@@ -178,7 +252,7 @@ def test_sweep_on_a_dask_cluster(tmp_path):
 def test_point_key_covers_everything_that_changes_results(monkeypatch):
     import osmofilm
     from osmofilm import RegridPolicy, SolverSettings
-    from osmofilm.sweeps import point_key
+    from osmofilm.study.sweeps import point_key
 
     p = Parameters()
     base = point_name(p, QUICK)
@@ -197,7 +271,7 @@ def test_point_key_covers_everything_that_changes_results(monkeypatch):
     assert key["settings"]["regrid"]["fine_spacing"] == QUICK.fine_spacing
     # The backend 'auto' resolves to is part of the key: a store never mixes numba and
     # numpy points.
-    from osmofilm import kernels
+    from osmofilm.solve import kernels
 
     monkeypatch.setattr(kernels, "numba_available", lambda: False)
     assert point_key(p, QUICK)["settings"]["solver"]["residual_backend"] == "numpy"
@@ -207,18 +281,18 @@ def test_point_key_covers_everything_that_changes_results(monkeypatch):
 
 
 def test_settings_carry_solver_and_regrid_to_simulate(monkeypatch):
-    import osmofilm.integrate
+    import osmofilm.run.driver
     from osmofilm import RegridPolicy, SolverSettings
-    from osmofilm.sweeps import run_point
+    from osmofilm.study.sweeps import run_point
 
     seen = {}
-    real = osmofilm.integrate.simulate
+    real = osmofilm.run.driver.simulate
 
     def spy(*args, **kwargs):
         seen.update(kwargs)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(osmofilm.sweeps, "simulate", spy)
+    monkeypatch.setattr(osmofilm.study.sweeps, "simulate", spy)
     solver = SolverSettings(rtol=1e-5, atol=1e-8, residual="numpy", jacobian="sparse")
     policy = RegridPolicy(fine_spacing=0.5, band=12.0)
     settings = SweepSettings(t_end=1e3, length=300.0, outputs=4, solver=solver, regrid=policy)
@@ -244,11 +318,23 @@ def test_a_store_in_use_is_locked(tmp_path):
 
     with FileLock(str(tmp_path / ".lock")):
         with pytest.raises(ValueError, match="in use by another sweep"):
-            sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-                  _point_runner=_fake_point, softness=[11.0])
+            sweep(
+                Parameters(),
+                store=tmp_path,
+                settings=QUICK,
+                progress=False,
+                _point_runner=_fake_point,
+                softness=[11.0],
+            )
     assert _ran(tmp_path) == []
-    sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-          _point_runner=_fake_point, softness=[11.0])  # released: runs
+    sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        softness=[11.0],
+    )  # released: runs
     assert _ran(tmp_path) == [11.0]
 
 
@@ -256,7 +342,7 @@ def test_a_store_in_use_is_locked(tmp_path):
 def test_progress_shows_done_running_failed_and_eta():
     import io
 
-    from osmofilm.sweeps import _Progress
+    from osmofilm.study.sweeps import _Progress
 
     log = io.StringIO()
     bar = _Progress(total=6, workers=2, stream=log)
@@ -283,8 +369,14 @@ def test_progress_shows_done_running_failed_and_eta():
 
 
 def test_sweep_reports_progress_lines(tmp_path, capsys, monkeypatch):
-    sweep(Parameters(), store=tmp_path, settings=QUICK, progress=True,
-          _point_runner=_fake_point, softness=[11.0, 12.0])
+    sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=True,
+        _point_runner=_fake_point,
+        softness=[11.0, 12.0],
+    )
     err = capsys.readouterr().err
     assert "sweep: 2/2 done, 0 running, 0 failed" in err and "ETA" in err
 
@@ -293,7 +385,7 @@ def _interrupted_point(params_dict, settings_dict, path):
     """A worker whose simulation is interrupted (as by SimulationInterrupted)."""
     import sys
 
-    module = sys.modules["osmofilm.sweeps"]
+    module = sys.modules["osmofilm.study.sweeps"]
 
     def interrupted(params, settings):
         raise KeyboardInterrupt
@@ -303,9 +395,21 @@ def _interrupted_point(params_dict, settings_dict, path):
 
 
 def test_an_interrupted_worker_is_rerun_on_restart(tmp_path):
-    ds = sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-               _point_runner=_interrupted_point, softness=[11.0])
+    ds = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_interrupted_point,
+        softness=[11.0],
+    )
     assert list(ds.status.values) == ["interrupted"]
-    sweep(Parameters(), store=tmp_path, settings=QUICK, progress=False,
-          _point_runner=_fake_point, softness=[11.0])
+    sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        softness=[11.0],
+    )
     assert _ran(tmp_path) == [11.0]

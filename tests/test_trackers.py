@@ -1,13 +1,20 @@
 """The driver's pieces: trackers, the checkpoint format, settings that never override."""
+
 import numpy as np
 import pytest
 
-from osmofilm import (Parameters, RegridPolicy, SolverSettings, parabolic_drop, simulate,
-                      uniform_grid)
-from osmofilm.checkpoint import config_from_dataset, read_state
-from osmofilm.initial import drop_radius
-from osmofilm.integrate import resume
-from osmofilm.trackers import Tracker
+from osmofilm import (
+    Parameters,
+    RegridPolicy,
+    SolverSettings,
+    parabolic_drop,
+    simulate,
+    uniform_grid,
+)
+from osmofilm.io.checkpoint import config_from_dataset, read_state
+from osmofilm.model.initial import drop_radius
+from osmofilm.run.driver import resume
+from osmofilm.run.trackers import Tracker
 
 POLICY = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0)
 ACTIVE = Parameters(softness=1.0, growth_rate=1e-5)
@@ -39,8 +46,15 @@ class StopAtStep(Tracker):
 def test_a_new_stop_rule_is_a_tracker_not_an_edit_of_the_driver(mesh):
     g = POLICY.grid_for(250.0, drop_radius(20.0))
     stop = StopAtStep(200)
-    ds = simulate(ACTIVE, 1e6, grid=g, initial=parabolic_drop(g, ACTIVE), regrid=POLICY,
-                  mesh=mesh, trackers=[stop])
+    ds = simulate(
+        ACTIVE,
+        1e6,
+        grid=g,
+        initial=parabolic_drop(g, ACTIVE),
+        regrid=POLICY,
+        mesh=mesh,
+        trackers=[stop],
+    )
     assert ds.attrs["status"] == "step_limit"
     assert 200 <= ds.attrs["stats_steps"] < 260
     assert stop.calls["start"] == 1 and stop.calls["finish"] == "step_limit"
@@ -75,12 +89,14 @@ class StopAfterOutputs(Tracker):
 def test_checkpoint_format_round_trips_and_a_moving_run_resumes(tmp_path, mesh):
     g = POLICY.grid_for(250.0, drop_radius(20.0))
     times = np.linspace(0, 8e5, 5)[1:]
-    kwargs = dict(grid=g, initial=parabolic_drop(g, ACTIVE), regrid=POLICY, mesh=mesh,
-                  track_exchange=True)
+    kwargs = dict(
+        grid=g, initial=parabolic_drop(g, ACTIVE), regrid=POLICY, mesh=mesh, track_exchange=True
+    )
     whole = simulate(ACTIVE, times[-1], times=times, **kwargs)
     path = tmp_path / "ck.nc"
-    first = simulate(ACTIVE, times[-1], times=times, checkpoint=path,
-                     trackers=[StopAfterOutputs(2)], **kwargs)
+    first = simulate(
+        ACTIVE, times[-1], times=times, checkpoint=path, trackers=[StopAfterOutputs(2)], **kwargs
+    )
     assert first.attrs["status"] == "paused"
     config, state = config_from_dataset(first), read_state(first)
     assert config.mesh == mesh and config.policy == POLICY and config.track_exchange

@@ -1,4 +1,5 @@
 """The README's Python examples that are meant to run as they stand."""
+
 import re
 from pathlib import Path
 
@@ -7,7 +8,7 @@ README = Path(__file__).resolve().parents[1] / "README.md"
 
 def _block_after(heading: str) -> str:
     text = README.read_text()
-    section = text[text.index(heading):]
+    section = text[text.index(heading) :]
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
 
@@ -20,7 +21,7 @@ def test_scales_example_runs(capsys):
 
 def test_readme_cites_the_paper_without_inventing_a_doi():
     text = README.read_text()
-    citation = text[text.index("## Citation"):]
+    citation = text[text.index("## Citation") :]
     assert "Pietz" in citation and "The role of substrate mechanics" in citation
     assert "preprint" in citation and "doi.org" not in citation.lower()
     root = README.parent

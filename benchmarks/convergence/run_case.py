@@ -75,7 +75,7 @@ def _vertex_max(x: np.ndarray, f: np.ndarray) -> float:
     k = int(np.argmax(f))
     if not 0 < k < f.size - 1:
         return float(f[k])
-    (x0, x1, x2), (f0, f1, f2) = x[k - 1:k + 2], f[k - 1:k + 2]
+    (x0, x1, x2), (f0, f1, f2) = x[k - 1 : k + 2], f[k - 1 : k + 2]
     d01, d12 = (f1 - f0) / (x1 - x0), (f2 - f1) / (x2 - x1)
     a = (d12 - d01) / (x2 - x0)
     if a >= 0:
@@ -86,8 +86,9 @@ def _vertex_max(x: np.ndarray, f: np.ndarray) -> float:
 
 
 def _git(*args: str) -> str:
-    return subprocess.run(["git", *args], cwd=ROOT, check=True, capture_output=True,
-                          text=True).stdout.strip()
+    return subprocess.run(
+        ["git", *args], cwd=ROOT, check=True, capture_output=True, text=True
+    ).stdout.strip()
 
 
 def _source() -> dict:
@@ -97,16 +98,21 @@ def _source() -> dict:
 
     exported = os.environ.get("OSMOFILM_EXPORT_COMMIT")
     if exported:
-        return {"git_commit": exported, "source": "clean export of the commit (git archive)",
-                "path": str(Path(osmofilm.__file__).parent)}
+        return {
+            "git_commit": exported,
+            "source": "clean export of the commit (git archive)",
+            "path": str(Path(osmofilm.__file__).parent),
+        }
     try:
         commit = _git("rev-parse", "--short", "HEAD")
         dirty = bool(_git("status", "--porcelain", "--", "src"))
     except Exception:  # noqa: BLE001
         commit, dirty = "unknown", True
-    return {"git_commit": commit + ("-dirty" if dirty else ""),
-            "source": "working tree" + (" with uncommitted changes in src/" if dirty else ""),
-            "path": str(Path(osmofilm.__file__).parent)}
+    return {
+        "git_commit": commit + ("-dirty" if dirty else ""),
+        "source": "working tree" + (" with uncommitted changes in src/" if dirty else ""),
+        "path": str(Path(osmofilm.__file__).parent),
+    }
 
 
 def _load() -> dict:
@@ -135,22 +141,39 @@ def _store(data: dict) -> None:
 
 def run(mesh: str, level: int, tight: bool = False) -> dict:
     """One level of the study (level 2 with ``tight``: the time-error check)."""
-    return run_spec(mesh, *LEVELS[level], *TOLERANCES[tight], key=_key(mesh, level, tight),
-                    group="runs", level=level, tight=tight)
+    return run_spec(
+        mesh,
+        *LEVELS[level],
+        *TOLERANCES[tight],
+        key=_key(mesh, level, tight),
+        group="runs",
+        level=level,
+        tight=tight,
+    )
 
 
-def run_spec(mesh: str, fine: float, top: float, behind: float, slope: float,
-             rtol: float = 1e-6, atol: float = 1e-8, key: str | None = None,
-             group: str = "diagnostic_runs", level: int | None = None,
-             tight: bool = False) -> dict:
+def run_spec(
+    mesh: str,
+    fine: float,
+    top: float,
+    behind: float,
+    slope: float,
+    rtol: float = 1e-6,
+    atol: float = 1e-8,
+    key: str | None = None,
+    group: str = "diagnostic_runs",
+    level: int | None = None,
+    tight: bool = False,
+) -> dict:
     """One simulation of the case on the mapping (fine, max, behind spacing, growth - 1)."""
     import osmofilm
-    import osmofilm.integrate as integ
-    from osmofilm.front import front_position
-    from osmofilm.analysis import spreading_speed
+    import osmofilm.run.driver as integ
+    from osmofilm.run.front import front_position
+    from osmofilm.study.analysis import spreading_speed
 
-    policy = osmofilm.RegridPolicy(fine_spacing=fine, band=BAND, max_spacing=top,
-                                   growth=1.0 + slope, behind_spacing=behind)
+    policy = osmofilm.RegridPolicy(
+        fine_spacing=fine, band=BAND, max_spacing=top, growth=1.0 + slope, behind_spacing=behind
+    )
     times = np.union1d(osmofilm.default_times(T_END), list(T_CHECK))
     assert all(np.any(times == t) for t in T_CHECK)
 
@@ -162,31 +185,41 @@ def run_spec(mesh: str, fine: float, top: float, behind: float, slope: float,
         if ts >= 1e6 and math.isfinite(front):
             xf, dx = 0.5 * (x[1:] + x[:-1]), np.diff(x)
             track["max_offset"] = max(track["max_offset"], abs(front - centre))
-            track["max_spacing_at_front"] = max(track["max_spacing_at_front"],
-                                                float(np.interp(front, xf, dx)))
+            track["max_spacing_at_front"] = max(
+                track["max_spacing_at_front"], float(np.interp(front, xf, dx))
+            )
         if any(ts == tc for tc in T_CHECK):
             level = 1.0 + 0.5 * (h.max() - 1.0)
             k = int(np.flatnonzero(h >= level)[-1])
             half = float(x[k] + (level - h[k]) * (x[k + 1] - x[k]) / (h[k + 1] - h[k]))
             native[f"{ts:.0e}"] = {
-                "front": front, "front_half_height": half,
+                "front": front,
+                "front_half_height": half,
                 "offset_from_band_centre": float(front - centre),
-                "h_max": float(h.max()), "h_max_vertex": _vertex_max(x, h),
+                "h_max": float(h.max()),
+                "h_max_vertex": _vertex_max(x, h),
                 "ridge": float(xi.max() - xi[-1]),
                 "ridge_vertex": _vertex_max(x, xi) - float(xi[-1]),
-                "nodes": int(x.size), "min_spacing": float(np.diff(x).min())}
+                "nodes": int(x.size),
+                "min_spacing": float(np.diff(x).min()),
+            }
 
     # Wrap the driver's recording of output samples (the driver was split into modules
     # after e3b9254: History.record there, _Run.record before); integration untouched.
     try:
-        from osmofilm.history import History as owner
+        from osmofilm.run.history import History as owner
 
         original = owner.record
 
         def record(self, t, grid, fields, centre):
             original(self, t, grid, fields, centre)
-            capture(float(t), grid.nodes, fields["h"], fields["xi"],
-                    math.nan if centre is None else float(centre))
+            capture(
+                float(t),
+                grid.nodes,
+                fields["h"],
+                fields["xi"],
+                math.nan if centre is None else float(centre),
+            )
     except ImportError:
         owner = integ._Run
         original = owner.record
@@ -201,8 +234,16 @@ def run_spec(mesh: str, fine: float, top: float, behind: float, slope: float,
     taken = _dt.datetime.now().astimezone().isoformat(timespec="seconds")
     t0 = time.perf_counter()
     try:
-        ds = osmofilm.simulate(params, T_END, times=times, mesh=mesh, regrid=policy,
-                               rtol=rtol, atol=atol, residual="numba")
+        ds = osmofilm.simulate(
+            params,
+            T_END,
+            times=times,
+            mesh=mesh,
+            regrid=policy,
+            rtol=rtol,
+            atol=atol,
+            residual="numba",
+        )
     finally:
         owner.record = original
     wall = time.perf_counter() - t0
@@ -211,42 +252,89 @@ def run_spec(mesh: str, fine: float, top: float, behind: float, slope: float,
     at = {}
     for tc in T_CHECK:
         k = int(np.flatnonzero(obs["time"].values == tc)[0])  # exact time, asserted above
-        at[f"{tc:.0e}"] = {"front": float(obs.front_position[k]), "h_max": float(obs.h_max[k]),
-                           "ridge": float(obs.ridge_height[k])}
+        at[f"{tc:.0e}"] = {
+            "front": float(obs.front_position[k]),
+            "h_max": float(obs.h_max[k]),
+            "ridge": float(obs.ridge_height[k]),
+        }
     a = ds.attrs
     entry = {
-        "mesh": mesh, "level": level, "tight": tight, "taken": taken,
-        "osmofilm_version": osmofilm.__version__, **_source(),
-        "settings": {"fine_spacing": fine, "band": BAND, "max_spacing": top,
-                     "behind_spacing": behind, "growth": 1.0 + slope, "rtol": rtol, "atol": atol,
-                     "atol_potentials": float(a["solver_atol_potentials"]),
-                     "residual": "numba", "residual_backend": str(a["solver_residual_backend"]),
-                     "jacobian": str(a["solver_jacobian"])},
-        "status": str(a["status"]), "t_last": float(ds.time[-1]),
-        "steps": int(a["stats_steps"]), "residual_evaluations": int(a["stats_residual_evaluations"]),
+        "mesh": mesh,
+        "level": level,
+        "tight": tight,
+        "taken": taken,
+        "osmofilm_version": osmofilm.__version__,
+        **_source(),
+        "settings": {
+            "fine_spacing": fine,
+            "band": BAND,
+            "max_spacing": top,
+            "behind_spacing": behind,
+            "growth": 1.0 + slope,
+            "rtol": rtol,
+            "atol": atol,
+            "atol_potentials": float(a["solver_atol_potentials"]),
+            "residual": "numba",
+            "residual_backend": str(a["solver_residual_backend"]),
+            "jacobian": str(a["solver_jacobian"]),
+        },
+        "status": str(a["status"]),
+        "t_last": float(ds.time[-1]),
+        "steps": int(a["stats_steps"]),
+        "residual_evaluations": int(a["stats_residual_evaluations"]),
         "jacobian_evaluations": int(a["stats_jacobian_evaluations"]),
-        "regrids": int(a["stats_regrids"]), "band_replans": int(a.get("run_band_replans", 0)),
-        "computational_nodes": int(a["solver_neq"]) // 5, "output_nodes": int(ds.x.size),
-        "wall_s": wall, "solver_wall_s": float(a["stats_wall_time_s"]),
-        "speed": {"value": fit.speed, "error": fit.error, "steady": fit.steady,
-                  "window": [fit.window_start, fit.window_end], "samples": fit.samples},
-        "at": at, "native": native, "band_tracking_after_1e6": track,
+        "regrids": int(a["stats_regrids"]),
+        "band_replans": int(a.get("run_band_replans", 0)),
+        "computational_nodes": int(a["solver_neq"]) // 5,
+        "output_nodes": int(ds.x.size),
+        "wall_s": wall,
+        "solver_wall_s": float(a["stats_wall_time_s"]),
+        "speed": {
+            "value": fit.speed,
+            "error": fit.error,
+            "steady": fit.steady,
+            "window": [fit.window_start, fit.window_end],
+            "samples": fit.samples,
+        },
+        "at": at,
+        "native": native,
+        "band_tracking_after_1e6": track,
     }
     data = _load()
     data["case"] = {
         "description": "s = 1e4, g = 5.3e-6, h0max = 20 drop, t_end = 4e7; whole mapping "
-                       "refined (fine, max, behind spacing and growth - 1 halved together, "
-                       "band 30); observables at exactly t = 1e7, 2e7, 4e7",
-        "parameters": {"softness": 1e4, "growth_rate": 5.3e-6}, "t_end": T_END,
-        "levels": {str(k): dict(zip(("fine_spacing", "max_spacing", "behind_spacing",
-                                     "growth_minus_1"), v)) for k, v in LEVELS.items()},
+        "refined (fine, max, behind spacing and growth - 1 halved together, "
+        "band 30); observables at exactly t = 1e7, 2e7, 4e7",
+        "parameters": {"softness": 1e4, "growth_rate": 5.3e-6},
+        "t_end": T_END,
+        "levels": {
+            str(k): dict(
+                zip(("fine_spacing", "max_spacing", "behind_spacing", "growth_minus_1"), v)
+            )
+            for k, v in LEVELS.items()
+        },
         "times": [float(t) for t in times],
         "command": "python benchmarks/convergence/run_case.py all",
     }
     data.setdefault(group, {})[key or f"{mesh}_{fine:g}_{top:g}_{behind:g}_{slope:g}"] = entry
     _store(data)
-    print(json.dumps({k: entry[k] for k in ("mesh", "level", "tight", "status", "steps",
-                                             "wall_s", "computational_nodes")}), flush=True)
+    print(
+        json.dumps(
+            {
+                k: entry[k]
+                for k in (
+                    "mesh",
+                    "level",
+                    "tight",
+                    "status",
+                    "steps",
+                    "wall_s",
+                    "computational_nodes",
+                )
+            }
+        ),
+        flush=True,
+    )
     return entry
 
 
@@ -295,8 +383,10 @@ SPLIT = {  # key suffix: (fine, max, behind, growth - 1), what it changes
     "far1": ((0.25, 8.0, 32.0, 0.1), "fine spacing 0.25, far field of level 1"),
     "fine0.125": ((0.125, 4.0, 16.0, 0.05), "fine spacing 0.125, far field of level 2"),
     "far3": ((0.25, 2.0, 8.0, 0.025), "fine spacing 0.25, far field of level 3"),
-    "candidate": ((0.125, 8.0, 32.0, 0.1),
-                  "fine spacing 0.125, far field of level 1 (a candidate default)"),
+    "candidate": (
+        (0.125, 8.0, 32.0, 0.1),
+        "fine spacing 0.125, far field of level 1 (a candidate default)",
+    ),
 }
 
 
@@ -339,38 +429,48 @@ def analyse() -> str:
                         v = _values(e, source)
                         best = res["levels_2_3_4"].get(source, {}).get(mesh, {})
                         split[suffix] = {
-                            "mapping": spec, "what": what,
-                            "nodes": e["computational_nodes"], "steps": e["steps"],
+                            "mapping": spec,
+                            "what": what,
+                            "nodes": e["computational_nodes"],
+                            "steps": e["steps"],
                             "wall_s": e["wall_s"],
                             "change_vs_level2": {q: (v[q] - vals[2][q]) / vals[2][q] for q in v},
-                            "error_vs_q_inf_2_3_4": {q: (v[q] - best[q]["q_inf_p2"])
-                                                     / best[q]["q_inf_p2"]
-                                                     for q in v if q in best}}
+                            "error_vs_q_inf_2_3_4": {
+                                q: (v[q] - best[q]["q_inf_p2"]) / best[q]["q_inf_p2"]
+                                for q in v
+                                if q in best
+                            },
+                        }
                 res["split"][mesh] = split
     data["analysis"] = {
         **res,
         "note": "p = log2((q1-q2)/(q2-q3)) from three successive levels (coarse to fine); "
-                "q_inf = q3 + (q3-q2)/(2^p-1); err_default = (q_level2 - q_inf)/q_inf (level 2 "
-                "is the default grid); *_p2: the same with p = 2; time_error_default = "
-                "(q_level2 - q_level2_tight)/q_level2_tight (rtol 1e-7, atol 1e-9). Source "
-                "'at': osmofilm.observables(ds) at the exact times (output grid); 'native': the "
-                "same measures on the computational grid (plus parabola-vertex maxima and a "
-                "half-height front). 'split': relative change of each observable when only the "
-                "fine band or only the far field of level 2 is changed (moving: also "
-                "behind_spacing)."}
+        "q_inf = q3 + (q3-q2)/(2^p-1); err_default = (q_level2 - q_inf)/q_inf (level 2 "
+        "is the default grid); *_p2: the same with p = 2; time_error_default = "
+        "(q_level2 - q_level2_tight)/q_level2_tight (rtol 1e-7, atol 1e-9). Source "
+        "'at': osmofilm.observables(ds) at the exact times (output grid); 'native': the "
+        "same measures on the computational grid (plus parabola-vertex maxima and a "
+        "half-height front). 'split': relative change of each observable when only the "
+        "fine band or only the far field of level 2 is changed (moving: also "
+        "behind_spacing).",
+    }
     _store(data)
     lines = []
-    for source, title in (("at", "osmofilm.observables at the exact times"),
-                          ("native", "diagnostics on the computational grid")):
+    for source, title in (
+        ("at", "osmofilm.observables at the exact times"),
+        ("native", "diagnostics on the computational grid"),
+    ):
         for mesh in ("moving", "regrid"):
             t123 = res["levels_1_2_3"].get(source, {}).get(mesh)
             t234 = res["levels_2_3_4"].get(source, {}).get(mesh, {})
             if not t123:
                 continue
             lines.append(f"\n**{mesh}**, {title}\n")
-            lines.append("| quantity | L1 | L2 (default) | L3 | L4 | p(1,2,3) | q_inf(1,2,3) | "
-                         "err L2 | err L2 (p=2) | p(2,3,4) | q_inf(2,3,4) | err L2 | "
-                         "time err L2 | time err L3 |")
+            lines.append(
+                "| quantity | L1 | L2 (default) | L3 | L4 | p(1,2,3) | q_inf(1,2,3) | "
+                "err L2 | err L2 (p=2) | p(2,3,4) | q_inf(2,3,4) | err L2 | "
+                "time err L2 | time err L3 |"
+            )
             lines.append("|---|" + "---|" * 13)
             for q, r in t123.items():
                 f = (lambda v: f"{v:.6e}") if q == "speed" else (lambda v: f"{v:.6g}")
@@ -380,29 +480,42 @@ def analyse() -> str:
                     f"| {q} | {f(r['q1'])} | {f(r['q2'])} | {f(r['q3'])} | {l4} | {r['p']:.2f} | "
                     f"{f(r['q_inf'])} | {100 * r['err_default']:+.3f} % | "
                     f"{100 * r['err_default_p2']:+.3f} % | "
-                    + (f"{r4['p']:.2f} | {f(r4['q_inf'])} | {100 * r4['err_default']:+.3f} % | "
-                       if r4 else " | | | ")
+                    + (
+                        f"{r4['p']:.2f} | {f(r4['q_inf'])} | {100 * r4['err_default']:+.3f} % | "
+                        if r4
+                        else " | | | "
+                    )
                     + f"{100 * r.get('time_error_default', math.nan):+.4f} % | "
-                    + f"{100 * r.get('time_error_level3', math.nan):+.4f} % |")
+                    + f"{100 * r.get('time_error_level3', math.nan):+.4f} % |"
+                )
     for mesh, split in res["split"].items():
         if not split:
             continue
         qs = list(next(iter(split.values()))["change_vs_level2"])
-        lines.append(f"\n**{mesh}**: one part of the level-2 mapping changed; change against "
-                     "level 2, and [error against q_inf(2,3,4) with p = 2]\n")
+        lines.append(
+            f"\n**{mesh}**: one part of the level-2 mapping changed; change against "
+            "level 2, and [error against q_inf(2,3,4) with p = 2]\n"
+        )
         lines.append("| run | nodes | " + " | ".join(qs) + " |")
         lines.append("|---|---|" + "---|" * len(qs))
         for suffix, row in split.items():
             err = row["error_vs_q_inf_2_3_4"]
-            lines.append(f"| {row['what']} | {row['nodes']} | " + " | ".join(
-                f"{100 * row['change_vs_level2'][q]:+.3f} % [{100 * err.get(q, math.nan):+.3f} %]"
-                for q in qs) + " |")
+            lines.append(
+                f"| {row['what']} | {row['nodes']} | "
+                + " | ".join(
+                    f"{100 * row['change_vs_level2'][q]:+.3f} % [{100 * err.get(q, math.nan):+.3f} %]"
+                    for q in qs
+                )
+                + " |"
+            )
     lines.append("\n| run | nodes | steps | regrids | band re-plans | wall s | taken | code |")
     lines.append("|---|---|---|---|---|---|---|---|")
     for key, e in {**runs, **diag}.items():
-        lines.append(f"| {key} | {e['computational_nodes']} | {e['steps']} | {e['regrids']} | "
-                     f"{e['band_replans']} | {e['wall_s']:.1f} | {e['taken']} | "
-                     f"{e['git_commit']} |")
+        lines.append(
+            f"| {key} | {e['computational_nodes']} | {e['steps']} | {e['regrids']} | "
+            f"{e['band_replans']} | {e['wall_s']:.1f} | {e['taken']} | "
+            f"{e['git_commit']} |"
+        )
     text = "\n".join(lines)
     print(text)
     return text
@@ -415,14 +528,23 @@ def run_all(only: str | None = None) -> None:
 
     commit = _git("rev-parse", "--short", "HEAD")
     export = Path(tempfile.mkdtemp(prefix=f"osmofilm-{commit}-"))
-    archive = subprocess.run(["git", "archive", "HEAD", "src"], cwd=ROOT, check=True,
-                             capture_output=True).stdout
+    archive = subprocess.run(
+        ["git", "archive", "HEAD", "src"], cwd=ROOT, check=True, capture_output=True
+    ).stdout
     subprocess.run(["tar", "-x", "-C", str(export)], input=archive, check=True)
     env = dict(os.environ, PYTHONPATH=str(export / "src"), OSMOFILM_EXPORT_COMMIT=commit)
-    order = [("moving", 1, False), ("moving", 2, False), ("moving", 3, False),
-             ("moving", 2, True), ("moving", 4, False), ("moving", 3, True),
-             ("regrid", 1, False), ("regrid", 2, False), ("regrid", 3, False),
-             ("regrid", 4, False)]
+    order = [
+        ("moving", 1, False),
+        ("moving", 2, False),
+        ("moving", 3, False),
+        ("moving", 2, True),
+        ("moving", 4, False),
+        ("moving", 3, True),
+        ("regrid", 1, False),
+        ("regrid", 2, False),
+        ("regrid", 3, False),
+        ("regrid", 4, False),
+    ]
     for mesh, level, tight in order:
         if only and mesh != only:
             continue
@@ -432,8 +554,11 @@ def run_all(only: str | None = None) -> None:
         for suffix in SPLIT:
             if only and mesh != only:
                 continue
-            subprocess.run(["nice", "-n", "10", sys.executable, __file__, "split", mesh, suffix],
-                           check=True, env=env)
+            subprocess.run(
+                ["nice", "-n", "10", sys.executable, __file__, "split", mesh, suffix],
+                check=True,
+                env=env,
+            )
     analyse()
 
 

@@ -3,6 +3,7 @@ moving-mesh state at t = 1e9, against that time-stepped state; its stability.
 
     python benchmarks/studies/arrested_state.py [T_GUESS]
 """
+
 import json
 import sys
 import time
@@ -16,15 +17,25 @@ run = osmofilm.simulate(params, t_guess, times=[1e6, t_guess], mesh="moving")
 t1 = time.perf_counter()
 try:
     state = osmofilm.arrested_state(params, guess=run)
-except osmofilm.steady.SteadyStateError as exc:
+except osmofilm.run.steady.SteadyStateError as exc:
     print(json.dumps({"t_guess": t_guess, "failed": str(exc)}))
     raise SystemExit(0)
 t2 = time.perf_counter()
 r_run = float(osmofilm.observables(run).front_position[-1])
 r_steady = float(osmofilm.observables(state).front_position[0])
-print(json.dumps({
-    "t_guess": t_guess, "guess_run_s": round(t1 - t0, 2), "steady_s": round(t2 - t1, 2),
-    "front_time_stepped": r_run, "front_steady": r_steady, "relative": r_steady / r_run - 1,
-    **{k: v for k, v in state.attrs.items() if k.startswith("steady_")},
-    "osmofilm_version": osmofilm.__version__,
-    "taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}, default=float))
+print(
+    json.dumps(
+        {
+            "t_guess": t_guess,
+            "guess_run_s": round(t1 - t0, 2),
+            "steady_s": round(t2 - t1, 2),
+            "front_time_stepped": r_run,
+            "front_steady": r_steady,
+            "relative": r_steady / r_run - 1,
+            **{k: v for k, v in state.attrs.items() if k.startswith("steady_")},
+            "osmofilm_version": osmofilm.__version__,
+            "taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        },
+        default=float,
+    )
+)

@@ -5,11 +5,10 @@ earlier commit and with the working tree, alternating, each in a fresh process.
 
 Prints one JSON line per run: wall time, steps, ms per step, final tracked front.
 """
-import json
+
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 RUN = r"""
@@ -32,8 +31,9 @@ rev = sys.argv[1]
 rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 2
 root = Path(__file__).resolve().parents[2]
 with tempfile.TemporaryDirectory() as tmp:
-    archive = subprocess.run(["git", "-C", str(root), "archive", rev, "src"],
-                             check=True, capture_output=True).stdout
+    archive = subprocess.run(
+        ["git", "-C", str(root), "archive", rev, "src"], check=True, capture_output=True
+    ).stdout
     subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
     for _ in range(rounds):
         for code, path in ((rev, str(Path(tmp) / "src")), ("working tree", "")):

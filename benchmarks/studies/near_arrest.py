@@ -11,6 +11,7 @@ steps, wall time, time taken):
 - s = 1e4, g = 1.3e-6 on the moving mesh to exactly t = 1e9 (the README's arrest
   snippet) and with stop_when_arrested to 3e9 (examples/plot_2).
 """
+
 import json
 import time
 
@@ -20,19 +21,36 @@ from osmofilm import RegridPolicy
 
 def run(s, g, t_end, fine, mesh, stop):
     t0 = time.perf_counter()
-    ds = osmofilm.simulate(osmofilm.Parameters(softness=s, growth_rate=g), t_end,
-                           times=osmofilm.default_times(t_end, 60), mesh=mesh,
-                           regrid=RegridPolicy(fine_spacing=fine), stop_when_arrested=stop)
+    ds = osmofilm.simulate(
+        osmofilm.Parameters(softness=s, growth_rate=g),
+        t_end,
+        times=osmofilm.default_times(t_end, 60),
+        mesh=mesh,
+        regrid=RegridPolicy(fine_spacing=fine),
+        stop_when_arrested=stop,
+    )
     obs = osmofilm.observables(ds)
-    print(json.dumps({"s": s, "g": g, "t_end": t_end, "fine_spacing": fine, "mesh": mesh,
-                      "stop_when_arrested": stop, "status": ds.attrs["status"],
-                      "t_final": float(ds.time[-1]), "regime": osmofilm.classify(obs),
-                      "front": round(float(obs.front_position[-1]), 2),
-                      "steps": int(ds.attrs["stats_steps"]),
-                      "wall_s": round(time.perf_counter() - t0, 1),
-                      "osmofilm_version": osmofilm.__version__,
-                      "taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}),
-          flush=True)
+    print(
+        json.dumps(
+            {
+                "s": s,
+                "g": g,
+                "t_end": t_end,
+                "fine_spacing": fine,
+                "mesh": mesh,
+                "stop_when_arrested": stop,
+                "status": ds.attrs["status"],
+                "t_final": float(ds.time[-1]),
+                "regime": osmofilm.classify(obs),
+                "front": round(float(obs.front_position[-1]), 2),
+                "steps": int(ds.attrs["stats_steps"]),
+                "wall_s": round(time.perf_counter() - t0, 1),
+                "osmofilm_version": osmofilm.__version__,
+                "taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            }
+        ),
+        flush=True,
+    )
 
 
 for fine in (0.5, 0.25):

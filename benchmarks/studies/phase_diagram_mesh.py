@@ -6,6 +6,7 @@ Runs the points of ``osmofilm scenario fig4 --quick`` (scenarios._phase_settings
 ``mesh=MESH`` into STORE on 2 workers, prints the wall time, and, given a reference
 (default data/fig4-quick.nc), the cells whose class differs and the speed differences.
 """
+
 import sys
 import time
 
@@ -13,28 +14,41 @@ import numpy as np
 import xarray as xr
 
 import osmofilm
-from osmofilm import scenarios
-from osmofilm.sweeps import SweepSettings, sweep
+from osmofilm.study import scenarios
+from osmofilm.study.sweeps import SweepSettings, sweep
 
 mesh, store = sys.argv[1], sys.argv[2]
 reference = sys.argv[3] if len(sys.argv) > 3 else "data/fig4-quick.nc"
 softness, growth = scenarios._phase_axes(True)
 settings = SweepSettings(**{**scenarios._phase_settings(True).as_dict(), "mesh": mesh})
 t0 = time.perf_counter()
-sw = sweep(osmofilm.Parameters(), store=store, settings=settings, workers=2, progress=False,
-           softness=softness, growth_rate=growth)
-print(f"wall {time.perf_counter() - t0:.1f} s, osmofilm {osmofilm.__version__}, "
-      f"taken {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}")
+sw = sweep(
+    osmofilm.Parameters(),
+    store=store,
+    settings=settings,
+    workers=2,
+    progress=False,
+    softness=softness,
+    growth_rate=growth,
+)
+print(
+    f"wall {time.perf_counter() - t0:.1f} s, osmofilm {osmofilm.__version__}, "
+    f"taken {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}"
+)
 ref = xr.open_dataset(reference)
 same = sw.regime.values == ref.regime.values
 print(f"classes equal in {int(same.sum())} of {same.size} cells")
 for i, j in zip(*np.nonzero(~same)):
-    print(f"  s = {softness[i]:g}, g = {growth[j]:g}: reference {ref.regime.values[i, j]}, "
-          f"{mesh} {sw.regime.values[i, j]}")
+    print(
+        f"  s = {softness[i]:g}, g = {growth[j]:g}: reference {ref.regime.values[i, j]}, "
+        f"{mesh} {sw.regime.values[i, j]}"
+    )
 both = (sw.regime.values == "spreading") & (ref.regime.values == "spreading")
 rel = sw.speed.values[both] / ref.speed.values[both] - 1.0
-print(f"speed, both spreading ({both.sum()} cells): median |diff| {np.median(np.abs(rel)):.2%}, "
-      f"max |diff| {np.max(np.abs(rel)):.2%}")
+print(
+    f"speed, both spreading ({both.sum()} cells): median |diff| {np.median(np.abs(rel)):.2%}, "
+    f"max |diff| {np.max(np.abs(rel)):.2%}"
+)
 for i, j in zip(*np.nonzero(both)):
     d = sw.speed.values[i, j] / ref.speed.values[i, j] - 1.0
     if abs(d) > 0.005:

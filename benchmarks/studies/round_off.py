@@ -5,10 +5,11 @@
 1. Budgets: int Psi (g = 0) and int h - int e on the passive rigid drop of
    tests/conftest.py, and int h - int e across the regrids of tests/test_regrid.py.
 2. The Jacobian check of tests/test_dae.py: the row-relative error of the intact
-   analytic Jacobian and with each single derivative of osmofilm.model deleted.
+   analytic Jacobian and with each single derivative of osmofilm.model.terms deleted.
 3. With REV (e.g. cf3491a): the numpy and numba residuals of this tree against those
    of REV on the perturbed states of tests/conftest.py (number of differing entries).
 """
+
 import json
 import subprocess
 import sys
@@ -20,31 +21,42 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))
 
-import osmofilm  # noqa: E402
-from osmofilm import Parameters, RegridPolicy, model, parabolic_drop, refined_grid, simulate  # noqa: E402
-from osmofilm.initial import drop_radius  # noqa: E402
+from osmofilm import Parameters, RegridPolicy, parabolic_drop, refined_grid, simulate  # noqa: E402
+from osmofilm.model import terms as model
+from osmofilm.model.initial import drop_radius  # noqa: E402
 
 # 1. budgets
 params = Parameters(softness=1e-2, growth_rate=0.0)
-grid = refined_grid(300.0, centres=[drop_radius(30.0)], fine_spacing=0.25, band=15,
-                    max_spacing=2.0)
-ds = simulate(params, 1e7, grid=grid, initial=parabolic_drop(grid, params, h0max=30.0),
-              track_exchange=True)
+grid = refined_grid(300.0, centres=[drop_radius(30.0)], fine_spacing=0.25, band=15, max_spacing=2.0)
+ds = simulate(
+    params, 1e7, grid=grid, initial=parabolic_drop(grid, params, h0max=30.0), track_exchange=True
+)
 b, v = ds.biomass.values, ds.volume.values
-print(f"passive rigid drop: int Psi {np.abs(b / b[0] - 1).max():.2g} relative, "
-      f"int h - int e {np.abs(v - v[0] - ds.exchanged_volume.values).max() / v[0]:.2g} V0")
+print(
+    f"passive rigid drop: int Psi {np.abs(b / b[0] - 1).max():.2g} relative, "
+    f"int h - int e {np.abs(v - v[0] - ds.exchanged_volume.values).max() / v[0]:.2g} V0"
+)
 active = Parameters(softness=1.0, growth_rate=1e-5)
 pol = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0)
 g = pol.grid_for(250.0, drop_radius(20.0))
-m = simulate(active, 1.6e6, times=np.linspace(0, 1.6e6, 9)[1:], grid=g,
-             initial=parabolic_drop(g, active), regrid=pol, track_exchange=True)
+m = simulate(
+    active,
+    1.6e6,
+    times=np.linspace(0, 1.6e6, 9)[1:],
+    grid=g,
+    initial=parabolic_drop(g, active),
+    regrid=pol,
+    track_exchange=True,
+)
 v = m.volume.values
-print(f"regridded active run ({m.attrs['stats_regrids']} regrids): int h - int e "
-      f"{np.abs(v - v[0] - m.exchanged_volume.values).max() / v.max():.2g} of max V")
+print(
+    f"regridded active run ({m.attrs['stats_regrids']} regrids): int h - int e "
+    f"{np.abs(v - v[0] - m.exchanged_volume.values).max() / v.max():.2g} of max V"
+)
 
 # 2. the Jacobian check
-from conftest import _perturbed_problem  # noqa: E402
 import test_dae as T  # noqa: E402
+from conftest import _perturbed_problem  # noqa: E402
 
 dae, y, yp = T._strong_problem(_perturbed_problem, "planar")
 numeric = T._fd_jacobian(dae, y, yp, 3.7)
@@ -54,8 +66,11 @@ for name, index in T.DERIVATIVES:
 
     def without(*args, original=original, index=index):
         values = original(*args)
-        return 0.0 * values if index is None else tuple(
-            0.0 * w if k == index else w for k, w in enumerate(values))
+        return (
+            0.0 * values
+            if index is None
+            else tuple(0.0 * w if k == index else w for k, w in enumerate(values))
+        )
 
     setattr(model, name, without)
     error = T.jacobian_error(dae.jacobian_matrix(y, 3.7).toarray(), numeric)
@@ -70,7 +85,8 @@ import sys, json, numpy as np
 sys.path.insert(0, sys.argv[1]); sys.path.insert(1, sys.argv[2])
 import osmofilm
 from conftest import _perturbed_problem
-from osmofilm import Parameters, kernels
+from osmofilm import Parameters
+from osmofilm.solve import kernels
 out = []
 for g, tr in [(0.0, False), (5.3e-6, False), (5.3e-6, True)]:
     dae, y, yp = _perturbed_problem(Parameters(softness=1e2, growth_rate=g), 3, tr)
@@ -80,15 +96,22 @@ for g, tr in [(0.0, False), (5.3e-6, False), (5.3e-6, True)]:
 print(json.dumps(out))
 """
     with tempfile.TemporaryDirectory() as tmp:
-        archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "src"], check=True,
-                                 capture_output=True).stdout
+        archive = subprocess.run(
+            ["git", "-C", str(ROOT), "archive", rev, "src"], check=True, capture_output=True
+        ).stdout
         subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
         results = {}
         for label, src in ((rev, str(Path(tmp) / "src")), ("tree", str(ROOT / "src"))):
-            run = subprocess.run([sys.executable, "-c", code, src, str(ROOT / "tests")],
-                                 check=True, capture_output=True, text=True)
+            run = subprocess.run(
+                [sys.executable, "-c", code, src, str(ROOT / "tests")],
+                check=True,
+                capture_output=True,
+                text=True,
+            )
             results[label] = json.loads(run.stdout.strip().splitlines()[-1])
     for k, case in enumerate(["g = 0", "g = 5.3e-6", "g = 5.3e-6 with e"]):
         old, new = (np.array(results[x][k]) for x in (rev, "tree"))
-        print(f"residual vs {rev}, {case}: numpy {int((old[0] != new[0]).sum())} entries differ, "
-              f"numba {int((old[1] != new[1]).sum())} (of {old.shape[1]})")
+        print(
+            f"residual vs {rev}, {case}: numpy {int((old[0] != new[0]).sum())} entries differ, "
+            f"numba {int((old[1] != new[1]).sum())} (of {old.shape[1]})"
+        )

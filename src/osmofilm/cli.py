@@ -16,20 +16,22 @@ from pathlib import Path
 import numpy as np
 
 from . import defaults
-from .analysis import observables
-from .initial import drop_radius, parabolic_drop
-from .integrate import SimulationError, default_times, resume, simulate
-from .parameters import PARAMETER_INFO, Parameters
-from .plot import plot_file
-from .regrid import RegridPolicy
-from .results import load, save
-from .scenarios import SCENARIOS, run_scenario
-from .stepper import SolverSettings
-from .sweeps import SweepSettings, sweep
+from .io.results import load, save
+from .model.initial import drop_radius, parabolic_drop
+from .model.parameters import PARAMETER_INFO, Parameters
+from .run.driver import SimulationError, default_times, resume, simulate
+from .solve.regrid import RegridPolicy
+from .solve.stepper import SolverSettings
+from .study.analysis import observables
+from .study.plot import plot_file
+from .study.scenarios import SCENARIOS, run_scenario
+from .study.sweeps import SweepSettings, sweep
 from .version import __version__
 
-DESCRIPTION = ("Biofilm spreading on soft, osmotically active substrates "
-               "(thin-film model of Pietz, John & Thiele; SUNDIALS IDA).")
+DESCRIPTION = (
+    "Biofilm spreading on soft, osmotically active substrates "
+    "(thin-film model of Pietz, John & Thiele; SUNDIALS IDA)."
+)
 
 #: Exit code of a run or sweep ended by SIGINT/SIGTERM (128 + SIGINT, as shells use).
 EXIT_INTERRUPTED = 130
@@ -79,8 +81,10 @@ def _parameter_help(name: str) -> str:
 def _parameter_value(name: str):
     """argparse type of a model parameter: a number, checked by Parameters."""
     # max_height > onset_height is checked once both are known (in Parameters).
-    others = {"onset_height": {"max_height": 1e300},
-              "max_height": {"onset_height": 1.0 + 1e-9}}.get(name, {})
+    others = {
+        "onset_height": {"max_height": 1e300},
+        "max_height": {"onset_height": 1.0 + 1e-9},
+    }.get(name, {})
 
     def convert(text: str) -> float:
         value = _finite_float(text)
@@ -89,6 +93,7 @@ def _parameter_value(name: str):
         except ValueError as exc:
             raise argparse.ArgumentTypeError(str(exc).replace(f"{name} ", "", 1)) from None
         return value
+
     convert.__name__ = "number"
     return convert
 
@@ -96,15 +101,22 @@ def _parameter_value(name: str):
 def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict) -> None:
     group = parser.add_argument_group(
         "model parameters (dimensionless model of Table S1: lengths in L, heights in h_a, "
-        "times in T)")
+        "times in T)"
+    )
     base = Parameters()
     for name in Parameters.names():
         flags = [f"--{name}"]
         if "_" in name:
             flags.append(f"--{name.replace('_', '-')}")
         default = defaults.get(name, getattr(base, name))
-        group.add_argument(*flags, dest=name, type=_parameter_value(name), default=default,
-                           metavar="X", help=f"{_parameter_help(name)} (default {default:g})")
+        group.add_argument(
+            *flags,
+            dest=name,
+            type=_parameter_value(name),
+            default=default,
+            metavar="X",
+            help=f"{_parameter_help(name)} (default {default:g})",
+        )
 
 
 # -- argparse types: bad values are errors naming the option, before any computation --
@@ -138,8 +150,7 @@ def _non_negative(text: str) -> float:
 def _drop_height(text: str) -> float:
     value = _finite_float(text)
     if value <= 1.0:
-        raise argparse.ArgumentTypeError(
-            f"must be > 1 (the adsorption layer h = 1), got {text}")
+        raise argparse.ArgumentTypeError(f"must be > 1 (the adsorption layer h = 1), got {text}")
     return value
 
 
@@ -152,6 +163,7 @@ def _int_at_least(minimum: int):
         if value < minimum:
             raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {text}")
         return value
+
     convert.__name__ = "integer"
     return convert
 
@@ -162,10 +174,12 @@ def _check_drop_fits(parser: argparse.ArgumentParser, length: float, h0max: floa
     radius = drop_radius(h0max)
     need = radius + 2 * STOP_DISTANCE
     if length < need:
-        parser.error(f"argument --length: the initial drop (h0max = {h0max:g}) has radius "
-                     f"{radius:.1f}; the domain must be at least {need:.0f} long (radius + "
-                     f"{2 * STOP_DISTANCE:g}, the run stops when the front is within "
-                     f"{STOP_DISTANCE:g} of the end), got {length:g}")
+        parser.error(
+            f"argument --length: the initial drop (h0max = {h0max:g}) has radius "
+            f"{radius:.1f}; the domain must be at least {need:.0f} long (radius + "
+            f"{2 * STOP_DISTANCE:g}, the run stops when the front is within "
+            f"{STOP_DISTANCE:g} of the end), got {length:g}"
+        )
 
 
 def _drop_radius(h0max: float) -> float:
@@ -183,12 +197,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     Subcommands ``run``, ``resume``, ``sweep``, ``scenario``, ``plot`` and
     ``info`` (see ``osmofilm <command> --help``).  Option values are checked as
-    they are parsed (model parameters by :class:`~osmofilm.parameters.Parameters`,
+    they are parsed (model parameters by :class:`~osmofilm.model.parameters.Parameters`,
     positive times and spacings, ...); a bad value or a misspelt option (with a
     "did you mean" hint) makes ``parse_args`` print the usage and raise
     ``SystemExit(2)``.  The ``run`` defaults are the README's main job (an
     active film, softness 1e4, growth_rate 5.3e-6, to t_end = 4e7), not those
-    of :func:`osmofilm.simulate <osmofilm.integrate.simulate>`.
+    of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>`.
 
     Returns
     -------
@@ -216,126 +230,270 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     run = sub.add_parser(
-        "run", allow_abbrev=False, help="simulate one film and write a netCDF file",
+        "run",
+        allow_abbrev=False,
+        help="simulate one film and write a netCDF file",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Simulate one biofilm from the parabolic drop of height h0max and\n"
-                    "write the result to netCDF.\n\n"
-                    "The defaults differ from the Python API: this command runs the README's\n"
-                    "main job, an ACTIVE film (softness 1e4, growth_rate 5.3e-6) to t_end 4e7,\n"
-                    "while osmofilm.simulate() defaults to a PASSIVE film (Parameters():\n"
-                    "growth_rate 0) and t_end 1e6.\n\n"
-                    "Ctrl-C or SIGTERM ends the run cleanly (exit code 130), writing what was\n"
-                    "reached; with --checkpoint, 'osmofilm resume FILE' continues it.")
+        "write the result to netCDF.\n\n"
+        "The defaults differ from the Python API: this command runs the README's\n"
+        "main job, an ACTIVE film (softness 1e4, growth_rate 5.3e-6) to t_end 4e7,\n"
+        "while osmofilm.simulate() defaults to a PASSIVE film (Parameters():\n"
+        "growth_rate 0) and t_end 1e6.\n\n"
+        "Ctrl-C or SIGTERM ends the run cleanly (exit code 130), writing what was\n"
+        "reached; with --checkpoint, 'osmofilm resume FILE' continues it.",
+    )
     _add_parameter_options(run, DEFAULT_RUN)
-    run.add_argument("--t-end", "--t_end", dest="t_end", type=_positive, default=DEFAULT_T_END,
-                     metavar="T", help="final time in units of T (default 4e7; "
-                                       "osmofilm.simulate's default is 1e6)")
-    run.add_argument("--length", type=_positive, default=defaults.DOMAIN_LENGTH, metavar="X",
-                     help="domain [0, length] in units of L; must leave room for the drop to "
-                          "spread (default 2000)")
-    run.add_argument("--h0max", type=_drop_height, default=defaults.ACTIVE_H0MAX, metavar="H",
-                     help="apex height of the initial drop in units of h_a, > 1 (default 20, "
-                          f"a drop of radius {_drop_radius(20.0):.1f} L)")
-    run.add_argument("--fine-spacing", "--fine_spacing", dest="fine_spacing", type=_positive,
-                     default=defaults.FINE_SPACING, metavar="DX",
-                     help=f"grid spacing at the contact line in units of L (default "
-                          f"{defaults.FINE_SPACING})")
-    run.add_argument("--rtol", type=_positive, default=1e-6,
-                     help="relative tolerance of IDA (default 1e-6)")
-    run.add_argument("--atol", type=_positive, default=1e-8,
-                     help="absolute tolerance of IDA on h, Psi, xi (default 1e-8)")
-    run.add_argument("--outputs", type=_int_at_least(1), default=60, metavar="N",
-                     help="N log-spaced output times, merged with N/2 evenly spaced ones "
-                          "(about 1.5 N times in the file: 90 for the default 60)")
-    run.add_argument("--residual", choices=("auto", "numpy", "numba"), default="auto",
-                     help="residual implementation: compiled with numba (the 'fast' extra) "
-                          "or numpy; default auto (numba if installed)")
-    run.add_argument("--mesh", choices=("regrid", "moving"), default="regrid",
-                     help="how the fine band follows the front: a new grid when the front "
-                          "has left it (regrid), or nodes that move with it (moving; "
-                          "several times fewer steps); default regrid")
-    run.add_argument("--fields", choices=("default", "all"), default="default",
-                     help="profiles to store: 'default' leaves out chemical_potential, "
-                          "osmotic_flux and growth (pointwise functions of the stored "
-                          "fields), 'all' keeps them")
-    run.add_argument("-o", "--output", type=Path, default=Path("osmofilm-run.nc"),
-                     help="netCDF file to write (default ./osmofilm-run.nc)")
-    run.add_argument("--checkpoint", type=Path, default=None, metavar="FILE",
-                     help="also checkpoint to this file (continue with: osmofilm resume FILE)")
-    run.add_argument("--checkpoint-every", "--checkpoint_every", dest="checkpoint_every",
-                     type=_non_negative, default=60.0, metavar="SECONDS",
-                     help="wall-clock seconds between checkpoints (default 60; 0: at every "
-                          "output time); needs --checkpoint")
+    run.add_argument(
+        "--t-end",
+        "--t_end",
+        dest="t_end",
+        type=_positive,
+        default=DEFAULT_T_END,
+        metavar="T",
+        help="final time in units of T (default 4e7; osmofilm.simulate's default is 1e6)",
+    )
+    run.add_argument(
+        "--length",
+        type=_positive,
+        default=defaults.DOMAIN_LENGTH,
+        metavar="X",
+        help="domain [0, length] in units of L; must leave room for the drop to "
+        "spread (default 2000)",
+    )
+    run.add_argument(
+        "--h0max",
+        type=_drop_height,
+        default=defaults.ACTIVE_H0MAX,
+        metavar="H",
+        help="apex height of the initial drop in units of h_a, > 1 (default 20, "
+        f"a drop of radius {_drop_radius(20.0):.1f} L)",
+    )
+    run.add_argument(
+        "--fine-spacing",
+        "--fine_spacing",
+        dest="fine_spacing",
+        type=_positive,
+        default=defaults.FINE_SPACING,
+        metavar="DX",
+        help=f"grid spacing at the contact line in units of L (default {defaults.FINE_SPACING})",
+    )
+    run.add_argument(
+        "--rtol", type=_positive, default=1e-6, help="relative tolerance of IDA (default 1e-6)"
+    )
+    run.add_argument(
+        "--atol",
+        type=_positive,
+        default=1e-8,
+        help="absolute tolerance of IDA on h, Psi, xi (default 1e-8)",
+    )
+    run.add_argument(
+        "--outputs",
+        type=_int_at_least(1),
+        default=60,
+        metavar="N",
+        help="N log-spaced output times, merged with N/2 evenly spaced ones "
+        "(about 1.5 N times in the file: 90 for the default 60)",
+    )
+    run.add_argument(
+        "--residual",
+        choices=("auto", "numpy", "numba"),
+        default="auto",
+        help="residual implementation: compiled with numba (the 'fast' extra) "
+        "or numpy; default auto (numba if installed)",
+    )
+    run.add_argument(
+        "--mesh",
+        choices=("regrid", "moving"),
+        default="regrid",
+        help="how the fine band follows the front: a new grid when the front "
+        "has left it (regrid), or nodes that move with it (moving; "
+        "several times fewer steps); default regrid",
+    )
+    run.add_argument(
+        "--fields",
+        choices=("default", "all"),
+        default="default",
+        help="profiles to store: 'default' leaves out chemical_potential, "
+        "osmotic_flux and growth (pointwise functions of the stored "
+        "fields), 'all' keeps them",
+    )
+    run.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path("osmofilm-run.nc"),
+        help="netCDF file to write (default ./osmofilm-run.nc)",
+    )
+    run.add_argument(
+        "--checkpoint",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="also checkpoint to this file (continue with: osmofilm resume FILE)",
+    )
+    run.add_argument(
+        "--checkpoint-every",
+        "--checkpoint_every",
+        dest="checkpoint_every",
+        type=_non_negative,
+        default=60.0,
+        metavar="SECONDS",
+        help="wall-clock seconds between checkpoints (default 60; 0: at every "
+        "output time); needs --checkpoint",
+    )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
 
-    res = sub.add_parser("resume", allow_abbrev=False, help="continue a checkpointed run",
-                         description="Continue a run written with --checkpoint (or any "
-                                     "result file of 'osmofilm run'); the file is updated in "
-                                     "place.  Ctrl-C or SIGTERM saves the state reached "
-                                     "(exit code 130).")
+    res = sub.add_parser(
+        "resume",
+        allow_abbrev=False,
+        help="continue a checkpointed run",
+        description="Continue a run written with --checkpoint (or any "
+        "result file of 'osmofilm run'); the file is updated in "
+        "place.  Ctrl-C or SIGTERM saves the state reached "
+        "(exit code 130).",
+    )
     res.add_argument("file", type=Path)
-    res.add_argument("--t-end", "--t_end", dest="t_end", type=_positive, default=None,
-                     metavar="T", help="run to this time (units of T) instead of the original "
-                                       "one")
-    res.add_argument("--checkpoint-every", "--checkpoint_every", dest="checkpoint_every",
-                     type=_non_negative, default=60.0, metavar="SECONDS",
-                     help="wall-clock seconds between checkpoints (default 60)")
+    res.add_argument(
+        "--t-end",
+        "--t_end",
+        dest="t_end",
+        type=_positive,
+        default=None,
+        metavar="T",
+        help="run to this time (units of T) instead of the original one",
+    )
+    res.add_argument(
+        "--checkpoint-every",
+        "--checkpoint_every",
+        dest="checkpoint_every",
+        type=_non_negative,
+        default=60.0,
+        metavar="SECONDS",
+        help="wall-clock seconds between checkpoints (default 60)",
+    )
     res.add_argument("--quiet", action="store_true", help="no progress bar")
 
-    sw = sub.add_parser("sweep", allow_abbrev=False, help="run a parameter sweep",
-                        description="One simulation per point of the grid of the given axes. "
-                                    "An axis is a parameter given a list 'a,b,c' or "
-                                    "'log:START:STOP:N' (powers of ten) or 'lin:START:STOP:N'; "
-                                    "a single value fixes a parameter.  Finished points are "
-                                    "kept in --store, so an interrupted sweep (Ctrl-C, SIGTERM: "
-                                    "exit code 130) resumes when the same command is run again.")
-    group = sw.add_argument_group("model parameters (values or axes; see 'osmofilm run "
-                                  "--help' for defaults)")
+    sw = sub.add_parser(
+        "sweep",
+        allow_abbrev=False,
+        help="run a parameter sweep",
+        description="One simulation per point of the grid of the given axes. "
+        "An axis is a parameter given a list 'a,b,c' or "
+        "'log:START:STOP:N' (powers of ten) or 'lin:START:STOP:N'; "
+        "a single value fixes a parameter.  Finished points are "
+        "kept in --store, so an interrupted sweep (Ctrl-C, SIGTERM: "
+        "exit code 130) resumes when the same command is run again.",
+    )
+    group = sw.add_argument_group(
+        "model parameters (values or axes; see 'osmofilm run --help' for defaults)"
+    )
     for name in Parameters.names():
         flags = [f"--{name}"] + ([f"--{name.replace('_', '-')}"] if "_" in name else [])
-        group.add_argument(*flags, dest=name, type=str, default=None, metavar="VALUES",
-                           help=_parameter_help(name))
-    sw.add_argument("--t-end", "--t_end", dest="t_end", type=_positive, default=3e7, metavar="T",
-                    help="final time of every point in units of T (default 3e7; arrested "
-                         "points stop earlier)")
-    sw.add_argument("--fine-spacing", "--fine_spacing", dest="fine_spacing", type=_positive,
-                    default=0.5, metavar="DX",
-                    help="grid spacing at the contact line in units of L (default 0.5)")
-    sw.add_argument("--length", type=_positive, default=defaults.DOMAIN_LENGTH, metavar="X",
-                    help="domain [0, length] in units of L (default 2000)")
-    sw.add_argument("--residual", choices=("auto", "numpy", "numba"), default="auto",
-                    help="residual implementation of every point (default auto: numba if "
-                         "installed); part of the point key")
-    sw.add_argument("--mesh", choices=("regrid", "moving"), default="regrid",
-                    help="how the fine band follows the front (see 'osmofilm run --help'); "
-                         "part of the point key")
-    sw.add_argument("--jacobian", choices=("band", "sparse"), default="band",
-                    help="IDA Jacobian: banded difference quotients or the analytic sparse "
-                         "one (default band)")
-    sw.add_argument("--workers", type=_int_at_least(1), default=2, metavar="N",
-                    help="worker processes, one point each (default 2)")
-    sw.add_argument("--time-limit", "--time_limit", dest="time_limit", type=_positive,
-                    default=None, metavar="SECONDS",
-                    help="wall seconds per point; a point over it is recorded as 'timeout'")
-    sw.add_argument("--store", type=Path, default=Path("osmofilm-sweep"),
-                    help="folder for the per-point results (default ./osmofilm-sweep)")
+        group.add_argument(
+            *flags, dest=name, type=str, default=None, metavar="VALUES", help=_parameter_help(name)
+        )
+    sw.add_argument(
+        "--t-end",
+        "--t_end",
+        dest="t_end",
+        type=_positive,
+        default=3e7,
+        metavar="T",
+        help="final time of every point in units of T (default 3e7; arrested points stop earlier)",
+    )
+    sw.add_argument(
+        "--fine-spacing",
+        "--fine_spacing",
+        dest="fine_spacing",
+        type=_positive,
+        default=0.5,
+        metavar="DX",
+        help="grid spacing at the contact line in units of L (default 0.5)",
+    )
+    sw.add_argument(
+        "--length",
+        type=_positive,
+        default=defaults.DOMAIN_LENGTH,
+        metavar="X",
+        help="domain [0, length] in units of L (default 2000)",
+    )
+    sw.add_argument(
+        "--residual",
+        choices=("auto", "numpy", "numba"),
+        default="auto",
+        help="residual implementation of every point (default auto: numba if "
+        "installed); part of the point key",
+    )
+    sw.add_argument(
+        "--mesh",
+        choices=("regrid", "moving"),
+        default="regrid",
+        help="how the fine band follows the front (see 'osmofilm run --help'); "
+        "part of the point key",
+    )
+    sw.add_argument(
+        "--jacobian",
+        choices=("band", "sparse"),
+        default="band",
+        help="IDA Jacobian: banded difference quotients or the analytic sparse one (default band)",
+    )
+    sw.add_argument(
+        "--workers",
+        type=_int_at_least(1),
+        default=2,
+        metavar="N",
+        help="worker processes, one point each (default 2)",
+    )
+    sw.add_argument(
+        "--time-limit",
+        "--time_limit",
+        dest="time_limit",
+        type=_positive,
+        default=None,
+        metavar="SECONDS",
+        help="wall seconds per point; a point over it is recorded as 'timeout'",
+    )
+    sw.add_argument(
+        "--store",
+        type=Path,
+        default=Path("osmofilm-sweep"),
+        help="folder for the per-point results (default ./osmofilm-sweep)",
+    )
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
 
-    sc = sub.add_parser("scenario", allow_abbrev=False, help="reproduce a figure of the paper",
-                        description="Run one of the paper's figures as a named study.")
+    sc = sub.add_parser(
+        "scenario",
+        allow_abbrev=False,
+        help="reproduce a figure of the paper",
+        description="Run one of the paper's figures as a named study.",
+    )
     sc.add_argument("name", help="one of: " + ", ".join(_scenario_names()))
     level = sc.add_mutually_exclusive_group()
-    level.add_argument("--quick", dest="quick", action="store_true", default=True,
-                       help="reduced resolution, minutes (default)")
-    level.add_argument("--full", dest="quick", action="store_false",
-                       help="the paper's ranges and resolution (long)")
-    sc.add_argument("--out", type=Path, default=Path(defaults.SCENARIO_OUT),
-                    help=f"output folder (default ./{defaults.SCENARIO_OUT}; the committed "
-                         f"results in data/ are regenerated with --out data)")
-    sc.add_argument("--workers", type=_int_at_least(1), default=2,
-                    help="worker processes (default 2)")
-    sc.add_argument("--no-plot", dest="plot", action="store_false",
-                    help="do not draw the figure")
+    level.add_argument(
+        "--quick",
+        dest="quick",
+        action="store_true",
+        default=True,
+        help="reduced resolution, minutes (default)",
+    )
+    level.add_argument(
+        "--full",
+        dest="quick",
+        action="store_false",
+        help="the paper's ranges and resolution (long)",
+    )
+    sc.add_argument(
+        "--out",
+        type=Path,
+        default=Path(defaults.SCENARIO_OUT),
+        help=f"output folder (default ./{defaults.SCENARIO_OUT}; the committed "
+        f"results in data/ are regenerated with --out data)",
+    )
+    sc.add_argument(
+        "--workers", type=_int_at_least(1), default=2, help="worker processes (default 2)"
+    )
+    sc.add_argument("--no-plot", dest="plot", action="store_false", help="do not draw the figure")
     sc.add_argument("--quiet", action="store_true", help="no progress bar")
 
     pl = sub.add_parser("plot", allow_abbrev=False, help="draw the figure of a result file")
@@ -358,32 +516,39 @@ def _axis(name: str, text: str) -> np.ndarray:
         if text.startswith(("log:", "lin:")):
             kind, a, b, n = text.split(":")
             n = int(n)
-            return np.logspace(float(a), float(b), n) if kind == "log" else np.linspace(
-                float(a), float(b), n)
+            return (
+                np.logspace(float(a), float(b), n)
+                if kind == "log"
+                else np.linspace(float(a), float(b), n)
+            )
         return np.array([float(v) for v in text.split(",")])
     except ValueError:
-        raise ValueError(f"--{name}: cannot read {text!r}; use 'a,b,c', "
-                         f"'log:START:STOP:N' or 'lin:START:STOP:N'") from None
+        raise ValueError(
+            f"--{name}: cannot read {text!r}; use 'a,b,c', 'log:START:STOP:N' or 'lin:START:STOP:N'"
+        ) from None
 
 
 def _summary(ds) -> str:
 
     obs = observables(ds.isel(time=[-1]))
     r = float(obs.front_position[-1])
-    return (f"{ds.attrs.get('status', '?')}: t = {float(ds.time[-1]):.4g}, "
-            f"front r = {r:.2f}, V = {float(ds.volume[-1]):.5g}, "
-            f"h_max = {float(obs.h_max[-1]):.4g}, ridge = {float(obs.ridge_height[-1]):.4g}, "
-            f"{ds.attrs.get('stats_steps', '?')} steps, "
-            f"{float(ds.attrs.get('stats_wall_time_s', float('nan'))):.1f} s "
-            f"({ds.attrs.get('solver_residual_backend', 'numpy')} residual)")
+    return (
+        f"{ds.attrs.get('status', '?')}: t = {float(ds.time[-1]):.4g}, "
+        f"front r = {r:.2f}, V = {float(ds.volume[-1]):.5g}, "
+        f"h_max = {float(obs.h_max[-1]):.4g}, ridge = {float(obs.ridge_height[-1]):.4g}, "
+        f"{ds.attrs.get('stats_steps', '?')} steps, "
+        f"{float(ds.attrs.get('stats_wall_time_s', float('nan'))):.1f} s "
+        f"({ds.attrs.get('solver_residual_backend', 'numpy')} residual)"
+    )
 
 
 def _say(message: str) -> None:
     print(f"osmofilm: {message}", file=sys.stderr, flush=True)
 
 
-def _interrupted_run(exc: BaseException, output: Path | None, checkpoint: Path | None,
-                     fields: str = "default") -> int:
+def _interrupted_run(
+    exc: BaseException, output: Path | None, checkpoint: Path | None, fields: str = "default"
+) -> int:
     """Save what an interrupted run carries and say in one line how to go on."""
 
     ds = getattr(exc, "dataset", None)
@@ -391,17 +556,22 @@ def _interrupted_run(exc: BaseException, output: Path | None, checkpoint: Path |
         try:
             path = save(ds, output, fields=fields)
         except BaseException as err:  # a second Ctrl-C or a full disk: say so, briefly
-            _say(f"interrupted; could not write the partial result to {output}: "
-                 f"{type(err).__name__}")
+            _say(
+                f"interrupted; could not write the partial result to {output}: {type(err).__name__}"
+            )
             return EXIT_INTERRUPTED
         t = float(ds.time[-1])
         again = checkpoint if checkpoint is not None and checkpoint.exists() else path
-        _say(f"interrupted at t = {t:.4g}: partial result written to {path} (status "
-             f"'{ds.attrs.get('status', 'interrupted')}'); continue with: "
-             f"osmofilm resume {again}")
+        _say(
+            f"interrupted at t = {t:.4g}: partial result written to {path} (status "
+            f"'{ds.attrs.get('status', 'interrupted')}'); continue with: "
+            f"osmofilm resume {again}"
+        )
     elif checkpoint is not None and checkpoint.exists():
-        _say(f"interrupted: the last checkpoint is in {checkpoint}; continue with: "
-             f"osmofilm resume {checkpoint}")
+        _say(
+            f"interrupted: the last checkpoint is in {checkpoint}; continue with: "
+            f"osmofilm resume {checkpoint}"
+        )
     else:
         _say("interrupted: nothing was saved (give --checkpoint FILE to be able to resume)")
     return EXIT_INTERRUPTED
@@ -416,11 +586,21 @@ def _cmd_run(args) -> int:
     initial = parabolic_drop(grid, params, h0max=args.h0max)
     code = 0
     try:
-        ds = simulate(params, args.t_end, times=default_times(args.t_end, args.outputs),
-                      grid=grid, initial=initial, rtol=args.rtol, atol=args.atol,
-                      regrid=policy, mesh=args.mesh, residual=args.residual,
-                      checkpoint=args.checkpoint, checkpoint_every=args.checkpoint_every,
-                      progress=not args.quiet)
+        ds = simulate(
+            params,
+            args.t_end,
+            times=default_times(args.t_end, args.outputs),
+            grid=grid,
+            initial=initial,
+            rtol=args.rtol,
+            atol=args.atol,
+            regrid=policy,
+            mesh=args.mesh,
+            residual=args.residual,
+            checkpoint=args.checkpoint,
+            checkpoint_every=args.checkpoint_every,
+            progress=not args.quiet,
+        )
     except KeyboardInterrupt as exc:
         return _interrupted_run(exc, args.output, args.checkpoint, args.fields)
     except SimulationError as exc:
@@ -436,8 +616,12 @@ def _cmd_resume(args) -> int:
 
     code = 0
     try:
-        ds = resume(args.file, t_end=args.t_end, checkpoint_every=args.checkpoint_every,
-                    progress=not args.quiet)
+        ds = resume(
+            args.file,
+            t_end=args.t_end,
+            checkpoint_every=args.checkpoint_every,
+            progress=not args.quiet,
+        )
     except KeyboardInterrupt as exc:
         # resume checkpoints into the file itself; SimulationInterrupted has written it.
         output = args.file if getattr(exc, "dataset", None) is not None else None
@@ -464,35 +648,49 @@ def _cmd_sweep(args) -> int:
             axes[name] = values
     if not axes:
         raise ValueError("give at least one parameter as an axis, e.g. --softness log:2:5:4")
-    settings = SweepSettings(t_end=args.t_end, fine_spacing=args.fine_spacing, length=args.length,
-                             solver=SolverSettings(residual=args.residual, jacobian=args.jacobian),
-                             regrid=RegridPolicy(fine_spacing=args.fine_spacing), mesh=args.mesh)
+    settings = SweepSettings(
+        t_end=args.t_end,
+        fine_spacing=args.fine_spacing,
+        length=args.length,
+        solver=SolverSettings(residual=args.residual, jacobian=args.jacobian),
+        regrid=RegridPolicy(fine_spacing=args.fine_spacing),
+        mesh=args.mesh,
+    )
     try:
-        ds = sweep(Parameters(**fixed), store=args.store, settings=settings,
-                   workers=args.workers, time_limit=args.time_limit, progress=not args.quiet,
-                   **axes)
+        ds = sweep(
+            Parameters(**fixed),
+            store=args.store,
+            settings=settings,
+            workers=args.workers,
+            time_limit=args.time_limit,
+            progress=not args.quiet,
+            **axes,
+        )
     except KeyboardInterrupt as exc:
         done, total = getattr(exc, "done", None), getattr(exc, "total", None)
         count = f"{done} of {total} points" if done is not None else "the finished points"
-        _say(f"sweep interrupted: {count} kept in {args.store}; to resume, run the same "
-             f"command again with --store {args.store}")
+        _say(
+            f"sweep interrupted: {count} kept in {args.store}; to resume, run the same "
+            f"command again with --store {args.store}"
+        )
         return EXIT_INTERRUPTED
     path = (args.store / "sweep.nc").resolve()
     print(f"wrote {path}")
-    counts = {r: int((ds.regime == r).sum()) for r in ("spreading", "arrested", "undecided",
-                                                      "failed")}
+    counts = {
+        r: int((ds.regime == r).sum()) for r in ("spreading", "arrested", "undecided", "failed")
+    }
     print(", ".join(f"{v} {k}" for k, v in counts.items()))
     return 1 if counts["failed"] else 0
 
 
 def _cmd_scenario(args) -> int:
 
-    ds, path = run_scenario(args.name, quick=args.quick, out=args.out, workers=args.workers,
-                            progress=not args.quiet)
+    ds, path = run_scenario(
+        args.name, quick=args.quick, out=args.out, workers=args.workers, progress=not args.quiet
+    )
     print(f"wrote {path.resolve()}")
     if args.plot:
         try:
-
             print(f"wrote {plot_file(path).resolve()}")
         except ImportError as exc:
             print(f"osmofilm: no figure: {exc}", file=sys.stderr)
@@ -510,19 +708,26 @@ def _cmd_info(args) -> int:
     ds = load(args.file)
     params = {k[6:]: v for k, v in ds.attrs.items() if k.startswith("param_")}
     if "time" in ds.dims and "x" in ds.dims:
-        print(f"{args.file}: osmofilm {ds.attrs.get('osmofilm_version')} run, "
-              f"{ds.sizes['time']} times x {ds.sizes['x']} nodes")
+        print(
+            f"{args.file}: osmofilm {ds.attrs.get('osmofilm_version')} run, "
+            f"{ds.sizes['time']} times x {ds.sizes['x']} nodes"
+        )
         print("parameters: " + ", ".join(f"{k} = {v:g}" for k, v in params.items()))
         if "stored_fields" in ds.attrs:
-            print(f"stored profiles: {ds.attrs['stored_fields']} (left out: "
-                  f"{ds.attrs.get('omitted_fields', 'none')}); units: dimensionless, see "
-                  f"each variable's 'scale' (osmofilm.to_si converts to SI)")
+            print(
+                f"stored profiles: {ds.attrs['stored_fields']} (left out: "
+                f"{ds.attrs.get('omitted_fields', 'none')}); units: dimensionless, see "
+                f"each variable's 'scale' (osmofilm.to_si converts to SI)"
+            )
         print(_summary(ds))
     else:
-        kind = ds.attrs.get("scenario") or ("sweep over " + ds.attrs["swept"]
-                                            if "swept" in ds.attrs else "dataset")
-        print(f"{args.file}: osmofilm {ds.attrs.get('osmofilm_version')} {kind}; dims "
-              + ", ".join(f"{k} = {v}" for k, v in ds.sizes.items()))
+        kind = ds.attrs.get("scenario") or (
+            "sweep over " + ds.attrs["swept"] if "swept" in ds.attrs else "dataset"
+        )
+        print(
+            f"{args.file}: osmofilm {ds.attrs.get('osmofilm_version')} {kind}; dims "
+            + ", ".join(f"{k} = {v}" for k, v in ds.sizes.items())
+        )
         print("variables: " + ", ".join(ds.data_vars))
     return 0
 
@@ -602,8 +807,14 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.command == "run":
         _check_drop_fits(_subparser(parser, "run"), args.length, args.h0max)
-    commands = {"run": _cmd_run, "resume": _cmd_resume, "sweep": _cmd_sweep,
-                "scenario": _cmd_scenario, "plot": _cmd_plot, "info": _cmd_info}
+    commands = {
+        "run": _cmd_run,
+        "resume": _cmd_resume,
+        "sweep": _cmd_sweep,
+        "scenario": _cmd_scenario,
+        "plot": _cmd_plot,
+        "info": _cmd_info,
+    }
     with _sigterm_interrupts():
         try:
             return commands[args.command](args)

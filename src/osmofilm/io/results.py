@@ -1,0 +1,853 @@
+"""Result Datasets: construction from solver output, and netCDF save/load.
+
+A result is an :class:`xarray.Dataset` with dims ``time`` and ``x``; every
+variable carries ``units`` and ``long_name``; global attributes hold every
+parameter (``param_<name>``), the grid and solver settings (``grid_*``,
+``solver_*``), the osmofilm version and ``Conventions``.  Attributes are kept
+to netCDF-native types (str, float, int, 1-D arrays) so that a save/load round
+trip is exact.
+
+Units (CF-1.8)
+--------------
+The model is dimensionless.  Every dimensionless variable has ``units = "1"``
+(a valid UDUNITS unit) and a ``scale`` attribute naming the model scale it is
+measured in, e.g. ``scale = "h_a (adsorption-layer thickness)"``; the time
+coordinate is a plain dimensionless coordinate (no calendar, no "since").
+:func:`to_si` returns a copy in SI units ("m", "s", "Pa", "m s-1", ...) through
+:class:`osmofilm.Scales <osmofilm.model.parameters.Scales>`.
+
+What a file stores
+------------------
+``save(ds, path)`` (``fields="default"``) writes
+
+- the prognostic profiles ``h``, ``psi``, ``xi`` (and ``exchange`` when tracked),
+  and ``phi`` and ``pressure``, which
+  :func:`osmofilm.observables <osmofilm.study.analysis.observables>` and
+  :func:`osmofilm.resume <osmofilm.run.driver.resume>` read (the pressure is the DAE's
+  algebraic unknown on the computational grid and cannot be recovered from profiles
+  interpolated onto the output grid);
+- the per-time integrals (``volume``, ``biomass``, ``free_energy``,
+  ``grand_potential``, ``exchanged_volume``) and the observables over time
+  (``front_position``, ``contact_angle``, ``ridge_height``, ``h_max``, the
+  osmotic pressure difference at the contact line, ...; see
+  :func:`osmofilm.observables <osmofilm.study.analysis.observables>`);
+- the run record (``tracked_front``, ``regrid_*``, ``requested_time``) and the
+  ``checkpoint_*`` state that :func:`osmofilm.resume <osmofilm.run.driver.resume>`
+  continues from.
+
+``chemical_potential``, ``osmotic_flux`` and ``growth`` are pointwise functions
+of the stored fields and are left out unless ``fields="all"``.  :func:`load`
+returns exactly what the file holds and computes nothing; ``load(path,
+derived=True)`` or :func:`derive` adds the left-out fields explicitly.  The
+attributes ``stored_fields`` and ``omitted_fields`` of a file say which is which.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import tempfile
+import threading
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import xarray as xr
+
+from ..model import physics
+from ..model.grid import Grid
+from ..model.parameters import Parameters, Scales, parameters_of
+from ..study.analysis import observables
+from ..version import __version__
+
+__all__ = [
+    "build_dataset",
+    "save",
+    "load",
+    "derive",
+    "to_si",
+    "parameters_of",
+    "netcdf_attrs",
+    "cf_units",
+    "MODEL_SCALES",
+    "DEFAULT_FIELDS",
+    "DERIVED_FIELDS",
+]
+
+CONVENTIONS = "CF-1.8"
+
+#: The model's scales: a variable measured in the scale ``key`` has ``units = "1"``
+#: and ``scale = description`` in a file; :func:`to_si` multiplies it by
+#: ``factor(scales)`` and labels it with the UDUNITS string ``si_units``.
+#: Keys are written without spaces ("h_a/T").
+MODEL_SCALES: dict[str, tuple[str, Callable[[Scales], float], str]] = {
+    "h_a": ("h_a (adsorption-layer thickness)", lambda sc: sc.height, "m"),
+    "L": ("L = sqrt(gamma_h/A) h_a^2 (lateral length scale)", lambda sc: sc.length, "m"),
+    "T": ("T = 3 eta_0 gamma_h h_a^5 / A^2 (time scale)", lambda sc: sc.time, "s"),
+    "1/T": ("1/T (rate scale)", lambda sc: 1.0 / sc.time, "s-1"),
+    "L/T": ("L/T (velocity scale)", lambda sc: sc.velocity, "m s-1"),
+    "h_a/T": ("h_a/T (film height per time)", lambda sc: sc.height / sc.time, "m s-1"),
+    "h_a/L": ("h_a/L (slope)", lambda sc: sc.height / sc.length, "1"),
+    "h_aL": ("h_a L (area of a profile per unit width)", lambda sc: sc.height * sc.length, "m2"),
+    "gamma_hh_a/L^2": (
+        "gamma_h h_a / L^2 (pressure scale, = A / h_a^3)",
+        lambda sc: sc.pressure,
+        "Pa",
+    ),
+    "gamma_hh_a^2/L": (
+        "gamma_h h_a^2 / L (energy per unit width)",
+        lambda sc: sc.surface_tension * sc.height**2 / sc.length,
+        "J m-1",
+    ),
+    # Integrals over a disc (radial geometry).
+    "h_aL^2": ("h_a L^2 (volume)", lambda sc: sc.height * sc.length**2, "m3"),
+    "gamma_hh_a^2": ("gamma_h h_a^2 (energy)", lambda sc: sc.surface_tension * sc.height**2, "J"),
+}
+_SCALE_BY_DESCRIPTION = {desc: key for key, (desc, _, _) in MODEL_SCALES.items()}
+
+FIELD_META = {
+    "h": ("film height", "h_a"),
+    "psi": ("effective biomass height", "h_a"),
+    "xi": ("substrate displacement", "h_a"),
+    "phi": ("biomass volume fraction", "1"),
+    "pressure": ("film pressure p = f_w'(h) - (h+xi)_xx", "gamma_h h_a / L^2"),
+    "chemical_potential": (
+        "biomass chemical potential mu_Psi = ln(phi/(1-phi))/Wm",
+        "gamma_h h_a / L^2",
+    ),
+    "osmotic_flux": ("osmotic solvent flux into the film j_o", "h_a / T"),
+    "growth": ("biomass production j_g", "h_a / T"),
+    "exchange": ("cumulative osmotic exchange int_0^t j_o dt", "h_a"),
+}
+
+SCALAR_META = {
+    "free_energy": ("free energy F", "gamma_h h_a^2 / L"),
+    "grand_potential": ("grand potential F + Pi_s int h dx", "gamma_h h_a^2 / L"),
+    "volume": ("film volume int h dx", "h_a L"),
+    "biomass": ("biomass int Psi dx", "h_a L"),
+    "exchanged_volume": ("cumulative osmotic exchange int int j_o dx dt", "h_a L"),
+}
+#: The same integrals over the disc of a radial grid (dA = 2 pi r dr).
+RADIAL_SCALAR_META = {
+    "free_energy": ("free energy F", "gamma_h h_a^2"),
+    "grand_potential": ("grand potential F + Pi_s int h dA", "gamma_h h_a^2"),
+    "volume": ("film volume int h dA", "h_a L^2"),
+    "biomass": ("biomass int Psi dA", "h_a L^2"),
+    "exchanged_volume": ("cumulative osmotic exchange int int j_o dA dt", "h_a L^2"),
+}
+
+#: Profiles a file keeps by default (``save(fields="default")``); see the module docstring.
+DEFAULT_FIELDS = ("h", "psi", "xi", "phi", "pressure", "exchange")
+#: Profiles left out by default: pointwise functions of the stored ones (:func:`derive`).
+DERIVED_FIELDS = ("chemical_potential", "osmotic_flux", "growth")
+
+
+def cf_units(model_units: str) -> dict:
+    """CF attributes for a quantity measured in the model scale ``model_units``:
+    ``{"units": "1", "scale": ...}`` for a model scale, else ``{"units": model_units}``.
+
+    Parameters
+    ----------
+    model_units : str
+        A key of :data:`MODEL_SCALES` ("h_a", "L", "T", "1/T", "L/T", "h_a/T",
+        "h_a/L", "h_a L", "gamma_h h_a / L^2", "gamma_h h_a^2 / L", and for
+        integrals over a disc "h_a L^2", "gamma_h h_a^2"; spaces are
+        ignored) or any other units string (e.g. "1", "Pa").
+
+    Returns
+    -------
+    dict
+        ``units`` and, for a model scale, ``scale`` (its description).
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import cf_units
+    >>> cf_units("h_a")
+    {'units': '1', 'scale': 'h_a (adsorption-layer thickness)'}
+    >>> cf_units("gamma_h h_a / L^2")["scale"]
+    'gamma_h h_a / L^2 (pressure scale, = A / h_a^3)'
+    >>> cf_units("Pa")
+    {'units': 'Pa'}
+    """
+    key = str(model_units).replace(" ", "")
+    if key in MODEL_SCALES:
+        return {"units": "1", "scale": MODEL_SCALES[key][0]}
+    return {"units": model_units}
+
+
+def _scale_key(attrs) -> str | None:
+    """The MODEL_SCALES key of a variable, from a ``scale`` attribute or old-style units."""
+    if "scale" in attrs and attrs["scale"] in _SCALE_BY_DESCRIPTION:
+        return _SCALE_BY_DESCRIPTION[attrs["scale"]]
+    key = str(attrs.get("units", "")).replace(" ", "")
+    return key if key in MODEL_SCALES else None
+
+
+def _cf_attrs(attrs: dict) -> dict:
+    """``attrs`` with model-scale units turned into ``units = "1"`` plus ``scale``."""
+    key = _scale_key(attrs)
+    if key is None or attrs.get("units") == "1":
+        return dict(attrs)
+    return {**attrs, **cf_units(key)}
+
+
+def netcdf_attrs(values: dict, prefix: str = "") -> dict:
+    """Flatten ``values`` into netCDF-native attributes (bool -> int, lists -> arrays).
+
+    Nested dicts become ``<key>_<subkey>`` names, None becomes ``"none"``,
+    numbers become float or int, length-1 sequences a float (netCDF reads them
+    back as scalars), longer numeric ones a 1-D float array and anything else
+    its ``str``.
+
+    Parameters
+    ----------
+    values : dict
+        Attribute values, possibly nested.
+    prefix : str
+        Prepended to every name.
+
+    Returns
+    -------
+    dict
+        Flat ``{name: str, int, float or 1-D numpy.ndarray}``.
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import netcdf_attrs
+    >>> attrs = netcdf_attrs({"solver": {"rtol": 1e-6, "jacobian": "band"}, "stable": True,
+    ...                       "centres": [50.0], "limit": None}, prefix="run_")
+    >>> sorted(attrs)
+    ['run_centres', 'run_limit', 'run_solver_jacobian', 'run_solver_rtol', 'run_stable']
+    >>> attrs["run_solver_rtol"], attrs["run_stable"], attrs["run_centres"], attrs["run_limit"]
+    (1e-06, 1, 50.0, 'none')
+    >>> netcdf_attrs({"times": [0, 1, 2]})["times"]
+    array([0., 1., 2.])
+    """
+    out = {}
+    for key, value in values.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(netcdf_attrs(value, prefix=f"{name}_"))
+        elif value is None:
+            out[name] = "none"
+        elif isinstance(value, (bool, np.bool_)):
+            out[name] = int(value)
+        elif isinstance(value, (int, np.integer)):
+            out[name] = int(value)
+        elif isinstance(value, (float, np.floating)):
+            out[name] = float(value)
+        elif isinstance(value, str):
+            out[name] = value
+        else:
+            arr = np.asarray(value)
+            if arr.dtype.kind not in "biuf":
+                out[name] = str(value)
+            elif arr.size == 1:  # netCDF reads a length-1 attribute back as a scalar
+                out[name] = float(arr.item())
+            else:
+                out[name] = arr.astype(float).ravel()
+    return out
+
+
+def build_dataset(
+    grid: Grid,
+    times: np.ndarray,
+    fields: dict[str, np.ndarray],
+    params: Parameters,
+    attrs: dict | None = None,
+    scalars: dict[str, np.ndarray] | None = None,
+) -> xr.Dataset:
+    """Assemble a result Dataset.
+
+    Parameters
+    ----------
+    grid : Grid
+        The nodes, used as the ``x`` coordinate (units of L), N of them.
+    times : array_like, shape (K,)
+        Output times (units of T).
+    fields : dict
+        ``h``, ``psi``, ``xi`` (units of h_a), ``pressure`` (units of
+        gamma_h h_a / L^2), optionally ``chemical_potential`` (default:
+        computed from phi) and ``exchange`` (h_a), each of shape (K, N).
+    params : Parameters
+        Model parameters (stored as ``param_*`` attributes; they also give
+        ``osmotic_flux`` and ``growth``).
+    attrs : dict
+        Extra global attributes (grid, solver settings and statistics, status),
+        flattened by :func:`netcdf_attrs`.
+    scalars : dict, optional
+        Per-time integrals (volume, biomass, free_energy, grand_potential,
+        exchanged_volume), each of shape (K,), computed elsewhere (on the
+        computational grids); by default they are computed from ``fields`` on
+        ``grid``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (time: K, x: N).  Profiles over (time, x): ``h``, ``psi``, ``xi``,
+        ``phi``, ``pressure``, ``chemical_potential``, ``osmotic_flux`` (j_o),
+        ``growth`` (j_g) and ``exchange`` if given; integrals over (time,):
+        those of ``scalars`` (default ``free_energy``, ``grand_potential``,
+        ``volume``, ``biomass``, and ``exchanged_volume`` with the exchange).
+        Every variable has ``long_name`` and CF units (:func:`cf_units`).
+        Attributes: ``title``, ``Conventions``, ``source``,
+        ``osmofilm_version``, ``references``, ``units_note``, ``param_<name>``
+        and the flattened ``attrs``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.io.results import build_dataset
+    >>> grid = osmofilm.uniform_grid(10.0, 1.0)
+    >>> h = np.ones((2, grid.size))  # the bare adsorption layer at two times
+    >>> fields = {"h": h, "psi": 0.5 * h, "xi": np.zeros_like(h), "pressure": np.zeros_like(h)}
+    >>> ds = build_dataset(grid, [0.0, 1.0], fields, osmofilm.Parameters(), {"status": "made"})
+    >>> ds.h.dims, ds.sizes["time"], ds.sizes["x"]
+    (('time', 'x'), 2, 11)
+    >>> ds.volume.values.tolist(), float(ds.phi.max())
+    ([10.0, 10.0], 0.5)
+    >>> ds.h.attrs["units"], ds.h.attrs["scale"]
+    ('1', 'h_a (adsorption-layer thickness)')
+    >>> ds.attrs["status"], ds.attrs["param_softness"]
+    ('made', 10000.0)
+    """
+    times = np.asarray(times, dtype=float)
+    h, psi, xi = (np.asarray(fields[k], dtype=float) for k in ("h", "psi", "xi"))
+    p = np.asarray(fields["pressure"], dtype=float)
+    phi = psi / h
+    data = {
+        "h": h,
+        "psi": psi,
+        "xi": xi,
+        "phi": phi,
+        "pressure": p,
+        # A run resumed from a file saved with the default fields has no stored
+        # chemical potential: it is a pointwise function of phi (which the DAE
+        # satisfies to its tolerance atol_potentials).
+        "chemical_potential": (
+            np.asarray(fields["chemical_potential"], dtype=float)
+            if "chemical_potential" in fields
+            else physics.biomass_potential(phi, params.wetting_parameter)
+        ),
+        "osmotic_flux": physics.osmotic_flux(p, phi, params),
+        "growth": physics.growth_flux(h, psi, params),
+    }
+    if "exchange" in fields:
+        data["exchange"] = np.asarray(fields["exchange"], dtype=float)
+    radial = grid.geometry == "radial"
+    # A dimensionless time: no standard_name 'time' and no axis 'T', which would make
+    # CF readers expect a calendar time 'units since epoch'.
+    ds = xr.Dataset(
+        coords={
+            "time": (
+                "time",
+                times,
+                {"long_name": "time (dimensionless, in units of T)", **cf_units("T")},
+            ),
+            "x": (
+                "x",
+                np.asarray(grid.nodes, dtype=float),
+                {
+                    "long_name": (
+                        "radius r from the colony centre"
+                        if radial
+                        else "distance from the drop centre (mirror end at 0)"
+                    ),
+                    **cf_units("L"),
+                },
+            ),  # no axis "X": CF tools would take it for a longitude
+        }
+    )
+    for name, values in data.items():
+        long_name, units = FIELD_META[name]
+        ds[name] = (("time", "x"), values, {"long_name": long_name, **cf_units(units)})
+    if scalars is None:
+        scalars = {
+            "free_energy": physics.free_energy(grid, h, psi, xi, params),
+            "grand_potential": physics.grand_potential(grid, h, psi, xi, params),
+            "volume": grid.integrate(h),
+            "biomass": grid.integrate(psi),
+        }
+        if "exchange" in data:
+            scalars["exchanged_volume"] = grid.integrate(data["exchange"])
+    for name, values in scalars.items():
+        long_name, units = (RADIAL_SCALAR_META if radial else SCALAR_META)[name]
+        ds[name] = (
+            "time",
+            np.asarray(values, dtype=float),
+            {"long_name": long_name, **cf_units(units)},
+        )
+    ds.attrs.update(
+        {
+            "title": "osmofilm simulation of a biofilm on an osmotically active soft substrate",
+            "Conventions": CONVENTIONS,
+            "source": f"osmofilm {__version__}",
+            "osmofilm_version": __version__,
+            "references": "A. Pietz, K. John, U. Thiele, The role of substrate mechanics in "
+            "osmotic biofilm spreading",
+            "units_note": "dimensionless (units \"1\"; each variable's 'scale' attribute names "
+            "its model scale): heights in h_a, lengths in L = sqrt(gamma_h/A) h_a^2, "
+            "times in T = 3 eta_0 gamma_h h_a^5 / A^2; osmofilm.to_si converts to SI",
+        }
+    )
+    ds.attrs.update(netcdf_attrs(params.as_dict(), prefix="param_"))
+    ds.attrs.update(netcdf_attrs(attrs or {}))
+    return ds
+
+
+def _is_run(ds: xr.Dataset) -> bool:
+    """A simulation result (profiles over time and x), as opposed to sweeps, scenarios, ..."""
+    return "h" in ds and ds["h"].dims == ("time", "x")
+
+
+def _selected_fields(ds: xr.Dataset, fields) -> list[str]:
+    """Names of the profile variables (dims time, x) of ``ds`` to drop for ``fields``."""
+    profiles = [n for n in ds.data_vars if ds[n].dims == ("time", "x")]
+    if isinstance(fields, str):
+        if fields == "all":
+            return []
+        if fields == "default":
+            return [n for n in profiles if n in DERIVED_FIELDS]
+        raise ValueError(
+            f"fields must be 'default', 'all' or a list of field names, got {fields!r}"
+        )
+    keep = list(fields)
+    unknown = [n for n in keep if n not in profiles]
+    if unknown:
+        raise ValueError(
+            f"fields: no profile named {unknown[0]!r} in the dataset "
+            f"(profiles: {', '.join(profiles)})"
+        )
+    required = [n for n in ("h", "psi", "xi") if n not in keep]
+    if required:
+        raise ValueError(f"fields must include h, psi and xi (missing {', '.join(required)})")
+    return [n for n in profiles if n not in keep]
+
+
+def _with_observables(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` plus the observables over time (front position, contact angle, ...)."""
+    if "front_position" in ds or not all(n in ds for n in ("phi", "pressure")):
+        return ds
+
+    try:
+        obs = observables(ds)
+    except Exception as exc:  # never let a checkpoint write fail over a derived quantity
+        out = ds.copy()
+        out.attrs["observables_note"] = f"observables not stored: {type(exc).__name__}: {exc}"
+        return out
+    new = {n: obs[n] for n in obs.data_vars if n not in ds}
+    return ds.assign(new) if new else ds
+
+
+def _for_file(ds: xr.Dataset, fields="default") -> xr.Dataset:
+    """The Dataset as :func:`save` writes it: fields chosen, CF units, no int64."""
+    out = ds.copy()
+    if _is_run(out):
+        out = _with_observables(out)
+        drop = _selected_fields(out, fields)
+        stored = [n for n in out.data_vars if out[n].dims == ("time", "x") and n not in drop]
+        out = out.drop_vars(drop)
+        out.attrs["stored_fields"] = " ".join(stored)
+        out.attrs["omitted_fields"] = " ".join(drop) if drop else "none"
+        if drop:
+            out.attrs["omitted_fields_note"] = (
+                "pointwise functions of the stored fields; "
+                "osmofilm.load(path, derived=True) adds them"
+            )
+    elif not isinstance(fields, str) or fields not in ("default", "all"):
+        raise ValueError("fields applies to simulation results only")
+    for name in list(out.variables):
+        var = out.variables[name]
+        attrs = _cf_attrs(var.attrs)
+        base = str(name)[len("checkpoint_") :]
+        if (
+            str(name).startswith("checkpoint_")
+            and "scale" not in attrs
+            and base in out
+            and "scale" in out[base].attrs
+            and attrs.get("units") == "1"
+        ):
+            attrs["scale"] = out[base].attrs["scale"]  # the state has the field's scale
+        if var.dtype == np.int64 or var.dtype == np.uint64 or var.dtype.kind == "b":
+            values = var.values
+            if values.size and (
+                values.min() < np.iinfo(np.int32).min or values.max() > np.iinfo(np.int32).max
+            ):
+                raise ValueError(f"variable {name!r} does not fit a 32-bit integer")
+            var = var.astype(np.int32)
+        var.attrs = attrs
+        if name in out.coords:
+            out = out.assign_coords({name: var})
+        else:
+            out[name] = var
+    out.attrs = {k: _attr_int32(v) for k, v in out.attrs.items()}
+    if "history" not in out.attrs:
+        from datetime import datetime, timezone
+
+        stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+        out.attrs["history"] = f"{stamp} written by osmofilm {__version__}"
+    return out
+
+
+def _attr_int32(value):
+    """netCDF4 writes Python ints as 64-bit attributes; keep them 32-bit where they fit."""
+    if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+        if np.iinfo(np.int32).min <= int(value) <= np.iinfo(np.int32).max:
+            return np.int32(value)
+    return value
+
+
+@contextmanager
+def _signals_deferred():
+    """Hold SIGINT and SIGTERM until the block is done, then act on them.
+
+    A KeyboardInterrupt raised inside ``to_netcdf`` can leave xarray's (non-reentrant)
+    file lock held, and closing the file then waits on it for ever; so a write is
+    finished (or abandoned cleanly) first and the interrupt comes right after.
+    Only the main thread can change signal handlers; elsewhere this does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received: list[int] = []
+
+    def hold(signum, frame):
+        received.append(signum)
+
+    previous = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        handler = signal.getsignal(sig)
+        if handler in (signal.SIG_IGN, None):
+            continue
+        try:
+            previous[sig] = signal.signal(sig, hold)
+        except (ValueError, OSError):  # pragma: no cover - e.g. an embedded interpreter
+            pass
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        if received:
+            sig = received[0]
+            handler = previous.get(sig)
+            if callable(handler):
+                handler(sig, None)  # e.g. raises KeyboardInterrupt, now that the file is whole
+            else:
+                os.kill(os.getpid(), sig)  # SIG_DFL: end as the signal would have
+
+
+def save(ds: xr.Dataset, path, fields="default") -> Path:
+    """Write ``ds`` to netCDF4 at ``path`` atomically; returns the path.
+
+    The file is written to a temporary file in the same folder, flushed to disk
+    and then renamed over ``path``, so a crash leaves either the old or the new
+    file, never a truncated one.
+
+    A simulation result gets the observables over time
+    (:func:`osmofilm.observables <osmofilm.study.analysis.observables>`: ``front_position``,
+    ``contact_angle``, ..., dims (time,)) added, and the attributes ``stored_fields`` and
+    ``omitted_fields``; every variable gets CF units (:func:`cf_units`) and a ``history``
+    attribute records the writing.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A simulation result (:func:`osmofilm.simulate <osmofilm.run.driver.simulate>`), or
+        a sweep or scenario dataset.
+    path : path
+        Target file (netCDF4); missing folders are created.
+    fields : 'default', 'all' or list of str
+        Which profiles of a simulation result to store (see the module
+        docstring): 'default' leaves out ``chemical_potential``,
+        ``osmotic_flux`` and ``growth``; 'all' stores every profile; a list
+        names the profiles to keep (must include h, psi and xi).  The
+        observables over time and the ``checkpoint_*`` state are always stored.
+        Other datasets (sweeps, scenarios) are written whole.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    TypeError
+        ``ds`` is not a Dataset.
+    ValueError
+        Unknown ``fields``, or ``fields`` other than 'default'/'all' for a
+        non-simulation dataset.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> str(osmofilm.save(ds, "run.nc"))
+    'run.nc'
+    >>> stored = osmofilm.load("run.nc")
+    >>> stored.attrs["stored_fields"]
+    'h psi xi phi pressure'
+    >>> "front_position" in stored, "osmotic_flux" in stored
+    (True, False)
+    >>> str(osmofilm.save(ds, "all.nc", fields="all"))
+    'all.nc'
+    >>> "osmotic_flux" in osmofilm.load("all.nc")
+    True
+    """
+    path = Path(path)
+    if not isinstance(ds, xr.Dataset):
+        raise TypeError(f"save expects an xarray.Dataset, got {type(ds).__name__}")
+    ds = _for_file(ds, fields)
+    folder = path.parent if str(path.parent) else Path(".")
+    folder.mkdir(parents=True, exist_ok=True)
+    with _signals_deferred():
+        _write(ds, path, folder)
+    return path
+
+
+def _write(ds: xr.Dataset, path: Path, folder: Path) -> None:
+    """Write ``ds`` to a temporary file in ``folder``, fsync it and rename it to ``path``."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+    os.close(fd)
+    try:
+        # Lossless zlib compression: profiles are smooth and the adsorption layer is flat.
+        encoding = {
+            name: {"zlib": True, "complevel": 4, "shuffle": True}
+            for name, var in ds.data_vars.items()
+            if var.dtype.kind == "f"
+        }
+        # CF: coordinate variables carry no _FillValue (xarray adds NaN by default).
+        for name in ds.coords:
+            encoding[name] = {"_FillValue": None}
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        with open(tmp, "rb+") as handle:
+            os.fsync(handle.fileno())
+        # mkstemp makes the file private (0600); give it the usual permissions.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def load(path, derived: bool = False) -> xr.Dataset:
+    """Read an osmofilm result written by :func:`~osmofilm.io.results.save` (fully into memory).
+
+    Returns exactly what the file holds (see the module docstring for what
+    :func:`save` stores); nothing is recomputed unless ``derived=True``, which
+    adds the profiles left out at saving (:func:`derive`).
+
+    Parameters
+    ----------
+    path : path
+        A netCDF file written by :func:`save` (a run, a sweep, a scenario).
+    derived : bool
+        Add ``chemical_potential``, ``osmotic_flux`` and ``growth`` if the file
+        left them out (simulation results only).
+
+    Returns
+    -------
+    xarray.Dataset
+        For a run: dims (time, x) with the stored profiles (default ``h``,
+        ``psi``, ``xi``, ``phi``, ``pressure``), the integrals and observables
+        over (time,), the run record and the ``checkpoint_*`` state; variables
+        in model scales carry ``units = "1"`` and a ``scale`` attribute.
+
+    Raises
+    ------
+    FileNotFoundError
+        ``path`` does not exist.
+    ValueError
+        The file is not a readable netCDF file, or not osmofilm output.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> path = osmofilm.save(ds, "run.nc")
+    >>> stored = osmofilm.load(path)
+    >>> stored.h.dims, stored.sizes["time"] == ds.sizes["time"]
+    (('time', 'x'), True)
+    >>> bool((stored.h == ds.h).all())  # the round trip is exact
+    True
+    >>> "growth" in stored, "growth" in osmofilm.load(path, derived=True)
+    (False, True)
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no such file: {path}")
+    try:
+        ds = xr.load_dataset(path, engine="netcdf4")
+    except Exception as exc:  # netCDF4 raises OSError/RuntimeError with opaque codes
+        raise ValueError(
+            f"{path} is not a readable netCDF file (truncated or corrupted?): {exc}"
+        ) from None
+    if "osmofilm_version" not in ds.attrs:
+        raise ValueError(
+            f"{path} is a netCDF file but not osmofilm output (no 'osmofilm_version' attribute)"
+        )
+    return derive(ds) if derived else ds
+
+
+def derive(ds: xr.Dataset) -> xr.Dataset:
+    """A copy of a simulation result with the profiles :func:`save` leaves out by
+    default (``chemical_potential``, ``osmotic_flux``, ``growth``, and ``phi``)
+    computed from the stored ``h``, ``psi`` and ``pressure`` by pointwise identities
+    of the model (no derivatives).  ``osmotic_flux`` and ``growth`` come out as
+    the run computed them; ``chemical_potential`` is the DAE's algebraic unknown,
+    which satisfies its identity to the integration tolerance ``atol_potentials``,
+    so the derived one differs from the run's by at most about that.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dimensionless simulation result (``h`` over (time, x)), e.g. from
+        :func:`load`.
+
+    Returns
+    -------
+    xarray.Dataset
+        A copy with the missing profiles over (time, x): ``phi`` (1),
+        ``chemical_potential`` (gamma_h h_a / L^2), ``osmotic_flux`` (needs
+        ``pressure``) and ``growth`` (h_a / T), each with a ``comment``
+        attribute naming this function.
+
+    Raises
+    ------
+    ValueError
+        ``ds`` is not a simulation result, or is an SI copy (:func:`to_si`).
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> stored = osmofilm.load(osmofilm.save(ds, "run.nc"))
+    >>> full = osmofilm.io.results.derive(stored)
+    >>> full.osmotic_flux.dims, full.growth.attrs["scale"]
+    (('time', 'x'), 'h_a/T (film height per time)')
+    >>> float(abs(full.growth - ds.growth).max()) < 1e-12  # as the run computed it
+    True
+    """
+    if not _is_run(ds):
+        raise ValueError("derive needs a simulation result (variable h over time and x)")
+    if ds.attrs.get("osmofilm_units") == "SI":
+        raise ValueError("derive needs the dimensionless result, not an SI copy (to_si)")
+    params = parameters_of(ds)
+    out = ds.copy()
+    h, psi = out["h"].values, out["psi"].values
+    phi = out["phi"].values if "phi" in out else psi / h
+    made = {}
+    if "phi" not in out:
+        made["phi"] = phi
+    if "chemical_potential" not in out:
+        made["chemical_potential"] = physics.biomass_potential(phi, params.wetting_parameter)
+    if "osmotic_flux" not in out and "pressure" in out:
+        made["osmotic_flux"] = physics.osmotic_flux(out["pressure"].values, phi, params)
+    if "growth" not in out:
+        made["growth"] = physics.growth_flux(h, psi, params)
+    for name, values in made.items():
+        long_name, units = FIELD_META[name]
+        out[name] = (
+            ("time", "x"),
+            np.asarray(values, dtype=float),
+            {
+                "long_name": long_name,
+                **cf_units(units),
+                "comment": "computed from the stored fields by osmofilm.io.results.derive",
+            },
+        )
+    return out
+
+
+def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
+    """A copy of ``ds`` (a result, its observables, a sweep, ...) in SI units.
+
+    Every variable and coordinate measured in a model scale (``scale`` attribute, or the
+    model units of an in-memory Dataset) is multiplied by that scale from ``scales``
+    (default :class:`osmofilm.Scales <osmofilm.model.parameters.Scales>`, the paper's
+    calibration): heights by H = h_a, lengths by L, times by T, pressures by
+    gamma_h h_a / L^2, fluxes and speeds accordingly; its ``units`` become UDUNITS
+    strings ("m", "s", "Pa", "m s-1", ...).  Dimensionless quantities (phi, softness, ...) and the
+    ``param_*`` attributes are unchanged.  The copy has no ``checkpoint_*`` state (it is
+    for reading, not for :func:`osmofilm.resume <osmofilm.run.driver.resume>`) and carries
+    ``osmofilm_units = "SI"`` and the scales used (``si_scale_*`` attributes).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Dimensionless osmofilm output (in memory or loaded from a file).
+    scales : osmofilm.model.parameters.Scales, optional
+        The model scales in SI units (default ``Scales()``).
+
+    Returns
+    -------
+    xarray.Dataset
+        Same dims and variables (without ``checkpoint_*``); converted variables
+        carry ``units`` (UDUNITS) and ``model_scale`` instead of ``scale``.
+
+    Raises
+    ------
+    ValueError
+        ``ds`` is already in SI units, or ``scales`` is not a Scales.
+    TypeError
+        ``ds`` is not a Dataset.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> si = osmofilm.to_si(ds)
+    >>> si.x.attrs["units"], si.time.attrs["units"], si.pressure.attrs["units"]
+    ('m', 's', 'Pa')
+    >>> scales = osmofilm.Scales()
+    >>> abs(float(si.x[-1]) - 300 * scales.length) < 1e-15
+    True
+    >>> abs(float(si.h[0, 0]) - float(ds.h[0, 0]) * scales.height) < 1e-15
+    True
+    >>> si.attrs["osmofilm_units"], "checkpoint_h" in si
+    ('SI', False)
+    """
+    scales = Scales() if scales is None else scales
+    if not isinstance(scales, Scales):
+        raise ValueError(f"scales must be an osmofilm.Scales, got {type(scales).__name__}")
+    if not isinstance(ds, xr.Dataset):
+        raise TypeError(f"to_si expects an xarray.Dataset, got {type(ds).__name__}")
+    if ds.attrs.get("osmofilm_units") == "SI":
+        raise ValueError("dataset is already in SI units")
+    state = [n for n in ds.variables if str(n).startswith("checkpoint_")]
+    out = ds.drop_vars(state)
+    for name in list(out.variables):
+        var = out.variables[name]
+        key = _scale_key(var.attrs)
+        if key is None:
+            continue
+        _, factor, si_units = MODEL_SCALES[key]
+        attrs = {k: v for k, v in var.attrs.items() if k != "scale"}
+        attrs.update(units=si_units, model_scale=MODEL_SCALES[key][0])
+        new = var.astype(float) * factor(scales)
+        new.attrs = attrs
+        if name in out.coords:
+            out = out.assign_coords({name: new})
+        else:
+            out[name] = new
+    out.attrs = {k: v for k, v in out.attrs.items() if not k.startswith("checkpoint_")}
+    out.attrs.update(
+        osmofilm_units="SI",
+        units_note="SI units (osmofilm.to_si); param_* attributes stay "
+        "dimensionless; 'model_scale' names each variable's model scale",
+        si_scale_length_m=scales.length,
+        si_scale_time_s=scales.time,
+        si_scale_height_m=scales.height,
+        si_scale_pressure_Pa=scales.pressure,
+        si_scale_surface_tension_N_per_m=scales.surface_tension,
+    )
+    return out

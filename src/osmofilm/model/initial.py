@@ -1,0 +1,217 @@
+"""Initial states: the film (h, Psi) and substrate (xi) on the nodes of a grid."""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.grid import Grid
+from ..model.parameters import Parameters, _plain, require_positive
+from ..model.physics import equilibrium_contact_angle
+
+__all__ = ["State", "parabolic_drop", "drop_radius"]
+
+
+@dataclass(frozen=True, eq=False)
+class State:
+    """Film height h, biomass Psi and substrate displacement xi, each shape (N,).
+
+    The three fields on the nodes of a grid, as :func:`osmofilm.run.driver.simulate`
+    takes them (``initial=``).  The constructor stores each field as a float
+    copy of what it is given and validates the state; a State is frozen (its
+    fields cannot be rebound, the arrays stay writeable) and compares by
+    identity.  Each parameter is also an attribute of the same name.
+
+    Parameters
+    ----------
+    h : array_like, shape (N,)
+        Film height on the nodes (units of h_a), > 0 (h = 1 is the adsorption
+        layer).
+    psi : array_like, shape (N,)
+        Effective biomass height Psi on the nodes (units of h_a), with
+        0 < Psi / h < 1.
+    xi : array_like, shape (N,)
+        Vertical substrate displacement on the nodes (units of h_a), any sign.
+
+    Raises
+    ------
+    ValueError
+        If a field is not 1-D and finite, the shapes differ, h <= 0 somewhere,
+        or phi = psi / h is not in (0, 1) everywhere.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.model.initial import State
+    >>> h = np.array([3.0, 2.0, 1.0, 1.0])
+    >>> state = State(h=h, psi=0.5 * h, xi=np.zeros(4))
+    >>> (state.psi / state.h).tolist()
+    [0.5, 0.5, 0.5, 0.5]
+    >>> State(h=h, psi=h, xi=np.zeros(4))
+    Traceback (most recent call last):
+        ...
+    ValueError: initial phi = psi/h must lie in (0, 1); phi[0] = ...
+    """
+
+    h: np.ndarray
+    psi: np.ndarray
+    xi: np.ndarray
+
+    def __post_init__(self) -> None:
+        for name in ("h", "psi", "xi"):
+            arr = np.array(getattr(self, name), dtype=float)
+            if arr.ndim != 1:
+                raise ValueError(f"initial {name} must be a 1-D array, got shape {arr.shape}")
+            if not np.all(np.isfinite(arr)):
+                i = int(np.argmax(~np.isfinite(arr)))
+                raise ValueError(f"initial {name} must be finite; {name}[{i}] = {arr[i]!r}")
+            object.__setattr__(self, name, arr)
+        if not (self.h.shape == self.psi.shape == self.xi.shape):
+            raise ValueError(
+                f"initial h, psi, xi must have one shape, got {self.h.shape}, "
+                f"{self.psi.shape}, {self.xi.shape}"
+            )
+        if np.any(self.h <= 0):
+            i = int(np.argmax(self.h <= 0))
+            raise ValueError(f"initial h must be > 0 everywhere; h[{i}] = {_plain(self.h[i])}")
+        phi = self.psi / self.h
+        bad = (phi <= 0) | (phi >= 1)
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise ValueError(
+                f"initial phi = psi/h must lie in (0, 1); phi[{i}] = {_plain(phi[i])} "
+                f"(psi = {_plain(self.psi[i])}, h = {_plain(self.h[i])})"
+            )
+
+    def check_grid(self, grid: Grid) -> None:
+        """Raise ``ValueError`` unless the state has one value per node of ``grid``.
+
+        Parameters
+        ----------
+        grid : Grid
+            The grid the state is meant for.
+
+        Returns
+        -------
+        None
+            Returns nothing if ``h.size == grid.size``.
+
+        Raises
+        ------
+        ValueError
+            If the number of points differs from the number of nodes.
+
+        Examples
+        --------
+        >>> import osmofilm
+        >>> state = osmofilm.parabolic_drop(osmofilm.uniform_grid(100.0, 1.0))
+        >>> state.check_grid(osmofilm.uniform_grid(100.0, 1.0))
+        >>> state.check_grid(osmofilm.uniform_grid(100.0, 2.0))
+        Traceback (most recent call last):
+            ...
+        ValueError: initial state has 101 points but the grid has 51 nodes
+        """
+        if self.h.size != grid.size:
+            raise ValueError(
+                f"initial state has {self.h.size} points but the grid has {grid.size} nodes"
+            )
+
+
+def drop_radius(h0max: float) -> float:
+    """Where the parabola h0max - theta_eq^2 x^2 / (4 h0max) meets the adsorption layer h = 1.
+
+    ``2 sqrt(h0max (h0max - 1)) / theta_eq`` with theta_eq = sqrt(3/5)
+    (:func:`osmofilm.model.physics.equilibrium_contact_angle`): the edge of the drop
+    of :func:`parabolic_drop`, where a grid needs its fine band.
+
+    Parameters
+    ----------
+    h0max : float
+        Apex height (units of h_a), >= 1.
+
+    Returns
+    -------
+    float
+        The drop radius (units of L).
+
+    Examples
+    --------
+    >>> from osmofilm.model.initial import drop_radius
+    >>> round(drop_radius(20.0), 2)  # active runs
+    50.33
+    >>> round(drop_radius(100.0), 1)  # the passive drops of Fig. 2
+    256.9
+    """
+    theta = equilibrium_contact_angle()
+    return 2.0 * math.sqrt(h0max * (h0max - 1.0)) / theta
+
+
+def parabolic_drop(
+    grid: Grid, params: Parameters | None = None, h0max: float = 20.0, smoothing: float = 0.2
+) -> State:
+    """The initial drop of the SI: h0 = h0max - theta_eq^2 x^2 / (4 h0max) on the layer h = 1.
+
+    The floor at h = 1 is smoothed over ``smoothing`` height units (a softplus) so
+    that the curvature is resolved; Psi0 = phi_eq h0 and xi0 = 0.
+
+    Precisely ``h0 = 1 + smoothing * ln(1 + exp((h0max - theta_eq^2 x^2 /
+    (4 h0max) - 1) / smoothing))``; the drop meets the layer at
+    :func:`drop_radius` ``(h0max)``.
+
+    Parameters
+    ----------
+    grid : Grid
+        Nodes x (units of L), mirror end at x = 0 (the drop's apex).
+    params : Parameters, optional
+        Supplies phi_eq (default Parameters()).
+    h0max : float
+        Apex height (units of h_a), > 1.  Default 20 (the SI's active runs).
+    smoothing : float
+        Height range (units of h_a) over which the cap joins the layer, > 0.
+        Default 0.2.
+
+    Returns
+    -------
+    State
+        h0, Psi0 = phi_eq h0 and xi0 = 0, each an (N,) array on the nodes of
+        ``grid`` (units of h_a).
+
+    Raises
+    ------
+    ValueError
+        If ``h0max`` is not a finite Python number > 1 or ``smoothing`` is not
+        > 0.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.model.initial import drop_radius
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> drop = osmofilm.parabolic_drop(grid, osmofilm.Parameters(phi_eq=0.5), h0max=20.0)
+    >>> round(float(drop.h[0]), 6), round(float(drop.h[-1]), 6)  # apex and adsorption layer
+    (20.0, 1.0)
+    >>> float(drop.psi[0]), float(abs(drop.xi).max())
+    (10.0, 0.0)
+    >>> cap = float(grid.integrate(drop.h - 1.0))  # volume above the layer, half domain
+    >>> abs(cap - 2.0 / 3.0 * 19.0 * drop_radius(20.0)) < 0.1  # that of the parabola
+    True
+    """
+    params = params or Parameters()
+    if not (
+        isinstance(h0max, numbers.Real)
+        and not isinstance(h0max, (bool, np.bool_))
+        and math.isfinite(h0max)
+        and h0max > 1.0
+    ):
+        raise ValueError(
+            f"h0max must be a finite number > 1 (the adsorption layer), got {_plain(h0max)}"
+        )
+    require_positive("smoothing", smoothing)
+    theta = equilibrium_contact_angle()
+    x = grid.nodes
+    cap = h0max - theta**2 * x**2 / (4.0 * h0max) - 1.0
+    h = 1.0 + smoothing * np.logaddexp(0.0, cap / smoothing)
+    return State(h=h, psi=params.phi_eq * h, xi=np.zeros_like(h))

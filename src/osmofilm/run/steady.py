@@ -1,0 +1,525 @@
+"""Steady states computed directly: arrested films by Newton on the DAE residual.
+
+An arrested biofilm is a steady state of the semi-discrete model, F(y, y' = 0) = 0
+with the same residual and analytic (block-tridiagonal) Jacobian the time
+stepper uses (:mod:`osmofilm.solve.dae`, assembled from :mod:`osmofilm.model.terms`).  Time
+stepping reaches it only after a creep of 1e8-1e9 time units.  The steady
+problem has a slow, strongly nonlinear mode (the translation of the contact line
+across the cells, rate ~1e-8 / T), so Newton converges only from a state whose
+front is already within a fraction of a cell of its final place: measured for
+s = 1e4, g = 1.3e-6, a time-stepped state at t = 1e9 converges in 19 iterations
+(0.4 s), one at t = 1e8 (front 30 L short) does not.  :func:`newton` therefore
+starts with backward-Euler steps of growing length (a pseudo-transient
+continuation) and ends as Newton's method.
+
+Passive films (g = 0) conserve int Psi: the steady problem then has a
+one-parameter family of solutions (the total biomass), and one biomass equation
+is replaced by int Psi = int Psi(guess).  Units: heights in h_a, lengths in L.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+import xarray as xr
+
+from ..io.checkpoint import read_state
+from ..io.results import build_dataset
+from ..model.grid import Grid
+from ..model.initial import State
+from ..model.parameters import Parameters
+from ..run.driver import simulate
+from ..solve.dae import EQ_H, EQ_PSI, EQ_XI, PSI, XI, FilmDAE, H, M, P
+
+__all__ = [
+    "arrested_state",
+    "SteadyStateError",
+    "NewtonResult",
+    "newton",
+    "stability",
+    "mass_matrix",
+]
+
+
+class SteadyStateError(RuntimeError):
+    """Newton did not converge; ``state`` is the last iterate, ``residual`` its norm.
+
+    Parameters
+    ----------
+    message : str
+        What failed, with the residual norm reached.
+    state : numpy.ndarray, shape (NEQ,), optional
+        The last (physical) iterate, laid out as the DAE's ``y``.
+    residual : float
+        Its scaled residual norm (see :func:`newton`).
+
+    Attributes
+    ----------
+    state : numpy.ndarray, shape (NEQ,) or None
+        As given.
+    residual : float
+        As given (NaN if unknown).
+
+    Examples
+    --------
+    Three Newton iterations are not enough from a fresh drop:
+
+    >>> import osmofilm
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.run.steady import SteadyStateError, newton
+    >>> try:
+    ...     newton(dae, y0, conserve_biomass=True, max_iter=3)
+    ... except SteadyStateError as exc:
+    ...     print(exc.residual > 1e-3, exc.state.shape == y0.shape)
+    ...     print(str(exc)[:50])
+    True True
+    steady solver did not converge in 3 Newton iterati
+    """
+
+    def __init__(self, message: str, state=None, residual: float = math.nan):
+        super().__init__(message)
+        self.state, self.residual = state, residual
+
+
+@dataclass(frozen=True)
+class NewtonResult:
+    """y, its scaled residual norm, the iterations taken and the norm after each.
+
+    Returned by :func:`newton`.
+
+    Attributes
+    ----------
+    y : numpy.ndarray, shape (NEQ,)
+        The steady state, laid out as the DAE's ``y`` (see :mod:`osmofilm.solve.dae`;
+        read it with ``dae.fields(0.0, y)``).
+    residual : float
+        Its scaled residual norm (1: the rates would change the state by its own
+        size over 1e9 T).
+    iterations : int
+        Newton iterations taken in all (of every backward-Euler step).
+    history : tuple of float
+        The scaled residual norm of the initial iterate and after every accepted
+        backward-Euler step.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.run.steady import newton
+    >>> result = newton(dae, y0, conserve_biomass=True)
+    >>> result.y.shape == y0.shape, result.residual < 1e-3
+    (True, True)
+    >>> result.history[0] > 1.0 > 1e-3 > result.history[-1] == result.residual
+    True
+    """
+
+    y: np.ndarray
+    residual: float
+    iterations: int
+    history: tuple
+
+
+def _row_scales(dae: FilmDAE, y: np.ndarray) -> np.ndarray:
+    """Scale of each residual row: differential rows (rates, units of h_a / T) against
+    the rate that would change the local value by its own size over 1e9 T, algebraic
+    rows against the size of the potentials."""
+    n = dae.nvar
+    scale = np.empty(dae.size)
+    for var, eq in ((H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)):
+        scale[eq::n] = (np.abs(y[var::n]) + 1.0) * 1e-9
+    for eq in range(n):
+        if eq not in (EQ_H, EQ_PSI, EQ_XI):
+            scale[eq::n] = np.abs(y[P::n]).max() + np.abs(y[M::n]).max() + 1e-12
+    return scale
+
+
+def _scaled_residual(dae: FilmDAE, y: np.ndarray, res: np.ndarray) -> float:
+    """max_i |F_i| / scale_i (see :func:`_row_scales`)."""
+    return float(np.max(np.abs(res) / _row_scales(dae, y)))
+
+
+def newton(
+    dae: FilmDAE,
+    y0: np.ndarray,
+    tol: float = 1e-3,
+    max_iter: int = 200,
+    conserve_biomass: bool = False,
+    pseudo_step: float = 1e6,
+) -> NewtonResult:
+    """Solve F(y, 0) = 0: implicit Euler steps of growing length, then Newton.
+
+    A near-arrested front has a slow mode (its translation, with a rate of order
+    1e-8 / T): plain Newton from a state that still creeps takes a step of tens of
+    L along it, and a linear step that long leaves the physical range.  So each
+    outer iteration is a backward-Euler step of length dtau of the model's own
+    dynamics, M (y - y_k)/dtau + F(y, 0) = 0, solved by Newton with the analytic
+    Jacobian J + M/dtau (M = dF/dy', see :func:`mass_matrix`); dtau starts at
+    ``pseudo_step`` (units of T), grows 4x after every converged step and is cut
+    4x after a failed one.  Once dtau is far beyond the slowest time scale this
+    is Newton's method on F(y, 0) = 0 itself.
+
+    ``tol`` bounds the scaled residual max_i ``|F_i|`` / scale_i (1 means the rates
+    change the state by its own size over 1e9 T: the scale of a differential row
+    is (``|y_i|`` + 1) 1e-9, that of an algebraic row the largest ``|p|`` plus the
+    largest ``|mu_Psi|``).  With ``conserve_biomass`` the
+    last biomass equation is replaced by sum(V Psi) = sum(V Psi0).  ``max_iter``
+    caps the total number of Newton iterations.
+
+    Parameters
+    ----------
+    dae : osmofilm.solve.dae.FilmDAE
+        The discretised model on a fixed grid, without the exchange variable.
+    y0 : numpy.ndarray, shape (NEQ,)
+        Initial iterate (e.g. from ``dae.consistent_initial(state)``); h, Psi, xi
+        in units of h_a.
+    tol : float
+        Tolerance on the scaled residual.
+    max_iter : int
+        Cap on the Newton iterations of all steps together.
+    conserve_biomass : bool
+        Fix int Psi dx at its value in ``y0`` (needed for g = 0, whose steady
+        states form a family parametrised by the biomass).
+    pseudo_step : float
+        First backward-Euler step length dtau (units of T).
+
+    Returns
+    -------
+    NewtonResult
+        The steady state ``y`` (NEQ,), its scaled residual, the iterations and the
+        residual history.
+
+    Raises
+    ------
+    SteadyStateError
+        No convergence within ``max_iter`` iterations, or the backward-Euler
+        steps fail down to dtau < 1e-3.
+    ValueError
+        ``dae`` tracks the exchange.
+
+    Examples
+    --------
+    The equilibrium of a passive drop on a nearly rigid substrate, straight from
+    the initial parabola (biomass conserved; no time stepping):
+
+    >>> import osmofilm
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> import numpy as np
+    >>> from osmofilm.run.steady import newton
+    >>> result = newton(dae, y0, conserve_biomass=True)
+    >>> result.residual < 1e-3, result.iterations < 200
+    (True, True)
+    >>> fields = dae.fields(0.0, result.y)
+    >>> float(np.ptp(fields["pressure"])) < 1e-6  # equilibrium: uniform pressure
+    True
+    >>> biomass = grid.integrate(fields["psi"]), grid.integrate(dae.fields(0.0, y0)["psi"])
+    >>> bool(abs(biomass[0] - biomass[1]) < 1e-9)
+    True
+    >>> 8.5 < float(fields["h"].max()) < 9.5  # the drop lost solvent to the substrate
+    True
+    """
+    if dae.track_exchange:
+        raise ValueError("steady states are computed without the exchange variable")
+    n, N = dae.nvar, dae.grid.size
+    zero = np.zeros(dae.size)
+    row = (N - 1) * n + EQ_PSI
+    volumes = dae.grid.volumes
+    target = float(y0[PSI::n] @ volumes)
+    mass = mass_matrix(dae, y0)
+    if conserve_biomass:
+        mass = sp.diags(np.where(np.arange(dae.size) == row, 0.0, 1.0)) @ mass
+    columns = np.arange(PSI, dae.size, n)
+    # Newton converges when each update is below the error weights IDA would use with
+    # rtol = 1e-8: 1e-10 absolute on h, Psi, xi and 1e-6 on the potentials.
+    floor = np.full(dae.size, 1e-10)
+    floor[dae.algebraic_indices] = 1e-6
+
+    def residual(y):
+        res = np.empty(dae.size)
+        dae.residual(0.0, y, zero, res)
+        if conserve_biomass:
+            res[row] = (y[PSI::n] @ volumes - target) * 1e-6
+        return res
+
+    def physical(y):
+        h, psi = y[H::n], y[PSI::n]
+        return h.min() > 0 and bool(np.all((psi > 0) & (psi < h)))
+
+    y = y0.copy()
+    norm = _scaled_residual(dae, y, residual(y))
+    history = [norm]
+    dtau, iterations = float(pseudo_step), 0
+    while iterations < max_iter:
+        if norm < tol:
+            return NewtonResult(y, norm, iterations, tuple(history))
+        # One backward-Euler step of length dtau, solved by Newton.
+        x, converged = y.copy(), False
+        for _ in range(10):
+            iterations += 1
+            g = residual(x) + mass @ (x - y) / dtau
+            jac = dae.jacobian_matrix(x, 1.0 / dtau)
+            if conserve_biomass:
+                jac = jac.tolil()
+                jac[row, :] = 0.0
+                jac[row, columns] = volumes * 1e-6
+            step = spla.splu(sp.csc_matrix(jac)).solve(-g)
+            x = x + step
+            if not (np.all(np.isfinite(x)) and physical(x)):
+                break
+            if np.max(np.abs(step) / (1e-8 * np.abs(x) + floor)) < 1.0:
+                converged = True
+                break
+        if converged:
+            y = x
+            norm = _scaled_residual(dae, y, residual(y))
+            history.append(norm)
+            dtau *= 4.0
+        else:
+            dtau *= 0.25
+            if dtau < 1e-3:
+                raise SteadyStateError(
+                    f"steady solver stalled: backward-Euler steps fail "
+                    f"down to dtau = {dtau:.3g}; scaled residual "
+                    f"{norm:.3g}",
+                    y,
+                    norm,
+                )
+    if norm < tol:
+        return NewtonResult(y, norm, iterations, tuple(history))
+    raise SteadyStateError(
+        f"steady solver did not converge in {max_iter} Newton iterations: "
+        f"scaled residual {norm:.3g} (tolerance {tol:g})",
+        y,
+        norm,
+    )
+
+
+def _guess(params: Parameters, t_guess: float, mesh: str):
+
+    ds = simulate(params, t_guess, times=[t_guess / 100, t_guess], mesh=mesh)
+    return ds
+
+
+def arrested_state(
+    params: Parameters,
+    guess: xr.Dataset | None = None,
+    *,
+    t_guess: float = 1e8,
+    tol: float = 1e-3,
+    max_iter: int = 200,
+    mesh: str = "moving",
+) -> xr.Dataset:
+    """The arrested (steady) film of ``params`` by Newton's method.
+
+    Parameters
+    ----------
+    params : Parameters
+        Model parameters; g = 0 fixes the biomass of ``guess`` (passive films
+        have a family of steady states).
+    guess : Dataset, optional
+        A result of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` (its last
+        computational state is the initial iterate, on its computational grid); default: a
+        run to ``t_guess``.
+    t_guess : float
+        Length of the default guess run (units of T).
+    tol, max_iter :
+        Newton tolerance on the scaled residual (see :func:`newton`) and iteration cap.
+    mesh : {'moving', 'regrid'}
+        Mesh of the default guess run.
+
+    Returns
+    -------
+    xarray.Dataset
+        One time (``time = inf``) shaped like a simulation result, so that
+        :func:`osmofilm.observables <osmofilm.study.analysis.observables>` works on it: dims
+        (time: 1, x: N) with ``x`` the computational grid of the guess (units of L);
+        profiles ``h``, ``psi``, ``xi`` (h_a), ``phi``, ``pressure``,
+        ``chemical_potential``, ``osmotic_flux``, ``growth`` over (time, x) and
+        ``volume``, ``biomass``, ``free_energy``, ``grand_potential`` over (time,), in the
+        units of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` (no
+        ``tracked_front``, ``regrid_*`` or ``checkpoint_*``: it cannot be resumed).
+        Attributes ``status = 'steady'``, ``kind = 'arrested_state'``, ``param_*``,
+        ``grid_*``, ``steady_residual`` (scaled residual norm), ``steady_iterations``,
+        ``steady_guess_time`` (units of T), and ``steady_stable`` (1 or 0) /
+        ``steady_leading_growth_rate`` (units of 1/T; see :func:`stability`).
+
+    Raises
+    ------
+    SteadyStateError
+        Newton failed; the message gives the residual norm reached.
+    ValueError
+        ``params`` is not a Parameters, or ``guess`` has no checkpoint state.
+
+    Examples
+    --------
+    A passive drop (g = 0) on a nearly rigid substrate, run briefly on a small
+    grid and then solved for its equilibrium:
+
+    >>> import osmofilm
+    >>> from osmofilm.run.steady import arrested_state
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> run = osmofilm.simulate(params, t_end=1e4, times=[1e4], grid=grid, regrid=False,
+    ...                         initial=osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> steady = arrested_state(params, guess=run)
+    >>> steady.attrs["status"], steady.sizes["time"], steady.sizes["x"] == grid.size
+    ('steady', 1, True)
+    >>> steady.attrs["steady_residual"] < 1e-3, steady.attrs["steady_stable"]
+    (True, 1)
+    >>> float(abs(steady.osmotic_flux).max()) < 1e-10  # no exchange with the substrate
+    True
+    >>> r_run = float(osmofilm.observables(run).front_position[-1])
+    >>> r_steady = float(osmofilm.observables(steady).front_position[0])
+    >>> r_steady < r_run  # the front still recedes at t = 1e4
+    True
+    """
+    if not isinstance(params, Parameters):
+        raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
+    if guess is None:
+        guess = _guess(params, float(t_guess), mesh)
+    if not isinstance(guess, xr.Dataset) or "checkpoint_h" not in guess:
+        raise ValueError("guess must be a result of osmofilm.simulate (with its checkpoint state)")
+    state = read_state(guess)
+    grid = Grid(
+        state.grid.nodes,
+        settings=dict(state.grid.settings, kind="steady"),
+        geometry=state.grid.geometry,
+    )
+    dae = FilmDAE(params, grid)
+    y0, _ = dae.consistent_initial(
+        State(state.fields["h"], state.fields["psi"], state.fields["xi"])
+    )
+    result = newton(dae, y0, tol=tol, max_iter=max_iter, conserve_biomass=params.growth_rate == 0.0)
+    growth_rate = stability(dae, result.y)
+    fields = {k: v[None, :] for k, v in dae.fields(0.0, result.y).items() if k != "x"}
+    attrs = {
+        "status": "steady",
+        "kind": "arrested_state",
+        "steady": {
+            "residual": result.residual,
+            "iterations": result.iterations,
+            "guess_time": float(state.time),
+            "leading_growth_rate": growth_rate,
+            "stable": int(growth_rate < 0),
+        },
+        "grid": dict(grid.settings, nodes=grid.size, geometry=grid.geometry),
+    }
+    return build_dataset(grid, np.array([np.inf]), fields, params, attrs)
+
+
+def mass_matrix(dae: FilmDAE, y: np.ndarray) -> sp.csc_matrix:
+    """M = dF/dy': 1 where a differential equation meets its unknown (the rows and
+    columns are interleaved in different orders, so M is not diagonal).
+
+    Parameters
+    ----------
+    dae : osmofilm.solve.dae.FilmDAE
+        The discretised model.
+    y : numpy.ndarray, shape (NEQ,)
+        A state (M does not depend on it on a fixed grid).
+
+    Returns
+    -------
+    scipy.sparse.csc_matrix, shape (NEQ, NEQ)
+        Ones at (equation, unknown) of h, Psi and xi (and the exchange) at every
+        node, zero rows for the algebraic p and mu_Psi.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.run.steady import mass_matrix
+    >>> M = mass_matrix(dae, y0)
+    >>> M.shape == (5 * grid.size, 5 * grid.size), int(M.count_nonzero()) == 3 * grid.size
+    (True, True)
+    >>> float(M.sum()) == 3 * grid.size
+    True
+    """
+    return sp.csc_matrix(dae.jacobian_matrix(y, 1.0) - dae.jacobian_matrix(y, 0.0))
+
+
+def stability(dae: FilmDAE, y: np.ndarray, count: int = 6, shift: float = 1e-6) -> float:
+    """Leading growth rate (units of 1/T) of perturbations of the steady state y: the
+    largest real part of the eigenvalues sigma of M v' = -J v, i.e. of
+    J v = -sigma M v with M = dF/dy' (zero on the algebraic rows).
+
+    Shift-invert: (J + shift M)^-1 M v = v / (shift - sigma), whose largest
+    eigenvalues are the ``count`` sigma nearest ``shift``: the slow, decisive modes
+    (for an arrested front the translation of the contact line).  The shift keeps
+    the factorised matrix regular when J is singular (g = 0: the conserved biomass
+    gives sigma = 0, which is skipped).  < 0 means linearly stable.
+
+    Parameters
+    ----------
+    dae : osmofilm.solve.dae.FilmDAE
+        The discretised model.
+    y : numpy.ndarray, shape (NEQ,)
+        The steady state (e.g. ``newton(dae, y0).y``).
+    count : int
+        Eigenvalues computed (those nearest ``shift``).
+    shift : float
+        Shift of the shift-invert (units of 1/T).
+
+    Returns
+    -------
+    float
+        The largest real part of the computed sigma (units of 1/T).
+
+    Examples
+    --------
+    The equilibrium drop of :func:`newton` is stable; its slowest mode decays
+    at a rate of order 1e-8 / T:
+
+    >>> import osmofilm
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.run.steady import newton, stability
+    >>> y = newton(dae, y0, conserve_biomass=True).y
+    >>> sigma = stability(dae, y)
+    >>> -1e-6 < sigma < 0
+    True
+    """
+    jac = dae.jacobian_matrix(y, 0.0)
+    mass = mass_matrix(dae, y)
+    lu = spla.splu(sp.csc_matrix(jac + shift * mass))
+    operator = spla.LinearOperator(jac.shape, matvec=lambda v: lu.solve(mass @ v), dtype=float)
+    mu = spla.eigs(
+        operator,
+        k=min(count, dae.size - 2),
+        which="LM",
+        return_eigenvectors=False,
+        tol=1e-10,
+        maxiter=5000,
+    )
+    sigma = shift - 1.0 / mu[np.abs(mu) > 0]
+    if dae.params.growth_rate == 0.0:
+        sigma = sigma[np.abs(sigma) > 1e-6 * shift]
+    return float(np.max(sigma.real))

@@ -1,0 +1,8 @@
+"""Discretisation and solvers: the DAE, its compiled kernels, the meshes, IDA, steady states.
+
+Modules: :mod:`~osmofilm.solve.dae` (layout of the unknowns, residual, Jacobian),
+:mod:`~osmofilm.solve.kernels` (the residual compiled with numba),
+:mod:`~osmofilm.solve.regrid` (grids that follow the front by regridding, conservative
+transfer), :mod:`~osmofilm.solve.mesh` (the moving mesh),
+:mod:`~osmofilm.solve.stepper` (IDA on one DAE).  Uses only :mod:`osmofilm.model`.
+"""

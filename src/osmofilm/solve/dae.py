@@ -1,0 +1,529 @@
+"""The semi-discrete model as a DAE ``F(t, y, y') = 0`` for SUNDIALS IDA.
+
+The terms of the equations live in :mod:`osmofilm.model.terms`; this module lays them
+out as a DAE: which unknown and equation sit where, the vectorised (numpy)
+assembly of the residual, the analytic Jacobian assembled from the derivatives
+in :mod:`osmofilm.model.terms`, and consistent initial values.
+
+Unknowns and equations are interleaved per node so that the Jacobian is block
+tridiagonal.  Within a node the unknowns are stored as ``(m, Psi, p, h, xi)`` and
+the equations as ``(Psi, h, xi, p, m)``: of all 120 x 120 orderings this one gives
+the narrowest band (lower 5, upper 8; the natural order h, Psi, xi, p, m has 8 + 8),
+which cuts the difference-quotient Jacobian from 17 to 14 residual evaluations and
+halves the band LU work.  Code never relies on the order: it indexes with the
+position constants ``H, PSI, XI, P, M, E`` (unknowns) and ``EQ_H, ...`` (equations).
+
+h, Psi, xi are differential; the pressure ``p = f_w'(h) - (h+xi)_xx`` and the
+biomass chemical potential ``m = mu_Psi = ln(phi/(1-phi))/Wm`` are algebraic.
+With ``track_exchange=True`` a sixth, differential unknown ``e`` per node
+integrates the osmotic flux, ``e' = j_o``, so that the solvent budget
+``int h(t) - int h(0) = int e(t)`` can be checked to the integration tolerance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..model import physics
+from ..model import terms as model
+from ..model.grid import Grid
+from ..model.initial import State
+from ..model.parameters import Parameters
+
+__all__ = [
+    "FilmDAE",
+    "H",
+    "PSI",
+    "XI",
+    "P",
+    "M",
+    "E",
+    "EQ_H",
+    "EQ_PSI",
+    "EQ_XI",
+    "EQ_P",
+    "EQ_M",
+    "EQ_E",
+]
+
+#: Positions of the unknowns within a node's block of ``y`` (see module docstring).
+M, PSI, P, H, XI, E = range(6)
+#: Positions of the equations within a node's block of ``F``.
+EQ_PSI, EQ_H, EQ_XI, EQ_P, EQ_M, EQ_E = range(6)
+
+#: Which unknowns each equation couples to, at the nodes i-1, i, i+1.
+_COUPLING = {
+    EQ_H: ((H, PSI, P), (H, PSI, P), (H, PSI, P)),
+    EQ_PSI: ((H, PSI, P, M), (H, PSI, P, M), (H, PSI, P, M)),
+    EQ_XI: ((XI,), (H, P, XI), (XI,)),
+    EQ_P: ((H, XI), (H, XI, P), (H, XI)),
+    EQ_M: ((), (H, PSI, M), ()),
+    EQ_E: ((), (E, H, PSI, P), ()),
+}
+
+
+def _bandwidths(nvar: int) -> tuple[int, int]:
+    """(lower, upper) half-bandwidths of the Jacobian for ``nvar`` unknowns per node."""
+    offsets = [
+        (offset - 1) * nvar + var - eq
+        for eq, stencil in _COUPLING.items()
+        if eq < nvar
+        for offset, variables in enumerate(stencil)
+        for var in variables
+    ]
+    return -min(offsets), max(offsets)
+
+
+def _divergence(flux: np.ndarray, inv_vol: np.ndarray, out: np.ndarray) -> None:
+    """out = divergence of the face flux (N-1,) over the volumes, no-flux ends."""
+    out[0] = flux[0]
+    out[1:-1] = flux[1:] - flux[:-1]
+    out[-1] = -flux[-1]
+    out *= inv_vol
+
+
+def _laplacian(u: np.ndarray, face_weight: np.ndarray, inv_vol: np.ndarray) -> np.ndarray:
+    """Grid Laplacian with zero-slope ends; ``face_weight`` = A/dx per face (as
+    Grid.laplacian, inlined for speed)."""
+    grad = (u[1:] - u[:-1]) * face_weight
+    out = np.empty_like(u)
+    out[0] = grad[0]
+    out[1:-1] = grad[1:] - grad[:-1]
+    out[-1] = -grad[-1]
+    out *= inv_vol
+    return out
+
+
+class FilmDAE:
+    """Residual, Jacobian and consistent initial values of the discretised model.
+
+    The state vector ``y`` (shape (NEQ,), NEQ = ``size`` = N ``nvar``) holds the
+    ``nvar`` unknowns of each of the N nodes, interleaved node by node at the
+    positions ``H, PSI, XI, P, M`` (and ``E``) of this module; the residual ``F``
+    holds the equations likewise at ``EQ_H, ...``.  The Jacobian is banded with
+    half-bandwidths ``lband``, ``uband`` (block tridiagonal, blocks nvar x nvar).
+
+    Parameters
+    ----------
+    params : Parameters
+        The model parameters.
+    grid : Grid
+        Nodes and geometry (planar or radial), N nodes.
+    track_exchange : bool
+        Add the per-node cumulative osmotic exchange ``e`` (units of h_a; see the
+        module docstring).  Default False.
+    mesh : osmofilm.solve.mesh.MovingMesh, optional
+        Moving nodes (ALE): ``grid`` is then the mesh at ``start`` and the
+        unknowns of h, Psi (and e) are cell contents per unit start volume,
+        ``h V(t) / V0`` with V0 the volumes at ``start`` (see
+        :mod:`osmofilm.model.terms`).  Default None (fixed nodes).
+    start : float
+        Time of ``grid`` on a moving mesh (units of T).  Default 0.
+
+    Raises
+    ------
+    ValueError
+        With ``mesh``, if ``grid`` is not the mesh at ``start``.
+
+    Attributes
+    ----------
+    params, grid, mesh, start, track_exchange :
+        As given (``start`` a float, ``track_exchange`` a bool).
+    moving : bool
+        Whether there is a moving mesh.
+    nvar : int
+        Unknowns per node: 5 (m, Psi, p, h, xi), or 6 with the exchange e.
+    size : int
+        NEQ = N * nvar, the length of ``y`` and of the residual.
+    lband, uband : int
+        Lower and upper half-bandwidths of the Jacobian: (5, 8), or (6, 9) with
+        the exchange.
+    constants : ndarray, shape (N_CONSTANTS,)
+        :func:`osmofilm.model.terms.constants` of ``params``.
+    growth : bool
+        Whether the growth rate g is non-zero (the growth term is skipped
+        otherwise).
+    reference_volumes, inverse_reference_volumes : ndarray, shape (N,)
+        Moving mesh only: the volumes V0 of the cells at ``start`` (units of L,
+        L^2 radial) and their inverses.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.solve.dae import M, P, FilmDAE
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> dae.nvar, dae.size == 5 * grid.size, (dae.lband, dae.uband)
+    (5, True, (5, 8))
+    >>> y0, yp0 = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> res = np.empty(dae.size)
+    >>> dae.residual(0.0, y0, yp0, res)
+    >>> bool(np.abs(res).max() < 1e-12)  # a consistent state solves F(t, y, y') = 0
+    True
+    >>> fields = dae.unpack(y0)  # views of y, one (N,) array per field
+    >>> fields["h"].shape == (grid.size,), round(float(fields["h"].max()), 6)
+    (True, 20.0)
+    >>> sorted(set(dae.algebraic_indices % dae.nvar)) == sorted([P, M])  # p and m
+    True
+    >>> jac = dae.jacobian_matrix(y0, cj=1.0)  # dF/dy + cj dF/dy', sparse (NEQ, NEQ)
+    >>> rows, cols = jac.nonzero()
+    >>> int((rows - cols).max()) <= dae.lband, int((cols - rows).max()) <= dae.uband
+    (True, True)
+    >>> FilmDAE(params, grid, track_exchange=True).nvar
+    6
+    """
+
+    def __init__(
+        self,
+        params: Parameters,
+        grid: Grid,
+        track_exchange: bool = False,
+        mesh=None,
+        start: float = 0.0,
+    ):
+        self.start = float(start)
+        self.params = params
+        self.grid = grid
+        self.mesh = mesh
+        self.moving = mesh is not None
+        if self.moving:
+            grid0 = mesh.grid(start)
+            if grid0.size != grid.size or not np.allclose(
+                grid0.nodes, grid.nodes, rtol=0, atol=1e-9
+            ):
+                raise ValueError("grid must be the moving mesh at the start time")
+            self.reference_volumes = grid0.volumes
+            self.inverse_reference_volumes = grid0.inverse_volumes
+        self.track_exchange = bool(track_exchange)
+        self.nvar = 6 if track_exchange else 5
+        self.size = grid.size * self.nvar
+        self.lband, self.uband = _bandwidths(self.nvar)
+        self.constants = model.constants(params)
+        self.growth = params.growth_rate != 0.0
+        self._lap = grid.laplacian_stencil()
+        self._pattern = None
+
+    # -- layout ---------------------------------------------------------------
+    def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
+        """The state vector (NEQ,) of node fields, each shape (N,) (e: default zeros)."""
+        y = np.empty(self.size)
+        n = self.nvar
+        y[H::n], y[PSI::n], y[XI::n], y[P::n], y[M::n] = h, psi, xi, p, m
+        if self.track_exchange:
+            y[E::n] = 0.0 if e is None else e
+        return y
+
+    def unpack(self, y: np.ndarray) -> dict[str, np.ndarray]:
+        """Views of the fields in ``y`` (shape (..., NEQ)) as ``{name: (..., N)}``."""
+        n = self.nvar
+        out = {
+            "h": y[..., H::n],
+            "psi": y[..., PSI::n],
+            "xi": y[..., XI::n],
+            "pressure": y[..., P::n],
+            "chemical_potential": y[..., M::n],
+        }
+        if self.track_exchange:
+            out["exchange"] = y[..., E::n]
+        return out
+
+    @property
+    def algebraic_indices(self) -> np.ndarray:
+        """Sorted positions in ``y`` of the algebraic unknowns p and m, shape (2N,)."""
+        n, N = self.nvar, self.grid.size
+        return np.sort(np.concatenate([np.arange(P, N * n, n), np.arange(M, N * n, n)]))
+
+    def geometry(self, t: float) -> tuple[Grid, np.ndarray | None]:
+        """(grid, node velocities or None) at time t."""
+        if not self.moving:
+            return self.grid, None
+        return self.mesh.grid(t), self.mesh.at(t)[1]
+
+    def nodes(self, t: float) -> np.ndarray:
+        """Node positions (N,) at time t."""
+        return self.mesh.at(t)[0].nodes if self.moving else self.grid.nodes
+
+    def height(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(nodes, film height h) of a state ``y`` at time t; h a copy, shapes (N,)."""
+        if not self.moving:
+            return self.grid.nodes, np.array(y[H :: self.nvar])
+        cells, _ = self.mesh.at(t)
+        return cells.nodes, y[H :: self.nvar] * (self.reference_volumes / cells.volumes)
+
+    def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
+        """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``."""
+        out = {k: np.array(v) for k, v in self.unpack(y).items()}
+        grid = self.mesh.at(t)[0] if self.moving else self.grid
+        if self.moving:
+            to_node = self.reference_volumes / grid.volumes
+            for name in ("h", "psi", "exchange"):
+                if name in out:
+                    out[name] *= to_node
+        out["x"] = np.array(grid.nodes)
+        return out
+
+    # -- consistent initial values ----------------------------------------------
+    def consistent_initial(self, state: State) -> tuple[np.ndarray, np.ndarray]:
+        """(y0, yp0) with the algebraic unknowns solved exactly from (h, Psi, xi)."""
+        state.check_grid(self.grid)
+        h, psi, xi = state.h, state.psi, state.xi
+        p = physics.pressure(self.grid, h, xi)
+        m = physics.biomass_potential(psi / h, self.params.wetting_parameter)
+        y0 = self.pack(h, psi, xi, p, m)
+        yp0 = np.zeros(self.size)
+        res = np.empty(self.size)
+        self.residual(self.start, y0, yp0, res)
+        # With yp = 0 the differential residuals are -(right-hand side).
+        n = self.nvar
+        pairs = [(H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)]
+        if self.track_exchange:
+            pairs.append((E, EQ_E))
+        for var, eq in pairs:
+            yp0[var::n] = -res[eq::n]
+        return y0, yp0
+
+    # -- residual -----------------------------------------------------------------
+    def rates(self, y: np.ndarray) -> dict[str, np.ndarray]:
+        """Face fluxes (N-1,) and local sources (N,) of a state vector ``y`` (NEQ,)."""
+        c, n, grid = self.constants, self.nvar, self.grid
+        h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
+        p, m = y[P::n], y[M::n]
+        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
+        flux_h, flux_psi = model.face_fluxes(
+            q_conv[:-1],
+            q_conv[1:],
+            q_cross[:-1],
+            q_cross[1:],
+            q_diff[:-1],
+            q_diff[1:],
+            grid.face_gradient(p),
+            grid.face_gradient(m),
+        )
+        return {
+            "flux_h": flux_h,
+            "flux_psi": flux_psi,
+            "osmotic_flux": model.osmotic_flux(p, np.log1p(-phi), c),
+            "growth": model.growth_flux(h, phi, c) if self.growth else np.zeros_like(h),
+        }
+
+    def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
+        """IDA residual callback: fills ``res`` (NEQ,) in place.
+
+        The hot path (called once or twice per step and lband + uband + 1 = 14 times,
+        16 with the exchange, per difference-quotient Jacobian): the terms come from
+        :mod:`osmofilm.model.terms`,
+        evaluated on whole arrays; only the discrete operators are written here.  On a
+        moving mesh the cells are those at time t, the h and Psi unknowns are cell
+        contents (scaled by the start volumes V0), the face fluxes are taken
+        relative to the moving faces and xi' follows the nodes.
+        """
+        c, n = self.constants, self.nvar
+        if self.moving:
+            grid, w = self.mesh.at(t)
+            to_node = self.reference_volumes * grid.inverse_volumes  # V0 / V
+            h, phi = model.evaluation_point(y[H::n] * to_node, y[PSI::n] * to_node, c)
+        else:
+            grid, w = self.grid, None
+            h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
+        xi, p, m = y[XI::n], y[P::n], y[M::n]
+        disjoining = model.disjoining_slope(h)
+        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
+        log_solvent = np.log1p(-phi)
+        j_o = model.osmotic_flux(p, log_solvent, c)
+        inv_dx, inv_vol = grid.inverse_spacing, grid.inverse_volumes
+        flux_h, flux_psi = model.face_fluxes(
+            q_conv[:-1],
+            q_conv[1:],
+            q_cross[:-1],
+            q_cross[1:],
+            q_diff[:-1],
+            q_diff[1:],
+            (p[1:] - p[:-1]) * inv_dx,
+            (m[1:] - m[:-1]) * inv_dx,
+        )
+        if w is not None:
+            w_face = 0.5 * (w[1:] + w[:-1])
+            psi = phi * h
+            flux_h += model.mesh_flux(w_face, h[:-1], h[1:])
+            flux_psi += model.mesh_flux(w_face, psi[:-1], psi[1:])
+        radial = grid.geometry != "planar"
+        if radial:
+            flux_h *= grid.face_areas
+            flux_psi *= grid.face_areas
+        # Sources are per unit area of the current cells: per unit of V0 they scale by V/V0.
+        if self.moving:
+            inv_content = self.inverse_reference_volumes
+            to_cell = grid.volumes * inv_content  # V / V0
+            j_o_cell = j_o * to_cell
+        else:
+            inv_content, to_cell, j_o_cell = inv_vol, None, j_o
+        out = res[EQ_H::n]
+        _divergence(flux_h, inv_content, out)
+        out += yp[H::n]
+        out -= j_o_cell
+        out = res[EQ_PSI::n]
+        _divergence(flux_psi, inv_content, out)
+        out += yp[PSI::n]
+        if self.growth:
+            growth = model.growth_flux(h, phi, c)
+            out -= growth if to_cell is None else growth * to_cell
+        face_weight = inv_dx * grid.face_areas if radial else inv_dx
+        rate_xi = model.substrate_rate(disjoining, p, _laplacian(xi, face_weight, inv_vol), xi, c)
+        if w is not None:
+            # Central slope at interior nodes; w = 0 at both (fixed) ends.
+            rate_xi[1:-1] += w[1:-1] * ((xi[2:] - xi[:-2]) / (grid.nodes[2:] - grid.nodes[:-2]))
+        res[EQ_XI::n] = yp[XI::n] - rate_xi
+        res[EQ_P::n] = p - disjoining + _laplacian(h + xi, face_weight, inv_vol)
+        res[EQ_M::n] = m - model.biomass_potential(phi, log_solvent, c)
+        if self.track_exchange:
+            res[EQ_E::n] = yp[E::n] - j_o_cell
+
+    # -- Jacobian -------------------------------------------------------------------
+    def jacobian_blocks(self, y: np.ndarray, cj: float) -> np.ndarray:
+        """dF/dy + cj dF/dy' as blocks, shape (3, N, nvar, nvar).
+
+        ``blocks[0, i]`` couples node i to node i-1, ``blocks[1, i]`` to itself and
+        ``blocks[2, i]`` to node i+1 (rows: equations, columns: unknowns).  Every
+        entry is the derivative of a term of :mod:`osmofilm.model.terms` (the evaluation
+        floors are ignored).
+        """
+        if self.moving:
+            raise NotImplementedError(
+                "the analytic Jacobian is for fixed grids; the moving "
+                "mesh uses IDA's banded difference quotients"
+            )
+        c, grid, n, N = self.constants, self.grid, self.nvar, self.grid.size
+        h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
+        p, m = y[P::n], y[M::n]
+        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
+        dqc_dh, dqc_dpsi, dqx_dh, dqx_dpsi, dqd_dh, dqd_dpsi = model.mobility_derivatives(h, phi, c)
+        weight = grid.inverse_spacing * grid.face_areas  # A / dx per face
+        dp = grid.face_gradient(p)
+        dm = grid.face_gradient(m)
+        area = grid.face_areas
+        qc_f, qx_f, qd_f = (grid.face_average(q) for q in (q_conv, q_cross, q_diff))
+
+        def face_derivatives(rows):
+            """d(A F)/d(unknowns) at the left (L) and right (R) node of each face."""
+            left = np.zeros((N - 1, n))
+            right = np.zeros((N - 1, n))
+            for var, (d_left, d_right) in rows.items():
+                left[:, var] = d_left
+                right[:, var] = d_right
+            return left, right
+
+        half_area = 0.5 * area
+        fh = face_derivatives(
+            {
+                H: (-half_area * dqc_dh[:-1] * dp, -half_area * dqc_dh[1:] * dp),
+                PSI: (-half_area * dqc_dpsi[:-1] * dp, -half_area * dqc_dpsi[1:] * dp),
+                P: (qc_f * weight, -qc_f * weight),
+            }
+        )
+        fpsi = face_derivatives(
+            {
+                H: (
+                    -half_area * (dqx_dh[:-1] * dp + dqd_dh[:-1] * dm),
+                    -half_area * (dqx_dh[1:] * dp + dqd_dh[1:] * dm),
+                ),
+                PSI: (
+                    -half_area * (dqx_dpsi[:-1] * dp + dqd_dpsi[:-1] * dm),
+                    -half_area * (dqx_dpsi[1:] * dp + dqd_dpsi[1:] * dm),
+                ),
+                P: (qx_f * weight, -qx_f * weight),
+                M: (qd_f * weight, -qd_f * weight),
+            }
+        )
+
+        blocks = np.zeros((3, N, n, n))
+        inv_vol = grid.inverse_volumes
+        # Divergence: row i gets +G_{i+1/2}/V_i and -G_{i-1/2}/V_i (G = A F).
+        for eq, (left, right) in ((EQ_H, fh), (EQ_PSI, fpsi)):
+            blocks[1, :-1, eq, :] += left * inv_vol[:-1, None]
+            blocks[2, :-1, eq, :] += right * inv_vol[:-1, None]
+            blocks[1, 1:, eq, :] -= right * inv_vol[1:, None]
+            blocks[0, 1:, eq, :] -= left * inv_vol[1:, None]
+
+        # Local sources (residual rows carry -j_o and -j_g).
+        djo_dp, djo_dh, djo_dpsi = model.osmotic_flux_derivatives(h, phi, c)
+        blocks[1, :, EQ_H, P] -= djo_dp
+        blocks[1, :, EQ_H, H] -= djo_dh
+        blocks[1, :, EQ_H, PSI] -= djo_dpsi
+        if self.growth:
+            djg_dh, djg_dpsi = model.growth_flux_derivatives(h, phi, c)
+            blocks[1, :, EQ_PSI, H] -= djg_dh
+            blocks[1, :, EQ_PSI, PSI] -= djg_dpsi
+
+        lower, diagonal, upper = self._lap
+        k, sigma, inv_s = c[model.C_K], c[model.C_SIGMA], c[model.C_INV_S]
+        curvature = model.disjoining_curvature(h)
+        # xi equation: xi' - k (f_w'(h) - p + sigma L xi - xi/s).
+        blocks[1, :, EQ_XI, H] = -k * curvature
+        blocks[1, :, EQ_XI, P] = k
+        blocks[1, :, EQ_XI, XI] = -k * (sigma * diagonal - inv_s)
+        blocks[0, :, EQ_XI, XI] = -k * sigma * lower
+        blocks[2, :, EQ_XI, XI] = -k * sigma * upper
+        # pressure equation: p - f_w'(h) + L(h + xi).
+        blocks[1, :, EQ_P, P] = 1.0
+        blocks[1, :, EQ_P, H] = -curvature + diagonal
+        blocks[1, :, EQ_P, XI] = diagonal
+        blocks[0, :, EQ_P, H] = blocks[0, :, EQ_P, XI] = lower
+        blocks[2, :, EQ_P, H] = blocks[2, :, EQ_P, XI] = upper
+        # chemical potential equation: m - mu_Psi(h, Psi).
+        dmu_dh, dmu_dpsi = model.biomass_potential_derivatives(h, phi, c)
+        blocks[1, :, EQ_M, M] = 1.0
+        blocks[1, :, EQ_M, H] = -dmu_dh
+        blocks[1, :, EQ_M, PSI] = -dmu_dpsi
+        # d/dy' terms.
+        for eq, var in ((EQ_H, H), (EQ_PSI, PSI), (EQ_XI, XI)):
+            blocks[1, :, eq, var] += cj
+        if self.track_exchange:
+            blocks[1, :, EQ_E, E] = cj
+            blocks[1, :, EQ_E, P] = -djo_dp
+            blocks[1, :, EQ_E, H] = -djo_dh
+            blocks[1, :, EQ_E, PSI] = -djo_dpsi
+        return blocks
+
+    def _block_coordinates(self):
+        """Row and column of every entry of :meth:`jacobian_blocks` (same order)."""
+        n, N = self.nvar, self.grid.size
+        node = np.arange(N)[None, :, None, None]
+        offset = np.array([-1, 0, 1])[:, None, None, None]
+        eq = np.arange(n)[None, None, :, None]
+        var = np.arange(n)[None, None, None, :]
+        rows = np.broadcast_to(node * n + eq, (3, N, n, n))
+        cols = np.broadcast_to((node + offset) * n + var, (3, N, n, n))
+        valid = (cols >= 0) & (cols < N * n)
+        return rows, cols, valid
+
+    def sparsity(self) -> sp.csc_matrix:
+        """Block-tridiagonal CSC pattern of the Jacobian (cached)."""
+        if self._pattern is None:
+            rows, cols, valid = self._block_coordinates()
+            order = np.flatnonzero(valid.ravel())
+            # Number the entries, convert to CSC, read off where each one went.
+            coo = sp.coo_matrix(
+                (order.astype(float) + 1.0, (rows.ravel()[order], cols.ravel()[order])),
+                shape=(self.size, self.size),
+            )
+            csc = coo.tocsc()
+            csc.sort_indices()
+            self._csc_order = csc.data.astype(np.int64) - 1  # index into the flat blocks
+            csc.data[:] = 1.0
+            self._pattern = csc
+        return self._pattern
+
+    def jacobian_sparse(self, t, y, yp, res, cj, JJ) -> None:
+        """IDA sparse Jacobian callback: fills the CSC data array ``JJ`` in place."""
+        if self._pattern is None:
+            self.sparsity()
+        JJ[:] = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
+
+    def jacobian_matrix(self, y: np.ndarray, cj: float) -> sp.csc_matrix:
+        """The Jacobian dF/dy + cj dF/dy' as a sparse matrix (for checks and baselines)."""
+        pattern = self.sparsity()
+        values = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
+        return sp.csc_matrix((values, pattern.indices, pattern.indptr), shape=pattern.shape)

@@ -1,0 +1,498 @@
+"""The DAE residual compiled with numba (optional: ``pip install 'osmofilm[fast]'``).
+
+The terms are the functions of :mod:`osmofilm.model.terms`, compiled by numba and
+called from one loop over the nodes; only the loop (the order in which faces and
+nodes are visited) is written here, so this residual equals the numpy one of
+:meth:`osmofilm.solve.dae.FilmDAE.residual` to round-off by construction (the tests
+check it).  The numpy residual is a chain of about 45 array operations on
+~800-element arrays, so its cost is mostly per-call overhead; the loop costs
+about a third of that, most of it the three logarithms/exponentials per node.
+
+numba is imported only when a compiled residual is first asked for, so that
+``import osmofilm`` stays light.  The machine code is cached on disk in a folder
+named after a hash of this file and of :mod:`osmofilm.model.terms` (numba's own cache
+check looks only at the file that defines the kernel, so an edited model would
+otherwise run stale code); it compiles once per installation and model version.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import math
+import os
+import types
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from ..model import terms as model
+from ..solve.dae import (
+    EQ_E,
+    EQ_H,
+    EQ_M,
+    EQ_P,
+    EQ_PSI,
+    EQ_XI,
+    PSI,
+    XI,
+    E,
+    FilmDAE,
+    H,
+    M,
+    P,
+)
+
+__all__ = ["numba_available", "compiled_residual", "resolve_backend", "BACKENDS"]
+
+#: Accepted values of ``SolverSettings.residual``.
+BACKENDS = ("auto", "numpy", "numba")
+
+_kernel = None  # the compiled kernel, built on first use
+
+# The compiled model terms; set by _build_kernel before the kernel is compiled (numba
+# resolves these globals at compile time).
+_evaluation_point = _disjoining_slope = _mobilities = _osmotic_flux = None
+_growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = _mesh_flux = None
+
+
+def numba_available() -> bool:
+    """Whether numba is installed (found without importing it).
+
+    Returns
+    -------
+    bool
+        True if ``import numba`` would find the package (the ``fast`` extra).
+
+    Examples
+    --------
+    >>> import importlib.util
+    >>> from osmofilm.solve import kernels
+    >>> kernels.numba_available() == (importlib.util.find_spec("numba") is not None)
+    True
+    >>> kernels.resolve_backend("auto") == ("numba" if kernels.numba_available() else "numpy")
+    True
+    """
+    return importlib.util.find_spec("numba") is not None
+
+
+def resolve_backend(requested: str) -> str:
+    """The residual implementation a requested backend stands for: 'numpy' or 'numba'.
+
+    Parameters
+    ----------
+    requested : {'auto', 'numpy', 'numba'}
+        A value of ``SolverSettings.residual`` (see :data:`BACKENDS`); 'auto'
+        means numba if it is installed, else numpy.
+
+    Returns
+    -------
+    str
+        'numpy' or 'numba'.
+
+    Raises
+    ------
+    ValueError
+        If ``requested`` is not in :data:`BACKENDS`, or is 'numba' and numba is
+        not installed.
+
+    Examples
+    --------
+    >>> from osmofilm.solve import kernels
+    >>> kernels.resolve_backend("numpy")
+    'numpy'
+    >>> kernels.resolve_backend("auto") in ("numpy", "numba")
+    True
+    >>> kernels.resolve_backend("fortran")
+    Traceback (most recent call last):
+        ...
+    ValueError: residual must be one of ('auto', 'numpy', 'numba'), got 'fortran'
+    """
+    if requested not in BACKENDS:
+        raise ValueError(f"residual must be one of {BACKENDS}, got {requested!r}")
+    if requested == "auto":
+        return "numba" if numba_available() else "numpy"
+    if requested == "numba" and not numba_available():
+        raise ValueError(
+            "residual='numba' needs numba, which is not installed: "
+            "pip install 'osmofilm[fast]' (or use residual='numpy')"
+        )
+    return requested
+
+
+def residual_kernel(
+    y,
+    yp,
+    res,
+    layout,
+    c,
+    inv_dx,
+    face_weight,
+    face_area,
+    inv_vol,
+    work,
+    to_node,
+    to_cell,
+    inv_ref,
+    w,
+    x,
+):
+    """The residual of :class:`~osmofilm.solve.dae.FilmDAE` in one pass over the nodes.
+
+    The Python source that numba compiles (:func:`compiled_residual` prepares the
+    arguments and calls the compiled kernel).  It calls the terms of
+    :mod:`osmofilm.model.terms` through the module globals ``_evaluation_point``, ...,
+    which :func:`compiled_residual` sets to their compiled scalar versions.
+    N is the number of nodes, NEQ = N nvar.
+
+    Parameters
+    ----------
+    y, yp : ndarray, shape (NEQ,)
+        State and its time derivative, laid out as in :mod:`osmofilm.solve.dae` (h,
+        Psi, xi, e in units of h_a, p and m in gamma_h h_a / L^2; yp per T).
+    res : ndarray, shape (NEQ,)
+        Filled in place with the residual (rows as in :mod:`osmofilm.solve.dae`).
+    layout : ndarray of int, shape (17,)
+        nvar; the positions of (h, Psi, xi, p, m, e) in a node's block; the rows
+        of their equations; then 0/1 flags track_exchange, growth (g != 0),
+        radial, moving.
+    c : ndarray, shape (N_CONSTANTS,)
+        :func:`osmofilm.model.terms.constants`.
+    inv_dx : ndarray, shape (N - 1,)
+        Inverse spacings (units of 1/L).
+    face_weight : ndarray, shape (N - 1,)
+        Face area over spacing (``inv_dx`` on a planar grid).
+    face_area : ndarray, shape (N - 1,)
+        Face areas (1 planar, 2 pi r radial, units of L).
+    inv_vol : ndarray, shape (N,)
+        Inverse control volumes of the current cells.
+    work : ndarray, shape (7, N)
+        Scratch space (overwritten).
+    to_node, to_cell, inv_ref : ndarray, shape (N,)
+        Moving mesh only: V0/V, V/V0 and 1/V0 (V0 the cell volumes at the start
+        time, V the current ones); ignored on a fixed grid.
+    w, x : ndarray, shape (N,)
+        Moving mesh only: node velocities (units of L/T) and positions (units
+        of L); ignored on a fixed grid.
+
+    Examples
+    --------
+    The kernel is plain Python until numba compiles it.  Run with the numpy
+    terms of :mod:`osmofilm.model.terms` in place of the compiled ones, it gives the
+    numpy residual of :meth:`osmofilm.solve.dae.FilmDAE.residual`:
+
+    >>> import types
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.solve import kernels
+    >>> from osmofilm.model import terms as model
+    >>> from osmofilm.solve.dae import (E, EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, H, M, P, PSI,
+    ...                           XI, FilmDAE)
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.uniform_grid(100.0, 1.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> yp = np.random.default_rng(0).standard_normal(dae.size)
+    >>> expected = np.empty(dae.size)
+    >>> dae.residual(0.0, y, yp, expected)
+    >>> terms = {f"_{name}": getattr(model, name) for name in (
+    ...     "evaluation_point", "disjoining_slope", "mobilities", "osmotic_flux", "growth_flux",
+    ...     "biomass_potential", "substrate_rate", "face_fluxes", "mesh_flux")}
+    >>> kernel = types.FunctionType(kernels.residual_kernel.__code__, dict(vars(kernels), **terms))
+    >>> layout = np.array([dae.nvar, H, PSI, XI, P, M, E, EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E,
+    ...                    0, 1, 0, 0])  # no exchange, growth, planar, fixed nodes
+    >>> res = np.empty(dae.size)
+    >>> kernel(y, yp, res, layout, dae.constants, grid.inverse_spacing, grid.inverse_spacing,
+    ...        grid.face_areas, grid.inverse_volumes, np.empty((7, grid.size)),
+    ...        None, None, None, None, None)
+    >>> bool(np.allclose(res, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
+    True
+    """
+    n = layout[0]
+    i_h, i_psi, i_xi, i_p, i_m, i_e = (
+        layout[1],
+        layout[2],
+        layout[3],
+        layout[4],
+        layout[5],
+        layout[6],
+    )
+    r_h, r_psi, r_xi, r_p, r_m, r_e = (
+        layout[7],
+        layout[8],
+        layout[9],
+        layout[10],
+        layout[11],
+        layout[12],
+    )
+    track, growth, radial, moving = layout[13], layout[14], layout[15], layout[16]
+    size = inv_vol.size
+    h_node, phi_node = work[0], work[1]
+    q_conv, q_cross, q_diff = work[2], work[3], work[4]
+    disjoining, log_solvent = work[5], work[6]
+    for i in range(size):
+        b = i * n
+        if moving:
+            h, phi = _evaluation_point(y[b + i_h] * to_node[i], y[b + i_psi] * to_node[i], c)
+        else:
+            h, phi = _evaluation_point(y[b + i_h], y[b + i_psi], c)
+        h_node[i] = h
+        phi_node[i] = phi
+        q_conv[i], q_cross[i], q_diff[i] = _mobilities(h, phi, c)
+        disjoining[i] = _disjoining_slope(h)
+        log_solvent[i] = math.log1p(-phi)
+    # Sweep the nodes carrying the flux through the face on the left (zero at the
+    # no-flux ends).
+    left_h = left_psi = left_xi = left_surface = 0.0
+    for i in range(size):
+        b = i * n
+        if i < size - 1:
+            e = b + n
+            inv = inv_dx[i]
+            right_h, right_psi = _face_fluxes(
+                q_conv[i],
+                q_conv[i + 1],
+                q_cross[i],
+                q_cross[i + 1],
+                q_diff[i],
+                q_diff[i + 1],
+                (y[e + i_p] - y[b + i_p]) * inv,
+                (y[e + i_m] - y[b + i_m]) * inv,
+            )
+            if moving:
+                w_face = 0.5 * (w[i + 1] + w[i])
+                right_h += _mesh_flux(w_face, h_node[i], h_node[i + 1])
+                right_psi += _mesh_flux(
+                    w_face, phi_node[i] * h_node[i], phi_node[i + 1] * h_node[i + 1]
+                )
+            if radial:
+                right_h *= face_area[i]
+                right_psi *= face_area[i]
+            weight = face_weight[i]
+            right_xi = (y[e + i_xi] - y[b + i_xi]) * weight
+            right_surface = ((h_node[i + 1] + y[e + i_xi]) - (h_node[i] + y[b + i_xi])) * weight
+        else:
+            right_h = right_psi = right_xi = right_surface = 0.0
+        h, phi = h_node[i], phi_node[i]
+        p, m, xi = y[b + i_p], y[b + i_m], y[b + i_xi]
+        j_o = _osmotic_flux(p, log_solvent[i], c)
+        laplacian_xi = (right_xi - left_xi) * inv_vol[i]
+        laplacian_surface = (right_surface - left_surface) * inv_vol[i]
+        if moving:
+            j_o_cell = j_o * to_cell[i]
+            res[b + r_h] = (right_h - left_h) * inv_ref[i] + yp[b + i_h] - j_o_cell
+            value = (right_psi - left_psi) * inv_ref[i] + yp[b + i_psi]
+            if growth:
+                value -= _growth_flux(h, phi, c) * to_cell[i]
+            slope = 0.0
+            if 0 < i < size - 1:
+                slope = (y[b + n + i_xi] - y[b - n + i_xi]) / (x[i + 1] - x[i - 1])
+            res[b + r_xi] = (
+                yp[b + i_xi] - w[i] * slope - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
+            )
+        else:
+            j_o_cell = j_o
+            res[b + r_h] = (right_h - left_h) * inv_vol[i] + yp[b + i_h] - j_o
+            value = (right_psi - left_psi) * inv_vol[i] + yp[b + i_psi]
+            if growth:
+                value -= _growth_flux(h, phi, c)
+            res[b + r_xi] = yp[b + i_xi] - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
+        res[b + r_psi] = value
+        res[b + r_p] = p - disjoining[i] + laplacian_surface
+        res[b + r_m] = m - _biomass_potential(phi, log_solvent[i], c)
+        if track:
+            res[b + r_e] = yp[b + i_e] - j_o_cell
+        left_h, left_psi, left_xi, left_surface = right_h, right_psi, right_xi, right_surface
+
+
+def _source_hash() -> str:
+    digest = hashlib.sha1()
+    for path in (Path(__file__), Path(model.__file__)):
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _cache_dir() -> str | None:
+    """A writable folder for the compiled code, or None (compile without caching)."""
+    base = os.environ.get("OSMOFILM_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
+        "osmofilm",
+    )
+    folder = os.path.join(base, f"numba-{_source_hash()}")
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError:
+        return None
+    return folder if os.access(folder, os.W_OK) else None
+
+
+def _scalar_version(function):
+    """``function`` (a term of osmofilm.model.terms) with numpy's ufuncs replaced by their
+    scalar ``math`` / builtin equivalents: the same operations on one float, which
+    numba compiles to plain calls (with numpy's ufuncs the node loop ran 2x slower)."""
+    scalar = types.ModuleType("scalar_numpy")
+    scalar.log, scalar.log1p, scalar.exp, scalar.expm1 = math.log, math.log1p, math.exp, math.expm1
+    scalar.maximum, scalar.minimum = max, min
+    namespace = dict(function.__globals__, np=scalar)
+    return types.FunctionType(
+        function.__code__, namespace, function.__name__, function.__defaults__, function.__closure__
+    )
+
+
+def _build_kernel():
+    import numba
+
+    module = globals()
+    jit = numba.njit(inline="always")
+    for name in (
+        "evaluation_point",
+        "disjoining_slope",
+        "mobilities",
+        "osmotic_flux",
+        "growth_flux",
+        "biomass_potential",
+        "substrate_rate",
+        "face_fluxes",
+        "mesh_flux",
+    ):
+        module[f"_{name}"] = jit(_scalar_version(getattr(model, name)))
+    folder = _cache_dir()
+    if folder is None:
+        return numba.njit(cache=False)(residual_kernel)
+    # numba reads its cache folder when a function is decorated; point it at the
+    # hash-named folder for this one decoration only.
+    previous = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = folder
+    try:
+        return numba.njit(cache=True)(residual_kernel)
+    except RuntimeError:
+        return numba.njit(cache=False)(residual_kernel)
+    finally:
+        numba.config.CACHE_DIR = previous
+
+
+def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, np.ndarray], None]:
+    """An IDA residual callback ``f(t, y, yp, res)`` for ``dae``, compiled with numba.
+
+    The same equations as :meth:`osmofilm.solve.dae.FilmDAE.residual`, equal to
+    round-off; the kernel is compiled on the first call in a process (or loaded
+    from the on-disk cache, see the module docstring).  On a moving mesh the
+    cell geometry is recomputed whenever t changes.
+
+    Parameters
+    ----------
+    dae : osmofilm.solve.dae.FilmDAE
+        The DAE (fixed grid or moving mesh, planar or radial, with or without
+        the exchange).
+
+    Returns
+    -------
+    callable
+        ``f(t, y, yp, res)`` with t (units of T) and y, yp, res of shape (NEQ,)
+        (``dae.size``); fills ``res`` in place and returns None.
+
+    Raises
+    ------
+    ValueError
+        If numba is not installed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.solve import kernels
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
+    >>> yp = np.random.default_rng(1).standard_normal(dae.size)
+    >>> expected, compiled = np.empty(dae.size), np.empty(dae.size)
+    >>> dae.residual(0.0, y, yp, expected)
+    >>> if kernels.numba_available():
+    ...     residual = kernels.compiled_residual(dae)
+    ... else:  # without numba, the numpy residual stands in
+    ...     residual = dae.residual
+    >>> residual(0.0, y, yp, compiled)
+    >>> bool(np.allclose(compiled, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
+    True
+    """
+    global _kernel
+    resolve_backend("numba")
+    if _kernel is None:
+        _kernel = _build_kernel()
+    kernel = _kernel
+    grid = dae.grid
+    radial = grid.geometry != "planar"
+    layout = np.array(
+        [
+            dae.nvar,
+            H,
+            PSI,
+            XI,
+            P,
+            M,
+            E,
+            EQ_H,
+            EQ_PSI,
+            EQ_XI,
+            EQ_P,
+            EQ_M,
+            EQ_E,
+            int(dae.track_exchange),
+            int(dae.growth),
+            int(radial),
+            int(dae.moving),
+        ],
+        dtype=np.int64,
+    )
+    c = np.ascontiguousarray(dae.constants, dtype=float)
+    work = np.empty((7, grid.size))
+
+    def arrays(grid, velocity):
+        inv_dx = np.ascontiguousarray(grid.inverse_spacing, dtype=float)
+        face_area = np.ascontiguousarray(grid.face_areas, dtype=float)
+        face_weight = inv_dx * face_area if radial else inv_dx
+        inv_vol = np.ascontiguousarray(grid.inverse_volumes, dtype=float)
+        if not dae.moving:
+            return (
+                inv_dx,
+                face_weight,
+                face_area,
+                inv_vol,
+                work,
+                inv_vol,
+                inv_vol,
+                inv_vol,
+                inv_vol,
+                inv_vol,
+            )
+        inv_ref = dae.inverse_reference_volumes
+        return (
+            inv_dx,
+            face_weight,
+            face_area,
+            inv_vol,
+            work,
+            dae.reference_volumes * inv_vol,
+            grid.volumes * inv_ref,
+            inv_ref,
+            np.ascontiguousarray(velocity, dtype=float),
+            np.ascontiguousarray(grid.nodes, dtype=float),
+        )
+
+    if not dae.moving:
+        fixed = arrays(grid, None)
+
+        def residual(t, y, yp, res):
+            kernel(y, yp, res, layout, c, *fixed)
+    else:
+        cache = [None, None]
+
+        def residual(t, y, yp, res):
+            if cache[0] != t:
+                cache[0], cache[1] = t, arrays(*dae.mesh.at(t))
+            kernel(y, yp, res, layout, c, *cache[1])
+
+    return residual

@@ -1,0 +1,526 @@
+"""A mesh that moves with the front: node positions x_i(t) carried by a band centre c(t).
+
+The nodes are the equidistribution points of a spacing pattern that is fine
+(``fine_spacing``) within ``band`` of the centre c, graded by at most ``growth``
+per cell to ``max_spacing`` outside (``behind_spacing`` behind the centre, x < c)::
+
+    spacing(x; c) = min(max_spacing, fine_spacing + (growth - 1) max(|x - c| - band, 0))
+    x_i(c): int_0^{x_i} dx / spacing(x; c) = (i / N) int_0^L dx / spacing(x; c)
+
+with a fixed number of cells N, both ends fixed (x_0 = 0, x_N = L).  The map is
+written in closed form (the integral of 1/spacing is piecewise linear and
+logarithmic), so the nodes and their velocities ``w_i = (dx_i/dc) c'(t)`` cost a
+few array operations per time.  Moving c translates the pattern.  With
+``behind_spacing = max_spacing`` the nodes in the coarse far field stay where they
+are (w = 0 where the spacing is ``max_spacing``), the nodes inside the fine band
+travel at c' (1 - fine_spacing/max_spacing) and nodes enter the band ahead and
+leave it behind at one per ``max_spacing`` travelled; a coarser
+``behind_spacing`` slows that drift through the band further (see
+:class:`BandMapping`).  So the contact line stays on the same few cells over a
+whole run and IDA sees a nearly stationary solution.  N is the cell count of the
+pattern away from the ends; with the band near an end the cells are finer than
+the pattern asks.
+
+The centre follows the front through :class:`BandMotion`: c'(t) is piecewise
+constant joined by smooth (C1) ramps, re-planned from the measured front only
+forward in time, so the DAE residual stays continuous and IDA never restarts.
+Units: lengths in L, times in T.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..defaults import DOMAIN_LENGTH, FINE_SPACING
+from ..model.grid import Grid
+from ..model.parameters import require_positive
+
+__all__ = ["BandMapping", "BandMotion", "MovingMesh"]
+
+
+@dataclass(frozen=True)
+class BandMapping:
+    """The node positions of the moving-band pattern as a function of its centre c.
+
+    A frozen dataclass; the attributes are also the constructor's keyword
+    arguments.  :meth:`nodes` places ``cells + 1`` nodes for a centre c (the
+    map in closed form, see the module docstring), :meth:`node_shift` gives
+    their derivatives dx_i/dc, :meth:`cells` the cell count N a run keeps.
+
+    Attributes
+    ----------
+    length : float
+        Domain [0, length] (units of L), > 0.  Default 2000.
+    fine_spacing, band, max_spacing, growth : float
+        As in :func:`osmofilm.model.grid.refined_grid` (units of L, growth
+        dimensionless in (1, 1.5]; ``max_spacing`` ahead of the front).
+        Defaults 0.25, 30, 4, 1.05.
+    behind_spacing : float
+        Largest spacing behind the front (towards x = 0, inside the film), >=
+        max_spacing (units of L).  Default 4.  Node i drifts backwards through the
+        band at c' fine_spacing ((1 - i/N) / s_0 + (i/N) / s_L), with s_0 and s_L
+        the pattern's spacings at x = 0 and x = L, so a coarse flat film interior
+        keeps the contact line on its cells longer (and saves unknowns).
+
+    Raises
+    ------
+    ValueError
+        Non-positive length, spacings or band, ``growth`` outside (1, 1.5],
+        ``max_spacing < fine_spacing`` or ``behind_spacing < max_spacing``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.solve.mesh import BandMapping
+    >>> mapping = BandMapping(length=300.0, fine_spacing=0.5, band=10.0, behind_spacing=8.0)
+    >>> cells = mapping.cells()  # N, fixed for a run
+    >>> for centre in (60.0, 150.0):
+    ...     x = mapping.nodes(centre, cells)
+    ...     middle = 0.5 * (x[1:] + x[:-1])
+    ...     fine = middle[np.diff(x) < 0.5 + 1e-9]  # where the fine spacing is
+    ...     print(x.size == cells + 1, x[0], x[-1], round(0.5 * (fine.min() + fine.max())))
+    True 0.0 300.0 60
+    True 0.0 300.0 150
+    >>> x = mapping.nodes(150.0, cells)
+    >>> shift = mapping.node_shift(x, 150.0)  # dx_i/dc: w_i = shift_i c'(t)
+    >>> numeric = (mapping.nodes(150.0 + 1e-4, cells) - mapping.nodes(150.0 - 1e-4, cells)) / 2e-4
+    >>> bool(np.allclose(shift, numeric, atol=1e-7)), float(shift[0]), float(shift[-1])
+    (True, 0.0, 0.0)
+    """
+
+    length: float = DOMAIN_LENGTH
+    fine_spacing: float = FINE_SPACING
+    band: float = 30.0
+    max_spacing: float = 4.0
+    growth: float = 1.05
+    behind_spacing: float = 4.0
+
+    def __post_init__(self) -> None:
+        for name in ("length", "fine_spacing", "band", "max_spacing"):
+            require_positive(name, getattr(self, name))
+        if not (1.0 < self.growth <= 1.5):
+            raise ValueError(f"growth must be in (1, 1.5], got {self.growth!r}")
+        if self.max_spacing < self.fine_spacing:
+            raise ValueError(
+                f"max_spacing ({self.max_spacing}) must be >= fine_spacing ({self.fine_spacing})"
+            )
+        if not self.behind_spacing >= self.max_spacing:
+            raise ValueError(
+                f"behind_spacing ({self.behind_spacing}) must be >= max_spacing "
+                f"({self.max_spacing})"
+            )
+
+    # -- the pattern -----------------------------------------------------------------
+    @property
+    def _slope(self) -> float:
+        return self.growth - 1.0
+
+    def _side(self, u):
+        """Largest spacing on the side of u (behind the front for u < 0)."""
+        return np.where(u < 0, self.behind_spacing, self.max_spacing)
+
+    def density(self, u):
+        """1/spacing at distance u = x - c from the centre (cells per unit length)."""
+        d = np.maximum(np.abs(u) - self.band, 0.0)
+        return 1.0 / np.minimum(self._side(u), self.fine_spacing + self._slope * d)
+
+    def count(self, u):
+        """G(u) = int_0^u density: the signed number of cells between c and c + u."""
+        a, top = np.abs(u), self._side(u)
+        graded_length = (top - self.fine_spacing) / self._slope
+        fine = np.minimum(a, self.band) / self.fine_spacing
+        d = np.maximum(a - self.band, 0.0)
+        graded = (
+            np.log1p(self._slope * np.minimum(d, graded_length) / self.fine_spacing) / self._slope
+        )
+        coarse = np.maximum(d - graded_length, 0.0) / top
+        return np.sign(u) * (fine + graded + coarse)
+
+    def inverse_count(self, g):
+        """The u with count(u) = g."""
+        a, top = np.abs(g), self._side(g)
+        graded_count = np.log(top / self.fine_spacing) / self._slope
+        fine_cells = self.band / self.fine_spacing
+        rest = np.maximum(a - fine_cells, 0.0)
+        graded = np.minimum(rest, graded_count)
+        d = self.fine_spacing * np.expm1(self._slope * graded) / self._slope
+        d = d + np.maximum(rest - graded_count, 0.0) * top
+        return np.sign(g) * (np.minimum(a, fine_cells) * self.fine_spacing + d)
+
+    def cells(self) -> int:
+        """N: the largest cell count of the pattern over centres in the domain."""
+        centres = np.linspace(0.0, self.length, 401)
+        totals = self.count(self.length - centres) - self.count(-centres)
+        return max(4, int(math.ceil(totals.max())))
+
+    # -- nodes and velocities ---------------------------------------------------------
+    def nodes(self, centre: float, cells: int) -> np.ndarray:
+        """x_i (i = 0..cells) for the band centred at ``centre``, shape (cells + 1,)."""
+        left = self.count(-centre)
+        right = self.count(self.length - centre)
+        fraction = np.arange(cells + 1) / cells
+        x = centre + self.inverse_count(left + fraction * (right - left))
+        x[0], x[-1] = 0.0, self.length
+        return x
+
+    def node_shift(self, x: np.ndarray, centre: float) -> np.ndarray:
+        """dx_i/dc at the nodes ``x`` of :meth:`nodes`: w_i = node_shift * c'(t)."""
+        cells = x.size - 1
+        rho = self.density(x - centre)
+        rho_left = self.density(-centre)
+        rho_right = self.density(self.length - centre)
+        fraction = np.arange(cells + 1) / cells
+        shift = 1.0 - (rho_left - fraction * (rho_left - rho_right)) / rho
+        shift[0] = shift[-1] = 0.0
+        return shift
+
+    def as_dict(self) -> dict:
+        """All settings by name; ``BandMapping(**d)`` rebuilds it."""
+        return {
+            "length": self.length,
+            "fine_spacing": self.fine_spacing,
+            "band": self.band,
+            "max_spacing": self.max_spacing,
+            "growth": self.growth,
+            "behind_spacing": self.behind_spacing,
+        }
+
+
+def _ramp(s):
+    """Smoothstep 3 s^2 - 2 s^3 on [0, 1] (1 beyond) and its integral from 0."""
+    s = max(s, 0.0)
+    if s >= 1.0:
+        return 1.0, 0.5 + (s - 1.0)
+    return s * s * (3.0 - 2.0 * s), s**3 - 0.5 * s**4
+
+
+@dataclass
+class BandMotion:
+    """The band centre c(t): c' piecewise constant, joined by C1 ramps.
+
+    Each plan starts at ``start`` from the centre and speed the previous plan
+    had there and ramps the speed to ``target`` over ``ramp`` (smoothstep), so
+    c and c' are continuous for all t.  :meth:`replan` only changes c(t) for
+    t > start: what IDA has already integrated stays consistent.  The
+    attributes below are the current plan and the constructor's arguments, in
+    this order; :attr:`previous` keeps up to 16 earlier plans for times before
+    ``start``.
+
+    Attributes
+    ----------
+    start : float
+        Time the current plan starts (units of T).  Default 0.
+    centre : float
+        c(start) (units of L).  Default 0.
+    speed : float
+        c'(start) (units of L/T).  Default 0.
+    target : float
+        The speed reached at ``start + ramp`` and kept after it (units of L/T).
+        Default 0.
+    ramp : float
+        Duration of the smoothstep from ``speed`` to ``target`` (units of T),
+        > 0.  Default 1.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.mesh import BandMotion
+    >>> motion = BandMotion(start=0.0, centre=60.0, speed=0.0, target=0.01, ramp=100.0)
+    >>> motion.position(0.0), motion.position(50.0), motion.position(200.0)  # (c, c')
+    ((60.0, 0.0), (60.09375, 0.005), (61.5, 0.01))
+    >>> before = motion.position(150.0)
+    >>> motion.replan(150.0, target=0.0, ramp=100.0)  # stop again, from t = 150 on
+    >>> motion.position(150.0) == before, motion.position(300.0)
+    (True, (61.5, 0.0))
+    >>> motion.position(100.0)  # earlier times keep the earlier plan
+    (60.5, 0.01)
+    """
+
+    start: float = 0.0
+    centre: float = 0.0
+    speed: float = 0.0
+    target: float = 0.0
+    ramp: float = 1.0
+    #: Earlier plans (start, centre, speed, target, ramp), newest last, at most 16.
+    #: Output times are interpolated behind the integrator, which may already have
+    #: re-planned.
+    previous: list = field(default_factory=list, repr=False)
+
+    def _plan(self, t: float) -> tuple:
+        plan = (self.start, self.centre, self.speed, self.target, self.ramp)
+        for earlier in reversed(self.previous):
+            if t >= plan[0]:
+                break
+            plan = earlier
+        return plan
+
+    def position(self, t: float) -> tuple[float, float]:
+        """(c(t), c'(t)) from the plan in force at time t."""
+        start, centre, speed, target, ramp = self._plan(t)
+        dt = max(t - start, 0.0)
+        change = target - speed
+        s_val, s_int = _ramp(dt / ramp)
+        return centre + speed * dt + change * ramp * s_int, speed + change * s_val
+
+    def replan(self, t: float, target: float, ramp: float) -> None:
+        """From time t on, ramp the speed from its current value to ``target``."""
+        self.previous.append((self.start, self.centre, self.speed, self.target, self.ramp))
+        del self.previous[:-16]
+        self.centre, self.speed = self.position(t)
+        self.start, self.target, self.ramp = float(t), float(target), float(ramp)
+
+    def plan_at(self, t: float) -> "BandMotion":
+        """The plan in force at time t, as a motion of its own (for checkpoints)."""
+        return BandMotion(*self._plan(t))
+
+    def as_dict(self) -> dict:
+        """The current plan by name (without ``previous``); ``BandMotion(**d)`` rebuilds it."""
+        return {
+            "start": self.start,
+            "centre": self.centre,
+            "speed": self.speed,
+            "target": self.target,
+            "ramp": self.ramp,
+        }
+
+
+@dataclass
+class MovingMesh:
+    """Nodes x_i(t) and velocities w_i(t) of the moving-band mesh.
+
+    The nodes at time t are ``mapping.nodes(c(t), cells)`` with c(t) from
+    ``motion``; their velocities are ``w_i = mapping.node_shift(x, c) c'(t)``.
+    The attributes are the constructor's arguments.
+
+    Attributes
+    ----------
+    mapping : BandMapping
+        The node pattern as a function of the band centre.
+    motion : BandMotion
+        The band centre c(t) (re-planned by a :class:`BandController` during a run).
+    cells : int
+        Number of cells N (nodes N + 1), fixed for the whole run; 0 (the
+        default) means ``mapping.cells()``.
+    geometry : {'planar', 'radial'}
+        Geometry of the cells (see :mod:`osmofilm.model.grid`).  Default 'planar'.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
+    >>> mesh = MovingMesh(BandMapping(length=300.0, fine_spacing=0.5, band=10.0),
+    ...                   BandMotion(centre=60.0, speed=0.01, target=0.01))
+    >>> for t in (0.0, 5000.0):  # the band moves from c = 60 to c = 110
+    ...     cells, w = mesh.at(t)  # light Cells and node velocities (units of L/T)
+    ...     grid = mesh.grid(t)    # the same nodes as a validated Grid
+    ...     print(cells.size == grid.size == mesh.cells + 1, grid.settings["centre"],
+    ...           round(float(grid.min_spacing), 2), float(w[0]), float(w[-1]))
+    True 60.0 0.5 0.0 0.0
+    True 110.0 0.5 0.0 0.0
+    >>> cells, w = mesh.at(5000.0)
+    >>> bool(np.allclose(cells.volumes, mesh.grid(5000.0).volumes)), bool(w.max() < 0.01)
+    (True, True)
+    """
+
+    mapping: BandMapping
+    motion: BandMotion
+    cells: int = 0
+    geometry: str = "planar"
+    _cache: tuple = field(default=(None, None), repr=False)
+
+    def __post_init__(self) -> None:
+        if self.cells <= 0:
+            self.cells = self.mapping.cells()
+
+    def at(self, t: float) -> tuple["Cells", np.ndarray]:
+        """(cells, node velocities) at time t; cached for the last t asked.
+
+        The residual asks for this at every new time, so it is a light
+        :class:`Cells` rather than a validated :class:`~osmofilm.model.grid.Grid`.
+        """
+        if self._cache[0] == t:
+            return self._cache[1]
+        centre, speed = self.motion.position(t)
+        x = self.mapping.nodes(centre, self.cells)
+        velocity = self.mapping.node_shift(x, centre) * speed
+        value = (Cells(x, self.geometry), velocity)
+        self._cache = (t, value)
+        return value
+
+    def grid(self, t: float) -> Grid:
+        """The mesh at time t as a :class:`~osmofilm.model.grid.Grid` (for output)."""
+        centre, _ = self.motion.position(t)
+        return Grid(
+            self.mapping.nodes(centre, self.cells),
+            settings={"kind": "moving", **self.mapping.as_dict(), "centre": float(centre)},
+            geometry=self.geometry,
+        )
+
+
+class Cells:
+    """Node positions with the volumes, face areas and spacings the operators use.
+
+    The attributes of :class:`~osmofilm.model.grid.Grid` that the residual reads,
+    computed the same way but without validation, read-only flags or
+    ``settings``: what :meth:`MovingMesh.at` returns at every new time.
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (N,)
+        Strictly increasing node positions (units of L); kept, not copied.
+    geometry : {'planar', 'radial'}
+        As for :class:`~osmofilm.model.grid.Grid` (anything but 'planar' is taken as
+        'radial').
+
+    Attributes
+    ----------
+    nodes, geometry :
+        As given.
+    size : int
+        N.
+    spacing, inverse_spacing : ndarray, shape (N - 1,)
+        Interval lengths (units of L) and their inverses.
+    volumes, inverse_volumes : ndarray, shape (N,)
+        Control volumes (units of L, or L^2 radial) and their inverses.
+    face_areas : ndarray, shape (N - 1,)
+        1 (planar) or 2 pi r at the face radii (radial, units of L).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.model.grid import Grid
+    >>> from osmofilm.solve.mesh import Cells
+    >>> nodes = np.array([0.0, 1.0, 3.0, 4.0])
+    >>> Cells(nodes, "planar").volumes.tolist()
+    [0.5, 1.5, 1.5, 0.5]
+    >>> disc, grid = Cells(nodes, "radial"), Grid(nodes, geometry="radial")
+    >>> bool(np.allclose(disc.volumes, grid.volumes)), bool(np.allclose(disc.face_areas,
+    ...                                                                 grid.face_areas))
+    (True, True)
+    """
+
+    __slots__ = (
+        "nodes",
+        "geometry",
+        "size",
+        "spacing",
+        "inverse_spacing",
+        "volumes",
+        "inverse_volumes",
+        "face_areas",
+    )
+
+    def __init__(self, nodes: np.ndarray, geometry: str):
+        self.nodes, self.geometry, self.size = nodes, geometry, nodes.size
+        spacing = nodes[1:] - nodes[:-1]
+        self.spacing, self.inverse_spacing = spacing, 1.0 / spacing
+        if geometry == "planar":
+            volumes = np.empty_like(nodes)
+            volumes[1:-1] = 0.5 * (spacing[1:] + spacing[:-1])
+            volumes[0], volumes[-1] = 0.5 * spacing[0], 0.5 * spacing[-1]
+            self.face_areas = np.ones(spacing.size)
+        else:
+            faces = np.concatenate([[0.0], 0.5 * (nodes[1:] + nodes[:-1]), [nodes[-1]]])
+            volumes = np.pi * np.diff(faces**2)
+            self.face_areas = 2.0 * np.pi * faces[1:-1]
+        self.volumes, self.inverse_volumes = volumes, 1.0 / volumes
+
+
+@dataclass
+class BandController:
+    """Keeps the band centre on the front by re-planning :class:`BandMotion`.
+
+    At each check the front speed is fitted over the recent ``window`` fraction of
+    the elapsed time; the new target speed is that speed plus the offset of the
+    front from the centre divided by ``relax * (t + t0)``, reached over a ramp of
+    ``ramp * (t + t0)``.  A re-plan happens only when the front is, or at the
+    planned speed would within that horizon be, more than ``tolerance * band``
+    away from the centre, so c(t) changes rarely and smoothly; the time scales
+    grow with t because the front decelerates on the scale of the elapsed time.
+    While a ramp is under way no new one is planned unless the front is more
+    than half a band from the centre.  The attributes are also the
+    constructor's arguments.
+
+    Attributes
+    ----------
+    band : float
+        Half-width of the fine band (units of L).  Default 30.
+    window : float
+        Fraction of the elapsed time (t + t0) over which the front speed is
+        fitted (dimensionless).  Default 0.3.
+    relax : float
+        Horizon ``relax * (t + t0)`` over which an offset is made up
+        (dimensionless).  Default 0.2.
+    ramp : float
+        Ramp duration ``ramp * (t + t0)`` of a new plan (dimensionless).
+        Default 0.05.
+    tolerance : float
+        Offset, as a fraction of ``band``, that triggers a re-plan
+        (dimensionless).  Default 0.125.
+    t0 : float
+        Time offset of the scales above (units of T).  Default 1e3.
+    times, fronts : list of float
+        The recent checks: times (units of T) and front positions (units of L).
+    replans : int
+        Re-plans made so far.
+
+    Examples
+    --------
+    A front moving at 0.02 L/T, checked every 10 T:
+
+    >>> from osmofilm.solve.mesh import BandController, BandMotion
+    >>> controller = BandController(band=10.0, t0=10.0)
+    >>> motion = BandMotion(centre=50.0)
+    >>> for t in range(10, 2000, 10):
+    ...     replanned = controller.update(motion, float(t), 50.0 + 0.02 * t)
+    >>> centre, speed = motion.position(2000.0)
+    >>> controller.replans > 0, abs(centre - 90.0) < controller.tolerance * controller.band
+    (True, True)
+    >>> round(speed, 2)  # the front speed
+    0.02
+    """
+
+    band: float = 30.0
+    window: float = 0.3
+    relax: float = 0.2
+    ramp: float = 0.05
+    tolerance: float = 0.125
+    t0: float = 1e3
+    times: list = field(default_factory=list)
+    fronts: list = field(default_factory=list)
+    replans: int = 0
+
+    def update(self, motion: BandMotion, t: float, front: float) -> bool:
+        """Record the front at time t; re-plan ``motion`` if needed (True if it did)."""
+        if not math.isfinite(front):
+            return False
+        self.times.append(t)
+        self.fronts.append(front)
+        times = np.asarray(self.times)
+        recent = times >= t - self.window * (t + self.t0)
+        if np.count_nonzero(recent) < 3 or np.ptp(times[recent]) <= 0:
+            return False  # too little history to estimate the front speed
+        speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
+        centre, _ = motion.position(t)
+        scale = t + self.t0
+        horizon = self.relax * scale
+        offset = front - centre
+        # Leave the plan alone while the front stays well inside the band now and over
+        # the horizon at the planned speed: every re-plan is a kink in c'' that costs
+        # IDA a few short steps.
+        slack = self.tolerance * self.band
+        if abs(offset) < slack and abs(offset + (speed - motion.target) * horizon) < slack:
+            return False
+        # Let a ramp finish before planning the next one (a ramp restarted every check
+        # never gets off its flat start), unless the front is leaving the band.
+        if t < motion.start + motion.ramp and abs(offset) < 0.5 * self.band:
+            return False
+        motion.replan(t, speed + offset / horizon, self.ramp * scale)
+        self.replans += 1
+        # Keep the history short: only the fitting window is ever used.
+        keep = times >= t - 2 * self.window * scale
+        self.times = list(times[keep])
+        self.fronts = list(np.asarray(self.fronts)[keep])
+        return True

@@ -1,0 +1,501 @@
+"""Observables of a result: front position, contact angle, ridge height, ...
+
+Functions on single profiles take node arrays ``x`` (N,) and field arrays (N,);
+:func:`observables` applies them to every time of a result Dataset (also one
+loaded from netCDF) and returns a Dataset over ``time``.  :func:`spreading_speed`
+and :func:`classify` judge the front over time.  ``front_position`` and
+``LAYER_HEIGHT`` are those of :mod:`osmofilm.run.front`, importable from here too.
+Units: lengths in L, heights in h_a, times in T, slopes (contact angles) in
+h_a / L.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from ..model import physics
+from ..model.parameters import Parameters, parameters_of
+from ..run.front import LAYER_HEIGHT, front_position, stationary_front
+
+__all__ = [
+    "front_position",
+    "contact_angle",
+    "apex_contact_angle",
+    "ridge",
+    "observables",
+    "spreading_speed",
+    "classify",
+    "SpreadingSpeed",
+    "DEFAULT_FIT_WINDOW",
+    "LAYER_HEIGHT",
+]
+
+#: Contact-angle fit window: the outer part of the cap where
+#: ``h - 1 >= DEFAULT_FIT_WINDOW * (h_max - 1)``, from the apex outwards.
+DEFAULT_FIT_WINDOW = 0.5
+
+
+def contact_angle(x: np.ndarray, h: np.ndarray, window: float = DEFAULT_FIT_WINDOW) -> float:
+    """Macroscopic contact angle from the parabola fit of the SI.
+
+    Fits ``f(x) = -a (x - b)^2 + c`` by least squares to the outermost cap,
+    the connected region ending at the front where
+    ``h - 1 >= window * (h_max - 1)``, and returns ``theta_h = 2 sqrt(a c)``
+    (the slope where the parabola meets h = 0, as the paper defines it).
+
+    For a pancake (a spreading film with a long plateau) only the front region
+    is fitted: points within ``2 (h_max - 1) / s_max`` of the front, where
+    ``s_max`` is the steepest slope there; for a cap-shaped drop that span
+    covers the whole window.
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Nodes (units of L), increasing.
+    h : array_like, shape (N,)
+        Film height on the nodes (units of h_a).
+    window : float
+        Fit window as a fraction of the cap height, in (0, 1) (dimensionless).
+        Default :data:`DEFAULT_FIT_WINDOW` (0.5).
+
+    Returns
+    -------
+    float
+        theta_h (a slope, units of h_a / L), or NaN if there is no film
+        (``h.max() < 1.5``), ``window`` is outside (0, 1), fewer than 5 nodes
+        are in the fit, or the fitted parabola does not open downwards above
+        h = 0.
+
+    Examples
+    --------
+    The initial drop is a parabola of slope theta_eq at h = 0, which the fit
+    recovers:
+
+    >>> import osmofilm
+    >>> from osmofilm.study import analysis
+    >>> from osmofilm.model import physics
+    >>> grid = osmofilm.refined_grid(length=300.0)
+    >>> drop = osmofilm.parabolic_drop(grid, h0max=20.0)
+    >>> round(analysis.contact_angle(grid.nodes, drop.h), 6)
+    0.774597
+    >>> round(physics.equilibrium_contact_angle(), 6)
+    0.774597
+    """
+    x, h = np.asarray(x, float), np.asarray(h, float)
+    top = h.max()
+    if top < LAYER_HEIGHT + 0.5 or not (0 < window < 1):
+        return float("nan")
+    threshold = LAYER_HEIGHT + window * (top - LAYER_HEIGHT)
+    above = h >= threshold
+    last = int(np.flatnonzero(above)[-1])
+    first = last
+    while first > 0 and above[first - 1]:
+        first -= 1
+    front = front_position(x, h)
+    steepest = np.max(-np.diff(h) / np.diff(x))
+    if np.isfinite(front) and steepest > 0:
+        reach = 2.0 * (top - LAYER_HEIGHT) / steepest
+        first = max(first, int(np.searchsorted(x, front - reach)))
+    sel = slice(first, last + 1)
+    xs, hs = x[sel], h[sel]
+    if xs.size < 5:
+        return float("nan")
+    coeff = np.polyfit(xs, hs, 2)  # h ~ A x^2 + B x + C
+    a = -coeff[0]
+    if a <= 0:
+        return float("nan")
+    b = coeff[1] / (2 * a)
+    c = coeff[2] + a * b * b
+    return float(2.0 * np.sqrt(a * c)) if c > 0 else float("nan")
+
+
+def apex_contact_angle(h_max: float, apex_pressure: float) -> float:
+    """Cross-check of the contact angle from the apex: sqrt(2 p_c (h_max - 1)).
+
+    For a parabolic cap ``h = h_max - a x^2`` meeting the layer h = 1, the apex
+    pressure ``p_c = 2 a`` and ``theta = 2 sqrt(a (h_max - 1))``.
+
+    Parameters
+    ----------
+    h_max : float
+        Apex height (units of h_a).
+    apex_pressure : float
+        Film pressure p_c at the apex (units of gamma_h h_a / L^2).
+
+    Returns
+    -------
+    float
+        The contact angle (units of h_a / L); 0 if ``p_c (h_max - 1) <= 0``.
+
+    Examples
+    --------
+    >>> from osmofilm.study import analysis
+    >>> round(analysis.apex_contact_angle(20.0, 0.015), 6)  # sqrt(2 * 0.015 * 19)
+    0.754983
+    >>> analysis.apex_contact_angle(20.0, -0.01)
+    0.0
+    """
+    return float(np.sqrt(max(2.0 * apex_pressure * (h_max - LAYER_HEIGHT), 0.0)))
+
+
+def ridge(x: np.ndarray, xi: np.ndarray) -> tuple[float, float]:
+    """Wetting ridge (height, position): ``max(xi) - xi(far end)`` and where the max is.
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Nodes (units of L).
+    xi : array_like, shape (N,)
+        Substrate displacement on the nodes (units of h_a).
+
+    Returns
+    -------
+    height : float
+        ``max(xi) - xi[-1]`` (units of h_a), the paper's xi_max - xi(L).
+    position : float
+        The node of ``max(xi)`` (units of L; the first one if several).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.study import analysis
+    >>> x = np.linspace(0.0, 100.0, 101)
+    >>> xi = 0.2 + np.maximum(0.0, 1.0 - np.abs(x - 50.0) / 3.0)  # a ridge on a raised gel
+    >>> analysis.ridge(x, xi)
+    (1.0, 50.0)
+    """
+    xi = np.asarray(xi, float)
+    k = int(np.argmax(xi))
+    return float(xi[k] - xi[-1]), float(np.asarray(x)[k])
+
+
+def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Dataset:
+    """The paper's observables at every time of a result Dataset.
+
+    Returns a Dataset over ``time`` with front_position, contact_angle,
+    apex_contact_angle, ridge_height, ridge_position, h_max, volume, biomass,
+    free_energy and the osmotic pressure difference at the contact line
+    (osmotic_pressure_difference and its entropic and interfacial parts).
+
+    Each profile is analysed by :func:`~osmofilm.run.front.front_position`,
+    :func:`contact_angle`, :func:`apex_contact_angle` and :func:`ridge`; the
+    pressure differences are :func:`osmofilm.model.physics.osmotic_pressure_parts`
+    with phi and p linearly interpolated at x = r (NaN where there is no
+    front).  volume, biomass, free_energy and grand_potential are copied from
+    ``ds`` where it has them (integrals on the computational grids).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A result of :func:`osmofilm.run.driver.simulate` (or loaded with
+        :func:`osmofilm.io.results.load`): ``h``, ``xi``, ``phi`` and ``pressure``
+        over ``(time, x)``, and the ``param_*`` attributes.
+    window : float
+        Contact-angle fit window (see :func:`contact_angle`), in (0, 1).
+        Default :data:`DEFAULT_FIT_WINDOW`.
+
+    Returns
+    -------
+    xarray.Dataset
+        One ``(time,)`` variable per observable, each with ``long_name`` and
+        ``units`` attributes: front_position and ridge_position (L),
+        contact_angle and apex_contact_angle (h_a / L), ridge_height and h_max
+        (h_a), the three osmotic pressure differences (gamma_h h_a / L^2), and
+        the copied integrals.  The attributes are those of ``ds`` plus
+        ``contact_angle_window``.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> obs = osmofilm.observables(ds)
+    >>> obs.sizes["time"] == ds.sizes["time"]
+    True
+    >>> round(float(obs["contact_angle"][0]), 4)  # the initial drop: theta_eq
+    0.7746
+    >>> print(f"r = {float(obs['front_position'][-1]):.0f} L, "
+    ...       f"ridge {float(obs['ridge_height'][-1]):.1f} h_a at t = {float(obs['time'][-1]):g} T")
+    r = 48 L, ridge 3.1 h_a at t = 1000 T
+    >>> obs["front_position"].attrs["units"]
+    'L'
+    """
+
+    params: Parameters = parameters_of(ds)
+    x = ds["x"].values
+    h, xi = ds["h"].values, ds["xi"].values
+    phi, p = ds["phi"].values, ds["pressure"].values
+    n = h.shape[0]
+    out = {
+        k: np.full(n, np.nan)
+        for k in (
+            "front_position",
+            "contact_angle",
+            "apex_contact_angle",
+            "ridge_height",
+            "ridge_position",
+            "h_max",
+            "osmotic_pressure_difference",
+            "osmotic_pressure_entropic",
+            "osmotic_pressure_interface",
+        )
+    }
+    for i in range(n):
+        r = front_position(x, h[i])
+        out["front_position"][i] = r
+        out["contact_angle"][i] = contact_angle(x, h[i], window)
+        apex = int(np.argmax(h[i]))
+        out["h_max"][i] = h[i, apex]
+        out["apex_contact_angle"][i] = apex_contact_angle(h[i, apex], p[i, apex])
+        out["ridge_height"][i], out["ridge_position"][i] = ridge(x, xi[i])
+        if np.isfinite(r):
+            phi_r = np.interp(r, x, phi[i])
+            p_r = np.interp(r, x, p[i])
+            entropic, interface = physics.osmotic_pressure_parts(p_r, phi_r, params)
+            out["osmotic_pressure_entropic"][i] = entropic
+            out["osmotic_pressure_interface"][i] = interface
+            out["osmotic_pressure_difference"][i] = entropic + interface
+    meta = {
+        "front_position": ("front position r (inflection point of h)", "L"),
+        "contact_angle": (
+            f"contact angle 2 sqrt(a c) of the parabola fit (window {window})",
+            "h_a/L",
+        ),
+        "apex_contact_angle": ("contact angle sqrt(2 p_c (h_max - 1)) from the apex", "h_a/L"),
+        "ridge_height": ("wetting ridge height max(xi) - xi(far end)", "h_a"),
+        "ridge_position": ("position of max(xi)", "L"),
+        "h_max": ("maximal film height", "h_a"),
+        "osmotic_pressure_difference": ("Pi - Pi_s at the contact line", "gamma_h h_a / L^2"),
+        "osmotic_pressure_entropic": (
+            "entropic part of Pi - Pi_s at the contact line",
+            "gamma_h h_a / L^2",
+        ),
+        "osmotic_pressure_interface": (
+            "interfacial part of Pi - Pi_s at the contact line",
+            "gamma_h h_a / L^2",
+        ),
+    }
+    result = xr.Dataset(coords={"time": ds["time"]})
+    for name, values in out.items():
+        long_name, units = meta[name]
+        result[name] = ("time", values, {"long_name": long_name, "units": units})
+    for name in ("volume", "biomass", "free_energy", "grand_potential"):
+        if name in ds:
+            result[name] = ds[name]
+    result.attrs = dict(ds.attrs)
+    result.attrs["contact_angle_window"] = float(window)
+    return result
+
+
+@dataclass(frozen=True)
+class SpreadingSpeed:
+    """A fitted front speed (units of L/T) over ``[window_start, window_end]``.
+
+    ``steady`` is True when the slopes fitted separately to the two halves of
+    the window differ by at most ``steadiness`` (relative) of the overall slope;
+    ``error`` is the larger of the slope's standard error and half that
+    difference.  Returned by :func:`spreading_speed`; all fields are scalars
+    and attributes of the same name.
+
+    Parameters
+    ----------
+    speed : float
+        Least-squares slope of the front position over the window (units of
+        L / T); NaN if fewer than 4 finite front positions are available.
+    error : float
+        Uncertainty of ``speed`` (units of L / T).
+    steady : bool
+        Whether the two half-window slopes agree to ``steadiness`` (and the
+        speed is not zero).
+    window_start : float
+        Time of the first sample in the fit (units of T).
+    window_end : float
+        Time of the last sample in the fit (units of T).
+    samples : int
+        Number of samples (finite front positions) in the fit.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import xarray as xr
+    >>> import osmofilm
+    >>> t = np.linspace(0.0, 1e6, 41)
+    >>> obs = xr.Dataset({"front_position": ("time", 50.0 + 1e-4 * t)}, coords={"time": t})
+    >>> fit = osmofilm.spreading_speed(obs)
+    >>> round(fit.speed, 10), fit.steady, fit.window_start, fit.window_end, fit.samples
+    (0.0001, True, 500000.0, 1000000.0, 21)
+    """
+
+    speed: float
+    error: float
+    steady: bool
+    window_start: float
+    window_end: float
+    samples: int
+
+
+def _slope(t, r):
+    A = np.vstack([t, np.ones_like(t)]).T
+    coef, residual, *_ = np.linalg.lstsq(A, r, rcond=None)
+    dof = max(t.size - 2, 1)
+    sigma2 = float(residual[0]) / dof if residual.size else 0.0
+    stderr = np.sqrt(sigma2 / max(np.sum((t - t.mean()) ** 2), 1e-300))
+    return float(coef[0]), float(stderr)
+
+
+def spreading_speed(
+    obs: xr.Dataset, window: float = 0.5, steadiness: float = 0.05
+) -> SpreadingSpeed:
+    """Slope of front_position(t) over the late window ``t >= (1 - window) t_last``.
+
+    Only finite front positions are used; the window holds the samples with
+    ``t >= (1 - window) t_last`` of those.  The two half-window slopes (each
+    half split at the window's midpoint time) decide ``steady``.
+
+    Parameters
+    ----------
+    obs : xarray.Dataset
+        Output of :func:`observables` (``front_position`` over ``time``), or a
+        simulation result, whose observables are taken first.
+    window : float
+        Fraction of the elapsed time, at its end, used for the fit, in (0, 1]
+        (dimensionless).  Default 0.5.
+    steadiness : float
+        Largest relative difference between the half-window slopes for ``steady``
+        (dimensionless).  Default 0.05.
+
+    Returns
+    -------
+    SpreadingSpeed
+        The fit (speed in L / T, window in T); speed and error NaN if fewer
+        than 4 samples are available.
+
+    Raises
+    ------
+    ValueError
+        If ``window`` is not in (0, 1].
+
+    Examples
+    --------
+    A front moving at 1e-4 L/T from x = 50:
+
+    >>> import numpy as np
+    >>> import xarray as xr
+    >>> import osmofilm
+    >>> t = np.linspace(0.0, 1e6, 41)
+    >>> obs = xr.Dataset({"front_position": ("time", 50.0 + 1e-4 * t)}, coords={"time": t})
+    >>> fit = osmofilm.spreading_speed(obs)
+    >>> print(f"{fit.speed:.2e} L/T, steady: {fit.steady}")
+    1.00e-04 L/T, steady: True
+    >>> fit.error < 1e-12
+    True
+    """
+    if "front_position" not in obs:  # a simulation result: take its observables first
+        obs = observables(obs)
+    if not (0 < window <= 1):
+        raise ValueError(f"window must be in (0, 1], got {window!r}")
+    t = obs["time"].values.astype(float)
+    r = obs["front_position"].values.astype(float)
+    ok = np.isfinite(r)
+    t, r = t[ok], r[ok]
+    if t.size < 4:
+        return SpreadingSpeed(
+            float("nan"), float("nan"), False, float("nan"), float("nan"), int(t.size)
+        )
+    late = t >= (1.0 - window) * t[-1]
+    tl, rl = t[late], r[late]
+    if tl.size < 4:
+        return SpreadingSpeed(
+            float("nan"), float("nan"), False, float(tl[0]), float(t[-1]), int(tl.size)
+        )
+    speed, stderr = _slope(tl, rl)
+    mid = 0.5 * (tl[0] + tl[-1])
+    first, second = tl <= mid, tl >= mid
+    if np.count_nonzero(first) >= 2 and np.count_nonzero(second) >= 2:
+        v1, _ = _slope(tl[first], rl[first])
+        v2, _ = _slope(tl[second], rl[second])
+        spread = abs(v2 - v1)
+    else:
+        spread = float("inf")
+    steady = bool(np.isfinite(spread) and spread <= steadiness * abs(speed) and speed != 0)
+    return SpreadingSpeed(
+        speed, max(stderr, 0.5 * spread), steady, float(tl[0]), float(tl[-1]), int(tl.size)
+    )
+
+
+def classify(
+    obs: xr.Dataset,
+    arrest_tolerance: float = 1e-3,
+    min_advance: float = 0.02,
+    min_time: float = 1e6,
+) -> str:
+    """'spreading', 'arrested' or 'undecided' from the front position over time.
+
+    - 'arrested': the front stayed within ``arrest_tolerance * r`` of its final
+      position over the last 2/3 of the elapsed time
+      (:func:`osmofilm.run.front.stationary_front`).
+    - 'spreading': the run ended because the front reached the domain end, or the
+      late-window speed (:func:`spreading_speed`) is steady, positive, and moved
+      the front by more than ``min_advance * r`` across the window.
+    - 'undecided': neither (e.g. a front still slowing down, or a run too short).
+
+    The rules are tried in the order 'front reached the end' (the attribute
+    ``status == 'front_reached_end'`` of a result), 'arrested', 'spreading'.
+
+    Parameters
+    ----------
+    obs : xarray.Dataset
+        Output of :func:`observables` (``front_position`` over ``time``), or a
+        simulation result, whose observables are taken first.
+    arrest_tolerance : float
+        Relative tolerance of the arrest test (dimensionless).  Default 1e-3.
+    min_advance : float
+        Least advance across the fit window, relative to the final front
+        position, for 'spreading' (dimensionless).  Default 0.02.
+    min_time : float
+        Earliest final time (units of T) at which a run can be 'arrested'.
+        Default 1e6.
+
+    Returns
+    -------
+    str
+        One of ``'spreading'``, ``'arrested'``, ``'undecided'``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import xarray as xr
+    >>> import osmofilm
+    >>> t = np.linspace(0.0, 1e7, 41)
+    >>> moving = xr.Dataset({"front_position": ("time", 50.0 + 1e-5 * t)}, coords={"time": t})
+    >>> osmofilm.classify(moving)
+    'spreading'
+    >>> osmofilm.classify(moving.assign(front_position=("time", np.full(t.size, 60.0))))
+    'arrested'
+
+    A short simulation cannot be judged yet:
+
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, length=300)
+    >>> osmofilm.classify(ds)
+    'undecided'
+    """
+    if "front_position" not in obs:  # a simulation result: take its observables first
+        obs = observables(obs)
+    t = obs["time"].values.astype(float)
+    r = obs["front_position"].values.astype(float)
+    if obs.attrs.get("status") == "front_reached_end":
+        return "spreading"
+    if stationary_front(t, r, tolerance=arrest_tolerance, min_time=min_time):
+        return "arrested"
+    fit = spreading_speed(obs)
+    if (
+        fit.steady
+        and fit.speed > 0
+        and fit.speed * (fit.window_end - fit.window_start) > min_advance * abs(r[-1])
+    ):
+        return "spreading"
+    return "undecided"
