@@ -183,7 +183,10 @@ def test_headline_run_against_scipy_baseline(benchmark):
 
     def run():
         return osmofilm.simulate(
-            HEADLINE, T_HEADLINE, residual=backend, progress=_progress_recorder(log)
+            HEADLINE,
+            T_HEADLINE,
+            solver=osmofilm.SolverSettings(residual=backend),
+            trackers=[osmofilm.run.trackers.ProgressTracker(_progress_recorder(log))],
         )
 
     t0 = time.perf_counter()
@@ -194,7 +197,9 @@ def test_headline_run_against_scipy_baseline(benchmark):
     others = {}
     for other in BACKENDS[:-1]:  # the numpy residual, for the record
         t1 = time.perf_counter()
-        ds_other = osmofilm.simulate(HEADLINE, T_HEADLINE, residual=other)
+        ds_other = osmofilm.simulate(
+            HEADLINE, T_HEADLINE, solver=osmofilm.SolverSettings(residual=other)
+        )
         others[other] = (
             time.perf_counter() - t1,
             int(ds_other.attrs["stats_steps"]),
@@ -310,10 +315,9 @@ def test_cost_per_step_scales_linearly_with_neq(benchmark):
             ds = osmofilm.simulate(
                 HEADLINE,
                 t_end,
-                times=[t_end],
-                grid=g,
                 initial=parabolic_drop(g, HEADLINE),
-                regrid=pol,
+                times=[t_end],
+                mesh=osmofilm.MeshSettings(**pol.as_dict()),
             )
             wall = time.perf_counter() - t0
             rows.append((int(ds.attrs["solver_neq"]), wall / int(ds.attrs["stats_steps"])))
@@ -371,14 +375,22 @@ def test_moving_mesh_against_regridding(benchmark):
         if mesh == "moving":
             runs[mesh] = benchmark.pedantic(
                 lambda: osmofilm.simulate(
-                    HEADLINE, T_HEADLINE, times=times, residual=backend, mesh="moving"
+                    HEADLINE,
+                    T_HEADLINE,
+                    times=times,
+                    mesh="moving",
+                    solver=osmofilm.SolverSettings(residual=backend),
                 ),
                 rounds=1,
                 iterations=1,
             )
         else:
             runs[mesh] = osmofilm.simulate(
-                HEADLINE, T_HEADLINE, times=times, residual=backend, mesh="regrid"
+                HEADLINE,
+                T_HEADLINE,
+                times=times,
+                mesh="regrid",
+                solver=osmofilm.SolverSettings(residual=backend),
             )
         walls[mesh] = time.perf_counter() - t0
     info = {"t_end": T_HEADLINE, "residual": backend}
@@ -399,13 +411,15 @@ def test_moving_mesh_against_regridding(benchmark):
         ARREST,
         2.5 * t_arrest,
         times=[1e6, t_arrest, 2.5 * t_arrest],
-        residual=backend,
         mesh="moving",
+        solver=osmofilm.SolverSettings(residual=backend),
     )
     info["arrest_moving_wall_s_to_%g" % (2.5 * t_arrest)] = time.perf_counter() - t0
     info["arrest_moving_steps"] = int(arrest_moving.attrs["stats_steps"])
     t0 = time.perf_counter()
-    arrest_regrid = osmofilm.simulate(ARREST, t_arrest, times=[1e6, t_arrest], residual=backend)
+    arrest_regrid = osmofilm.simulate(
+        ARREST, t_arrest, times=[1e6, t_arrest], solver=osmofilm.SolverSettings(residual=backend)
+    )
     info["arrest_regrid_wall_s_to_%g" % t_arrest] = time.perf_counter() - t0
     info["arrest_regrid_steps"] = int(arrest_regrid.attrs["stats_steps"])
     info["arrest_front_rel_diff_%g" % t_arrest] = (

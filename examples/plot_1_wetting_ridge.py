@@ -49,7 +49,7 @@ runs, obs = {}, {}
 for s in SOFTNESS:
     params = osmofilm.Parameters(softness=s, growth_rate=0.0)
     ds = osmofilm.simulate(
-        params, T_END, grid=grid, initial=osmofilm.parabolic_drop(grid, params, h0max=H0MAX)
+        params, T_END, initial=osmofilm.parabolic_drop(grid, params, h0max=H0MAX)
     )
     runs[s], obs[s] = ds, osmofilm.observables(ds)
     print(f"s = {s:g}: {ds.attrs['status']}, {ds.attrs['stats_steps']} steps")

@@ -17,7 +17,7 @@ and a regime (:func:`osmofilm.classify`).
 # --------
 # ``mesh="moving"`` lets the grid nodes follow the front (no regrids), which
 # makes these long runs cheap.  The arresting film is run with
-# ``stop_when_arrested=True``: it stops once its front has been stationary
+# ``stop=osmofilm.StopRules(when_arrested=True)``: it stops once its front has been stationary
 # (to 0.1 %) over the last 2/3 of the elapsed time, well before ``t_end``.  The
 # spreading film stops when its front comes within 50 L of the domain end, or
 # at ``t_end``.  ``QUICK`` (set by the test suite) runs both for a much shorter
@@ -39,7 +39,12 @@ FINE = 0.5 if QUICK else 0.25  # grid spacing at the contact line (0.25: the def
 runs, obs = {}, {}
 for name, (g, t_end) in CASES.items():
     params = osmofilm.Parameters(softness=1e4, growth_rate=g)
-    ds = osmofilm.simulate(params, t_end, mesh="moving", fine_spacing=FINE, stop_when_arrested=True)
+    ds = osmofilm.simulate(
+        params,
+        t_end,
+        mesh=osmofilm.MeshSettings("moving", fine_spacing=FINE),
+        stop=osmofilm.StopRules(when_arrested=True),
+    )
     runs[name], obs[name] = ds, osmofilm.observables(ds)
     print(
         f"g = {g:g}: status {ds.attrs['status']!r} at t = {float(ds.time[-1]):.3g} "

@@ -31,7 +31,7 @@ QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
 T_END = 2e6 if QUICK else 2e7
 
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-ds = osmofilm.simulate(params, T_END, length=1000.0, mesh="moving")
+ds = osmofilm.simulate(params, T_END, domain=osmofilm.Domain(1000.0), mesh="moving")
 
 tmp = tempfile.TemporaryDirectory()
 path = osmofilm.save(ds, Path(tmp.name) / "run.nc")

@@ -2,7 +2,7 @@
 Continuing a run from a checkpoint
 ==================================
 
-Long runs can be checkpointed: ``simulate(checkpoint=path)`` writes the result
+Long runs can be checkpointed: ``simulate(trackers=[osmofilm.Checkpoint(path)])`` writes the result
 so far, with the state the run needs to continue, to a netCDF file (atomically,
 at the first output time and then at most every ``checkpoint_every`` seconds
 of wall time), and the final, failed or interrupted result at the end.
@@ -33,7 +33,7 @@ QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
 T_END = 5e5 if QUICK else 1e7
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
 times = osmofilm.default_times(T_END)
-run = dict(length=1000.0, mesh="moving")
+run = dict(domain=osmofilm.Domain(1000.0), mesh="moving")
 
 full = osmofilm.simulate(params, T_END, times=times, **run)
 print(
@@ -66,7 +66,7 @@ class StopAt(Tracker):
 tmp = tempfile.TemporaryDirectory()
 path = Path(tmp.name) / "run.nc"
 first = osmofilm.simulate(
-    params, T_END, times=times, **run, checkpoint=path, trackers=[StopAt(T_END / 2)]
+    params, T_END, times=times, trackers=[osmofilm.Checkpoint(path), StopAt(T_END / 2)], **run
 )
 stored = osmofilm.load(path)
 print(f"first part: status {first.attrs['status']!r}, last output t = {float(first.time[-1]):g}")

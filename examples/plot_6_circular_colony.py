@@ -27,17 +27,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import osmofilm
-from osmofilm.model.initial import drop_radius
 
 QUICK = os.environ.get("OSMOFILM_EXAMPLES_QUICK") == "1"
 T_END = 3e6 if QUICK else 4e7
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-planar_grid = osmofilm.RegridPolicy().grid_for(1500.0, drop_radius(20.0))
 
 runs, obs = {}, {}
 for geometry in ("planar", "radial"):
-    grid = planar_grid.with_geometry(geometry)
-    ds = osmofilm.simulate(params, T_END, grid=grid, mesh="moving")
+    # The geometry is part of the domain; the default drop and grid follow it.
+    ds = osmofilm.simulate(params, T_END, domain=osmofilm.Domain(1500.0, geometry), mesh="moving")
     runs[geometry], obs[geometry] = ds, osmofilm.observables(ds)
     print(
         f"{geometry}: {ds.attrs['status']}, geometry attribute "

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from osmofilm import Parameters, parabolic_drop, refined_grid, simulate
+from osmofilm import OutputSettings, Parameters, RunConfig, parabolic_drop, refined_grid, simulate
 from osmofilm.model.initial import drop_radius
 from osmofilm.solve.dae import PSI, XI, FilmDAE, M, P
 
@@ -14,7 +14,9 @@ def passive_rigid_run():
         300.0, centres=[drop_radius(30.0)], fine_spacing=0.25, band=15, max_spacing=2.0
     )
     initial = parabolic_drop(grid, params, h0max=30.0)
-    return simulate(params, 1e7, grid=grid, initial=initial, track_exchange=True)
+    return simulate(
+        params, 1e7, initial=initial, config=RunConfig(output=OutputSettings(track_exchange=True))
+    )
 
 
 @pytest.fixture(scope="session")
@@ -25,10 +27,9 @@ def short_active_run():
     return simulate(
         params,
         1e4,
-        grid=grid,
         initial=parabolic_drop(grid, params),
         times=np.geomspace(1.0, 1e4, 12),
-        track_exchange=True,
+        config=RunConfig(output=OutputSettings(track_exchange=True)),
     )
 
 

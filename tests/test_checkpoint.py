@@ -31,11 +31,10 @@ def uninterrupted():
     return osmofilm.simulate(
         PARAMS,
         TIMES[-1],
-        times=TIMES,
-        grid=g,
         initial=parabolic_drop(g, PARAMS),
-        regrid=POLICY,
-        track_exchange=True,
+        times=TIMES,
+        config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
+        mesh=osmofilm.MeshSettings(**POLICY.as_dict()),
     )
 
 
@@ -45,13 +44,11 @@ def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
     first = osmofilm.simulate(
         PARAMS,
         TIMES[-1],
-        times=TIMES[:3],
-        grid=g,
         initial=parabolic_drop(g, PARAMS),
-        regrid=POLICY,
-        track_exchange=True,
-        checkpoint=path,
-        checkpoint_every=0,
+        times=TIMES[:3],
+        config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
+        mesh=osmofilm.MeshSettings(**POLICY.as_dict()),
+        trackers=[osmofilm.Checkpoint(path, every=0)],
     )
     assert load(path).attrs["checkpoint_time"] == pytest.approx(TIMES[2])
     assert first.attrs["stats_regrids"] >= 1
@@ -73,10 +70,20 @@ def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
 
 def test_resume_on_a_fixed_grid_agrees_to_the_tolerance(tmp_path):
     g = POLICY.grid_for(200.0, drop_radius(20.0))
-    kwargs = dict(grid=g, initial=parabolic_drop(g, PARAMS), regrid=False, rtol=1e-7, atol=1e-9)
+    kwargs = dict(
+        initial=parabolic_drop(g, PARAMS),
+        mesh="fixed",
+        solver=osmofilm.SolverSettings(rtol=1e-7, atol=1e-9, atol_potentials=1e-5),
+    )
     times = np.linspace(0, 2e5, 5)[1:]
     full = osmofilm.simulate(PARAMS, times[-1], times=times, **kwargs)
-    osmofilm.simulate(PARAMS, times[-1], times=times[:2], checkpoint=tmp_path / "c.nc", **kwargs)
+    osmofilm.simulate(
+        PARAMS,
+        times[-1],
+        times=times[:2],
+        trackers=[osmofilm.Checkpoint(tmp_path / "c.nc")],
+        **kwargs,
+    )
     resumed = resume(tmp_path / "c.nc", t_end=times[-1]).sel(time=times[-1])
     final = full.sel(time=times[-1])
     assert np.abs(resumed.h.values - final.h.values).max() < 1e-4 * float(final.h.max())
@@ -95,13 +102,11 @@ def test_checkpoint_survives_sigkill(tmp_path):
     script.write_text(
         textwrap.dedent(f"""
         import numpy as np, osmofilm
-        from osmofilm.model.initial import drop_radius
         p = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-        pol = osmofilm.solve.regrid.RegridPolicy(fine_spacing=0.5, band=10.0)
-        g = pol.grid_for(300.0, drop_radius(20.0))
-        osmofilm.simulate(p, 1e8, times=np.linspace(0, 1e8, 4001)[1:], grid=g,
-                          initial=osmofilm.parabolic_drop(g, p), regrid=pol,
-                          checkpoint={str(path)!r}, checkpoint_every=0)
+        mesh = osmofilm.MeshSettings(fine_spacing=0.5, band=10.0)
+        osmofilm.simulate(p, 1e8, times=np.linspace(0, 1e8, 4001)[1:],
+                          domain=osmofilm.Domain(300.0), mesh=mesh,
+                          trackers=[osmofilm.Checkpoint({str(path)!r}, every=0)])
     """)
     )
     proc = subprocess.Popen([sys.executable, str(script)])
@@ -130,10 +135,12 @@ def test_a_numba_checkpoint_resumes_where_numba_is_missing(tmp_path, monkeypatch
     from osmofilm.solve import kernels
 
     g = POLICY.grid_for(200.0, drop_radius(20.0))
-    kwargs = dict(grid=g, initial=parabolic_drop(g, PARAMS), regrid=False)
+    kwargs = dict(initial=parabolic_drop(g, PARAMS), mesh="fixed")
     times = np.linspace(0, 1e5, 3)[1:]
     path = tmp_path / "c.nc"
-    osmofilm.simulate(PARAMS, times[-1], times=times[:1], checkpoint=path, **kwargs)
+    osmofilm.simulate(
+        PARAMS, times[-1], times=times[:1], trackers=[osmofilm.Checkpoint(path)], **kwargs
+    )
     # Mark the checkpoint as written by a run that asked for numba explicitly.
     ds = load(path)
     ds.attrs["solver_residual"] = "numba"

@@ -439,7 +439,8 @@ def test_checkpoint_every_reaches_simulate(tmp_path, monkeypatch):
         )
         == 0
     )
-    assert seen["checkpoint_every"] == 7.5
+    (checkpoint,) = [t for t in seen["trackers"] if isinstance(t, osmofilm.Checkpoint)]
+    assert checkpoint.every == 7.5 and checkpoint.path == tmp_path / "c.nc"
 
 
 def _processes_with(text: str) -> list[int]:

@@ -26,6 +26,8 @@ USER_MODULES = [
     "model.terms",
     "study.analysis",
     "run.front",
+    "run.config",
+    "run.meshes",
     "run.driver",
     "run.trackers",
     "run.steady",

@@ -1,8 +1,11 @@
 import numpy as np
 import pytest
 
+import osmofilm
 from osmofilm import (
+    Domain,
     Parameters,
+    ProgressBar,
     SimulationError,
     SolverSettings,
     parabolic_drop,
@@ -20,8 +23,17 @@ from osmofilm import (
         ({"t_end": 10.0, "times": [1.0, 0.5, 2.0]}, "strictly increasing"),
         ({"t_end": 10.0, "times": [-1.0, 2.0]}, ">= 0"),
         ({"t_end": 10.0, "times": [1.0, 20.0]}, "exceed t_end"),
-        ({"t_end": 10.0, "rtol": -1.0}, "rtol"),
-        ({"t_end": 10.0, "jacobian": "magic"}, "jacobian"),
+        ({"t_end": 10.0, "solver": "tight"}, "solver must be an osmofilm SolverSettings"),
+        ({"t_end": 10.0, "mesh": "magic"}, "strategy must be one of"),
+        ({"t_end": 10.0, "mesh": 0.5}, "mesh must be an osmofilm MeshSettings"),
+        ({"t_end": 10.0, "domain": 300.0}, "domain must be an osmofilm Domain"),
+        ({"t_end": 10.0, "config": {"mesh": "moving"}}, "config must be an osmofilm RunConfig"),
+        ({"t_end": 10.0, "initial": "drop"}, "initial must be an osmofilm State"),
+        ({"t_end": 10.0, "trackers": ["progress"]}, "trackers must be a list"),
+        (
+            {"t_end": 10.0, "mesh": "moving", "solver": SolverSettings(jacobian="sparse")},
+            "needs SolverSettings",
+        ),
     ],
 )
 def test_bad_driver_input_is_rejected_before_computing(kwargs, match):
@@ -29,20 +41,34 @@ def test_bad_driver_input_is_rejected_before_computing(kwargs, match):
         simulate(Parameters(), **kwargs)
 
 
-def test_initial_state_must_match_grid():
+def test_initial_state_must_match_its_grid_and_the_domain():
     grid = refined_grid(200.0, centres=[50.0], fine_spacing=0.5)
     other = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
+    drop = parabolic_drop(other)
     with pytest.raises(ValueError, match="nodes"):
-        simulate(Parameters(), 10.0, grid=grid, initial=parabolic_drop(other))
-    with pytest.raises(ValueError, match="without grid"):
-        simulate(Parameters(), 10.0, initial=parabolic_drop(other))
+        osmofilm.State(drop.h, drop.psi, drop.xi, grid=grid)
+    with pytest.raises(ValueError, match="has no grid"):
+        simulate(Parameters(), 10.0, initial=osmofilm.State(drop.h, drop.psi, drop.xi))
+    with pytest.raises(ValueError, match="contradicts the initial state"):
+        simulate(Parameters(), 10.0, initial=drop, domain=Domain(200.0))
+    # The grid's own domain is accepted, and recorded as the run's.
+    ds = simulate(Parameters(), 10.0, initial=drop, domain=Domain(300.0), mesh="fixed")
+    assert osmofilm.RunConfig.from_dataset(ds).domain == Domain(300.0)
+    assert osmofilm.RunConfig.from_dataset(ds).initial is None
 
 
 def test_band_and_sparse_jacobians_agree():
     params = Parameters(softness=1e4, growth_rate=5.3e-6)
     grid = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
     runs = [
-        simulate(params, 1e4, grid=grid, times=[1e3, 1e4], jacobian=j) for j in ("band", "sparse")
+        simulate(
+            params,
+            1e4,
+            initial=parabolic_drop(grid, params),
+            times=[1e3, 1e4],
+            solver=SolverSettings(jacobian=j),
+        )
+        for j in ("band", "sparse")
     ]
     h_band, h_sparse = (r.h.values[-1] for r in runs)
     assert np.abs(h_band - h_sparse).max() < 1e-4 * h_band.max()
@@ -54,7 +80,13 @@ def test_a_failing_run_keeps_its_partial_output():
     grid = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
     settings = SolverSettings(stall_steps=50, stall_fraction=0.5)
     with pytest.raises(SimulationError) as err:
-        simulate(params, 1e4, grid=grid, times=np.geomspace(1e-3, 1e4, 20), settings=settings)
+        simulate(
+            params,
+            1e4,
+            initial=parabolic_drop(grid, params),
+            times=np.geomspace(1e-3, 1e4, 20),
+            solver=settings,
+        )
     exc = err.value
     assert exc.status == "stalled"
     assert exc.dataset is not None
@@ -87,14 +119,14 @@ def test_positivity_check_names_the_first_bad_node():
         assert _positivity_violation(dae, bad) == (field, node)
 
 
-def test_progress_true_shows_a_bar_and_bad_progress_is_rejected(capsys):
+def test_progress_bar_shows_and_a_bad_progress_callback_is_rejected(capsys):
     from osmofilm import simulate
 
-    ds = simulate(Parameters(), 1e3, progress=True)
+    ds = simulate(Parameters(), 1e3, trackers=[ProgressBar()])
     assert ds.attrs["status"] == "completed"
     assert "osmofilm" in capsys.readouterr().err
-    with pytest.raises(ValueError, match="progress must be"):
-        simulate(Parameters(), 1e3, progress="yes")
+    with pytest.raises(ValueError, match="progress callback must be callable"):
+        osmofilm.run.trackers.ProgressTracker("yes")
 
 
 def test_steps_count_only_steps_that_advance_time(monkeypatch):
@@ -115,9 +147,9 @@ def test_steps_count_only_steps_that_advance_time(monkeypatch):
     ds = simulate(
         Parameters(softness=1e4, growth_rate=5.3e-6),
         t_end=1e3,
-        length=300,
         times=np.linspace(0.0, 1e3, 60),
-        regrid=False,
+        domain=Domain(300),
+        mesh="fixed",
     )
     assert sum(advances) < len(returns), "no repeated return: the test checks nothing"
     assert ds.attrs["stats_steps"] == sum(advances)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from osmofilm import Parameters, SolverSettings, refined_grid, simulate
+from osmofilm import Parameters, SolverSettings, parabolic_drop, refined_grid, simulate
 from osmofilm.solve import kernels
 from osmofilm.solve.dae import H
 
@@ -39,7 +39,13 @@ def test_backends_give_the_same_run():
     params = Parameters(softness=1e4, growth_rate=5.3e-6)
     grid = refined_grid(300.0, centres=[50.0], fine_spacing=0.5)
     runs = {
-        r: simulate(params, 1e5, grid=grid, times=[1e4, 1e5], residual=r)
+        r: simulate(
+            params,
+            1e5,
+            initial=parabolic_drop(grid, params),
+            times=[1e4, 1e5],
+            solver=SolverSettings(residual=r),
+        )
         for r in ("numpy", "numba")
     }
     assert runs["numba"].attrs["solver_residual_backend"] == "numba"
@@ -54,7 +60,7 @@ def test_backend_choice_and_errors(monkeypatch):
     with pytest.raises(ValueError, match="residual must be one of"):
         SolverSettings(residual="fortran")
     with pytest.raises(ValueError, match="residual must be one of"):
-        simulate(Parameters(), 10.0, residual="cython")
+        simulate(Parameters(), 10.0, solver=SolverSettings(residual="cython"))
     monkeypatch.setattr(kernels, "numba_available", lambda: False)
     assert kernels.resolve_backend("auto") == "numpy"
     assert kernels.resolve_backend("numpy") == "numpy"

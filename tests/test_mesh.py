@@ -4,11 +4,21 @@ import numpy as np
 import pytest
 from sksundae.ida import IDA
 
-from osmofilm import Parameters, RegridPolicy, SolverSettings, observables, simulate
+import osmofilm
+from osmofilm import (
+    MeshSettings,
+    OutputSettings,
+    Parameters,
+    RunConfig,
+    SolverSettings,
+    observables,
+    simulate,
+)
 from osmofilm.model.initial import State, drop_radius, parabolic_drop
 from osmofilm.solve import kernels
 from osmofilm.solve.dae import FilmDAE
 from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
+from osmofilm.solve.regrid import RegridPolicy
 
 
 @pytest.mark.parametrize("behind", [4.0, 16.0])
@@ -106,12 +116,10 @@ def moving_and_regridded():
         mesh: simulate(
             params,
             times[-1],
-            times=times,
-            grid=g,
             initial=parabolic_drop(g, params),
-            regrid=pol,
-            mesh=mesh,
-            track_exchange=True,
+            times=times,
+            config=RunConfig(output=OutputSettings(track_exchange=True)),
+            mesh=MeshSettings(mesh, **pol.as_dict()),
         )
         for mesh in ("moving", "regrid")
     }
@@ -121,7 +129,8 @@ def moving_and_regridded():
 def test_moving_mesh_agrees_with_regridding(moving_and_regridded):
     moving, regridded = moving_and_regridded["moving"], moving_and_regridded["regrid"]
     assert moving.attrs["status"] == "completed"
-    assert moving.attrs["run_mesh"] == "moving" and moving.attrs["stats_regrids"] == 0
+    assert osmofilm.RunConfig.from_dataset(moving).mesh.strategy == "moving"
+    assert moving.attrs["stats_regrids"] == 0
     r_moving = observables(moving).front_position.values
     r_regrid = observables(regridded).front_position.values
     assert r_moving[-1] > r_moving[1] + 60  # the front really travelled
@@ -133,6 +142,6 @@ def test_moving_mesh_agrees_with_regridding(moving_and_regridded):
 
 def test_moving_mesh_rejects_the_analytic_jacobian():
     with pytest.raises(ValueError, match="jacobian='band'"):
-        simulate(Parameters(), 10.0, mesh="moving", jacobian="sparse")
-    with pytest.raises(ValueError, match="mesh must be"):
+        simulate(Parameters(), 10.0, mesh="moving", solver=SolverSettings(jacobian="sparse"))
+    with pytest.raises(ValueError, match="strategy must be one of"):
         simulate(Parameters(), 10.0, mesh="sliding")

@@ -42,6 +42,8 @@ def test_every_module_imports_in_a_fresh_interpreter():
         "run.history",
         "io.checkpoint",
         "run.trackers",
+        "run.config",
+        "run.meshes",
         "run.driver",
         "run.steady",
         "study.analysis",

@@ -131,7 +131,11 @@ def test_sweep_plot_shows_regimes_and_error_bars():
 def test_single_run_figure(tmp_path):
     import osmofilm
 
-    ds = osmofilm.simulate(osmofilm.Parameters(growth_rate=5.3e-6), t_end=2e3, fine_spacing=0.5)
+    ds = osmofilm.simulate(
+        osmofilm.Parameters(growth_rate=5.3e-6),
+        t_end=2e3,
+        mesh=osmofilm.MeshSettings(fine_spacing=0.5),
+    )
     fig = plot_dataset(ds)
     try:
         panels = _data_axes(fig)

@@ -2,7 +2,11 @@ import numpy as np
 import pytest
 
 from osmofilm import (
+    MeshSettings,
+    OutputSettings,
     Parameters,
+    RunConfig,
+    StopRules,
     observables,
     parabolic_drop,
     refined_grid,
@@ -53,15 +57,14 @@ def regridded_and_uniform():
     moving = simulate(
         params,
         times[-1],
-        times=times,
-        grid=g,
         initial=parabolic_drop(g, params),
-        regrid=pol,
-        track_exchange=True,
+        times=times,
+        config=RunConfig(output=OutputSettings(track_exchange=True)),
+        mesh=MeshSettings(**pol.as_dict()),
     )
     u = uniform_grid(250.0, 0.5)
     fixed = simulate(
-        params, times[-1], times=times, grid=u, initial=parabolic_drop(u, params), regrid=False
+        params, times[-1], initial=parabolic_drop(u, params), times=times, mesh="fixed"
     )
     return moving, fixed
 
@@ -94,7 +97,11 @@ def test_front_reaching_the_end_stops_the_run():
     pol = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0)
     g = pol.grid_for(120.0, drop_radius(20.0))
     ds = simulate(
-        params, 1e7, grid=g, initial=parabolic_drop(g, params), regrid=pol, stop_distance=30.0
+        params,
+        1e7,
+        initial=parabolic_drop(g, params),
+        mesh=MeshSettings(**pol.as_dict()),
+        stop=StopRules(front_distance=30.0),
     )
     assert ds.attrs["status"] == "front_reached_end"
     assert float(ds.time[-1]) < 1e7

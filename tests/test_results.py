@@ -294,9 +294,13 @@ def test_integrals_of_a_radial_run_are_labelled_as_over_a_disc():
     from osmofilm.io.results import to_si
 
     params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-    planar = osmofilm.simulate(params, t_end=100.0, length=300.0)
+    planar = osmofilm.simulate(params, t_end=100.0, domain=osmofilm.Domain(300.0))
     radial = osmofilm.simulate(
-        params, t_end=100.0, grid=osmofilm.refined_grid(length=300.0).with_geometry("radial")
+        params,
+        t_end=100.0,
+        initial=osmofilm.parabolic_drop(
+            osmofilm.refined_grid(length=300.0).with_geometry("radial"), params
+        ),
     )
     assert to_si(planar).volume.attrs["units"] == "m2"
     assert to_si(planar).free_energy.attrs["units"] == "J m-1"

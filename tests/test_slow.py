@@ -14,9 +14,8 @@ def _arrest(fine_spacing, rtol=1e-6, atol=1e-8):
         osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6),
         1e9,
         times=osmofilm.run.driver.default_times(1e9, 80),
-        fine_spacing=fine_spacing,
-        rtol=rtol,
-        atol=atol,
+        mesh=osmofilm.MeshSettings(fine_spacing=fine_spacing),
+        solver=osmofilm.SolverSettings(rtol=rtol, atol=atol, atol_potentials=1e4 * atol),
     )
     return osmofilm.observables(ds)
 
@@ -25,9 +24,8 @@ def _spread(fine_spacing, rtol=1e-6, atol=1e-8):
     ds = osmofilm.simulate(
         osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
         4e7,
-        fine_spacing=fine_spacing,
-        rtol=rtol,
-        atol=atol,
+        mesh=osmofilm.MeshSettings(fine_spacing=fine_spacing),
+        solver=osmofilm.SolverSettings(rtol=rtol, atol=atol, atol_potentials=1e4 * atol),
     )
     return osmofilm.observables(ds)
 
@@ -59,9 +57,8 @@ def test_passive_drops_reach_their_equilibrium_ridge(softness):
     ds = osmofilm.simulate(
         params,
         3e7,
-        times=[1e6, 1e7, 3e7],
-        grid=grid,
         initial=osmofilm.parabolic_drop(grid, params, h0max=100.0),
+        times=[1e6, 1e7, 3e7],
     )
     assert ds.attrs["status"] == "completed"
     obs = osmofilm.observables(ds)

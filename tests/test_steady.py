@@ -17,10 +17,9 @@ def passive_rigid():
     run = simulate(
         params,
         1e7,
-        times=[1e5, 1e7],
-        grid=grid,
         initial=parabolic_drop(grid, params, h0max=15.0),
-        regrid=False,
+        times=[1e5, 1e7],
+        mesh="fixed",
     )
     return params, run, steady.arrested_state(params, guess=run)
 

@@ -251,7 +251,8 @@ def test_sweep_on_a_dask_cluster(tmp_path):
 # -- the store: keys, versions, lock ---------------------------------------------------
 def test_point_key_covers_everything_that_changes_results(monkeypatch):
     import osmofilm
-    from osmofilm import RegridPolicy, SolverSettings
+    from osmofilm import SolverSettings
+    from osmofilm.solve.regrid import RegridPolicy
     from osmofilm.study.sweeps import point_key
 
     p = Parameters()
@@ -282,7 +283,8 @@ def test_point_key_covers_everything_that_changes_results(monkeypatch):
 
 def test_settings_carry_solver_and_regrid_to_simulate(monkeypatch):
     import osmofilm.run.driver
-    from osmofilm import RegridPolicy, SolverSettings
+    from osmofilm import SolverSettings
+    from osmofilm.solve.regrid import RegridPolicy
     from osmofilm.study.sweeps import run_point
 
     seen = {}

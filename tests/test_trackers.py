@@ -3,18 +3,20 @@
 import numpy as np
 import pytest
 
+import osmofilm
 from osmofilm import (
+    Checkpoint,
+    MeshSettings,
     Parameters,
-    RegridPolicy,
-    SolverSettings,
     parabolic_drop,
     simulate,
     uniform_grid,
 )
-from osmofilm.io.checkpoint import config_from_dataset, read_state
+from osmofilm.io.checkpoint import read_state
 from osmofilm.model.initial import drop_radius
 from osmofilm.run.driver import resume
 from osmofilm.run.trackers import Tracker
+from osmofilm.solve.regrid import RegridPolicy
 
 POLICY = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0)
 ACTIVE = Parameters(softness=1.0, growth_rate=1e-5)
@@ -49,10 +51,8 @@ def test_a_new_stop_rule_is_a_tracker_not_an_edit_of_the_driver(mesh):
     ds = simulate(
         ACTIVE,
         1e6,
-        grid=g,
         initial=parabolic_drop(g, ACTIVE),
-        regrid=POLICY,
-        mesh=mesh,
+        mesh=MeshSettings(mesh, **POLICY.as_dict()),
         trackers=[stop],
     )
     assert ds.attrs["status"] == "step_limit"
@@ -61,19 +61,28 @@ def test_a_new_stop_rule_is_a_tracker_not_an_edit_of_the_driver(mesh):
     assert stop.calls["check"] >= 15 and stop.calls["output"] >= 1
 
 
-def test_settings_and_shorthands_never_override_each_other():
-    with pytest.raises(ValueError, match="not both"):
-        simulate(Parameters(), 10.0, settings=SolverSettings(), rtol=1e-7)
-    with pytest.raises(ValueError, match="contradicts"):
-        simulate(Parameters(), 10.0, regrid=POLICY, fine_spacing=0.25)
+def test_the_configuration_has_one_route_for_each_setting():
+    # simulate() takes no shorthands: a setting reaches a run only through its block.
+    import inspect
+
+    assert len(inspect.signature(simulate).parameters) <= 10
+    with pytest.raises(TypeError, match="rtol"):
+        simulate(Parameters(), 10.0, rtol=1e-7)
+    with pytest.raises(TypeError):
+        MeshSettings(**POLICY.as_dict(), fine_spacing=0.25)  # one value per field
     with pytest.raises(ValueError, match="Tracker"):
         simulate(Parameters(), 10.0, trackers=[object()])
+    # A block given beside a configuration replaces the configuration's block.
+    config = osmofilm.RunConfig(mesh=MeshSettings("moving"), domain=osmofilm.Domain(300.0))
+    ds = simulate(Parameters(), 10.0, config=config, mesh=MeshSettings("regrid", band=20.0))
+    back = osmofilm.RunConfig.from_dataset(ds)
+    assert back.mesh == MeshSettings("regrid", band=20.0) and back.domain.length == 300.0
 
 
 def test_a_grid_that_cannot_carry_the_drop_is_rejected():
     grid = uniform_grid(200.0, 201.0)
     with pytest.raises(ValueError, match="node"):
-        simulate(Parameters(), 10.0, grid=grid, initial=parabolic_drop(grid), regrid=False)
+        simulate(Parameters(), 10.0, initial=parabolic_drop(grid), mesh="fixed")
 
 
 class StopAfterOutputs(Tracker):
@@ -90,16 +99,19 @@ def test_checkpoint_format_round_trips_and_a_moving_run_resumes(tmp_path, mesh):
     g = POLICY.grid_for(250.0, drop_radius(20.0))
     times = np.linspace(0, 8e5, 5)[1:]
     kwargs = dict(
-        grid=g, initial=parabolic_drop(g, ACTIVE), regrid=POLICY, mesh=mesh, track_exchange=True
+        initial=parabolic_drop(g, ACTIVE),
+        mesh=MeshSettings(mesh, **POLICY.as_dict()),
+        config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
     )
     whole = simulate(ACTIVE, times[-1], times=times, **kwargs)
     path = tmp_path / "ck.nc"
     first = simulate(
-        ACTIVE, times[-1], times=times, checkpoint=path, trackers=[StopAfterOutputs(2)], **kwargs
+        ACTIVE, times[-1], times=times, trackers=[Checkpoint(path), StopAfterOutputs(2)], **kwargs
     )
     assert first.attrs["status"] == "paused"
-    config, state = config_from_dataset(first), read_state(first)
-    assert config.mesh == mesh and config.policy == POLICY and config.track_exchange
+    config, state = osmofilm.RunConfig.from_dataset(first), read_state(first)
+    assert config.mesh == osmofilm.MeshSettings(mesh, **POLICY.as_dict())
+    assert config.output.track_exchange
     assert state.time == pytest.approx(times[1])
     assert (state.motion is not None) == (mesh == "moving")
     np.testing.assert_array_equal(state.fields["h"], first["checkpoint_h"].values)

@@ -171,7 +171,7 @@ def run_spec(
     from osmofilm.run.front import front_position
     from osmofilm.study.analysis import spreading_speed
 
-    policy = osmofilm.RegridPolicy(
+    policy = osmofilm.solve.regrid.RegridPolicy(
         fine_spacing=fine, band=BAND, max_spacing=top, growth=1.0 + slope, behind_spacing=behind
     )
     times = np.union1d(osmofilm.default_times(T_END), list(T_CHECK))
@@ -238,11 +238,10 @@ def run_spec(
             params,
             T_END,
             times=times,
-            mesh=mesh,
-            regrid=policy,
-            rtol=rtol,
-            atol=atol,
-            residual="numba",
+            mesh=osmofilm.MeshSettings(mesh, **policy.as_dict()),
+            solver=osmofilm.SolverSettings(
+                rtol=rtol, atol=atol, atol_potentials=1e4 * atol, residual="numba"
+            ),
         )
     finally:
         owner.record = original

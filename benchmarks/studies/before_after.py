@@ -16,9 +16,13 @@ import sys, time, json
 sys.path.insert(0, sys.argv[1]) if sys.argv[1] else None
 import osmofilm
 p = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-osmofilm.simulate(p, 1e3, residual="numba")   # warm-up: imports, numba cache
+if hasattr(osmofilm, "RunConfig"):  # the run configuration (after 0.2)
+    kw = {"solver": osmofilm.SolverSettings(residual="numba")}
+else:
+    kw = {"residual": "numba"}
+osmofilm.simulate(p, 1e3, **kw)   # warm-up: imports, numba cache
 t0 = time.perf_counter()
-ds = osmofilm.simulate(p, 4e7, residual="numba")
+ds = osmofilm.simulate(p, 4e7, **kw)
 w = time.perf_counter() - t0
 steps = int(ds.attrs["stats_steps"])
 print(json.dumps({"code": sys.argv[2], "wall_s": round(w, 2), "steps": steps,

@@ -25,8 +25,10 @@ for tolerance in map(float, sys.argv[1:]):
         params,
         4e7,
         mesh="moving",
-        residual="numba",
-        progress=lambda t, t_end, steps: log.append((t, steps)),
+        solver=osmofilm.SolverSettings(residual="numba"),
+        trackers=[
+            osmofilm.run.trackers.ProgressTracker(lambda t, t_end, steps: log.append((t, steps)))
+        ],
     )
     print(
         json.dumps(

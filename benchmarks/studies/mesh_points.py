@@ -12,7 +12,6 @@ import sys
 import time
 
 import osmofilm
-from osmofilm import RegridPolicy
 from osmofilm.study.analysis import spreading_speed
 
 s, g, fine = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
@@ -25,8 +24,7 @@ for item in sys.argv[4].split(","):
         params,
         3e7,
         times=times,
-        mesh=mesh,
-        regrid=RegridPolicy(fine_spacing=fine, behind_spacing=float(behind)),
+        mesh=osmofilm.MeshSettings(mesh, fine_spacing=fine, behind_spacing=float(behind)),
     )
     obs = osmofilm.observables(ds)
     print(

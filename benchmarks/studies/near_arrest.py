@@ -16,7 +16,6 @@ import json
 import time
 
 import osmofilm
-from osmofilm import RegridPolicy
 
 
 def run(s, g, t_end, fine, mesh, stop):
@@ -25,9 +24,8 @@ def run(s, g, t_end, fine, mesh, stop):
         osmofilm.Parameters(softness=s, growth_rate=g),
         t_end,
         times=osmofilm.default_times(t_end, 60),
-        mesh=mesh,
-        regrid=RegridPolicy(fine_spacing=fine),
-        stop_when_arrested=stop,
+        mesh=osmofilm.MeshSettings(mesh, fine_spacing=fine),
+        stop=osmofilm.StopRules(when_arrested=stop),
     )
     obs = osmofilm.observables(ds)
     print(

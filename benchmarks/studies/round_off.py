@@ -21,15 +21,20 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from osmofilm import Parameters, RegridPolicy, parabolic_drop, refined_grid, simulate  # noqa: E402
+import osmofilm  # noqa: E402
+from osmofilm import Parameters, parabolic_drop, refined_grid, simulate  # noqa: E402
 from osmofilm.model import terms as model
 from osmofilm.model.initial import drop_radius  # noqa: E402
+from osmofilm.solve.regrid import RegridPolicy
 
 # 1. budgets
 params = Parameters(softness=1e-2, growth_rate=0.0)
 grid = refined_grid(300.0, centres=[drop_radius(30.0)], fine_spacing=0.25, band=15, max_spacing=2.0)
 ds = simulate(
-    params, 1e7, grid=grid, initial=parabolic_drop(grid, params, h0max=30.0), track_exchange=True
+    params,
+    1e7,
+    initial=parabolic_drop(grid, params, h0max=30.0),
+    config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
 )
 b, v = ds.biomass.values, ds.volume.values
 print(
@@ -42,11 +47,10 @@ g = pol.grid_for(250.0, drop_radius(20.0))
 m = simulate(
     active,
     1.6e6,
-    times=np.linspace(0, 1.6e6, 9)[1:],
-    grid=g,
     initial=parabolic_drop(g, active),
-    regrid=pol,
-    track_exchange=True,
+    times=np.linspace(0, 1.6e6, 9)[1:],
+    config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
+    mesh=osmofilm.MeshSettings(**pol.as_dict()),
 )
 v = m.volume.values
 print(

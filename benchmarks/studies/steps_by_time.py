@@ -13,8 +13,8 @@ ds = osmofilm.simulate(
     p,
     float(sys.argv[3]),
     mesh=sys.argv[1],
-    residual="numba",
-    progress=lambda t, te, s: log.append((t, s)),
+    solver=osmofilm.SolverSettings(residual="numba"),
+    trackers=[osmofilm.run.trackers.ProgressTracker(lambda t, te, s: log.append((t, s)))],
 )
 for T in [1e3, 1e4, 1e5, 1e6, 3e6, 1e7, 2e7, 4e7, 1e8, 4e8, 1e9]:
     k = [s for t, s in log if t <= T * 1.0001]

@@ -17,30 +17,41 @@ from .io.results import load, save, to_si
 from .model.grid import Grid, refined_grid, uniform_grid
 from .model.initial import State, parabolic_drop
 from .model.parameters import Parameters, Scales
-from .run.driver import (
-    SimulationError,
-    SimulationInterrupted,
-    SolverSettings,
+from .run.config import (
+    Domain,
+    InitialDrop,
+    MeshSettings,
+    OutputSettings,
+    RunConfig,
+    StopRules,
     default_times,
-    resume,
-    simulate,
 )
+from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
 from .run.steady import arrested_state
-from .solve.regrid import RegridPolicy
+from .run.trackers import Checkpoint, ProgressBar, Tracker
+from .solve.stepper import SolverSettings
 from .study.analysis import classify, observables, spreading_speed
 from .study.sweeps import SweepSettings, load_sweep, sweep
 from .version import __version__
 
 __all__ = [
+    "Checkpoint",
+    "Domain",
     "Grid",
+    "InitialDrop",
+    "MeshSettings",
+    "OutputSettings",
     "Parameters",
-    "RegridPolicy",
+    "ProgressBar",
+    "RunConfig",
     "Scales",
     "SimulationError",
     "SimulationInterrupted",
     "SolverSettings",
     "State",
+    "StopRules",
     "SweepSettings",
+    "Tracker",
     "arrested_state",
     "classify",
     "default_times",

@@ -17,10 +17,18 @@ import numpy as np
 
 from . import defaults
 from .io.results import load, save
-from .model.initial import drop_radius, parabolic_drop
+from .model.initial import drop_radius
 from .model.parameters import PARAMETER_INFO, Parameters
-from .run.driver import SimulationError, default_times, resume, simulate
-from .solve.regrid import RegridPolicy
+from .run.config import (
+    GEOMETRIES,
+    Domain,
+    InitialDrop,
+    MeshSettings,
+    OutputSettings,
+    RunConfig,
+)
+from .run.driver import SimulationError, resume, simulate
+from .run.trackers import Checkpoint, ProgressBar
 from .solve.stepper import SolverSettings
 from .study.analysis import observables
 from .study.plot import plot_file
@@ -36,11 +44,14 @@ DESCRIPTION = (
 #: Exit code of a run or sweep ended by SIGINT/SIGTERM (128 + SIGINT, as shells use).
 EXIT_INTERRUPTED = 130
 #: simulate() stops when the front is this close to the domain end (its default).
-STOP_DISTANCE = defaults.STOP_DISTANCE
+STOP_DISTANCE = RunConfig().stop.front_distance
 
 #: The README's main job, an active film on a soft substrate (Fig. 3b of the paper).
 DEFAULT_RUN = dict(defaults.MAIN_JOB)
 DEFAULT_T_END = defaults.MAIN_JOB_T_END
+#: `osmofilm sweep`'s own defaults: shorter runs on a coarser band than a single run.
+SWEEP_T_END = 3e7
+SWEEP_FINE_SPACING = 0.5
 
 
 class _Parser(argparse.ArgumentParser):
@@ -170,7 +181,6 @@ def _int_at_least(minimum: int):
 
 def _check_drop_fits(parser: argparse.ArgumentParser, length: float, h0max: float) -> None:
     """Reject a domain in which the initial drop leaves too little room to spread."""
-
     radius = drop_radius(h0max)
     need = radius + 2 * STOP_DISTANCE
     if length < need:
@@ -182,56 +192,150 @@ def _check_drop_fits(parser: argparse.ArgumentParser, length: float, h0max: floa
         )
 
 
-def _drop_radius(h0max: float) -> float:
-
-    return drop_radius(h0max)
-
-
-def _version() -> str:
-
-    return __version__
+# -- shared option groups (argparse parents): each option is declared once ----------
+def _quiet_options() -> argparse.ArgumentParser:
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--quiet", action="store_true", help="no progress bar")
+    return common
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``osmofilm`` command and its subcommands.
+def _t_end_options(default: float | None, help_text: str) -> argparse.ArgumentParser:
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument(
+        "--t-end",
+        "--t_end",
+        dest="t_end",
+        type=_positive,
+        default=default,
+        metavar="T",
+        help=help_text,
+    )
+    return common
 
-    Subcommands ``run``, ``resume``, ``sweep``, ``scenario``, ``plot`` and
-    ``info`` (see ``osmofilm <command> --help``).  Option values are checked as
-    they are parsed (model parameters by :class:`~osmofilm.model.parameters.Parameters`,
-    positive times and spacings, ...); a bad value or a misspelt option (with a
-    "did you mean" hint) makes ``parse_args`` print the usage and raise
-    ``SystemExit(2)``.  The ``run`` defaults are the README's main job (an
-    active film, softness 1e4, growth_rate 5.3e-6, to t_end = 4e7), not those
-    of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>`.
 
-    Returns
-    -------
-    argparse.ArgumentParser
-        The parser; ``parse_args`` gives a namespace with ``command`` and the
-        options of that subcommand (parameters by their Python names, times in
-        units of T, lengths in L, heights in h_a, paths as ``pathlib.Path``).
+def _checkpoint_every_options() -> argparse.ArgumentParser:
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument(
+        "--checkpoint-every",
+        "--checkpoint_every",
+        dest="checkpoint_every",
+        type=_non_negative,
+        default=60.0,
+        metavar="SECONDS",
+        help="wall-clock seconds between checkpoints (default 60; 0: at every output time)",
+    )
+    return common
 
-    Examples
-    --------
-    >>> from osmofilm.cli import build_parser
-    >>> args = build_parser().parse_args(["run", "--softness", "1e3"])
-    >>> args.command, args.softness, args.growth_rate, args.t_end, args.mesh
-    ('run', 1000.0, 5.3e-06, 40000000.0, 'regrid')
-    >>> build_parser().parse_args(["sweep", "--softness", "log:2:5:4"]).softness  # parsed later
-    'log:2:5:4'
-    >>> try:
-    ...     build_parser().parse_args(["run", "--softness", "-1"])  # usage on stderr
-    ... except SystemExit as exit:
-    ...     print("exit code", exit.code)
-    exit code 2
-    """
-    parser = _Parser(prog="osmofilm", description=DESCRIPTION, allow_abbrev=False)
-    parser.add_argument("--version", action="version", version=f"osmofilm {_version()}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
+def _config_options() -> argparse.ArgumentParser:
+    """The options that build a :class:`~osmofilm.run.config.RunConfig` (:func:`_config`);
+    defaults are the configuration's own."""
+    base = RunConfig()
+    common = argparse.ArgumentParser(add_help=False)
+    group = common.add_argument_group("run configuration (osmofilm.RunConfig)")
+    group.add_argument(
+        "--length",
+        type=_positive,
+        default=base.domain.length,
+        metavar="X",
+        help="domain [0, length] in units of L; must leave room for the drop to "
+        f"spread (default {base.domain.length:g})",
+    )
+    group.add_argument(
+        "--geometry",
+        choices=GEOMETRIES,
+        default=base.domain.geometry,
+        help="a planar film over x or an axisymmetric colony over the radius r "
+        f"(default {base.domain.geometry})",
+    )
+    group.add_argument(
+        "--h0max",
+        type=_drop_height,
+        default=base.initial.h0max,
+        metavar="H",
+        help="apex height of the initial drop in units of h_a, > 1 (default "
+        f"{base.initial.h0max:g}, a drop of radius {drop_radius(base.initial.h0max):.1f} L)",
+    )
+    group.add_argument(
+        "--mesh",
+        choices=("regrid", "moving"),
+        default=base.mesh.strategy,
+        help="how the fine band follows the front: a new grid when the front "
+        "has left it (regrid), or nodes that move with it (moving; several "
+        f"times fewer steps); default {base.mesh.strategy}",
+    )
+    group.add_argument(
+        "--fine-spacing",
+        "--fine_spacing",
+        dest="fine_spacing",
+        type=_positive,
+        default=base.mesh.fine_spacing,
+        metavar="DX",
+        help=f"grid spacing at the contact line in units of L (default {base.mesh.fine_spacing})",
+    )
+    group.add_argument(
+        "--rtol",
+        type=_positive,
+        default=base.solver.rtol,
+        help=f"relative tolerance of IDA (default {base.solver.rtol:g})",
+    )
+    group.add_argument(
+        "--atol",
+        type=_positive,
+        default=base.solver.atol,
+        help=f"absolute tolerance of IDA on h, Psi, xi (default {base.solver.atol:g}; "
+        "1e4 times it on the potentials)",
+    )
+    group.add_argument(
+        "--residual",
+        choices=("auto", "numpy", "numba"),
+        default=base.solver.residual,
+        help="residual implementation: compiled with numba (the 'fast' extra) "
+        "or numpy; default auto (numba if installed)",
+    )
+    group.add_argument(
+        "--jacobian",
+        choices=("band", "sparse"),
+        default=base.solver.jacobian,
+        help="IDA Jacobian: banded difference quotients or the analytic sparse one "
+        f"(default {base.solver.jacobian})",
+    )
+    group.add_argument(
+        "--outputs",
+        type=_int_at_least(1),
+        default=base.output.count,
+        metavar="N",
+        help="N log-spaced output times, merged with N/2 evenly spaced ones "
+        f"(about 1.5 N times in the file: 90 for the default {base.output.count})",
+    )
+    return common
+
+
+def _config(args) -> RunConfig:
+    """The run configuration the options of :func:`_config_options` ask for (the
+    shorthand ``--atol`` sets the potentials' tolerance to 1e4 times it)."""
+    base = RunConfig()
+    return RunConfig(
+        domain=Domain(args.length, args.geometry),
+        mesh=MeshSettings(args.mesh, fine_spacing=args.fine_spacing),
+        solver=SolverSettings(
+            rtol=args.rtol,
+            atol=args.atol,
+            atol_potentials=1e4 * args.atol,
+            jacobian=args.jacobian,
+            residual=args.residual,
+        ),
+        stop=base.stop,
+        output=OutputSettings(count=args.outputs),
+        initial=InitialDrop(args.h0max),
+    )
+
+
+def _add_run(sub, parents) -> None:
     run = sub.add_parser(
         "run",
         allow_abbrev=False,
+        parents=parents,
         help="simulate one film and write a netCDF file",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Simulate one biofilm from the parabolic drop of height h0max and\n"
@@ -244,72 +348,6 @@ def build_parser() -> argparse.ArgumentParser:
         "reached; with --checkpoint, 'osmofilm resume FILE' continues it.",
     )
     _add_parameter_options(run, DEFAULT_RUN)
-    run.add_argument(
-        "--t-end",
-        "--t_end",
-        dest="t_end",
-        type=_positive,
-        default=DEFAULT_T_END,
-        metavar="T",
-        help="final time in units of T (default 4e7; osmofilm.simulate's default is 1e6)",
-    )
-    run.add_argument(
-        "--length",
-        type=_positive,
-        default=defaults.DOMAIN_LENGTH,
-        metavar="X",
-        help="domain [0, length] in units of L; must leave room for the drop to "
-        "spread (default 2000)",
-    )
-    run.add_argument(
-        "--h0max",
-        type=_drop_height,
-        default=defaults.ACTIVE_H0MAX,
-        metavar="H",
-        help="apex height of the initial drop in units of h_a, > 1 (default 20, "
-        f"a drop of radius {_drop_radius(20.0):.1f} L)",
-    )
-    run.add_argument(
-        "--fine-spacing",
-        "--fine_spacing",
-        dest="fine_spacing",
-        type=_positive,
-        default=defaults.FINE_SPACING,
-        metavar="DX",
-        help=f"grid spacing at the contact line in units of L (default {defaults.FINE_SPACING})",
-    )
-    run.add_argument(
-        "--rtol", type=_positive, default=1e-6, help="relative tolerance of IDA (default 1e-6)"
-    )
-    run.add_argument(
-        "--atol",
-        type=_positive,
-        default=1e-8,
-        help="absolute tolerance of IDA on h, Psi, xi (default 1e-8)",
-    )
-    run.add_argument(
-        "--outputs",
-        type=_int_at_least(1),
-        default=60,
-        metavar="N",
-        help="N log-spaced output times, merged with N/2 evenly spaced ones "
-        "(about 1.5 N times in the file: 90 for the default 60)",
-    )
-    run.add_argument(
-        "--residual",
-        choices=("auto", "numpy", "numba"),
-        default="auto",
-        help="residual implementation: compiled with numba (the 'fast' extra) "
-        "or numpy; default auto (numba if installed)",
-    )
-    run.add_argument(
-        "--mesh",
-        choices=("regrid", "moving"),
-        default="regrid",
-        help="how the fine band follows the front: a new grid when the front "
-        "has left it (regrid), or nodes that move with it (moving; "
-        "several times fewer steps); default regrid",
-    )
     run.add_argument(
         "--fields",
         choices=("default", "all"),
@@ -332,21 +370,14 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="also checkpoint to this file (continue with: osmofilm resume FILE)",
     )
-    run.add_argument(
-        "--checkpoint-every",
-        "--checkpoint_every",
-        dest="checkpoint_every",
-        type=_non_negative,
-        default=60.0,
-        metavar="SECONDS",
-        help="wall-clock seconds between checkpoints (default 60; 0: at every "
-        "output time); needs --checkpoint",
-    )
-    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.set_defaults(handler=_cmd_run)
 
+
+def _add_resume(sub, parents) -> None:
     res = sub.add_parser(
         "resume",
         allow_abbrev=False,
+        parents=parents,
         help="continue a checkpointed run",
         description="Continue a run written with --checkpoint (or any "
         "result file of 'osmofilm run'); the file is updated in "
@@ -354,29 +385,14 @@ def build_parser() -> argparse.ArgumentParser:
         "(exit code 130).",
     )
     res.add_argument("file", type=Path)
-    res.add_argument(
-        "--t-end",
-        "--t_end",
-        dest="t_end",
-        type=_positive,
-        default=None,
-        metavar="T",
-        help="run to this time (units of T) instead of the original one",
-    )
-    res.add_argument(
-        "--checkpoint-every",
-        "--checkpoint_every",
-        dest="checkpoint_every",
-        type=_non_negative,
-        default=60.0,
-        metavar="SECONDS",
-        help="wall-clock seconds between checkpoints (default 60)",
-    )
-    res.add_argument("--quiet", action="store_true", help="no progress bar")
+    res.set_defaults(handler=_cmd_resume)
 
+
+def _add_sweep(sub, parents) -> None:
     sw = sub.add_parser(
         "sweep",
         allow_abbrev=False,
+        parents=parents,
         help="run a parameter sweep",
         description="One simulation per point of the grid of the given axes. "
         "An axis is a parameter given a list 'a,b,c' or "
@@ -393,51 +409,6 @@ def build_parser() -> argparse.ArgumentParser:
         group.add_argument(
             *flags, dest=name, type=str, default=None, metavar="VALUES", help=_parameter_help(name)
         )
-    sw.add_argument(
-        "--t-end",
-        "--t_end",
-        dest="t_end",
-        type=_positive,
-        default=3e7,
-        metavar="T",
-        help="final time of every point in units of T (default 3e7; arrested points stop earlier)",
-    )
-    sw.add_argument(
-        "--fine-spacing",
-        "--fine_spacing",
-        dest="fine_spacing",
-        type=_positive,
-        default=0.5,
-        metavar="DX",
-        help="grid spacing at the contact line in units of L (default 0.5)",
-    )
-    sw.add_argument(
-        "--length",
-        type=_positive,
-        default=defaults.DOMAIN_LENGTH,
-        metavar="X",
-        help="domain [0, length] in units of L (default 2000)",
-    )
-    sw.add_argument(
-        "--residual",
-        choices=("auto", "numpy", "numba"),
-        default="auto",
-        help="residual implementation of every point (default auto: numba if "
-        "installed); part of the point key",
-    )
-    sw.add_argument(
-        "--mesh",
-        choices=("regrid", "moving"),
-        default="regrid",
-        help="how the fine band follows the front (see 'osmofilm run --help'); "
-        "part of the point key",
-    )
-    sw.add_argument(
-        "--jacobian",
-        choices=("band", "sparse"),
-        default="band",
-        help="IDA Jacobian: banded difference quotients or the analytic sparse one (default band)",
-    )
     sw.add_argument(
         "--workers",
         type=_int_at_least(1),
@@ -460,15 +431,19 @@ def build_parser() -> argparse.ArgumentParser:
         default=Path("osmofilm-sweep"),
         help="folder for the per-point results (default ./osmofilm-sweep)",
     )
-    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    # A sweep's own defaults: shorter runs, a coarser band (see SweepSettings).
+    sw.set_defaults(handler=_cmd_sweep, fine_spacing=SWEEP_FINE_SPACING)
 
+
+def _add_scenario(sub, parents) -> None:
     sc = sub.add_parser(
         "scenario",
         allow_abbrev=False,
+        parents=parents,
         help="reproduce a figure of the paper",
         description="Run one of the paper's figures as a named study.",
     )
-    sc.add_argument("name", help="one of: " + ", ".join(_scenario_names()))
+    sc.add_argument("name", help="one of: " + ", ".join(SCENARIOS))
     level = sc.add_mutually_exclusive_group()
     level.add_argument(
         "--quick",
@@ -494,20 +469,89 @@ def build_parser() -> argparse.ArgumentParser:
         "--workers", type=_int_at_least(1), default=2, help="worker processes (default 2)"
     )
     sc.add_argument("--no-plot", dest="plot", action="store_false", help="do not draw the figure")
-    sc.add_argument("--quiet", action="store_true", help="no progress bar")
+    sc.set_defaults(handler=_cmd_scenario)
 
-    pl = sub.add_parser("plot", allow_abbrev=False, help="draw the figure of a result file")
+
+def _add_plot(sub, parents) -> None:
+    pl = sub.add_parser(
+        "plot", allow_abbrev=False, parents=parents, help="draw the figure of a result file"
+    )
     pl.add_argument("file", type=Path)
     pl.add_argument("-o", "--output", type=Path, default=None, help="PNG to write")
+    pl.set_defaults(handler=_cmd_plot)
 
-    info = sub.add_parser("info", allow_abbrev=False, help="summarise an osmofilm netCDF file")
+
+def _add_info(sub, parents) -> None:
+    info = sub.add_parser(
+        "info", allow_abbrev=False, parents=parents, help="summarise an osmofilm netCDF file"
+    )
     info.add_argument("file", type=Path)
+    info.set_defaults(handler=_cmd_info)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``osmofilm`` command and its subcommands.
+
+    Subcommands ``run``, ``resume``, ``sweep``, ``scenario``, ``plot`` and
+    ``info`` (see ``osmofilm <command> --help``), each built by its own function
+    from shared option groups (argparse ``parents``), so every option is declared
+    once.  Option values are checked as they are parsed (model parameters by
+    :class:`~osmofilm.model.parameters.Parameters`, positive times and spacings,
+    ...); a bad value or a misspelt option (with a "did you mean" hint) makes
+    ``parse_args`` print the usage and raise ``SystemExit(2)``.  The ``run``
+    defaults are the README's main job (an active film, softness 1e4,
+    growth_rate 5.3e-6, to t_end = 4e7), not those of
+    :func:`osmofilm.simulate <osmofilm.run.driver.simulate>`.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser; ``parse_args`` gives a namespace with ``command``, ``handler``
+        and the options of that subcommand (parameters by their Python names, times
+        in units of T, lengths in L, heights in h_a, paths as ``pathlib.Path``).
+
+    Examples
+    --------
+    >>> from osmofilm.cli import build_parser
+    >>> args = build_parser().parse_args(["run", "--softness", "1e3"])
+    >>> args.command, args.softness, args.growth_rate, args.t_end, args.mesh
+    ('run', 1000.0, 5.3e-06, 40000000.0, 'regrid')
+    >>> build_parser().parse_args(["sweep", "--softness", "log:2:5:4"]).softness  # parsed later
+    'log:2:5:4'
+    >>> try:
+    ...     build_parser().parse_args(["run", "--softness", "-1"])  # usage on stderr
+    ... except SystemExit as exit:
+    ...     print("exit code", exit.code)
+    exit code 2
+    """
+    parser = _Parser(prog="osmofilm", description=DESCRIPTION, allow_abbrev=False)
+    parser.add_argument("--version", action="version", version=f"osmofilm {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    # argparse parents share their action objects and set_defaults rewrites them, so
+    # each subcommand that changes a default gets its own copy of the group.
+    quiet, every = _quiet_options(), _checkpoint_every_options()
+    run_t_end = _t_end_options(
+        DEFAULT_T_END, "final time in units of T (default 4e7; osmofilm.simulate's default is 1e6)"
+    )
+    _add_run(sub, [_config_options(), run_t_end, every, quiet])
+    _add_resume(
+        sub,
+        [
+            _t_end_options(None, "run to this time (units of T) instead of the original one"),
+            every,
+            quiet,
+        ],
+    )
+    sweep_t_end = _t_end_options(
+        SWEEP_T_END,
+        f"final time of every point in units of T (default {SWEEP_T_END:g}; arrested "
+        "points stop earlier)",
+    )
+    _add_sweep(sub, [_config_options(), sweep_t_end, quiet])
+    _add_scenario(sub, [quiet])
+    _add_plot(sub, [])
+    _add_info(sub, [])
     return parser
-
-
-def _scenario_names():
-
-    return list(SCENARIOS)
 
 
 def _axis(name: str, text: str) -> np.ndarray:
@@ -578,29 +622,13 @@ def _interrupted_run(
 
 
 def _cmd_run(args) -> int:
-
     params = Parameters(**{name: getattr(args, name) for name in Parameters.names()})
-    # The first grid is the one simulate would build: the regrid policy's band.
-    policy = RegridPolicy(fine_spacing=args.fine_spacing)
-    grid = policy.grid_for(args.length, drop_radius(args.h0max))
-    initial = parabolic_drop(grid, params, h0max=args.h0max)
+    trackers = [] if args.quiet else [ProgressBar()]
+    if args.checkpoint is not None:
+        trackers.append(Checkpoint(args.checkpoint, every=args.checkpoint_every))
     code = 0
     try:
-        ds = simulate(
-            params,
-            args.t_end,
-            times=default_times(args.t_end, args.outputs),
-            grid=grid,
-            initial=initial,
-            rtol=args.rtol,
-            atol=args.atol,
-            regrid=policy,
-            mesh=args.mesh,
-            residual=args.residual,
-            checkpoint=args.checkpoint,
-            checkpoint_every=args.checkpoint_every,
-            progress=not args.quiet,
-        )
+        ds = simulate(params, args.t_end, config=_config(args), trackers=trackers)
     except KeyboardInterrupt as exc:
         return _interrupted_run(exc, args.output, args.checkpoint, args.fields)
     except SimulationError as exc:
@@ -613,15 +641,12 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_resume(args) -> int:
-
     code = 0
+    trackers = [Checkpoint(args.file, every=args.checkpoint_every)]
+    if not args.quiet:
+        trackers.append(ProgressBar())
     try:
-        ds = resume(
-            args.file,
-            t_end=args.t_end,
-            checkpoint_every=args.checkpoint_every,
-            progress=not args.quiet,
-        )
+        ds = resume(args.file, t_end=args.t_end, trackers=trackers)
     except KeyboardInterrupt as exc:
         # resume checkpoints into the file itself; SimulationInterrupted has written it.
         output = args.file if getattr(exc, "dataset", None) is not None else None
@@ -648,13 +673,18 @@ def _cmd_sweep(args) -> int:
             axes[name] = values
     if not axes:
         raise ValueError("give at least one parameter as an axis, e.g. --softness log:2:5:4")
+    config = _config(args)
     settings = SweepSettings(
         t_end=args.t_end,
-        fine_spacing=args.fine_spacing,
-        length=args.length,
-        solver=SolverSettings(residual=args.residual, jacobian=args.jacobian),
-        regrid=RegridPolicy(fine_spacing=args.fine_spacing),
-        mesh=args.mesh,
+        fine_spacing=config.mesh.fine_spacing,
+        length=config.domain.length,
+        h0max=config.initial.h0max,
+        rtol=config.solver.rtol,
+        atol=config.solver.atol,
+        outputs=config.output.count,
+        solver=config.solver,
+        regrid=config.mesh.layout(),
+        mesh=config.mesh.strategy,
     )
     try:
         ds = sweep(
@@ -807,17 +837,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.command == "run":
         _check_drop_fits(_subparser(parser, "run"), args.length, args.h0max)
-    commands = {
-        "run": _cmd_run,
-        "resume": _cmd_resume,
-        "sweep": _cmd_sweep,
-        "scenario": _cmd_scenario,
-        "plot": _cmd_plot,
-        "info": _cmd_info,
-    }
     with _sigterm_interrupts():
         try:
-            return commands[args.command](args)
+            return args.handler(args)
         except KeyboardInterrupt:  # outside a run (e.g. while loading or writing)
             _say("interrupted")
             return EXIT_INTERRUPTED

@@ -3,9 +3,9 @@
 A checkpoint is an ordinary result file (:mod:`osmofilm.io.results`) that also holds
 what a run needs to continue exactly:
 
-- the run configuration (:class:`RunConfig`) as the flattened attribute blocks
-  ``solver_*``, ``regrid_*``, ``run_*``, ``t_end_requested`` and the
-  ``requested_time`` variable;
+- the parameters (``param_*``) and the run configuration
+  (:class:`~osmofilm.run.config.RunConfig`, one JSON attribute ``config_<block>`` per
+  block, written and read by the configuration itself);
 - the state on the computational grid: variables ``checkpoint_h``, ``_psi``,
   ``_xi`` (``_exchange``) over the ``checkpoint_node`` dimension with coordinate
   ``checkpoint_x``; attributes ``checkpoint_time``, ``checkpoint_centre``,
@@ -13,263 +13,25 @@ what a run needs to continue exactly:
   ``checkpoint_mesh_cells``;
 - the statistics so far, ``stats_*``.
 
-:func:`config_attrs` / :func:`config_from_dataset` and :func:`add_state` /
-:func:`read_state` are inverses of each other (the tests round-trip both).
+:func:`add_state` and :func:`read_state` are inverses of each other (the tests
+round-trip them).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
-from ..io.results import netcdf_attrs, parameters_of
+from ..io.results import netcdf_attrs
 from ..model.grid import Grid
-from ..model.parameters import Parameters
-from ..solve import kernels
 from ..solve.mesh import BandMotion
-from ..solve.regrid import RegridPolicy
-from ..solve.stepper import SolverSettings
 
-__all__ = [
-    "RunConfig",
-    "CheckpointState",
-    "config_attrs",
-    "config_from_dataset",
-    "add_state",
-    "read_state",
-    "STATE_FIELDS",
-]
+__all__ = ["CheckpointState", "add_state", "read_state", "is_checkpoint", "STATE_FIELDS"]
 
 #: Fields of the state a run continues from (``exchange`` only when tracked).
 STATE_FIELDS = ("h", "psi", "xi", "exchange")
-
-
-@dataclass(frozen=True)
-class RunConfig:
-    """Everything, besides the state, that a run needs to continue after a checkpoint.
-
-    Built by :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` from its
-    arguments and by :func:`config_from_dataset` from a file; the attributes are
-    the constructor's arguments, in this order.  A frozen dataclass; as it holds
-    an array, compare its fields rather than whole configs.
-
-    Attributes
-    ----------
-    params : Parameters
-        Model parameters.
-    settings : osmofilm.solve.stepper.SolverSettings
-        IDA settings.
-    policy : osmofilm.solve.regrid.RegridPolicy or None
-        Layout and motion of the fine band; None for a fixed grid.
-    track_exchange : bool
-        Whether the exchange e is integrated.
-    stop_distance : float or None
-        Stop when the front is this close to the domain end (units of L); None:
-        never.
-    stop_when_arrested : bool
-        Stop once the front is stationary.
-    arrest_tolerance : float
-        Relative tolerance of that test (dimensionless).
-    times : ndarray, shape (K,)
-        Requested output times (units of T), 0 included; the last is ``t_end``.
-    mesh : {'regrid', 'moving'}
-        How the band follows the front.  Default 'regrid'.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> import osmofilm
-    >>> from osmofilm.io.checkpoint import RunConfig
-    >>> config = RunConfig(osmofilm.Parameters(softness=1e4), osmofilm.SolverSettings(),
-    ...                    osmofilm.RegridPolicy(), track_exchange=False, stop_distance=50.0,
-    ...                    stop_when_arrested=False, arrest_tolerance=1e-3,
-    ...                    times=osmofilm.default_times(1e3, count=8))
-    >>> config.t_end, config.mesh
-    (1000.0, 'regrid')
-    >>> longer = config.with_times(np.append(config.times, 2e3))  # a copy, to t = 2000
-    >>> longer.t_end, config.t_end, longer.params is config.params
-    (2000.0, 1000.0, True)
-    """
-
-    params: Parameters
-    settings: SolverSettings
-    policy: RegridPolicy | None
-    track_exchange: bool
-    stop_distance: float | None
-    stop_when_arrested: bool
-    arrest_tolerance: float
-    times: np.ndarray  # requested output times, 0 included
-    mesh: str = "regrid"
-
-    @property
-    def t_end(self) -> float:
-        """The final requested time ``times[-1]`` (units of T)."""
-        return float(self.times[-1])
-
-    def with_times(self, times) -> "RunConfig":
-        """A copy with other requested output times (units of T)."""
-        return replace(self, times=np.asarray(times, dtype=float))
-
-
-def config_attrs(config: RunConfig) -> dict:
-    """The nested attribute blocks of ``config`` (flattened by results.netcdf_attrs).
-
-    Parameters
-    ----------
-    config : RunConfig
-        The run configuration.
-
-    Returns
-    -------
-    dict
-        ``t_end_requested`` (units of T) and the blocks ``regrid`` (the policy,
-        or ``{'enabled': 0}`` without one), ``solver`` (the settings, the
-        library and the ``residual_backend`` actually used) and ``run`` (stop
-        rules, ``track_exchange``, ``mesh``; ``stop_distance = -1`` for None).
-        :func:`osmofilm.io.results.netcdf_attrs` flattens them into
-        ``solver_rtol`` & co.  The parameters and the requested times are not
-        included: a result file stores them as ``param_*`` attributes and the
-        ``requested_time`` variable.
-
-    Examples
-    --------
-    >>> import osmofilm
-    >>> from osmofilm.io.checkpoint import RunConfig, config_attrs
-    >>> from osmofilm.io.results import netcdf_attrs
-    >>> config = RunConfig(osmofilm.Parameters(), osmofilm.SolverSettings(rtol=1e-5), None,
-    ...                    track_exchange=True, stop_distance=None, stop_when_arrested=False,
-    ...                    arrest_tolerance=1e-3, times=osmofilm.default_times(1e3, count=8))
-    >>> blocks = config_attrs(config)
-    >>> sorted(blocks), blocks["regrid"], blocks["run"]["stop_distance"]
-    (['regrid', 'run', 'solver', 't_end_requested'], {'enabled': 0}, -1.0)
-    >>> blocks["solver"]["residual_backend"] == osmofilm.solve.kernels.resolve_backend("auto")
-    True
-    >>> attrs = netcdf_attrs(blocks)
-    >>> attrs["solver_rtol"], attrs["run_track_exchange"], attrs["t_end_requested"]
-    (1e-05, 1, 1000.0)
-    """
-    s = config.settings
-    return {
-        "t_end_requested": config.t_end,
-        "regrid": config.policy.as_dict() if config.policy is not None else {"enabled": 0},
-        "solver": {
-            "library": "SUNDIALS IDA via scikit-sundae",
-            "rtol": s.rtol,
-            "atol": s.atol,
-            "atol_potentials": s.atol_potentials,
-            "jacobian": s.jacobian,
-            "residual": s.residual,
-            "residual_backend": kernels.resolve_backend(s.residual),
-            "max_step": s.max_step,
-            "stall_steps": s.stall_steps,
-            "stall_fraction": s.stall_fraction,
-        },
-        "run": {
-            "track_exchange": config.track_exchange,
-            "stop_distance": -1.0 if config.stop_distance is None else config.stop_distance,
-            "stop_when_arrested": config.stop_when_arrested,
-            "arrest_tolerance": config.arrest_tolerance,
-            "mesh": config.mesh,
-        },
-    }
-
-
-def _resumable_residual(requested: str) -> str:
-    """The residual backend a resumed run uses: the original request, except that a
-    run asked for numba continues with numpy where numba is missing (the two agree
-    to round-off, so a checkpoint never becomes unusable on another machine)."""
-    return "auto" if requested == "numba" and not kernels.numba_available() else requested
-
-
-def config_from_dataset(ds: xr.Dataset) -> RunConfig:
-    """The inverse of :func:`config_attrs` (attributes as written by a save).
-
-    A run asked for with ``residual='numba'`` continues with 'auto' where numba
-    is not installed (the residuals agree to round-off).
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        A result (or checkpoint) Dataset: the attributes of
-        :func:`config_attrs` flattened by :func:`osmofilm.io.results.netcdf_attrs`,
-        the ``param_*`` attributes and the ``requested_time`` variable.
-
-    Returns
-    -------
-    RunConfig
-        The configuration of the run (``times`` a copy of ``requested_time``,
-        units of T; ``policy`` None if the file has no ``regrid_band``).
-
-    Raises
-    ------
-    KeyError
-        If a ``solver_*`` or ``run_*`` attribute or ``requested_time`` is missing.
-    ValueError
-        If a ``param_*`` attribute is missing
-        (:func:`~osmofilm.model.parameters.parameters_of`).
-
-    Examples
-    --------
-    A round trip through the attributes of a result file:
-
-    >>> import numpy as np
-    >>> import xarray as xr
-    >>> import osmofilm
-    >>> from osmofilm.io.checkpoint import RunConfig, config_attrs, config_from_dataset
-    >>> from osmofilm.io.results import netcdf_attrs
-    >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-    >>> config = RunConfig(params, osmofilm.SolverSettings(rtol=1e-5),
-    ...                    osmofilm.RegridPolicy(fine_spacing=0.5), track_exchange=True,
-    ...                    stop_distance=50.0, stop_when_arrested=True, arrest_tolerance=1e-3,
-    ...                    times=osmofilm.default_times(1e3, count=8), mesh="moving")
-    >>> attrs = netcdf_attrs(config_attrs(config))
-    >>> attrs.update({f"param_{k}": v for k, v in params.as_dict().items()})
-    >>> ds = xr.Dataset({"requested_time": ("requested_time", config.times)}, attrs=attrs)
-    >>> back = config_from_dataset(ds)
-    >>> back.params == params, back.settings == config.settings, back.policy == config.policy
-    (True, True, True)
-    >>> bool(np.array_equal(back.times, config.times)), back.stop_distance, back.mesh
-    (True, 50.0, 'moving')
-    """
-    a = ds.attrs
-    settings = SolverSettings(
-        rtol=float(a["solver_rtol"]),
-        atol=float(a["solver_atol"]),
-        atol_potentials=float(a["solver_atol_potentials"]),
-        jacobian=str(a["solver_jacobian"]),
-        residual=_resumable_residual(str(a.get("solver_residual", "auto"))),
-        max_step=float(a["solver_max_step"]),
-        stall_steps=int(a["solver_stall_steps"]),
-        stall_fraction=float(a["solver_stall_fraction"]),
-    )
-    policy = None
-    if "regrid_band" in a:
-        defaults = RegridPolicy().as_dict()
-        kinds = {f.name: f.type for f in fields(RegridPolicy)}
-        policy = RegridPolicy(
-            **{
-                k: (
-                    int(a.get(f"regrid_{k}", defaults[k]))
-                    if kinds[k] == "int"
-                    else float(a.get(f"regrid_{k}", defaults[k]))
-                )
-                for k in defaults
-            }
-        )
-    stop = float(a["run_stop_distance"])
-    return RunConfig(
-        parameters_of(ds),
-        settings,
-        policy,
-        bool(a["run_track_exchange"]),
-        None if stop < 0 else stop,
-        bool(a["run_stop_when_arrested"]),
-        float(a["run_arrest_tolerance"]),
-        ds["requested_time"].values.copy(),
-        str(a.get("run_mesh", "regrid")),
-    )
 
 
 @dataclass(frozen=True)
@@ -475,7 +237,7 @@ def is_checkpoint(ds: xr.Dataset) -> bool:
     >>> is_checkpoint(xr.Dataset())
     False
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> is_checkpoint(ds)  # every result carries the state it could continue from
     True
     """

@@ -584,7 +584,7 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     --------
     >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> str(osmofilm.save(ds, "run.nc"))
     'run.nc'
     >>> stored = osmofilm.load("run.nc")
@@ -670,7 +670,7 @@ def load(path, derived: bool = False) -> xr.Dataset:
     --------
     >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> path = osmofilm.save(ds, "run.nc")
     >>> stored = osmofilm.load(path)
     >>> stored.h.dims, stored.sizes["time"] == ds.sizes["time"]
@@ -728,7 +728,7 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
     --------
     >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> stored = osmofilm.load(osmofilm.save(ds, "run.nc"))
     >>> full = osmofilm.io.results.derive(stored)
     >>> full.osmotic_flux.dims, full.growth.attrs["scale"]
@@ -804,7 +804,7 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     --------
     >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> si = osmofilm.to_si(ds)
     >>> si.x.attrs["units"], si.time.attrs["units"], si.pressure.attrs["units"]
     ('m', 's', 'Pa')

@@ -35,12 +35,16 @@ class State:
         0 < Psi / h < 1.
     xi : array_like, shape (N,)
         Vertical substrate displacement on the nodes (units of h_a), any sign.
+    grid : Grid, optional
+        The grid the fields live on (N nodes); a run started from this state
+        (``simulate(initial=state)``) computes on it.
 
     Raises
     ------
     ValueError
         If a field is not 1-D and finite, the shapes differ, h <= 0 somewhere,
-        or phi = psi / h is not in (0, 1) everywhere.
+        phi = psi / h is not in (0, 1) everywhere, or ``grid`` has another
+        number of nodes.
 
     Examples
     --------
@@ -59,6 +63,7 @@ class State:
     h: np.ndarray
     psi: np.ndarray
     xi: np.ndarray
+    grid: Grid | None = None
 
     def __post_init__(self) -> None:
         for name in ("h", "psi", "xi"):
@@ -85,6 +90,10 @@ class State:
                 f"initial phi = psi/h must lie in (0, 1); phi[{i}] = {_plain(phi[i])} "
                 f"(psi = {_plain(self.psi[i])}, h = {_plain(self.h[i])})"
             )
+        if self.grid is not None:
+            if not isinstance(self.grid, Grid):
+                raise ValueError(f"grid must be an osmofilm Grid, got {type(self.grid).__name__}")
+            self.check_grid(self.grid)
 
     def check_grid(self, grid: Grid) -> None:
         """Raise ``ValueError`` unless the state has one value per node of ``grid``.
@@ -214,4 +223,4 @@ def parabolic_drop(
     x = grid.nodes
     cap = h0max - theta**2 * x**2 / (4.0 * h0max) - 1.0
     h = 1.0 + smoothing * np.logaddexp(0.0, cap / smoothing)
-    return State(h=h, psi=params.phi_eq * h, xi=np.zeros_like(h))
+    return State(h=h, psi=params.phi_eq * h, xi=np.zeros_like(h), grid=grid)

@@ -1,58 +1,43 @@
 """Integration driver: runs the DAE through IDA with trackers, and resumes checkpoints.
 
-The pieces it composes, one idea each: :mod:`osmofilm.solve.stepper` (IDA on one DAE,
-failure detection), :mod:`osmofilm.run.history` (samples to the result Dataset),
-:mod:`osmofilm.io.checkpoint` (the checkpoint format), :mod:`osmofilm.run.trackers`
-(progress, checkpoints, stop rules, front following) and :mod:`osmofilm.solve.mesh`
-(the moving mesh).  :class:`Run` holds the state of one run: the current DAE and
-stepper, the history, the counters; :func:`simulate` and :func:`resume` build one.
+The pieces it composes, one idea each: :mod:`osmofilm.run.config` (the
+configuration of a run), :mod:`osmofilm.run.meshes` (how the mesh follows the
+front), :mod:`osmofilm.solve.stepper` (IDA on one DAE, failure detection),
+:mod:`osmofilm.run.history` (samples to the result Dataset),
+:mod:`osmofilm.io.checkpoint` (the checkpoint format) and
+:mod:`osmofilm.run.trackers` (progress, checkpoints, stop rules).  :class:`Run`
+holds the state of one run: the current DAE and stepper, the history, the
+counters; :func:`simulate` and :func:`resume` build one.
 """
 
 from __future__ import annotations
 
 import math
-import os
 import time as _time
-from typing import Callable
 
 import numpy as np
 import xarray as xr
 
-from .. import defaults
-from ..io.checkpoint import (
-    CheckpointState,
+from ..io.checkpoint import CheckpointState, add_state, is_checkpoint, read_state
+from ..io.results import load
+from ..model.grid import Grid
+from ..model.initial import State, parabolic_drop
+from ..model.parameters import Parameters, parameters_of
+from ..run.config import (
+    Domain,
+    InitialDrop,
+    MeshSettings,
     RunConfig,
-    add_state,
-    config_attrs,
-    config_from_dataset,
-    is_checkpoint,
-    read_state,
+    StopRules,
+    default_times,
 )
-from ..io.results import load, save
-from ..model.grid import Grid, refined_grid
-from ..model.initial import State, drop_radius, parabolic_drop
-from ..model.parameters import Parameters
 from ..run.front import front_position
 from ..run.history import History
-from ..run.trackers import (
-    ArrestTracker,
-    BandTracker,
-    CheckpointTracker,
-    ProgressTracker,
-    RegridTracker,
-    StopDistanceTracker,
-    TqdmProgress,
-    Tracker,
-)
+from ..run.meshes import MeshStrategy, mesh_strategy
+from ..run.trackers import ArrestTracker, Checkpoint, StopDistanceTracker, Tracker
+from ..solve import kernels
 from ..solve.dae import E, FilmDAE
-from ..solve.mesh import BandController, BandMapping, BandMotion, MovingMesh
-from ..solve.regrid import RegridPolicy, interpolate_conservative, transfer
-from ..solve.stepper import (
-    IDAStepper,
-    SimulationError,
-    SimulationInterrupted,
-    SolverSettings,
-)
+from ..solve.stepper import IDAStepper, SimulationError, SimulationInterrupted, SolverSettings
 from ..version import __version__
 
 __all__ = [
@@ -66,116 +51,35 @@ __all__ = [
 ]
 
 
-def default_times(t_end: float, count: int = 60) -> np.ndarray:
-    """The default output times of a run to ``t_end``.
-
-    0, then ``count`` log-spaced times from min(1, t_end/1e6) to t_end merged with
-    ``count // 2`` evenly spaced ones (late times need even sampling to fit speeds).
-    Times closer than 1e-3 (relative) to the previous one are dropped, and the
-    last time is exactly ``t_end``.
-
-    Parameters
-    ----------
-    t_end : float
-        Final time (units of T), > 0.
-    count : int
-        Number of log-spaced times; ``count // 2`` evenly spaced ones are added.
-
-    Returns
-    -------
-    numpy.ndarray, shape (K,)
-        Strictly increasing times (units of T) from 0 to ``t_end``, with
-        K <= 1 + count + count // 2 (91 for the default ``count = 60``, fewer
-        where the two sets share values).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from osmofilm.run.driver import default_times
-    >>> t = default_times(1e3, count=8)
-    >>> t.size, float(t[0]), float(t[-1])
-    (12, 0.0, 1000.0)
-    >>> np.round(t[-4:], 1)  # the evenly spaced late samples
-    array([ 250.,  500.,  750., 1000.])
-    >>> bool(np.all(np.diff(t) > 0))
-    True
-    """
-    start = min(1.0, t_end * 1e-6)
-    log = np.geomspace(start, t_end, count)
-    even = np.linspace(0.0, t_end, count // 2 + 1)[1:]
-    merged = np.unique(np.concatenate([log, even]))
-    # Drop near-duplicates that would force needlessly tiny steps.
-    keep = np.concatenate([[True], np.diff(merged) > 1e-3 * merged[1:]])
-    merged = merged[keep]
-    merged[-1] = t_end
-    return np.concatenate([[0.0], merged])
-
-
-def _validated_times(t_end, times) -> np.ndarray:
-    try:
-        t_end = float(t_end)
-    except (TypeError, ValueError):
-        raise ValueError(f"t_end must be a number > 0, got {t_end!r}") from None
-    if not (math.isfinite(t_end) and t_end > 0):
-        raise ValueError(f"t_end must be > 0 and finite, got {t_end!r}")
-    if times is None:
-        return default_times(t_end)
-    times = np.asarray(times, dtype=float)
-    if times.ndim != 1 or times.size == 0:
-        raise ValueError(f"times must be a non-empty 1-D sequence, got shape {times.shape}")
-    if not np.all(np.isfinite(times)):
-        raise ValueError("times must be finite")
-    if np.any(times < 0):
-        raise ValueError(f"times must be >= 0, got min {times.min()!r}")
-    if np.any(np.diff(times) <= 0):
-        i = int(np.argmax(np.diff(times) <= 0))
-        raise ValueError(
-            f"times must be strictly increasing; times[{i}] = {times[i]!r} >= "
-            f"times[{i + 1}] = {times[i + 1]!r}"
-        )
-    if times[-1] > t_end * (1 + 1e-12):
-        raise ValueError(f"times must not exceed t_end = {t_end!r}, got {times[-1]!r}")
-    if times[0] > 0:
-        times = np.concatenate([[0.0], times])
-    return times
-
-
 class Run:
-    """One integration: configuration, current DAE and stepper, history, counters.
+    """One integration: parameters and configuration, mesh strategy, current DAE and
+    stepper, history, counters.
 
-    Trackers act on it through :meth:`regrid`, :attr:`mesh`, :meth:`dataset` and
-    the read-only attributes ``t``, ``steps``, ``centre``, ``length``.
-    :func:`simulate` and :func:`resume` build one; users meet it as the ``run``
-    argument of the hooks of a :class:`~osmofilm.run.trackers.Tracker`.
+    Trackers act on it through :meth:`dataset`, :meth:`counts` and the read-only
+    attributes ``t``, ``steps``, ``centre``, ``length``; mesh strategies through
+    :meth:`start`.  :func:`simulate` and :func:`resume` build one; users meet it as
+    the ``run`` argument of the hooks of a :class:`~osmofilm.run.trackers.Tracker`.
 
     Parameters
     ----------
-    config : osmofilm.io.checkpoint.RunConfig
-        Parameters, solver settings, regrid policy, stop rules and the requested
-        output times (units of T).
+    params : Parameters
+        Model parameters.
+    config : osmofilm.run.config.RunConfig
+        The configuration, with its output times (units of T).
     trackers : list of Tracker
         Run-time hooks, called in this order (see :mod:`osmofilm.run.trackers`).
-    checkpoint : path, optional
-        File that receives the final (or failed, or interrupted) result.
 
     Attributes
     ----------
-    config : osmofilm.io.checkpoint.RunConfig
-        As given.
-    params : Parameters
-        Model parameters (``config.params``).
-    settings : osmofilm.solve.stepper.SolverSettings
-        IDA settings (``config.settings``).
-    policy : osmofilm.solve.regrid.RegridPolicy or None
-        Layout and motion of the fine band (None: fixed grid).
+    params, config : as given
+    mesh : osmofilm.run.meshes.MeshStrategy
+        How the mesh follows the front.
     history : osmofilm.run.history.History
         Output samples recorded so far.
     dae : osmofilm.solve.dae.FilmDAE
-        The DAE on the current grid (replaced at every regrid).
+        The DAE on the current mesh (replaced at every restart).
     stepper : osmofilm.solve.stepper.IDAStepper
-        IDA on ``dae`` (replaced at every regrid).
-    mesh : osmofilm.solve.mesh.MovingMesh or None
-        The moving mesh (``mesh='moving'`` only).
+        IDA on ``dae`` (replaced at every restart).
     t : float
         Time reached by the solver (units of T); between output times it is
         ahead of the last output.
@@ -189,6 +93,8 @@ class Run:
     steps, nfev, njev : int
         Internal steps and residual / Jacobian evaluations of the steppers
         replaced so far; :meth:`counts` adds those of the current one.
+    result : xarray.Dataset or None
+        The final result, set before the trackers' ``finish`` hooks run.
 
     Examples
     --------
@@ -202,22 +108,21 @@ class Run:
     ...         self.run = run
     >>> keep = Keep()
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300, trackers=[keep])
+    ...                        t_end=1e3, domain=osmofilm.Domain(300), trackers=[keep])
     >>> run = keep.run
-    >>> isinstance(run, Run), run.t >= 1e3, run.length
-    (True, True, 300.0)
+    >>> isinstance(run, Run), run.t >= 1e3, run.length, run.mesh.name
+    (True, True, 300.0, 'regrid')
     >>> run.y.shape == (5 * run.dae.grid.size,)
     True
     >>> run.counts()[0] == ds.attrs["stats_steps"]
     True
     """
 
-    def __init__(self, config: RunConfig, trackers: list[Tracker], checkpoint=None):
-        self.config, self.trackers, self.checkpoint = config, list(trackers), checkpoint
-        self.params, self.settings, self.policy = config.params, config.settings, config.policy
-        self.history = History(config.params, config.track_exchange)
-        self.mesh: MovingMesh | None = None
-        self.controller: BandController | None = None
+    def __init__(self, params: Parameters, config: RunConfig, trackers: list[Tracker]):
+        self.params, self.config = params, config
+        self.mesh: MeshStrategy = mesh_strategy(config.mesh)
+        self.trackers = _stop_trackers(config.stop) + list(trackers)
+        self.history = History(params, config.output.track_exchange)
         self.stepper: IDAStepper | None = None
         self.dae: FilmDAE | None = None
         self.steps = self.nfev = self.njev = 0
@@ -225,56 +130,40 @@ class Run:
         self.wall_start = _time.perf_counter()
         self.grid_attrs: dict = {}
         self.last_state: CheckpointState | None = None
+        self.result: xr.Dataset | None = None
         self.t, self.y, self.centre, self.length = 0.0, None, 0.0, 0.0
         self._since_check = 0
 
-    # -- one IDA integration on one grid ---------------------------------------------
-    def attach_mesh(self, length: float, geometry: str, motion: BandMotion, cells: int = 0) -> None:
-        """Use a moving mesh laid out like the regrid policy's grids, moving as ``motion``."""
-        pol = self.policy
-        mapping = BandMapping(
-            length=length,
-            fine_spacing=pol.fine_spacing,
-            band=pol.band,
-            max_spacing=pol.max_spacing,
-            growth=pol.growth,
-            behind_spacing=max(pol.behind_spacing, pol.max_spacing),
-        )
-        self.mesh = MovingMesh(mapping, motion, cells=cells, geometry=geometry)
-        self.controller = BandController(band=pol.band)
-
+    # -- one IDA integration on one mesh ---------------------------------------------
     def start(
-        self, grid: Grid, state: State, t: float, exchange=None, centre: float | None = None
+        self,
+        grid: Grid,
+        state: State,
+        t: float,
+        exchange=None,
+        centre: float | None = None,
     ) -> None:
-        """Start IDA at time t from ``state`` on ``grid`` (consistent initial values)."""
+        """Start IDA at time t from ``state`` on ``grid`` (consistent initial values);
+        ``exchange`` (N,) continues a tracked exchange, ``centre`` (units of L) is
+        the band centre (default: the grid's, else the front)."""
         self._fold_counts()
         self.dae = FilmDAE(
-            self.params, grid, track_exchange=self.config.track_exchange, mesh=self.mesh, start=t
+            self.params,
+            grid,
+            track_exchange=self.config.output.track_exchange,
+            mesh=self.mesh.geometry,
+            start=t,
         )
         y0, yp0 = self.dae.consistent_initial(state)
         if exchange is not None:
             y0[E :: self.dae.nvar] = exchange
-        self.stepper = IDAStepper(self.dae, self.settings, t, y0, yp0)
+        self.stepper = IDAStepper(self.dae, self.config.solver, t, y0, yp0)
         self.t, self.y, self.length = float(t), y0, grid.length
         if centre is None:
             centres = grid.settings.get("centres")
             centre = float(centres[0]) if centres else front_position(grid.nodes, state.h)
         self.centre = float(centre)
         self.history.add_centre(self.centre)
-
-    def regrid(self, front: float) -> None:
-        """Move the state onto a grid centred on ``front`` and restart IDA there."""
-        old = self.dae.grid
-        fields = self.dae.fields(self.t, self.y)
-        new = self.policy.grid_for(old.length, front).with_geometry(old.geometry)
-        state = transfer(old, new, State(fields["h"], fields["psi"], fields["xi"]))
-        exchange = (
-            interpolate_conservative(old, new, fields["exchange"], multiplicative=False)
-            if self.config.track_exchange
-            else None
-        )
-        self.history.add_regrid(self.t, self.centre, float(front), new.size)
-        self.start(new, state, self.t, exchange, centre=float(front))
 
     def _fold_counts(self) -> None:
         """Add the counts of the current stepper to those of earlier ones (before a
@@ -297,30 +186,29 @@ class Run:
         fields = self.dae.fields(t, y)
         fields.pop("x")
         grid, _ = self.dae.geometry(t)
-        if self.mesh is not None:
-            self.centre = self.mesh.motion.position(t)[0]
+        self.centre = self.mesh.centre(t, self.centre)
         self.history.record(t, grid, fields, self.centre)
-        motion = self.mesh.motion.plan_at(t) if self.mesh is not None else None
-        self.last_state = CheckpointState(
-            float(t),
-            grid,
-            fields,
-            self.centre,
-            motion,
-            self.mesh.cells if self.mesh is not None else 0,
-        )
+        motion, cells = self.mesh.motion_at(t)
+        self.last_state = CheckpointState(float(t), grid, fields, self.centre, motion, cells)
 
     def dataset(self, status: str, message: str) -> xr.Dataset:
         """Everything so far as a result Dataset (with the checkpoint state)."""
         steps, nfev, njev = self.counts()
+        solver = self.config.solver
         attrs = {
             "status": status,
             "status_message": message,
             "grid": self.grid_attrs,
-            **config_attrs(self.config),
+            **self.config.to_attrs(),
+            "solver": {
+                "library": "SUNDIALS IDA via scikit-sundae",
+                "residual_backend": kernels.resolve_backend(solver.residual),
+                "neq": self.dae.size,
+                "lband": self.dae.lband,
+                "uband": self.dae.uband,
+            },
             "osmofilm_version": __version__,
         }
-        attrs["solver"].update(neq=self.dae.size, lband=self.dae.lband, uband=self.dae.uband)
         attrs["stats"] = {
             "steps": steps,
             "residual_evaluations": nfev,
@@ -328,17 +216,16 @@ class Run:
             "regrids": len(self.history.regrids),
             "wall_time_s": self.wall_before + _time.perf_counter() - self.wall_start,
         }
-        pol = self.policy or RegridPolicy()
-        layout = {
-            "fine_spacing": pol.fine_spacing,
-            "band": pol.band,
-            "max_spacing": pol.max_spacing,
-            "growth": pol.growth,
+        layout = self.mesh.layout
+        band_layout = {
+            "fine_spacing": layout.fine_spacing,
+            "band": layout.band,
+            "max_spacing": layout.max_spacing,
+            "growth": layout.growth,
         }
-        ds = self.history.to_dataset(attrs, self.config.times, layout)
+        ds = self.history.to_dataset(attrs, self.config.times, band_layout)
         ds = add_state(ds, self.last_state)
-        if self.controller is not None:
-            ds.attrs["run_band_replans"] = int(self.controller.replans)
+        ds.attrs.update(self.mesh.attrs())
         return ds
 
     # -- stepping -------------------------------------------------------------------
@@ -350,8 +237,10 @@ class Run:
         """Step past ``t_out`` (units of T).
 
         Returns (y at t_out, None), or (y, (status, message)) when a tracker's
-        ``check`` ends the run between steps; y has shape (NEQ,)."""
-        check_every = self.policy.check_every if self.policy else 10
+        ``check`` ends the run between steps; y has shape (NEQ,).  Every
+        ``check_every`` steps the mesh strategy acts first (it may restart IDA on a
+        new grid), then the trackers judge."""
+        check_every = self.config.mesh.check_every
         while self.t < t_out:
             self.stepper.step(t_out)
             self.t, self.y = self.stepper.t, self.stepper.y
@@ -362,15 +251,30 @@ class Run:
             if self._since_check >= check_every:
                 self._since_check = 0
                 front = self.front()
-                for tracker in self.trackers:
-                    verdict = tracker.check(self, front)
-                    if verdict is not None:
-                        return self.y, verdict
+                verdict = self._judge(front)
+                if verdict is not None:
+                    return self.y, verdict
         return self.stepper.interpolate(t_out), None
+
+    def _judge(self, front: float):
+        for tracker in self.trackers:
+            if tracker.acts_before_mesh:
+                verdict = tracker.check(self, front)
+                if verdict is not None:
+                    return verdict
+        self.mesh.check(self, front)
+        for tracker in self.trackers:
+            if not tracker.acts_before_mesh:
+                verdict = tracker.check(self, front)
+                if verdict is not None:
+                    return verdict
+        return None
 
     def execute(self, out_times) -> xr.Dataset:
         """Advance through ``out_times`` and return the result; failures raise
-        :class:`~osmofilm.solve.stepper.SimulationError` with the result so far in ``.dataset``."""
+        :class:`~osmofilm.solve.stepper.SimulationError` with the result so far in
+        ``.dataset`` (the trackers' ``finish`` hooks, a checkpoint's final write
+        among them, run in every case)."""
         status, message, failure = "completed", "", None
         for tracker in self.trackers:
             tracker.start(self)
@@ -397,114 +301,61 @@ class Run:
             failure = SimulationInterrupted(message, status=status, time=self.t)
             if self.t > self.history.last_time:
                 self.record(self.t)
-        ds = self.dataset(status, message)
+        self.result = ds = self.dataset(status, message)
         for tracker in self.trackers:
             tracker.finish(self, status)
-        if self.checkpoint is not None:
-            save(ds, self.checkpoint)
         if failure is not None:
             failure.dataset = ds
             raise failure
         return ds
 
 
-def _trackers(config: RunConfig, progress, checkpoint, checkpoint_every) -> list[Tracker]:
+def _stop_trackers(stop: StopRules) -> list[Tracker]:
     trackers: list[Tracker] = []
-    if config.stop_distance is not None:
-        trackers.append(StopDistanceTracker(config.stop_distance))
-    if config.policy is not None and config.mesh == "regrid":
-        trackers.append(RegridTracker(config.policy))
-    if progress is not None:
-        trackers.append(ProgressTracker(progress))
-    if config.stop_when_arrested:
-        trackers.append(ArrestTracker(config.arrest_tolerance))
-    if checkpoint is not None:
-        trackers.append(CheckpointTracker(checkpoint, checkpoint_every, save))
+    if stop.front_distance is not None:
+        trackers.append(StopDistanceTracker(stop.front_distance))
+    if stop.when_arrested:
+        trackers.append(ArrestTracker(stop.arrest_tolerance))
     return trackers
 
 
-def _progress_callback(progress):
-    if progress is True:
-        return TqdmProgress()
-    if progress is None or progress is False:
-        return None
-    if not callable(progress):
-        raise ValueError(f"progress must be a callable, True or None, got {progress!r}")
-    return progress
+def _block(name: str, value, kind, coerce=None):
+    """A configuration block given to :func:`simulate`: an instance of ``kind``, or
+    a value ``coerce`` turns into one (None: the configuration's own)."""
+    if value is None or isinstance(value, kind):
+        return value
+    if coerce is not None:
+        return coerce(value)
+    raise ValueError(f"{name} must be an osmofilm {kind.__name__}, got {type(value).__name__}")
 
 
-def _solver_settings(settings, rtol, atol, jacobian, residual) -> SolverSettings:
-    """``settings``, or one built from the separate arguments; never both."""
-    explicit = {
-        k: v
-        for k, v in dict(rtol=rtol, atol=atol, jacobian=jacobian, residual=residual).items()
-        if v is not None
-    }
-    if settings is not None:
-        if explicit:
-            raise ValueError(
-                f"give either settings= or {', '.join(sorted(explicit))}=, not "
-                f"both (settings would override them)"
-            )
-        if not isinstance(settings, SolverSettings):
-            raise ValueError(
-                f"settings must be an osmofilm SolverSettings, got {type(settings).__name__}"
-            )
-        return settings
-    atol = 1e-8 if atol is None else atol
-    return SolverSettings(
-        rtol=1e-6 if rtol is None else rtol,
-        atol=atol,
-        atol_potentials=1e4 * atol,
-        jacobian=jacobian or "band",
-        residual=residual or "auto",
+def _mesh_block(value) -> MeshSettings:
+    if isinstance(value, str):
+        return MeshSettings(strategy=value)
+    raise ValueError(
+        f"mesh must be an osmofilm MeshSettings or a strategy name, got {type(value).__name__}"
     )
-
-
-def _regrid_policy(regrid, fine_spacing) -> RegridPolicy | None:
-    if isinstance(regrid, RegridPolicy):
-        if fine_spacing is not None and fine_spacing != regrid.fine_spacing:
-            raise ValueError(
-                f"fine_spacing={fine_spacing!r} contradicts the RegridPolicy's "
-                f"fine_spacing={regrid.fine_spacing!r}: give one of them"
-            )
-        return regrid
-    if regrid is True:
-        return RegridPolicy() if fine_spacing is None else RegridPolicy(fine_spacing=fine_spacing)
-    if regrid is False or regrid is None:
-        return None
-    raise ValueError(f"regrid must be True, False or a RegridPolicy, got {regrid!r}")
 
 
 def simulate(
     params: Parameters | None = None,
     t_end: float = 1e6,
+    initial: State | InitialDrop | None = None,
     times=None,
-    length: float = defaults.DOMAIN_LENGTH,
-    grid: Grid | None = None,
-    initial: State | None = None,
-    rtol: float | None = None,
-    atol: float | None = None,
+    config: RunConfig | None = None,
     *,
-    fine_spacing: float | None = None,
-    jacobian: str | None = None,
-    residual: str | None = None,
-    settings: SolverSettings | None = None,
-    regrid: bool | RegridPolicy = True,
-    mesh: str = "regrid",
-    stop_distance: float | None = defaults.STOP_DISTANCE,
-    stop_when_arrested: bool = False,
-    arrest_tolerance: float = 1e-3,
-    track_exchange: bool = False,
-    checkpoint=None,
-    checkpoint_every: float = 60.0,
-    progress: Callable[[float, float, int], None] | bool | None = None,
+    domain: Domain | None = None,
+    mesh: MeshSettings | str | None = None,
+    solver: SolverSettings | None = None,
+    stop: StopRules | None = None,
     trackers: list[Tracker] | None = None,
 ) -> xr.Dataset:
     """Integrate the model from ``initial`` to ``t_end`` and return the result Dataset.
 
     All quantities are dimensionless: heights in h_a, lengths in L, times in T
-    (:doc:`/model`, "Fields and scales").
+    (:doc:`/model`, "Fields and scales").  The run's configuration is one
+    :class:`~osmofilm.run.config.RunConfig`; ``domain``, ``mesh``, ``solver`` and
+    ``stop`` replace its blocks of the same name.
 
     Parameters
     ----------
@@ -512,60 +363,30 @@ def simulate(
         Model parameters (default: ``Parameters()``, a passive film on s = 1e4).
     t_end : float
         Final time (units of T), > 0.
+    initial : State, InitialDrop, optional
+        The initial state on its grid (``State(..., grid=grid)``, e.g. from
+        :func:`~osmofilm.model.initial.parabolic_drop`), or the default drop of
+        apex ``InitialDrop.h0max`` on the mesh strategy's default grid (default
+        ``config.initial``: h0max = 20).
     times : array_like, optional
         Output times (strictly increasing, in [0, t_end]); default
-        :func:`default_times` (log-spaced and evenly spaced samples).
-    length : float
-        Domain [0, length] (units of L), mirror end at x = 0; ignored if ``grid`` is given.
-    grid : Grid, optional
-        Initial grid (planar or radial); default: the regrid policy's grid around the
-        contact line of the h0max = 20 drop.
-    initial : State, optional
-        Default: :func:`~osmofilm.model.initial.parabolic_drop` with h0max = 20 on ``grid``.
-    rtol, atol, jacobian, residual :
-        Shorthands for ``settings=SolverSettings(rtol, atol, atol_potentials=1e4 atol,
-        jacobian, residual)`` (defaults 1e-6, 1e-8, 'band', 'auto'); giving one of
-        them together with ``settings`` is an error.
-    settings : SolverSettings, optional
+        :func:`~osmofilm.run.config.default_times` (``config.output.count``).
+    config : RunConfig, optional
+        The configuration (default ``RunConfig()``: regridding at fine spacing
+        0.25 on [0, 2000], rtol 1e-6, stop 50 before the domain end).
+    domain : Domain, optional
+        The domain [0, length] and its geometry (with a given ``initial`` State:
+        must agree with its grid, which is the default).
+    mesh : MeshSettings or {'regrid', 'moving', 'fixed'}, optional
+        How the mesh follows the front (a name means ``MeshSettings(name)``).
+    solver : SolverSettings, optional
         IDA tolerances and options.
-    fine_spacing : float, optional
-        Shorthand for ``regrid=RegridPolicy(fine_spacing=...)`` (default 0.25).
-    regrid : bool or RegridPolicy
-        The fine band around the front and how it follows it (True: ``RegridPolicy()``;
-        False: the grid stays as given).  Profiles of all times come back on one
-        output grid that is fine around every band position used; integrals
-        (volume, biomass, energies) are taken on the computational grids.
-    mesh : {'regrid', 'moving'}
-        How the band follows the front.  'regrid': a new grid centred on the front
-        whenever it has moved ``trigger * band`` (IDA restarts, the state is
-        transferred conservatively).  'moving': the nodes move with the front
-        (:mod:`osmofilm.solve.mesh`, ALE form of the equations, no restarts; ``grid`` and
-        ``initial`` only supply the initial state, which is moved onto the mesh
-        conservatively).  Ignored with ``regrid=False``.
-    stop_distance : float or None
-        Stop (status 'front_reached_end') when the front comes this close to x = length.
-    stop_when_arrested : bool
-        Stop (status 'arrested') at an output time where the front has been
-        stationary to ``arrest_tolerance`` (relative) over the last 2/3 of the
-        elapsed time (:func:`osmofilm.run.front.stationary_front`; never before
-        t = 1e6).
-    arrest_tolerance : float
-        Relative tolerance of ``stop_when_arrested``, > 0.
-    track_exchange : bool
-        Integrate the cumulative osmotic exchange per node (variables ``exchange``,
-        ``exchanged_volume``), for budget checks.
-    checkpoint : path, optional
-        Write the result so far (status 'running') to this netCDF file at the first
-        output time, then at most every ``checkpoint_every`` wall-clock seconds, and
-        the final (or failed, or interrupted) result at the end.  Writes are atomic.
-        Continue with :func:`resume`.
-    checkpoint_every : float
-        Least wall-clock time between checkpoint writes (seconds), >= 0.
-    progress : callable or bool, optional
-        Called as ``progress(t, t_end, steps)`` after every output time; ``True``
-        shows a tqdm bar with a wall-clock ETA.
+    stop : StopRules, optional
+        When the run ends early.
     trackers : list of Tracker, optional
-        Extra run-time hooks (:mod:`osmofilm.run.trackers`), called after the built-in ones.
+        Run-time hooks (:mod:`osmofilm.run.trackers`), called after the stop
+        rules: e.g. :class:`~osmofilm.run.trackers.ProgressBar` or
+        :class:`~osmofilm.run.trackers.Checkpoint` (continue with :func:`resume`).
 
     Returns
     -------
@@ -578,8 +399,8 @@ def simulate(
 
         - profiles over (time, x): ``h``, ``psi``, ``xi`` (h_a), ``phi`` (1),
           ``pressure``, ``chemical_potential`` (gamma_h h_a / L^2),
-          ``osmotic_flux``, ``growth`` (h_a / T) and, with ``track_exchange``,
-          ``exchange`` (h_a);
+          ``osmotic_flux``, ``growth`` (h_a / T) and, with
+          ``OutputSettings.track_exchange``, ``exchange`` (h_a);
         - integrals over (time,), taken on the computational grids: ``volume``,
           ``biomass`` (h_a L), ``free_energy``, ``grand_potential``
           (gamma_h h_a^2 / L) and ``exchanged_volume``;
@@ -591,10 +412,13 @@ def simulate(
           coordinate ``checkpoint_x`` (the computational grid at the last time).
 
         Attributes: ``status``, ``status_message``, every parameter
-        (``param_<name>``), ``grid_*``, ``solver_*``, ``regrid_*``, ``run_*``,
-        ``stats_*`` (``steps``, ``residual_evaluations``,
-        ``jacobian_evaluations``, ``regrids``, ``wall_time_s``),
-        ``checkpoint_*`` and ``osmofilm_version``.
+        (``param_<name>``), the configuration as one JSON attribute per block
+        (``config_domain``, ``config_mesh``, ``config_solver``, ``config_stop``,
+        ``config_output``, ``config_initial``; :meth:`RunConfig.from_attrs
+        <osmofilm.run.config.RunConfig.from_attrs>` reads them back),
+        ``grid_*``, ``solver_*`` (library, backend, bandwidths), ``stats_*``
+        (``steps``, ``residual_evaluations``, ``jacobian_evaluations``,
+        ``regrids``, ``wall_time_s``), ``checkpoint_*`` and ``osmofilm_version``.
 
     Raises
     ------
@@ -616,7 +440,7 @@ def simulate(
 
     >>> import osmofilm
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-    >>> ds = osmofilm.simulate(params, t_end=1e3, length=300)
+    >>> ds = osmofilm.simulate(params, t_end=1e3, domain=osmofilm.Domain(300))
     >>> ds.attrs["status"], ds.h.dims, float(ds.time[-1])
     ('completed', ('time', 'x'), 1000.0)
     >>> float(ds.x[-1]), round(float(ds.h.isel(time=0).max()), 3)
@@ -625,83 +449,70 @@ def simulate(
     >>> 47 < float(front[-1]) < 49
     True
 
-    Output times of one's own choosing:
+    Output times of one's own choosing, on the moving mesh:
 
-    >>> ds = osmofilm.simulate(params, t_end=1e3, times=[10.0, 100.0, 1e3], length=300)
+    >>> ds = osmofilm.simulate(params, t_end=1e3, times=[10.0, 100.0, 1e3],
+    ...                        domain=osmofilm.Domain(300), mesh="moving")
     >>> ds.time.values.tolist()
     [0.0, 10.0, 100.0, 1000.0]
+    >>> osmofilm.RunConfig.from_attrs(ds.attrs).mesh.strategy
+    'moving'
     """
     params = Parameters() if params is None else params
     if not isinstance(params, Parameters):
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
-    out_times = _validated_times(t_end, times)
-    settings = _solver_settings(settings, rtol, atol, jacobian, residual)
-    policy = _regrid_policy(regrid, fine_spacing)
-    if stop_distance is not None and not (math.isfinite(stop_distance) and stop_distance >= 0):
-        raise ValueError(f"stop_distance must be >= 0 and finite or None, got {stop_distance!r}")
-    if not (math.isfinite(arrest_tolerance) and arrest_tolerance > 0):
-        raise ValueError(f"arrest_tolerance must be > 0, got {arrest_tolerance!r}")
-    _check_checkpoint(checkpoint, checkpoint_every)
-    if mesh not in ("regrid", "moving"):
-        raise ValueError(f"mesh must be 'regrid' or 'moving', got {mesh!r}")
-    if policy is None:
-        mesh = "regrid"  # a fixed grid: nothing moves
-    if mesh == "moving" and settings.jacobian != "band":
-        raise ValueError(
-            "mesh='moving' needs jacobian='band' (the analytic Jacobian is written for fixed grids)"
-        )
-    if grid is None:
-        if initial is not None:
-            raise ValueError("initial was given without grid: pass the grid its arrays live on")
-        radius = drop_radius(defaults.ACTIVE_H0MAX)
-        grid = (
-            policy.grid_for(length, radius)
-            if policy is not None
-            else refined_grid(length, centres=[radius])
-        )
-    elif not isinstance(grid, Grid):
-        raise ValueError(f"grid must be an osmofilm Grid, got {type(grid).__name__}")
-    if initial is None:
-        initial = parabolic_drop(grid, params, h0max=defaults.ACTIVE_H0MAX)
-    elif not isinstance(initial, State):
-        raise ValueError(f"initial must be an osmofilm State, got {type(initial).__name__}")
-    initial.check_grid(grid)
-    _check_resolves_drop(grid, initial)
+    config = RunConfig() if config is None else config
+    if not isinstance(config, RunConfig):
+        raise ValueError(f"config must be an osmofilm RunConfig, got {type(config).__name__}")
+    blocks = {
+        "domain": _block("domain", domain, Domain),
+        "mesh": _block("mesh", mesh, MeshSettings, _mesh_block),
+        "solver": _block("solver", solver, SolverSettings),
+        "stop": _block("stop", stop, StopRules),
+    }
+    config = config.replace(**{k: v for k, v in blocks.items() if v is not None})
     if trackers is not None and not all(isinstance(t, Tracker) for t in trackers):
         raise ValueError("trackers must be a list of osmofilm.run.trackers.Tracker")
-
-    config = RunConfig(
-        params,
-        settings,
-        policy,
-        bool(track_exchange),
-        stop_distance,
-        bool(stop_when_arrested),
-        float(arrest_tolerance),
-        out_times,
-        mesh,
-    )
-    run = Run(
-        config,
-        _trackers(config, _progress_callback(progress), checkpoint, checkpoint_every)
-        + list(trackers or []),
-        checkpoint,
-    )
-    run.grid_attrs = dict(grid.settings, nodes=grid.size, geometry=grid.geometry)
-    t0 = float(out_times[0])
-    if mesh == "moving":
-        centre = front_position(grid.nodes, initial.h)
-        run.attach_mesh(
-            grid.length,
-            grid.geometry,
-            BandMotion(start=t0, centre=float(centre) if math.isfinite(centre) else 0.0),
+    if config.mesh.strategy == "moving" and config.solver.jacobian != "band":
+        raise ValueError(
+            "mesh 'moving' needs SolverSettings(jacobian='band') (the analytic "
+            "Jacobian is written for fixed grids)"
         )
-        moved = run.mesh.grid(t0)
-        initial, grid = transfer(grid, moved, initial), moved
-        run.trackers.insert(0, BandTracker(run.controller))
+    if isinstance(initial, InitialDrop):
+        config, initial = config.replace(initial=initial), None
+    if initial is None:
+        if config.initial is None:
+            raise ValueError("config.initial is None: give the initial State (with its grid)")
+        grid = mesh_strategy(config.mesh).default_grid(config.domain, config.initial.h0max)
+        initial = parabolic_drop(grid, params, h0max=config.initial.h0max)
+    elif isinstance(initial, State):
+        if initial.grid is None:
+            raise ValueError(
+                "initial State has no grid: build it as State(h, psi, xi, grid=grid) "
+                "(parabolic_drop(grid, ...) does)"
+            )
+        grid = initial.grid
+        given = Domain(grid.length, grid.geometry)
+        if domain is not None and domain != given:
+            raise ValueError(
+                f"domain={domain!r} contradicts the initial state's grid "
+                f"({grid.describe()}): give one of them"
+            )
+        config = config.replace(domain=given, initial=None)
+    else:
+        raise ValueError(
+            f"initial must be an osmofilm State or InitialDrop, got {type(initial).__name__}"
+        )
+    _check_resolves_drop(grid, initial)
+    config = config.until(t_end, times)
+
+    run = Run(params, config, list(trackers or []))
+    run.grid_attrs = dict(grid.settings, nodes=grid.size, geometry=grid.geometry)
+    t0 = float(config.times[0])
+    grid, initial = run.mesh.place(grid, initial, t0)
     run.start(grid, initial, t0)
     run.record(t0)
-    return run.execute(out_times[1:])
+    return run.execute(config.times[1:])
 
 
 def _check_resolves_drop(grid: Grid, initial: State) -> None:
@@ -718,24 +529,25 @@ def resume(
     path,
     t_end: float | None = None,
     checkpoint="same",
-    checkpoint_every: float = 60.0,
-    progress: Callable[[float, float, int], None] | bool | None = None,
+    trackers: list[Tracker] | None = None,
 ) -> xr.Dataset:
-    """Continue a run from its checkpoint file (see ``simulate(checkpoint=...)``).
+    """Continue a run from its checkpoint file (see :class:`~osmofilm.run.trackers.Checkpoint`).
 
     Parameters
     ----------
     path : path
-        A checkpoint or final result written by :func:`simulate` with ``checkpoint``.
+        A checkpoint or final result written by a run with a
+        :class:`~osmofilm.run.trackers.Checkpoint` tracker.
     t_end : float, optional
         Run to this time instead of the originally requested one (must be later
-        than the checkpoint); extra output times are added as by :func:`default_times`.
+        than the checkpoint); extra output times are added as by
+        :func:`~osmofilm.run.config.default_times`.
     checkpoint : path, 'same' or None
-        Where to keep checkpointing (default: ``path`` itself).
-    checkpoint_every : float
-        Least wall-clock time between checkpoint writes (seconds), >= 0.
-    progress : callable or bool, optional
-        As in :func:`simulate`.
+        Where to keep checkpointing (default: ``path`` itself, every 60 s of
+        wall-clock time; a :class:`~osmofilm.run.trackers.Checkpoint` in
+        ``trackers`` replaces it).
+    trackers : list of Tracker, optional
+        Run-time hooks, as in :func:`simulate` (they are not stored in files).
 
     Returns
     -------
@@ -752,24 +564,23 @@ def resume(
 
     Notes
     -----
-    The run continues with the configuration stored in the file (parameters,
-    solver settings, regrid policy, stop rules); extra ``trackers`` given to
-    :func:`simulate` are not stored and do not come back.
+    The run continues with the parameters and the configuration stored in the
+    file (:meth:`RunConfig.from_attrs <osmofilm.run.config.RunConfig.from_attrs>`).
 
     Examples
     --------
     A run interrupted at t = 100 (a tracker stands in for Ctrl-C) and continued:
 
     >>> import osmofilm
-    >>> from osmofilm.run.trackers import Tracker
+    >>> from osmofilm.run.trackers import Checkpoint, Tracker
     >>> class CtrlC(Tracker):
     ...     def output(self, run, t):
     ...         if t >= 100:
     ...             raise KeyboardInterrupt
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> try:
-    ...     osmofilm.simulate(params, t_end=1e3, length=300, checkpoint="run.nc",
-    ...                       trackers=[CtrlC()])
+    ...     osmofilm.simulate(params, t_end=1e3, domain=osmofilm.Domain(300),
+    ...                       trackers=[Checkpoint("run.nc"), CtrlC()])
     ... except osmofilm.SimulationInterrupted as exc:
     ...     print(exc.dataset.attrs["status"], float(exc.dataset.time[-1]) < 1e3)
     interrupted True
@@ -780,9 +591,10 @@ def resume(
     ds = load(path)
     if not is_checkpoint(ds):
         raise ValueError(
-            f"{path} holds no checkpoint state: it was not written by simulate(..., checkpoint=...)"
+            f"{path} holds no checkpoint state: it was not written by a run with "
+            f"a Checkpoint tracker"
         )
-    config = config_from_dataset(ds)
+    params, config = parameters_of(ds), RunConfig.from_dataset(ds)
     state = read_state(ds)
     t0 = state.time
     times = config.times
@@ -791,38 +603,26 @@ def resume(
         if not (math.isfinite(t_end) and t_end > t0):
             raise ValueError(f"t_end must be later than the checkpoint time {t0:g}, got {t_end!r}")
         if t_end > times[-1]:
-            extra = default_times(t_end)
+            extra = default_times(t_end, config.output.count)
             times = np.union1d(times, extra[extra > times[-1]])
         else:
             times = np.union1d(times[times < t_end], [t_end])
-        config = config.with_times(times)
+        config = config.until(float(times[-1]), times)
     remaining = times[times > t0 * (1 + 1e-12)]
-    checkpoint = path if checkpoint == "same" else checkpoint
-    _check_checkpoint(checkpoint, checkpoint_every)
-    run = Run(
-        config,
-        _trackers(config, _progress_callback(progress), checkpoint, checkpoint_every),
-        checkpoint,
-    )
-    run.history = History.from_dataset(ds, config.params, config.track_exchange)
+    trackers = list(trackers or [])
+    if trackers is not None and not all(isinstance(t, Tracker) for t in trackers):
+        raise ValueError("trackers must be a list of osmofilm.run.trackers.Tracker")
+    if checkpoint is not None and not any(isinstance(t, Checkpoint) for t in trackers):
+        trackers.append(Checkpoint(path if checkpoint == "same" else checkpoint))
+    run = Run(params, config, trackers)
+    run.history = History.from_dataset(ds, params, config.output.track_exchange)
     run.steps = int(ds.attrs["stats_steps"])
     run.nfev = int(ds.attrs["stats_residual_evaluations"])
     run.njev = int(ds.attrs["stats_jacobian_evaluations"])
     run.wall_before = float(ds.attrs["stats_wall_time_s"])
     run.grid_attrs = {k[5:]: v for k, v in ds.attrs.items() if k.startswith("grid_")}
     run.last_state = state
-    grid = state.grid
-    if config.mesh == "moving":
-        run.attach_mesh(grid.length, grid.geometry, state.motion, cells=state.cells)
-        grid = run.mesh.grid(t0)
-        run.trackers.insert(0, BandTracker(run.controller))
+    grid = run.mesh.restore(state)
     initial = State(state.fields["h"], state.fields["psi"], state.fields["xi"])
     run.start(grid, initial, t0, state.fields.get("exchange"), centre=state.centre)
     return run.execute(remaining)
-
-
-def _check_checkpoint(checkpoint, every) -> None:
-    if checkpoint is not None and not isinstance(checkpoint, (str, os.PathLike)):
-        raise ValueError(f"checkpoint must be a path or None, got {checkpoint!r}")
-    if not (isinstance(every, (int, float)) and math.isfinite(every) and every >= 0):
-        raise ValueError(f"checkpoint_every must be >= 0 seconds, got {every!r}")

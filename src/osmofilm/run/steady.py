@@ -378,8 +378,9 @@ def arrested_state(
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
     ...                              max_spacing=2.0)
-    >>> run = osmofilm.simulate(params, t_end=1e4, times=[1e4], grid=grid, regrid=False,
-    ...                         initial=osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> run = osmofilm.simulate(params, t_end=1e4,
+    ...                         initial=osmofilm.parabolic_drop(grid, params, h0max=10.0),
+    ...                         times=[1e4], mesh="fixed")
     >>> steady = arrested_state(params, guess=run)
     >>> steady.attrs["status"], steady.sizes["time"], steady.sizes["x"] == grid.size
     ('steady', 1, True)

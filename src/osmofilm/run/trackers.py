@@ -12,32 +12,33 @@ calls, in the order the trackers were given:
 - ``finish(run, status)`` once, with the final status.
 
 ``check`` and ``output`` return None to go on or ``(status, message)`` to end
-the run with that status.  Trackers that modify the run (regrid, band motion)
-use its public methods only.
+the run with that status.  How the mesh follows the front is not a tracker but
+the run's mesh strategy (:mod:`osmofilm.run.meshes`), which acts before the
+trackers' ``check`` (except those with ``acts_before_mesh = True``, the stop
+rules that end a run on the mesh it has).
 """
 
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time as _time
 from typing import Callable
 
 import numpy as np
 
+from ..io.results import save
 from ..run.front import stationary_front
-from ..solve.mesh import BandController
-from ..solve.regrid import RegridPolicy
 
 __all__ = [
     "Tracker",
     "ProgressTracker",
     "TqdmProgress",
-    "CheckpointTracker",
+    "ProgressBar",
+    "Checkpoint",
     "ArrestTracker",
     "StopDistanceTracker",
-    "RegridTracker",
-    "BandTracker",
 ]
 
 
@@ -67,14 +68,18 @@ class Tracker:
     ...             return "grown", f"volume up 1 % at t = {t:.3g}"
     ...         return None
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300, trackers=[GrowthStop()])
+    ...                        t_end=1e3, domain=osmofilm.Domain(300), trackers=[GrowthStop()])
     >>> ds.attrs["status"]
     'completed'
-    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=1e-3),
-    ...                        t_end=1e3, length=300, trackers=[GrowthStop()])
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=1e-3), t_end=1e3,
+    ...                        domain=osmofilm.Domain(300), trackers=[GrowthStop()])
     >>> ds.attrs["status"], float(ds.time[-1]) < 1e3
     ('grown', True)
     """
+
+    #: Judge between steps before the mesh strategy acts (stop rules that end the run
+    #: on the mesh it has); others see the mesh after it has followed the front.
+    acts_before_mesh = False
 
     def start(self, run) -> None:
         """Called once, before the first step."""
@@ -97,7 +102,7 @@ class Tracker:
 class ProgressTracker(Tracker):
     """Calls ``callback(t, t_end, steps)`` after every output time.
 
-    ``osmofilm.simulate(progress=callback)`` adds one.  When the run ends, the
+    Pass one in ``osmofilm.simulate(trackers=[...])``.  When the run ends, the
     callback's ``close()`` is called if it has one.
 
     Parameters
@@ -113,13 +118,15 @@ class ProgressTracker(Tracker):
     >>> seen = []
     >>> tracker = ProgressTracker(lambda t, t_end, steps: seen.append((t, t_end)))
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, times=[10.0, 100.0, 1e3], length=300,
-    ...                        trackers=[tracker])
+    ...                        t_end=1e3, times=[10.0, 100.0, 1e3],
+    ...                        domain=osmofilm.Domain(300), trackers=[tracker])
     >>> seen
     [(10.0, 1000.0), (100.0, 1000.0), (1000.0, 1000.0)]
     """
 
     def __init__(self, callback: Callable[[float, float, int], None]):
+        if not callable(callback):
+            raise ValueError(f"the progress callback must be callable, got {callback!r}")
         self.callback = callback
 
     def output(self, run, t):
@@ -132,9 +139,9 @@ class ProgressTracker(Tracker):
 
 
 class TqdmProgress:
-    """``simulate(progress=True)``: a tqdm bar over simulated time with a wall-clock
-    ETA (late times of these runs cost about the same per unit time, so linear time
-    is a better proxy for the cost than log time).
+    """The progress callback of :class:`ProgressBar`: a tqdm bar over simulated time
+    with a wall-clock ETA (late times of these runs cost about the same per unit time,
+    so linear time is a better proxy for the cost than log time).
 
     A progress callback (see :class:`ProgressTracker`), not a tracker: called as
     ``bar(t, t_end, steps)`` (times in units of T); the bar, on stderr, is
@@ -182,44 +189,85 @@ class TqdmProgress:
             self.bar.close()
 
 
-class CheckpointTracker(Tracker):
-    """Writes the result so far (status 'running') to ``path`` at the first output
-    time and then at most every ``every`` wall-clock seconds.
+class ProgressBar(Tracker):
+    """A tqdm bar over simulated time with a wall-clock ETA, on stderr.
 
-    ``osmofilm.simulate(checkpoint=path, checkpoint_every=every)`` adds one
-    (and writes the final result to the same file when the run ends).
+    ``ProgressTracker(TqdmProgress())``: late times of these runs cost about the
+    same per unit time, so linear time is a better proxy for the cost than log
+    time.
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.run.trackers import ProgressBar
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(), t_end=10.0, domain=osmofilm.Domain(300),
+    ...                        trackers=[ProgressBar()])
+    >>> ds.attrs["status"]
+    'completed'
+    """
+
+    def __init__(self):
+        self.progress = ProgressTracker(TqdmProgress())
+
+    def output(self, run, t):
+        self.progress.output(run, t)
+
+    def finish(self, run, status):
+        self.progress.finish(run, status)
+
+
+class Checkpoint(Tracker):
+    """Writes the result so far (status 'running') to ``path`` at the first output
+    time and then at most every ``every`` wall-clock seconds, and the final (or
+    failed, or interrupted) result when the run ends.
+
+    Writes are atomic (:func:`osmofilm.io.results.save`); continue a run from
+    the file with :func:`osmofilm.resume <osmofilm.run.driver.resume>`.
 
     Parameters
     ----------
     path : path
         netCDF file to write (replaced atomically at every write).
     every : float
-        Least wall-clock time between writes (seconds).
-    save : callable
-        ``save(dataset, path)``, normally :func:`osmofilm.io.results.save`.
+        Least wall-clock time between writes (seconds), >= 0.
+
+    Raises
+    ------
+    ValueError
+        ``path`` is not a path, or ``every`` is negative or not finite.
 
     Examples
     --------
     >>> import osmofilm
-    >>> from osmofilm.run.trackers import CheckpointTracker
-    >>> tracker = CheckpointTracker("snapshot.nc", every=0.0, save=osmofilm.save)
-    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, times=[500.0, 1e3], length=300,
-    ...                        trackers=[tracker])
-    >>> snapshot = osmofilm.load("snapshot.nc")  # written after the last output time
-    >>> snapshot.attrs["status"], float(snapshot.attrs["checkpoint_time"])
-    ('running', 1000.0)
+    >>> from osmofilm.run.trackers import Checkpoint
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(), t_end=1e3, domain=osmofilm.Domain(300),
+    ...                        trackers=[Checkpoint("run.nc", every=0.0)])
+    >>> back = osmofilm.load("run.nc")
+    >>> back.attrs["status"], float(back.time[-1])
+    ('completed', 1000.0)
     """
 
-    def __init__(self, path, every: float, save: Callable):
-        self.path, self.every, self.save = path, every, save
+    def __init__(self, path, every: float = 60.0):
+        if not isinstance(path, (str, os.PathLike)):
+            raise ValueError(f"checkpoint path must be a path, got {path!r}")
+        if not (
+            isinstance(every, (int, float))
+            and not isinstance(every, bool)
+            and math.isfinite(every)
+            and every >= 0
+        ):
+            raise ValueError(f"checkpoint every must be >= 0 seconds, got {every!r}")
+        self.path, self.every = path, float(every)
         self.last = -math.inf
 
     def output(self, run, t):
         now = _time.perf_counter()
         if now - self.last >= self.every:
-            self.save(run.dataset("running", f"checkpoint at t = {float(t):.6g}"), self.path)
+            save(run.dataset("running", f"checkpoint at t = {float(t):.6g}"), self.path)
             self.last = _time.perf_counter()
+
+    def finish(self, run, status):
+        save(run.result, self.path)
 
 
 class ArrestTracker(Tracker):
@@ -227,8 +275,8 @@ class ArrestTracker(Tracker):
     (relative) over the last 2/3 of the elapsed time.
 
     Judged at output times by :func:`osmofilm.run.front.stationary_front` (never
-    before t = 1e6 T); ``osmofilm.simulate(stop_when_arrested=True,
-    arrest_tolerance=tolerance)`` adds one.
+    before t = 1e6 T); a run adds one for
+    ``StopRules(when_arrested=True, arrest_tolerance=tolerance)``.
 
     Parameters
     ----------
@@ -246,9 +294,9 @@ class ArrestTracker(Tracker):
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
     ...                              max_spacing=2.0)
-    >>> ds = osmofilm.simulate(params, t_end=1e7, grid=grid, regrid=False,
+    >>> ds = osmofilm.simulate(params, t_end=1e7,
     ...                        initial=osmofilm.parabolic_drop(grid, params, h0max=10.0),
-    ...                        trackers=[ArrestTracker(0.01)])
+    ...                        mesh="fixed", trackers=[ArrestTracker(0.01)])
     >>> ds.attrs["status"], 1e6 <= float(ds.time[-1]) < 1e7
     ('arrested', True)
     """
@@ -266,8 +314,8 @@ class StopDistanceTracker(Tracker):
     """Ends the run ('front_reached_end') when the front comes within ``distance``
     of the far end of the domain.
 
-    Judged every ``check_every`` internal steps; ``osmofilm.simulate(stop_distance=
-    distance)`` adds one (default 50).
+    Judged every ``check_every`` internal steps; a run adds one for
+    ``StopRules(front_distance=distance)`` (default 50).
 
     Parameters
     ----------
@@ -281,11 +329,14 @@ class StopDistanceTracker(Tracker):
     >>> import osmofilm
     >>> from osmofilm.run.trackers import StopDistanceTracker
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300, stop_distance=None,
+    ...                        t_end=1e3, domain=osmofilm.Domain(300),
+    ...                        stop=osmofilm.StopRules(front_distance=None),
     ...                        trackers=[StopDistanceTracker(260.0)])
     >>> ds.attrs["status"], ds.attrs["status_message"]
     ('front_reached_end', 'front within 260.0 of the domain end')
     """
+
+    acts_before_mesh = True
 
     def __init__(self, distance: float):
         self.distance = distance
@@ -293,72 +344,4 @@ class StopDistanceTracker(Tracker):
     def check(self, run, front):
         if np.isfinite(front) and front >= run.length - self.distance:
             return "front_reached_end", f"front within {self.distance} of the domain end"
-        return None
-
-
-class RegridTracker(Tracker):
-    """Builds a new grid centred on the front once it has left the band (mesh='regrid').
-
-    ``osmofilm.simulate(regrid=policy)`` adds one; on a regrid the run moves
-    its state onto ``policy.grid_for(length, front)`` and restarts IDA
-    (:meth:`osmofilm.run.driver.Run.regrid`).
-
-    Parameters
-    ----------
-    policy : osmofilm.solve.regrid.RegridPolicy
-        Band layout and the trigger distance ``trigger * band`` (units of L).
-
-    Examples
-    --------
-    The tracker asks the run to regrid once the front is more than
-    ``trigger * band`` = 15 from the band centre; a stand-in run shows when:
-
-    >>> from osmofilm.solve.regrid import RegridPolicy
-    >>> from osmofilm.run.trackers import RegridTracker
-    >>> class StandIn:
-    ...     centre, fronts = 50.0, []
-    ...     def regrid(self, front):
-    ...         self.fronts.append(front)
-    >>> run, tracker = StandIn(), RegridTracker(RegridPolicy())
-    >>> tracker.check(run, 60.0), tracker.check(run, 66.0), run.fronts
-    (None, None, [66.0])
-    """
-
-    def __init__(self, policy: RegridPolicy):
-        self.policy = policy
-
-    def check(self, run, front):
-        if self.policy.needs_regrid(front, run.centre):
-            run.regrid(front)
-        return None
-
-
-class BandTracker(Tracker):
-    """Steers the band of the moving mesh after the front (mesh='moving').
-
-    ``osmofilm.simulate(mesh='moving')`` adds one: at every check it hands the
-    front position (units of L) to the controller, which replans the band
-    velocity when the front drifts from the band centre.
-
-    Parameters
-    ----------
-    controller : osmofilm.solve.mesh.BandController
-        Plans the band motion (``run.mesh.motion``).
-
-    Examples
-    --------
-    >>> import osmofilm
-    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300, mesh="moving")
-    >>> ds.attrs["run_mesh"], ds.attrs["run_band_replans"] > 0  # the band was steered
-    ('moving', True)
-    >>> "checkpoint_motion_speed" in ds.attrs  # the planned band motion, for resume
-    True
-    """
-
-    def __init__(self, controller: BandController):
-        self.controller = controller
-
-    def check(self, run, front):
-        self.controller.update(run.mesh.motion, run.t, front)
         return None

@@ -26,7 +26,7 @@ __all__ = ["RegridPolicy", "transfer", "interpolate_conservative"]
 class RegridPolicy:
     """How the moving fine band is laid out and when it moves.
 
-    Passed as ``osmofilm.simulate(regrid=...)`` (``regrid=True`` means
+    Passed as ``osmofilm.simulate(mesh=osmofilm.MeshSettings(**....as_dict()))`` (``regrid=True`` means
     ``RegridPolicy()``); the grids are :func:`osmofilm.model.grid.refined_grid` with
     one band centred on the front.
 
@@ -66,7 +66,8 @@ class RegridPolicy:
     >>> policy.needs_regrid(front=70.0, centre=50.0)
     True
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300, regrid=policy)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300),
+    ...                        mesh=osmofilm.MeshSettings(**policy.as_dict()))
     >>> ds.attrs["regrid_fine_spacing"], ds.attrs["regrid_band"]
     (0.5, 30.0)
     """

@@ -68,8 +68,8 @@ class SimulationError(RuntimeError):
     >>> import osmofilm
     >>> hopeless = osmofilm.SolverSettings(stall_steps=1, stall_fraction=1.0)
     >>> try:
-    ...     osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                       t_end=1e3, length=300, settings=hopeless)
+    ...     osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), t_end=1e3,
+    ...                       domain=osmofilm.Domain(300), solver=hopeless)
     ... except osmofilm.SimulationError as exc:
     ...     print(exc.status, exc.dataset.attrs["status"], float(exc.dataset.time[-1]))
     ...     print(str(exc)[:16])
@@ -178,7 +178,7 @@ class SolverSettings:
     >>> settings.jacobian, settings.max_step
     ('band', 0.0)
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300, settings=settings)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300), solver=settings)
     >>> ds.attrs["solver_rtol"], ds.attrs["solver_jacobian"]
     (1e-05, 'band')
 

@@ -211,7 +211,7 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
     --------
     >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> obs = osmofilm.observables(ds)
     >>> obs.sizes["time"] == ds.sizes["time"]
     True
@@ -479,7 +479,7 @@ def classify(
     A short simulation cannot be judged yet:
 
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> osmofilm.classify(ds)
     'undecided'
     """

@@ -81,7 +81,7 @@ def plot_file(path, output=None) -> Path:
     >>> import osmofilm
     >>> from osmofilm.study.plot import plot_file
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> png = plot_file(osmofilm.save(ds, "run.nc"))
     >>> png.name, png.stat().st_size > 10_000  # beside the file
     ('run.png', True)
@@ -131,7 +131,7 @@ def plot_dataset(ds: xr.Dataset):
     >>> import osmofilm
     >>> from osmofilm.study.plot import plot_dataset
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, length=300)
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> fig = plot_dataset(ds)
     >>> len(fig.axes), fig.axes[1].get_title()
     (6, 'biomass Psi')

@@ -23,6 +23,7 @@ from ..defaults import SCENARIO_OUT
 from ..io.results import save
 from ..model import physics
 from ..model.parameters import Parameters, Scales
+from ..run.config import MeshSettings
 from ..run.driver import default_times, simulate
 from ..study.analysis import classify, observables, spreading_speed
 from ..study.sweeps import SweepSettings, sweep
@@ -185,7 +186,7 @@ def _fig3(quick: bool, out: Path, workers: int, progress: bool) -> xr.Dataset:
             Parameters(softness=1e4, growth_rate=g),
             t_end[name],
             times=times,
-            fine_spacing=0.5 if quick else 0.25,
+            mesh=MeshSettings(fine_spacing=0.5 if quick else 0.25),
         )
         obs = observables(run)
         dim = f"time_{name}"

@@ -41,6 +41,7 @@ from ..model.parameters import (
     require_positive,
     unknown_parameter_message,
 )
+from ..run.config import MeshSettings, StopRules
 from ..run.driver import SimulationError, default_times, simulate
 from ..solve.kernels import resolve_backend
 from ..solve.regrid import RegridPolicy
@@ -73,11 +74,11 @@ class SweepSettings:
         (units of L).
     solver : SolverSettings, optional
         IDA settings of every point (residual backend, Jacobian, tolerances),
-        passed as ``simulate(settings=...)``; default
+        passed as ``simulate(solver=...)``; default
         ``SolverSettings(rtol=rtol, atol=atol, atol_potentials=1e4 * atol)``.  When
         given, its tolerances replace ``rtol`` and ``atol``.
     regrid : RegridPolicy, optional
-        How the fine band follows the front, passed as ``simulate(regrid=...)``;
+        How the fine band follows the front, passed as ``simulate(mesh=osmofilm.MeshSettings(**....as_dict()))``;
         default ``RegridPolicy(fine_spacing=fine_spacing)``.  When given, its
         ``fine_spacing`` replaces ``fine_spacing``.
     mesh : {'regrid', 'moving'}
@@ -357,13 +358,11 @@ def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
         ds = simulate(
             params,
             settings.t_end,
-            times=default_times(settings.t_end, settings.outputs),
-            grid=grid,
             initial=parabolic_drop(grid, params, h0max=settings.h0max),
-            settings=settings.solver_settings(),
-            regrid=policy,
-            mesh=settings.mesh,
-            stop_when_arrested=settings.stop_when_arrested,
+            times=default_times(settings.t_end, settings.outputs),
+            mesh=MeshSettings(settings.mesh, **policy.as_dict()),
+            solver=settings.solver_settings(),
+            stop=StopRules(when_arrested=settings.stop_when_arrested),
         )
     except SimulationError as exc:
         if isinstance(exc, KeyboardInterrupt):  # SimulationInterrupted: not a result

@@ -1,0 +1,534 @@
+"""The configuration of a run: one tree of small frozen dataclasses, written in one place.
+
+A run is the model's :class:`~osmofilm.model.parameters.Parameters` plus a
+:class:`RunConfig`, whose blocks are
+
+- :class:`Domain`: the length of [0, length] (units of L) and the geometry;
+- :class:`MeshSettings`: the mesh strategy ('fixed', 'regrid' or 'moving') and the
+  spacings of the refined band that follows the contact line;
+- :class:`~osmofilm.solve.stepper.SolverSettings`: IDA's tolerances and options;
+- :class:`StopRules`: when a run ends before its last output time;
+- :class:`OutputSettings`: the output times and the optional exchange record;
+- :class:`InitialDrop`: the default initial drop (or None for a state given by hand).
+
+:func:`osmofilm.simulate <osmofilm.run.driver.simulate>`, :func:`~osmofilm.run.driver.resume`,
+checkpoints, sweeps and the command line all read and write this one object.  In a
+netCDF file each block is one JSON attribute ``config_<block>``;
+:meth:`RunConfig.to_attrs` and :meth:`RunConfig.from_attrs` are exact inverses, so a
+file's settings rebuild its run.  The defaults live here and nowhere else.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field, fields, replace
+
+import numpy as np
+
+from .. import defaults
+from ..model.parameters import require_positive
+from ..solve import kernels
+from ..solve.regrid import RegridPolicy
+from ..solve.stepper import SolverSettings
+
+__all__ = [
+    "Domain",
+    "MeshSettings",
+    "StopRules",
+    "OutputSettings",
+    "InitialDrop",
+    "RunConfig",
+    "default_times",
+    "GEOMETRIES",
+    "MESH_STRATEGIES",
+]
+
+#: The geometries of a domain: a planar film (x) or an axisymmetric colony (radius r).
+GEOMETRIES = ("planar", "radial")
+#: How the refined band follows the contact line.
+MESH_STRATEGIES = ("fixed", "regrid", "moving")
+
+
+def _choice(name: str, value, choices) -> None:
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Domain:
+    """The domain [0, length] with the mirror (or axis) end at 0.
+
+    Parameters
+    ----------
+    length : float
+        Domain length (units of L), > 0; the paper's "L = 2000".
+    geometry : {'planar', 'radial'}
+        A planar film over x, or an axisymmetric colony over the radius r.
+
+    Raises
+    ------
+    ValueError
+        A non-positive length or an unknown geometry.
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import Domain
+    >>> Domain(), Domain(300, "radial").geometry
+    (Domain(length=2000.0, geometry='planar'), 'radial')
+    >>> Domain(geometry="spherical")
+    Traceback (most recent call last):
+    ...
+    ValueError: geometry must be one of 'planar', 'radial', got 'spherical'
+    """
+
+    length: float = defaults.DOMAIN_LENGTH
+    geometry: str = "planar"
+
+    def __post_init__(self) -> None:
+        require_positive("length", self.length)
+        object.__setattr__(self, "length", float(self.length))
+        _choice("geometry", self.geometry, GEOMETRIES)
+
+
+@dataclass(frozen=True)
+class MeshSettings:
+    """The mesh strategy and the layout of the refined band around the contact line.
+
+    Parameters
+    ----------
+    strategy : {'regrid', 'moving', 'fixed'}
+        'regrid': a new grid centred on the front whenever it has moved
+        ``trigger * band`` (IDA restarts; the state is moved conservatively).
+        'moving': the nodes move with the front (ALE form of the equations, no
+        restarts, :mod:`osmofilm.solve.mesh`).  'fixed': the grid of the initial
+        state stays as it is.
+    fine_spacing : float
+        Spacing in the band (units of L), > 0.
+    band : float
+        Half-width of the band (units of L), > 0.
+    max_spacing : float
+        Coarsest spacing outside the band (units of L), > 0.
+    growth : float
+        Largest ratio of neighbouring spacings outside the band.
+    trigger : float
+        'regrid': regrid once ``|front - centre| > trigger * band``, in (0, 1).
+    check_every : int
+        Internal steps between checks of the front (all strategies' stop rules too).
+    behind_spacing : float
+        'moving': largest spacing behind the front, inside the film (units of L).
+
+    Raises
+    ------
+    ValueError
+        An unknown strategy, or a layout :class:`~osmofilm.solve.regrid.RegridPolicy`
+        rejects (non-positive spacings, ``trigger * band`` below 4 fine spacings, ...).
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import MeshSettings
+    >>> mesh = MeshSettings("moving", fine_spacing=0.125)
+    >>> mesh.strategy, mesh.policy().fine_spacing, MeshSettings("fixed").policy()
+    ('moving', 0.125, None)
+    >>> MeshSettings(band=1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: trigger * band (0.5) must exceed 4 fine spacings (1.0)
+    """
+
+    strategy: str = "regrid"
+    fine_spacing: float = RegridPolicy.fine_spacing
+    band: float = RegridPolicy.band
+    max_spacing: float = RegridPolicy.max_spacing
+    growth: float = RegridPolicy.growth
+    trigger: float = RegridPolicy.trigger
+    check_every: int = RegridPolicy.check_every
+    behind_spacing: float = RegridPolicy.behind_spacing
+
+    def __post_init__(self) -> None:
+        _choice("strategy", self.strategy, MESH_STRATEGIES)
+        self.layout()  # the layout's own checks, with its messages
+
+    def layout(self) -> RegridPolicy:
+        """The band layout (also that of the moving mesh and of the fixed default grid)."""
+        return RegridPolicy(**{f.name: getattr(self, f.name) for f in fields(RegridPolicy)})
+
+    def policy(self) -> RegridPolicy | None:
+        """The layout of a band that follows the front; None on a fixed grid."""
+        return None if self.strategy == "fixed" else self.layout()
+
+
+@dataclass(frozen=True)
+class StopRules:
+    """When a run ends before its last output time.
+
+    Parameters
+    ----------
+    front_distance : float or None
+        Stop (status 'front_reached_end') once the front is this close to the far
+        end of the domain (units of L), >= 0; None: never.
+    when_arrested : bool
+        Stop (status 'arrested') at an output time where the front has been
+        stationary to ``arrest_tolerance`` over the last 2/3 of the elapsed time
+        (:func:`osmofilm.run.front.stationary_front`; never before t = 1e6).
+    arrest_tolerance : float
+        Relative tolerance of that test, > 0.
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import StopRules
+    >>> StopRules().front_distance, StopRules(None, when_arrested=True).when_arrested
+    (50.0, True)
+    >>> StopRules(front_distance=-1)
+    Traceback (most recent call last):
+    ...
+    ValueError: front_distance must be >= 0 and finite or None, got -1
+    """
+
+    front_distance: float | None = defaults.STOP_DISTANCE
+    when_arrested: bool = False
+    arrest_tolerance: float = 1e-3
+
+    def __post_init__(self) -> None:
+        d = self.front_distance
+        if d is not None and not (
+            isinstance(d, (int, float)) and math.isfinite(d) and d >= 0 and d is not True
+        ):
+            raise ValueError(f"front_distance must be >= 0 and finite or None, got {d!r}")
+        if not isinstance(self.when_arrested, bool):
+            raise ValueError(f"when_arrested must be True or False, got {self.when_arrested!r}")
+        require_positive("arrest_tolerance", self.arrest_tolerance)
+        if d is not None:
+            object.__setattr__(self, "front_distance", float(d))
+
+
+def default_times(t_end: float, count: int = 60) -> np.ndarray:
+    """The default output times of a run to ``t_end``.
+
+    0, then ``count`` log-spaced times from min(1, t_end/1e6) to t_end merged with
+    ``count // 2`` evenly spaced ones (late times need even sampling to fit speeds).
+    Times closer than 1e-3 (relative) to the previous one are dropped, and the
+    last time is exactly ``t_end``.
+
+    Parameters
+    ----------
+    t_end : float
+        Final time (units of T), > 0.
+    count : int
+        Number of log-spaced times; ``count // 2`` evenly spaced ones are added.
+
+    Returns
+    -------
+    numpy.ndarray, shape (K,)
+        Strictly increasing times (units of T) from 0 to ``t_end``, with
+        K <= 1 + count + count // 2 (91 for the default ``count = 60``, fewer
+        where the two sets share values).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.run.config import default_times
+    >>> t = default_times(1e3, count=8)
+    >>> t.size, float(t[0]), float(t[-1])
+    (12, 0.0, 1000.0)
+    >>> np.round(t[-4:], 1)  # the evenly spaced late samples
+    array([ 250.,  500.,  750., 1000.])
+    """
+    start = min(1.0, t_end * 1e-6)
+    log = np.geomspace(start, t_end, count)
+    even = np.linspace(0.0, t_end, count // 2 + 1)[1:]
+    merged = np.unique(np.concatenate([log, even]))
+    # Drop near-duplicates that would force needlessly tiny steps.
+    keep = np.concatenate([[True], np.diff(merged) > 1e-3 * merged[1:]])
+    merged = merged[keep]
+    merged[-1] = t_end
+    return np.concatenate([[0.0], merged])
+
+
+def _validated_times(t_end, times) -> tuple[float, ...]:
+    if times is None:
+        raise ValueError("times must be given")
+    times = np.asarray(times, dtype=float)
+    if times.ndim != 1 or times.size == 0:
+        raise ValueError(f"times must be a non-empty 1-D sequence, got shape {times.shape}")
+    if not np.all(np.isfinite(times)):
+        raise ValueError("times must be finite")
+    if np.any(times < 0):
+        raise ValueError(f"times must be >= 0, got min {times.min()!r}")
+    if np.any(np.diff(times) <= 0):
+        i = int(np.argmax(np.diff(times) <= 0))
+        raise ValueError(
+            f"times must be strictly increasing; times[{i}] = {times[i]!r} >= "
+            f"times[{i + 1}] = {times[i + 1]!r}"
+        )
+    if t_end is not None and times[-1] > t_end * (1 + 1e-12):
+        raise ValueError(f"times must not exceed t_end = {t_end!r}, got {times[-1]!r}")
+    if times[0] > 0:
+        times = np.concatenate([[0.0], times])
+    return tuple(float(t) for t in times)
+
+
+@dataclass(frozen=True)
+class OutputSettings:
+    """Output times and optional records of a run.
+
+    Parameters
+    ----------
+    times : tuple of float, optional
+        Output times (units of T), strictly increasing from 0; the last is the
+        run's end.  None until a run is asked for a ``t_end``
+        (:meth:`RunConfig.until`).
+    count : int
+        Number of log-spaced times of :func:`default_times` (used when no times
+        are given), >= 1.
+    track_exchange : bool
+        Integrate the cumulative osmotic exchange per node (variables
+        ``exchange``, ``exchanged_volume``), for budget checks.
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import OutputSettings
+    >>> OutputSettings(times=[10.0, 100.0]).times
+    (0.0, 10.0, 100.0)
+    """
+
+    times: tuple[float, ...] | None = None
+    count: int = 60
+    track_exchange: bool = False
+
+    def __post_init__(self) -> None:
+        if self.times is not None:
+            object.__setattr__(self, "times", _validated_times(None, self.times))
+        if not (isinstance(self.count, int) and not isinstance(self.count, bool)) or self.count < 1:
+            raise ValueError(f"count must be an int >= 1, got {self.count!r}")
+        if not isinstance(self.track_exchange, bool):
+            raise ValueError(f"track_exchange must be True or False, got {self.track_exchange!r}")
+
+
+@dataclass(frozen=True)
+class InitialDrop:
+    """The default initial state: a parabolic drop of apex height ``h0max`` at x = 0.
+
+    Parameters
+    ----------
+    h0max : float
+        Apex height (units of h_a), > 1 (above the precursor); the paper's 20.
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import InitialDrop
+    >>> InitialDrop().h0max
+    20.0
+    """
+
+    h0max: float = defaults.ACTIVE_H0MAX
+
+    def __post_init__(self) -> None:
+        require_positive("h0max", self.h0max)
+        if not self.h0max > 1.0:
+            raise ValueError(f"h0max must exceed the precursor height 1, got {self.h0max!r}")
+        object.__setattr__(self, "h0max", float(self.h0max))
+
+
+#: The JSON blocks of a configuration, by attribute name.
+_BLOCKS = {
+    "domain": Domain,
+    "mesh": MeshSettings,
+    "solver": SolverSettings,
+    "stop": StopRules,
+    "output": OutputSettings,
+    "initial": InitialDrop,
+}
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything about a run besides the model parameters and the initial state.
+
+    Parameters
+    ----------
+    domain : Domain
+    mesh : MeshSettings
+    solver : osmofilm.solve.stepper.SolverSettings
+    stop : StopRules
+    output : OutputSettings
+    initial : InitialDrop or None
+        The default initial drop; None when the initial state was given by hand
+        (a file then holds it as its first output).
+
+    Examples
+    --------
+    The defaults, a copy to another end time, and the round trip through the
+    attributes of a netCDF file:
+
+    >>> from osmofilm.run.config import MeshSettings, RunConfig
+    >>> config = RunConfig(mesh=MeshSettings("moving")).until(1e3)
+    >>> config.t_end, config.mesh.strategy, len(config.output.times)
+    (1000.0, 'moving', 90)
+    >>> attrs = config.to_attrs()
+    >>> sorted(attrs)  # doctest: +NORMALIZE_WHITESPACE
+    ['config_domain', 'config_initial', 'config_mesh', 'config_output', 'config_solver',
+     'config_stop']
+    >>> attrs["config_domain"]
+    '{"length": 2000.0, "geometry": "planar"}'
+    >>> RunConfig.from_attrs(attrs) == config
+    True
+    """
+
+    domain: Domain = field(default_factory=Domain)
+    mesh: MeshSettings = field(default_factory=MeshSettings)
+    solver: SolverSettings = field(default_factory=SolverSettings)
+    stop: StopRules = field(default_factory=StopRules)
+    output: OutputSettings = field(default_factory=OutputSettings)
+    initial: InitialDrop | None = field(default_factory=InitialDrop)
+
+    def __post_init__(self) -> None:
+        for name, kind in _BLOCKS.items():
+            value = getattr(self, name)
+            if value is None and name == "initial":
+                continue
+            if not isinstance(value, kind):
+                raise ValueError(
+                    f"{name} must be an osmofilm {kind.__name__}, got {type(value).__name__}"
+                )
+
+    # -- derived ------------------------------------------------------------------
+    @property
+    def times(self) -> np.ndarray:
+        """The output times (units of T), shape (K,); ValueError before :meth:`until`."""
+        if self.output.times is None:
+            raise ValueError("the configuration has no output times yet: use config.until(t_end)")
+        return np.asarray(self.output.times)
+
+    @property
+    def t_end(self) -> float:
+        """The last output time (units of T)."""
+        return float(self.times[-1])
+
+    def until(self, t_end: float, times=None) -> RunConfig:
+        """A copy that runs to ``t_end`` (units of T), with ``times`` as its output
+        times or :func:`default_times` (``output.count``) when None."""
+        try:
+            t_end = float(t_end)
+        except (TypeError, ValueError):
+            raise ValueError(f"t_end must be a number > 0, got {t_end!r}") from None
+        if not (math.isfinite(t_end) and t_end > 0):
+            raise ValueError(f"t_end must be > 0 and finite, got {t_end!r}")
+        if times is None:
+            resolved = tuple(float(t) for t in default_times(t_end, self.output.count))
+        else:
+            resolved = _validated_times(t_end, times)
+        return replace(self, output=replace(self.output, times=resolved))
+
+    def replace(self, **blocks) -> RunConfig:
+        """A copy with some blocks replaced (``config.replace(mesh=MeshSettings(...))``)."""
+        unknown = sorted(set(blocks) - set(_BLOCKS))
+        if unknown:
+            raise ValueError(
+                f"RunConfig has no block {unknown[0]!r} (blocks: {', '.join(_BLOCKS)})"
+            )
+        return replace(self, **blocks)
+
+    # -- files ----------------------------------------------------------------------
+    def to_attrs(self) -> dict[str, str]:
+        """One JSON attribute ``config_<block>`` per block (``config_initial`` is
+        ``null`` for a state given by hand)."""
+        out = {}
+        for name in _BLOCKS:
+            value = getattr(self, name)
+            out[f"config_{name}"] = json.dumps(None if value is None else dataclasses.asdict(value))
+        return out
+
+    @classmethod
+    def from_attrs(cls, attrs) -> RunConfig:
+        """The inverse of :meth:`to_attrs` (``attrs``: a mapping such as ``ds.attrs``).
+
+        A run asked for with ``residual='numba'`` continues with 'auto' where numba is
+        not installed (the residuals agree to round-off), so a file never becomes
+        unusable on another machine.
+
+        Raises
+        ------
+        KeyError
+            A ``config_*`` attribute is missing (the file predates them: see
+            :func:`osmofilm.io.checkpoint.config_from_dataset`).
+        """
+        blocks = {}
+        for name, kind in _BLOCKS.items():
+            value = json.loads(attrs[f"config_{name}"])
+            if value is None:
+                blocks[name] = None
+                continue
+            if name == "output" and value.get("times") is not None:
+                value["times"] = tuple(value["times"])
+            if name == "solver":
+                value["residual"] = _resumable_residual(value.get("residual", "auto"))
+            blocks[name] = kind(**value)
+        return cls(**blocks)
+
+    @classmethod
+    def from_dataset(cls, ds) -> RunConfig:
+        """The configuration stored in a result file (an :class:`xarray.Dataset`):
+        :meth:`from_attrs`, or, in files written before the ``config_*``
+        attributes, the flattened ``solver_*``, ``regrid_*`` and ``run_*`` ones.
+
+        Examples
+        --------
+        >>> import osmofilm
+        >>> ds = osmofilm.simulate(osmofilm.Parameters(), t_end=10.0, domain=osmofilm.Domain(300),
+        ...                        mesh="moving")
+        >>> config = osmofilm.RunConfig.from_dataset(ds)
+        >>> config.mesh.strategy, config.domain.length, config.t_end
+        ('moving', 300.0, 10.0)
+        """
+        if "config_domain" in ds.attrs:
+            return cls.from_attrs(ds.attrs)
+        return _legacy_config(ds)
+
+
+def _legacy_config(ds) -> RunConfig:
+    """The configuration of a file written before the ``config_*`` attributes
+    (0.2 and earlier: flattened ``solver_*``, ``regrid_*`` and ``run_*`` blocks)."""
+    a = ds.attrs
+    solver = SolverSettings(
+        rtol=float(a["solver_rtol"]),
+        atol=float(a["solver_atol"]),
+        atol_potentials=float(a["solver_atol_potentials"]),
+        jacobian=str(a["solver_jacobian"]),
+        residual=_resumable_residual(str(a.get("solver_residual", "auto"))),
+        max_step=float(a["solver_max_step"]),
+        stall_steps=int(a["solver_stall_steps"]),
+        stall_fraction=float(a["solver_stall_fraction"]),
+    )
+    kinds = {f.name: f.type for f in fields(MeshSettings)}
+    if "regrid_band" in a:
+        layout = {
+            k: (int if kinds[k] == "int" else float)(a[f"regrid_{k}"])
+            for k in kinds
+            if k != "strategy" and f"regrid_{k}" in a
+        }
+        strategy = str(a.get("run_mesh", "regrid"))
+    else:
+        layout, strategy = {}, "fixed"
+    stop = float(a["run_stop_distance"])
+    times = tuple(float(t) for t in ds["requested_time"].values)
+    return RunConfig(
+        domain=Domain(float(ds["x"].values[-1]), str(a.get("grid_geometry", "planar"))),
+        mesh=MeshSettings(strategy=strategy, **layout),
+        solver=solver,
+        stop=StopRules(
+            front_distance=None if stop < 0 else stop,
+            when_arrested=bool(a["run_stop_when_arrested"]),
+            arrest_tolerance=float(a["run_arrest_tolerance"]),
+        ),
+        output=OutputSettings(times=times, track_exchange=bool(a["run_track_exchange"])),
+        initial=None,
+    )
+
+
+def _resumable_residual(requested: str) -> str:
+    """The residual backend a resumed run uses: the original request, except that a
+    run asked for numba continues with numpy where numba is missing (the two agree
+    to round-off, so a checkpoint never becomes unusable on another machine)."""
+    return "auto" if requested == "numba" and not kernels.numba_available() else requested

@@ -1,0 +1,222 @@
+"""Mesh strategies: how the computational mesh follows the contact line during a run.
+
+One small protocol, :class:`MeshStrategy`, with one class per strategy of
+:class:`~osmofilm.run.config.MeshSettings`:
+
+- :class:`FixedMesh` ('fixed'): the grid of the initial state, unchanged;
+- :class:`RegridMesh` ('regrid'): a new grid centred on the front once it has left
+  the band (IDA restarts on it; the state is moved conservatively);
+- :class:`MovingMesh` ('moving'): nodes that move with the front
+  (:class:`osmofilm.solve.mesh.MovingMesh`, ALE equations, no restarts).
+
+The driver (:class:`osmofilm.run.driver.Run`) asks a strategy for the default
+grid, for the mesh of the first state, for the moving geometry handed to the DAE,
+to act between steps (:meth:`MeshStrategy.check`), and for what a checkpoint
+needs to continue; it never tests which strategy it has.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..model.grid import Grid, refined_grid
+from ..model.initial import State, drop_radius
+from ..run.config import Domain, MeshSettings
+from ..run.front import front_position
+from ..solve import mesh as moving
+from ..solve.regrid import RegridPolicy, interpolate_conservative, transfer
+
+__all__ = ["MeshStrategy", "FixedMesh", "RegridMesh", "MovingMesh", "mesh_strategy"]
+
+
+class MeshStrategy:
+    """The protocol of a mesh strategy (and the behaviour of a fixed grid).
+
+    Parameters
+    ----------
+    settings : osmofilm.run.config.MeshSettings
+        The strategy's name and the band layout.
+
+    Attributes
+    ----------
+    settings : MeshSettings
+        As given.
+    geometry : osmofilm.solve.mesh.MovingMesh or None
+        What the DAE receives as its ``mesh``: the moving geometry, or None on a
+        grid that is fixed between restarts.
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import Domain, MeshSettings
+    >>> from osmofilm.run.meshes import mesh_strategy
+    >>> strategy = mesh_strategy(MeshSettings("fixed"))
+    >>> type(strategy).__name__, strategy.geometry
+    ('FixedMesh', None)
+    >>> grid = strategy.default_grid(Domain(300.0), h0max=20.0)
+    >>> float(grid.nodes[-1]), grid.geometry
+    (300.0, 'planar')
+    """
+
+    name = "fixed"
+
+    def __init__(self, settings: MeshSettings):
+        self.settings = settings
+        self.geometry: moving.MovingMesh | None = None
+
+    @property
+    def layout(self) -> RegridPolicy:
+        """The band layout (spacings in units of L)."""
+        return self.settings.layout()
+
+    def default_grid(self, domain: Domain, h0max: float) -> Grid:
+        """The grid of the default initial drop of apex ``h0max`` (units of h_a)."""
+        grid = refined_grid(domain.length, centres=[drop_radius(h0max)])
+        return grid.with_geometry(domain.geometry)
+
+    def place(self, grid: Grid, state: State, t0: float) -> tuple[Grid, State]:
+        """The computational mesh at ``t0`` (units of T) and ``state`` on it."""
+        return grid, state
+
+    def restore(self, checkpoint) -> Grid:
+        """The mesh of a :class:`~osmofilm.io.checkpoint.CheckpointState` at its time."""
+        return checkpoint.grid
+
+    def check(self, run, front: float) -> None:
+        """Act on the run between steps, knowing the front (units of L; NaN without a
+        film).  A fixed grid does nothing."""
+
+    def centre(self, t: float, current: float) -> float:
+        """The band centre at ``t`` (units of L); ``current`` is the run's last one."""
+        return current
+
+    def motion_at(self, t: float):
+        """What a checkpoint at ``t`` stores to continue the motion: (plan, cells)."""
+        return None, 0
+
+    def attrs(self) -> dict:
+        """Attributes of the run that this strategy contributes (``run_*``)."""
+        return {}
+
+
+class FixedMesh(MeshStrategy):
+    """'fixed': the grid stays as given (the initial state's, or the default grid).
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import MeshSettings
+    >>> from osmofilm.run.meshes import FixedMesh
+    >>> FixedMesh(MeshSettings("fixed")).name
+    'fixed'
+    """
+
+
+class RegridMesh(MeshStrategy):
+    """'regrid': a new grid centred on the front once ``|front - centre|`` exceeds
+    ``trigger * band``; the state moves conservatively and IDA restarts.
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import Domain, MeshSettings
+    >>> from osmofilm.run.meshes import RegridMesh
+    >>> strategy = RegridMesh(MeshSettings(fine_spacing=0.5))
+    >>> grid = strategy.default_grid(Domain(300.0), h0max=20.0)
+    >>> round(grid.min_spacing, 2), grid.settings["centres"][0] > 40
+    (0.5, True)
+    """
+
+    name = "regrid"
+
+    def default_grid(self, domain: Domain, h0max: float) -> Grid:
+        grid = self.layout.grid_for(domain.length, drop_radius(h0max))
+        return grid.with_geometry(domain.geometry)
+
+    def check(self, run, front: float) -> None:
+        layout = self.layout
+        if not layout.needs_regrid(front, run.centre):
+            return
+        old = run.dae.grid
+        fields = run.dae.fields(run.t, run.y)
+        new = layout.grid_for(old.length, front).with_geometry(old.geometry)
+        state = transfer(old, new, State(fields["h"], fields["psi"], fields["xi"]))
+        exchange = None
+        if run.config.output.track_exchange:
+            exchange = interpolate_conservative(old, new, fields["exchange"], multiplicative=False)
+        run.history.add_regrid(run.t, run.centre, float(front), new.size)
+        run.start(new, state, run.t, exchange, centre=float(front))
+
+
+class MovingMesh(MeshStrategy):
+    """'moving': the nodes follow the front (closed-form band mapping around a
+    centre c(t) that a controller replans from the measured front).
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import Domain, MeshSettings
+    >>> from osmofilm.run.meshes import MovingMesh
+    >>> strategy = MovingMesh(MeshSettings("moving"))
+    >>> grid = strategy.default_grid(Domain(300.0), h0max=20.0)
+    >>> from osmofilm.model.initial import parabolic_drop
+    >>> placed, state = strategy.place(grid, parabolic_drop(grid), t0=0.0)
+    >>> strategy.geometry is not None, placed.size == state.h.size
+    (True, True)
+    """
+
+    name = "moving"
+
+    def __init__(self, settings: MeshSettings):
+        super().__init__(settings)
+        self.controller = moving.BandController(band=settings.band)
+
+    default_grid = RegridMesh.default_grid
+
+    def _attach(self, length: float, geometry: str, motion, cells: int = 0) -> None:
+        layout = self.layout
+        mapping = moving.BandMapping(
+            length=length,
+            fine_spacing=layout.fine_spacing,
+            band=layout.band,
+            max_spacing=layout.max_spacing,
+            growth=layout.growth,
+            behind_spacing=max(layout.behind_spacing, layout.max_spacing),
+        )
+        self.geometry = moving.MovingMesh(mapping, motion, cells=cells, geometry=geometry)
+
+    def place(self, grid: Grid, state: State, t0: float) -> tuple[Grid, State]:
+        centre = front_position(grid.nodes, state.h)
+        motion = moving.BandMotion(start=t0, centre=float(centre) if math.isfinite(centre) else 0.0)
+        self._attach(grid.length, grid.geometry, motion)
+        moved = self.geometry.grid(t0)
+        return moved, transfer(grid, moved, state)
+
+    def restore(self, checkpoint) -> Grid:
+        grid = checkpoint.grid
+        self._attach(grid.length, grid.geometry, checkpoint.motion, cells=checkpoint.cells)
+        return self.geometry.grid(checkpoint.time)
+
+    def check(self, run, front: float) -> None:
+        self.controller.update(self.geometry.motion, run.t, front)
+
+    def centre(self, t: float, current: float) -> float:
+        return self.geometry.motion.position(t)[0]
+
+    def motion_at(self, t: float):
+        return self.geometry.motion.plan_at(t), self.geometry.cells
+
+    def attrs(self) -> dict:
+        return {"run_band_replans": int(self.controller.replans)}
+
+
+_STRATEGIES = {cls.name: cls for cls in (FixedMesh, RegridMesh, MovingMesh)}
+
+
+def mesh_strategy(settings: MeshSettings) -> MeshStrategy:
+    """The strategy object of ``settings.strategy`` (a new one for every run).
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import MeshSettings
+    >>> from osmofilm.run.meshes import mesh_strategy
+    >>> type(mesh_strategy(MeshSettings("moving"))).__name__
+    'MovingMesh'
+    """
+    return _STRATEGIES[settings.strategy](settings)
