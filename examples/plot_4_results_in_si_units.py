@@ -16,8 +16,10 @@ millimetres and minutes.
 # A run, saved and loaded
 # -----------------------
 # A spreading film (s = 1e4, g = 5.3e-6) on the domain [0, 1000].  ``QUICK``
-# (set by the test suite) runs it for a shorter time.  The file goes into a
-# temporary directory.
+# (set by the test suite) runs it for a shorter time.  ``save`` stores what the
+# Dataset holds, so the observables of :func:`osmofilm.observables` (front
+# position, contact angle, ...) are added first to keep them in the file.  The
+# file goes into a temporary directory.
 import os
 import tempfile
 from pathlib import Path
@@ -32,6 +34,8 @@ T_END = 2e6 if QUICK else 2e7
 
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
 ds = osmofilm.simulate(params, T_END, length=1000.0, mesh="moving")
+obs = osmofilm.observables(ds)
+ds = ds.assign({name: obs[name] for name in obs.data_vars if name not in ds})
 
 tmp = tempfile.TemporaryDirectory()
 path = osmofilm.save(ds, Path(tmp.name) / "run.nc")
@@ -42,7 +46,7 @@ loaded = osmofilm.load(path)
 # What the file holds
 # -------------------
 # Dimensions and coordinates, the profiles over (time, x), the series over
-# time (``save`` adds the observables of :func:`osmofilm.observables`), and a
+# time (the integrals and the observables added above), and a
 # few of the global attributes.
 print("dims:", dict(loaded.sizes))
 print("coords:", list(loaded.coords))

@@ -61,7 +61,8 @@ def test_netcdf_round_trip_is_exact(short_active_run, tmp_path):
     import netCDF4
 
     with netCDF4.Dataset(path) as nc:
-        assert nc.variables["h"].dimensions == ("time", "x")
+        # A dimensionless time is no CF time coordinate: the file calls it 't'.
+        assert nc.variables["h"].dimensions == ("t", "x")
         assert nc.getncattr("param_softness") == 1e4
 
 
@@ -117,7 +118,7 @@ def _all_units(path):
 def test_no_units_string_is_a_model_scale(short_active_run, tmp_path):
     path = save(short_active_run, tmp_path / "run.nc", fields="all")
     units = _all_units(path)
-    assert {"h", "x", "time", "pressure", "tracked_front", "checkpoint_h"} <= set(units)
+    assert {"h", "x", "t", "pressure", "tracked_front", "checkpoint_h"} <= set(units)
     bad = {name: u for name, u in units.items() if u in OLD_UNITS}
     assert not bad
     back = load(path)
@@ -127,16 +128,35 @@ def test_no_units_string_is_a_model_scale(short_active_run, tmp_path):
     assert "standard_name" not in back["time"].attrs and "since" not in back["time"].attrs["units"]
 
 
+def test_a_result_in_memory_has_the_units_its_file_will_have(short_active_run):
+    """The run record and the checkpoint state are labelled as the fields are, before
+    save converts anything (so to_si and a reader of the in-memory result agree)."""
+    ds = short_active_run
+    for name in ("tracked_front", "regrid_old_centre", "checkpoint_x", "x"):
+        assert ds[name].attrs["units"] == "1", name
+        assert ds[name].attrs["scale"].startswith("L = "), name
+    for name in ("regrid_time", "requested_time", "time"):
+        assert ds[name].attrs["units"] == "1", name
+        assert ds[name].attrs["scale"].startswith("T = "), name
+    assert ds["checkpoint_h"].attrs["scale"] == ds["h"].attrs["scale"]
+    assert not {n for n in ds.variables if ds[n].attrs.get("units") in OLD_UNITS}
+
+
 def test_every_units_string_parses_with_udunits(short_active_run, tmp_path):
     cf_units = pytest.importorskip("cf_units")
     from osmofilm.io.results import to_si
 
     path = save(short_active_run, tmp_path / "run.nc", fields="all")
     si = save(to_si(load(path)), tmp_path / "si.nc")
+    references = {}
     for file in (path, si):
         for name, units in _all_units(file).items():
             unit = cf_units.Unit(units)  # raises ValueError for strings UDUNITS cannot read
-            assert not unit.is_time_reference(), name
+            if unit.is_time_reference():
+                references.setdefault(file, []).append(name)
+    # Only the SI time is a calendar time (CF needs "since"); durations are plain "s".
+    assert references == {si: ["time"]}
+    assert _all_units(si)["regrid_time"] == "s"
     assert cf_units.Unit(load(si)["pressure"].attrs["units"]) == cf_units.Unit("Pa")
 
 
@@ -172,7 +192,8 @@ def test_to_si_converts_with_the_scales(short_active_run):
         si.h.attrs["units"],
         si.pressure.attrs["units"],
         si.osmotic_flux.attrs["units"],
-    ) == ("m", "s", "m", "Pa", "m s-1")
+    ) == ("m", "s since 1970-01-01 00:00:00", "m", "Pa", "m s-1")
+    assert si.time.attrs["standard_name"] == "time" and si.time.dtype == float
     np.testing.assert_array_equal(si.phi.values, ds.phi.values)  # dimensionless: unchanged
     assert si.phi.attrs["units"] == "1"
     assert si.attrs["osmofilm_units"] == "SI"
@@ -188,7 +209,7 @@ def test_to_si_converts_with_the_scales(short_active_run):
         to_si(si)
 
 
-def test_default_file_stores_prognostic_fields_and_observables(short_active_run, tmp_path):
+def test_default_file_stores_prognostic_fields_and_what_it_is_given(short_active_run, tmp_path):
     from osmofilm import observables, spreading_speed
     from osmofilm.io.results import DERIVED_FIELDS
 
@@ -207,8 +228,11 @@ def test_default_file_stores_prognostic_fields_and_observables(short_active_run,
         "pressure",
         "exchange",
     }
-    # Observables over time are in the file, equal to those of the full result.
+    # save computes no observables (io sits below study); given, they are stored as they are.
+    assert "front_position" not in small
     obs = observables(short_active_run)
+    given = short_active_run.assign({n: obs[n] for n in obs.data_vars if n not in short_active_run})
+    stored = load(save(given, tmp_path / "given.nc"))
     for name in (
         "front_position",
         "contact_angle",
@@ -216,7 +240,8 @@ def test_default_file_stores_prognostic_fields_and_observables(short_active_run,
         "h_max",
         "osmotic_pressure_difference",
     ):
-        np.testing.assert_array_equal(small[name].values, obs[name].values)
+        np.testing.assert_array_equal(stored[name].values, obs[name].values)
+        assert stored[name].attrs["units"] == "1" and stored[name].attrs["scale"]
     # load computes nothing by itself; derived=True adds the left-out fields exactly.
     again = load(tmp_path / "small.nc", derived=True)
     for name in ("osmotic_flux", "growth"):
@@ -232,6 +257,7 @@ def test_default_file_stores_prognostic_fields_and_observables(short_active_run,
     )
     assert (tmp_path / "small.nc").stat().st_size < (tmp_path / "full.nc").stat().st_size
     assert _same(spreading_speed(small), spreading_speed(obs))
+    assert _same(spreading_speed(stored), spreading_speed(obs))
     with pytest.raises(ValueError, match="h, psi and xi"):
         save(short_active_run, tmp_path / "x.nc", fields=["h", "psi"])
     with pytest.raises(ValueError, match="no profile named"):
@@ -305,3 +331,21 @@ def test_integrals_of_a_radial_run_are_labelled_as_over_a_disc():
     assert si.free_energy.attrs["units"] == "J" and "dA" in radial.volume.attrs["long_name"]
     sc = osmofilm.Scales()
     assert float(si.volume[0]) == pytest.approx(float(radial.volume[0]) * sc.height * sc.length**2)
+
+
+def test_files_of_earlier_versions_still_load(short_active_run, tmp_path):
+    """Before the file's time dimension was 't' it was 'time'; the committed scenario
+    files carry old-style units strings ('L', 'T')."""
+    from pathlib import Path
+
+    from osmofilm.io.results import to_si
+
+    path = save(short_active_run, tmp_path / "run.nc")
+    old = xr.open_dataset(path, decode_times=False).load().rename(t="time")
+    old.to_netcdf(tmp_path / "old.nc")
+    back = load(tmp_path / "old.nc")
+    assert back.h.dims == ("time", "x")
+    np.testing.assert_array_equal(back.time.values, short_active_run.time.values)
+    fig3 = load(Path(__file__).resolve().parents[1] / "data" / "fig3-quick.nc")
+    assert fig3["time_arrest"].attrs["units"] == "T"
+    assert to_si(fig3)["time_arrest"].attrs["units"] == "s"

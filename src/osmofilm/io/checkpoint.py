@@ -324,15 +324,16 @@ def add_state(ds: xr.Dataset, state: CheckpointState) -> xr.Dataset:
     Parameters
     ----------
     ds : xarray.Dataset
-        A result Dataset; its variables ``h``, ``psi``, ... give the units of
-        the ``checkpoint_*`` ones.
+        A result Dataset; its variables ``x``, ``h``, ``psi``, ... give the units
+        (``units`` and ``scale``) of the ``checkpoint_*`` ones.
     state : CheckpointState
         The state to store.
 
     Returns
     -------
     xarray.Dataset
-        A new Dataset: ``ds`` plus the coordinate ``checkpoint_x`` (units of L)
+        A new Dataset: ``ds`` plus the coordinate ``checkpoint_x`` (units of L;
+        ``units = "1"`` with a ``scale``, as every variable of a result)
         and the variables ``checkpoint_h``, ``checkpoint_psi``, ``checkpoint_xi``
         (and ``checkpoint_exchange``) over the dimension ``checkpoint_node``
         (N, the nodes of ``state.grid``), and the attributes
@@ -358,12 +359,17 @@ def add_state(ds: xr.Dataset, state: CheckpointState) -> xr.Dataset:
     >>> bool(np.array_equal(back.fields["h"], drop.h)), back.centre, back.grid.geometry
     (True, 50.0, 'planar')
     """
+
+    def _units_of(var):
+        # the state is measured as the output field of the same name (x for the nodes)
+        return {k: v for k, v in var.attrs.items() if k in ("units", "scale")}
+
     grid = state.grid
     ds = ds.assign_coords(
         checkpoint_x=(
             "checkpoint_node",
             grid.nodes,
-            {"long_name": "computational grid at checkpoint_time", "units": "L"},
+            {"long_name": "computational grid at checkpoint_time", **_units_of(ds["x"])},
         )
     )
     for name in STATE_FIELDS:
@@ -371,7 +377,7 @@ def add_state(ds: xr.Dataset, state: CheckpointState) -> xr.Dataset:
             ds[f"checkpoint_{name}"] = (
                 "checkpoint_node",
                 np.array(state.fields[name]),
-                {"long_name": f"{name} at checkpoint_time", "units": ds[name].attrs["units"]},
+                {"long_name": f"{name} at checkpoint_time", **_units_of(ds[name])},
             )
     ds.attrs["checkpoint_time"] = float(state.time)
     ds.attrs["checkpoint_centre"] = float(state.centre)

@@ -11,14 +11,21 @@ Units (CF-1.8)
 --------------
 The model is dimensionless.  Every dimensionless variable has ``units = "1"``
 (a valid UDUNITS unit) and a ``scale`` attribute naming the model scale it is
-measured in, e.g. ``scale = "h_a (adsorption-layer thickness)"``; the time
-coordinate is a plain dimensionless coordinate (no calendar, no "since").
-:func:`to_si` returns a copy in SI units ("m", "s", "Pa", "m s-1", ...) through
-:class:`osmofilm.Scales <osmofilm.model.parameters.Scales>`.
+measured in, e.g. ``scale = "h_a (adsorption-layer thickness)"``.  The
+dimensionless time is no CF time coordinate (it has no calendar and no
+"since"), and CF readers take any dimension named ``time`` for one: a file
+therefore names that dimension ``t`` (:data:`FILE_TIME_DIM`), and :func:`load`
+gives it back as ``time``.  :func:`to_si` returns a copy in SI units ("m", "s",
+"Pa", "m s-1", ...) through :class:`osmofilm.Scales
+<osmofilm.model.parameters.Scales>`; there ``time`` is a CF time coordinate,
+"s since" a placeholder reference date (the start of the run).
 
 What a file stores
 ------------------
-``save(ds, path)`` (``fields="default"``) writes
+:func:`save` stores what it is given, with CF attributes: it computes no
+observables (they belong to :mod:`osmofilm.study`, a layer above this one; add
+them to the Dataset first to keep them).  ``save(ds, path)``
+(``fields="default"``) writes
 
 - the prognostic profiles ``h``, ``psi``, ``xi`` (and ``exchange`` when tracked),
   and ``phi`` and ``pressure``, which
@@ -27,10 +34,9 @@ What a file stores
   algebraic unknown on the computational grid and cannot be recovered from profiles
   interpolated onto the output grid);
 - the per-time integrals (``volume``, ``biomass``, ``free_energy``,
-  ``grand_potential``, ``exchanged_volume``) and the observables over time
-  (``front_position``, ``contact_angle``, ``ridge_height``, ``h_max``, the
-  osmotic pressure difference at the contact line, ...; see
-  :func:`osmofilm.observables <osmofilm.study.analysis.observables>`);
+  ``grand_potential``, ``exchanged_volume``) and any other series over time the
+  Dataset holds (e.g. the observables of
+  :func:`osmofilm.observables <osmofilm.study.analysis.observables>` if added);
 - the run record (``tracked_front``, ``regrid_*``, ``requested_time``) and the
   ``checkpoint_*`` state that :func:`osmofilm.resume <osmofilm.run.driver.resume>`
   continues from.
@@ -58,7 +64,6 @@ import xarray as xr
 from ..model import physics
 from ..model.grid import Grid
 from ..model.parameters import Parameters, Scales, parameters_of
-from ..study.analysis import observables
 from ..version import __version__
 
 __all__ = [
@@ -73,6 +78,8 @@ __all__ = [
     "MODEL_SCALES",
     "DEFAULT_FIELDS",
     "DERIVED_FIELDS",
+    "FILE_TIME_DIM",
+    "SI_TIME_UNITS",
 ]
 
 CONVENTIONS = "CF-1.8"
@@ -141,6 +148,12 @@ RADIAL_SCALAR_META = {
 DEFAULT_FIELDS = ("h", "psi", "xi", "phi", "pressure", "exchange")
 #: Profiles left out by default: pointwise functions of the stored ones (:func:`derive`).
 DERIVED_FIELDS = ("chemical_potential", "osmotic_flux", "growth")
+#: The name a file gives the dimensionless ``time`` dimension: CF readers (and the
+#: IOOS compliance checker) take a dimension named ``time`` for a calendar time.
+FILE_TIME_DIM = "t"
+#: The SI time coordinate's units (CF needs a reference date; the model has no
+#: calendar, so the date stands for the start of the run).
+SI_TIME_UNITS = "s since 1970-01-01 00:00:00"
 
 
 def cf_units(model_units: str) -> dict:
@@ -389,7 +402,9 @@ def build_dataset(
             "osmotic biofilm spreading",
             "units_note": "dimensionless (units \"1\"; each variable's 'scale' attribute names "
             "its model scale): heights in h_a, lengths in L = sqrt(gamma_h/A) h_a^2, "
-            "times in T = 3 eta_0 gamma_h h_a^5 / A^2; osmofilm.to_si converts to SI",
+            "times in T = 3 eta_0 gamma_h h_a^5 / A^2; osmofilm.to_si converts to SI. "
+            "A file names the time dimension 't' (it is no calendar time); osmofilm.load "
+            "restores 'time'",
         }
     )
     ds.attrs.update(netcdf_attrs(params.as_dict(), prefix="param_"))
@@ -426,26 +441,10 @@ def _selected_fields(ds: xr.Dataset, fields) -> list[str]:
     return [n for n in profiles if n not in keep]
 
 
-def _with_observables(ds: xr.Dataset) -> xr.Dataset:
-    """``ds`` plus the observables over time (front position, contact angle, ...)."""
-    if "front_position" in ds or not all(n in ds for n in ("phi", "pressure")):
-        return ds
-
-    try:
-        obs = observables(ds)
-    except Exception as exc:  # never let a checkpoint write fail over a derived quantity
-        out = ds.copy()
-        out.attrs["observables_note"] = f"observables not stored: {type(exc).__name__}: {exc}"
-        return out
-    new = {n: obs[n] for n in obs.data_vars if n not in ds}
-    return ds.assign(new) if new else ds
-
-
 def _for_file(ds: xr.Dataset, fields="default") -> xr.Dataset:
     """The Dataset as :func:`save` writes it: fields chosen, CF units, no int64."""
     out = ds.copy()
     if _is_run(out):
-        out = _with_observables(out)
         drop = _selected_fields(out, fields)
         stored = [n for n in out.data_vars if out[n].dims == ("time", "x") and n not in drop]
         out = out.drop_vars(drop)
@@ -546,11 +545,13 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     and then renamed over ``path``, so a crash leaves either the old or the new
     file, never a truncated one.
 
-    A simulation result gets the observables over time
-    (:func:`osmofilm.observables <osmofilm.study.analysis.observables>`: ``front_position``,
-    ``contact_angle``, ..., dims (time,)) added, and the attributes ``stored_fields`` and
-    ``omitted_fields``; every variable gets CF units (:func:`cf_units`) and a ``history``
-    attribute records the writing.
+    ``save`` stores what ``ds`` holds and computes nothing: the observables over time
+    (:func:`osmofilm.observables <osmofilm.study.analysis.observables>`) are in the
+    file if they are in ``ds``.  A simulation result gets the attributes
+    ``stored_fields`` and ``omitted_fields``; every variable gets CF units
+    (:func:`cf_units`), a dimensionless ``time`` dimension is named ``t`` in the file
+    (:data:`FILE_TIME_DIM`; :func:`load` restores it) and a ``history`` attribute
+    records the writing.
 
     Parameters
     ----------
@@ -563,8 +564,8 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
         Which profiles of a simulation result to store (see the module
         docstring): 'default' leaves out ``chemical_potential``,
         ``osmotic_flux`` and ``growth``; 'all' stores every profile; a list
-        names the profiles to keep (must include h, psi and xi).  The
-        observables over time and the ``checkpoint_*`` state are always stored.
+        names the profiles to keep (must include h, psi and xi).  Series over
+        time and the ``checkpoint_*`` state are always stored.
         Other datasets (sweeps, scenarios) are written whole.
 
     Returns
@@ -591,7 +592,14 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     >>> stored.attrs["stored_fields"]
     'h psi xi phi pressure'
     >>> "front_position" in stored, "osmotic_flux" in stored
-    (True, False)
+    (False, False)
+
+    The observables are stored when the Dataset holds them:
+
+    >>> obs = osmofilm.observables(ds)
+    >>> ds = ds.assign({name: obs[name] for name in obs.data_vars if name not in ds})
+    >>> "front_position" in osmofilm.load(osmofilm.save(ds, "run.nc"))
+    True
     >>> str(osmofilm.save(ds, "all.nc", fields="all"))
     'all.nc'
     >>> "osmotic_flux" in osmofilm.load("all.nc")
@@ -600,12 +608,37 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     path = Path(path)
     if not isinstance(ds, xr.Dataset):
         raise TypeError(f"save expects an xarray.Dataset, got {type(ds).__name__}")
-    ds = _for_file(ds, fields)
+    ds = _file_time_dim(_for_file(ds, fields))
     folder = path.parent if str(path.parent) else Path(".")
     folder.mkdir(parents=True, exist_ok=True)
     with _signals_deferred():
         _write(ds, path, folder)
     return path
+
+
+def _file_time_dim(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with a dimensionless ``time`` dimension renamed :data:`FILE_TIME_DIM`."""
+    if (
+        "time" in ds.dims
+        and "time" in ds.variables
+        and ds["time"].attrs.get("units") == "1"
+        and FILE_TIME_DIM not in ds.variables
+        and FILE_TIME_DIM not in ds.dims
+    ):
+        return ds.rename({"time": FILE_TIME_DIM})
+    return ds
+
+
+def _memory_time_dim(ds: xr.Dataset) -> xr.Dataset:
+    """The inverse of :func:`_file_time_dim` (files of earlier versions have ``time``)."""
+    if (
+        FILE_TIME_DIM in ds.dims
+        and FILE_TIME_DIM in ds.variables
+        and "time" not in ds.variables
+        and ds[FILE_TIME_DIM].attrs.get("scale") == MODEL_SCALES["T"][0]
+    ):
+        return ds.rename({FILE_TIME_DIM: "time"})
+    return ds
 
 
 def _write(ds: xr.Dataset, path: Path, folder: Path) -> None:
@@ -684,7 +717,8 @@ def load(path, derived: bool = False) -> xr.Dataset:
     if not path.is_file():
         raise FileNotFoundError(f"no such file: {path}")
     try:
-        ds = xr.load_dataset(path, engine="netcdf4")
+        # An SI file's time is "s since" a placeholder date: keep it seconds, as to_si made it.
+        ds = xr.load_dataset(path, engine="netcdf4", decode_times=False, decode_timedelta=False)
     except Exception as exc:  # netCDF4 raises OSError/RuntimeError with opaque codes
         raise ValueError(
             f"{path} is not a readable netCDF file (truncated or corrupted?): {exc}"
@@ -693,6 +727,7 @@ def load(path, derived: bool = False) -> xr.Dataset:
         raise ValueError(
             f"{path} is a netCDF file but not osmofilm output (no 'osmofilm_version' attribute)"
         )
+    ds = _memory_time_dim(ds)
     return derive(ds) if derived else ds
 
 
@@ -767,6 +802,18 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
+#: What makes the SI ``time`` coordinate a CF time coordinate.
+_SI_TIME_ATTRS = {
+    "long_name": "time since the start of the run",
+    "standard_name": "time",
+    "axis": "T",
+    "units": SI_TIME_UNITS,
+    "calendar": "standard",
+    "comment": "the reference date stands for the start of the run (t = 0); the model "
+    "has no calendar",
+}
+
+
 def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     """A copy of ``ds`` (a result, its observables, a sweep, ...) in SI units.
 
@@ -775,7 +822,10 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     (default :class:`osmofilm.Scales <osmofilm.model.parameters.Scales>`, the paper's
     calibration): heights by H = h_a, lengths by L, times by T, pressures by
     gamma_h h_a / L^2, fluxes and speeds accordingly; its ``units`` become UDUNITS
-    strings ("m", "s", "Pa", "m s-1", ...).  Dimensionless quantities (phi, softness, ...) and the
+    strings ("m", "s", "Pa", "m s-1", ...).  The ``time`` coordinate becomes a CF time
+    coordinate: ``units = "s since 1970-01-01 00:00:00"`` (:data:`SI_TIME_UNITS`; the
+    date stands for the start of the run), ``standard_name = "time"``, ``axis = "T"``;
+    its values stay seconds (floats).  Dimensionless quantities (phi, softness, ...) and the
     ``param_*`` attributes are unchanged.  The copy has no ``checkpoint_*`` state (it is
     for reading, not for :func:`osmofilm.resume <osmofilm.run.driver.resume>`) and carries
     ``osmofilm_units = "SI"`` and the scales used (``si_scale_*`` attributes).
@@ -806,8 +856,10 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, length=300)
     >>> si = osmofilm.to_si(ds)
-    >>> si.x.attrs["units"], si.time.attrs["units"], si.pressure.attrs["units"]
-    ('m', 's', 'Pa')
+    >>> si.x.attrs["units"], si.pressure.attrs["units"], si.regrid_time.attrs["units"]
+    ('m', 'Pa', 's')
+    >>> si.time.attrs["units"], si.time.attrs["standard_name"]
+    ('s since 1970-01-01 00:00:00', 'time')
     >>> scales = osmofilm.Scales()
     >>> abs(float(si.x[-1]) - 300 * scales.length) < 1e-15
     True
@@ -833,6 +885,8 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
         _, factor, si_units = MODEL_SCALES[key]
         attrs = {k: v for k, v in var.attrs.items() if k != "scale"}
         attrs.update(units=si_units, model_scale=MODEL_SCALES[key][0])
+        if name == "time" and key == "T" and var.dims == ("time",):
+            attrs.update(_SI_TIME_ATTRS)
         new = var.astype(float) * factor(scales)
         new.attrs = attrs
         if name in out.coords:

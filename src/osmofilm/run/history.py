@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..io.results import build_dataset, netcdf_attrs
+from ..io.results import build_dataset, cf_units, netcdf_attrs
 from ..model import physics
 from ..model.grid import Grid, refined_grid
 from ..model.parameters import Parameters
@@ -169,20 +169,20 @@ class History:
             np.array(self.fronts, dtype=float),
             {
                 "long_name": "front position found on the computational grid during the run",
-                "units": "L",
+                **cf_units("L"),
             },
         )
         ev = np.array(self.regrids, dtype=float).reshape(-1, 4)
-        ds["regrid_time"] = ("regrid", ev[:, 0], {"long_name": "time of regrid", "units": "T"})
+        ds["regrid_time"] = ("regrid", ev[:, 0], {"long_name": "time of regrid", **cf_units("T")})
         ds["regrid_old_centre"] = (
             "regrid",
             ev[:, 1],
-            {"long_name": "band centre before", "units": "L"},
+            {"long_name": "band centre before", **cf_units("L")},
         )
         ds["regrid_new_centre"] = (
             "regrid",
             ev[:, 2],
-            {"long_name": "band centre after", "units": "L"},
+            {"long_name": "band centre after", **cf_units("L")},
         )
         ds["regrid_nodes"] = (
             "regrid",
@@ -192,7 +192,7 @@ class History:
         ds["requested_time"] = (
             "requested_time",
             np.asarray(times_requested, dtype=float),
-            {"long_name": "output times requested", "units": "T"},
+            {"long_name": "output times requested", **cf_units("T")},
         )
         return ds
 
