@@ -136,3 +136,22 @@ def test_the_initial_drop_takes_numpy_numbers_and_says_what_is_wrong_in_plain_nu
         assert "np." not in str(err.value)
     with pytest.raises(ValueError, match=r"h\[1\] = 0.0$"):
         State(np.array([1.0, 0.0]), np.array([0.5, 0.5]), np.zeros(2))
+
+
+def test_each_field_enforces_the_range_its_metadata_names():
+    """The metadata is the one statement of a field's range: a value just outside
+    it is rejected naming the field, a value just inside is taken."""
+    from dataclasses import fields
+
+    outside = {
+        "positive": (0.0, 1e-300),
+        "non-negative": (-1e-300, 0.0),
+        "fraction": (1.0, 0.999),
+        "above the layer": (1.0, 1.001),
+        "above onset_height": (2.0, 2.001),  # onset_height's default is 2
+    }
+    for f in fields(Parameters):
+        bad, good = outside[f.metadata["allowed"]]
+        with pytest.raises(ValueError, match=f"^{f.name} must be"):
+            Parameters(**{f.name: bad})
+        assert getattr(Parameters(**{f.name: good}), f.name) == good

@@ -11,7 +11,7 @@ from __future__ import annotations
 import difflib
 import math
 import numbers
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
 
@@ -93,60 +93,24 @@ def require_positive(name: str, value) -> None:
     _check(name, value, "> 0 and finite", lambda v: v > 0)
 
 
-#: Meaning, symbol and unit of every :class:`Parameters` field (for help texts and
-#: file metadata).  Units are those of the dimensionless model: ``1`` is a pure
-#: number, ``T`` the time scale, ``h_a`` the adsorption-layer thickness.
-PARAMETER_INFO: dict[str, dict[str, str]] = {
-    "softness": {
-        "meaning": "substrate softness L_ec^2 / L^2 (1e-2 nearly rigid, 1e7 very soft)",
-        "symbol": "s",
-        "unit": "1",
-    },
-    "growth_rate": {
-        "meaning": "biomass growth rate constant (0: a passive film)",
-        "symbol": "g",
-        "unit": "1/T",
-    },
-    "wetting_parameter": {
-        "meaning": "wettability A a^3 / (k_B T h_a^3); scales the mixing free energy by 1/Wm",
-        "symbol": "Wm",
-        "unit": "1",
-    },
-    "viscosity_ratio": {
-        "meaning": "viscosity of pure biomass over that of the solvent",
-        "symbol": "mu",
-        "unit": "1",
-    },
-    "diffusivity": {"meaning": "biomass diffusion constant", "symbol": "D", "unit": "1 (scaled)"},
-    "osmotic_mobility": {
-        "meaning": "mobility of the solvent exchange with the substrate",
-        "symbol": "Qo",
-        "unit": "1 (scaled)",
-    },
-    "phi_eq": {
-        "meaning": "biomass fraction in osmotic equilibrium with the substrate; sets "
-        "Pi_s = -ln(1 - phi_eq) / Wm",
-        "symbol": "phi_eq",
-        "unit": "1",
-    },
-    "relaxation_time": {"meaning": "substrate relaxation time", "symbol": "tau", "unit": "T"},
-    "tension_ratio": {
-        "meaning": "solid-liquid over liquid-vapour surface tension",
-        "symbol": "sigma",
-        "unit": "1",
-    },
-    "max_height": {
-        "meaning": "maximal biofilm height: net biomass production stops at "
-        "Psi = max_height * phi_eq (> onset_height)",
-        "symbol": "h*",
-        "unit": "h_a",
-    },
-    "onset_height": {
-        "meaning": "critical film height for biomass production (> 1)",
-        "symbol": "h_u",
-        "unit": "h_a",
-    },
+#: The allowed ranges of :class:`Parameters` fields: the text an error message gives
+#: and the test a finite value passes.
+_RANGES = {
+    "positive": ("> 0 and finite", lambda v: v > 0),
+    "non-negative": (">= 0 and finite", lambda v: v >= 0),
+    "fraction": ("in the open interval (0, 1)", lambda v: 0 < v < 1),
+    "above the layer": ("> 1 (the adsorption layer) and finite", lambda v: v > 1),
+    # Checked in Parameters.__post_init__: the bound is another field.
+    "above onset_height": ("> onset_height and finite", None),
 }
+
+
+def _parameter(default: float, symbol: str, unit: str, allowed: str, meaning: str):
+    """A :class:`Parameters` field whose metadata says what it is (PARAMETER_INFO)."""
+    return field(
+        default=default,
+        metadata={"meaning": meaning, "symbol": symbol, "unit": unit, "allowed": allowed},
+    )
 
 
 @dataclass(frozen=True)
@@ -203,7 +167,9 @@ class Parameters:
 
     See Also
     --------
-    PARAMETER_INFO : meaning, symbol and unit of every field.
+    PARAMETER_INFO : meaning, symbol and unit of every field, read from the
+        fields' metadata (``dataclasses.fields(Parameters)``), which also holds
+        each field's allowed range.
     Scales : conversion of the dimensionless values to SI units.
 
     Examples
@@ -218,36 +184,75 @@ class Parameters:
     Traceback (most recent call last):
         ...
     ValueError: phi_eq must be in the open interval (0, 1), got 1.5
+    >>> from dataclasses import fields
+    >>> growth = fields(osmofilm.Parameters)[1].metadata  # what each field is
+    >>> growth["symbol"], growth["unit"], growth["allowed"]
+    ('g', '1/T', 'non-negative')
     """
 
-    softness: float = 1.0e4
-    growth_rate: float = 0.0
-    wetting_parameter: float = 5.0
-    viscosity_ratio: float = 1.0e4
-    diffusivity: float = 1.0 / (2.0 * math.pi)
-    osmotic_mobility: float = 0.01
-    phi_eq: float = 0.5
-    relaxation_time: float = 7.6
-    tension_ratio: float = 0.1
-    max_height: float = 120.0
-    onset_height: float = 2.0
+    softness: float = _parameter(
+        1.0e4,
+        "s",
+        "1",
+        "positive",
+        "substrate softness L_ec^2 / L^2 (1e-2 nearly rigid, 1e7 very soft)",
+    )
+    growth_rate: float = _parameter(
+        0.0, "g", "1/T", "non-negative", "biomass growth rate constant (0: a passive film)"
+    )
+    wetting_parameter: float = _parameter(
+        5.0,
+        "Wm",
+        "1",
+        "positive",
+        "wettability A a^3 / (k_B T h_a^3); scales the mixing free energy by 1/Wm",
+    )
+    viscosity_ratio: float = _parameter(
+        1.0e4, "mu", "1", "positive", "viscosity of pure biomass over that of the solvent"
+    )
+    diffusivity: float = _parameter(
+        1.0 / (2.0 * math.pi), "D", "1 (scaled)", "non-negative", "biomass diffusion constant"
+    )
+    osmotic_mobility: float = _parameter(
+        0.01,
+        "Qo",
+        "1 (scaled)",
+        "non-negative",
+        "mobility of the solvent exchange with the substrate",
+    )
+    phi_eq: float = _parameter(
+        0.5,
+        "phi_eq",
+        "1",
+        "fraction",
+        "biomass fraction in osmotic equilibrium with the substrate; sets "
+        "Pi_s = -ln(1 - phi_eq) / Wm",
+    )
+    relaxation_time: float = _parameter(7.6, "tau", "T", "positive", "substrate relaxation time")
+    tension_ratio: float = _parameter(
+        0.1, "sigma", "1", "non-negative", "solid-liquid over liquid-vapour surface tension"
+    )
+    max_height: float = _parameter(
+        120.0,
+        "h*",
+        "h_a",
+        "above onset_height",
+        "maximal biofilm height: net biomass production stops at "
+        "Psi = max_height * phi_eq (> onset_height)",
+    )
+    onset_height: float = _parameter(
+        2.0,
+        "h_u",
+        "h_a",
+        "above the layer",
+        "critical film height for biomass production (> 1)",
+    )
 
     def __post_init__(self) -> None:
-        _check("softness", self.softness, "> 0 and finite", lambda v: v > 0)
-        _check("growth_rate", self.growth_rate, ">= 0 and finite", lambda v: v >= 0)
-        _check("wetting_parameter", self.wetting_parameter, "> 0 and finite", lambda v: v > 0)
-        _check("viscosity_ratio", self.viscosity_ratio, "> 0 and finite", lambda v: v > 0)
-        _check("diffusivity", self.diffusivity, ">= 0 and finite", lambda v: v >= 0)
-        _check("osmotic_mobility", self.osmotic_mobility, ">= 0 and finite", lambda v: v >= 0)
-        _check("phi_eq", self.phi_eq, "in the open interval (0, 1)", lambda v: 0 < v < 1)
-        _check("relaxation_time", self.relaxation_time, "> 0 and finite", lambda v: v > 0)
-        _check("tension_ratio", self.tension_ratio, ">= 0 and finite", lambda v: v >= 0)
-        _check(
-            "onset_height",
-            self.onset_height,
-            "> 1 (the adsorption layer) and finite",
-            lambda v: v > 1,
-        )
+        for f in fields(self):
+            allowed, ok = _RANGES[f.metadata["allowed"]]
+            if ok is not None:
+                _check(f.name, getattr(self, f.name), allowed, ok)
         _check(
             "max_height",
             self.max_height,
@@ -255,8 +260,8 @@ class Parameters:
             lambda v: v > float(self.onset_height),
         )
         # Store plain floats so that equality, hashing and netCDF attributes behave.
-        for field in fields(self):
-            object.__setattr__(self, field.name, float(getattr(self, field.name)))
+        for f in fields(self):
+            object.__setattr__(self, f.name, float(getattr(self, f.name)))
 
     @property
     def substrate_osmotic_pressure(self) -> float:
@@ -397,6 +402,16 @@ class Parameters:
         return cls(**values)
 
 
+#: Meaning, symbol and unit of every :class:`Parameters` field (for help texts and
+#: file metadata), read from the fields' metadata.  Units are those of the
+#: dimensionless model: ``1`` is a pure number, ``T`` the time scale, ``h_a`` the
+#: adsorption-layer thickness.
+PARAMETER_INFO: dict[str, dict[str, str]] = {
+    f.name: {key: f.metadata[key] for key in ("meaning", "symbol", "unit")}
+    for f in fields(Parameters)
+}
+
+
 def unknown_parameter_message(name: str) -> str:
     """'unknown parameter ...; did you mean ...?' for a misspelt Parameters field.
 
@@ -469,8 +484,8 @@ class Scales:
     height: float = 1e-7
 
     def __post_init__(self) -> None:
-        for field in fields(self):
-            _check(field.name, getattr(self, field.name), "> 0 and finite", lambda v: v > 0)
+        for f in fields(self):
+            _check(f.name, getattr(self, f.name), "> 0 and finite", lambda v: v > 0)
 
     @classmethod
     def calibrated(
