@@ -42,6 +42,7 @@ INTERNAL_MODULES = [
     "solve.regrid",
     "run.history",
     "io.checkpoint",
+    "hints",
     "cli",
 ]
 DOCUMENTED_MODULES = USER_MODULES + INTERNAL_MODULES

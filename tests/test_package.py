@@ -1,4 +1,5 @@
-"""Packaging: the public API, no module shadowed by a function, no import cycle."""
+"""Packaging: the public API, no module shadowed by a function, no import cycle, the
+layering of the stages."""
 
 import importlib
 import subprocess
@@ -25,34 +26,66 @@ def test_every_public_name_exists_and_no_function_shadows_a_module():
             raise AssertionError(f"osmofilm.{name} is a function shadowing a module")
 
 
-def test_every_module_imports_in_a_fresh_interpreter():
-    """No import cycle: every module imports, in dependency order, in a fresh process."""
-    modules = [
-        "version",
-        "defaults",
-        "model.parameters",
-        "model.grid",
-        "model.terms",
-        "model.physics",
-        "solve.dae",
-        "solve.kernels",
-        "solve.mesh",
-        "solve.stepper",
-        "io.results",
-        "run.history",
-        "io.checkpoint",
-        "run.trackers",
-        "run.driver",
-        "run.steady",
-        "study.analysis",
-        "study.sweeps",
-        "study.scenarios",
-        "study.plot",
-        "cli",
-    ]
-    code = "; ".join(f"import osmofilm.{m}" for m in modules)
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr[-1000:]
+#: The pipeline stages, lowest first: a module may import its own stage and those
+#: below, never one above (docs/api/index.md).
+STAGES = ["base", "model", "solve", "io", "run", "study", "cli"]
+
+
+def _stage(module: str) -> int:
+    top = module.split(".")[0]
+    return STAGES.index(top if top in STAGES else "base")
+
+
+#: Imports each module alone, the package root not executed (its __init__ re-exports
+#: every stage, so it would load everything first), and prints what came with it.
+_PROBE = """
+import importlib, importlib.util, json, sys, traceback, types
+
+spec = importlib.util.find_spec("osmofilm")
+out = {}
+for name in sys.argv[1:]:
+    for loaded in [m for m in sys.modules if m == "osmofilm" or m.startswith("osmofilm.")]:
+        del sys.modules[loaded]
+    root = types.ModuleType("osmofilm")
+    root.__path__ = list(spec.submodule_search_locations)
+    sys.modules["osmofilm"] = root
+    try:
+        importlib.import_module("osmofilm." + name)
+    except Exception:
+        out[name] = {"error": traceback.format_exc(limit=3)}
+        continue
+    out[name] = {"loaded": sorted(m[len("osmofilm."):] for m in sys.modules
+                                  if m.startswith("osmofilm."))}
+print(json.dumps(out))
+"""
+
+
+def test_each_module_imports_alone_and_loads_no_higher_stage():
+    """No import cycle whatever module comes first, and the layering holds: importing
+    e.g. osmofilm.model.terms loads nothing of solve, io, run or study."""
+    import json
+    import pkgutil
+
+    modules = sorted(
+        m.name.removeprefix("osmofilm.")
+        for m in pkgutil.walk_packages(osmofilm.__path__, "osmofilm.")
+        if not m.ispkg and not m.name.endswith("__main__")
+    )
+    # The stages as the package has them: a new subpackage must join STAGES.
+    assert {m.split(".")[0] for m in modules if "." in m} == set(STAGES) - {"base", "cli"}
+    # One fresh interpreter for all (third-party imports stay cached between modules;
+    # the package's own modules are removed and imported anew for each).
+    out = subprocess.run(
+        [sys.executable, "-c", _PROBE, *modules], capture_output=True, text=True, timeout=300
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    result = json.loads(out.stdout)
+    errors = {m: r["error"] for m, r in result.items() if "error" in r}
+    assert not errors, errors
+    upward = {m: [n for n in r["loaded"] if _stage(n) > _stage(m)] for m, r in result.items()}
+    assert not {m: ups for m, ups in upward.items() if ups}, upward
+    # The probe sees imports: the top of the pipeline loads every stage.
+    assert {_stage(n) for n in result["cli"]["loaded"]} == set(range(len(STAGES)))
 
 
 def test_version_lives_in_its_own_module():

@@ -8,12 +8,13 @@ adsorption-layer thickness ``H = h_a``, lateral lengths in
 
 from __future__ import annotations
 
-import difflib
 import math
 import numbers
 from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
+
+from ..hints import unknown_name_message
 
 __all__ = [
     "Parameters",
@@ -424,7 +425,7 @@ def unknown_parameter_message(name: str) -> str:
     -------
     str
         The error message: the name, the closest field name if there is one
-        (``difflib.get_close_matches``), and all known names.
+        (:func:`osmofilm.hints.unknown_name_message`), and all known names.
 
     Examples
     --------
@@ -433,9 +434,7 @@ def unknown_parameter_message(name: str) -> str:
     "unknown parameter 'softnes'; did you mean 'softness'? (known: softness, growth_rate, ...)"
     """
 
-    close = difflib.get_close_matches(name, Parameters.names(), n=1)
-    hint = f"; did you mean {close[0]!r}?" if close else ""
-    return f"unknown parameter {name!r}{hint} (known: {', '.join(Parameters.names())})"
+    return unknown_name_message("parameter", name, Parameters.names())
 
 
 @dataclass(frozen=True)
