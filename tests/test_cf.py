@@ -51,7 +51,7 @@ def test_no_high_priority_cf_failure(files, kind):
 
 def test_the_checker_sees_a_dimensionless_time_named_time(files, tmp_path):
     """The check above can fail: a file whose dimensionless time dimension is called
-    'time' (as before version 0.3) is reported."""
+    'time' (as files were written before it was 't') is reported."""
     import xarray as xr
 
     ds = xr.open_dataset(files["dimensionless"], decode_times=False).load().rename(t="time")

@@ -460,15 +460,6 @@ def _for_file(ds: xr.Dataset, fields="default") -> xr.Dataset:
     for name in list(out.variables):
         var = out.variables[name]
         attrs = _cf_attrs(var.attrs)
-        base = str(name)[len("checkpoint_") :]
-        if (
-            str(name).startswith("checkpoint_")
-            and "scale" not in attrs
-            and base in out
-            and "scale" in out[base].attrs
-            and attrs.get("units") == "1"
-        ):
-            attrs["scale"] = out[base].attrs["scale"]  # the state has the field's scale
         if var.dtype == np.int64 or var.dtype == np.uint64 or var.dtype.kind == "b":
             values = var.values
             if values.size and (
