@@ -6,7 +6,6 @@ This is the only module that knows about ``sys.argv``.
 from __future__ import annotations
 
 import argparse
-import difflib
 import math
 import signal
 import sys
@@ -16,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from . import defaults
+from .hints import closest
 from .io.results import load, save
 from .model.initial import drop_radius
 from .model.parameters import PARAMETER_INFO, Parameters
@@ -64,9 +64,9 @@ class _Parser(argparse.ArgumentParser):
             hints = []
             for word in words:
                 if word.startswith("--"):
-                    close = difflib.get_close_matches(word.split("=")[0], options, n=1)
+                    close = closest(word.split("=")[0], options)
                     if close:
-                        hints.append(f"{word}: did you mean {close[0]}?")
+                        hints.append(f"{word}: did you mean {close}?")
             if hints:
                 message += " (" + "; ".join(hints) + ")"
         super().error(message)
@@ -586,6 +586,13 @@ def _summary(ds) -> str:
     )
 
 
+def _with_observables(ds):
+    """A run's result with its observables over time (front position, contact angle,
+    ...), which a file of ``osmofilm run`` keeps beside the fields."""
+    obs = observables(ds)
+    return ds.assign({n: obs[n] for n in obs.data_vars if n not in ds})
+
+
 def _say(message: str) -> None:
     print(f"osmofilm: {message}", file=sys.stderr, flush=True)
 
@@ -598,7 +605,7 @@ def _interrupted_run(
     ds = getattr(exc, "dataset", None)
     if ds is not None and output is not None:
         try:
-            path = save(ds, output, fields=fields)
+            path = save(_with_observables(ds), output, fields=fields)
         except BaseException as err:  # a second Ctrl-C or a full disk: say so, briefly
             _say(
                 f"interrupted; could not write the partial result to {output}: {type(err).__name__}"
@@ -634,7 +641,7 @@ def _cmd_run(args) -> int:
     except SimulationError as exc:
         ds, code = exc.dataset, 3
         _say(f"simulation failed: {exc}")
-    path = save(ds, args.output, fields=args.fields)
+    path = save(_with_observables(ds), args.output, fields=args.fields)
     print(f"wrote {path.resolve()}")
     print(_summary(ds))
     return code
