@@ -26,7 +26,7 @@ KNOWN_ERROR = {"moving": 0.144e-2, "regrid": 0.175e-2}
 MARGIN = 0.03e-2
 #: Level 2 of the study, given explicitly so that a change of the defaults does not
 #: silently move the case away from its reference.
-LEVEL_2 = osmofilm.RegridPolicy(
+LEVEL_2 = osmofilm.solve.regrid.RegridPolicy(
     fine_spacing=0.25, band=30.0, max_spacing=4.0, growth=1.05, behind_spacing=16.0
 )
 

@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+import osmofilm
 from osmofilm import Parameters, load, save
 from osmofilm.io.results import parameters_of
 
@@ -35,8 +36,13 @@ def test_dataset_layout(short_active_run):
         "stats_residual_evaluations",
         "stats_jacobian_evaluations",
         "stats_wall_time_s",
-        "solver_rtol",
-        "solver_atol",
+        "config_domain",
+        "config_mesh",
+        "config_solver",
+        "config_stop",
+        "config_output",
+        "config_initial",
+        "solver_residual_backend",
         "solver_neq",
         "grid_fine_spacing",
     ):
@@ -253,7 +259,7 @@ def test_default_file_stores_prognostic_fields_and_what_it_is_given(short_active
         again["chemical_potential"].values,
         short_active_run["chemical_potential"].values,
         rtol=0,
-        atol=short_active_run.attrs["solver_atol_potentials"],
+        atol=osmofilm.RunConfig.from_dataset(short_active_run).solver.atol_potentials,
     )
     assert (tmp_path / "small.nc").stat().st_size < (tmp_path / "full.nc").stat().st_size
     assert _same(spreading_speed(small), spreading_speed(obs))

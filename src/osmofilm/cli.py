@@ -16,9 +16,9 @@ import numpy as np
 
 from . import defaults
 from .hints import closest
-from .io.results import load, save
+from .io.results import load, save, to_si
 from .model.initial import drop_radius
-from .model.parameters import PARAMETER_INFO, Parameters
+from .model.parameters import PARAMETER_INFO, Parameters, Scales
 from .run.config import (
     GEOMETRIES,
     Domain,
@@ -586,6 +586,23 @@ def _summary(ds) -> str:
     )
 
 
+def _si_summary(ds) -> str:
+    """The last state of a run in SI units (:func:`~osmofilm.io.results.to_si` with the
+    default :class:`~osmofilm.model.parameters.Scales`)."""
+    last = ds.isel(time=[-1])
+    si, obs = to_si(last), observables(last)
+    scales = Scales()
+    t = float(last.time[-1]) * scales.time
+    front = float(obs.front_position[-1]) * scales.length
+    h_max = float(obs.h_max[-1]) * scales.height
+    return (
+        f"in SI (L = {scales.length * 1e6:.3g} um, T = {scales.time:.3g} s, "
+        f"h_a = {scales.height * 1e9:.3g} nm): t = {t:.4g} s ({t / 3600:.3g} h), "
+        f"front r = {front * 1e3:.4g} mm, h_max = {h_max * 1e6:.4g} um, "
+        f"V = {float(si.volume[-1]):.4g} {si.volume.attrs['units']}"
+    )
+
+
 def _with_observables(ds):
     """A run's result with its observables over time (front position, contact angle,
     ...), which a file of ``osmofilm run`` keeps beside the fields."""
@@ -747,8 +764,16 @@ def _cmd_info(args) -> int:
     if "time" in ds.dims and "x" in ds.dims:
         print(
             f"{args.file}: osmofilm {ds.attrs.get('osmofilm_version')} run, "
-            f"{ds.sizes['time']} times x {ds.sizes['x']} nodes"
+            f"{ds.sizes['time']} times x {ds.sizes['x']} nodes, "
+            f"{ds.attrs.get('grid_geometry', 'planar')} geometry"
         )
+        if "config_mesh" in ds.attrs:
+            config = RunConfig.from_attrs(ds.attrs)
+            print(
+                f"configuration: domain [0, {config.domain.length:g}], mesh "
+                f"{config.mesh.strategy!r} (fine spacing {config.mesh.fine_spacing:g}), "
+                f"rtol {config.solver.rtol:g}, atol {config.solver.atol:g}"
+            )
         print("parameters: " + ", ".join(f"{k} = {v:g}" for k, v in params.items()))
         if "stored_fields" in ds.attrs:
             print(
@@ -757,6 +782,7 @@ def _cmd_info(args) -> int:
                 f"each variable's 'scale' (osmofilm.to_si converts to SI)"
             )
         print(_summary(ds))
+        print(_si_summary(ds))
     else:
         kind = ds.attrs.get("scenario") or (
             "sweep over " + ds.attrs["swept"] if "swept" in ds.attrs else "dataset"
@@ -826,10 +852,12 @@ def main(argv=None) -> int:
     completed: t = 1000, front r = 48.0..., V = 934.3..., h_max = 19.9..., ridge = ...
     0
     >>> main(["info", "run.nc"])
-    run.nc: osmofilm ... run, 6 times x 365 nodes
+    run.nc: osmofilm ... run, 6 times x 365 nodes, planar geometry
+    configuration: domain [0, 300], mesh 'regrid' (fine spacing 0.25), rtol 1e-06, atol 1e-08
     parameters: softness = 10000, growth_rate = 5.3e-06, ...
     stored profiles: h psi xi phi pressure (left out: chemical_potential osmotic_flux growth); ...
     completed: t = 1000, ...
+    in SI (L = 1.87 um, T = 0.000668 s, h_a = 100 nm): t = 0.6682 s ..., front r = 0.08981 mm, ...
     0
     >>> main(["info", "missing.nc"])  # the message goes to stderr
     2

@@ -26,9 +26,9 @@ __all__ = ["RegridPolicy", "transfer", "interpolate_conservative"]
 class RegridPolicy:
     """How the moving fine band is laid out and when it moves.
 
-    Passed as ``osmofilm.simulate(mesh=osmofilm.MeshSettings(**....as_dict()))`` (``regrid=True`` means
-    ``RegridPolicy()``); the grids are :func:`osmofilm.model.grid.refined_grid` with
-    one band centred on the front.
+    The band layout of a run's :class:`~osmofilm.run.config.MeshSettings`
+    (``MeshSettings.layout()``); the grids are :func:`osmofilm.model.grid.refined_grid`
+    with one band centred on the front.
 
     Attributes
     ----------
@@ -56,8 +56,8 @@ class RegridPolicy:
 
     Examples
     --------
-    >>> import osmofilm
-    >>> policy = osmofilm.RegridPolicy(fine_spacing=0.5)
+    >>> from osmofilm.solve.regrid import RegridPolicy
+    >>> policy = RegridPolicy(fine_spacing=0.5)
     >>> grid = policy.grid_for(300.0, centre=50.0)
     >>> round(grid.min_spacing, 2), float(grid.nodes[-1])  # fine around x = 50
     (0.5, 300.0)
@@ -65,11 +65,9 @@ class RegridPolicy:
     False
     >>> policy.needs_regrid(front=70.0, centre=50.0)
     True
-    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
-    ...                        t_end=1e3, domain=osmofilm.Domain(300),
-    ...                        mesh=osmofilm.MeshSettings(**policy.as_dict()))
-    >>> ds.attrs["regrid_fine_spacing"], ds.attrs["regrid_band"]
-    (0.5, 30.0)
+    >>> import osmofilm
+    >>> osmofilm.MeshSettings("regrid", fine_spacing=0.5).layout() == policy
+    True
     """
 
     fine_spacing: float = FINE_SPACING

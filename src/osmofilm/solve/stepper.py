@@ -179,15 +179,10 @@ class SolverSettings:
     ('band', 0.0)
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, domain=osmofilm.Domain(300), solver=settings)
-    >>> ds.attrs["solver_rtol"], ds.attrs["solver_jacobian"]
-    (1e-05, 'band')
+    >>> osmofilm.RunConfig.from_dataset(ds).solver == settings  # the file's config_solver
+    True
 
-    :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` builds one from its shorthands
-    ``rtol``, ``atol``, ``jacobian`` and ``residual``, with
-    ``atol_potentials = 1e4 * atol``:
-
-    >>> ds.attrs["solver_atol_potentials"]
-    0.001
+    The command line's ``--atol`` sets ``atol_potentials = 1e4 * atol``.
     """
 
     rtol: float = 1e-6
