@@ -76,6 +76,9 @@ DERIVATIVES = (
     + [("growth_flux_derivatives", k) for k in range(2)]
     + [("biomass_potential_derivatives", k) for k in range(2)]
     + [("disjoining_curvature", None)]
+    + [("face_flux_derivatives", k) for k in range(6)]
+    + [("substrate_rate_derivatives", k) for k in range(4)]
+    + [("pressure_residual_derivatives", k) for k in range(3)]
 )
 
 
@@ -165,11 +168,11 @@ def test_flat_film_is_stationary_up_to_the_disjoining_pressure(geometry):
     state = State(h=np.full(N, hstar), psi=np.full(N, hstar * params.phi_eq), xi=np.zeros(N))
     dae = FilmDAE(params, grid)
     y0, yp0 = dae.consistent_initial(state)
-    rates = dae.rates(y0)
     expected = -params.osmotic_mobility * disjoining_slope(hstar)
     assert expected == pytest.approx(-5.787e-9, rel=1e-3)
-    assert np.all(rates["growth"] == 0.0)
-    np.testing.assert_allclose(rates["osmotic_flux"], expected, rtol=1e-12)
+    # At Psi = h* phi_eq growth has saturated, and the flat film's pressure is f_w'(h*).
+    assert physics.growth_flux(state.h, state.psi, params).tolist() == [0.0] * N
+    np.testing.assert_allclose(y0[P::5], disjoining_slope(hstar), rtol=1e-12)
     np.testing.assert_allclose(yp0[H::5], expected, rtol=1e-12)  # dh/dt = j_o
     assert np.all(yp0[PSI::5] == 0.0)  # dPsi/dt = 0
     assert np.abs(yp0[XI::5]).max() < 1e-20  # dxi/dt = 0

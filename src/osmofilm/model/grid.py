@@ -27,7 +27,193 @@ import numpy as np
 
 from ..model.parameters import require_positive
 
-__all__ = ["Grid", "refined_grid", "uniform_grid"]
+__all__ = [
+    "Grid",
+    "refined_grid",
+    "uniform_grid",
+    "cell_geometry",
+    "face_difference",
+    "cell_divergence",
+    "divergence",
+    "laplacian",
+]
+
+
+# -- the operators, written once ------------------------------------------------------
+# Plain arithmetic on scalars or equal-shaped arrays, so that numpy calls them on
+# whole arrays and numba compiles them into the node loop of osmofilm.solve.kernels.
+def face_difference(left, right, weight):
+    """(right - left) * weight across a face: a face gradient (weight 1/dx) or the
+    flux of a Laplacian (weight A/dx).
+
+    Parameters
+    ----------
+    left, right : float or ndarray
+        Node values left and right of each face (any unit), shape (N - 1,) for
+        the faces of a grid (or (..., N - 1)).
+    weight : float or ndarray
+        Per face: 1/spacing (units of 1/L) or face area / spacing.
+
+    Returns
+    -------
+    float or ndarray
+        The weighted difference, the broadcast shape (unit of the values times
+        that of ``weight``).
+
+    Examples
+    --------
+    >>> from osmofilm.model.grid import face_difference
+    >>> face_difference(1.0, 4.0, 0.5)
+    1.5
+    """
+    return (right - left) * weight
+
+
+def cell_divergence(inflow, outflow, inverse_volume):
+    """(outflow - inflow) / V: the net outflow of a cell per unit volume.
+
+    Parameters
+    ----------
+    inflow, outflow : float or ndarray
+        Flux through the cell's left and right face, times the face area (e.g.
+        h_a L / T planar), broadcastable.
+    inverse_volume : float or ndarray
+        1 / V of the cell (units of 1/L planar, 1/L^2 radial).
+
+    Returns
+    -------
+    float or ndarray
+        The divergence on the node (e.g. h_a / T), the broadcast shape.
+
+    Examples
+    --------
+    >>> from osmofilm.model.grid import cell_divergence
+    >>> cell_divergence(1.0, 3.0, 0.5)
+    1.0
+    """
+    return (outflow - inflow) * inverse_volume
+
+
+def divergence(face_flux, inverse_volumes, out=None):
+    """Divergence on the nodes of a face flux (times face area) with no-flux ends.
+
+    :func:`cell_divergence` of every cell, with zero flux through the outer
+    faces of the end cells, so ``volumes @ divergence(F)`` is zero to round-off.
+
+    Parameters
+    ----------
+    face_flux : ndarray, shape (..., N - 1)
+        Flux times face area on the interior faces (e.g. h_a L / T planar).
+    inverse_volumes : ndarray, shape (N,)
+        1 / V of the cells.
+    out : ndarray, shape (..., N), optional
+        Filled in place (may be a strided view); default a new array.
+
+    Returns
+    -------
+    ndarray, shape (..., N)
+        The divergence (unit of ``face_flux`` times that of ``inverse_volumes``);
+        ``out`` if given.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.model.grid import divergence
+    >>> divergence(np.array([1.0, 3.0]), np.array([2.0, 1.0, 2.0])).tolist()
+    [2.0, 2.0, -6.0]
+    """
+    if out is None:
+        out = np.empty(face_flux.shape[:-1] + inverse_volumes.shape)
+    out[..., 1:-1] = cell_divergence(face_flux[..., :-1], face_flux[..., 1:], inverse_volumes[1:-1])
+    out[..., 0] = cell_divergence(0.0, face_flux[..., 0], inverse_volumes[0])
+    out[..., -1] = cell_divergence(face_flux[..., -1], 0.0, inverse_volumes[-1])
+    return out
+
+
+def laplacian(values, face_weights, inverse_volumes, out=None):
+    """Laplacian with zero slope at both ends: :func:`divergence` of the face differences.
+
+    Parameters
+    ----------
+    values : ndarray, shape (..., N)
+        Node values (e.g. h + xi in units of h_a).
+    face_weights : ndarray, shape (N - 1,)
+        Face area / spacing (units of 1/L planar, dimensionless radial).
+    inverse_volumes : ndarray, shape (N,)
+        1 / V of the cells.
+    out : ndarray, shape (..., N), optional
+        Filled in place; default a new array.
+
+    Returns
+    -------
+    ndarray, shape (..., N)
+        The Laplacian on the nodes, in the unit of ``values`` per L^2.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.model.grid import laplacian
+    >>> x = np.arange(5.0)
+    >>> laplacian(x**2, np.ones(4), np.array([2.0, 1.0, 1.0, 1.0, 2.0]))[1:-1].tolist()
+    [2.0, 2.0, 2.0]
+    """
+    return divergence(
+        face_difference(values[..., :-1], values[..., 1:], face_weights), inverse_volumes, out
+    )
+
+
+def cell_geometry(nodes: np.ndarray, geometry: str):
+    """Spacings, control volumes and face areas of the nodes in a geometry.
+
+    Each node owns the cell between the midpoints of its neighbouring intervals
+    (half a cell at either end); see the module docstring for the geometries.
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (N,)
+        Strictly increasing node positions (units of L); not validated.
+    geometry : {'planar', 'radial'}
+        'radial' takes the nodes as radii from r = 0.
+
+    Returns
+    -------
+    spacing : ndarray, shape (N - 1,)
+        ``nodes[i + 1] - nodes[i]`` (units of L).
+    volumes : ndarray, shape (N,)
+        Cell lengths (units of L) or annulus areas (units of L^2).
+    face_areas : ndarray, shape (N - 1,)
+        1 (planar) or 2 pi r at the face radii (units of L).
+
+    Raises
+    ------
+    ValueError
+        If ``geometry`` is neither 'planar' nor 'radial'.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.model.grid import cell_geometry
+    >>> spacing, volumes, areas = cell_geometry(np.array([0.0, 1.0, 3.0]), "planar")
+    >>> spacing.tolist(), volumes.tolist(), areas.tolist()
+    ([1.0, 2.0], [0.5, 1.5, 1.0], [1.0, 1.0])
+    >>> _, volumes, _ = cell_geometry(np.array([0.0, 1.0, 2.0]), "radial")
+    >>> bool(np.isclose(volumes.sum(), np.pi * 2.0**2))
+    True
+    """
+    spacing = nodes[1:] - nodes[:-1]
+    if geometry == "planar":
+        volumes = np.empty_like(nodes)
+        volumes[1:-1] = 0.5 * (spacing[1:] + spacing[:-1])
+        volumes[0] = 0.5 * spacing[0]
+        volumes[-1] = 0.5 * spacing[-1]
+        face_areas = np.ones(nodes.size - 1)
+    elif geometry == "radial":
+        faces = np.concatenate([[0.0], 0.5 * (nodes[1:] + nodes[:-1]), [nodes[-1]]])
+        volumes = np.pi * np.diff(faces**2)
+        face_areas = 2.0 * np.pi * faces[1:-1]
+    else:
+        raise ValueError(f"geometry must be 'planar' or 'radial', got {geometry!r}")
+    return spacing, volumes, face_areas
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,6 +259,9 @@ class Grid:
         ``1 / spacing`` (units of 1/L).
     inverse_volumes : ndarray, shape (N,)
         ``1 / volumes``.
+    face_weights : ndarray, shape (N - 1,)
+        ``inverse_spacing * face_areas``, the weights of the Laplacian's face
+        differences (units of 1/L planar, dimensionless radial).
 
     Examples
     --------
@@ -107,29 +296,18 @@ class Grid:
             )
         nodes.setflags(write=False)
         object.__setattr__(self, "nodes", nodes)
-        spacing = steps
-        if self.geometry == "planar":
-            volumes = np.empty_like(nodes)
-            volumes[1:-1] = 0.5 * (spacing[1:] + spacing[:-1])
-            volumes[0] = 0.5 * spacing[0]
-            volumes[-1] = 0.5 * spacing[-1]
-            face_areas = np.ones(nodes.size - 1)
-        elif self.geometry == "radial":
-            if nodes[0] != 0.0:
-                raise ValueError(
-                    f"a radial grid must start at r = 0 (the colony centre), "
-                    f"got nodes[0] = {float(nodes[0])}"
-                )
-            faces = np.concatenate([[0.0], 0.5 * (nodes[1:] + nodes[:-1]), [nodes[-1]]])
-            volumes = np.pi * np.diff(faces**2)
-            face_areas = 2.0 * np.pi * faces[1:-1]
-        else:
-            raise ValueError(f"geometry must be 'planar' or 'radial', got {self.geometry!r}")
+        if self.geometry == "radial" and nodes[0] != 0.0:
+            raise ValueError(
+                f"a radial grid must start at r = 0 (the colony centre), "
+                f"got nodes[0] = {float(nodes[0])}"
+            )
+        spacing, volumes, face_areas = cell_geometry(nodes, self.geometry)
         for name, arr in [("spacing", spacing), ("volumes", volumes), ("face_areas", face_areas)]:
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "inverse_spacing", 1.0 / spacing)
         object.__setattr__(self, "inverse_volumes", 1.0 / volumes)
+        object.__setattr__(self, "face_weights", self.inverse_spacing * face_areas)
 
     # -- geometry -----------------------------------------------------------
     @property
@@ -260,7 +438,7 @@ class Grid:
         >>> grid.face_gradient(grid.nodes**2).tolist()  # 2 x at the face midpoints
         [1.0, 3.0, 5.0, 7.0]
         """
-        return np.diff(values) * self.inverse_spacing
+        return face_difference(values[..., :-1], values[..., 1:], self.inverse_spacing)
 
     def divergence(self, flux: np.ndarray) -> np.ndarray:
         """Divergence of a face flux density (N-1,) over the control volumes, zero flux at
@@ -293,12 +471,7 @@ class Grid:
         """
         if self.geometry != "planar":
             flux = flux * self.face_areas
-        out = np.empty(self.size)
-        out[0] = flux[0]
-        out[1:-1] = flux[1:] - flux[:-1]
-        out[-1] = -flux[-1]
-        out *= self.inverse_volumes
-        return out
+        return divergence(flux, self.inverse_volumes)
 
     def laplacian(self, values: np.ndarray) -> np.ndarray:
         """d^2/dx^2 with zero slope at both ends, shape (N,).
@@ -329,7 +502,7 @@ class Grid:
         >>> np.allclose(disc.laplacian(disc.nodes**2)[:-1], 4.0)  # (1/r) (r (r^2)')' = 4
         True
         """
-        return self.divergence(self.face_gradient(values))
+        return laplacian(values, self.face_weights, self.inverse_volumes)
 
     def laplacian_stencil(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Coefficients (lower, diagonal, upper), each shape (N,), of :meth:`laplacian`.
@@ -356,11 +529,10 @@ class Grid:
         >>> np.allclose(stencil, grid.laplacian(u))
         True
         """
-        inv_dx = self.inverse_spacing * self.face_areas
         lower = np.zeros(self.size)
         upper = np.zeros(self.size)
-        lower[1:] = inv_dx * self.inverse_volumes[1:]
-        upper[:-1] = inv_dx * self.inverse_volumes[:-1]
+        lower[1:] = self.face_weights * self.inverse_volumes[1:]
+        upper[:-1] = self.face_weights * self.inverse_volumes[:-1]
         return lower, -(lower + upper), upper
 
     def with_geometry(self, geometry: str) -> "Grid":

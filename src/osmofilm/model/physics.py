@@ -166,7 +166,8 @@ def pressure(grid: Grid, h, xi):
     >>> bool(np.isclose(p[0], expected, rtol=1e-5))
     True
     """
-    return disjoining_slope(h) - grid.laplacian(h + xi)
+    # The p that zeroes the residual's pressure equation (linear in p, coefficient 1).
+    return -model.pressure_residual(0.0, disjoining_slope(h), grid.laplacian(h + xi))
 
 
 def biomass_potential(phi, wetting_parameter: float):
@@ -245,7 +246,8 @@ def osmotic_flux(p, phi, params: Parameters):
 def osmotic_pressure_parts(p, phi, params: Parameters):
     """Split Pi - Pi_s into (entropic, interfacial) parts; their sum is j_o / Qo.
 
-    entropic = [ln(1 - phi_eq) - ln(1 - phi)] / Wm, interfacial = (h+xi)_xx - f_w'(h) = -p.
+    entropic = [ln(1 - phi_eq) - ln(1 - phi)] / Wm
+    (:func:`osmofilm.model.terms.entropic_pressure`), interfacial = (h+xi)_xx - f_w'(h) = -p.
 
     Parameters
     ----------
@@ -277,9 +279,9 @@ def osmotic_pressure_parts(p, phi, params: Parameters):
     ...             physics.osmotic_flux(p, phi, params) / params.osmotic_mobility)
     True
     """
-    entropic = (
-        np.log1p(-params.phi_eq) - np.log1p(-np.asarray(phi, dtype=float))
-    ) / params.wetting_parameter
+    entropic = model.entropic_pressure(
+        np.log1p(-np.asarray(phi, dtype=float)), model.constants(params)
+    )
     return entropic, -np.asarray(p, dtype=float)
 
 

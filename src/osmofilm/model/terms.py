@@ -59,15 +59,22 @@ __all__ = [
     "disjoining_curvature",
     "mobilities",
     "mobility_derivatives",
+    "entropic_pressure",
     "osmotic_flux",
     "osmotic_flux_derivatives",
     "growth_flux",
     "growth_flux_derivatives",
     "biomass_potential",
     "biomass_potential_derivatives",
-    "face_fluxes",
+    "pressure_residual",
+    "pressure_residual_derivatives",
     "substrate_rate",
+    "substrate_rate_derivatives",
+    "node_following",
+    "face_fluxes",
+    "face_flux_derivatives",
     "mesh_flux",
+    "first_unphysical",
 ]
 
 #: Evaluation floor of the film height (units of h_a): terms are evaluated at
@@ -322,6 +329,39 @@ def mobility_derivatives(h, phi, c):
     )
 
 
+def entropic_pressure(log_solvent, c):
+    """The entropic part of Pi - Pi_s: (ln(1 - phi_eq) - ln(1 - phi)) / Wm.
+
+    The osmotic pressure of the film's mixture relative to the substrate's; the
+    osmotic flux is Qo times it minus the pressure p (:func:`osmotic_flux`).
+
+    Parameters
+    ----------
+    log_solvent : float or ndarray
+        ln(1 - phi) (dimensionless), any shape.
+    c : ndarray, shape (N_CONSTANTS,)
+        From :func:`constants`.
+
+    Returns
+    -------
+    float or ndarray
+        The entropic pressure difference (units of gamma_h h_a / L^2), the shape
+        of ``log_solvent``; > 0 where the film holds more biomass than phi_eq.
+
+    Examples
+    --------
+    >>> import math
+    >>> import osmofilm
+    >>> from osmofilm.model import terms as model
+    >>> c = model.constants(osmofilm.Parameters(phi_eq=0.5, wetting_parameter=5.0))
+    >>> float(model.entropic_pressure(math.log(0.5), c))  # at phi_eq
+    0.0
+    >>> round(float(model.entropic_pressure(math.log(0.25), c)), 6)  # phi = 3/4: ln(2) / 5
+    0.138629
+    """
+    return (c[C_LOG_SOLVENT_EQ] - log_solvent) * c[C_INV_WM]
+
+
 def osmotic_flux(p, log_solvent, c):
     """j_o = Qo (Pi - Pi_s) = Qo [-p - (ln(1 - phi) - ln(1 - phi_eq)) / Wm], into the film > 0.
 
@@ -352,7 +392,7 @@ def osmotic_flux(p, log_solvent, c):
     >>> round(float(model.osmotic_flux(-1.0, math.log(0.5), c)), 6)  # suction: Qo * 1
     0.01
     """
-    return c[C_QO] * (-p - (log_solvent - c[C_LOG_SOLVENT_EQ]) * c[C_INV_WM])
+    return c[C_QO] * (-p + entropic_pressure(log_solvent, c))
 
 
 def osmotic_flux_derivatives(h, phi, c):
@@ -594,6 +634,119 @@ def substrate_rate(disjoining, p, laplacian_xi, xi, c):
     return c[C_K] * (disjoining - p + c[C_SIGMA] * laplacian_xi - xi * c[C_INV_S])
 
 
+def substrate_rate_derivatives(c):
+    """Derivatives of :func:`substrate_rate` with respect to its arguments
+    (f_w'(h), p, xi_xx, xi).
+
+    Parameters
+    ----------
+    c : ndarray, shape (N_CONSTANTS,)
+        From :func:`constants`.
+
+    Returns
+    -------
+    d_disjoining, d_p, d_laplacian_xi, d_xi : float
+        ``k``, ``-k``, ``k sigma`` and ``-k / s`` (units of 1/T per unit of the
+        argument), k = sqrt(s)/tau; the rate is linear in its arguments.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import osmofilm
+    >>> from osmofilm.model import terms as model
+    >>> c = model.constants(osmofilm.Parameters(softness=1e4, tension_ratio=0.1))
+    >>> args, e = np.array([0.1, -0.2, 0.3, 2.0]), 1e-3
+    >>> fd = [(model.substrate_rate(*(args + e * u), c) - model.substrate_rate(*(args - e * u), c))
+    ...       / (2 * e) for u in np.eye(4)]
+    >>> np.allclose(model.substrate_rate_derivatives(c), fd)
+    True
+    """
+    k = c[C_K]
+    return k, -k, k * c[C_SIGMA], -k * c[C_INV_S]
+
+
+def pressure_residual(p, disjoining, laplacian_surface):
+    """The pressure equation p - f_w'(h) + (h + xi)_xx: zero at the film pressure.
+
+    Linear in p with coefficient 1, so the film pressure is
+    ``-pressure_residual(0, f_w'(h), (h + xi)_xx)``
+    (:func:`osmofilm.model.physics.pressure`).
+
+    Parameters
+    ----------
+    p : float or ndarray
+        Pressure unknown on the nodes (units of gamma_h h_a / L^2).
+    disjoining : float or ndarray
+        f_w'(h) on the nodes (:func:`disjoining_slope`; units of
+        gamma_h h_a / L^2).
+    laplacian_surface : float or ndarray
+        (h + xi)_xx on the nodes (units of h_a / L^2).
+
+    Returns
+    -------
+    float or ndarray
+        The residual (units of gamma_h h_a / L^2), the broadcast shape.
+
+    Examples
+    --------
+    >>> from osmofilm.model import terms as model
+    >>> model.pressure_residual(0.25, 0.5, 0.25)  # p = f_w' - (h+xi)_xx solves it
+    0.0
+    """
+    return p - disjoining + laplacian_surface
+
+
+def pressure_residual_derivatives():
+    """Derivatives of :func:`pressure_residual` with respect to (p, f_w'(h), (h + xi)_xx).
+
+    Returns
+    -------
+    d_p, d_disjoining, d_laplacian_surface : float
+        1, -1 and 1 (dimensionless): the equation is linear.
+
+    Examples
+    --------
+    >>> from osmofilm.model import terms as model
+    >>> args, e = (0.3, 0.2, 0.1), 1e-3
+    >>> fd = [round((model.pressure_residual(*(a + e * (k == j) for k, a in enumerate(args)))
+    ...              - model.pressure_residual(*args)) / e, 9) for j in range(3)]
+    >>> fd == list(model.pressure_residual_derivatives())
+    True
+    """
+    return 1.0, -1.0, 1.0
+
+
+def node_following(w, u_left, u_right, x_left, x_right):
+    """w du/dx at a node moving at w: the rate of u seen by the node minus its rate at fixed x.
+
+    ``du/dt`` at a moving node is ``u_t + w u_x``; a non-conserved field (xi)
+    written in the node's frame gets ``- w u_x`` in its equation.  The slope is
+    the central difference over the neighbours.
+
+    Parameters
+    ----------
+    w : float or ndarray
+        Node velocity (units of L / T), on the interior nodes, shape (N - 2,).
+    u_left, u_right : float or ndarray
+        The field (e.g. xi, units of h_a) at the left and right neighbours.
+    x_left, x_right : float or ndarray
+        Positions of the neighbours (units of L).
+
+    Returns
+    -------
+    float or ndarray
+        ``w (u_right - u_left) / (x_right - x_left)`` (units of h_a / T), the
+        broadcast shape.
+
+    Examples
+    --------
+    >>> from osmofilm.model import terms as model
+    >>> model.node_following(0.5, 1.0, 3.0, 0.0, 4.0)  # slope 1/2 passed at 1/2 L/T
+    0.25
+    """
+    return w * ((u_right - u_left) / (x_right - x_left))
+
+
 # -- per face -----------------------------------------------------------------------
 def face_fluxes(q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_diff_r, dp, dm):
     """(F_h, F_Psi) through a face from the node mobilities left and right of it and the
@@ -635,6 +788,54 @@ def face_fluxes(q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_diff_r, dp
     return flux_h, flux_psi
 
 
+def face_flux_derivatives(q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_diff_r, dp, dm):
+    """Derivatives of :func:`face_fluxes`: (dF_h/dQ_hh, dF_h/d(dp), dF_Psi/dQ_hPsi,
+    dF_Psi/dQ_diff, dF_Psi/d(dp), dF_Psi/d(dm)).
+
+    A derivative with respect to a node mobility is the same for the node left
+    and right of the face (the face mobility is their mean).
+
+    Parameters
+    ----------
+    q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_diff_r : float or ndarray
+        The node mobilities either side of each face, as for
+        :func:`face_fluxes`, shape (N - 1,).
+    dp, dm : float or ndarray
+        Face gradients of p and m (units of gamma_h h_a / L^3), shape (N - 1,).
+
+    Returns
+    -------
+    tuple of 6 float or ndarray
+        ``-dp/2``, ``-Q_hh``, ``-dp/2``, ``-dm/2``, ``-Q_hPsi`` and
+        ``-Q_diff`` (face means), shape (N - 1,): per unit of node mobility
+        (units of gamma_h h_a / L^3) and per unit of face gradient (units of a
+        mobility).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.model import terms as model
+    >>> args, e = np.array([8.0, 6.0, 4.0, 3.0, 1.0, 2.0, 0.5, -0.3]), 1e-4
+    >>> def fd(j):  # d(F_h, F_Psi) / d(argument j)
+    ...     u = e * np.eye(8)[j]
+    ...     return (np.array(model.face_fluxes(*(args + u)))
+    ...             - np.array(model.face_fluxes(*(args - u)))) / (2 * e)
+    >>> dh_dq, dh_ddp, dpsi_dqx, dpsi_dqd, dpsi_ddp, dpsi_ddm = model.face_flux_derivatives(*args)
+    >>> checks = [(fd(0)[0], dh_dq), (fd(1)[0], dh_dq), (fd(6)[0], dh_ddp), (fd(2)[1], dpsi_dqx),
+    ...           (fd(5)[1], dpsi_dqd), (fd(6)[1], dpsi_ddp), (fd(7)[1], dpsi_ddm)]
+    >>> all(np.isclose(a, b) for a, b in checks)
+    True
+    """
+    return (
+        -0.5 * dp,
+        -0.5 * (q_conv_r + q_conv_l),
+        -0.5 * dp,
+        -0.5 * dm,
+        -0.5 * (q_cross_r + q_cross_l),
+        -0.5 * (q_diff_r + q_diff_l),
+    )
+
+
 def mesh_flux(w_face, u_left, u_right):
     """Flux density of a conserved field through a face moving at w_face (ALE):
     -w (u_left + u_right) / 2; the flux relative to the moving cell is F - w u.
@@ -659,3 +860,41 @@ def mesh_flux(w_face, u_left, u_right):
     -2.0
     """
     return -0.5 * w_face * (u_left + u_right)
+
+
+# -- admissible states ----------------------------------------------------------------
+def first_unphysical(h, psi):
+    """(field, node) of the first node outside the physical range, or None.
+
+    The rule every solver checks its iterates against: h > 0 everywhere, and
+    then 0 < phi = Psi/h < 1 (NaN fails both).
+
+    Parameters
+    ----------
+    h, psi : ndarray, shape (N,)
+        Film height and effective biomass height on the nodes (units of h_a).
+
+    Returns
+    -------
+    tuple of (str, int) or None
+        ``('h', i)`` for the first node i with h <= 0 (or NaN), else ``('phi',
+        i)`` for the first node with phi outside (0, 1), else None.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from osmofilm.model import terms as model
+    >>> model.first_unphysical(np.array([1.0, 2.0]), np.array([0.5, 1.0])) is None
+    True
+    >>> model.first_unphysical(np.array([1.0, 2.0]), np.array([0.5, 2.0]))  # phi = 1
+    ('phi', 1)
+    >>> model.first_unphysical(np.array([np.nan, 2.0]), np.array([0.5, 3.0]))
+    ('h', 0)
+    """
+    # Reductions first (this runs after every step); NaN fails every comparison.
+    if not h.min() > 0:
+        return "h", int(np.argmax(~(h > 0)))
+    phi = psi / h
+    if not (phi.min() > 0 and phi.max() < 1):
+        return "phi", int(np.argmax(~((phi > 0) & (phi < 1))))
+    return None

@@ -32,6 +32,7 @@ from ..io.results import build_dataset
 from ..model.grid import Grid
 from ..model.initial import State
 from ..model.parameters import Parameters
+from ..model.terms import first_unphysical
 from ..run.driver import simulate
 from ..solve.dae import EQ_H, EQ_PSI, EQ_XI, PSI, XI, FilmDAE, H, M, P
 
@@ -260,8 +261,7 @@ def newton(
         return res
 
     def physical(y):
-        h, psi = y[H::n], y[PSI::n]
-        return h.min() > 0 and bool(np.all((psi > 0) & (psi < h)))
+        return first_unphysical(y[H::n], y[PSI::n]) is None
 
     y = y0.copy()
     norm = _scaled_residual(dae, y, residual(y))

@@ -27,7 +27,7 @@ import scipy.sparse as sp
 
 from ..model import physics
 from ..model import terms as model
-from ..model.grid import Grid
+from ..model.grid import Grid, divergence, laplacian
 from ..model.initial import State
 from ..model.parameters import Parameters
 
@@ -73,26 +73,6 @@ def _bandwidths(nvar: int) -> tuple[int, int]:
         for var in variables
     ]
     return -min(offsets), max(offsets)
-
-
-def _divergence(flux: np.ndarray, inv_vol: np.ndarray, out: np.ndarray) -> None:
-    """out = divergence of the face flux (N-1,) over the volumes, no-flux ends."""
-    out[0] = flux[0]
-    out[1:-1] = flux[1:] - flux[:-1]
-    out[-1] = -flux[-1]
-    out *= inv_vol
-
-
-def _laplacian(u: np.ndarray, face_weight: np.ndarray, inv_vol: np.ndarray) -> np.ndarray:
-    """Grid Laplacian with zero-slope ends; ``face_weight`` = A/dx per face (as
-    Grid.laplacian, inlined for speed)."""
-    grad = (u[1:] - u[:-1]) * face_weight
-    out = np.empty_like(u)
-    out[0] = grad[0]
-    out[1:-1] = grad[1:] - grad[:-1]
-    out[-1] = -grad[-1]
-    out *= inv_vol
-    return out
 
 
 class FilmDAE:
@@ -286,29 +266,6 @@ class FilmDAE:
         return y0, yp0
 
     # -- residual -----------------------------------------------------------------
-    def rates(self, y: np.ndarray) -> dict[str, np.ndarray]:
-        """Face fluxes (N-1,) and local sources (N,) of a state vector ``y`` (NEQ,)."""
-        c, n, grid = self.constants, self.nvar, self.grid
-        h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
-        p, m = y[P::n], y[M::n]
-        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
-        flux_h, flux_psi = model.face_fluxes(
-            q_conv[:-1],
-            q_conv[1:],
-            q_cross[:-1],
-            q_cross[1:],
-            q_diff[:-1],
-            q_diff[1:],
-            grid.face_gradient(p),
-            grid.face_gradient(m),
-        )
-        return {
-            "flux_h": flux_h,
-            "flux_psi": flux_psi,
-            "osmotic_flux": model.osmotic_flux(p, np.log1p(-phi), c),
-            "growth": model.growth_flux(h, phi, c) if self.growth else np.zeros_like(h),
-        }
-
     def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
         """IDA residual callback: fills ``res`` (NEQ,) in place.
 
@@ -361,22 +318,25 @@ class FilmDAE:
         else:
             inv_content, to_cell, j_o_cell = inv_vol, None, j_o
         out = res[EQ_H::n]
-        _divergence(flux_h, inv_content, out)
+        divergence(flux_h, inv_content, out)
         out += yp[H::n]
         out -= j_o_cell
         out = res[EQ_PSI::n]
-        _divergence(flux_psi, inv_content, out)
+        divergence(flux_psi, inv_content, out)
         out += yp[PSI::n]
         if self.growth:
             growth = model.growth_flux(h, phi, c)
             out -= growth if to_cell is None else growth * to_cell
-        face_weight = inv_dx * grid.face_areas if radial else inv_dx
-        rate_xi = model.substrate_rate(disjoining, p, _laplacian(xi, face_weight, inv_vol), xi, c)
+        face_weight = grid.face_weights
+        rate_xi = model.substrate_rate(disjoining, p, laplacian(xi, face_weight, inv_vol), xi, c)
         if w is not None:
-            # Central slope at interior nodes; w = 0 at both (fixed) ends.
-            rate_xi[1:-1] += w[1:-1] * ((xi[2:] - xi[:-2]) / (grid.nodes[2:] - grid.nodes[:-2]))
+            # w = 0 at both (fixed) ends.
+            x = grid.nodes
+            rate_xi[1:-1] += model.node_following(w[1:-1], xi[:-2], xi[2:], x[:-2], x[2:])
         res[EQ_XI::n] = yp[XI::n] - rate_xi
-        res[EQ_P::n] = p - disjoining + _laplacian(h + xi, face_weight, inv_vol)
+        res[EQ_P::n] = model.pressure_residual(
+            p, disjoining, laplacian(h + xi, face_weight, inv_vol)
+        )
         res[EQ_M::n] = m - model.biomass_potential(phi, log_solvent, c)
         if self.track_exchange:
             res[EQ_E::n] = yp[E::n] - j_o_cell
@@ -400,11 +360,18 @@ class FilmDAE:
         p, m = y[P::n], y[M::n]
         q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
         dqc_dh, dqc_dpsi, dqx_dh, dqx_dpsi, dqd_dh, dqd_dpsi = model.mobility_derivatives(h, phi, c)
-        weight = grid.inverse_spacing * grid.face_areas  # A / dx per face
-        dp = grid.face_gradient(p)
-        dm = grid.face_gradient(m)
+        weight = grid.face_weights  # A / dx per face
         area = grid.face_areas
-        qc_f, qx_f, qd_f = (grid.face_average(q) for q in (q_conv, q_cross, q_diff))
+        dfh_dq, dfh_ddp, dfpsi_dqx, dfpsi_dqd, dfpsi_ddp, dfpsi_ddm = model.face_flux_derivatives(
+            q_conv[:-1],
+            q_conv[1:],
+            q_cross[:-1],
+            q_cross[1:],
+            q_diff[:-1],
+            q_diff[1:],
+            grid.face_gradient(p),
+            grid.face_gradient(m),
+        )
 
         def face_derivatives(rows):
             """d(A F)/d(unknowns) at the left (L) and right (R) node of each face."""
@@ -415,26 +382,26 @@ class FilmDAE:
                 right[:, var] = d_right
             return left, right
 
-        half_area = 0.5 * area
+        # A face gradient d = (u_R - u_L) / dx: dd/du_L = -1/dx, dd/du_R = 1/dx.
         fh = face_derivatives(
             {
-                H: (-half_area * dqc_dh[:-1] * dp, -half_area * dqc_dh[1:] * dp),
-                PSI: (-half_area * dqc_dpsi[:-1] * dp, -half_area * dqc_dpsi[1:] * dp),
-                P: (qc_f * weight, -qc_f * weight),
+                H: (area * dfh_dq * dqc_dh[:-1], area * dfh_dq * dqc_dh[1:]),
+                PSI: (area * dfh_dq * dqc_dpsi[:-1], area * dfh_dq * dqc_dpsi[1:]),
+                P: (-dfh_ddp * weight, dfh_ddp * weight),
             }
         )
         fpsi = face_derivatives(
             {
                 H: (
-                    -half_area * (dqx_dh[:-1] * dp + dqd_dh[:-1] * dm),
-                    -half_area * (dqx_dh[1:] * dp + dqd_dh[1:] * dm),
+                    area * (dfpsi_dqx * dqx_dh[:-1] + dfpsi_dqd * dqd_dh[:-1]),
+                    area * (dfpsi_dqx * dqx_dh[1:] + dfpsi_dqd * dqd_dh[1:]),
                 ),
                 PSI: (
-                    -half_area * (dqx_dpsi[:-1] * dp + dqd_dpsi[:-1] * dm),
-                    -half_area * (dqx_dpsi[1:] * dp + dqd_dpsi[1:] * dm),
+                    area * (dfpsi_dqx * dqx_dpsi[:-1] + dfpsi_dqd * dqd_dpsi[:-1]),
+                    area * (dfpsi_dqx * dqx_dpsi[1:] + dfpsi_dqd * dqd_dpsi[1:]),
                 ),
-                P: (qx_f * weight, -qx_f * weight),
-                M: (qd_f * weight, -qd_f * weight),
+                P: (-dfpsi_ddp * weight, dfpsi_ddp * weight),
+                M: (-dfpsi_ddm * weight, dfpsi_ddm * weight),
             }
         )
 
@@ -458,20 +425,21 @@ class FilmDAE:
             blocks[1, :, EQ_PSI, PSI] -= djg_dpsi
 
         lower, diagonal, upper = self._lap
-        k, sigma, inv_s = c[model.C_K], c[model.C_SIGMA], c[model.C_INV_S]
         curvature = model.disjoining_curvature(h)
-        # xi equation: xi' - k (f_w'(h) - p + sigma L xi - xi/s).
-        blocks[1, :, EQ_XI, H] = -k * curvature
-        blocks[1, :, EQ_XI, P] = k
-        blocks[1, :, EQ_XI, XI] = -k * (sigma * diagonal - inv_s)
-        blocks[0, :, EQ_XI, XI] = -k * sigma * lower
-        blocks[2, :, EQ_XI, XI] = -k * sigma * upper
-        # pressure equation: p - f_w'(h) + L(h + xi).
-        blocks[1, :, EQ_P, P] = 1.0
-        blocks[1, :, EQ_P, H] = -curvature + diagonal
-        blocks[1, :, EQ_P, XI] = diagonal
-        blocks[0, :, EQ_P, H] = blocks[0, :, EQ_P, XI] = lower
-        blocks[2, :, EQ_P, H] = blocks[2, :, EQ_P, XI] = upper
+        # xi equation: xi' - rate(f_w'(h), p, L xi, xi).
+        dr_ddis, dr_dp, dr_dlap, dr_dxi = model.substrate_rate_derivatives(c)
+        blocks[1, :, EQ_XI, H] = -dr_ddis * curvature
+        blocks[1, :, EQ_XI, P] = -dr_dp
+        blocks[1, :, EQ_XI, XI] = -(dr_dlap * diagonal + dr_dxi)
+        blocks[0, :, EQ_XI, XI] = -dr_dlap * lower
+        blocks[2, :, EQ_XI, XI] = -dr_dlap * upper
+        # pressure equation: residual(p, f_w'(h), L(h + xi)).
+        de_dp, de_ddis, de_dlap = model.pressure_residual_derivatives()
+        blocks[1, :, EQ_P, P] = de_dp
+        blocks[1, :, EQ_P, H] = de_ddis * curvature + de_dlap * diagonal
+        blocks[1, :, EQ_P, XI] = de_dlap * diagonal
+        blocks[0, :, EQ_P, H] = blocks[0, :, EQ_P, XI] = de_dlap * lower
+        blocks[2, :, EQ_P, H] = blocks[2, :, EQ_P, XI] = de_dlap * upper
         # chemical potential equation: m - mu_Psi(h, Psi).
         dmu_dh, dmu_dpsi = model.biomass_potential_derivatives(h, phi, c)
         blocks[1, :, EQ_M, M] = 1.0

@@ -27,6 +27,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..model import grid as operators
 from ..model import terms as model
 from ..solve.dae import (
     EQ_E,
@@ -51,10 +52,30 @@ BACKENDS = ("auto", "numpy", "numba")
 
 _kernel = None  # the compiled kernel, built on first use
 
-# The compiled model terms; set by _build_kernel before the kernel is compiled (numba
-# resolves these globals at compile time).
+#: The functions of osmofilm.model.terms and osmofilm.model.grid the kernel calls, by module.
+TERMS = {
+    model: (
+        "evaluation_point",
+        "disjoining_slope",
+        "mobilities",
+        "entropic_pressure",
+        "osmotic_flux",
+        "growth_flux",
+        "biomass_potential",
+        "substrate_rate",
+        "pressure_residual",
+        "node_following",
+        "face_fluxes",
+        "mesh_flux",
+    ),
+    operators: ("face_difference", "cell_divergence"),
+}
+
+# The compiled terms, as module globals ``_<name>``; set by _build_kernel before the
+# kernel is compiled (numba resolves these globals at compile time).
 _evaluation_point = _disjoining_slope = _mobilities = _osmotic_flux = None
 _growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = _mesh_flux = None
+_pressure_residual = _node_following = _face_difference = _cell_divergence = None
 
 
 def numba_available() -> bool:
@@ -196,9 +217,8 @@ def residual_kernel(
     >>> yp = np.random.default_rng(0).standard_normal(dae.size)
     >>> expected = np.empty(dae.size)
     >>> dae.residual(0.0, y, yp, expected)
-    >>> terms = {f"_{name}": getattr(model, name) for name in (
-    ...     "evaluation_point", "disjoining_slope", "mobilities", "osmotic_flux", "growth_flux",
-    ...     "biomass_potential", "substrate_rate", "face_fluxes", "mesh_flux")}
+    >>> terms = {f"_{name}": getattr(source, name)
+    ...          for source, names in kernels.TERMS.items() for name in names}
     >>> kernel = types.FunctionType(kernels.residual_kernel.__code__, dict(vars(kernels), **terms))
     >>> layout = np.array([dae.nvar, H, PSI, XI, P, M, E, EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E,
     ...                    0, 1, 0, 0])  # no exchange, growth, planar, fixed nodes
@@ -257,8 +277,8 @@ def residual_kernel(
                 q_cross[i + 1],
                 q_diff[i],
                 q_diff[i + 1],
-                (y[e + i_p] - y[b + i_p]) * inv,
-                (y[e + i_m] - y[b + i_m]) * inv,
+                _face_difference(y[b + i_p], y[e + i_p], inv),
+                _face_difference(y[b + i_m], y[e + i_m], inv),
             )
             if moving:
                 w_face = 0.5 * (w[i + 1] + w[i])
@@ -270,36 +290,40 @@ def residual_kernel(
                 right_h *= face_area[i]
                 right_psi *= face_area[i]
             weight = face_weight[i]
-            right_xi = (y[e + i_xi] - y[b + i_xi]) * weight
-            right_surface = ((h_node[i + 1] + y[e + i_xi]) - (h_node[i] + y[b + i_xi])) * weight
+            right_xi = _face_difference(y[b + i_xi], y[e + i_xi], weight)
+            right_surface = _face_difference(
+                h_node[i] + y[b + i_xi], h_node[i + 1] + y[e + i_xi], weight
+            )
         else:
             right_h = right_psi = right_xi = right_surface = 0.0
         h, phi = h_node[i], phi_node[i]
         p, m, xi = y[b + i_p], y[b + i_m], y[b + i_xi]
         j_o = _osmotic_flux(p, log_solvent[i], c)
-        laplacian_xi = (right_xi - left_xi) * inv_vol[i]
-        laplacian_surface = (right_surface - left_surface) * inv_vol[i]
+        laplacian_xi = _cell_divergence(left_xi, right_xi, inv_vol[i])
+        laplacian_surface = _cell_divergence(left_surface, right_surface, inv_vol[i])
         if moving:
             j_o_cell = j_o * to_cell[i]
-            res[b + r_h] = (right_h - left_h) * inv_ref[i] + yp[b + i_h] - j_o_cell
-            value = (right_psi - left_psi) * inv_ref[i] + yp[b + i_psi]
+            res[b + r_h] = _cell_divergence(left_h, right_h, inv_ref[i]) + yp[b + i_h] - j_o_cell
+            value = _cell_divergence(left_psi, right_psi, inv_ref[i]) + yp[b + i_psi]
             if growth:
                 value -= _growth_flux(h, phi, c) * to_cell[i]
-            slope = 0.0
+            following = 0.0
             if 0 < i < size - 1:
-                slope = (y[b + n + i_xi] - y[b - n + i_xi]) / (x[i + 1] - x[i - 1])
+                following = _node_following(
+                    w[i], y[b - n + i_xi], y[b + n + i_xi], x[i - 1], x[i + 1]
+                )
             res[b + r_xi] = (
-                yp[b + i_xi] - w[i] * slope - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
+                yp[b + i_xi] - following - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
             )
         else:
             j_o_cell = j_o
-            res[b + r_h] = (right_h - left_h) * inv_vol[i] + yp[b + i_h] - j_o
-            value = (right_psi - left_psi) * inv_vol[i] + yp[b + i_psi]
+            res[b + r_h] = _cell_divergence(left_h, right_h, inv_vol[i]) + yp[b + i_h] - j_o
+            value = _cell_divergence(left_psi, right_psi, inv_vol[i]) + yp[b + i_psi]
             if growth:
                 value -= _growth_flux(h, phi, c)
             res[b + r_xi] = yp[b + i_xi] - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
         res[b + r_psi] = value
-        res[b + r_p] = p - disjoining[i] + laplacian_surface
+        res[b + r_p] = _pressure_residual(p, disjoining[i], laplacian_surface)
         res[b + r_m] = m - _biomass_potential(phi, log_solvent[i], c)
         if track:
             res[b + r_e] = yp[b + i_e] - j_o_cell
@@ -308,7 +332,7 @@ def residual_kernel(
 
 def _source_hash() -> str:
     digest = hashlib.sha1()
-    for path in (Path(__file__), Path(model.__file__)):
+    for path in [Path(__file__)] + [Path(module.__file__) for module in TERMS]:
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
@@ -327,17 +351,28 @@ def _cache_dir() -> str | None:
     return folder if os.access(folder, os.W_OK) else None
 
 
-def _scalar_version(function):
-    """``function`` (a term of osmofilm.model.terms) with numpy's ufuncs replaced by their
-    scalar ``math`` / builtin equivalents: the same operations on one float, which
-    numba compiles to plain calls (with numpy's ufuncs the node loop ran 2x slower)."""
+def _scalar_versions(module, names, jit):
+    """{name: compiled function} for the functions ``names`` of ``module``, with numpy's
+    ufuncs replaced by their scalar ``math`` / builtin equivalents: the same operations
+    on one float, which numba compiles to plain calls (with numpy's ufuncs the node
+    loop ran 2x slower).  The functions share one namespace, so a term calling another
+    term calls its compiled version."""
     scalar = types.ModuleType("scalar_numpy")
     scalar.log, scalar.log1p, scalar.exp, scalar.expm1 = math.log, math.log1p, math.exp, math.expm1
     scalar.maximum, scalar.minimum = max, min
-    namespace = dict(function.__globals__, np=scalar)
-    return types.FunctionType(
-        function.__code__, namespace, function.__name__, function.__defaults__, function.__closure__
-    )
+    namespace = dict(vars(module), np=scalar)
+    for name in names:
+        function = getattr(module, name)
+        namespace[name] = jit(
+            types.FunctionType(
+                function.__code__,
+                namespace,
+                function.__name__,
+                function.__defaults__,
+                function.__closure__,
+            )
+        )
+    return {name: namespace[name] for name in names}
 
 
 def _build_kernel():
@@ -345,18 +380,9 @@ def _build_kernel():
 
     module = globals()
     jit = numba.njit(inline="always")
-    for name in (
-        "evaluation_point",
-        "disjoining_slope",
-        "mobilities",
-        "osmotic_flux",
-        "growth_flux",
-        "biomass_potential",
-        "substrate_rate",
-        "face_fluxes",
-        "mesh_flux",
-    ):
-        module[f"_{name}"] = jit(_scalar_version(getattr(model, name)))
+    for source, names in TERMS.items():
+        for name, compiled in _scalar_versions(source, names, jit).items():
+            module[f"_{name}"] = compiled
     folder = _cache_dir()
     if folder is None:
         return numba.njit(cache=False)(residual_kernel)

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..defaults import DOMAIN_LENGTH, FINE_SPACING
-from ..model.grid import Grid
+from ..model.grid import Grid, cell_geometry
 from ..model.parameters import require_positive
 
 __all__ = ["BandMapping", "BandMotion", "MovingMesh"]
@@ -371,8 +371,8 @@ class Cells:
     nodes : ndarray, shape (N,)
         Strictly increasing node positions (units of L); kept, not copied.
     geometry : {'planar', 'radial'}
-        As for :class:`~osmofilm.model.grid.Grid` (anything but 'planar' is taken as
-        'radial').
+        As for :class:`~osmofilm.model.grid.Grid` (volumes and face areas from
+        :func:`osmofilm.model.grid.cell_geometry`).
 
     Attributes
     ----------
@@ -386,6 +386,8 @@ class Cells:
         Control volumes (units of L, or L^2 radial) and their inverses.
     face_areas : ndarray, shape (N - 1,)
         1 (planar) or 2 pi r at the face radii (radial, units of L).
+    face_weights : ndarray, shape (N - 1,)
+        ``inverse_spacing * face_areas``.
 
     Examples
     --------
@@ -410,22 +412,15 @@ class Cells:
         "volumes",
         "inverse_volumes",
         "face_areas",
+        "face_weights",
     )
 
     def __init__(self, nodes: np.ndarray, geometry: str):
         self.nodes, self.geometry, self.size = nodes, geometry, nodes.size
-        spacing = nodes[1:] - nodes[:-1]
+        spacing, volumes, self.face_areas = cell_geometry(nodes, geometry)
         self.spacing, self.inverse_spacing = spacing, 1.0 / spacing
-        if geometry == "planar":
-            volumes = np.empty_like(nodes)
-            volumes[1:-1] = 0.5 * (spacing[1:] + spacing[:-1])
-            volumes[0], volumes[-1] = 0.5 * spacing[0], 0.5 * spacing[-1]
-            self.face_areas = np.ones(spacing.size)
-        else:
-            faces = np.concatenate([[0.0], 0.5 * (nodes[1:] + nodes[:-1]), [nodes[-1]]])
-            volumes = np.pi * np.diff(faces**2)
-            self.face_areas = 2.0 * np.pi * faces[1:-1]
         self.volumes, self.inverse_volumes = volumes, 1.0 / volumes
+        self.face_weights = self.inverse_spacing * self.face_areas
 
 
 @dataclass

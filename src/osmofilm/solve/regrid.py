@@ -18,6 +18,7 @@ from ..defaults import FINE_SPACING
 from ..model.grid import Grid, refined_grid
 from ..model.initial import State
 from ..model.parameters import require_positive
+from ..model.terms import PHI_EPS
 
 __all__ = ["RegridPolicy", "transfer", "interpolate_conservative"]
 
@@ -193,7 +194,8 @@ def transfer(old: Grid, new: Grid, state: State) -> State:
     """Move (h, Psi, xi) from ``old`` to ``new``, keeping int h and int Psi.
 
     h and Psi are interpolated linearly and rescaled to their old integrals
-    (:func:`interpolate_conservative`); Psi is then capped at (1 - 1e-12) h
+    (:func:`interpolate_conservative`); Psi is then capped at (1 - PHI_EPS) h
+    (:data:`osmofilm.model.terms.PHI_EPS`, the residual's evaluation floor of phi)
     (interpolation can only push phi out of (0, 1) where it is already within
     round-off of the bounds).  xi is not a conserved quantity and is
     interpolated linearly.
@@ -231,4 +233,4 @@ def transfer(old: Grid, new: Grid, state: State) -> State:
     h = interpolate_conservative(old, new, state.h, multiplicative=True)
     psi = interpolate_conservative(old, new, state.psi, multiplicative=True)
     xi = np.interp(new.nodes, old.nodes, state.xi)
-    return State(h=h, psi=np.minimum(psi, (1.0 - 1e-12) * h), xi=xi)
+    return State(h=h, psi=np.minimum(psi, (1.0 - PHI_EPS) * h), xi=xi)

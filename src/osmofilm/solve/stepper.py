@@ -19,6 +19,7 @@ import xarray as xr
 from sksundae.ida import IDA
 
 from ..model.parameters import require_positive
+from ..model.terms import first_unphysical
 from ..solve.dae import PSI, FilmDAE, H
 from ..solve.kernels import compiled_residual, resolve_backend
 
@@ -249,8 +250,8 @@ class SolverSettings:
 def positivity_violation(dae: FilmDAE, y: np.ndarray):
     """(field, node) of the first unphysical value in ``y``, or None.
 
-    Checks h > 0 and then 0 < phi = Psi/h < 1 at every node (NaN fails both);
-    called after every internal step.
+    Checks h > 0 and then 0 < phi = Psi/h < 1 at every node (NaN fails both;
+    :func:`osmofilm.model.terms.first_unphysical`); called after every internal step.
 
     Parameters
     ----------
@@ -287,14 +288,7 @@ def positivity_violation(dae: FilmDAE, y: np.ndarray):
     ('h', 3)
     """
     n = dae.nvar
-    h, psi = y[H::n], y[PSI::n]
-    # Reductions first (this runs after every step); NaN fails every comparison.
-    if not h.min() > 0:
-        return "h", int(np.argmax(~(h > 0)))
-    phi = psi / h
-    if not (phi.min() > 0 and phi.max() < 1):
-        return "phi", int(np.argmax(~((phi > 0) & (phi < 1))))
-    return None
+    return first_unphysical(y[H::n], y[PSI::n])
 
 
 class IDAStepper:
