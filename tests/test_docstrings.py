@@ -35,6 +35,7 @@ USER_MODULES = [
     "study.plot",
 ]
 INTERNAL_MODULES = [
+    "solve.layout",
     "solve.dae",
     "solve.kernels",
     "solve.mesh",

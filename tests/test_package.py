@@ -34,6 +34,7 @@ def test_every_module_imports_in_a_fresh_interpreter():
         "model.grid",
         "model.terms",
         "model.physics",
+        "solve.layout",
         "solve.dae",
         "solve.kernels",
         "solve.mesh",

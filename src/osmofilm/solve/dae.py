@@ -5,13 +5,9 @@ out as a DAE: which unknown and equation sit where, the vectorised (numpy)
 assembly of the residual, the analytic Jacobian assembled from the derivatives
 in :mod:`osmofilm.model.terms`, and consistent initial values.
 
-Unknowns and equations are interleaved per node so that the Jacobian is block
-tridiagonal.  Within a node the unknowns are stored as ``(m, Psi, p, h, xi)`` and
-the equations as ``(Psi, h, xi, p, m)``: of all 120 x 120 orderings this one gives
-the narrowest band (lower 5, upper 8; the natural order h, Psi, xi, p, m has 8 + 8),
-which cuts the difference-quotient Jacobian from 17 to 14 residual evaluations and
-halves the band LU work.  Code never relies on the order: it indexes with the
-position constants ``H, PSI, XI, P, M, E`` (unknowns) and ``EQ_H, ...`` (equations).
+Unknowns and equations are interleaved per node (block-tridiagonal Jacobian) in
+the order of :mod:`osmofilm.solve.layout`, whose position constants ``H, PSI, XI,
+P, M, E`` and ``EQ_H, ...`` are re-exported here.
 
 h, Psi, xi are differential; the pressure ``p = f_w'(h) - (h+xi)_xx`` and the
 biomass chemical potential ``m = mu_Psi = ln(phi/(1-phi))/Wm`` are algebraic.
@@ -30,6 +26,7 @@ from ..model import terms as model
 from ..model.grid import Grid, divergence, laplacian
 from ..model.initial import State
 from ..model.parameters import Parameters
+from .layout import EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, PSI, XI, E, H, Layout, M, P
 
 __all__ = [
     "FilmDAE",
@@ -46,33 +43,6 @@ __all__ = [
     "EQ_M",
     "EQ_E",
 ]
-
-#: Positions of the unknowns within a node's block of ``y`` (see module docstring).
-M, PSI, P, H, XI, E = range(6)
-#: Positions of the equations within a node's block of ``F``.
-EQ_PSI, EQ_H, EQ_XI, EQ_P, EQ_M, EQ_E = range(6)
-
-#: Which unknowns each equation couples to, at the nodes i-1, i, i+1.
-_COUPLING = {
-    EQ_H: ((H, PSI, P), (H, PSI, P), (H, PSI, P)),
-    EQ_PSI: ((H, PSI, P, M), (H, PSI, P, M), (H, PSI, P, M)),
-    EQ_XI: ((XI,), (H, P, XI), (XI,)),
-    EQ_P: ((H, XI), (H, XI, P), (H, XI)),
-    EQ_M: ((), (H, PSI, M), ()),
-    EQ_E: ((), (E, H, PSI, P), ()),
-}
-
-
-def _bandwidths(nvar: int) -> tuple[int, int]:
-    """(lower, upper) half-bandwidths of the Jacobian for ``nvar`` unknowns per node."""
-    offsets = [
-        (offset - 1) * nvar + var - eq
-        for eq, stencil in _COUPLING.items()
-        if eq < nvar
-        for offset, variables in enumerate(stencil)
-        for var in variables
-    ]
-    return -min(offsets), max(offsets)
 
 
 class FilmDAE:
@@ -110,6 +80,9 @@ class FilmDAE:
     ----------
     params, grid, mesh, start, track_exchange :
         As given (``start`` a float, ``track_exchange`` a bool).
+    layout : osmofilm.solve.layout.Layout
+        Where each unknown and equation sits; ``nvar``, ``size``, ``lband`` and
+        ``uband`` are its own.
     moving : bool
         Whether there is a moving mesh.
     nvar : int
@@ -178,9 +151,9 @@ class FilmDAE:
             self.reference_volumes = grid0.volumes
             self.inverse_reference_volumes = grid0.inverse_volumes
         self.track_exchange = bool(track_exchange)
-        self.nvar = 6 if track_exchange else 5
-        self.size = grid.size * self.nvar
-        self.lband, self.uband = _bandwidths(self.nvar)
+        self.layout = Layout(grid.size, self.track_exchange)
+        self.nvar, self.size = self.layout.nvar, self.layout.size
+        self.lband, self.uband = self.layout.lband, self.layout.uband
         self.constants = model.constants(params)
         self.growth = params.growth_rate != 0.0
         self._lap = grid.laplacian_stencil()
@@ -188,33 +161,19 @@ class FilmDAE:
 
     # -- layout ---------------------------------------------------------------
     def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
-        """The state vector (NEQ,) of node fields, each shape (N,) (e: default zeros)."""
-        y = np.empty(self.size)
-        n = self.nvar
-        y[H::n], y[PSI::n], y[XI::n], y[P::n], y[M::n] = h, psi, xi, p, m
-        if self.track_exchange:
-            y[E::n] = 0.0 if e is None else e
-        return y
+        """The state vector (NEQ,) of node fields, each shape (N,) (e: default zeros);
+        see :meth:`osmofilm.solve.layout.Layout.pack`."""
+        return self.layout.pack(h, psi, xi, p, m, e)
 
     def unpack(self, y: np.ndarray) -> dict[str, np.ndarray]:
-        """Views of the fields in ``y`` (shape (..., NEQ)) as ``{name: (..., N)}``."""
-        n = self.nvar
-        out = {
-            "h": y[..., H::n],
-            "psi": y[..., PSI::n],
-            "xi": y[..., XI::n],
-            "pressure": y[..., P::n],
-            "chemical_potential": y[..., M::n],
-        }
-        if self.track_exchange:
-            out["exchange"] = y[..., E::n]
-        return out
+        """Views of the fields in ``y`` (shape (..., NEQ)) as ``{name: (..., N)}``; see
+        :meth:`osmofilm.solve.layout.Layout.unpack`."""
+        return self.layout.unpack(y)
 
     @property
     def algebraic_indices(self) -> np.ndarray:
         """Sorted positions in ``y`` of the algebraic unknowns p and m, shape (2N,)."""
-        n, N = self.nvar, self.grid.size
-        return np.sort(np.concatenate([np.arange(P, N * n, n), np.arange(M, N * n, n)]))
+        return self.layout.algebraic_indices
 
     def geometry(self, t: float) -> tuple[Grid, np.ndarray | None]:
         """(grid, node velocities or None) at time t."""
@@ -258,10 +217,7 @@ class FilmDAE:
         self.residual(self.start, y0, yp0, res)
         # With yp = 0 the differential residuals are -(right-hand side).
         n = self.nvar
-        pairs = [(H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)]
-        if self.track_exchange:
-            pairs.append((E, EQ_E))
-        for var, eq in pairs:
+        for var, eq in self.layout.differential:
             yp0[var::n] = -res[eq::n]
         return y0, yp0
 
@@ -455,22 +411,10 @@ class FilmDAE:
             blocks[1, :, EQ_E, PSI] = -djo_dpsi
         return blocks
 
-    def _block_coordinates(self):
-        """Row and column of every entry of :meth:`jacobian_blocks` (same order)."""
-        n, N = self.nvar, self.grid.size
-        node = np.arange(N)[None, :, None, None]
-        offset = np.array([-1, 0, 1])[:, None, None, None]
-        eq = np.arange(n)[None, None, :, None]
-        var = np.arange(n)[None, None, None, :]
-        rows = np.broadcast_to(node * n + eq, (3, N, n, n))
-        cols = np.broadcast_to((node + offset) * n + var, (3, N, n, n))
-        valid = (cols >= 0) & (cols < N * n)
-        return rows, cols, valid
-
     def sparsity(self) -> sp.csc_matrix:
         """Block-tridiagonal CSC pattern of the Jacobian (cached)."""
         if self._pattern is None:
-            rows, cols, valid = self._block_coordinates()
+            rows, cols, valid = self.layout.block_coordinates()
             order = np.flatnonzero(valid.ravel())
             # Number the entries, convert to CSC, read off where each one went.
             coo = sp.coo_matrix(

@@ -29,21 +29,8 @@ import numpy as np
 
 from ..model import grid as operators
 from ..model import terms as model
-from ..solve.dae import (
-    EQ_E,
-    EQ_H,
-    EQ_M,
-    EQ_P,
-    EQ_PSI,
-    EQ_XI,
-    PSI,
-    XI,
-    E,
-    FilmDAE,
-    H,
-    M,
-    P,
-)
+from . import layout as L
+from .dae import FilmDAE
 
 __all__ = ["numba_available", "compiled_residual", "resolve_backend", "BACKENDS"]
 
@@ -175,9 +162,9 @@ def residual_kernel(
     res : ndarray, shape (NEQ,)
         Filled in place with the residual (rows as in :mod:`osmofilm.solve.dae`).
     layout : ndarray of int, shape (17,)
-        nvar; the positions of (h, Psi, xi, p, m, e) in a node's block; the rows
-        of their equations; then 0/1 flags track_exchange, growth (g != 0),
-        radial, moving.
+        :meth:`osmofilm.solve.layout.Layout.codes`: nvar; the positions of (h,
+        Psi, xi, p, m, e) in a node's block; the rows of their equations; then
+        0/1 flags track_exchange, growth (g != 0), radial, moving.
     c : ndarray, shape (N_CONSTANTS,)
         :func:`osmofilm.model.terms.constants`.
     inv_dx : ndarray, shape (N - 1,)
@@ -208,8 +195,7 @@ def residual_kernel(
     >>> import osmofilm
     >>> from osmofilm.solve import kernels
     >>> from osmofilm.model import terms as model
-    >>> from osmofilm.solve.dae import (E, EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, H, M, P, PSI,
-    ...                           XI, FilmDAE)
+    >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> grid = osmofilm.uniform_grid(100.0, 1.0)
     >>> dae = FilmDAE(params, grid)
@@ -220,8 +206,7 @@ def residual_kernel(
     >>> terms = {f"_{name}": getattr(source, name)
     ...          for source, names in kernels.TERMS.items() for name in names}
     >>> kernel = types.FunctionType(kernels.residual_kernel.__code__, dict(vars(kernels), **terms))
-    >>> layout = np.array([dae.nvar, H, PSI, XI, P, M, E, EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E,
-    ...                    0, 1, 0, 0])  # no exchange, growth, planar, fixed nodes
+    >>> layout = dae.layout.codes(growth=True, radial=False, moving=False)
     >>> res = np.empty(dae.size)
     >>> kernel(y, yp, res, layout, dae.constants, grid.inverse_spacing, grid.inverse_spacing,
     ...        grid.face_areas, grid.inverse_volumes, np.empty((7, grid.size)),
@@ -229,24 +214,26 @@ def residual_kernel(
     >>> bool(np.allclose(res, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
     True
     """
-    n = layout[0]
+    n = layout[L.CODE_NVAR]
+    u, q = L.CODE_UNKNOWNS, L.CODE_EQUATIONS
     i_h, i_psi, i_xi, i_p, i_m, i_e = (
-        layout[1],
-        layout[2],
-        layout[3],
-        layout[4],
-        layout[5],
-        layout[6],
+        layout[u],
+        layout[u + 1],
+        layout[u + 2],
+        layout[u + 3],
+        layout[u + 4],
+        layout[u + 5],
     )
     r_h, r_psi, r_xi, r_p, r_m, r_e = (
-        layout[7],
-        layout[8],
-        layout[9],
-        layout[10],
-        layout[11],
-        layout[12],
+        layout[q],
+        layout[q + 1],
+        layout[q + 2],
+        layout[q + 3],
+        layout[q + 4],
+        layout[q + 5],
     )
-    track, growth, radial, moving = layout[13], layout[14], layout[15], layout[16]
+    f = L.CODE_FLAGS
+    track, growth, radial, moving = layout[f], layout[f + 1], layout[f + 2], layout[f + 3]
     size = inv_vol.size
     h_node, phi_node = work[0], work[1]
     q_conv, q_cross, q_diff = work[2], work[3], work[4]
@@ -451,28 +438,7 @@ def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, 
     kernel = _kernel
     grid = dae.grid
     radial = grid.geometry != "planar"
-    layout = np.array(
-        [
-            dae.nvar,
-            H,
-            PSI,
-            XI,
-            P,
-            M,
-            E,
-            EQ_H,
-            EQ_PSI,
-            EQ_XI,
-            EQ_P,
-            EQ_M,
-            EQ_E,
-            int(dae.track_exchange),
-            int(dae.growth),
-            int(radial),
-            int(dae.moving),
-        ],
-        dtype=np.int64,
-    )
+    layout = dae.layout.codes(growth=dae.growth, radial=radial, moving=dae.moving)
     c = np.ascontiguousarray(dae.constants, dtype=float)
     work = np.empty((7, grid.size))
 
