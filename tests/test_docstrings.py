@@ -36,6 +36,7 @@ USER_MODULES = [
 ]
 INTERNAL_MODULES = [
     "solve.layout",
+    "solve.geometry",
     "solve.dae",
     "solve.kernels",
     "solve.mesh",

@@ -102,16 +102,16 @@ def divergence(face_flux, inverse_volumes, out=None):
 
     Parameters
     ----------
-    face_flux : ndarray, shape (..., N - 1)
+    face_flux : ndarray, shape (N - 1,)
         Flux times face area on the interior faces (e.g. h_a L / T planar).
     inverse_volumes : ndarray, shape (N,)
         1 / V of the cells.
-    out : ndarray, shape (..., N), optional
+    out : ndarray, shape (N,), optional
         Filled in place (may be a strided view); default a new array.
 
     Returns
     -------
-    ndarray, shape (..., N)
+    ndarray, shape (N,)
         The divergence (unit of ``face_flux`` times that of ``inverse_volumes``);
         ``out`` if given.
 
@@ -123,10 +123,12 @@ def divergence(face_flux, inverse_volumes, out=None):
     [2.0, 2.0, -6.0]
     """
     if out is None:
-        out = np.empty(face_flux.shape[:-1] + inverse_volumes.shape)
-    out[..., 1:-1] = cell_divergence(face_flux[..., :-1], face_flux[..., 1:], inverse_volumes[1:-1])
-    out[..., 0] = cell_divergence(0.0, face_flux[..., 0], inverse_volumes[0])
-    out[..., -1] = cell_divergence(face_flux[..., -1], 0.0, inverse_volumes[-1])
+        out = np.empty_like(inverse_volumes)
+    out[1:-1] = cell_divergence(face_flux[:-1], face_flux[1:], inverse_volumes[1:-1])
+    # The end cells in Python floats (the same IEEE operations, less overhead than numpy
+    # scalars): this runs four times per residual evaluation.
+    out[0] = cell_divergence(0.0, face_flux.item(0), inverse_volumes.item(0))
+    out[-1] = cell_divergence(face_flux.item(-1), 0.0, inverse_volumes.item(-1))
     return out
 
 
@@ -135,18 +137,18 @@ def laplacian(values, face_weights, inverse_volumes, out=None):
 
     Parameters
     ----------
-    values : ndarray, shape (..., N)
+    values : ndarray, shape (N,)
         Node values (e.g. h + xi in units of h_a).
     face_weights : ndarray, shape (N - 1,)
         Face area / spacing (units of 1/L planar, dimensionless radial).
     inverse_volumes : ndarray, shape (N,)
         1 / V of the cells.
-    out : ndarray, shape (..., N), optional
+    out : ndarray, shape (N,), optional
         Filled in place; default a new array.
 
     Returns
     -------
-    ndarray, shape (..., N)
+    ndarray, shape (N,)
         The Laplacian on the nodes, in the unit of ``values`` per L^2.
 
     Examples
@@ -157,9 +159,7 @@ def laplacian(values, face_weights, inverse_volumes, out=None):
     >>> laplacian(x**2, np.ones(4), np.array([2.0, 1.0, 1.0, 1.0, 2.0]))[1:-1].tolist()
     [2.0, 2.0, 2.0]
     """
-    return divergence(
-        face_difference(values[..., :-1], values[..., 1:], face_weights), inverse_volumes, out
-    )
+    return divergence(face_difference(values[:-1], values[1:], face_weights), inverse_volumes, out)
 
 
 def cell_geometry(nodes: np.ndarray, geometry: str):
@@ -307,7 +307,11 @@ class Grid:
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "inverse_spacing", 1.0 / spacing)
         object.__setattr__(self, "inverse_volumes", 1.0 / volumes)
-        object.__setattr__(self, "face_weights", self.inverse_spacing * face_areas)
+        # x 1 is exact: planar grids share the array.
+        weights = self.inverse_spacing * face_areas if self.geometry == "radial" else None
+        object.__setattr__(
+            self, "face_weights", self.inverse_spacing if weights is None else weights
+        )
 
     # -- geometry -----------------------------------------------------------
     @property

@@ -1,6 +1,7 @@
 """Discretisation and solvers: the DAE, its compiled kernels, the meshes, IDA, steady states.
 
 Modules: :mod:`~osmofilm.solve.layout` (where each unknown and equation sits, bandwidths),
+:mod:`~osmofilm.solve.geometry` (the cells at time t, fixed or moving, one interface),
 :mod:`~osmofilm.solve.dae` (residual, Jacobian, consistent initial values),
 :mod:`~osmofilm.solve.kernels` (the residual compiled with numba),
 :mod:`~osmofilm.solve.regrid` (grids that follow the front by regridding, conservative

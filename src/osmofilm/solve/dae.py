@@ -23,9 +23,10 @@ import scipy.sparse as sp
 
 from ..model import physics
 from ..model import terms as model
-from ..model.grid import Grid, divergence, laplacian
+from ..model.grid import Grid, divergence, face_difference, laplacian
 from ..model.initial import State
 from ..model.parameters import Parameters
+from .geometry import FixedGeometry, MovingGeometry
 from .layout import EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, PSI, XI, E, H, Layout, M, P
 
 __all__ = [
@@ -97,9 +98,12 @@ class FilmDAE:
     growth : bool
         Whether the growth rate g is non-zero (the growth term is skipped
         otherwise).
+    mesh_geometry : osmofilm.solve.geometry.FixedGeometry or MovingGeometry
+        The cells at time t (``mesh_geometry.at(t)``), with everything that
+        depends on whether the nodes move.
     reference_volumes, inverse_reference_volumes : ndarray, shape (N,)
-        Moving mesh only: the volumes V0 of the cells at ``start`` (units of L,
-        L^2 radial) and their inverses.
+        The volumes V0 of the cells at ``start`` (units of L, L^2 radial) and
+        their inverses (on fixed nodes, the grid's volumes).
 
     Examples
     --------
@@ -141,15 +145,12 @@ class FilmDAE:
         self.params = params
         self.grid = grid
         self.mesh = mesh
-        self.moving = mesh is not None
-        if self.moving:
-            grid0 = mesh.grid(start)
-            if grid0.size != grid.size or not np.allclose(
-                grid0.nodes, grid.nodes, rtol=0, atol=1e-9
-            ):
-                raise ValueError("grid must be the moving mesh at the start time")
-            self.reference_volumes = grid0.volumes
-            self.inverse_reference_volumes = grid0.inverse_volumes
+        self.mesh_geometry = (
+            FixedGeometry(grid) if mesh is None else MovingGeometry(mesh, grid, self.start)
+        )
+        self.moving = self.mesh_geometry.moving
+        self.reference_volumes = self.mesh_geometry.reference_volumes
+        self.inverse_reference_volumes = self.mesh_geometry.inverse_reference_volumes
         self.track_exchange = bool(track_exchange)
         self.layout = Layout(grid.size, self.track_exchange)
         self.nvar, self.size = self.layout.nvar, self.layout.size
@@ -176,32 +177,30 @@ class FilmDAE:
         return self.layout.algebraic_indices
 
     def geometry(self, t: float) -> tuple[Grid, np.ndarray | None]:
-        """(grid, node velocities or None) at time t."""
-        if not self.moving:
-            return self.grid, None
-        return self.mesh.grid(t), self.mesh.at(t)[1]
+        """(grid, node velocities or None) at time t; the grid a validated
+        :class:`~osmofilm.model.grid.Grid` (for output)."""
+        return self.mesh_geometry.grid_at(t), self.mesh_geometry.at(t).velocities
 
     def nodes(self, t: float) -> np.ndarray:
         """Node positions (N,) at time t."""
-        return self.mesh.at(t)[0].nodes if self.moving else self.grid.nodes
+        return self.mesh_geometry.at(t).cells.nodes
 
     def height(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nodes, film height h) of a state ``y`` at time t; h a copy, shapes (N,)."""
-        if not self.moving:
-            return self.grid.nodes, np.array(y[H :: self.nvar])
-        cells, _ = self.mesh.at(t)
-        return cells.nodes, y[H :: self.nvar] * (self.reference_volumes / cells.volumes)
+        frame = self.mesh_geometry.at(t)
+        return frame.cells.nodes, np.array(frame.node_values(y[H :: self.nvar]))
 
     def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
-        """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``."""
+        """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``.
+
+        The conserved unknowns h, Psi (and e) are returned as node values
+        (:meth:`osmofilm.solve.geometry.FixedGeometry.node_values`)."""
+        frame = self.mesh_geometry.at(t)
         out = {k: np.array(v) for k, v in self.unpack(y).items()}
-        grid = self.mesh.at(t)[0] if self.moving else self.grid
-        if self.moving:
-            to_node = self.reference_volumes / grid.volumes
-            for name in ("h", "psi", "exchange"):
-                if name in out:
-                    out[name] *= to_node
-        out["x"] = np.array(grid.nodes)
+        for name in ("h", "psi", "exchange"):
+            if name in out:
+                out[name] = np.array(frame.node_values(out[name]))
+        out["x"] = np.array(frame.cells.nodes)
         return out
 
     # -- consistent initial values ----------------------------------------------
@@ -234,13 +233,9 @@ class FilmDAE:
         relative to the moving faces and xi' follows the nodes.
         """
         c, n = self.constants, self.nvar
-        if self.moving:
-            grid, w = self.mesh.at(t)
-            to_node = self.reference_volumes * grid.inverse_volumes  # V0 / V
-            h, phi = model.evaluation_point(y[H::n] * to_node, y[PSI::n] * to_node, c)
-        else:
-            grid, w = self.grid, None
-            h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
+        frame = self.mesh_geometry.at(t)
+        grid = frame.cells
+        h, phi = model.evaluation_point(frame.node_values(y[H::n]), frame.node_values(y[PSI::n]), c)
         xi, p, m = y[XI::n], y[P::n], y[M::n]
         disjoining = model.disjoining_slope(h)
         q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
@@ -254,41 +249,27 @@ class FilmDAE:
             q_cross[1:],
             q_diff[:-1],
             q_diff[1:],
-            (p[1:] - p[:-1]) * inv_dx,
-            (m[1:] - m[:-1]) * inv_dx,
+            face_difference(p[:-1], p[1:], inv_dx),
+            face_difference(m[:-1], m[1:], inv_dx),
         )
-        if w is not None:
-            w_face = 0.5 * (w[1:] + w[:-1])
-            psi = phi * h
-            flux_h += model.mesh_flux(w_face, h[:-1], h[1:])
-            flux_psi += model.mesh_flux(w_face, psi[:-1], psi[1:])
-        radial = grid.geometry != "planar"
-        if radial:
+        frame.add_mesh_fluxes(flux_h, flux_psi, h, phi)
+        if grid.geometry != "planar":
             flux_h *= grid.face_areas
             flux_psi *= grid.face_areas
-        # Sources are per unit area of the current cells: per unit of V0 they scale by V/V0.
-        if self.moving:
-            inv_content = self.inverse_reference_volumes
-            to_cell = grid.volumes * inv_content  # V / V0
-            j_o_cell = j_o * to_cell
-        else:
-            inv_content, to_cell, j_o_cell = inv_vol, None, j_o
+        # Sources are per unit area of the current cells (per unit of V0 on a moving mesh).
+        j_o_cell = frame.cell_sources(j_o)
         out = res[EQ_H::n]
-        divergence(flux_h, inv_content, out)
+        divergence(flux_h, frame.inverse_content, out)
         out += yp[H::n]
         out -= j_o_cell
         out = res[EQ_PSI::n]
-        divergence(flux_psi, inv_content, out)
+        divergence(flux_psi, frame.inverse_content, out)
         out += yp[PSI::n]
         if self.growth:
-            growth = model.growth_flux(h, phi, c)
-            out -= growth if to_cell is None else growth * to_cell
+            out -= frame.cell_sources(model.growth_flux(h, phi, c))
         face_weight = grid.face_weights
         rate_xi = model.substrate_rate(disjoining, p, laplacian(xi, face_weight, inv_vol), xi, c)
-        if w is not None:
-            # w = 0 at both (fixed) ends.
-            x = grid.nodes
-            rate_xi[1:-1] += model.node_following(w[1:-1], xi[:-2], xi[2:], x[:-2], x[2:])
+        frame.add_node_following(rate_xi, xi)
         res[EQ_XI::n] = yp[XI::n] - rate_xi
         res[EQ_P::n] = model.pressure_residual(
             p, disjoining, laplacian(h + xi, face_weight, inv_vol)
@@ -306,12 +287,8 @@ class FilmDAE:
         entry is the derivative of a term of :mod:`osmofilm.model.terms` (the evaluation
         floors are ignored).
         """
-        if self.moving:
-            raise NotImplementedError(
-                "the analytic Jacobian is for fixed grids; the moving "
-                "mesh uses IDA's banded difference quotients"
-            )
-        c, grid, n, N = self.constants, self.grid, self.nvar, self.grid.size
+        grid = self.mesh_geometry.fixed_cells()  # NotImplementedError on a moving mesh
+        c, n, N = self.constants, self.nvar, grid.size
         h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
         p, m = y[P::n], y[M::n]
         q_conv, q_cross, q_diff = model.mobilities(h, phi, c)

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..model import grid as operators
 from ..model import terms as model
+from . import geometry as G
 from . import layout as L
 from .dae import FilmDAE
 
@@ -129,23 +130,7 @@ def resolve_backend(requested: str) -> str:
     return requested
 
 
-def residual_kernel(
-    y,
-    yp,
-    res,
-    layout,
-    c,
-    inv_dx,
-    face_weight,
-    face_area,
-    inv_vol,
-    work,
-    to_node,
-    to_cell,
-    inv_ref,
-    w,
-    x,
-):
+def residual_kernel(y, yp, res, layout, c, faces, nodes, work):
     """The residual of :class:`~osmofilm.solve.dae.FilmDAE` in one pass over the nodes.
 
     The Python source that numba compiles (:func:`compiled_residual` prepares the
@@ -167,22 +152,19 @@ def residual_kernel(
         0/1 flags track_exchange, growth (g != 0), radial, moving.
     c : ndarray, shape (N_CONSTANTS,)
         :func:`osmofilm.model.terms.constants`.
-    inv_dx : ndarray, shape (N - 1,)
-        Inverse spacings (units of 1/L).
-    face_weight : ndarray, shape (N - 1,)
-        Face area over spacing (``inv_dx`` on a planar grid).
-    face_area : ndarray, shape (N - 1,)
-        Face areas (1 planar, 2 pi r radial, units of L).
-    inv_vol : ndarray, shape (N,)
-        Inverse control volumes of the current cells.
+    faces, nodes : ndarray of shapes (3, N - 1) and (6, N), or tuples of their rows
+        The geometry at time t (:meth:`FixedGeometry.packed
+        <osmofilm.solve.geometry.FixedGeometry.packed>`,
+        :meth:`MovingFrame.packed <osmofilm.solve.geometry.MovingFrame.packed>`):
+        per face, shape (N - 1,),
+        1/spacing (1/L), area/spacing and area
+        (:data:`~osmofilm.solve.geometry.FACE_ROWS`); per node, shape (N,), 1/V of
+        the current cells, V0/V, V/V0, the inverse volumes the fluxes are divided
+        by, velocity w (L/T) and position x (L)
+        (:data:`~osmofilm.solve.geometry.NODE_ROWS`).  V0/V, V/V0, w and x are
+        read on a moving mesh only.
     work : ndarray, shape (7, N)
         Scratch space (overwritten).
-    to_node, to_cell, inv_ref : ndarray, shape (N,)
-        Moving mesh only: V0/V, V/V0 and 1/V0 (V0 the cell volumes at the start
-        time, V the current ones); ignored on a fixed grid.
-    w, x : ndarray, shape (N,)
-        Moving mesh only: node velocities (units of L/T) and positions (units
-        of L); ignored on a fixed grid.
 
     Examples
     --------
@@ -208,9 +190,8 @@ def residual_kernel(
     >>> kernel = types.FunctionType(kernels.residual_kernel.__code__, dict(vars(kernels), **terms))
     >>> layout = dae.layout.codes(growth=True, radial=False, moving=False)
     >>> res = np.empty(dae.size)
-    >>> kernel(y, yp, res, layout, dae.constants, grid.inverse_spacing, grid.inverse_spacing,
-    ...        grid.face_areas, grid.inverse_volumes, np.empty((7, grid.size)),
-    ...        None, None, None, None, None)
+    >>> faces, nodes = dae.mesh_geometry.at(0.0).packed()
+    >>> kernel(y, yp, res, layout, dae.constants, faces, nodes, np.empty((7, grid.size)))
     >>> bool(np.allclose(res, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
     True
     """
@@ -234,6 +215,17 @@ def residual_kernel(
     )
     f = L.CODE_FLAGS
     track, growth, radial, moving = layout[f], layout[f + 1], layout[f + 2], layout[f + 3]
+    inv_dx, face_weight, face_area = (
+        faces[G.FACE_INVERSE_SPACING],
+        faces[G.FACE_WEIGHT],
+        faces[G.FACE_AREA],
+    )
+    inv_vol, to_node, to_cell = (
+        nodes[G.NODE_INVERSE_VOLUME],
+        nodes[G.NODE_TO_NODE],
+        nodes[G.NODE_TO_CELL],
+    )
+    inv_ref, w, x = nodes[G.NODE_INVERSE_CONTENT], nodes[G.NODE_VELOCITY], nodes[G.NODE_POSITION]
     size = inv_vol.size
     h_node, phi_node = work[0], work[1]
     q_conv, q_cross, q_diff = work[2], work[3], work[4]
@@ -441,50 +433,10 @@ def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, 
     layout = dae.layout.codes(growth=dae.growth, radial=radial, moving=dae.moving)
     c = np.ascontiguousarray(dae.constants, dtype=float)
     work = np.empty((7, grid.size))
+    frame_at = dae.mesh_geometry.at
 
-    def arrays(grid, velocity):
-        inv_dx = np.ascontiguousarray(grid.inverse_spacing, dtype=float)
-        face_area = np.ascontiguousarray(grid.face_areas, dtype=float)
-        face_weight = inv_dx * face_area if radial else inv_dx
-        inv_vol = np.ascontiguousarray(grid.inverse_volumes, dtype=float)
-        if not dae.moving:
-            return (
-                inv_dx,
-                face_weight,
-                face_area,
-                inv_vol,
-                work,
-                inv_vol,
-                inv_vol,
-                inv_vol,
-                inv_vol,
-                inv_vol,
-            )
-        inv_ref = dae.inverse_reference_volumes
-        return (
-            inv_dx,
-            face_weight,
-            face_area,
-            inv_vol,
-            work,
-            dae.reference_volumes * inv_vol,
-            grid.volumes * inv_ref,
-            inv_ref,
-            np.ascontiguousarray(velocity, dtype=float),
-            np.ascontiguousarray(grid.nodes, dtype=float),
-        )
-
-    if not dae.moving:
-        fixed = arrays(grid, None)
-
-        def residual(t, y, yp, res):
-            kernel(y, yp, res, layout, c, *fixed)
-    else:
-        cache = [None, None]
-
-        def residual(t, y, yp, res):
-            if cache[0] != t:
-                cache[0], cache[1] = t, arrays(*dae.mesh.at(t))
-            kernel(y, yp, res, layout, c, *cache[1])
+    def residual(t, y, yp, res):
+        faces, nodes = frame_at(t).packed()
+        kernel(y, yp, res, layout, c, faces, nodes, work)
 
     return residual

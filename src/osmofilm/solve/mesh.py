@@ -420,7 +420,11 @@ class Cells:
         spacing, volumes, self.face_areas = cell_geometry(nodes, geometry)
         self.spacing, self.inverse_spacing = spacing, 1.0 / spacing
         self.volumes, self.inverse_volumes = volumes, 1.0 / volumes
-        self.face_weights = self.inverse_spacing * self.face_areas
+        # x 1 is exact: planar cells share the array.
+        planar = geometry == "planar"
+        self.face_weights = (
+            self.inverse_spacing if planar else self.inverse_spacing * self.face_areas
+        )
 
 
 @dataclass
