@@ -94,7 +94,7 @@ def cell_divergence(inflow, outflow, inverse_volume):
     return (outflow - inflow) * inverse_volume
 
 
-def divergence(face_flux, inverse_volumes, out=None):
+def divergence(face_flux, inverse_volumes):
     """Divergence on the nodes of a face flux (times face area) with no-flux ends.
 
     :func:`cell_divergence` of every cell, with zero flux through the outer
@@ -106,14 +106,11 @@ def divergence(face_flux, inverse_volumes, out=None):
         Flux times face area on the interior faces (e.g. h_a L / T planar).
     inverse_volumes : ndarray, shape (N,)
         1 / V of the cells.
-    out : ndarray, shape (N,), optional
-        Filled in place (may be a strided view); default a new array.
 
     Returns
     -------
     ndarray, shape (N,)
-        The divergence (unit of ``face_flux`` times that of ``inverse_volumes``);
-        ``out`` if given.
+        The divergence (unit of ``face_flux`` times that of ``inverse_volumes``).
 
     Examples
     --------
@@ -122,17 +119,14 @@ def divergence(face_flux, inverse_volumes, out=None):
     >>> divergence(np.array([1.0, 3.0]), np.array([2.0, 1.0, 2.0])).tolist()
     [2.0, 2.0, -6.0]
     """
-    if out is None:
-        out = np.empty_like(inverse_volumes)
-    out[1:-1] = cell_divergence(face_flux[:-1], face_flux[1:], inverse_volumes[1:-1])
-    # The end cells in Python floats (the same IEEE operations, less overhead than numpy
-    # scalars): this runs four times per residual evaluation.
-    out[0] = cell_divergence(0.0, face_flux.item(0), inverse_volumes.item(0))
-    out[-1] = cell_divergence(face_flux.item(-1), 0.0, inverse_volumes.item(-1))
-    return out
+    # The no-flux ends as zero fluxes through the two outer faces (N + 1 faces in all),
+    # so that every cell is one call of the same rule.
+    closed = np.zeros(face_flux.size + 2)
+    closed[1:-1] = face_flux
+    return cell_divergence(closed[:-1], closed[1:], inverse_volumes)
 
 
-def laplacian(values, face_weights, inverse_volumes, out=None):
+def laplacian(values, face_weights, inverse_volumes):
     """Laplacian with zero slope at both ends: :func:`divergence` of the face differences.
 
     Parameters
@@ -143,8 +137,6 @@ def laplacian(values, face_weights, inverse_volumes, out=None):
         Face area / spacing (units of 1/L planar, dimensionless radial).
     inverse_volumes : ndarray, shape (N,)
         1 / V of the cells.
-    out : ndarray, shape (N,), optional
-        Filled in place; default a new array.
 
     Returns
     -------
@@ -159,7 +151,7 @@ def laplacian(values, face_weights, inverse_volumes, out=None):
     >>> laplacian(x**2, np.ones(4), np.array([2.0, 1.0, 1.0, 1.0, 2.0]))[1:-1].tolist()
     [2.0, 2.0, 2.0]
     """
-    return divergence(face_difference(values[:-1], values[1:], face_weights), inverse_volumes, out)
+    return divergence(face_difference(values[:-1], values[1:], face_weights), inverse_volumes)
 
 
 def cell_geometry(nodes: np.ndarray, geometry: str):

@@ -259,12 +259,10 @@ class FilmDAE:
         # Sources are per unit area of the current cells (per unit of V0 on a moving mesh).
         j_o_cell = frame.cell_sources(j_o)
         out = res[EQ_H::n]
-        divergence(flux_h, frame.inverse_content, out)
-        out += yp[H::n]
+        np.add(divergence(flux_h, frame.inverse_content), yp[H::n], out=out)
         out -= j_o_cell
         out = res[EQ_PSI::n]
-        divergence(flux_psi, frame.inverse_content, out)
-        out += yp[PSI::n]
+        np.add(divergence(flux_psi, frame.inverse_content), yp[PSI::n], out=out)
         if self.growth:
             out -= frame.cell_sources(model.growth_flux(h, phi, c))
         face_weight = grid.face_weights
