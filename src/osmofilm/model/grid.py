@@ -33,6 +33,7 @@ __all__ = [
     "uniform_grid",
     "cell_geometry",
     "face_difference",
+    "face_mean",
     "cell_divergence",
     "divergence",
     "laplacian",
@@ -67,6 +68,28 @@ def face_difference(left, right, weight):
     1.5
     """
     return (right - left) * weight
+
+
+def face_mean(left, right):
+    """(left + right) / 2 at a face: a node quantity (a mobility, a node velocity) on the face.
+
+    Parameters
+    ----------
+    left, right : float or ndarray
+        Node values left and right of each face (any unit), broadcastable.
+
+    Returns
+    -------
+    float or ndarray
+        The arithmetic mean, the broadcast shape, in the unit of the values.
+
+    Examples
+    --------
+    >>> from osmofilm.model.grid import face_mean
+    >>> face_mean(1.0, 4.0)
+    2.5
+    """
+    return 0.5 * (right + left)
 
 
 def cell_divergence(inflow, outflow, inverse_volume):
@@ -409,7 +432,7 @@ class Grid:
         >>> grid.face_average(grid.nodes**2).tolist()
         [0.5, 2.5, 6.5, 12.5]
         """
-        return 0.5 * (values[1:] + values[:-1])
+        return face_mean(values[:-1], values[1:])
 
     def face_gradient(self, values: np.ndarray) -> np.ndarray:
         """Difference quotient across each face, shape (N-1,).

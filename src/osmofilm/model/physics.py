@@ -375,8 +375,8 @@ def free_energy(grid: Grid, h, psi, xi, params: Parameters):
     (3,)
     """
     h, psi, xi = np.asarray(h), np.asarray(psi), np.asarray(xi)
-    surface = np.diff(h + xi, axis=-1) * grid.inverse_spacing
-    solid = np.diff(xi, axis=-1) * grid.inverse_spacing
+    surface = grid.face_gradient(h + xi)
+    solid = grid.face_gradient(xi)
     gradient = (
         0.5 * (surface**2 + params.tension_ratio * solid**2) @ (grid.spacing * grid.face_areas)
     )

@@ -11,7 +11,8 @@ finite differences of the residual row by row and the fluxes against the
 variational derivatives of :func:`osmofilm.model.physics.free_energy`.
 
 The equations (see docs/model.md; D is the face-flux divergence, L the Laplacian,
-both taken with the cell volumes V and face areas A of the geometry)::
+both taken with the cell volumes V and face areas A of the geometry and written
+once, with the face differences and means, in :mod:`osmofilm.model.grid`)::
 
     (V h)'   / V0 + D0[A (F_h   - w h)]   - j_o V/V0 = 0,   F_h   = -Q_hh dp/dx
     (V Psi)' / V0 + D0[A (F_Psi - w Psi)] - j_g V/V0 = 0,   F_Psi = -Q_hPsi dp/dx - Q_diff dm/dx

@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..model import terms as model
-from ..model.grid import Grid
+from ..model.grid import Grid, face_mean
 
 __all__ = [
     "FixedGeometry",
@@ -283,7 +283,7 @@ class MovingFrame:
         """Add the ALE fluxes through the moving faces to ``flux_h``, ``flux_psi`` (N - 1,)
         in place, from the node values h and phi (N,)."""
         w = self.velocities
-        w_face = 0.5 * (w[1:] + w[:-1])
+        w_face = face_mean(w[:-1], w[1:])
         psi = phi * h
         flux_h += model.mesh_flux(w_face, h[:-1], h[1:])
         flux_psi += model.mesh_flux(w_face, psi[:-1], psi[1:])

@@ -1,18 +1,21 @@
 """The DAE residual compiled with numba (optional: ``pip install 'osmofilm[fast]'``).
 
-The terms are the functions of :mod:`osmofilm.model.terms`, compiled by numba and
-called from one loop over the nodes; only the loop (the order in which faces and
-nodes are visited) is written here, so this residual equals the numpy one of
-:meth:`osmofilm.solve.dae.FilmDAE.residual` to round-off by construction (the tests
-check it).  The numpy residual is a chain of about 45 array operations on
-~800-element arrays, so its cost is mostly per-call overhead; the loop costs
-about a third of that, most of it the three logarithms/exponentials per node.
+The terms are the functions of :mod:`osmofilm.model.terms` and the discrete
+operators of :mod:`osmofilm.model.grid` (:data:`TERMS`), compiled by numba and
+called from one loop over the nodes; the geometry at time t comes packed from
+:mod:`osmofilm.solve.geometry` and the layout codes from :mod:`osmofilm.solve.layout`.
+Only the loop (the order in which faces and nodes are visited) is written here,
+so this residual equals the numpy one of :meth:`osmofilm.solve.dae.FilmDAE.residual`
+to round-off by construction (the tests check it).  The numpy residual is a chain
+of about 45 array operations on ~800-element arrays, so its cost is mostly per-call
+overhead; the loop costs about a third of that, most of it the three
+logarithms/exponentials per node.
 
 numba is imported only when a compiled residual is first asked for, so that
 ``import osmofilm`` stays light.  The machine code is cached on disk in a folder
-named after a hash of this file and of :mod:`osmofilm.model.terms` (numba's own cache
-check looks only at the file that defines the kernel, so an edited model would
-otherwise run stale code); it compiles once per installation and model version.
+named after a hash of this file and of the modules of :data:`TERMS` (numba's own
+cache check looks only at the file that defines the kernel, so an edited model
+would otherwise run stale code); it compiles once per installation and model version.
 """
 
 from __future__ import annotations
@@ -56,14 +59,14 @@ TERMS = {
         "face_fluxes",
         "mesh_flux",
     ),
-    operators: ("face_difference", "cell_divergence"),
+    operators: ("face_difference", "face_mean", "cell_divergence"),
 }
 
 # The compiled terms, as module globals ``_<name>``; set by _build_kernel before the
 # kernel is compiled (numba resolves these globals at compile time).
 _evaluation_point = _disjoining_slope = _mobilities = _osmotic_flux = None
 _growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = _mesh_flux = None
-_pressure_residual = _node_following = _face_difference = _cell_divergence = None
+_pressure_residual = _node_following = _face_difference = _face_mean = _cell_divergence = None
 
 
 def numba_available() -> bool:
@@ -260,7 +263,7 @@ def residual_kernel(y, yp, res, layout, c, faces, nodes, work):
                 _face_difference(y[b + i_m], y[e + i_m], inv),
             )
             if moving:
-                w_face = 0.5 * (w[i + 1] + w[i])
+                w_face = _face_mean(w[i], w[i + 1])
                 right_h += _mesh_flux(w_face, h_node[i], h_node[i + 1])
                 right_psi += _mesh_flux(
                     w_face, phi_node[i] * h_node[i], phi_node[i + 1] * h_node[i + 1]
