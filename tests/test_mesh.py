@@ -71,6 +71,32 @@ def test_compiled_moving_residual_equals_the_numpy_one(geometry):
     np.testing.assert_allclose(compiled, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max())
 
 
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+@pytest.mark.parametrize("geometry", ["planar", "radial"])
+def test_a_mesh_at_rest_is_the_fixed_grid_of_its_nodes(geometry, backend):
+    """The two geometries behind FilmDAE's one interface agree when the nodes do not
+    move: same residual (to round-off: V0/V is 1 only to round-off), same fields."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    params = Parameters(softness=1e2, growth_rate=5.3e-6)
+    moving, state = _moving_dae(params, geometry, speed=0.0)
+    fixed = FilmDAE(params, moving.grid, track_exchange=True)
+    rng = np.random.default_rng(5)
+    y, _ = fixed.consistent_initial(
+        State(state.h, state.psi * (1 + 0.2 * rng.random(state.h.size)), state.xi)
+    )
+    yp = rng.standard_normal(fixed.size)
+    results = []
+    for dae in (fixed, moving):
+        res = np.empty(dae.size)
+        residual = dae.residual if backend == "numpy" else kernels.compiled_residual(dae)
+        residual(50.0, y, yp, res)
+        results.append(res)
+    np.testing.assert_allclose(results[1], results[0], rtol=1e-12, atol=1e-13)
+    for name, value in fixed.fields(50.0, y).items():
+        np.testing.assert_allclose(moving.fields(50.0, y)[name], value, rtol=1e-14, err_msg=name)
+
+
 @pytest.mark.parametrize("geometry", ["planar", "radial"])
 def test_budgets_hold_to_round_off_on_a_moving_mesh(geometry):
     """The cells move by tens of spacings; int Psi (g = 0) stays put and int h changes
