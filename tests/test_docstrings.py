@@ -37,6 +37,8 @@ USER_MODULES = [
     "study.plot",
 ]
 INTERNAL_MODULES = [
+    "solve.layout",
+    "solve.geometry",
     "solve.dae",
     "solve.kernels",
     "solve.mesh",

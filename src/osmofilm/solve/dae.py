@@ -5,13 +5,9 @@ out as a DAE: which unknown and equation sit where, the vectorised (numpy)
 assembly of the residual, the analytic Jacobian assembled from the derivatives
 in :mod:`osmofilm.model.terms`, and consistent initial values.
 
-Unknowns and equations are interleaved per node so that the Jacobian is block
-tridiagonal.  Within a node the unknowns are stored as ``(m, Psi, p, h, xi)`` and
-the equations as ``(Psi, h, xi, p, m)``: of all 120 x 120 orderings this one gives
-the narrowest band (lower 5, upper 8; the natural order h, Psi, xi, p, m has 8 + 8),
-which cuts the difference-quotient Jacobian from 17 to 14 residual evaluations and
-halves the band LU work.  Code never relies on the order: it indexes with the
-position constants ``H, PSI, XI, P, M, E`` (unknowns) and ``EQ_H, ...`` (equations).
+Unknowns and equations are interleaved per node (block-tridiagonal Jacobian) in
+the order of :mod:`osmofilm.solve.layout`, whose position constants ``H, PSI, XI,
+P, M, E`` and ``EQ_H, ...`` are re-exported here.
 
 h, Psi, xi are differential; the pressure ``p = f_w'(h) - (h+xi)_xx`` and the
 biomass chemical potential ``m = mu_Psi = ln(phi/(1-phi))/Wm`` are algebraic.
@@ -27,9 +23,11 @@ import scipy.sparse as sp
 
 from ..model import physics
 from ..model import terms as model
-from ..model.grid import Grid
+from ..model.grid import Grid, divergence, face_difference, laplacian
 from ..model.initial import State
 from ..model.parameters import Parameters
+from .geometry import FixedGeometry, MovingGeometry
+from .layout import EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, PSI, XI, E, H, Layout, M, P
 
 __all__ = [
     "FilmDAE",
@@ -46,53 +44,6 @@ __all__ = [
     "EQ_M",
     "EQ_E",
 ]
-
-#: Positions of the unknowns within a node's block of ``y`` (see module docstring).
-M, PSI, P, H, XI, E = range(6)
-#: Positions of the equations within a node's block of ``F``.
-EQ_PSI, EQ_H, EQ_XI, EQ_P, EQ_M, EQ_E = range(6)
-
-#: Which unknowns each equation couples to, at the nodes i-1, i, i+1.
-_COUPLING = {
-    EQ_H: ((H, PSI, P), (H, PSI, P), (H, PSI, P)),
-    EQ_PSI: ((H, PSI, P, M), (H, PSI, P, M), (H, PSI, P, M)),
-    EQ_XI: ((XI,), (H, P, XI), (XI,)),
-    EQ_P: ((H, XI), (H, XI, P), (H, XI)),
-    EQ_M: ((), (H, PSI, M), ()),
-    EQ_E: ((), (E, H, PSI, P), ()),
-}
-
-
-def _bandwidths(nvar: int) -> tuple[int, int]:
-    """(lower, upper) half-bandwidths of the Jacobian for ``nvar`` unknowns per node."""
-    offsets = [
-        (offset - 1) * nvar + var - eq
-        for eq, stencil in _COUPLING.items()
-        if eq < nvar
-        for offset, variables in enumerate(stencil)
-        for var in variables
-    ]
-    return -min(offsets), max(offsets)
-
-
-def _divergence(flux: np.ndarray, inv_vol: np.ndarray, out: np.ndarray) -> None:
-    """out = divergence of the face flux (N-1,) over the volumes, no-flux ends."""
-    out[0] = flux[0]
-    out[1:-1] = flux[1:] - flux[:-1]
-    out[-1] = -flux[-1]
-    out *= inv_vol
-
-
-def _laplacian(u: np.ndarray, face_weight: np.ndarray, inv_vol: np.ndarray) -> np.ndarray:
-    """Grid Laplacian with zero-slope ends; ``face_weight`` = A/dx per face (as
-    Grid.laplacian, inlined for speed)."""
-    grad = (u[1:] - u[:-1]) * face_weight
-    out = np.empty_like(u)
-    out[0] = grad[0]
-    out[1:-1] = grad[1:] - grad[:-1]
-    out[-1] = -grad[-1]
-    out *= inv_vol
-    return out
 
 
 class FilmDAE:
@@ -130,6 +81,9 @@ class FilmDAE:
     ----------
     params, grid, mesh, start, track_exchange :
         As given (``start`` a float, ``track_exchange`` a bool).
+    layout : osmofilm.solve.layout.Layout
+        Where each unknown and equation sits; ``nvar``, ``size``, ``lband`` and
+        ``uband`` are its own.
     moving : bool
         Whether there is a moving mesh.
     nvar : int
@@ -144,9 +98,12 @@ class FilmDAE:
     growth : bool
         Whether the growth rate g is non-zero (the growth term is skipped
         otherwise).
+    mesh_geometry : osmofilm.solve.geometry.FixedGeometry or MovingGeometry
+        The cells at time t (``mesh_geometry.at(t)``), with everything that
+        depends on whether the nodes move.
     reference_volumes, inverse_reference_volumes : ndarray, shape (N,)
-        Moving mesh only: the volumes V0 of the cells at ``start`` (units of L,
-        L^2 radial) and their inverses.
+        The volumes V0 of the cells at ``start`` (units of L, L^2 radial) and
+        their inverses (on fixed nodes, the grid's volumes).
 
     Examples
     --------
@@ -188,19 +145,16 @@ class FilmDAE:
         self.params = params
         self.grid = grid
         self.mesh = mesh
-        self.moving = mesh is not None
-        if self.moving:
-            grid0 = mesh.grid(start)
-            if grid0.size != grid.size or not np.allclose(
-                grid0.nodes, grid.nodes, rtol=0, atol=1e-9
-            ):
-                raise ValueError("grid must be the moving mesh at the start time")
-            self.reference_volumes = grid0.volumes
-            self.inverse_reference_volumes = grid0.inverse_volumes
+        self.mesh_geometry = (
+            FixedGeometry(grid) if mesh is None else MovingGeometry(mesh, grid, self.start)
+        )
+        self.moving = self.mesh_geometry.moving
+        self.reference_volumes = self.mesh_geometry.reference_volumes
+        self.inverse_reference_volumes = self.mesh_geometry.inverse_reference_volumes
         self.track_exchange = bool(track_exchange)
-        self.nvar = 6 if track_exchange else 5
-        self.size = grid.size * self.nvar
-        self.lband, self.uband = _bandwidths(self.nvar)
+        self.layout = Layout(grid.size, self.track_exchange)
+        self.nvar, self.size = self.layout.nvar, self.layout.size
+        self.lband, self.uband = self.layout.lband, self.layout.uband
         self.constants = model.constants(params)
         self.growth = params.growth_rate != 0.0
         self._lap = grid.laplacian_stencil()
@@ -208,61 +162,45 @@ class FilmDAE:
 
     # -- layout ---------------------------------------------------------------
     def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
-        """The state vector (NEQ,) of node fields, each shape (N,) (e: default zeros)."""
-        y = np.empty(self.size)
-        n = self.nvar
-        y[H::n], y[PSI::n], y[XI::n], y[P::n], y[M::n] = h, psi, xi, p, m
-        if self.track_exchange:
-            y[E::n] = 0.0 if e is None else e
-        return y
+        """The state vector (NEQ,) of node fields, each shape (N,) (e: default zeros);
+        see :meth:`osmofilm.solve.layout.Layout.pack`."""
+        return self.layout.pack(h, psi, xi, p, m, e)
 
     def unpack(self, y: np.ndarray) -> dict[str, np.ndarray]:
-        """Views of the fields in ``y`` (shape (..., NEQ)) as ``{name: (..., N)}``."""
-        n = self.nvar
-        out = {
-            "h": y[..., H::n],
-            "psi": y[..., PSI::n],
-            "xi": y[..., XI::n],
-            "pressure": y[..., P::n],
-            "chemical_potential": y[..., M::n],
-        }
-        if self.track_exchange:
-            out["exchange"] = y[..., E::n]
-        return out
+        """Views of the fields in ``y`` (shape (..., NEQ)) as ``{name: (..., N)}``; see
+        :meth:`osmofilm.solve.layout.Layout.unpack`."""
+        return self.layout.unpack(y)
 
     @property
     def algebraic_indices(self) -> np.ndarray:
         """Sorted positions in ``y`` of the algebraic unknowns p and m, shape (2N,)."""
-        n, N = self.nvar, self.grid.size
-        return np.sort(np.concatenate([np.arange(P, N * n, n), np.arange(M, N * n, n)]))
+        return self.layout.algebraic_indices
 
     def geometry(self, t: float) -> tuple[Grid, np.ndarray | None]:
-        """(grid, node velocities or None) at time t."""
-        if not self.moving:
-            return self.grid, None
-        return self.mesh.grid(t), self.mesh.at(t)[1]
+        """(grid, node velocities or None) at time t; the grid a validated
+        :class:`~osmofilm.model.grid.Grid` (for output)."""
+        return self.mesh_geometry.grid_at(t), self.mesh_geometry.at(t).velocities
 
     def nodes(self, t: float) -> np.ndarray:
         """Node positions (N,) at time t."""
-        return self.mesh.at(t)[0].nodes if self.moving else self.grid.nodes
+        return self.mesh_geometry.at(t).cells.nodes
 
     def height(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nodes, film height h) of a state ``y`` at time t; h a copy, shapes (N,)."""
-        if not self.moving:
-            return self.grid.nodes, np.array(y[H :: self.nvar])
-        cells, _ = self.mesh.at(t)
-        return cells.nodes, y[H :: self.nvar] * (self.reference_volumes / cells.volumes)
+        frame = self.mesh_geometry.at(t)
+        return frame.cells.nodes, np.array(frame.node_values(y[H :: self.nvar]))
 
     def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
-        """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``."""
+        """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``.
+
+        The conserved unknowns h, Psi (and e) are returned as node values
+        (:meth:`osmofilm.solve.geometry.FixedGeometry.node_values`)."""
+        frame = self.mesh_geometry.at(t)
         out = {k: np.array(v) for k, v in self.unpack(y).items()}
-        grid = self.mesh.at(t)[0] if self.moving else self.grid
-        if self.moving:
-            to_node = self.reference_volumes / grid.volumes
-            for name in ("h", "psi", "exchange"):
-                if name in out:
-                    out[name] *= to_node
-        out["x"] = np.array(grid.nodes)
+        for name in ("h", "psi", "exchange"):
+            if name in out:
+                out[name] = np.array(frame.node_values(out[name]))
+        out["x"] = np.array(frame.cells.nodes)
         return out
 
     # -- consistent initial values ----------------------------------------------
@@ -278,37 +216,11 @@ class FilmDAE:
         self.residual(self.start, y0, yp0, res)
         # With yp = 0 the differential residuals are -(right-hand side).
         n = self.nvar
-        pairs = [(H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)]
-        if self.track_exchange:
-            pairs.append((E, EQ_E))
-        for var, eq in pairs:
+        for var, eq in self.layout.differential:
             yp0[var::n] = -res[eq::n]
         return y0, yp0
 
     # -- residual -----------------------------------------------------------------
-    def rates(self, y: np.ndarray) -> dict[str, np.ndarray]:
-        """Face fluxes (N-1,) and local sources (N,) of a state vector ``y`` (NEQ,)."""
-        c, n, grid = self.constants, self.nvar, self.grid
-        h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
-        p, m = y[P::n], y[M::n]
-        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
-        flux_h, flux_psi = model.face_fluxes(
-            q_conv[:-1],
-            q_conv[1:],
-            q_cross[:-1],
-            q_cross[1:],
-            q_diff[:-1],
-            q_diff[1:],
-            grid.face_gradient(p),
-            grid.face_gradient(m),
-        )
-        return {
-            "flux_h": flux_h,
-            "flux_psi": flux_psi,
-            "osmotic_flux": model.osmotic_flux(p, np.log1p(-phi), c),
-            "growth": model.growth_flux(h, phi, c) if self.growth else np.zeros_like(h),
-        }
-
     def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
         """IDA residual callback: fills ``res`` (NEQ,) in place.
 
@@ -321,13 +233,9 @@ class FilmDAE:
         relative to the moving faces and xi' follows the nodes.
         """
         c, n = self.constants, self.nvar
-        if self.moving:
-            grid, w = self.mesh.at(t)
-            to_node = self.reference_volumes * grid.inverse_volumes  # V0 / V
-            h, phi = model.evaluation_point(y[H::n] * to_node, y[PSI::n] * to_node, c)
-        else:
-            grid, w = self.grid, None
-            h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
+        frame = self.mesh_geometry.at(t)
+        grid = frame.cells
+        h, phi = model.evaluation_point(frame.node_values(y[H::n]), frame.node_values(y[PSI::n]), c)
         xi, p, m = y[XI::n], y[P::n], y[M::n]
         disjoining = model.disjoining_slope(h)
         q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
@@ -341,42 +249,29 @@ class FilmDAE:
             q_cross[1:],
             q_diff[:-1],
             q_diff[1:],
-            (p[1:] - p[:-1]) * inv_dx,
-            (m[1:] - m[:-1]) * inv_dx,
+            face_difference(p[:-1], p[1:], inv_dx),
+            face_difference(m[:-1], m[1:], inv_dx),
         )
-        if w is not None:
-            w_face = 0.5 * (w[1:] + w[:-1])
-            psi = phi * h
-            flux_h += model.mesh_flux(w_face, h[:-1], h[1:])
-            flux_psi += model.mesh_flux(w_face, psi[:-1], psi[1:])
-        radial = grid.geometry != "planar"
-        if radial:
+        frame.add_mesh_fluxes(flux_h, flux_psi, h, phi)
+        if grid.geometry != "planar":
             flux_h *= grid.face_areas
             flux_psi *= grid.face_areas
-        # Sources are per unit area of the current cells: per unit of V0 they scale by V/V0.
-        if self.moving:
-            inv_content = self.inverse_reference_volumes
-            to_cell = grid.volumes * inv_content  # V / V0
-            j_o_cell = j_o * to_cell
-        else:
-            inv_content, to_cell, j_o_cell = inv_vol, None, j_o
+        # Sources are per unit area of the current cells (per unit of V0 on a moving mesh).
+        j_o_cell = frame.cell_sources(j_o)
         out = res[EQ_H::n]
-        _divergence(flux_h, inv_content, out)
-        out += yp[H::n]
+        np.add(divergence(flux_h, frame.inverse_content), yp[H::n], out=out)
         out -= j_o_cell
         out = res[EQ_PSI::n]
-        _divergence(flux_psi, inv_content, out)
-        out += yp[PSI::n]
+        np.add(divergence(flux_psi, frame.inverse_content), yp[PSI::n], out=out)
         if self.growth:
-            growth = model.growth_flux(h, phi, c)
-            out -= growth if to_cell is None else growth * to_cell
-        face_weight = inv_dx * grid.face_areas if radial else inv_dx
-        rate_xi = model.substrate_rate(disjoining, p, _laplacian(xi, face_weight, inv_vol), xi, c)
-        if w is not None:
-            # Central slope at interior nodes; w = 0 at both (fixed) ends.
-            rate_xi[1:-1] += w[1:-1] * ((xi[2:] - xi[:-2]) / (grid.nodes[2:] - grid.nodes[:-2]))
+            out -= frame.cell_sources(model.growth_flux(h, phi, c))
+        face_weight = grid.face_weights
+        rate_xi = model.substrate_rate(disjoining, p, laplacian(xi, face_weight, inv_vol), xi, c)
+        frame.add_node_following(rate_xi, xi)
         res[EQ_XI::n] = yp[XI::n] - rate_xi
-        res[EQ_P::n] = p - disjoining + _laplacian(h + xi, face_weight, inv_vol)
+        res[EQ_P::n] = model.pressure_residual(
+            p, disjoining, laplacian(h + xi, face_weight, inv_vol)
+        )
         res[EQ_M::n] = m - model.biomass_potential(phi, log_solvent, c)
         if self.track_exchange:
             res[EQ_E::n] = yp[E::n] - j_o_cell
@@ -390,21 +285,24 @@ class FilmDAE:
         entry is the derivative of a term of :mod:`osmofilm.model.terms` (the evaluation
         floors are ignored).
         """
-        if self.moving:
-            raise NotImplementedError(
-                "the analytic Jacobian is for fixed grids; the moving "
-                "mesh uses IDA's banded difference quotients"
-            )
-        c, grid, n, N = self.constants, self.grid, self.nvar, self.grid.size
+        grid = self.mesh_geometry.fixed_cells()  # NotImplementedError on a moving mesh
+        c, n, N = self.constants, self.nvar, grid.size
         h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
         p, m = y[P::n], y[M::n]
         q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
         dqc_dh, dqc_dpsi, dqx_dh, dqx_dpsi, dqd_dh, dqd_dpsi = model.mobility_derivatives(h, phi, c)
-        weight = grid.inverse_spacing * grid.face_areas  # A / dx per face
-        dp = grid.face_gradient(p)
-        dm = grid.face_gradient(m)
+        weight = grid.face_weights  # A / dx per face
         area = grid.face_areas
-        qc_f, qx_f, qd_f = (grid.face_average(q) for q in (q_conv, q_cross, q_diff))
+        dfh_dq, dfh_ddp, dfpsi_dqx, dfpsi_dqd, dfpsi_ddp, dfpsi_ddm = model.face_flux_derivatives(
+            q_conv[:-1],
+            q_conv[1:],
+            q_cross[:-1],
+            q_cross[1:],
+            q_diff[:-1],
+            q_diff[1:],
+            grid.face_gradient(p),
+            grid.face_gradient(m),
+        )
 
         def face_derivatives(rows):
             """d(A F)/d(unknowns) at the left (L) and right (R) node of each face."""
@@ -415,26 +313,26 @@ class FilmDAE:
                 right[:, var] = d_right
             return left, right
 
-        half_area = 0.5 * area
+        # A face gradient d = (u_R - u_L) / dx: dd/du_L = -1/dx, dd/du_R = 1/dx.
         fh = face_derivatives(
             {
-                H: (-half_area * dqc_dh[:-1] * dp, -half_area * dqc_dh[1:] * dp),
-                PSI: (-half_area * dqc_dpsi[:-1] * dp, -half_area * dqc_dpsi[1:] * dp),
-                P: (qc_f * weight, -qc_f * weight),
+                H: (area * dfh_dq * dqc_dh[:-1], area * dfh_dq * dqc_dh[1:]),
+                PSI: (area * dfh_dq * dqc_dpsi[:-1], area * dfh_dq * dqc_dpsi[1:]),
+                P: (-dfh_ddp * weight, dfh_ddp * weight),
             }
         )
         fpsi = face_derivatives(
             {
                 H: (
-                    -half_area * (dqx_dh[:-1] * dp + dqd_dh[:-1] * dm),
-                    -half_area * (dqx_dh[1:] * dp + dqd_dh[1:] * dm),
+                    area * (dfpsi_dqx * dqx_dh[:-1] + dfpsi_dqd * dqd_dh[:-1]),
+                    area * (dfpsi_dqx * dqx_dh[1:] + dfpsi_dqd * dqd_dh[1:]),
                 ),
                 PSI: (
-                    -half_area * (dqx_dpsi[:-1] * dp + dqd_dpsi[:-1] * dm),
-                    -half_area * (dqx_dpsi[1:] * dp + dqd_dpsi[1:] * dm),
+                    area * (dfpsi_dqx * dqx_dpsi[:-1] + dfpsi_dqd * dqd_dpsi[:-1]),
+                    area * (dfpsi_dqx * dqx_dpsi[1:] + dfpsi_dqd * dqd_dpsi[1:]),
                 ),
-                P: (qx_f * weight, -qx_f * weight),
-                M: (qd_f * weight, -qd_f * weight),
+                P: (-dfpsi_ddp * weight, dfpsi_ddp * weight),
+                M: (-dfpsi_ddm * weight, dfpsi_ddm * weight),
             }
         )
 
@@ -458,20 +356,21 @@ class FilmDAE:
             blocks[1, :, EQ_PSI, PSI] -= djg_dpsi
 
         lower, diagonal, upper = self._lap
-        k, sigma, inv_s = c[model.C_K], c[model.C_SIGMA], c[model.C_INV_S]
         curvature = model.disjoining_curvature(h)
-        # xi equation: xi' - k (f_w'(h) - p + sigma L xi - xi/s).
-        blocks[1, :, EQ_XI, H] = -k * curvature
-        blocks[1, :, EQ_XI, P] = k
-        blocks[1, :, EQ_XI, XI] = -k * (sigma * diagonal - inv_s)
-        blocks[0, :, EQ_XI, XI] = -k * sigma * lower
-        blocks[2, :, EQ_XI, XI] = -k * sigma * upper
-        # pressure equation: p - f_w'(h) + L(h + xi).
-        blocks[1, :, EQ_P, P] = 1.0
-        blocks[1, :, EQ_P, H] = -curvature + diagonal
-        blocks[1, :, EQ_P, XI] = diagonal
-        blocks[0, :, EQ_P, H] = blocks[0, :, EQ_P, XI] = lower
-        blocks[2, :, EQ_P, H] = blocks[2, :, EQ_P, XI] = upper
+        # xi equation: xi' - rate(f_w'(h), p, L xi, xi).
+        dr_ddis, dr_dp, dr_dlap, dr_dxi = model.substrate_rate_derivatives(c)
+        blocks[1, :, EQ_XI, H] = -dr_ddis * curvature
+        blocks[1, :, EQ_XI, P] = -dr_dp
+        blocks[1, :, EQ_XI, XI] = -(dr_dlap * diagonal + dr_dxi)
+        blocks[0, :, EQ_XI, XI] = -dr_dlap * lower
+        blocks[2, :, EQ_XI, XI] = -dr_dlap * upper
+        # pressure equation: residual(p, f_w'(h), L(h + xi)).
+        de_dp, de_ddis, de_dlap = model.pressure_residual_derivatives()
+        blocks[1, :, EQ_P, P] = de_dp
+        blocks[1, :, EQ_P, H] = de_ddis * curvature + de_dlap * diagonal
+        blocks[1, :, EQ_P, XI] = de_dlap * diagonal
+        blocks[0, :, EQ_P, H] = blocks[0, :, EQ_P, XI] = de_dlap * lower
+        blocks[2, :, EQ_P, H] = blocks[2, :, EQ_P, XI] = de_dlap * upper
         # chemical potential equation: m - mu_Psi(h, Psi).
         dmu_dh, dmu_dpsi = model.biomass_potential_derivatives(h, phi, c)
         blocks[1, :, EQ_M, M] = 1.0
@@ -487,22 +386,10 @@ class FilmDAE:
             blocks[1, :, EQ_E, PSI] = -djo_dpsi
         return blocks
 
-    def _block_coordinates(self):
-        """Row and column of every entry of :meth:`jacobian_blocks` (same order)."""
-        n, N = self.nvar, self.grid.size
-        node = np.arange(N)[None, :, None, None]
-        offset = np.array([-1, 0, 1])[:, None, None, None]
-        eq = np.arange(n)[None, None, :, None]
-        var = np.arange(n)[None, None, None, :]
-        rows = np.broadcast_to(node * n + eq, (3, N, n, n))
-        cols = np.broadcast_to((node + offset) * n + var, (3, N, n, n))
-        valid = (cols >= 0) & (cols < N * n)
-        return rows, cols, valid
-
     def sparsity(self) -> sp.csc_matrix:
         """Block-tridiagonal CSC pattern of the Jacobian (cached)."""
         if self._pattern is None:
-            rows, cols, valid = self._block_coordinates()
+            rows, cols, valid = self.layout.block_coordinates()
             order = np.flatnonzero(valid.ravel())
             # Number the entries, convert to CSC, read off where each one went.
             coo = sp.coo_matrix(

@@ -1,18 +1,21 @@
 """The DAE residual compiled with numba (optional: ``pip install 'osmofilm[fast]'``).
 
-The terms are the functions of :mod:`osmofilm.model.terms`, compiled by numba and
-called from one loop over the nodes; only the loop (the order in which faces and
-nodes are visited) is written here, so this residual equals the numpy one of
-:meth:`osmofilm.solve.dae.FilmDAE.residual` to round-off by construction (the tests
-check it).  The numpy residual is a chain of about 45 array operations on
-~800-element arrays, so its cost is mostly per-call overhead; the loop costs
-about a third of that, most of it the three logarithms/exponentials per node.
+The terms are the functions of :mod:`osmofilm.model.terms` and the discrete
+operators of :mod:`osmofilm.model.grid` (:data:`TERMS`), compiled by numba and
+called from one loop over the nodes; the geometry at time t comes packed from
+:mod:`osmofilm.solve.geometry` and the layout codes from :mod:`osmofilm.solve.layout`.
+Only the loop (the order in which faces and nodes are visited) is written here,
+so this residual equals the numpy one of :meth:`osmofilm.solve.dae.FilmDAE.residual`
+to round-off by construction (the tests check it).  The numpy residual is a chain
+of about 45 array operations on ~800-element arrays, so its cost is mostly per-call
+overhead; the loop costs about a third of that, most of it the three
+logarithms/exponentials per node.
 
 numba is imported only when a compiled residual is first asked for, so that
 ``import osmofilm`` stays light.  The machine code is cached on disk in a folder
-named after a hash of this file and of :mod:`osmofilm.model.terms` (numba's own cache
-check looks only at the file that defines the kernel, so an edited model would
-otherwise run stale code); it compiles once per installation and model version.
+named after a hash of this file and of the modules of :data:`TERMS` (numba's own
+cache check looks only at the file that defines the kernel, so an edited model
+would otherwise run stale code); it compiles once per installation and model version.
 """
 
 from __future__ import annotations
@@ -27,22 +30,11 @@ from typing import Callable
 
 import numpy as np
 
+from ..model import grid as operators
 from ..model import terms as model
-from ..solve.dae import (
-    EQ_E,
-    EQ_H,
-    EQ_M,
-    EQ_P,
-    EQ_PSI,
-    EQ_XI,
-    PSI,
-    XI,
-    E,
-    FilmDAE,
-    H,
-    M,
-    P,
-)
+from . import geometry as G
+from . import layout as L
+from .dae import FilmDAE
 
 __all__ = ["numba_available", "compiled_residual", "resolve_backend", "BACKENDS"]
 
@@ -51,10 +43,30 @@ BACKENDS = ("auto", "numpy", "numba")
 
 _kernel = None  # the compiled kernel, built on first use
 
-# The compiled model terms; set by _build_kernel before the kernel is compiled (numba
-# resolves these globals at compile time).
+#: The functions of osmofilm.model.terms and osmofilm.model.grid the kernel calls, by module.
+TERMS = {
+    model: (
+        "evaluation_point",
+        "disjoining_slope",
+        "mobilities",
+        "entropic_pressure",
+        "osmotic_flux",
+        "growth_flux",
+        "biomass_potential",
+        "substrate_rate",
+        "pressure_residual",
+        "node_following",
+        "face_fluxes",
+        "mesh_flux",
+    ),
+    operators: ("face_difference", "face_mean", "cell_divergence"),
+}
+
+# The compiled terms, as module globals ``_<name>``; set by _build_kernel before the
+# kernel is compiled (numba resolves these globals at compile time).
 _evaluation_point = _disjoining_slope = _mobilities = _osmotic_flux = None
 _growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = _mesh_flux = None
+_pressure_residual = _node_following = _face_difference = _face_mean = _cell_divergence = None
 
 
 def numba_available() -> bool:
@@ -121,23 +133,7 @@ def resolve_backend(requested: str) -> str:
     return requested
 
 
-def residual_kernel(
-    y,
-    yp,
-    res,
-    layout,
-    c,
-    inv_dx,
-    face_weight,
-    face_area,
-    inv_vol,
-    work,
-    to_node,
-    to_cell,
-    inv_ref,
-    w,
-    x,
-):
+def residual_kernel(y, yp, res, layout, c, faces, nodes, work):
     """The residual of :class:`~osmofilm.solve.dae.FilmDAE` in one pass over the nodes.
 
     The Python source that numba compiles (:func:`compiled_residual` prepares the
@@ -154,27 +150,24 @@ def residual_kernel(
     res : ndarray, shape (NEQ,)
         Filled in place with the residual (rows as in :mod:`osmofilm.solve.dae`).
     layout : ndarray of int, shape (17,)
-        nvar; the positions of (h, Psi, xi, p, m, e) in a node's block; the rows
-        of their equations; then 0/1 flags track_exchange, growth (g != 0),
-        radial, moving.
+        :meth:`osmofilm.solve.layout.Layout.codes`: nvar; the positions of (h,
+        Psi, xi, p, m, e) in a node's block; the rows of their equations; then
+        0/1 flags track_exchange, growth (g != 0), radial, moving.
     c : ndarray, shape (N_CONSTANTS,)
         :func:`osmofilm.model.terms.constants`.
-    inv_dx : ndarray, shape (N - 1,)
-        Inverse spacings (units of 1/L).
-    face_weight : ndarray, shape (N - 1,)
-        Face area over spacing (``inv_dx`` on a planar grid).
-    face_area : ndarray, shape (N - 1,)
-        Face areas (1 planar, 2 pi r radial, units of L).
-    inv_vol : ndarray, shape (N,)
-        Inverse control volumes of the current cells.
+    faces, nodes : ndarray of shapes (3, N - 1) and (6, N), or tuples of their rows
+        The geometry at time t (:meth:`FixedGeometry.packed
+        <osmofilm.solve.geometry.FixedGeometry.packed>`,
+        :meth:`MovingFrame.packed <osmofilm.solve.geometry.MovingFrame.packed>`):
+        per face, shape (N - 1,),
+        1/spacing (1/L), area/spacing and area
+        (:data:`~osmofilm.solve.geometry.FACE_ROWS`); per node, shape (N,), 1/V of
+        the current cells, V0/V, V/V0, the inverse volumes the fluxes are divided
+        by, velocity w (L/T) and position x (L)
+        (:data:`~osmofilm.solve.geometry.NODE_ROWS`).  V0/V, V/V0, w and x are
+        read on a moving mesh only.
     work : ndarray, shape (7, N)
         Scratch space (overwritten).
-    to_node, to_cell, inv_ref : ndarray, shape (N,)
-        Moving mesh only: V0/V, V/V0 and 1/V0 (V0 the cell volumes at the start
-        time, V the current ones); ignored on a fixed grid.
-    w, x : ndarray, shape (N,)
-        Moving mesh only: node velocities (units of L/T) and positions (units
-        of L); ignored on a fixed grid.
 
     Examples
     --------
@@ -187,8 +180,7 @@ def residual_kernel(
     >>> import osmofilm
     >>> from osmofilm.solve import kernels
     >>> from osmofilm.model import terms as model
-    >>> from osmofilm.solve.dae import (E, EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, H, M, P, PSI,
-    ...                           XI, FilmDAE)
+    >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> grid = osmofilm.uniform_grid(100.0, 1.0)
     >>> dae = FilmDAE(params, grid)
@@ -196,37 +188,47 @@ def residual_kernel(
     >>> yp = np.random.default_rng(0).standard_normal(dae.size)
     >>> expected = np.empty(dae.size)
     >>> dae.residual(0.0, y, yp, expected)
-    >>> terms = {f"_{name}": getattr(model, name) for name in (
-    ...     "evaluation_point", "disjoining_slope", "mobilities", "osmotic_flux", "growth_flux",
-    ...     "biomass_potential", "substrate_rate", "face_fluxes", "mesh_flux")}
+    >>> terms = {f"_{name}": getattr(source, name)
+    ...          for source, names in kernels.TERMS.items() for name in names}
     >>> kernel = types.FunctionType(kernels.residual_kernel.__code__, dict(vars(kernels), **terms))
-    >>> layout = np.array([dae.nvar, H, PSI, XI, P, M, E, EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E,
-    ...                    0, 1, 0, 0])  # no exchange, growth, planar, fixed nodes
+    >>> layout = dae.layout.codes(growth=True, radial=False, moving=False)
     >>> res = np.empty(dae.size)
-    >>> kernel(y, yp, res, layout, dae.constants, grid.inverse_spacing, grid.inverse_spacing,
-    ...        grid.face_areas, grid.inverse_volumes, np.empty((7, grid.size)),
-    ...        None, None, None, None, None)
+    >>> faces, nodes = dae.mesh_geometry.at(0.0).packed()
+    >>> kernel(y, yp, res, layout, dae.constants, faces, nodes, np.empty((7, grid.size)))
     >>> bool(np.allclose(res, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
     True
     """
-    n = layout[0]
+    n = layout[L.CODE_NVAR]
+    u, q = L.CODE_UNKNOWNS, L.CODE_EQUATIONS
     i_h, i_psi, i_xi, i_p, i_m, i_e = (
-        layout[1],
-        layout[2],
-        layout[3],
-        layout[4],
-        layout[5],
-        layout[6],
+        layout[u],
+        layout[u + 1],
+        layout[u + 2],
+        layout[u + 3],
+        layout[u + 4],
+        layout[u + 5],
     )
     r_h, r_psi, r_xi, r_p, r_m, r_e = (
-        layout[7],
-        layout[8],
-        layout[9],
-        layout[10],
-        layout[11],
-        layout[12],
+        layout[q],
+        layout[q + 1],
+        layout[q + 2],
+        layout[q + 3],
+        layout[q + 4],
+        layout[q + 5],
     )
-    track, growth, radial, moving = layout[13], layout[14], layout[15], layout[16]
+    f = L.CODE_FLAGS
+    track, growth, radial, moving = layout[f], layout[f + 1], layout[f + 2], layout[f + 3]
+    inv_dx, face_weight, face_area = (
+        faces[G.FACE_INVERSE_SPACING],
+        faces[G.FACE_WEIGHT],
+        faces[G.FACE_AREA],
+    )
+    inv_vol, to_node, to_cell = (
+        nodes[G.NODE_INVERSE_VOLUME],
+        nodes[G.NODE_TO_NODE],
+        nodes[G.NODE_TO_CELL],
+    )
+    inv_ref, w, x = nodes[G.NODE_INVERSE_CONTENT], nodes[G.NODE_VELOCITY], nodes[G.NODE_POSITION]
     size = inv_vol.size
     h_node, phi_node = work[0], work[1]
     q_conv, q_cross, q_diff = work[2], work[3], work[4]
@@ -257,11 +259,11 @@ def residual_kernel(
                 q_cross[i + 1],
                 q_diff[i],
                 q_diff[i + 1],
-                (y[e + i_p] - y[b + i_p]) * inv,
-                (y[e + i_m] - y[b + i_m]) * inv,
+                _face_difference(y[b + i_p], y[e + i_p], inv),
+                _face_difference(y[b + i_m], y[e + i_m], inv),
             )
             if moving:
-                w_face = 0.5 * (w[i + 1] + w[i])
+                w_face = _face_mean(w[i], w[i + 1])
                 right_h += _mesh_flux(w_face, h_node[i], h_node[i + 1])
                 right_psi += _mesh_flux(
                     w_face, phi_node[i] * h_node[i], phi_node[i + 1] * h_node[i + 1]
@@ -270,36 +272,40 @@ def residual_kernel(
                 right_h *= face_area[i]
                 right_psi *= face_area[i]
             weight = face_weight[i]
-            right_xi = (y[e + i_xi] - y[b + i_xi]) * weight
-            right_surface = ((h_node[i + 1] + y[e + i_xi]) - (h_node[i] + y[b + i_xi])) * weight
+            right_xi = _face_difference(y[b + i_xi], y[e + i_xi], weight)
+            right_surface = _face_difference(
+                h_node[i] + y[b + i_xi], h_node[i + 1] + y[e + i_xi], weight
+            )
         else:
             right_h = right_psi = right_xi = right_surface = 0.0
         h, phi = h_node[i], phi_node[i]
         p, m, xi = y[b + i_p], y[b + i_m], y[b + i_xi]
         j_o = _osmotic_flux(p, log_solvent[i], c)
-        laplacian_xi = (right_xi - left_xi) * inv_vol[i]
-        laplacian_surface = (right_surface - left_surface) * inv_vol[i]
+        laplacian_xi = _cell_divergence(left_xi, right_xi, inv_vol[i])
+        laplacian_surface = _cell_divergence(left_surface, right_surface, inv_vol[i])
         if moving:
             j_o_cell = j_o * to_cell[i]
-            res[b + r_h] = (right_h - left_h) * inv_ref[i] + yp[b + i_h] - j_o_cell
-            value = (right_psi - left_psi) * inv_ref[i] + yp[b + i_psi]
+            res[b + r_h] = _cell_divergence(left_h, right_h, inv_ref[i]) + yp[b + i_h] - j_o_cell
+            value = _cell_divergence(left_psi, right_psi, inv_ref[i]) + yp[b + i_psi]
             if growth:
                 value -= _growth_flux(h, phi, c) * to_cell[i]
-            slope = 0.0
+            following = 0.0
             if 0 < i < size - 1:
-                slope = (y[b + n + i_xi] - y[b - n + i_xi]) / (x[i + 1] - x[i - 1])
+                following = _node_following(
+                    w[i], y[b - n + i_xi], y[b + n + i_xi], x[i - 1], x[i + 1]
+                )
             res[b + r_xi] = (
-                yp[b + i_xi] - w[i] * slope - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
+                yp[b + i_xi] - following - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
             )
         else:
             j_o_cell = j_o
-            res[b + r_h] = (right_h - left_h) * inv_vol[i] + yp[b + i_h] - j_o
-            value = (right_psi - left_psi) * inv_vol[i] + yp[b + i_psi]
+            res[b + r_h] = _cell_divergence(left_h, right_h, inv_vol[i]) + yp[b + i_h] - j_o
+            value = _cell_divergence(left_psi, right_psi, inv_vol[i]) + yp[b + i_psi]
             if growth:
                 value -= _growth_flux(h, phi, c)
             res[b + r_xi] = yp[b + i_xi] - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
         res[b + r_psi] = value
-        res[b + r_p] = p - disjoining[i] + laplacian_surface
+        res[b + r_p] = _pressure_residual(p, disjoining[i], laplacian_surface)
         res[b + r_m] = m - _biomass_potential(phi, log_solvent[i], c)
         if track:
             res[b + r_e] = yp[b + i_e] - j_o_cell
@@ -308,7 +314,7 @@ def residual_kernel(
 
 def _source_hash() -> str:
     digest = hashlib.sha1()
-    for path in (Path(__file__), Path(model.__file__)):
+    for path in [Path(__file__)] + [Path(module.__file__) for module in TERMS]:
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
@@ -327,17 +333,28 @@ def _cache_dir() -> str | None:
     return folder if os.access(folder, os.W_OK) else None
 
 
-def _scalar_version(function):
-    """``function`` (a term of osmofilm.model.terms) with numpy's ufuncs replaced by their
-    scalar ``math`` / builtin equivalents: the same operations on one float, which
-    numba compiles to plain calls (with numpy's ufuncs the node loop ran 2x slower)."""
+def _scalar_versions(module, names, jit):
+    """{name: compiled function} for the functions ``names`` of ``module``, with numpy's
+    ufuncs replaced by their scalar ``math`` / builtin equivalents: the same operations
+    on one float, which numba compiles to plain calls (with numpy's ufuncs the node
+    loop ran 2x slower).  The functions share one namespace, so a term calling another
+    term calls its compiled version."""
     scalar = types.ModuleType("scalar_numpy")
     scalar.log, scalar.log1p, scalar.exp, scalar.expm1 = math.log, math.log1p, math.exp, math.expm1
     scalar.maximum, scalar.minimum = max, min
-    namespace = dict(function.__globals__, np=scalar)
-    return types.FunctionType(
-        function.__code__, namespace, function.__name__, function.__defaults__, function.__closure__
-    )
+    namespace = dict(vars(module), np=scalar)
+    for name in names:
+        function = getattr(module, name)
+        namespace[name] = jit(
+            types.FunctionType(
+                function.__code__,
+                namespace,
+                function.__name__,
+                function.__defaults__,
+                function.__closure__,
+            )
+        )
+    return {name: namespace[name] for name in names}
 
 
 def _build_kernel():
@@ -345,18 +362,9 @@ def _build_kernel():
 
     module = globals()
     jit = numba.njit(inline="always")
-    for name in (
-        "evaluation_point",
-        "disjoining_slope",
-        "mobilities",
-        "osmotic_flux",
-        "growth_flux",
-        "biomass_potential",
-        "substrate_rate",
-        "face_fluxes",
-        "mesh_flux",
-    ):
-        module[f"_{name}"] = jit(_scalar_version(getattr(model, name)))
+    for source, names in TERMS.items():
+        for name, compiled in _scalar_versions(source, names, jit).items():
+            module[f"_{name}"] = compiled
     folder = _cache_dir()
     if folder is None:
         return numba.njit(cache=False)(residual_kernel)
@@ -425,74 +433,13 @@ def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, 
     kernel = _kernel
     grid = dae.grid
     radial = grid.geometry != "planar"
-    layout = np.array(
-        [
-            dae.nvar,
-            H,
-            PSI,
-            XI,
-            P,
-            M,
-            E,
-            EQ_H,
-            EQ_PSI,
-            EQ_XI,
-            EQ_P,
-            EQ_M,
-            EQ_E,
-            int(dae.track_exchange),
-            int(dae.growth),
-            int(radial),
-            int(dae.moving),
-        ],
-        dtype=np.int64,
-    )
+    layout = dae.layout.codes(growth=dae.growth, radial=radial, moving=dae.moving)
     c = np.ascontiguousarray(dae.constants, dtype=float)
     work = np.empty((7, grid.size))
+    frame_at = dae.mesh_geometry.at
 
-    def arrays(grid, velocity):
-        inv_dx = np.ascontiguousarray(grid.inverse_spacing, dtype=float)
-        face_area = np.ascontiguousarray(grid.face_areas, dtype=float)
-        face_weight = inv_dx * face_area if radial else inv_dx
-        inv_vol = np.ascontiguousarray(grid.inverse_volumes, dtype=float)
-        if not dae.moving:
-            return (
-                inv_dx,
-                face_weight,
-                face_area,
-                inv_vol,
-                work,
-                inv_vol,
-                inv_vol,
-                inv_vol,
-                inv_vol,
-                inv_vol,
-            )
-        inv_ref = dae.inverse_reference_volumes
-        return (
-            inv_dx,
-            face_weight,
-            face_area,
-            inv_vol,
-            work,
-            dae.reference_volumes * inv_vol,
-            grid.volumes * inv_ref,
-            inv_ref,
-            np.ascontiguousarray(velocity, dtype=float),
-            np.ascontiguousarray(grid.nodes, dtype=float),
-        )
-
-    if not dae.moving:
-        fixed = arrays(grid, None)
-
-        def residual(t, y, yp, res):
-            kernel(y, yp, res, layout, c, *fixed)
-    else:
-        cache = [None, None]
-
-        def residual(t, y, yp, res):
-            if cache[0] != t:
-                cache[0], cache[1] = t, arrays(*dae.mesh.at(t))
-            kernel(y, yp, res, layout, c, *cache[1])
+    def residual(t, y, yp, res):
+        faces, nodes = frame_at(t).packed()
+        kernel(y, yp, res, layout, c, faces, nodes, work)
 
     return residual
