@@ -188,18 +188,18 @@ class FilmDAE:
     def height(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nodes, film height h) of a state ``y`` at time t; h a copy, shapes (N,)."""
         frame = self.mesh_geometry.at(t)
-        return frame.cells.nodes, np.array(frame.node_values(y[H :: self.nvar]))
+        return frame.cells.nodes, np.array(frame.reported_values(y[H :: self.nvar]))
 
     def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
         """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``.
 
         The conserved unknowns h, Psi (and e) are returned as node values
-        (:meth:`osmofilm.solve.geometry.FixedGeometry.node_values`)."""
+        (:meth:`osmofilm.solve.geometry.FixedGeometry.reported_values`)."""
         frame = self.mesh_geometry.at(t)
         out = {k: np.array(v) for k, v in self.unpack(y).items()}
         for name in ("h", "psi", "exchange"):
             if name in out:
-                out[name] = np.array(frame.node_values(out[name]))
+                out[name] = np.array(frame.reported_values(out[name]))
         out["x"] = np.array(frame.cells.nodes)
         return out
 

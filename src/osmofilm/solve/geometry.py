@@ -125,6 +125,10 @@ class FixedGeometry:
         """Node values of a conserved field from its unknowns: the unknowns themselves."""
         return content
 
+    def reported_values(self, content: np.ndarray) -> np.ndarray:
+        """Node values as fields and front detection report them: the unknowns."""
+        return content
+
     def cell_sources(self, source: np.ndarray) -> np.ndarray:
         """A per-area source as the rate of the unknown: the source itself."""
         return source
@@ -266,6 +270,7 @@ class MovingFrame:
 
     def __init__(self, cells, velocities, reference_volumes, inverse_reference_volumes):
         self.cells, self.velocities = cells, velocities
+        self.reference_volumes = reference_volumes
         self.to_node = reference_volumes * cells.inverse_volumes
         self.to_cell = cells.volumes * inverse_reference_volumes
         self.inverse_content = inverse_reference_volumes
@@ -274,6 +279,15 @@ class MovingFrame:
     def node_values(self, content: np.ndarray) -> np.ndarray:
         """Node values (N,) of a conserved field from its unknowns (N,): content V0/V."""
         return content * self.to_node
+
+    def reported_values(self, content: np.ndarray) -> np.ndarray:
+        """Node values (N,) as fields and front detection report them: content (V0 / V).
+
+        Equal to :meth:`node_values` (content V0 (1/V), the residual's form) to
+        round-off; the quotient keeps reported fields, and the front the band
+        controller steers by, bit for bit those of earlier versions.
+        """
+        return content * (self.reference_volumes / self.cells.volumes)
 
     def cell_sources(self, source: np.ndarray) -> np.ndarray:
         """A per-area source (N,) as the rate of the unknown (N,): source V/V0."""
