@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
+from scipy.stats import linregress
 
 from ..model import physics
 from ..model.parameters import Parameters, parameters_of
@@ -338,12 +339,9 @@ class SpreadingSpeed:
 
 
 def _slope(t, r):
-    A = np.vstack([t, np.ones_like(t)]).T
-    coef, residual, *_ = np.linalg.lstsq(A, r, rcond=None)
-    dof = max(t.size - 2, 1)
-    sigma2 = float(residual[0]) / dof if residual.size else 0.0
-    stderr = np.sqrt(sigma2 / max(np.sum((t - t.mean()) ** 2), 1e-300))
-    return float(coef[0]), float(stderr)
+    """(slope, its standard error) of the least-squares line through (t, r)."""
+    fit = linregress(t, r)
+    return float(fit.slope), float(fit.stderr)
 
 
 def spreading_speed(
