@@ -8,8 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import xarray as xr
 
-from osmofilm import Parameters, load
+from osmofilm import Parameters, default_times, load
 from osmofilm.study.sweeps import SweepSettings, point_name, sweep
 
 QUICK = SweepSettings(t_end=2e5, length=300.0, fine_spacing=0.5, outputs=10)
@@ -19,7 +20,8 @@ def _fake_point(params_dict, settings_dict, path):
     """A stand-in for a simulation: instant, records that it ran, fails for s = 13."""
     from osmofilm import Parameters
     from osmofilm.io.results import save
-    from osmofilm.study.sweeps import SweepSettings, _failure_record
+    from osmofilm.study.sweeps import SweepSettings
+    from osmofilm.study.sweeps.point import failure_record
 
     marks = Path(path).parent / "ran.log"
     with open(marks, "a") as fh:
@@ -32,7 +34,7 @@ def _fake_point(params_dict, settings_dict, path):
     if params_dict["softness"] == 19.0 and not flag.exists():
         flag.touch()
         os.kill(os.getpid(), signal.SIGKILL)
-    ds = _failure_record(Parameters(**params_dict), SweepSettings(**settings_dict), "completed", "")
+    ds = failure_record(Parameters(**params_dict), SweepSettings(**settings_dict), "completed", "")
     ds.attrs["regime"] = "spreading"
     ds.attrs["speed"] = params_dict["softness"] * 1e-6
     save(ds, path)
@@ -292,7 +294,7 @@ def test_settings_carry_solver_and_regrid_to_simulate(monkeypatch):
         seen.update(kwargs)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(osmofilm.study.sweeps, "simulate", spy)
+    monkeypatch.setattr(osmofilm.study.sweeps.point, "simulate", spy)
     solver = SolverSettings(rtol=1e-5, atol=1e-8, residual="numpy", jacobian="sparse")
     policy = RegridPolicy(fine_spacing=0.5, band=12.0)
     settings = SweepSettings(t_end=1e3, length=300.0, outputs=4, solver=solver, regrid=policy)
@@ -342,10 +344,10 @@ def test_a_store_in_use_is_locked(tmp_path):
 def test_progress_shows_done_running_failed_and_eta():
     import io
 
-    from osmofilm.study.sweeps import _Progress
+    from osmofilm.study.sweeps.progress import Progress
 
     log = io.StringIO()
-    bar = _Progress(total=6, workers=2, stream=log)
+    bar = Progress(total=6, workers=2, stream=log)
     bar.show(0, 2, 0, pending=4, running_elapsed=[1.0, 1.0])
     assert "0/6 done, 2 running, 0 failed, ETA ?" in log.getvalue()
     bar.finished(10.0)
@@ -353,19 +355,19 @@ def test_progress_shows_done_running_failed_and_eta():
     # mean 15 s: 3 pending points and one running for 5 s, over 2 workers.
     assert bar.eta(3, [5.0]) == pytest.approx((3 * 15 + 10) / 2)
     bar.show(2, 1, 1, pending=3, running_elapsed=[5.0])
-    assert "2/6 done, 1 running, 1 failed, ETA 28s" in log.getvalue()
+    assert "2/6 done, 1 running, 1 failed, ETA 00:27" in log.getvalue()
 
     class Terminal(io.StringIO):
         def isatty(self):
             return True
 
     term = Terminal()
-    bar = _Progress(total=3, workers=1, stream=term)
+    bar = Progress(total=3, workers=1, stream=term)
     bar.finished(65.0)
     bar.show(1, 1, 0, pending=1, running_elapsed=[5.0])
     bar.show(3, 0, 0)
     text = term.getvalue()
-    assert "1/3 done, 1 running, 0 failed, ETA 2m05s" in text and "3/3 done" in text
+    assert "1/3 done, 1 running, 0 failed, ETA 02:05" in text and "3/3 done" in text
 
 
 def test_sweep_reports_progress_lines(tmp_path, capsys, monkeypatch):
@@ -385,13 +387,13 @@ def _interrupted_point(params_dict, settings_dict, path):
     """A worker whose simulation is interrupted (as by SimulationInterrupted)."""
     import sys
 
-    module = sys.modules["osmofilm.study.sweeps"]
+    module = sys.modules["osmofilm.study.sweeps.point"]
 
     def interrupted(params, settings):
         raise KeyboardInterrupt
 
     module.run_point = interrupted
-    module._worker(params_dict, settings_dict, path)
+    module.worker(params_dict, settings_dict, path)
 
 
 def test_an_interrupted_worker_is_rerun_on_restart(tmp_path):
@@ -413,3 +415,74 @@ def test_an_interrupted_worker_is_rerun_on_restart(tmp_path):
         softness=[11.0],
     )
     assert _ran(tmp_path) == [11.0]
+
+
+# -- early stops and combining ---------------------------------------------------------
+def test_a_point_that_stops_early_is_recorded_at_its_stop(tmp_path):
+    # A domain just wider than the drop plus the stop distance: the front reaches
+    # the end between two output times, long before t_end.
+    settings = SweepSettings(t_end=4e6, length=120.0, fine_spacing=0.5, outputs=10)
+    ds = sweep(
+        Parameters(growth_rate=5.3e-6),
+        store=tmp_path,
+        settings=settings,
+        progress=False,
+        softness=[1.0, 1e4],
+    )
+    assert list(ds.status.values) == ["front_reached_end"] * 2
+    assert list(ds.regime.values) == ["spreading"] * 2
+    t = ds.sample_time.values
+    for k, s in enumerate([1.0, 1e4]):
+        t_final = float(ds.t_final[k])
+        assert 0 < t_final < settings.t_end
+        r = ds.front_position.values[k]
+        # Samples after the stop are missing, those before it are kept ...
+        assert np.all(np.isnan(r[t > t_final])) and np.all(np.isfinite(r[t <= t_final]))
+        # ... and the stop itself, between output times, only in final_*.
+        point = load(tmp_path / point_name(Parameters(softness=s, growth_rate=5.3e-6), settings))
+        assert float(point.sample_time[-1]) == t_final and t_final not in t
+        assert float(ds.final_front_position[k]) == float(point.front_position[-1])
+        assert float(ds.final_front_position[k]) > np.nanmax(r)
+        assert float(ds.final_front_position[k]) >= settings.length - 50.0
+    # Stopped points are finished points: a restart runs nothing.
+    sweep(
+        Parameters(growth_rate=5.3e-6),
+        store=tmp_path,
+        settings=settings,
+        progress=False,
+        _point_runner=_fake_point,
+        softness=[1.0, 1e4],
+    )
+    assert _ran(tmp_path) == []
+
+
+def test_combine_fills_points_without_data_and_keeps_the_others_attrs():
+    from osmofilm.study.sweeps.combine import combine
+    from osmofilm.study.sweeps.point import failure_record
+
+    settings = SweepSettings(t_end=1e3, length=10.0, outputs=4)
+    t = default_times(1e3, 4)
+    ran = xr.Dataset(
+        {
+            "front_position": ("sample_time", 50.0 + t[:3], {"units": "L", "long_name": "r"}),
+            "final_h": ("profile_x", np.ones(11), {"units": "h_a"}),
+        },
+        coords={"sample_time": t[:3], "profile_x": np.linspace(0, 10, 11)},
+        attrs={"regime": "arrested", "status": "arrested", "speed": 0.0, "t_final": t[2]},
+    )
+    failed = failure_record(Parameters(), settings, "crashed", "boom")
+    sw = combine(
+        {"softness": np.array([3.0, 1.0]), "phi_eq": np.array([0.5])},
+        [failed, ran],
+        settings,
+        Parameters(),
+    )
+    assert sw.front_position.dims == ("softness", "phi_eq", "sample_time")
+    assert sw.softness.values.tolist() == [3.0, 1.0]  # the order given, not sorted
+    expected = np.where(np.arange(t.size) < 3, 50.0 + t, np.nan)
+    np.testing.assert_array_equal(sw.front_position.values[1, 0], expected)
+    assert np.all(np.isnan(sw.front_position.values[0])) and np.all(np.isnan(sw.final_h[0]))
+    assert sw.front_position.attrs["units"] == "L" and sw.final_h.attrs["units"] == "h_a"
+    assert sw.final_front_position.attrs["long_name"] == "r at the end of the run"
+    assert sw.status.values[:, 0].tolist() == ["crashed", "arrested"]
+    assert sw.error.values[0, 0] == "boom" and sw.speed.values[1, 0] == 0.0
