@@ -11,7 +11,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from osmofilm.io.results import load  # noqa: E402
-from osmofilm.study.plot import plot_dataset, plot_file, spreading_onset  # noqa: E402
+from osmofilm.study.figures.fig3 import spreading_onset  # noqa: E402
+from osmofilm.study.plot import plot_dataset, plot_file  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 FILES = sorted(DATA.glob("*.nc")) + sorted(DATA.glob("convergence/*.nc"))

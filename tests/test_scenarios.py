@@ -1,7 +1,9 @@
 import numpy as np
 import pytest
 
-from osmofilm.study.scenarios import SCENARIOS, _trend, fit_power_law
+from osmofilm.study.figures.fig2 import fit_power_law
+from osmofilm.study.figures.fig6 import _trend
+from osmofilm.study.scenarios import SCENARIOS
 
 
 def test_every_figure_has_a_scenario():
@@ -21,3 +23,165 @@ def test_trend_words():
     assert _trend(x, x) == "rising"
     assert _trend(x, -x) == "falling"
     assert _trend(x, -((x - 5) ** 2)) == "non-monotonic"
+
+
+# -- the builders on made-up sweeps ----------------------------------------------------
+import osmofilm  # noqa: E402
+from osmofilm.study.figures import fig2, fig3, fig4, fig5, fig6, figS3  # noqa: E402
+from osmofilm.study.sweeps import point_name  # noqa: E402
+from osmofilm.study.sweeps.synthetic import synthetic_sweep  # noqa: E402
+
+
+class Recorder:
+    """synthetic_sweep in place of sweep, remembering how each builder called it."""
+
+    def __init__(self, make=synthetic_sweep):
+        self.calls, self.make = [], make
+
+    def __call__(self, base, **kwargs):
+        self.calls.append((base, kwargs))
+        return self.make(base, **kwargs)
+
+    def result(self, k=-1):
+        base, kwargs = self.calls[k]
+        return self.make(base, **kwargs)
+
+
+def test_fig2_fits_the_ridge_of_each_passive_regime(tmp_path):
+    rec = Recorder()
+    ds = fig2.build(True, tmp_path, run_sweep=rec)
+    base, kwargs = rec.calls[0]
+    assert base.growth_rate == 0.0 and kwargs["settings"].h0max == 100.0
+    assert kwargs["store"] == tmp_path and kwargs["softness"].size == 10
+    sw = rec.result()
+    np.testing.assert_array_equal(ds.ridge_height, sw.final_ridge_height)
+    np.testing.assert_array_equal(ds.volume_initial, sw.volume.isel(sample_time=0))
+    s, ridge = sw.softness.values, sw.final_ridge_height.values
+    for regime, (lo, hi) in fig2.PASSIVE_REGIMES.items():
+        sel = (s >= lo) & (s <= hi)
+        b, a = np.polyfit(np.log(s[sel]), np.log(ridge[sel]), 1)
+        assert ds.attrs[f"exponent_{regime}"] == pytest.approx(b)
+        assert ds.attrs[f"prefactor_{regime}"] == pytest.approx(np.exp(a))
+    # The transition is where the neighbouring fits cross.
+    t = ds.attrs["transition_rigid_soft"]
+    rigid = ds.attrs["prefactor_rigid"] * t ** ds.attrs["exponent_rigid"]
+    soft = ds.attrs["prefactor_soft"] * t ** ds.attrs["exponent_soft"]
+    assert rigid == pytest.approx(soft)
+
+
+def test_fig3_keeps_both_runs_and_their_growth_rates():
+    seen = []
+
+    def short(params, t_end, times, fine_spacing):
+        seen.append((params.growth_rate, params.softness, t_end, fine_spacing))
+        return osmofilm.simulate(params, 1e3, times=times[times <= 1e3], length=300)
+
+    ds = fig3.build(True, run=short)
+    assert seen == [(1.3e-6, 1e4, 1e8, 0.5), (5.3e-6, 1e4, 3e7, 0.5)]
+    for name, g in fig3.RUNS.items():
+        assert ds.attrs[f"growth_rate_{name}"] == g
+        assert ds[f"front_position_{name}"].dims == (f"time_{name}",)
+        # The snapshots are the stored times nearest to the paper's: the start, then
+        # the last time of these short runs.
+        snaps = ds[f"snapshot_{name}"].values
+        last = float(ds[f"time_{name}"][-1])
+        assert snaps[0] == 0.0 and snaps[1:].tolist() == [last] * (snaps.size - 1)
+        assert ds[f"h_{name}"].shape == (snaps.size, ds.sizes[f"x_{name}"])
+        assert ds.attrs[f"regime_{name}"] == "undecided"  # too short to judge
+    assert ds.attrs["softness"] == fig3.SOFTNESS
+
+
+def test_fig4_and_figS3_share_every_point(tmp_path):
+    rec = Recorder()
+    ds4 = fig4.build(True, tmp_path, run_sweep=rec)
+    dsS3 = figS3.build(True, tmp_path, run_sweep=rec)
+    (b4, k4), (bS3, kS3) = rec.calls
+    assert k4["settings"] == kS3["settings"]
+    names = [
+        {
+            point_name(b.replace(softness=s, growth_rate=g), k["settings"])
+            for s in k["softness"]
+            for g in k["growth_rate"]
+        }
+        for b, k in rec.calls
+    ]
+    assert names[0] == names[1] and len(names[0]) == 80
+    sw = rec.result()
+    np.testing.assert_array_equal(ds4.front_final, sw.final_front_position)
+    np.testing.assert_array_equal(ds4.speed, sw.speed)
+    assert {"arrested", "spreading"} <= set(ds4.regime.values.ravel())
+    # figS3: the ridge at the last sample with the front in the inner 3/4 of the domain.
+    length = k4["settings"].length
+    r, t = sw.front_position.values, sw.sample_time.values
+    for i, j in [(0, 0), (0, 7), (9, 7)]:
+        inner = np.flatnonzero(r[i, j] < 0.75 * length)
+        assert dsS3.ridge_time.values[i, j] == t[inner[-1]]
+        assert dsS3.ridge_height.values[i, j] == sw.ridge_height.values[i, j, inner[-1]]
+    fast = r[0, 7]  # rigid and fast: its front leaves the inner 3/4 before t_end
+    assert fast[-1] > 0.75 * length and dsS3.ridge_time.values[0, 7] < t[-1]
+
+
+def test_fig5_splits_the_pressure_difference_into_its_parts(tmp_path):
+    rec = Recorder()
+    ds = fig5.build(True, tmp_path, run_sweep=rec)
+    base, kwargs = rec.calls[0]
+    assert base.growth_rate == fig5.GROWTH_RATE == ds.attrs["growth_rate"]
+    sw = rec.result()
+    total = sw.final_osmotic_flux / base.osmotic_mobility
+    np.testing.assert_allclose(ds.osmotic_pressure_difference, total)
+    phi = sw.final_phi
+    entropic = (np.log1p(-base.phi_eq) - np.log1p(-phi)) / base.wetting_parameter
+    np.testing.assert_allclose(ds.osmotic_pressure_entropic, entropic)
+    np.testing.assert_allclose(ds.osmotic_pressure_interface, total - entropic)
+    assert ds.osmotic_pressure_interface.dims == ("softness", "profile_x")
+    assert {ds[v].attrs["units"] for v in ds.data_vars if v.startswith("osmotic")} == {
+        "gamma_h h_a / L^2"
+    }
+    np.testing.assert_array_equal(ds.at_front, sw.final_osmotic_pressure_difference)
+
+
+def _stalled_above_half(base, **kwargs):
+    """Every made-up film spreads at g = 5.3e-6: stall those with phi_eq > 0.5."""
+    sw = synthetic_sweep(base, **kwargs)
+    return sw.assign(regime=sw.regime.where(sw.phi_eq <= 0.5, "undecided"))
+
+
+def test_fig6_maps_speeds_to_si_and_follows_the_paths(tmp_path):
+    rec = Recorder(_stalled_above_half)
+    ds = fig6.build(True, tmp_path, run_sweep=rec)
+    base, kwargs = rec.calls[0]
+    assert base.growth_rate == fig6.GROWTH_RATE and kwargs["settings"] == fig4.phase_settings(True)
+    sw = rec.result()
+    spreading = sw.regime.values == "spreading"
+    assert spreading.any() and not spreading.all()
+    assert np.all(np.isnan(ds.speed.values[~spreading]))
+    scales = osmofilm.Scales()
+    np.testing.assert_allclose(
+        ds.speed_si.values[spreading], sw.speed.values[spreading] * scales.velocity * 6e7
+    )
+    assert np.all(ds.fixed_phi_eq_phi_eq.values == fig6.REFERENCE_PHI_EQ)
+    # Each path passes through its reference modulus at phi_eq = 0.5.
+    k = np.argmin(np.abs(ds.linear_phi_eq.values - 0.5))
+    assert ds.linear_modulus.values[k] == pytest.approx(fig6.HYDROGEL_REF["linear"], rel=0.05)
+    words = {"rising", "falling", "non-monotonic", "undetermined"}
+    assert {v for k, v in ds.attrs.items() if k.startswith("trend_")} <= words
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig4", "figS3", "fig5", "fig6"])
+def test_every_drawing_needs_only_its_file(name, tmp_path):
+    """Through netCDF and back (every attribute the drawing reads survives), drawn."""
+    plt = pytest.importorskip("matplotlib.pyplot")
+    from osmofilm.study.scenarios import SCENARIOS
+
+    scenario = SCENARIOS[name]
+    ds = scenario.build(True, tmp_path / "store", 1, False, run_sweep=synthetic_sweep)
+    stamped = ds.assign_attrs(scenario=name, osmofilm_version=osmofilm.__version__)
+    back = osmofilm.load(osmofilm.save(stamped, tmp_path / "f.nc"))
+    for key in ("regime_range_very_soft", "profile_softness", "flux_softness", "growth_rate"):
+        if key in ds.attrs:
+            np.testing.assert_array_equal(back.attrs[key], ds.attrs[key])
+    fig = scenario.draw(back)
+    try:
+        assert all(ax.has_data() for ax in fig.axes if ax.get_xlabel())
+    finally:
+        plt.close(fig)

@@ -2,7 +2,7 @@
 
     python benchmarks/studies/phase_diagram_mesh.py MESH STORE [REFERENCE.nc]
 
-Runs the points of ``osmofilm scenario fig4 --quick`` (scenarios._phase_settings) with
+Runs the points of ``osmofilm scenario fig4 --quick`` (figures.fig4.phase_settings) with
 ``mesh=MESH`` into STORE on 2 workers, prints the wall time, and, given a reference
 (default data/fig4-quick.nc), the cells whose class differs and the speed differences.
 """
@@ -14,13 +14,13 @@ import numpy as np
 import xarray as xr
 
 import osmofilm
-from osmofilm.study import scenarios
+from osmofilm.study.figures import fig4
 from osmofilm.study.sweeps import SweepSettings, sweep
 
 mesh, store = sys.argv[1], sys.argv[2]
 reference = sys.argv[3] if len(sys.argv) > 3 else "data/fig4-quick.nc"
-softness, growth = scenarios._phase_axes(True)
-settings = SweepSettings(**{**scenarios._phase_settings(True).as_dict(), "mesh": mesh})
+softness, growth = fig4.phase_axes()
+settings = SweepSettings(**{**fig4.phase_settings(True).as_dict(), "mesh": mesh})
 t0 = time.perf_counter()
 sw = sweep(
     osmofilm.Parameters(),

@@ -33,6 +33,8 @@ def run_on_cluster(
     ImportError
         dask.distributed is not installed.
 
+    Notes
+    -----
     Interrupted (Ctrl-C), the sweep's pending and running tasks are cancelled.
 
     Examples

@@ -159,6 +159,10 @@ def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
 def worker(params_dict: dict, settings_dict: dict, path: str) -> None:
     """What a local worker process runs: :func:`run_point`, then write its file.
 
+    Interrupted (``SimulationInterrupted``, Ctrl-C), the process exits with
+    :data:`EXIT_INTERRUPTED` and writes no file, so a restarted sweep runs the
+    point again.
+
     Parameters
     ----------
     params_dict : dict
@@ -168,10 +172,6 @@ def worker(params_dict: dict, settings_dict: dict, path: str) -> None:
         ``SweepSettings.as_dict()`` of the sweep.
     path : str
         The point's file in the store, written atomically.
-
-    Interrupted (``SimulationInterrupted``, Ctrl-C), the process exits with
-    :data:`EXIT_INTERRUPTED` and writes no file, so a restarted sweep runs the
-    point again.
 
     Examples
     --------

@@ -62,6 +62,8 @@ def run_processes(
     poll : float
         Seconds between looks at the running processes.
 
+    Notes
+    -----
     Interrupted (Ctrl-C, or an exception from a callback), no job is started
     any more and the running processes are ended (SIGTERM, then SIGKILL after
     5 s) before the exception propagates.

@@ -1,0 +1,330 @@
+"""Fig. 4: the (s, g) phase diagram of the spreading speed, v(s) and j_o(x).
+
+:func:`phase_sweep` runs the diagram (80 points, shared with Fig. S3 and the
+phi_eq = 0.5 row of Fig. 6); :func:`build` keeps speeds, regimes and final
+profiles, :func:`draw` shows the paper's six profile cases (the nearest stored
+ones), the diagram, v(s) per g with error bars and osmotic flux profiles.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ...model.parameters import Parameters
+from ..sweeps import SweepSettings, sweep
+from .style import (
+    G_LABEL,
+    REGIME_STYLE,
+    S_LABEL,
+    V_LABEL,
+    X_LABEL,
+    edges,
+    nearest,
+    pyplot,
+    regime_legend,
+)
+
+__all__ = ["build", "draw", "phase_axes", "phase_settings", "phase_sweep"]
+
+NAME = "fig4"
+FIGURE = "Fig. 4"
+DESCRIPTION = "(s, g) phase diagram of the spreading speed; v(s); j_o(x)"
+
+#: Profiles drawn in (a-f): the paper's cases, growth rates (1/T) by softnesses.
+PROFILE_GROWTH_RATES = (6e-6, 2e-7)
+PROFILE_SOFTNESS = (1e-2, 1e3, 1e7)
+#: Osmotic flux profiles drawn in (i): the paper's g and its spreading and
+#: arrested softness.
+FLUX_GROWTH_RATE = 1.3e-6
+FLUX_SOFTNESS = (300.0, 9000.0)
+
+
+def phase_axes() -> tuple[np.ndarray, np.ndarray]:
+    """(softness, growth_rate) of the phase diagram; quick and full share them.
+
+    Examples
+    --------
+    >>> from osmofilm.study.figures.fig4 import phase_axes
+    >>> softness, growth = phase_axes()
+    >>> softness.size, growth.size, growth.max()
+    (10, 8, np.float64(1.2e-05))
+    """
+    softness = np.logspace(-2, 7, 10)
+    growth = np.array([5e-7, 1e-6, 1.3e-6, 2e-6, 3e-6, 5.3e-6, 8e-6, 1.2e-5])
+    return softness, growth
+
+
+def phase_settings(quick: bool) -> SweepSettings:
+    """Run settings of the phase diagrams (Fig. 4, S3 and 6).
+
+    Fine spacing 0.5 keeps 80 points affordable; its speeds are 0.4-0.9 % off
+    the converged ones in the s = 1e4 case (benchmarks/convergence/REPORT.md).
+    The full diagram runs 5x longer to tell arrest from spreading.
+
+    Examples
+    --------
+    >>> from osmofilm.study.figures.fig4 import phase_settings
+    >>> phase_settings(True).t_end, phase_settings(False).t_end
+    (30000000.0, 150000000.0)
+    """
+    return SweepSettings(
+        t_end=3e7 if quick else 1.5e8, fine_spacing=0.5, stop_when_arrested=True, outputs=60
+    )
+
+
+def phase_sweep(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sweep=sweep):
+    """The (s, g) sweep that Fig. 4 and Fig. S3 reduce.
+
+    Parameters
+    ----------
+    quick, store, workers, progress, run_sweep :
+        As for :func:`build`.
+
+    Returns
+    -------
+    xarray.Dataset
+        The sweep's result over (softness, growth_rate).
+
+    Examples
+    --------
+    >>> from osmofilm.study.figures.fig4 import phase_sweep
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
+    >>> dict(phase_sweep(True, "store", run_sweep=synthetic_sweep).speed.sizes)
+    {'softness': 10, 'growth_rate': 8}
+    """
+    softness, growth = phase_axes()
+    return run_sweep(
+        Parameters(),
+        store=store,
+        settings=phase_settings(quick),
+        workers=workers,
+        progress=progress,
+        softness=softness,
+        growth_rate=growth,
+    )
+
+
+def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sweep=sweep):
+    """Run the phase diagram and keep what Fig. 4 shows.
+
+    Parameters
+    ----------
+    quick : bool
+        Runs to 3e7 instead of 1.5e8 (the same 80 points).
+    store : path
+        The sweep's store folder.
+    workers : int
+        Local worker processes.
+    progress : bool
+        Show the sweep's progress.
+    run_sweep : callable
+        :func:`~osmofilm.study.sweeps.driver.sweep`, or a stand-in with its
+        arguments such as
+        :func:`~osmofilm.study.sweeps.synthetic.synthetic_sweep`.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over (softness, growth_rate): ``speed``, ``speed_error`` (L/T),
+        ``regime``, ``status``, ``t_final`` (T), ``front_final`` (L);
+        ``osmotic_flux`` (h_a/T) and ``h`` (h_a) over (softness, growth_rate,
+        profile_x); attributes ``profile_growth_rates``, ``profile_softness``
+        (the profile cases to draw), ``flux_growth_rate`` and ``flux_softness``
+        (the flux profiles to draw).
+
+    Examples
+    --------
+    >>> from osmofilm.study.figures import fig4
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
+    >>> ds = fig4.build(True, "store", run_sweep=synthetic_sweep)
+    >>> ds.h.dims, ds.attrs["flux_growth_rate"]
+    (('softness', 'growth_rate', 'profile_x'), 1.3e-06)
+    """
+    sw = phase_sweep(quick, store, workers, progress, run_sweep=run_sweep)
+    ds = xr.Dataset(
+        coords={"softness": sw.softness, "growth_rate": sw.growth_rate, "profile_x": sw.profile_x}
+    )
+    for var in ("speed", "speed_error", "regime", "status", "t_final"):
+        ds[var] = sw[var]
+    ds["front_final"] = sw.final_front_position
+    ds["osmotic_flux"] = sw.final_osmotic_flux
+    ds["h"] = sw.final_h
+    ds.attrs.update(
+        profile_growth_rates=np.array(PROFILE_GROWTH_RATES),
+        profile_softness=np.array(PROFILE_SOFTNESS),
+        flux_growth_rate=FLUX_GROWTH_RATE,
+        flux_softness=np.array(FLUX_SOFTNESS),
+    )
+    ds.attrs["note"] = (
+        "speed: late-window slope of the front position (L/T), meaningful "
+        "where regime == 'spreading'"
+    )
+    return ds
+
+
+def draw(ds: xr.Dataset):
+    """Fig. 4: (a-f) final film profiles of the stored cases nearest to the paper's
+    explicit ones, (g) phase diagram, (h) v(s) with error bars, (i) j_o profiles.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        What :func:`build` returns (or a fig4 file).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Nine panels (not shown, not saved).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from osmofilm.study.figures import fig4
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
+    >>> fig = fig4.draw(fig4.build(True, "store", run_sweep=synthetic_sweep))
+    >>> fig.axes[6].get_title()
+    '(g) phase diagram: colour = v where spreading'
+    >>> matplotlib.pyplot.close(fig)
+    """
+    plt = pyplot()
+    fig = plt.figure(figsize=(18, 13))
+    grid = fig.add_gridspec(3, 3, height_ratios=[1, 1, 1.35])
+    softness, growth = ds.softness.values, ds.growth_rate.values
+    regime = ds.regime.values.astype(str)  # (softness, growth_rate)
+    speed = ds.speed.values
+    error = ds.speed_error.values if "speed_error" in ds else np.zeros_like(speed)
+    x = ds.profile_x.values
+    # (a-f): the paper shows g = 6e-6 (spreading) and g = 2e-7 (arrested) for
+    # s = 1e-2, 1e3, 1e7; draw the nearest stored cases (h only: xi is not stored).
+    # Files of osmofilm 0.2 and before (data/fig4-*.nc) predate the attributes.
+    growths = ds.attrs.get("profile_growth_rates", PROFILE_GROWTH_RATES)
+    softnesses = ds.attrs.get("profile_softness", PROFILE_SOFTNESS)
+    cases = [(float(g), float(s)) for g in growths for s in softnesses]
+    for n, (g_target, s_target) in enumerate(cases):
+        ax = fig.add_subplot(grid[n // 3, n % 3])
+        i, j = nearest(softness, s_target), nearest(growth, g_target)
+        h = ds.h.values[i, j]
+        r = float(ds.front_final.values[i, j]) if "front_final" in ds else np.nan
+        ax.fill_between(x, 0, h, color="C0", alpha=0.35, lw=0)
+        ax.plot(x, h, "C0")
+        if np.isfinite(r):
+            ax.axvline(r, color="grey", ls=":", lw=1)
+        xmax = min(x[-1], 1.2 * r + 40) if np.isfinite(r) else x[-1]
+        ax.set(
+            xlim=(0, xmax),
+            ylim=(0, None),
+            xlabel=X_LABEL,
+            ylabel="h / h_a",
+            title=f"({'abcdef'[n]}) s = {softness[i]:.3g}, g = {growth[j]:.2g} "
+            f"(paper: {g_target:.1g}): {regime[i, j]}",
+        )
+        ax.text(
+            0.98,
+            0.95,
+            f"t = {float(ds.t_final.values[i, j]):.3g}\nr = {r:.4g}",
+            transform=ax.transAxes,
+            ha="right",
+            va="top",
+            fontsize=8,
+            bbox=dict(fc="white", ec="none", alpha=0.85),
+        )
+    # (g) phase diagram.
+    ax = fig.add_subplot(grid[2, 0])
+    v = np.where(regime == "spreading", speed, np.nan)
+    im = ax.pcolormesh(
+        edges(softness, True),
+        edges(growth, True),
+        v.T,
+        shading="flat",
+        cmap="Blues",
+        vmin=0,
+        vmax=np.nanmax(v) if np.isfinite(v).any() else 1,
+    )
+    S, G = np.meshgrid(softness, growth)
+    for name in ("arrested", "undecided", "failed"):
+        sel = regime.T == name
+        if sel.any():
+            ax.plot(S[sel], G[sel], ms=7, **REGIME_STYLE[name])
+    ax.set(
+        xscale="log",
+        yscale="log",
+        xlabel=S_LABEL,
+        ylabel=G_LABEL,
+        title="(g) phase diagram: colour = v where spreading",
+    )
+    regime_legend(ax, regime[regime != "spreading"], loc="upper right", framealpha=0.9)
+    fig.colorbar(im, ax=ax, label=V_LABEL)
+    # (h) v(s) per g, error bars where stored; undecided points open at their late slope.
+    ax = fig.add_subplot(grid[2, 1])
+    colours = plt.cm.plasma(np.linspace(0, 0.85, growth.size))
+    for j, g in enumerate(growth):
+        spreading = regime[:, j] == "spreading"
+        vj = np.where(spreading, speed[:, j], np.nan)
+        ax.errorbar(
+            softness,
+            vj,
+            yerr=np.where(spreading, error[:, j], np.nan),
+            color=colours[j],
+            marker="o",
+            ms=4,
+            capsize=3,
+            label=f"g = {g:.2g}",
+        )
+        und = regime[:, j] == "undecided"
+        if und.any():
+            ax.plot(
+                softness[und],
+                np.clip(speed[und, j], 0, None),
+                marker="s",
+                ls="none",
+                mfc="white",
+                mec=colours[j],
+            )
+    ax.set(
+        xscale="log",
+        xlabel=S_LABEL,
+        ylabel=V_LABEL,
+        title="(h) v(s): filled spreading (± speed_error), open undecided",
+    )
+    ax.legend(fontsize=7, ncol=2)
+    # (i) j_o profiles: the paper shows s = 300 (spreading) and 9000 (arrested) at
+    # g = 1.3e-6 (files of osmofilm 0.2 and before predate the attributes).
+    ax = fig.add_subplot(grid[2, 2])
+    j = nearest(growth, float(ds.attrs.get("flux_growth_rate", FLUX_GROWTH_RATE)))
+    s_spread, s_other = (float(v) for v in ds.attrs.get("flux_softness", FLUX_SOFTNESS))
+    picks = []
+    spreading = np.flatnonzero(regime[:, j] == "spreading")
+    if spreading.size:
+        picks.append(spreading[nearest(softness[spreading], s_spread)])
+    other = np.flatnonzero(regime[:, j] != "spreading")
+    if other.size:
+        picks.append(other[nearest(softness[other], s_other)])
+    arrested = np.flatnonzero(regime[:, j] == "arrested")
+    if arrested.size and (not picks or regime[picks[-1], j] != "arrested"):
+        picks.append(arrested[nearest(softness[arrested], s_other)])
+    xmax = 0.0
+    for c, i in zip(("C2", "C8", "C7"), picks):
+        ax.plot(
+            x, ds.osmotic_flux.values[i, j], color=c, label=f"s = {softness[i]:.3g}: {regime[i, j]}"
+        )
+        r = float(ds.front_final.values[i, j]) if "front_final" in ds else np.nan
+        if np.isfinite(r):
+            ax.axvline(r, color=c, ls=":", lw=1)
+            xmax = max(xmax, 1.15 * r + 30)
+    ax.axhline(0, color="grey", lw=0.5)
+    ax.set(
+        xlim=(0, xmax or x[-1]),
+        xlabel=X_LABEL,
+        ylabel="j_o / (h_a/T)",
+        title=f"(i) osmotic flux, g = {growth[j]:.2g} (dotted: front r)",
+    )
+    ax.legend(fontsize=8)
+    fig.suptitle(
+        "Fig. 4: dynamical phase behaviour (profiles at the end of each run; "
+        "paper's cases replaced by the nearest stored ones)",
+        y=1.0,
+    )
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,191 @@
+"""Fig. S3: the wetting ridge of active films against softness and growth rate.
+
+Reduces Fig. 4's runs (:func:`~osmofilm.study.figures.fig4.phase_sweep`, so the
+two share every point) to the ridge height at the last sample with the front
+far from the domain end; :func:`draw` adds the passive regimes of Fig. 2 and
+guide lines of their exponents.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..sweeps import sweep
+from .fig2 import PASSIVE_REGIMES, regime_ranges
+from .fig4 import phase_settings, phase_sweep
+from .style import G_LABEL, S_LABEL, pyplot, regime_legend, regime_markers
+
+__all__ = ["build", "draw", "GUIDE_EXPONENTS"]
+
+NAME = "figS3"
+FIGURE = "Fig. S3"
+DESCRIPTION = "ridge height of active films vs s and g (shares fig4's runs)"
+
+#: Exponents of the passive ridge height in each regime (the paper's s^1, s^1/2, s^-1).
+GUIDE_EXPONENTS = {"rigid": 1.0, "soft": 0.5, "very_soft": -1.0}
+
+
+def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sweep=sweep):
+    """Reduce the phase diagram's runs to the ridge height of Fig. S3.
+
+    "xi at the far end" is only the undisturbed level while the front is far
+    from it: the ridge height is taken at the last sample with the front in the
+    inner 3/4 of the domain.
+
+    Parameters
+    ----------
+    quick, store, workers, progress, run_sweep :
+        As for :func:`osmofilm.study.figures.fig4.build` (the same sweep).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over (softness, growth_rate): ``ridge_height`` (h_a), ``ridge_time``
+        (T; NaN where the front was never in the inner 3/4), ``regime``;
+        attributes ``regime_range_<regime>`` (the passive regimes' softness
+        ranges, for the shading).
+
+    Examples
+    --------
+    >>> from osmofilm.study.figures import figS3
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
+    >>> ds = figS3.build(True, "store", run_sweep=synthetic_sweep)
+    >>> ds.ridge_height.dims, ds.attrs["regime_range_rigid"].tolist()
+    (('softness', 'growth_rate'), [0.0, 1.0])
+    """
+    sw = phase_sweep(quick, store, workers, progress, run_sweep=run_sweep)
+    length = phase_settings(quick).length
+    ridge = sw.ridge_height.values
+    inner = np.isfinite(ridge) & (sw.front_position.values < 0.75 * length)
+    last = inner.shape[-1] - 1 - np.argmax(inner[..., ::-1], axis=-1)
+    picked = np.take_along_axis(ridge, last[..., None], axis=-1)[..., 0]
+    picked = np.where(inner.any(axis=-1), picked, np.nan)
+    when = np.where(inner.any(axis=-1), sw.sample_time.values[last], np.nan)
+    dims = ("softness", "growth_rate")
+    ds = xr.Dataset(
+        {
+            "ridge_height": (dims, picked, {"long_name": "wetting ridge height", "units": "h_a"}),
+            "ridge_time": (dims, when, {"long_name": "time of that sample", "units": "T"}),
+            "regime": sw.regime,
+        },
+        coords={"softness": sw.softness, "growth_rate": sw.growth_rate},
+    )
+    for name, (lo, hi) in PASSIVE_REGIMES.items():
+        ds.attrs[f"regime_range_{name}"] = np.array([lo, hi])
+    ds.attrs["note"] = (
+        "wetting ridge height max(xi) - xi(2000) at the last sample with the "
+        "front in the inner 3/4 of the domain"
+    )
+    return ds
+
+
+def _regime_shading(ax, ranges):
+    """Shade the fit ranges of the passive scaling regimes."""
+
+    shades = {"rigid": "#efefef", "soft": "#e3eefa", "very_soft": "#fbebe0"}
+    lo_ax, hi_ax = ax.get_xlim()
+    for name, (lo, hi) in ranges.items():
+        a, b = max(lo, lo_ax), min(hi, hi_ax)
+        ax.axvspan(a, b, color=shades.get(name, "#f4f4f4"), zorder=0)
+        ax.text(
+            np.sqrt(a * b),
+            0.97,
+            name.replace("_", " "),
+            transform=ax.get_xaxis_transform(),
+            ha="center",
+            va="top",
+            fontsize=9,
+            color="dimgrey",
+        )
+    ax.set_xlim(lo_ax, hi_ax)
+
+
+def draw(ds: xr.Dataset):
+    """Fig. S3: (a) ridge height vs s per g with the passive scaling regimes and s^1,
+    s^1/2, s^-1 guide lines, (b) ridge height vs g per s; markers by regime.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        What :func:`build` returns (or a figS3 file).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels (not shown, not saved).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from osmofilm.study.figures import figS3
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
+    >>> fig = figS3.draw(figS3.build(True, "store", run_sweep=synthetic_sweep))
+    >>> [ax.get_xlabel() for ax in fig.axes]
+    ['softness s', 'growth rate g / (1/T)']
+    >>> matplotlib.pyplot.close(fig)
+    """
+    plt = pyplot()
+    ranges = regime_ranges(ds)
+
+    fig, axes = plt.subplots(1, 2, figsize=(14, 6.2))
+    softness, growth = ds.softness.values, ds.growth_rate.values
+    ridge = ds.ridge_height.values  # (softness, growth_rate)
+    regime = ds.regime.values.astype(str)
+    ax = axes[0]
+    colours = plt.cm.plasma(np.linspace(0, 0.85, growth.size))
+    for j, g in enumerate(growth):
+        ax.plot(softness, ridge[:, j], "-", color=colours[j], lw=1, label=f"g = {g:.2g}")
+        regime_markers(ax, softness, ridge[:, j], regime[:, j], colours[j])
+    ax.set(xscale="log", yscale="log")
+    ax.set_xlim(softness.min() / 2, softness.max() * 2)
+    top = np.nanmax(ridge)
+    ax.set_ylim(np.nanmin(ridge[ridge > 0]) / 3, top * 8)
+    # Guide lines of the passive exponents over each regime's fit range, drawn a
+    # factor 2 above the largest ridge height at the regime's first point.
+    for name, (lo, hi) in ranges.items():
+        b = GUIDE_EXPONENTS[name]
+        text = {1.0: "∝ s", 0.5: "∝ s$^{1/2}$", -1.0: "∝ s$^{-1}$"}.get(b, f"∝ s$^{{{b:g}}}$")
+        inside = np.flatnonzero((softness >= lo) & (softness <= hi))
+        if inside.size == 0:
+            continue
+        k = inside[0]
+        y0 = 2.0 * np.nanmax(ridge[k])
+        if not np.isfinite(y0) or y0 <= 0:
+            continue
+        s0 = softness[k]
+        s1 = softness[inside[-1]] if inside.size > 1 else 10 * s0
+        xs = np.geomspace(s0, s1, 20)
+        ax.plot(xs, y0 * (xs / s0) ** b, "k--", lw=1)
+        xm = np.sqrt(s0 * s1)
+        ax.text(xm, 1.8 * y0 * (xm / s0) ** b, text, fontsize=10, ha="center", va="bottom")
+    _regime_shading(ax, ranges)
+    ax.set(
+        xlabel=S_LABEL,
+        ylabel="ridge height Δξ / h_a",
+        title="(a) ridge height vs s (shaded: fit ranges of the passive regimes;\n"
+        "dashed: guide lines of the passive exponents)",
+    )
+    regime_legend(ax, regime)  # marker handles, shown in the legend below
+    ax.legend(fontsize=8, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.13))
+    ax = axes[1]
+    colours = plt.cm.viridis(np.linspace(0, 0.9, softness.size))
+    for i, s in enumerate(softness):
+        ax.plot(growth, ridge[i], "-", color=colours[i], lw=1, label=f"s = {s:.2g}")
+        regime_markers(ax, growth, ridge[i], regime[i], colours[i])
+    ax.set(
+        xscale="log",
+        yscale="log",
+        xlabel=G_LABEL,
+        ylabel="ridge height Δξ / h_a",
+        title="(b) ridge height vs g",
+    )
+    regime_legend(ax, regime)  # marker handles, shown in the legend below
+    ax.legend(fontsize=8, ncol=5, loc="upper center", bbox_to_anchor=(0.5, -0.13))
+    fig.suptitle(
+        "Fig. S3: wetting ridge of active films (last sample with the front in the "
+        "inner 3/4 of the domain)"
+    )
+    fig.tight_layout()
+    return fig

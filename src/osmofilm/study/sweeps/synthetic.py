@@ -1,0 +1,175 @@
+"""Made-up sweep results with the layout of real ones, for trying figures without simulations.
+
+:func:`synthetic_sweep` takes the arguments of :func:`~osmofilm.study.sweeps.driver.sweep`
+and returns, at once, what a sweep over the same axes would (through the same
+:func:`~osmofilm.study.sweeps.combine.combine`), with every point's observables
+and profiles made up from simple formulas instead of a simulation.  The
+figures' builders accept it in place of ``sweep``; the tests use it to check
+them.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import xarray as xr
+
+from ...model.grid import uniform_grid
+from ...model.parameters import Parameters
+from ...run.driver import default_times
+from ..analysis import classify, spreading_speed
+from .combine import combine
+from .settings import SweepSettings
+
+__all__ = ["synthetic_sweep", "synthetic_point"]
+
+#: Below this growth rate (units of 1/T) a made-up film is arrested, on any substrate.
+ARREST_GROWTH = 1e-6
+
+
+def synthetic_point(params: Parameters, settings: SweepSettings) -> xr.Dataset:
+    """A made-up point record with the variables and attributes of a real one.
+
+    The front starts at x = 50 and moves at ``v = 10 (g - ARREST_GROWTH) /
+    (1 + s / 1e4)`` where that is positive (else it stays: arrested); heights,
+    angles and pressures follow simple formulas in s and g; the final profiles
+    are a cap of height ``h_max`` ending at the final front.  ``regime``,
+    ``speed`` and ``speed_error`` are those of
+    :func:`~osmofilm.study.analysis.classify` and
+    :func:`~osmofilm.study.analysis.spreading_speed` on the made-up front.
+
+    Parameters
+    ----------
+    params : Parameters
+        The point's parameters (only ``softness``, ``growth_rate`` and
+        ``phi_eq`` enter the formulas).
+    settings : SweepSettings
+        Sample times (``t_end``, ``outputs``) and the profile grid (``length``,
+        ``profile_spacing``).
+
+    Returns
+    -------
+    xarray.Dataset
+        The layout of :func:`~osmofilm.study.sweeps.point.run_point`: series
+        over ``sample_time`` (T), profiles over ``profile_x`` (L), attributes
+        ``speed``, ``speed_error``, ``regime``, ``status`` ('completed'),
+        ``error``, ``t_final``, ``wall_time_s`` (0).
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_point
+    >>> settings = osmofilm.SweepSettings(t_end=1e7)
+    >>> point = synthetic_point(osmofilm.Parameters(softness=1.0, growth_rate=5.3e-6), settings)
+    >>> point.attrs["regime"], round(point.attrs["speed"], 8)
+    ('spreading', 4.3e-05)
+    >>> synthetic_point(osmofilm.Parameters(growth_rate=5e-7), settings).attrs["regime"]
+    'arrested'
+    """
+
+    s, g, phi = params.softness, params.growth_rate, params.phi_eq
+    t = default_times(settings.t_end, settings.outputs)
+    x = uniform_grid(settings.length, settings.profile_spacing).nodes
+    v = 10.0 * max(g - ARREST_GROWTH, 0.0) / (1.0 + s / 1e4)
+    r = np.minimum(50.0 + v * t, 0.9 * settings.length)
+    h_max = 20.0 + 1e6 * g
+    ridge = 0.2 * s / (1.0 + s) * np.sqrt(1.0 + s) / (1.0 + s / 1e5)
+    dpi = -((1.0 + s) ** -0.5) * (1.0 - phi) * np.ones_like(t)
+    series = {
+        "front_position": (r, "L"),
+        "contact_angle": (0.77 / (1.0 + 1e-3 * v * t), "h_a/L"),
+        "ridge_height": (ridge * np.ones_like(t), "h_a"),
+        "h_max": (h_max * np.ones_like(t), "h_a"),
+        "volume": (h_max * r, "h_a L"),
+        "biomass": (0.1 * h_max * r, "h_a L"),
+        "osmotic_pressure_difference": (dpi, "gamma_h h_a / L^2"),
+        "osmotic_pressure_entropic": (0.5 * dpi, "gamma_h h_a / L^2"),
+        "osmotic_pressure_interface": (0.5 * dpi, "gamma_h h_a / L^2"),
+    }
+    cap = np.clip(1.0 - (x / r[-1]) ** 2, 0.0, None)
+    profiles = {
+        "final_h": (1.0 + (h_max - 1.0) * cap, "h_a"),
+        "final_xi": (ridge * np.exp(-(((x - r[-1]) / 5.0) ** 2)), "h_a"),
+        "final_phi": (phi + 0.1 * cap, "1"),
+        "final_osmotic_flux": (1e-6 * np.gradient(cap, x), "h_a/T"),
+    }
+    ds = xr.Dataset(
+        {
+            **{
+                k: ("sample_time", v_, {"long_name": k, "units": u})
+                for k, (v_, u) in series.items()
+            },
+            **{
+                k: ("profile_x", v_, {"long_name": k, "units": u})
+                for k, (v_, u) in profiles.items()
+            },
+        },
+        coords={"sample_time": t, "profile_x": x},
+    )
+    obs = ds[["front_position"]].rename(sample_time="time")
+    fit = spreading_speed(obs)
+    ds.attrs.update(
+        speed=fit.speed,
+        speed_error=fit.error,
+        regime=classify(obs),
+        status="completed",
+        error="",
+        t_final=float(t[-1]),
+        wall_time_s=0.0,
+    )
+    return ds
+
+
+def synthetic_sweep(
+    base_params: Parameters | None = None,
+    *,
+    settings: SweepSettings | None = None,
+    store=None,
+    workers=None,
+    progress=None,
+    **axes,
+) -> xr.Dataset:
+    """What :func:`~osmofilm.study.sweeps.driver.sweep` would return, made up at once.
+
+    Takes the arguments of ``sweep`` (``store``, ``workers`` and ``progress``
+    are ignored: nothing runs, nothing is written) and combines one
+    :func:`synthetic_point` per point of the grid spanned by ``axes``.
+
+    Parameters
+    ----------
+    base_params : Parameters, optional
+        Values of the parameters that are not swept.
+    settings : SweepSettings, optional
+        Run settings (sample times, profile grid).
+    store, workers, progress :
+        Ignored.
+    **axes : sequence of float
+        Swept parameters by name.
+
+    Returns
+    -------
+    xarray.Dataset
+        The layout of ``sweep``'s result (dims: the axes, ``sample_time``,
+        ``profile_x``).
+
+    Examples
+    --------
+    >>> import osmofilm
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
+    >>> sw = synthetic_sweep(osmofilm.Parameters(), softness=[1e-2, 1e4],
+    ...                      growth_rate=[5e-7, 5.3e-6])
+    >>> sw.speed.dims, sw.final_h.dims
+    (('softness', 'growth_rate'), ('softness', 'growth_rate', 'profile_x'))
+    >>> sw.regime.values.tolist()
+    [['arrested', 'spreading'], ['arrested', 'spreading']]
+    """
+
+    base_params = base_params or Parameters()
+    settings = settings or SweepSettings()
+    axes = {name: np.atleast_1d(np.asarray(v, dtype=float)) for name, v in axes.items()}
+    records = [
+        synthetic_point(base_params.replace(**dict(zip(axes, map(float, values)))), settings)
+        for values in itertools.product(*axes.values())
+    ]
+    return combine(axes, records, settings, base_params)
