@@ -227,7 +227,6 @@ def sweep(
             with xr.open_dataset(paths[index], engine="netcdf4") as ds:
                 records.append(ds.load())
         result = combine(axes, records, settings, base_params)
-
         save(result, store / "sweep.nc")
     finally:
         lock.release()
