@@ -1,5 +1,6 @@
 """The sweep's local pool against concurrent.futures, loky and pebble (issue #20).
 
+    pip install pebble loky   # not osmofilm dependencies
     python benchmarks/studies/pool_choice.py
 
 Every executor runs the same three batches with 2 workers, one fresh process per
