@@ -273,7 +273,14 @@ def test_passive_run(benchmark):
 
 
 def test_small_sweep(benchmark, tmp_path):
-    settings = SweepSettings(t_end=1e6 if QUICK else 1e7, fine_spacing=0.5, outputs=20)
+    settings = SweepSettings(
+        t_end=1e6 if QUICK else 1e7,
+        config=osmofilm.RunConfig(
+            mesh=osmofilm.MeshSettings(fine_spacing=0.5),
+            output=osmofilm.OutputSettings(count=20),
+            stop=osmofilm.StopRules(when_arrested=True),
+        ),
+    )
     counter = iter(range(100))
 
     def run():

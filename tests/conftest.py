@@ -53,3 +53,14 @@ def perturbed_problem():
     """Factory fixture: ``perturbed_problem(params, seed, track_exchange=False, grid=None,
     h0max=20.0)``."""
     return _perturbed_problem
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _doctest_setup(doctest_namespace):
+    """What every docstring example may assume (as numpy's assume ``np``):
+    ``import numpy as np`` and ``import osmofilm``; the package docstring says so."""
+    import numpy
+
+    import osmofilm
+
+    doctest_namespace.update(np=numpy, osmofilm=osmofilm)

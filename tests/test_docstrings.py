@@ -31,8 +31,25 @@ USER_MODULES = [
     "run.driver",
     "run.trackers",
     "run.steady",
-    "study.sweeps",
+    "study.sweeps.driver",
+    "study.sweeps.settings",
+    "study.sweeps.store",
+    "study.sweeps.point",
+    "study.sweeps.pool",
+    "study.sweeps.cluster",
+    "study.sweeps.progress",
+    "study.sweeps.combine",
+    "study.sweeps.synthetic",
     "study.scenarios",
+    "study.figures.style",
+    "study.figures.fig2",
+    "study.figures.fig3",
+    "study.figures.fig4",
+    "study.figures.figS3",
+    "study.figures.fig5",
+    "study.figures.fig6",
+    "study.figures.run",
+    "study.figures.sweep",
     "io.results",
     "study.plot",
 ]
@@ -102,12 +119,14 @@ def test_every_public_function_and_class_has_an_example(name, obj):
 
 
 @pytest.mark.parametrize("module", ALL_MODULES)
-def test_docstring_examples_run(module, tmp_path, monkeypatch):
+def test_docstring_examples_run(module, tmp_path, monkeypatch, doctest_namespace):
     # Examples that write files write them to the working directory: keep it clean.
     monkeypatch.chdir(tmp_path)
     mod = importlib.import_module(f"osmofilm.{module}")
     flags = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
-    result = doctest.testmod(mod, optionflags=flags, report=True, verbose=False)
+    result = doctest.testmod(
+        mod, extraglobs=dict(doctest_namespace), optionflags=flags, report=True, verbose=False
+    )
     assert result.failed == 0, (
         f"{result.failed} of {result.attempted} examples in osmofilm.{module} failed"
     )

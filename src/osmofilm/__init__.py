@@ -10,6 +10,8 @@ DAE, compiled kernels, meshes, the IDA stepper), ``io`` (the result Dataset,
 netCDF files, checkpoints), ``run`` (the driver, trackers, history, front
 detection, steady states) and ``study`` (observables, sweeps, the paper's figures);
 ``cli`` is the only module that reads the command line.
+
+The examples in the docstrings assume ``import numpy as np`` and ``import osmofilm``.
 """
 
 from . import io, model, run, solve, study

@@ -26,6 +26,7 @@ from .run.config import (
     MeshSettings,
     OutputSettings,
     RunConfig,
+    StopRules,
 )
 from .run.driver import SimulationError, resume, simulate
 from .run.trackers import Checkpoint, ProgressBar
@@ -478,6 +479,11 @@ def _add_plot(sub, parents) -> None:
     )
     pl.add_argument("file", type=Path)
     pl.add_argument("-o", "--output", type=Path, default=None, help="PNG to write")
+    pl.add_argument(
+        "--si",
+        action="store_true",
+        help="axes of a run in SI units (um, s) with the default calibration",
+    )
     pl.set_defaults(handler=_cmd_plot)
 
 
@@ -697,18 +703,8 @@ def _cmd_sweep(args) -> int:
             axes[name] = values
     if not axes:
         raise ValueError("give at least one parameter as an axis, e.g. --softness log:2:5:4")
-    config = _config(args)
     settings = SweepSettings(
-        t_end=args.t_end,
-        fine_spacing=config.mesh.fine_spacing,
-        length=config.domain.length,
-        h0max=config.initial.h0max,
-        rtol=config.solver.rtol,
-        atol=config.solver.atol,
-        outputs=config.output.count,
-        solver=config.solver,
-        regrid=config.mesh.layout(),
-        mesh=config.mesh.strategy,
+        t_end=args.t_end, config=_config(args).replace(stop=StopRules(when_arrested=True))
     )
     try:
         ds = sweep(
@@ -737,6 +733,16 @@ def _cmd_sweep(args) -> int:
     return 1 if counts["failed"] else 0
 
 
+def _headless_figures() -> None:
+    """Figures go to files from the command line: the non-interactive backend (the
+    library leaves a notebook's or script's backend alone)."""
+    try:
+        import matplotlib
+    except ImportError:  # plot_file says which extra to install
+        return
+    matplotlib.use("Agg")
+
+
 def _cmd_scenario(args) -> int:
 
     ds, path = run_scenario(
@@ -744,6 +750,7 @@ def _cmd_scenario(args) -> int:
     )
     print(f"wrote {path.resolve()}")
     if args.plot:
+        _headless_figures()
         try:
             print(f"wrote {plot_file(path).resolve()}")
         except ImportError as exc:
@@ -752,8 +759,9 @@ def _cmd_scenario(args) -> int:
 
 
 def _cmd_plot(args) -> int:
+    _headless_figures()
 
-    print(f"wrote {plot_file(args.file, args.output).resolve()}")
+    print(f"wrote {plot_file(args.file, args.output, si=args.si).resolve()}")
     return 0
 
 

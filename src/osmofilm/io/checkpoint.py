@@ -62,7 +62,6 @@ class CheckpointState:
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.io.checkpoint import CheckpointState
     >>> grid = osmofilm.refined_grid(length=300.0)
     >>> drop = osmofilm.parabolic_drop(grid, osmofilm.Parameters())
@@ -104,8 +103,6 @@ def add_state(ds: xr.Dataset, state: CheckpointState) -> xr.Dataset:
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.io.checkpoint import CheckpointState, add_state, is_checkpoint, read_state
     >>> from osmofilm.io.results import build_dataset
     >>> params = osmofilm.Parameters()
@@ -179,8 +176,6 @@ def read_state(ds: xr.Dataset) -> CheckpointState:
     --------
     A moving-mesh state, through a file:
 
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.io.checkpoint import CheckpointState, add_state, read_state
     >>> from osmofilm.solve.mesh import BandMotion
     >>> from osmofilm.io.results import build_dataset
@@ -238,7 +233,6 @@ def is_checkpoint(ds: xr.Dataset) -> bool:
     Examples
     --------
     >>> import xarray as xr
-    >>> import osmofilm
     >>> from osmofilm.io.checkpoint import is_checkpoint
     >>> is_checkpoint(xr.Dataset())
     False

@@ -310,8 +310,6 @@ def build_dataset(
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.io.results import build_dataset
     >>> grid = osmofilm.uniform_grid(10.0, 1.0)
     >>> h = np.ones((2, grid.size))  # the bare adsorption layer at two times
@@ -574,7 +572,6 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
 
     Examples
     --------
-    >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> str(osmofilm.save(ds, "run.nc"))
@@ -692,7 +689,6 @@ def load(path, derived: bool = False) -> xr.Dataset:
 
     Examples
     --------
-    >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> path = osmofilm.save(ds, "run.nc")
@@ -752,7 +748,6 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
 
     Examples
     --------
-    >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> stored = osmofilm.load(osmofilm.save(ds, "run.nc"))
@@ -843,7 +838,6 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
 
     Examples
     --------
-    >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> si = osmofilm.to_si(ds)

@@ -137,7 +137,6 @@ def divergence(face_flux, inverse_volumes):
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model.grid import divergence
     >>> divergence(np.array([1.0, 3.0]), np.array([2.0, 1.0, 2.0])).tolist()
     [2.0, 2.0, -6.0]
@@ -168,7 +167,6 @@ def laplacian(values, face_weights, inverse_volumes):
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model.grid import laplacian
     >>> x = np.arange(5.0)
     >>> laplacian(x**2, np.ones(4), np.array([2.0, 1.0, 1.0, 1.0, 2.0]))[1:-1].tolist()
@@ -206,7 +204,6 @@ def cell_geometry(nodes: np.ndarray, geometry: str):
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model.grid import cell_geometry
     >>> spacing, volumes, areas = cell_geometry(np.array([0.0, 1.0, 3.0]), "planar")
     >>> spacing.tolist(), volumes.tolist(), areas.tolist()
@@ -280,7 +277,6 @@ class Grid:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model.grid import Grid
     >>> grid = Grid([0.0, 1.0, 3.0])
     >>> grid.volumes.tolist(), grid.spacing.tolist()  # half cells at the ends
@@ -335,7 +331,6 @@ class Grid:
 
         Examples
         --------
-        >>> import osmofilm
         >>> osmofilm.uniform_grid(10.0, 1.0).size
         11
         """
@@ -347,7 +342,6 @@ class Grid:
 
         Examples
         --------
-        >>> import osmofilm
         >>> osmofilm.refined_grid(length=300.0).length
         300.0
         """
@@ -359,7 +353,6 @@ class Grid:
 
         Examples
         --------
-        >>> import osmofilm
         >>> grid = osmofilm.refined_grid(length=300.0, fine_spacing=0.5)
         >>> round(grid.min_spacing, 2)
         0.5
@@ -372,7 +365,6 @@ class Grid:
 
         Examples
         --------
-        >>> import osmofilm
         >>> osmofilm.uniform_grid(10.0, 1.0).max_ratio
         1.0
         >>> round(osmofilm.refined_grid(length=300.0, growth=1.05).max_ratio, 3)  # exp(0.05)
@@ -401,8 +393,6 @@ class Grid:
 
         Examples
         --------
-        >>> import numpy as np
-        >>> import osmofilm
         >>> grid = osmofilm.uniform_grid(10.0, 1.0)
         >>> float(grid.integrate(grid.nodes))  # int_0^10 x dx
         50.0
@@ -427,7 +417,6 @@ class Grid:
 
         Examples
         --------
-        >>> import osmofilm
         >>> grid = osmofilm.uniform_grid(4.0, 1.0)
         >>> grid.face_average(grid.nodes**2).tolist()
         [0.5, 2.5, 6.5, 12.5]
@@ -452,7 +441,6 @@ class Grid:
 
         Examples
         --------
-        >>> import osmofilm
         >>> grid = osmofilm.uniform_grid(4.0, 1.0)
         >>> grid.face_gradient(grid.nodes**2).tolist()  # 2 x at the face midpoints
         [1.0, 3.0, 5.0, 7.0]
@@ -481,8 +469,6 @@ class Grid:
 
         Examples
         --------
-        >>> import numpy as np
-        >>> import osmofilm
         >>> grid = osmofilm.refined_grid(length=200.0, centres=(50.0,), fine_spacing=0.5)
         >>> flux = np.sin(grid.nodes[1:])  # any face flux
         >>> abs(float(grid.integrate(grid.divergence(flux)))) < 1e-12  # conservation
@@ -511,8 +497,6 @@ class Grid:
 
         Examples
         --------
-        >>> import numpy as np
-        >>> import osmofilm
         >>> grid = osmofilm.refined_grid(length=200.0, centres=(50.0,), fine_spacing=0.5)
         >>> lap = grid.laplacian(grid.nodes**2)
         >>> np.allclose(lap[:-1], 2.0)  # x^2 has zero slope at x = 0, not at x = 200
@@ -537,8 +521,6 @@ class Grid:
 
         Examples
         --------
-        >>> import numpy as np
-        >>> import osmofilm
         >>> grid = osmofilm.refined_grid(length=200.0, centres=(50.0,), fine_spacing=0.5)
         >>> lower, diagonal, upper = grid.laplacian_stencil()
         >>> u = np.cos(grid.nodes / 20.0)
@@ -569,8 +551,6 @@ class Grid:
 
         Examples
         --------
-        >>> import numpy as np
-        >>> import osmofilm
         >>> disc = osmofilm.uniform_grid(10.0, 1.0).with_geometry("radial")
         >>> disc.geometry, bool(np.isclose(disc.volumes.sum(), np.pi * 10.0**2))
         ('radial', True)
@@ -588,7 +568,6 @@ class Grid:
 
         Examples
         --------
-        >>> import osmofilm
         >>> osmofilm.uniform_grid(10.0, 1.0).describe()
         'planar grid, 11 nodes on [0, 10], spacing 1..1, max ratio 1.000'
         """
@@ -625,7 +604,6 @@ def uniform_grid(length: float, spacing: float) -> Grid:
 
     Examples
     --------
-    >>> import osmofilm
     >>> grid = osmofilm.uniform_grid(10.0, 3.0)
     >>> grid.nodes.tolist()  # 4 cells of 2.5 <= 3
     [0.0, 2.5, 5.0, 7.5, 10.0]
@@ -690,7 +668,6 @@ def refined_grid(
 
     Examples
     --------
-    >>> import osmofilm
     >>> grid = osmofilm.refined_grid(length=300.0, centres=(50.0,), fine_spacing=0.5)
     >>> grid.nodes[[0, -1]].tolist()
     [0.0, 300.0]

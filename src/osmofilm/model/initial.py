@@ -48,7 +48,6 @@ class State:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model.initial import State
     >>> h = np.array([3.0, 2.0, 1.0, 1.0])
     >>> state = State(h=h, psi=0.5 * h, xi=np.zeros(4))
@@ -115,7 +114,6 @@ class State:
 
         Examples
         --------
-        >>> import osmofilm
         >>> state = osmofilm.parabolic_drop(osmofilm.uniform_grid(100.0, 1.0))
         >>> state.check_grid(osmofilm.uniform_grid(100.0, 1.0))
         >>> state.check_grid(osmofilm.uniform_grid(100.0, 2.0))
@@ -196,7 +194,6 @@ def parabolic_drop(
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.model.initial import drop_radius
     >>> grid = osmofilm.refined_grid(length=300.0)
     >>> drop = osmofilm.parabolic_drop(grid, osmofilm.Parameters(phi_eq=0.5), h0max=20.0)

@@ -175,7 +175,6 @@ class Parameters:
 
     Examples
     --------
-    >>> import osmofilm
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> params.softness, params.phi_eq
     (10000.0, 0.5)
@@ -273,7 +272,6 @@ class Parameters:
 
         Examples
         --------
-        >>> import osmofilm
         >>> round(osmofilm.Parameters().substrate_osmotic_pressure, 4)
         0.1386
         """
@@ -288,7 +286,6 @@ class Parameters:
 
         Examples
         --------
-        >>> import osmofilm
         >>> round(osmofilm.Parameters(softness=1e4).substrate_mobility, 4)  # 100 / 7.6
         13.1579
         """
@@ -305,7 +302,6 @@ class Parameters:
 
         Examples
         --------
-        >>> import osmofilm
         >>> d = osmofilm.Parameters(softness=10.0).as_dict()
         >>> d["softness"], len(d)
         (10.0, 11)
@@ -335,7 +331,6 @@ class Parameters:
 
         Examples
         --------
-        >>> import osmofilm
         >>> passive = osmofilm.Parameters(softness=1e2)
         >>> active = passive.replace(growth_rate=5.3e-6)
         >>> active.growth_rate, active.softness, passive.growth_rate
@@ -361,7 +356,6 @@ class Parameters:
 
         Examples
         --------
-        >>> import osmofilm
         >>> osmofilm.Parameters.names()[:3]
         ('softness', 'growth_rate', 'wetting_parameter')
         """
@@ -389,7 +383,6 @@ class Parameters:
 
         Examples
         --------
-        >>> import osmofilm
         >>> osmofilm.Parameters.from_dict({"softness": 1e2, "growth_rate": 1.3e-6}).softness
         100.0
         >>> osmofilm.Parameters.from_dict({"sofness": 1e2})
@@ -468,7 +461,6 @@ class Scales:
 
     Examples
     --------
-    >>> import osmofilm
     >>> scales = osmofilm.Scales()
     >>> print(f"L = {scales.length * 1e6:.2f} um, T = {scales.time * 1e3:.2f} ms")
     L = 1.87 um, T = 0.67 ms
@@ -519,7 +511,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> osmofilm.Scales.calibrated() == osmofilm.Scales()
         True
         >>> scales = osmofilm.Scales.calibrated(softness_modulus=8e7)  # a stiffer gel
@@ -571,7 +562,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> scales = osmofilm.Scales.from_material()
         >>> print(f"L = {scales.length * 1e6:.2f} um, T = {scales.time * 1e3:.1f} ms")
         L = 2.65 um, T = 2.1 ms
@@ -602,7 +592,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> round(osmofilm.Scales().velocity, 6)
         0.0028
         """
@@ -615,7 +604,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> round(osmofilm.Scales().pressure, 6)
         2000.0
         """
@@ -627,7 +615,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> round(osmofilm.Scales().softness_modulus)
         20000000
         """
@@ -648,7 +635,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> round(osmofilm.Scales().shear_modulus(1e4), 6)  # Pa
         2000.0
         """
@@ -670,7 +656,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> round(osmofilm.Scales().softness(2e3), 6)  # a 2 kPa gel
         10000.0
         """
@@ -700,7 +685,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> scales = osmofilm.Scales()
         >>> print(f"{scales.to_si(120.0, 'height') * 1e6:.1f} um")  # h* = 120 h_a
         12.0 um
@@ -737,7 +721,6 @@ class Scales:
 
         Examples
         --------
-        >>> import osmofilm
         >>> round(osmofilm.Scales().from_si(1e-3, "length"), 1)  # 1 mm in units of L
         534.5
         """
@@ -768,7 +751,6 @@ def parameters_of(ds) -> Parameters:
     Examples
     --------
     >>> import xarray as xr
-    >>> import osmofilm
     >>> from osmofilm.model.parameters import parameters_of
     >>> params = osmofilm.Parameters(softness=1e2, growth_rate=1.3e-6)
     >>> ds = xr.Dataset(attrs={f"param_{k}": v for k, v in params.as_dict().items()})

@@ -60,7 +60,6 @@ def wetting_energy(h):
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model import physics
     >>> physics.wetting_energy(1.0)
     -0.3
@@ -113,7 +112,6 @@ def mixing_energy(h, phi, wetting_parameter: float):
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model import physics
     >>> round(float(physics.mixing_energy(1.0, 0.5, 5.0)), 6)  # -ln(2)/5, its minimum in phi
     -0.138629
@@ -148,8 +146,6 @@ def pressure(grid: Grid, h, xi):
     --------
     A flat film feels only the disjoining pressure, ``p = f_w'(h)``:
 
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import physics
     >>> grid = osmofilm.uniform_grid(10.0, 1.0)
     >>> h = np.full(grid.size, 2.0)
@@ -228,7 +224,6 @@ def osmotic_flux(p, phi, params: Parameters):
     A film at the equilibrium fraction and zero pressure exchanges nothing; a
     negative pressure (suction) draws solvent in:
 
-    >>> import osmofilm
     >>> from osmofilm.model import physics
     >>> params = osmofilm.Parameters(phi_eq=0.5, osmotic_mobility=0.01)
     >>> float(physics.osmotic_flux(0.0, 0.5, params)) == 0.0
@@ -267,8 +262,6 @@ def osmotic_pressure_parts(p, phi, params: Parameters):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import physics
     >>> params = osmofilm.Parameters()
     >>> p, phi = np.array([0.01, -0.02]), np.array([0.4, 0.5])
@@ -312,8 +305,6 @@ def growth_flux(h, psi, params: Parameters):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import physics
     >>> params = osmofilm.Parameters(growth_rate=1e-5)  # phi_eq 0.5, h_u 2, h* 120
     >>> psi = np.array([0.5, 1.0, 10.0, 60.0])  # layer, onset, a film, saturation
@@ -363,8 +354,6 @@ def free_energy(grid: Grid, h, psi, xi, params: Parameters):
     --------
     A flat adsorption layer at phi = 1/2 has F = (f_w(1) - ln(2)/Wm) * length:
 
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import physics
     >>> grid = osmofilm.uniform_grid(10.0, 1.0)
     >>> h = np.ones(grid.size)
@@ -417,8 +406,6 @@ def grand_potential(grid: Grid, h, psi, xi, params: Parameters):
     On the adsorption layer at phi_eq = 1/2 the mixing energy and Pi_s h cancel,
     leaving the wetting energy f_w(1) = -3/10 per unit length:
 
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import physics
     >>> grid = osmofilm.uniform_grid(10.0, 1.0)
     >>> h = np.ones(grid.size)

@@ -123,7 +123,6 @@ def constants(params: Parameters) -> np.ndarray:
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(softness=1e4))
     >>> c.shape == (model.N_CONSTANTS,)
@@ -173,8 +172,6 @@ def evaluation_point(h, psi, c):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters())
     >>> h, phi = model.evaluation_point(np.array([1e-3, 2.0]), np.array([0.0, 1.0]), c)
@@ -264,7 +261,6 @@ def mobilities(h, phi, c):
     --------
     Pure solvent (phi = 0) has eta = 1 and no biomass flux:
 
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(viscosity_ratio=1e4))
     >>> [float(q) for q in model.mobilities(2.0, 0.0, c)]
@@ -302,8 +298,6 @@ def mobility_derivatives(h, phi, c):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters())
     >>> h, psi, e = 3.0, 1.2, 1e-6
@@ -352,7 +346,6 @@ def entropic_pressure(log_solvent, c):
     Examples
     --------
     >>> import math
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(phi_eq=0.5, wetting_parameter=5.0))
     >>> float(model.entropic_pressure(math.log(0.5), c))  # at phi_eq
@@ -385,7 +378,6 @@ def osmotic_flux(p, log_solvent, c):
     Examples
     --------
     >>> import math
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(phi_eq=0.5, osmotic_mobility=0.01))
     >>> float(model.osmotic_flux(0.0, math.log(0.5), c)) == 0.0  # equilibrium
@@ -420,8 +412,6 @@ def osmotic_flux_derivatives(h, phi, c):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters())
     >>> h, psi, e = 3.0, 1.2, 1e-6
@@ -459,8 +449,6 @@ def growth_flux(h, phi, c):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(growth_rate=1e-5))  # h_u 2, h* 120
     >>> j = model.growth_flux(np.array([1.0, 2.0, 20.0, 120.0]), 0.5, c)
@@ -498,8 +486,6 @@ def growth_flux_derivatives(h, phi, c):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(growth_rate=1e-5))
     >>> h, psi, e = 20.0, 9.0, 1e-6
@@ -546,7 +532,6 @@ def biomass_potential(phi, log_solvent, c):
     Examples
     --------
     >>> import math
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(wetting_parameter=5.0))
     >>> float(model.biomass_potential(0.5, math.log(0.5), c))
@@ -579,8 +564,6 @@ def biomass_potential_derivatives(h, phi, c):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters())
     >>> h, psi, e = 20.0, 9.0, 1e-6
@@ -624,7 +607,6 @@ def substrate_rate(disjoining, p, laplacian_xi, xi, c):
     pressure, xi = s (f_w'(h) - p): raised under suction (p < 0); an undeformed
     substrate under a positive pressure sinks:
 
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(softness=1e4))
     >>> abs(float(model.substrate_rate(0.0, -1e-4, 0.0, 1.0, c))) < 1e-15
@@ -652,8 +634,6 @@ def substrate_rate_derivatives(c):
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.model import terms as model
     >>> c = model.constants(osmofilm.Parameters(softness=1e4, tension_ratio=0.1))
     >>> args, e = np.array([0.1, -0.2, 0.3, 2.0]), 1e-3
@@ -814,7 +794,6 @@ def face_flux_derivatives(q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model import terms as model
     >>> args, e = np.array([8.0, 6.0, 4.0, 3.0, 1.0, 2.0, 0.5, -0.3]), 1e-4
     >>> def fd(j):  # d(F_h, F_Psi) / d(argument j)
@@ -883,7 +862,6 @@ def first_unphysical(h, psi):
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model import terms as model
     >>> model.first_unphysical(np.array([1.0, 2.0]), np.array([0.5, 1.0])) is None
     True

@@ -227,7 +227,6 @@ def default_times(t_end: float, count: int = 60) -> np.ndarray:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.run.config import default_times
     >>> t = default_times(1e3, count=8)
     >>> t.size, float(t[0]), float(t[-1])
@@ -475,7 +474,6 @@ class RunConfig:
 
         Examples
         --------
-        >>> import osmofilm
         >>> ds = osmofilm.simulate(osmofilm.Parameters(), t_end=10.0, domain=osmofilm.Domain(300),
         ...                        mesh="moving")
         >>> config = osmofilm.RunConfig.from_dataset(ds)

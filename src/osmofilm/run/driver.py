@@ -100,7 +100,6 @@ class Run:
     --------
     A tracker that keeps the run it is handed:
 
-    >>> import osmofilm
     >>> from osmofilm.run.driver import Run
     >>> from osmofilm.run.trackers import Tracker
     >>> class Keep(Tracker):
@@ -438,7 +437,6 @@ def simulate(
     --------
     An active film on a soft substrate, on a short domain for a short time:
 
-    >>> import osmofilm
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> ds = osmofilm.simulate(params, t_end=1e3, domain=osmofilm.Domain(300))
     >>> ds.attrs["status"], ds.h.dims, float(ds.time[-1])
@@ -571,7 +569,6 @@ def resume(
     --------
     A run interrupted at t = 100 (a tracker stands in for Ctrl-C) and continued:
 
-    >>> import osmofilm
     >>> from osmofilm.run.trackers import Checkpoint, Tracker
     >>> class CtrlC(Tracker):
     ...     def output(self, run, t):

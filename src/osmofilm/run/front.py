@@ -43,7 +43,6 @@ def front_position(x: np.ndarray, h: np.ndarray) -> float:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.run.front import front_position
     >>> x = np.linspace(0.0, 300.0, 601)
     >>> h = 1.0 + 9.5 * (1.0 - np.tanh((x - 120.0) / 3.0))  # a front at x = 120
@@ -113,7 +112,6 @@ def stationary_front(times, fronts, tolerance: float = 1e-3, min_time: float = 1
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.run.front import stationary_front
     >>> t = np.linspace(0.0, 3e6, 31)
     >>> stationary_front(t, np.full(t.size, 120.0))

@@ -64,8 +64,6 @@ class History:
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import FilmDAE
     >>> from osmofilm.run.history import History
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)

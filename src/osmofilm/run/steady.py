@@ -69,7 +69,6 @@ class SteadyStateError(RuntimeError):
     --------
     Three Newton iterations are not enough from a fresh drop:
 
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
@@ -113,7 +112,6 @@ class NewtonResult:
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
@@ -216,14 +214,12 @@ def newton(
     The equilibrium of a passive drop on a nearly rigid substrate, straight from
     the initial parabola (biomass conserved; no time stepping):
 
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
     ...                              max_spacing=2.0)
     >>> dae = FilmDAE(params, grid)
     >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
-    >>> import numpy as np
     >>> from osmofilm.run.steady import newton
     >>> result = newton(dae, y0, conserve_biomass=True)
     >>> result.residual < 1e-3, result.iterations < 200
@@ -373,7 +369,6 @@ def arrested_state(
     A passive drop (g = 0) on a nearly rigid substrate, run briefly on a small
     grid and then solved for its equilibrium:
 
-    >>> import osmofilm
     >>> from osmofilm.run.steady import arrested_state
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
@@ -446,7 +441,6 @@ def mass_matrix(dae: FilmDAE, y: np.ndarray) -> sp.csc_matrix:
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
@@ -495,7 +489,6 @@ def stability(dae: FilmDAE, y: np.ndarray, count: int = 6, shift: float = 1e-6) 
     The equilibrium drop of :func:`newton` is stable; its slowest mode decays
     at a rate of order 1e-8 / T:
 
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,

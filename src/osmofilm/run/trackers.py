@@ -56,7 +56,6 @@ class Tracker:
     driver then records the state at that time and returns the result with the
     tracker's status):
 
-    >>> import osmofilm
     >>> from osmofilm.run.trackers import Tracker
     >>> class GrowthStop(Tracker):
     ...     def start(self, run):
@@ -113,7 +112,6 @@ class ProgressTracker(Tracker):
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.run.trackers import ProgressTracker
     >>> seen = []
     >>> tracker = ProgressTracker(lambda t, t_end, steps: seen.append((t, t_end)))
@@ -198,7 +196,6 @@ class ProgressBar(Tracker):
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.run.trackers import ProgressBar
     >>> ds = osmofilm.simulate(osmofilm.Parameters(), t_end=10.0, domain=osmofilm.Domain(300),
     ...                        trackers=[ProgressBar()])
@@ -238,7 +235,6 @@ class Checkpoint(Tracker):
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.run.trackers import Checkpoint
     >>> ds = osmofilm.simulate(osmofilm.Parameters(), t_end=1e3, domain=osmofilm.Domain(300),
     ...                        trackers=[Checkpoint("run.nc", every=0.0)])
@@ -289,7 +285,6 @@ class ArrestTracker(Tracker):
     A passive drop on a nearly rigid substrate (s = 1) on a small grid settles
     to 1 % within a few 1e6 T:
 
-    >>> import osmofilm
     >>> from osmofilm.run.trackers import ArrestTracker
     >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
     >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
@@ -326,7 +321,6 @@ class StopDistanceTracker(Tracker):
     --------
     The front of this drop starts near x = 49 on [0, 300], within 260 of the end:
 
-    >>> import osmofilm
     >>> from osmofilm.run.trackers import StopDistanceTracker
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, domain=osmofilm.Domain(300),

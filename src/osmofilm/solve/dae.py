@@ -107,8 +107,6 @@ class FilmDAE:
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import M, P, FilmDAE
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> grid = osmofilm.refined_grid(length=300.0)

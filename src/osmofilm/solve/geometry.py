@@ -85,8 +85,6 @@ class FixedGeometry:
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.solve.geometry import FixedGeometry
     >>> geometry = FixedGeometry(osmofilm.uniform_grid(10.0, 1.0))
     >>> frame = geometry.at(5.0)  # the same cells at every time
@@ -180,7 +178,6 @@ class MovingGeometry:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.solve.geometry import MovingGeometry
     >>> from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
     >>> mesh = MovingMesh(BandMapping(length=300.0, fine_spacing=0.5, band=10.0),
@@ -252,7 +249,6 @@ class MovingFrame:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.solve.geometry import MovingFrame
     >>> from osmofilm.solve.mesh import Cells
     >>> cells = Cells(np.array([0.0, 1.0, 2.0, 3.0]), "planar")  # volumes 0.5, 1, 1, 0.5

@@ -176,8 +176,6 @@ def residual_kernel(y, yp, res, layout, c, faces, nodes, work):
     numpy residual of :meth:`osmofilm.solve.dae.FilmDAE.residual`:
 
     >>> import types
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.solve import kernels
     >>> from osmofilm.model import terms as model
     >>> from osmofilm.solve.dae import FilmDAE
@@ -407,8 +405,6 @@ def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, 
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.solve import kernels
     >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)

@@ -94,7 +94,6 @@ class Layout:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.solve.layout import H, M, P, Layout
     >>> layout = Layout(4)
     >>> layout.nvar, layout.size, (layout.lband, layout.uband)
@@ -177,7 +176,6 @@ class Layout:
 
         Examples
         --------
-        >>> import numpy as np
         >>> from osmofilm.solve.layout import Layout
         >>> layout = Layout(3)
         >>> fields = layout.unpack(np.arange(2.0 * layout.size).reshape(2, -1))

@@ -73,7 +73,6 @@ class BandMapping:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.solve.mesh import BandMapping
     >>> mapping = BandMapping(length=300.0, fine_spacing=0.5, band=10.0, behind_spacing=8.0)
     >>> cells = mapping.cells()  # N, fixed for a run
@@ -308,7 +307,6 @@ class MovingMesh:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
     >>> mesh = MovingMesh(BandMapping(length=300.0, fine_spacing=0.5, band=10.0),
     ...                   BandMotion(centre=60.0, speed=0.01, target=0.01))
@@ -391,7 +389,6 @@ class Cells:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.model.grid import Grid
     >>> from osmofilm.solve.mesh import Cells
     >>> nodes = np.array([0.0, 1.0, 3.0, 4.0])

@@ -66,7 +66,6 @@ class RegridPolicy:
     False
     >>> policy.needs_regrid(front=70.0, centre=50.0)
     True
-    >>> import osmofilm
     >>> osmofilm.MeshSettings("regrid", fine_spacing=0.5).layout() == policy
     True
     """
@@ -162,8 +161,6 @@ def interpolate_conservative(
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.solve.regrid import interpolate_conservative
     >>> old = osmofilm.refined_grid(length=300.0, centres=(50.0,))
     >>> new = osmofilm.refined_grid(length=300.0, centres=(80.0,))
@@ -215,8 +212,6 @@ def transfer(old: Grid, new: Grid, state: State) -> State:
 
     Examples
     --------
-    >>> import numpy as np
-    >>> import osmofilm
     >>> from osmofilm.solve.regrid import transfer
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> old = osmofilm.refined_grid(length=300.0, centres=(50.0,))

@@ -66,7 +66,6 @@ class SimulationError(RuntimeError):
     Settings that call every step a stall (one step advancing t by less than
     t itself) make the run fail at once:
 
-    >>> import osmofilm
     >>> hopeless = osmofilm.SolverSettings(stall_steps=1, stall_fraction=1.0)
     >>> try:
     ...     osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), t_end=1e3,
@@ -120,7 +119,6 @@ class SimulationInterrupted(SimulationError, KeyboardInterrupt):
 
     Examples
     --------
-    >>> import osmofilm
     >>> exc = osmofilm.SimulationInterrupted("interrupted at t = 100", status="interrupted",
     ...                                      time=100.0)
     >>> isinstance(exc, KeyboardInterrupt), isinstance(exc, osmofilm.SimulationError)
@@ -174,7 +172,6 @@ class SolverSettings:
 
     Examples
     --------
-    >>> import osmofilm
     >>> settings = osmofilm.SolverSettings(rtol=1e-5, atol=1e-7, atol_potentials=1e-3)
     >>> settings.jacobian, settings.max_step
     ('band', 0.0)
@@ -265,7 +262,6 @@ def positivity_violation(dae: FilmDAE, y: np.ndarray):
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import H, PSI, FilmDAE
     >>> from osmofilm.solve.stepper import positivity_violation
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
@@ -320,7 +316,6 @@ class IDAStepper:
 
     Examples
     --------
-    >>> import osmofilm
     >>> from osmofilm.solve.dae import FilmDAE
     >>> from osmofilm.solve.stepper import IDAStepper
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)

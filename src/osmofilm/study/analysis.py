@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
+from scipy.stats import linregress
 
 from ..model import physics
 from ..model.parameters import Parameters, parameters_of
@@ -74,7 +75,6 @@ def contact_angle(x: np.ndarray, h: np.ndarray, window: float = DEFAULT_FIT_WIND
     The initial drop is a parabola of slope theta_eq at h = 0, which the fit
     recovers:
 
-    >>> import osmofilm
     >>> from osmofilm.study import analysis
     >>> from osmofilm.model import physics
     >>> grid = osmofilm.refined_grid(length=300.0)
@@ -160,7 +160,6 @@ def ridge(x: np.ndarray, xi: np.ndarray) -> tuple[float, float]:
 
     Examples
     --------
-    >>> import numpy as np
     >>> from osmofilm.study import analysis
     >>> x = np.linspace(0.0, 100.0, 101)
     >>> xi = 0.2 + np.maximum(0.0, 1.0 - np.abs(x - 50.0) / 3.0)  # a ridge on a raised gel
@@ -209,7 +208,6 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
 
     Examples
     --------
-    >>> import osmofilm
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, domain=osmofilm.Domain(300))
     >>> obs = osmofilm.observables(ds)
@@ -319,9 +317,7 @@ class SpreadingSpeed:
 
     Examples
     --------
-    >>> import numpy as np
     >>> import xarray as xr
-    >>> import osmofilm
     >>> t = np.linspace(0.0, 1e6, 41)
     >>> obs = xr.Dataset({"front_position": ("time", 50.0 + 1e-4 * t)}, coords={"time": t})
     >>> fit = osmofilm.spreading_speed(obs)
@@ -338,12 +334,9 @@ class SpreadingSpeed:
 
 
 def _slope(t, r):
-    A = np.vstack([t, np.ones_like(t)]).T
-    coef, residual, *_ = np.linalg.lstsq(A, r, rcond=None)
-    dof = max(t.size - 2, 1)
-    sigma2 = float(residual[0]) / dof if residual.size else 0.0
-    stderr = np.sqrt(sigma2 / max(np.sum((t - t.mean()) ** 2), 1e-300))
-    return float(coef[0]), float(stderr)
+    """(slope, its standard error) of the least-squares line through (t, r)."""
+    fit = linregress(t, r)
+    return float(fit.slope), float(fit.stderr)
 
 
 def spreading_speed(
@@ -382,9 +375,7 @@ def spreading_speed(
     --------
     A front moving at 1e-4 L/T from x = 50:
 
-    >>> import numpy as np
     >>> import xarray as xr
-    >>> import osmofilm
     >>> t = np.linspace(0.0, 1e6, 41)
     >>> obs = xr.Dataset({"front_position": ("time", 50.0 + 1e-4 * t)}, coords={"time": t})
     >>> fit = osmofilm.spreading_speed(obs)
@@ -466,9 +457,7 @@ def classify(
 
     Examples
     --------
-    >>> import numpy as np
     >>> import xarray as xr
-    >>> import osmofilm
     >>> t = np.linspace(0.0, 1e7, 41)
     >>> moving = xr.Dataset({"front_position": ("time", 50.0 + 1e-5 * t)}, coords={"time": t})
     >>> osmofilm.classify(moving)

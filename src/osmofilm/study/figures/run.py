@@ -1,0 +1,219 @@
+"""The figure of a single run: profiles at six times and observables over time.
+
+:func:`draw_run` is what ``osmofilm plot run.nc`` draws for a result with profiles,
+:func:`draw_series` what it draws for observables without profiles (e.g. the
+convergence runs in ``data/convergence``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ...model.parameters import Scales, parameters_of
+from ...model.physics import osmotic_flux
+from ..analysis import observables
+from .style import T_LABEL, X_LABEL, pyplot
+
+__all__ = ["draw_run", "draw_series", "axis_units"]
+
+
+def axis_units(si: bool) -> dict:
+    """Factor and axis label of each quantity a run's figure shows.
+
+    Parameters
+    ----------
+    si : bool
+        False: the model's scales (x / L, t / T, heights / h_a); True: SI units with
+        the default calibration :class:`~osmofilm.model.parameters.Scales` (lengths
+        in um, times in s).
+
+    Returns
+    -------
+    dict of str to (float, str)
+        ``{"x", "t", "height", "flux", "volume", "angle"}`` to (factor from the
+        model's units, label).
+
+    Examples
+    --------
+    >>> from osmofilm.study.figures.run import axis_units
+    >>> axis_units(False)["x"]
+    (1.0, 'x / L')
+    >>> factor, label = axis_units(True)["height"]
+    >>> round(factor, 6), label
+    (0.1, 'height / µm')
+    """
+    if not si:
+        return {
+            "x": (1.0, X_LABEL),
+            "t": (1.0, T_LABEL),
+            "height": (1.0, "height / h_a"),
+            "psi": (1.0, "Psi / h_a"),
+            "flux": (1.0, "j_o / (h_a/T)"),
+            "volume": (1.0, "volume / (h_a L)"),
+            "front": (1.0, "front position r / L"),
+            "angle": (1.0, "θ_h / (h_a/L)"),
+        }
+    s = Scales()
+    um = 1e6
+    return {
+        "x": (s.length * um, "x / µm"),
+        "t": (s.time, "t / s"),
+        "height": (s.height * um, "height / µm"),
+        "psi": (s.height * um, "Psi / µm"),
+        "flux": (s.height * um / s.time, "j_o / (µm/s)"),
+        "volume": (s.height * s.length * um**2, "volume / µm² (per unit width)"),
+        "front": (s.length * um, "front position r / µm"),
+        "angle": (s.height / s.length, "θ_h (slope dh/dx)"),
+    }
+
+
+def _params_title(ds) -> str:
+    p = {k[6:]: v for k, v in ds.attrs.items() if k.startswith("param_")}
+    return (
+        f"s = {p.get('softness', float('nan')):g}, g = {p.get('growth_rate', float('nan')):g}, "
+        f"phi_eq = {p.get('phi_eq', float('nan')):g}"
+    )
+
+
+def draw_run(ds: xr.Dataset, si: bool = False):
+    """A run with profiles over (time, x): a 2 x 3 panel figure.
+
+    Film surface and substrate, biomass and osmotic flux at six times, then the
+    front position, heights, and volume and biomass over time.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A result of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` (or
+        :func:`osmofilm.load <osmofilm.io.results.load>`); ``osmotic_flux`` is
+        computed from ``pressure`` and ``phi`` where the file does not keep it.
+    si : bool
+        Axes in SI units (:func:`axis_units`) instead of the model's scales.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not shown, not saved).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from osmofilm.study.figures.run import draw_run
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
+    >>> fig = draw_run(ds)
+    >>> len(fig.axes), fig.axes[1].get_title()
+    (6, 'biomass Psi')
+    >>> matplotlib.pyplot.close(fig)
+    """
+
+    plt = pyplot()
+    u = axis_units(si)
+    fx, fh, fp, fj = u["x"][0], u["height"][0], u["psi"][0], u["flux"][0]
+    obs = observables(ds)
+    fig, axes = plt.subplots(2, 3, figsize=(15, 7.5))
+    times = ds.time.values
+    pick = np.unique(np.linspace(0, times.size - 1, 6).round().astype(int))
+    r_max = np.nanmax(obs.front_position.values)
+    xmax = min(float(ds.x[-1]), 1.3 * r_max + 50) if np.isfinite(r_max) else float(ds.x[-1])
+    colours = plt.cm.viridis(np.linspace(0, 0.9, pick.size))
+    if "osmotic_flux" in ds:
+        j_o = ds.osmotic_flux.values
+    else:  # files keep only the prognostic fields, phi and p by default
+        j_o = osmotic_flux(ds.pressure.values, ds.phi.values, parameters_of(ds))
+    x = ds.x.values * fx
+    ft, t_unit = u["t"][0], u["t"][1].split(" / ")[-1]
+    for c, k in zip(colours, pick):
+        label = f"t = {times[k] * ft:.3g} {t_unit}"
+        axes[0, 0].plot(x, (ds.h[k] + ds.xi[k]) * fh, color=c, label=label)
+        axes[0, 0].plot(x, ds.xi[k] * fh, "--", color=c, lw=0.8)
+        axes[0, 1].plot(x, ds.psi[k] * fp, color=c)
+        axes[0, 2].plot(x, j_o[k] * fj, color=c)
+    xlim = (0, xmax * fx)
+    axes[0, 0].set(
+        xlim=xlim,
+        xlabel=u["x"][1],
+        ylabel=u["height"][1],
+        title="film surface h + xi (solid), substrate xi (dashed)",
+    )
+    axes[0, 0].legend(fontsize=7)
+    axes[0, 1].set(xlim=xlim, xlabel=u["x"][1], ylabel=u["psi"][1], title="biomass Psi")
+    axes[0, 2].axhline(0, color="grey", lw=0.5)
+    axes[0, 2].set(
+        xlim=xlim, xlabel=u["x"][1], ylabel=u["flux"][1], title="osmotic flux into the film"
+    )
+    _time_panels(axes[1], obs, u)
+    fig.suptitle(f"{_params_title(ds)} ({ds.attrs.get('status')})")
+    fig.tight_layout()
+    return fig
+
+
+def _time_panels(axes, obs, u):
+    """r(t); h_max and ridge height; V and int Psi, on log time axes (units ``u``)."""
+    ft = u["t"][0]
+    t = obs.time.values
+    late = t > 0
+    tt = t[late] * ft
+    axes[0].plot(tt, obs.front_position.values[late] * u["front"][0], "C0")
+    axes[0].set(
+        xscale="log",
+        xlabel=u["t"][1],
+        ylabel=u["front"][1],
+        title="front (inflection point of h)",
+    )
+    fh = u["height"][0]
+    axes[1].plot(tt, obs.h_max.values[late] * fh, "C0", label="h_max")
+    axes[1].plot(tt, obs.ridge_height.values[late] * fh, "C3", label="ridge height Δξ")
+    axes[1].set(xscale="log", xlabel=u["t"][1], ylabel=u["height"][1], title="heights")
+    axes[1].legend(fontsize=7)
+    if "volume" in obs and "biomass" in obs:
+        fv = u["volume"][0]
+        axes[2].plot(tt, obs.volume.values[late] * fv, "C0", label="V = ∫h dx")
+        axes[2].plot(tt, obs.biomass.values[late] * fv, "C2", label="∫Psi dx")
+        axes[2].set(
+            xscale="log", xlabel=u["t"][1], ylabel=u["volume"][1], title="volume and biomass"
+        )
+        axes[2].legend(fontsize=7)
+    elif "contact_angle" in obs:
+        axes[2].plot(tt, obs.contact_angle.values[late] * u["angle"][0], "C1")
+        axes[2].set(xscale="log", xlabel=u["t"][1], ylabel=u["angle"][1], title="contact angle")
+
+
+def draw_series(ds: xr.Dataset, si: bool = False):
+    """Observables over time without profiles (e.g. the convergence runs): r(t),
+    h_max and ridge height, and volume and biomass (or the contact angle).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Observables over ``time`` (:func:`osmofilm.observables
+        <osmofilm.study.analysis.observables>`): ``front_position``, ``h_max``,
+        ``ridge_height`` and ``volume`` and ``biomass`` or ``contact_angle``.
+    si : bool
+        Axes in SI units (:func:`axis_units`) instead of the model's scales.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels (not shown, not saved).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from osmofilm.study.figures.run import draw_series
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
+    >>> fig = draw_series(osmofilm.observables(ds))
+    >>> [ax.get_title() for ax in fig.axes]
+    ['front (inflection point of h)', 'heights', 'volume and biomass']
+    >>> matplotlib.pyplot.close(fig)
+    """
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    _time_panels(axes, ds, axis_units(si))
+    fig.suptitle(f"{_params_title(ds)} ({ds.attrs.get('status')})")
+    fig.tight_layout()
+    return fig
