@@ -9,6 +9,12 @@ DOMAIN_LENGTH = 2000.0
 ACTIVE_H0MAX = 20.0
 #: Grid spacing at the contact line (sub-percent arrest positions need 0.25).
 FINE_SPACING = 0.25
+#: Half-width of the refined band that follows the contact line (units of L).
+BAND = 30.0
+#: Coarsest spacing away from the band (units of L).
+MAX_SPACING = 4.0
+#: Largest ratio of neighbouring spacings outside the band.
+GROWTH = 1.05
 #: The README's main job (`osmofilm run`): an active film on a soft substrate (Fig. 3b).
 MAIN_JOB = {"softness": 1e4, "growth_rate": 5.3e-6}
 MAIN_JOB_T_END = 4e7

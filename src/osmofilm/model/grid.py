@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..defaults import DOMAIN_LENGTH, FINE_SPACING, GROWTH, MAX_SPACING
 from ..model.parameters import require_positive
 
 __all__ = [
@@ -618,12 +619,12 @@ def uniform_grid(length: float, spacing: float) -> Grid:
 
 
 def refined_grid(
-    length: float = 2000.0,
+    length: float = DOMAIN_LENGTH,
     centres=(50.0,),
-    fine_spacing: float = 0.25,
+    fine_spacing: float = FINE_SPACING,
     band: float = 15.0,
-    max_spacing: float = 4.0,
-    growth: float = 1.05,
+    max_spacing: float = MAX_SPACING,
+    growth: float = GROWTH,
 ) -> Grid:
     """A grid fine near ``centres`` and smoothly graded coarser elsewhere.
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..defaults import ACTIVE_H0MAX
 from ..model.grid import Grid
 from ..model.parameters import Parameters, _plain, require_positive
 from ..model.physics import equilibrium_contact_angle
@@ -157,7 +158,10 @@ def drop_radius(h0max: float) -> float:
 
 
 def parabolic_drop(
-    grid: Grid, params: Parameters | None = None, h0max: float = 20.0, smoothing: float = 0.2
+    grid: Grid,
+    params: Parameters | None = None,
+    h0max: float = ACTIVE_H0MAX,
+    smoothing: float = 0.2,
 ) -> State:
     """The initial drop of the SI: h0 = h0max - theta_eq^2 x^2 / (4 h0max) on the layer h = 1.
 

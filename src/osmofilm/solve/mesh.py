@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..defaults import DOMAIN_LENGTH, FINE_SPACING
+from ..defaults import BAND, DOMAIN_LENGTH, FINE_SPACING, GROWTH, MAX_SPACING
 from ..model.grid import Grid, cell_geometry
 from ..model.parameters import require_positive
 
@@ -92,9 +92,9 @@ class BandMapping:
 
     length: float = DOMAIN_LENGTH
     fine_spacing: float = FINE_SPACING
-    band: float = 30.0
-    max_spacing: float = 4.0
-    growth: float = 1.05
+    band: float = BAND
+    max_spacing: float = MAX_SPACING
+    growth: float = GROWTH
     behind_spacing: float = 4.0
 
     def __post_init__(self) -> None:
@@ -478,7 +478,7 @@ class BandController:
     0.02
     """
 
-    band: float = 30.0
+    band: float = BAND
     window: float = 0.3
     relax: float = 0.2
     ramp: float = 0.05

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..defaults import FINE_SPACING
+from ..defaults import BAND, FINE_SPACING, GROWTH, MAX_SPACING
 from ..model.grid import Grid, refined_grid
 from ..model.initial import State
 from ..model.parameters import require_positive
@@ -71,9 +71,9 @@ class RegridPolicy:
     """
 
     fine_spacing: float = FINE_SPACING
-    band: float = 30.0
-    max_spacing: float = 4.0
-    growth: float = 1.05
+    band: float = BAND
+    max_spacing: float = MAX_SPACING
+    growth: float = GROWTH
     trigger: float = 0.5
     check_every: int = 10
     behind_spacing: float = 16.0

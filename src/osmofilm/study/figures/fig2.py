@@ -70,8 +70,8 @@ def settings(quick: bool) -> SweepSettings:
     Examples
     --------
     >>> from osmofilm.study.figures import fig2
-    >>> fig2.settings(quick=True).config.mesh.fine_spacing, fig2.settings(False).config.mesh.fine_spacing
-    (0.5, 0.25)
+    >>> [fig2.settings(quick).config.mesh.fine_spacing for quick in (True, False)]
+    [0.5, 0.25]
     """
     return SweepSettings(
         t_end=1e7,

@@ -28,8 +28,8 @@ class SweepSettings:
     config : osmofilm.run.config.RunConfig
         The configuration of every point (domain, mesh, solver, stop rules, the
         output ``count``, the initial drop); default ``RunConfig`` with
-        ``StopRules(when_arrested=True)``.  Its output times are those of
-        :func:`~osmofilm.run.config.default_times` to ``t_end``.
+        ``StopRules(when_arrested=True)``.  Its output times are the default
+        ones to ``t_end`` (:func:`~osmofilm.run.config.default_times`).
     profile_spacing : float
         Spacing of the common x grid of the final profiles kept in the result
         (units of L), > 0.
