@@ -21,6 +21,9 @@ def _sweep_config() -> RunConfig:
 class SweepSettings:
     """Run settings shared by all points of a sweep.
 
+    Every setting is part of the key of a point in the store
+    (:func:`~osmofilm.study.sweeps.store.point_name`).
+
     Parameters
     ----------
     t_end : float
@@ -33,9 +36,6 @@ class SweepSettings:
     profile_spacing : float
         Spacing of the common x grid of the final profiles kept in the result
         (units of L), > 0.
-
-    Every setting is part of the key of a point in the store
-    (:func:`~osmofilm.study.sweeps.store.point_name`).
 
     Raises
     ------
