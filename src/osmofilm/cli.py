@@ -110,25 +110,37 @@ def _parameter_value(name: str):
     return convert
 
 
-def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict) -> None:
-    group = parser.add_argument_group(
-        "model parameters (dimensionless model of Table S1: lengths in L, heights in h_a, "
-        "times in T)"
-    )
+def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict | None) -> None:
+    """One option per model parameter, ``--name`` and ``--name-with-dashes``.
+
+    ``defaults`` given: each option takes one number (checked by Parameters) and
+    defaults to ``defaults`` or the Parameters default.  None (sweeps): each takes
+    values or an axis as text, parsed by :func:`_axis`, and defaults to None.
+    """
+    if defaults is None:
+        title = "model parameters (values or axes; see 'osmofilm run --help' for defaults)"
+    else:
+        title = (
+            "model parameters (dimensionless model of Table S1: lengths in L, heights in "
+            "h_a, times in T)"
+        )
+    group = parser.add_argument_group(title)
     base = Parameters()
     for name in Parameters.names():
         flags = [f"--{name}"]
         if "_" in name:
             flags.append(f"--{name.replace('_', '-')}")
-        default = defaults.get(name, getattr(base, name))
-        group.add_argument(
-            *flags,
-            dest=name,
-            type=_parameter_value(name),
-            default=default,
-            metavar="X",
-            help=f"{_parameter_help(name)} (default {default:g})",
-        )
+        if defaults is None:
+            kind = dict(type=str, default=None, metavar="VALUES", help=_parameter_help(name))
+        else:
+            default = defaults.get(name, getattr(base, name))
+            kind = dict(
+                type=_parameter_value(name),
+                default=default,
+                metavar="X",
+                help=f"{_parameter_help(name)} (default {default:g})",
+            )
+        group.add_argument(*flags, dest=name, **kind)
 
 
 # -- argparse types: bad values are errors naming the option, before any computation --
@@ -402,14 +414,7 @@ def _add_sweep(sub, parents) -> None:
         "kept in --store, so an interrupted sweep (Ctrl-C, SIGTERM: "
         "exit code 130) resumes when the same command is run again.",
     )
-    group = sw.add_argument_group(
-        "model parameters (values or axes; see 'osmofilm run --help' for defaults)"
-    )
-    for name in Parameters.names():
-        flags = [f"--{name}"] + ([f"--{name.replace('_', '-')}"] if "_" in name else [])
-        group.add_argument(
-            *flags, dest=name, type=str, default=None, metavar="VALUES", help=_parameter_help(name)
-        )
+    _add_parameter_options(sw, None)
     sw.add_argument(
         "--workers",
         type=_int_at_least(1),
