@@ -16,7 +16,7 @@ import numpy as np
 
 from . import defaults
 from .hints import closest
-from .io.results import load, save, to_si
+from .io.results import check_writable, load, save_or_rescue, to_si
 from .model.initial import drop_radius
 from .model.parameters import PARAMETER_INFO, Parameters, Scales
 from .run.config import (
@@ -633,8 +633,10 @@ def _interrupted_run(
     ds = getattr(exc, "dataset", None)
     if ds is not None and output is not None:
         try:
-            path = save(_with_observables(ds), output, fields=fields)
-        except BaseException as err:  # a second Ctrl-C or a full disk: say so, briefly
+            path, failed = save_or_rescue(_with_observables(ds), output, fields=fields)
+            if failed is not None:
+                _say(f"could not write {output} ({failed}); the partial result is in {path}")
+        except BaseException as err:  # a second Ctrl-C or no room anywhere: say so, briefly
             _say(
                 f"interrupted; could not write the partial result to {output}: {type(err).__name__}"
             )
@@ -658,6 +660,10 @@ def _interrupted_run(
 
 def _cmd_run(args) -> int:
     params = Parameters(**{name: getattr(args, name) for name in Parameters.names()})
+    # A typo in an output path must fail now, not after the run.
+    check_writable(args.output)
+    if args.checkpoint is not None:
+        check_writable(args.checkpoint)
     trackers = [] if args.quiet else [ProgressBar()]
     if args.checkpoint is not None:
         trackers.append(Checkpoint(args.checkpoint, every=args.checkpoint_every))
@@ -669,7 +675,10 @@ def _cmd_run(args) -> int:
     except SimulationError as exc:
         ds, code = exc.dataset, 3
         _say(f"simulation failed: {exc}")
-    path = save(_with_observables(ds), args.output, fields=args.fields)
+    path, failed = save_or_rescue(_with_observables(ds), args.output, fields=args.fields)
+    if failed is not None:
+        _say(f"could not write {args.output} ({failed}); the result is in {path.resolve()}")
+        code = code or 2
     print(f"wrote {path.resolve()}")
     print(_summary(ds))
     return code
@@ -677,6 +686,7 @@ def _cmd_run(args) -> int:
 
 def _cmd_resume(args) -> int:
     code = 0
+    check_writable(args.file)
     trackers = [Checkpoint(args.file, every=args.checkpoint_every)]
     if not args.quiet:
         trackers.append(ProgressBar())
@@ -708,6 +718,7 @@ def _cmd_sweep(args) -> int:
             axes[name] = values
     if not axes:
         raise ValueError("give at least one parameter as an axis, e.g. --softness log:2:5:4")
+    check_writable(args.store / "sweep.nc")
     settings = SweepSettings(
         t_end=args.t_end, config=_config(args).replace(stop=StopRules(when_arrested=True))
     )
@@ -749,7 +760,7 @@ def _headless_figures() -> None:
 
 
 def _cmd_scenario(args) -> int:
-
+    check_writable(args.out / f"{args.name}.nc")
     ds, path = run_scenario(
         args.name, quick=args.quick, out=args.out, workers=args.workers, progress=not args.quiet
     )
@@ -765,7 +776,8 @@ def _cmd_scenario(args) -> int:
 
 def _cmd_plot(args) -> int:
     _headless_figures()
-
+    if args.output is not None:
+        check_writable(args.output)
     print(f"wrote {plot_file(args.file, args.output, si=args.si).resolve()}")
     return 0
 
@@ -843,7 +855,9 @@ def main(argv=None) -> int:
     -------
     int
         The exit code: 0 success; 1 a sweep with failed points; 2 an error
-        reported on stderr (ValueError, FileNotFoundError, ImportError);
+        reported on stderr (ValueError, FileNotFoundError, ImportError; an output
+        path that cannot be written is found before the run starts, and a final
+        write that fails anyway leaves the result in ``osmofilm-rescued-<name>``);
         3 the simulation failed (the result so far is written); 130 interrupted
         (Ctrl-C or SIGTERM; what was reached is written where there is a file
         to write it to, see the message).

@@ -69,6 +69,8 @@ from ..version import __version__
 __all__ = [
     "build_dataset",
     "save",
+    "check_writable",
+    "save_or_rescue",
     "load",
     "derive",
     "to_si",
@@ -627,6 +629,101 @@ def _memory_time_dim(ds: xr.Dataset) -> xr.Dataset:
     ):
         return ds.rename({FILE_TIME_DIM: "time"})
     return ds
+
+
+def check_writable(path) -> Path:
+    """Make sure a file can be written at ``path`` before a long computation starts.
+
+    Creates the missing folders (as :func:`save` would), refuses a path that is a
+    folder, and writes and removes a probe file beside the target, so that a typo
+    in an output path fails in a second instead of after the run.
+
+    Parameters
+    ----------
+    path : path
+        The file that will be written.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as a Path.
+
+    Raises
+    ------
+    ValueError
+        The path is a folder, or its folder cannot be created or written to (the
+        message names the path and the reason).
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import check_writable
+    >>> check_writable("out/run.nc").name
+    'run.nc'
+    >>> check_writable("/proc/run.nc")
+    Traceback (most recent call last):
+    ...
+    ValueError: cannot write /proc/run.nc: ...
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"cannot write {path}: it is a folder, give a file name")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(prefix=f".{path.name}.", suffix=".probe", dir=path.parent):
+            pass
+    except OSError as exc:
+        raise ValueError(f"cannot write {path}: {exc.strerror or exc}") from None
+    return path
+
+
+def save_or_rescue(ds: xr.Dataset, path, fields="default") -> tuple[Path, str | None]:
+    """:func:`save`, and where that fails, the same file under a fallback name.
+
+    The fallback is ``osmofilm-rescued-<name>`` in the working directory or, if that
+    cannot be written either, in the system's temporary folder: a result is never
+    lost to a full disk or a folder that went away during the run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        What to write.
+    path : path
+        The intended file.
+    fields : 'default', 'all' or list of str
+        As for :func:`save`.
+
+    Returns
+    -------
+    (pathlib.Path, str or None)
+        The file written, and None or the reason the intended path failed.
+
+    Raises
+    ------
+    OSError
+        Neither the intended path nor a fallback could be written.
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> from osmofilm.io.results import save_or_rescue
+    >>> written, why = save_or_rescue(xr.Dataset({"a": ("n", [1.0, 2.0])}), "ok.nc")
+    >>> written.name, why
+    ('ok.nc', None)
+    >>> written, why = save_or_rescue(xr.Dataset({"a": ("n", [1.0])}), "/proc/x/run.nc")
+    >>> written.name, why is not None
+    ('osmofilm-rescued-run.nc', True)
+    """
+    try:
+        return save(ds, path, fields=fields), None
+    except OSError as exc:
+        reason = f"{type(exc).__name__}: {exc}"
+    name = f"osmofilm-rescued-{Path(path).name}"
+    for folder in (Path.cwd(), Path(tempfile.gettempdir())):
+        try:
+            return save(ds, folder / name, fields=fields), reason
+        except OSError:
+            continue
+    raise OSError(f"could not write {path} ({reason}) nor a fallback copy")
 
 
 def _write(ds: xr.Dataset, path: Path, folder: Path) -> None:
