@@ -33,6 +33,7 @@ from ..model.grid import Grid
 from ..model.initial import State
 from ..model.parameters import Parameters
 from ..model.terms import first_unphysical
+from ..run.config import Domain
 from ..run.driver import simulate
 from ..solve.dae import EQ_H, EQ_PSI, EQ_XI, PSI, XI, FilmDAE, H, M, P
 
@@ -308,9 +309,9 @@ def newton(
     )
 
 
-def _guess(params: Parameters, t_guess: float, mesh: str):
+def _guess(params: Parameters, t_guess: float, mesh: str, domain: Domain | None):
 
-    ds = simulate(params, t_guess, times=[t_guess / 100, t_guess], mesh=mesh)
+    ds = simulate(params, t_guess, times=[t_guess / 100, t_guess], mesh=mesh, domain=domain)
     return ds
 
 
@@ -322,8 +323,13 @@ def arrested_state(
     tol: float = 1e-3,
     max_iter: int = 200,
     mesh: str = "moving",
+    domain: Domain | None = None,
 ) -> xr.Dataset:
     """The arrested (steady) film of ``params`` by Newton's method.
+
+    In either geometry: the steady problem is solved on the computational grid of
+    ``guess`` in its geometry (a round colony for a radial run), or of the default
+    guess run on ``domain``.
 
     Parameters
     ----------
@@ -340,6 +346,10 @@ def arrested_state(
         Newton tolerance on the scaled residual (see :func:`newton`) and iteration cap.
     mesh : {'moving', 'regrid'}
         Mesh of the default guess run.
+    domain : Domain, optional
+        Domain (length and geometry) of the default guess run (default
+        ``Domain()``, planar on [0, 2000]); ``Domain(1500.0, 'radial')`` for a round
+        colony.  Not allowed with ``guess`` (whose grid decides).
 
     Returns
     -------
@@ -362,7 +372,8 @@ def arrested_state(
     SteadyStateError
         Newton failed; the message gives the residual norm reached.
     ValueError
-        ``params`` is not a Parameters, or ``guess`` has no checkpoint state.
+        ``params`` is not a Parameters, ``guess`` has no checkpoint state, or both
+        ``guess`` and ``domain`` are given.
 
     Examples
     --------
@@ -390,8 +401,12 @@ def arrested_state(
     """
     if not isinstance(params, Parameters):
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
+    if domain is not None and not isinstance(domain, Domain):
+        raise ValueError(f"domain must be an osmofilm.Domain, got {type(domain).__name__}")
     if guess is None:
-        guess = _guess(params, float(t_guess), mesh)
+        guess = _guess(params, float(t_guess), mesh, domain)
+    elif domain is not None:
+        raise ValueError("give either guess or domain: the guess's grid decides the domain")
     if not isinstance(guess, xr.Dataset) or "checkpoint_h" not in guess:
         raise ValueError("guess must be a result of osmofilm.simulate (with its checkpoint state)")
     state = read_state(guess)

@@ -6,7 +6,9 @@ loaded from netCDF) and returns a Dataset over ``time``.  :func:`spreading_speed
 and :func:`classify` judge the front over time.  ``front_position`` and
 ``LAYER_HEIGHT`` are those of :mod:`osmofilm.run.front`, importable from here too.
 Units: lengths in L, heights in h_a, times in T, slopes (contact angles) in
-h_a / L.
+h_a / L.  A radial result (axisymmetric colony, x the radius r) gets the same
+observables in radial terms: the colony radius, the angle of a cap of revolution
+and integrals over the disc (see :func:`observables`).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ __all__ = [
     "front_position",
     "contact_angle",
     "apex_contact_angle",
+    "geometry_of",
     "ridge",
     "observables",
     "spreading_speed",
@@ -112,11 +115,15 @@ def contact_angle(x: np.ndarray, h: np.ndarray, window: float = DEFAULT_FIT_WIND
     return float(2.0 * np.sqrt(a * c)) if c > 0 else float("nan")
 
 
-def apex_contact_angle(h_max: float, apex_pressure: float) -> float:
-    """Cross-check of the contact angle from the apex: sqrt(2 p_c (h_max - 1)).
+def apex_contact_angle(h_max: float, apex_pressure: float, geometry: str = "planar") -> float:
+    """Cross-check of the contact angle from the apex: sqrt(2 p_c (h_max - 1)) (planar).
 
     For a parabolic cap ``h = h_max - a x^2`` meeting the layer h = 1, the apex
-    pressure ``p_c = 2 a`` and ``theta = 2 sqrt(a (h_max - 1))``.
+    pressure is minus the curvature, ``p_c = 2 a``, and
+    ``theta = 2 sqrt(a (h_max - 1)) = sqrt(2 p_c (h_max - 1))``.  For a cap of
+    revolution ``h = h_max - a r^2`` (``geometry='radial'``) the curvature is the
+    axisymmetric Laplacian (1/r) d/dr (r dh/dr) = -4 a, so ``p_c = 4 a`` and
+    ``theta = sqrt(p_c (h_max - 1))``.
 
     Parameters
     ----------
@@ -124,21 +131,66 @@ def apex_contact_angle(h_max: float, apex_pressure: float) -> float:
         Apex height (units of h_a).
     apex_pressure : float
         Film pressure p_c at the apex (units of gamma_h h_a / L^2).
+    geometry : {'planar', 'radial'}
+        The cap's geometry: a ridge (planar) or a cap of revolution (radial).
 
     Returns
     -------
     float
         The contact angle (units of h_a / L); 0 if ``p_c (h_max - 1) <= 0``.
 
+    Raises
+    ------
+    ValueError
+        An unknown ``geometry``.
+
     Examples
     --------
     >>> from osmofilm.study import analysis
     >>> round(analysis.apex_contact_angle(20.0, 0.015), 6)  # sqrt(2 * 0.015 * 19)
     0.754983
+    >>> round(analysis.apex_contact_angle(20.0, 0.03, "radial"), 6)  # sqrt(0.03 * 19)
+    0.754983
     >>> analysis.apex_contact_angle(20.0, -0.01)
     0.0
     """
-    return float(np.sqrt(max(2.0 * apex_pressure * (h_max - LAYER_HEIGHT), 0.0)))
+    factor = {"planar": 2.0, "radial": 1.0}.get(geometry)
+    if factor is None:
+        raise ValueError(f"geometry must be one of 'planar', 'radial', got {geometry!r}")
+    return float(np.sqrt(max(factor * apex_pressure * (h_max - LAYER_HEIGHT), 0.0)))
+
+
+def geometry_of(ds: xr.Dataset) -> str:
+    """The geometry of a result (its ``grid_geometry`` attribute): 'planar' or 'radial'.
+
+    Results written before the geometry was recorded are planar.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A result, its observables, a sweep or a figure's dataset.
+
+    Returns
+    -------
+    str
+        ``'planar'`` or ``'radial'``.
+
+    Raises
+    ------
+    ValueError
+        The attribute names another geometry.
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> from osmofilm.study.analysis import geometry_of
+    >>> geometry_of(xr.Dataset()), geometry_of(xr.Dataset(attrs={"grid_geometry": "radial"}))
+    ('planar', 'radial')
+    """
+    geometry = str(ds.attrs.get("grid_geometry", "planar"))
+    if geometry not in ("planar", "radial"):
+        raise ValueError(f"grid_geometry must be 'planar' or 'radial', got {geometry!r}")
+    return geometry
 
 
 def ridge(x: np.ndarray, xi: np.ndarray) -> tuple[float, float]:
@@ -186,6 +238,14 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
     front).  volume, biomass, free_energy and grand_potential are copied from
     ``ds`` where it has them (integrals on the computational grids).
 
+    In radial geometry (``grid_geometry = 'radial'``, :func:`geometry_of`) x is the
+    radius: front_position is the colony radius, the parabola fit is that of a
+    cap of revolution (``h = h0 - theta^2 r^2 / (4 h0)`` has the profile of the
+    planar cap in r, so the same ``2 sqrt(a c)`` is its angle), the apex estimate
+    uses the axisymmetric curvature (``p_c = 4 a``, :func:`apex_contact_angle`),
+    and the copied integrals are over the disc (volume and biomass in h_a L^2,
+    energies in gamma_h h_a^2).
+
     Parameters
     ----------
     ds : xarray.Dataset
@@ -223,6 +283,8 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
     """
 
     params: Parameters = parameters_of(ds)
+    geometry = geometry_of(ds)
+    radial = geometry == "radial"
     x = ds["x"].values
     h, xi = ds["h"].values, ds["xi"].values
     phi, p = ds["phi"].values, ds["pressure"].values
@@ -247,7 +309,7 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
         out["contact_angle"][i] = contact_angle(x, h[i], window)
         apex = int(np.argmax(h[i]))
         out["h_max"][i] = h[i, apex]
-        out["apex_contact_angle"][i] = apex_contact_angle(h[i, apex], p[i, apex])
+        out["apex_contact_angle"][i] = apex_contact_angle(h[i, apex], p[i, apex], geometry)
         out["ridge_height"][i], out["ridge_position"][i] = ridge(x, xi[i])
         if np.isfinite(r):
             phi_r = np.interp(r, x, phi[i])
@@ -257,12 +319,22 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
             out["osmotic_pressure_interface"][i] = interface
             out["osmotic_pressure_difference"][i] = entropic + interface
     meta = {
-        "front_position": ("front position r (inflection point of h)", "L"),
+        "front_position": (
+            "colony radius r (inflection point of h)"
+            if radial
+            else "front position r (inflection point of h)",
+            "L",
+        ),
         "contact_angle": (
             f"contact angle 2 sqrt(a c) of the parabola fit (window {window})",
             "h_a/L",
         ),
-        "apex_contact_angle": ("contact angle sqrt(2 p_c (h_max - 1)) from the apex", "h_a/L"),
+        "apex_contact_angle": (
+            "contact angle sqrt(p_c (h_max - 1)) from the apex of a cap of revolution"
+            if radial
+            else "contact angle sqrt(2 p_c (h_max - 1)) from the apex",
+            "h_a/L",
+        ),
         "ridge_height": ("wetting ridge height max(xi) - xi(far end)", "h_a"),
         "ridge_position": ("position of max(xi)", "L"),
         "h_max": ("maximal film height", "h_a"),

@@ -12,13 +12,13 @@ import xarray as xr
 
 from ...model.parameters import Scales, parameters_of
 from ...model.physics import osmotic_flux
-from ..analysis import observables
-from .style import T_LABEL, X_LABEL, pyplot
+from ..analysis import geometry_of, observables
+from .style import R_LABEL, T_LABEL, X_LABEL, pyplot
 
 __all__ = ["draw_run", "draw_series", "axis_units"]
 
 
-def axis_units(si: bool) -> dict:
+def axis_units(si: bool, geometry: str = "planar") -> dict:
     """Factor and axis label of each quantity a run's figure shows.
 
     Parameters
@@ -27,44 +27,66 @@ def axis_units(si: bool) -> dict:
         False: the model's scales (x / L, t / T, heights / h_a); True: SI units with
         the default calibration :class:`~osmofilm.model.parameters.Scales` (lengths
         in um, times in s).
+    geometry : {'planar', 'radial'}
+        'radial': the coordinate is the radius r, the front the colony radius and
+        volumes are over the disc (h_a L^2, or um^3).
 
     Returns
     -------
     dict of str to (float, str)
-        ``{"x", "t", "height", "flux", "volume", "angle"}`` to (factor from the
-        model's units, label).
+        ``{"x", "t", "height", "psi", "flux", "volume", "front", "angle"}`` to
+        (factor from the model's units, label).
+
+    Raises
+    ------
+    ValueError
+        An unknown ``geometry``.
 
     Examples
     --------
     >>> from osmofilm.study.figures.run import axis_units
     >>> axis_units(False)["x"]
     (1.0, 'x / L')
+    >>> axis_units(False, "radial")["x"], axis_units(False, "radial")["volume"]
+    ((1.0, 'r / L'), (1.0, 'volume / (h_a L²)'))
     >>> factor, label = axis_units(True)["height"]
     >>> round(factor, 6), label
     (0.1, 'height / µm')
+    >>> factor, label = axis_units(True, "radial")["volume"]
+    >>> round(factor, 4), label
+    (0.35, 'volume / µm³')
     """
+    if geometry not in ("planar", "radial"):
+        raise ValueError(f"geometry must be one of 'planar', 'radial', got {geometry!r}")
+    radial = geometry == "radial"
+    coordinate = "r" if radial else "x"
+    front = "colony radius r" if radial else "front position r"
     if not si:
         return {
-            "x": (1.0, X_LABEL),
+            "x": (1.0, R_LABEL if radial else X_LABEL),
             "t": (1.0, T_LABEL),
             "height": (1.0, "height / h_a"),
             "psi": (1.0, "Psi / h_a"),
             "flux": (1.0, "j_o / (h_a/T)"),
-            "volume": (1.0, "volume / (h_a L)"),
-            "front": (1.0, "front position r / L"),
+            "volume": (1.0, "volume / (h_a L²)" if radial else "volume / (h_a L)"),
+            "front": (1.0, f"{front} / L"),
             "angle": (1.0, "θ_h / (h_a/L)"),
         }
     s = Scales()
     um = 1e6
+    if radial:
+        volume = (s.height * s.length**2 * um**3, "volume / µm³")
+    else:
+        volume = (s.height * s.length * um**2, "volume / µm² (per unit width)")
     return {
-        "x": (s.length * um, "x / µm"),
+        "x": (s.length * um, f"{coordinate} / µm"),
         "t": (s.time, "t / s"),
         "height": (s.height * um, "height / µm"),
         "psi": (s.height * um, "Psi / µm"),
         "flux": (s.height * um / s.time, "j_o / (µm/s)"),
-        "volume": (s.height * s.length * um**2, "volume / µm² (per unit width)"),
-        "front": (s.length * um, "front position r / µm"),
-        "angle": (s.height / s.length, "θ_h (slope dh/dx)"),
+        "volume": volume,
+        "front": (s.length * um, f"{front} / µm"),
+        "angle": (s.height / s.length, f"θ_h (slope dh/d{coordinate})"),
     }
 
 
@@ -110,7 +132,7 @@ def draw_run(ds: xr.Dataset, si: bool = False):
     """
 
     plt = pyplot()
-    u = axis_units(si)
+    u = axis_units(si, geometry_of(ds))
     fx, fh, fp, fj = u["x"][0], u["height"][0], u["psi"][0], u["flux"][0]
     obs = observables(ds)
     fig, axes = plt.subplots(2, 3, figsize=(15, 7.5))
@@ -144,14 +166,15 @@ def draw_run(ds: xr.Dataset, si: bool = False):
     axes[0, 2].set(
         xlim=xlim, xlabel=u["x"][1], ylabel=u["flux"][1], title="osmotic flux into the film"
     )
-    _time_panels(axes[1], obs, u)
+    _time_panels(axes[1], obs, u, geometry_of(ds) == "radial")
     fig.suptitle(f"{_params_title(ds)} ({ds.attrs.get('status')})")
     fig.tight_layout()
     return fig
 
 
-def _time_panels(axes, obs, u):
-    """r(t); h_max and ridge height; V and int Psi, on log time axes (units ``u``)."""
+def _time_panels(axes, obs, u, radial=False):
+    """r(t); h_max and ridge height; V and int Psi, on log time axes (units ``u``);
+    ``radial``: r is the colony radius and the integrals are over the disc."""
     ft = u["t"][0]
     t = obs.time.values
     late = t > 0
@@ -161,7 +184,7 @@ def _time_panels(axes, obs, u):
         xscale="log",
         xlabel=u["t"][1],
         ylabel=u["front"][1],
-        title="front (inflection point of h)",
+        title=f"{'colony radius' if radial else 'front'} (inflection point of h)",
     )
     fh = u["height"][0]
     axes[1].plot(tt, obs.h_max.values[late] * fh, "C0", label="h_max")
@@ -170,8 +193,9 @@ def _time_panels(axes, obs, u):
     axes[1].legend(fontsize=7)
     if "volume" in obs and "biomass" in obs:
         fv = u["volume"][0]
-        axes[2].plot(tt, obs.volume.values[late] * fv, "C0", label="V = ∫h dx")
-        axes[2].plot(tt, obs.biomass.values[late] * fv, "C2", label="∫Psi dx")
+        dx = "dA" if radial else "dx"
+        axes[2].plot(tt, obs.volume.values[late] * fv, "C0", label=f"V = ∫h {dx}")
+        axes[2].plot(tt, obs.biomass.values[late] * fv, "C2", label=f"∫Psi {dx}")
         axes[2].set(
             xscale="log", xlabel=u["t"][1], ylabel=u["volume"][1], title="volume and biomass"
         )
@@ -213,7 +237,8 @@ def draw_series(ds: xr.Dataset, si: bool = False):
     """
     plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
-    _time_panels(axes, ds, axis_units(si))
+    geometry = geometry_of(ds)
+    _time_panels(axes, ds, axis_units(si, geometry), geometry == "radial")
     fig.suptitle(f"{_params_title(ds)} ({ds.attrs.get('status')})")
     fig.tight_layout()
     return fig

@@ -30,6 +30,8 @@ REGIME_STYLE = {
 
 # Axis labels with units (model scales).
 X_LABEL = "x / L"
+#: The radius axis of an axisymmetric (radial) colony.
+R_LABEL = "r / L"
 T_LABEL = "t / T"
 S_LABEL = "softness s"
 G_LABEL = "growth rate g / (1/T)"
