@@ -301,3 +301,66 @@ def test_radial_consistent_initial_values_solve_the_algebraic_equations():
     res = np.empty(dae.size)
     dae.residual(0.0, y0, yp0, res)
     assert np.abs(res).max() < 1e-12
+
+
+# -- 3./5. sweeps and the radial phase diagram ---------------------------------------------
+def test_sweeps_say_their_geometry(tmp_path):
+    matplotlib.use("Agg")
+    from osmofilm.study.figures.sweep import draw_sweep
+    from osmofilm.study.sweeps.store import point_name
+    from osmofilm.study.sweeps.synthetic import synthetic_sweep
+
+    def settings(geometry):
+        return osmofilm.SweepSettings(
+            t_end=1e6, config=RunConfig(domain=osmofilm.Domain(1500.0, geometry))
+        )
+
+    radial, planar = settings("radial"), settings("planar")
+    assert point_name(Parameters(), radial) != point_name(Parameters(), planar)
+    sw = synthetic_sweep(
+        Parameters(), store=tmp_path, settings=radial, softness=[1.0, 10.0], growth_rate=[2e-6]
+    )
+    assert analysis.geometry_of(sw) == "radial"
+    back = osmofilm.load(osmofilm.save(sw, tmp_path / "sweep.nc"))
+    assert analysis.geometry_of(back) == "radial"
+    fig = draw_sweep(back)
+    try:
+        assert "round colonies" in fig.axes[0].get_title()
+    finally:
+        matplotlib.pyplot.close(fig)
+
+
+def test_fig4_radial_compares_equal_settings_and_draws_from_its_file(tmp_path):
+    matplotlib.use("Agg")
+    from osmofilm.study.scenarios import SCENARIOS
+    from osmofilm.study.sweeps.synthetic import synthetic_sweep
+
+    calls = []
+
+    def recording(params, **kwargs):
+        calls.append(kwargs["settings"])
+        return synthetic_sweep(params, **kwargs)
+
+    scenario = SCENARIOS["fig4-radial"]
+    ds = scenario.build(True, tmp_path / "store", 1, False, run_sweep=recording)
+    radial, planar = calls
+    assert radial.config.domain.geometry == "radial" and planar.config.domain.geometry == "planar"
+    assert radial.config.replace(domain=planar.config.domain) == planar.config
+    assert radial.t_end == planar.t_end
+    # the synthetic sweep ignores geometry: equal regimes, speed ratio 1 where spreading
+    spreading = ds.regime.sel(geometry="radial").values.astype(str) == "spreading"
+    np.testing.assert_allclose(ds.speed_ratio.values[spreading], 1.0)
+    assert np.isnan(ds.speed_ratio.values[~spreading]).all()
+    back = osmofilm.load(
+        osmofilm.save(
+            ds.assign_attrs(scenario="fig4-radial", osmofilm_version=osmofilm.__version__),
+            tmp_path / "fig4-radial.nc",
+        )
+    )
+    assert analysis.geometry_of(back) == "radial"
+    fig = scenario.draw(back)
+    try:
+        titled = [ax for ax in fig.axes if ax.get_title()]
+        assert len(titled) == 4 and all(ax.has_data() for ax in titled[:3])
+    finally:
+        matplotlib.pyplot.close(fig)

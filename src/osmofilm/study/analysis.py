@@ -13,6 +13,7 @@ and integrals over the disc (see :func:`observables`).
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 
 import numpy as np
@@ -161,9 +162,12 @@ def apex_contact_angle(h_max: float, apex_pressure: float, geometry: str = "plan
 
 
 def geometry_of(ds: xr.Dataset) -> str:
-    """The geometry of a result (its ``grid_geometry`` attribute): 'planar' or 'radial'.
+    """The geometry of a result, a sweep or a figure's dataset: 'planar' or 'radial'.
 
-    Results written before the geometry was recorded are planar.
+    From the ``grid_geometry`` attribute (results), else the ``config_domain``
+    block (sweeps: :meth:`SweepSettings.attrs
+    <osmofilm.study.sweeps.settings.SweepSettings.attrs>`); files written before
+    the geometry was recorded are planar.
 
     Parameters
     ----------
@@ -186,8 +190,15 @@ def geometry_of(ds: xr.Dataset) -> str:
     >>> from osmofilm.study.analysis import geometry_of
     >>> geometry_of(xr.Dataset()), geometry_of(xr.Dataset(attrs={"grid_geometry": "radial"}))
     ('planar', 'radial')
+    >>> geometry_of(xr.Dataset(attrs={"config_domain": '{"length": 1500.0, "geometry": "radial"}'}))
+    'radial'
     """
-    geometry = str(ds.attrs.get("grid_geometry", "planar"))
+    if "grid_geometry" in ds.attrs:
+        geometry = str(ds.attrs["grid_geometry"])
+    elif "config_domain" in ds.attrs:
+        geometry = str(json.loads(ds.attrs["config_domain"]).get("geometry", "planar"))
+    else:
+        geometry = "planar"
     if geometry not in ("planar", "radial"):
         raise ValueError(f"grid_geometry must be 'planar' or 'radial', got {geometry!r}")
     return geometry

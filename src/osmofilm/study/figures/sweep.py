@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..analysis import geometry_of
 from .style import REGIME_STYLE, V_LABEL, edges, pyplot, regime_legend
 
 __all__ = ["draw_sweep"]
@@ -16,6 +17,8 @@ def draw_sweep(ds: xr.Dataset):
     One axis: spreading points with error bars, undecided ones open at their
     late-window slope, arrested ones at 0.  Two axes (further ones at their first
     value): the speed of spreading points as colour, the other regimes marked.
+    A sweep of round colonies (radial geometry, :func:`~osmofilm.study.analysis.geometry_of`)
+    says so in its title: the speed is then that of the colony radius, dR/dt.
 
     Parameters
     ----------
@@ -43,8 +46,14 @@ def draw_sweep(ds: xr.Dataset):
     >>> len(fig.axes), fig.axes[0].get_xscale(), fig.axes[0].get_ylabel()
     (1, 'log', 'speed v / (L/T)')
     >>> matplotlib.pyplot.close(fig)
+    >>> radial = sweep.assign_attrs(config_domain='{"length": 1500.0, "geometry": "radial"}')
+    >>> fig = draw_sweep(radial)
+    >>> fig.axes[0].get_title().endswith("(round colonies: dR/dt)")
+    True
+    >>> matplotlib.pyplot.close(fig)
     """
     plt = pyplot()
+    where = " (round colonies: dR/dt)" if geometry_of(ds) == "radial" else ""
     axes_names = ds.attrs["swept"].split()
     regime = ds.regime.values.astype(str)
     fig, ax = plt.subplots(figsize=(7.5, 5))
@@ -73,7 +82,7 @@ def draw_sweep(ds: xr.Dataset):
             xscale="log" if a == "softness" else "linear",
             xlabel=a,
             ylabel=V_LABEL,
-            title="spreading speed (open: undecided, late-window slope; x: arrested, at 0)",
+            title="spreading speed (open: undecided, late-window slope; x: arrested, at 0)" + where,
         )
         regime_legend(ax, regime)
     else:
@@ -102,7 +111,7 @@ def draw_sweep(ds: xr.Dataset):
             yscale="log" if b in ("softness", "growth_rate") else "linear",
             xlabel=a,
             ylabel=b,
-            title="spreading speed over the sweep",
+            title="spreading speed over the sweep" + where,
         )
         regime_legend(ax, reg)
     fig.tight_layout()
