@@ -449,3 +449,54 @@ def test_moving_mesh_geometry_cost(benchmark):
     info = {"nodes": mesh.cells + 1, "us_per_new_time": 1e6 * benchmark.stats.stats.min}
     benchmark.extra_info.update(info)
     _report("mesh_geometry", info)
+
+
+def test_radial_run_against_planar(benchmark):
+    """The headline case (s = 1e4, g = 5.3e-6, 0 -> 4e7) as a round colony against the
+    planar film, both on the moving mesh with the same layout, tolerances and residual,
+    in this one process: cost per step, steps, and the fronts (not expected equal: a
+    round colony is slower, benchmarks/studies/results/radial_spreading.jsonl)."""
+    backend = BACKENDS[-1]
+    runs, walls = {}, {}
+    for geometry in ("planar", "radial"):
+
+        def run(geometry=geometry):
+            return osmofilm.simulate(
+                HEADLINE,
+                T_HEADLINE,
+                times=[T_HEADLINE / 4, T_HEADLINE],
+                domain=osmofilm.Domain(2000.0, geometry),
+                mesh="moving",
+                solver=osmofilm.SolverSettings(residual=backend),
+            )
+
+        t0 = time.perf_counter()
+        runs[geometry] = (
+            benchmark.pedantic(run, rounds=1, iterations=1) if geometry == "radial" else run()
+        )
+        walls[geometry] = time.perf_counter() - t0
+    info = {"t_end": T_HEADLINE, "residual": backend}
+    for geometry, ds in runs.items():
+        steps = int(ds.attrs["stats_steps"])
+        info.update(
+            {
+                f"{geometry}_steps": steps,
+                f"{geometry}_wall_s": walls[geometry],
+                f"{geometry}_ms_per_step": 1e3 * walls[geometry] / steps,
+                f"{geometry}_residuals_per_step": int(ds.attrs["stats_residual_evaluations"])
+                / steps,
+                f"{geometry}_neq": int(ds.attrs["solver_neq"]),
+                f"{geometry}_front": float(
+                    osmofilm.observables(ds.isel(time=[-1])).front_position[0]
+                ),
+            }
+        )
+    info["step_ratio_radial_over_planar"] = info["radial_steps"] / info["planar_steps"]
+    info["cost_per_step_ratio_radial_over_planar"] = (
+        info["radial_ms_per_step"] / info["planar_ms_per_step"]
+    )
+    info["wall_ratio_radial_over_planar"] = walls["radial"] / walls["planar"]
+    benchmark.extra_info.update(info)
+    _report("radial_vs_planar", info)
+    assert runs["radial"].attrs["grid_geometry"] == "radial"
+    assert runs["radial"].attrs["status"] == "completed"

@@ -259,6 +259,16 @@ def test_an_unknown_geometry_is_rejected_clearly():
         osmofilm.Domain(300.0, "spherical")
     with pytest.raises(ValueError, match="grid_geometry"):
         analysis.geometry_of(xr.Dataset(attrs={"grid_geometry": "cylindrical"}))
+    with pytest.raises(ValueError, match="must start at r = 0"):
+        osmofilm.Grid(np.array([1.0, 2.0, 4.0]), geometry="radial")
+    with pytest.raises(ValueError, match="geometry must be 'planar' or 'radial'"):
+        refined_grid(300.0).with_geometry("polar")
+
+
+def test_a_planar_initial_state_in_a_radial_domain_is_rejected():
+    planar = parabolic_drop(refined_grid(300.0))
+    with pytest.raises(ValueError, match="contradicts the initial state's grid"):
+        simulate(Parameters(), 10.0, initial=planar, domain=osmofilm.Domain(300.0, "radial"))
 
 
 # -- Jacobian and variational structure in radial geometry ---------------------------------

@@ -172,10 +172,20 @@ def parabolic_drop(
     (4 h0max) - 1) / smoothing))``; the drop meets the layer at
     :func:`drop_radius` ``(h0max)``.
 
+    On a radial grid (``grid.geometry == 'radial'``, x the radius r) the same
+    formula is the cap of revolution ``h0 = h0max - theta_eq^2 r^2 / (4 h0max)``:
+    it meets the layer at the same radius with the same slope theta_eq (the
+    equilibrium angle, as in planar geometry), its apex curvature is twice the
+    planar one (the pressure ``theta_eq^2 / h0max`` instead of
+    ``theta_eq^2 / (2 h0max)``), and its volume above the layer is
+    ``pi R^2 (h0max - 1) / 2`` (units of h_a L^2) instead of ``2/3 (h0max - 1) R``
+    per unit width.
+
     Parameters
     ----------
     grid : Grid
-        Nodes x (units of L), mirror end at x = 0 (the drop's apex).
+        Nodes x (units of L), mirror end at x = 0 (the drop's apex); on a radial
+        grid the radii from the colony's centre.
     params : Parameters, optional
         Supplies phi_eq (default Parameters()).
     h0max : float
@@ -207,6 +217,16 @@ def parabolic_drop(
     (10.0, 0.0)
     >>> cap = float(grid.integrate(drop.h - 1.0))  # volume above the layer, half domain
     >>> abs(cap - 2.0 / 3.0 * 19.0 * drop_radius(20.0)) < 0.1  # that of the parabola
+    True
+
+    The cap of revolution on a radial grid (volume in h_a L^2):
+
+    >>> disc = grid.with_geometry("radial")
+    >>> colony = osmofilm.parabolic_drop(disc, h0max=20.0)
+    >>> bool(np.all(colony.h == drop.h))  # the same profile, now in r
+    True
+    >>> paraboloid = np.pi * drop_radius(20.0) ** 2 * 19.0 / 2.0
+    >>> abs(float(disc.integrate(colony.h - 1.0)) / paraboloid - 1.0) < 1e-3
     True
     """
     params = params or Parameters()
