@@ -458,6 +458,8 @@ def test_radial_run_against_planar(benchmark):
     round colony is slower, benchmarks/studies/results/radial_spreading.jsonl)."""
     backend = BACKENDS[-1]
     runs, walls = {}, {}
+    for geometry in ("planar", "radial"):  # compile (or load) both kernels before timing
+        osmofilm.simulate(HEADLINE, 10.0, domain=osmofilm.Domain(2000.0, geometry), mesh="moving")
     for geometry in ("planar", "radial"):
 
         def run(geometry=geometry):

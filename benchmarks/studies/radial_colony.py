@@ -4,6 +4,7 @@
     python benchmarks/studies/radial_colony.py arrested    # arrested radius vs size, steady solver
     python benchmarks/studies/radial_colony.py cap         # rigid cap's angle vs size
     python benchmarks/studies/radial_colony.py convergence # whole-mapping refinement, radial
+    python benchmarks/studies/radial_colony.py budget      # where the arrested film grows/decays
 
 Each part prints JSON lines (one per case, then a summary) labelled with the UTC
 time and the osmofilm version; the committed outputs are
@@ -79,10 +80,11 @@ def spreading(t_end: float = 9e7) -> None:
                 "dxdt_planar": float(vp[k]),
             }
         )
-    # The deficit 1 - v/v_planar against R: c / R (least squares in 1/R over R >= 500)
-    # and a free power c R^-p (straight line in log-log over R >= 500).
+    # The deficit 1 - v/v_planar against R: c / R (least squares in 1/R) and a free
+    # power c R^-p (straight line in log-log), both over 500 <= R <= 1500 (after the
+    # transient of the initial cap, before the planar front feels the domain end).
     deficit = 1.0 - v / v_planar
-    late = r >= 500.0
+    late = (r >= 500.0) & (r <= 1500.0)
     c = float(np.sum(deficit[late] / r[late]) / np.sum(1.0 / r[late] ** 2))
     slope, intercept = np.polyfit(np.log(r[late]), np.log(deficit[late]), 1)
     _emit(
@@ -184,6 +186,40 @@ def cap(h0maxes=(5.0, 10.0, 20.0, 40.0, 80.0), t_end: float = 1e7) -> None:
             )
 
 
+def budget(g: float = 1.3e-6, t_end: float = 1e9) -> None:
+    """Where the arrested film (s = 1e4) produces and loses biomass, planar and radial:
+    the sign changes of j_g and j_o relative to the front r, and their integrals
+    (per unit width planar, over the disc radial) split by sign."""
+    params = osmofilm.Parameters(softness=1e4, growth_rate=g)
+    for geometry in ("planar", "radial"):
+        run = osmofilm.simulate(
+            params,
+            t_end,
+            times=[1e6, t_end],
+            domain=osmofilm.Domain(2000.0, geometry),
+            mesh="moving",
+        )
+        state = osmofilm.arrested_state(params, guess=run)
+        x = state.x.values
+        r = float(osmofilm.observables(state).front_position[0])
+        grid = osmofilm.Grid(x, geometry=geometry)
+        record = {"case": f"budget_{geometry}", "growth_rate": g, "front": r}
+        for name in ("growth", "osmotic_flux"):
+            f = state[name].values[0]
+            sign = np.sign(f)
+            changes = x[1:][np.diff(sign) != 0]
+            record[name] = {
+                "positive": float(grid.integrate(np.where(f > 0, f, 0.0))),
+                "negative": float(grid.integrate(np.where(f < 0, f, 0.0))),
+                "sign_changes_over_front": [float(c / r) for c in changes if c < 1.5 * r][:8],
+                "value_at_centre": float(f[0]),
+            }
+        h, psi = state.h.values[0], state.psi.values[0]
+        record["h_centre"], record["psi_centre"] = float(h[0]), float(psi[0])
+        record["film_area"] = float(grid.integrate((h > 2.0).astype(float)))
+        _emit(record)
+
+
 LEVELS = {  # whole mapping: fine, max, behind spacing, growth - 1
     1: (0.5, 8.0, 32.0, 0.1),
     2: (0.25, 4.0, 16.0, 0.05),
@@ -232,4 +268,10 @@ def convergence(t_end: float = 1e7) -> None:
 
 if __name__ == "__main__":
     part = sys.argv[1] if len(sys.argv) > 1 else "spreading"
-    {"spreading": spreading, "arrested": arrested, "cap": cap, "convergence": convergence}[part]()
+    {
+        "spreading": spreading,
+        "arrested": arrested,
+        "cap": cap,
+        "convergence": convergence,
+        "budget": budget,
+    }[part]()
