@@ -161,9 +161,9 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
         front); ``h`` (h_a) over (geometry, softness, growth_rate, profile_x);
         over (softness, growth_rate): ``speed_ratio`` (radial / planar, where
         both spread) and ``size_ratio`` (final radius / final planar front,
-        where both arrested).  Attributes ``grid_geometry = 'radial'``,
-        ``reference_geometry = 'planar'`` and ``config_domain_<geometry>``
-        (each sweep's domain block).
+        where neither spreads: arrested or still undecided at ``t_final``).
+        Attributes ``grid_geometry = 'radial'``, ``reference_geometry =
+        'planar'`` and ``config_domain_<geometry>`` (each sweep's domain block).
 
     Examples
     --------
@@ -197,11 +197,13 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
     radial, planar = (ds.sel(geometry=g, drop=True) for g in GEOMETRIES)
     r_regime, p_regime = (regime.sel(geometry=g, drop=True) for g in GEOMETRIES)
     both_spread = (r_regime == "spreading") & (p_regime == "spreading")
-    both_arrested = (r_regime == "arrested") & (p_regime == "arrested")
+    neither_spreads = (r_regime != "spreading") & (p_regime != "spreading")
     ds["speed_ratio"] = (radial.speed / planar.speed).where(both_spread)
-    ds["size_ratio"] = (radial.front_final / planar.front_final).where(both_arrested)
+    ds["size_ratio"] = (radial.front_final / planar.front_final).where(neither_spreads)
     ds["speed_ratio"].attrs = {"long_name": "dR/dt of the colony / planar front speed"}
-    ds["size_ratio"].attrs = {"long_name": "arrested colony radius / arrested planar front"}
+    ds["size_ratio"].attrs = {
+        "long_name": "final colony radius / final planar front (neither spreading, at t_final)"
+    }
     ds.attrs.update(
         grid_geometry="radial",
         reference_geometry="planar",
@@ -242,7 +244,7 @@ def _diagram(ax, ds, geometry, vmax):
 
 def draw(ds: xr.Dataset):
     """(a) the round colonies' diagram, (b) the planar one, (c) dR/dt over the planar
-    speed, (d) arrested radius over the arrested planar front.
+    speed, (d) final radius over the final planar front where neither spreads.
 
     Red rings in (a) and (b) mark cells whose regime differs between the geometries.
 
@@ -273,17 +275,17 @@ def draw(ds: xr.Dataset):
     spreading_speeds = np.where(regime == "spreading", ds.speed.values, np.nan)
     vmax = float(np.nanmax(spreading_speeds)) if np.isfinite(spreading_speeds).any() else 1.0
     for ax, geometry, title in (
-        (axes[0, 0], "radial", "(a) round colonies: colour = dR/dt where spreading"),
-        (axes[0, 1], "planar", "(b) planar films: colour = v where spreading"),
+        (axes[0, 0], "radial", "(a) round colonies: colour = dR/dt"),
+        (axes[0, 1], "planar", "(b) planar films: colour = v"),
     ):
         im = _diagram(ax, ds, geometry, vmax)
-        ax.set_title(title + " (red ring: regime differs)", fontsize=10)
+        ax.set_title(title + " where spreading; red ring: regime differs", fontsize=10)
         fig.colorbar(im, ax=ax, label=V_LABEL)
     softness, growth = ds.softness.values, ds.growth_rate.values
     colours = plt.cm.plasma(np.linspace(0, 0.85, growth.size))
     for ax, var, title, ylabel in (
         (axes[1, 0], "speed_ratio", "(c) dR/dt / planar v (both spreading)", "speed ratio"),
-        (axes[1, 1], "size_ratio", "(d) arrested R / planar front (both arrested)", "size ratio"),
+        (axes[1, 1], "size_ratio", "(d) final R / planar front (neither spreading)", "size ratio"),
     ):
         values = ds[var].values
         for j, g in enumerate(growth):
