@@ -228,42 +228,52 @@ LEVELS = {  # whole mapping: fine, max, behind spacing, growth - 1
 
 
 def convergence(t_end: float = 1e7) -> None:
-    """Radial colony s = 1e4, g = 5.3e-6 to t = 1e7 (moving mesh) at three levels of the
-    whole mapping; observed orders of the radius, h_max and volume at t_end."""
+    """Active colony s = 1e4, g = 5.3e-6 to t = 1e7 (moving mesh, domain 1500) at three
+    levels of the whole mapping, radial and planar; observed orders of the front, h_max
+    and volume at t_end (the passive radial case is tests/test_radial.py)."""
     params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-    values = {}
-    for level, (fine, coarse, behind, g1) in LEVELS.items():
-        mesh = osmofilm.MeshSettings(
-            "moving", fine_spacing=fine, max_spacing=coarse, behind_spacing=behind, growth=1 + g1
-        )
-        t0 = time.perf_counter()
-        ds = osmofilm.simulate(
-            params, t_end, times=[1e6, t_end], domain=osmofilm.Domain(1500.0, "radial"), mesh=mesh
-        )
-        obs = osmofilm.observables(ds).isel(time=-1)
-        values[level] = {
-            "radius": float(obs.front_position),
-            "h_max": float(obs.h_max),
-            "volume": float(obs.volume),
-        }
-        _emit(
-            {
-                "case": f"convergence_L{level}",
-                "mapping": [fine, coarse, behind, g1],
-                "wall_s": round(time.perf_counter() - t0, 1),
-                "steps": ds.attrs["stats_steps"],
-                **values[level],
-            }
-        )
-    orders = {
-        k: float(
-            np.log2(
-                abs(values[1][k] - values[2][k]) / max(abs(values[2][k] - values[3][k]), 1e-300)
+    for geometry in ("radial", "planar"):
+        values = {}
+        for level, (fine, coarse, behind, g1) in LEVELS.items():
+            mesh = osmofilm.MeshSettings(
+                "moving",
+                fine_spacing=fine,
+                max_spacing=coarse,
+                behind_spacing=behind,
+                growth=1 + g1,
             )
-        )
-        for k in values[1]
-    }
-    _emit({"case": "convergence_orders", "orders": orders, "levels": values})
+            t0 = time.perf_counter()
+            ds = osmofilm.simulate(
+                params,
+                t_end,
+                times=[1e6, t_end],
+                domain=osmofilm.Domain(1500.0, geometry),
+                mesh=mesh,
+            )
+            obs = osmofilm.observables(ds).isel(time=-1)
+            values[level] = {
+                "front": float(obs.front_position),
+                "h_max": float(obs.h_max),
+                "volume": float(obs.volume),
+            }
+            _emit(
+                {
+                    "case": f"convergence_{geometry}_L{level}",
+                    "mapping": [fine, coarse, behind, g1],
+                    "wall_s": round(time.perf_counter() - t0, 1),
+                    "steps": ds.attrs["stats_steps"],
+                    **values[level],
+                }
+            )
+        orders = {
+            k: float(
+                np.log2(
+                    abs(values[1][k] - values[2][k]) / max(abs(values[2][k] - values[3][k]), 1e-300)
+                )
+            )
+            for k in values[1]
+        }
+        _emit({"case": f"convergence_{geometry}_orders", "orders": orders})
 
 
 if __name__ == "__main__":
