@@ -374,3 +374,19 @@ def test_fig4_radial_compares_equal_settings_and_draws_from_its_file(tmp_path):
         assert len(titled) == 4 and all(ax.has_data() for ax in titled[:3])
     finally:
         matplotlib.pyplot.close(fig)
+
+
+@pytest.mark.slow
+def test_arrested_round_colony_equals_the_long_time_limit():
+    """s = 1e4, g = 1e-6 as a round colony: Newton from the moving-mesh state at 1e9
+    (benchmarks/studies/results/radial_arrested.jsonl: 8.4e-5 apart, R / x = 1.25)."""
+    params = Parameters(softness=1e4, growth_rate=1e-6)
+    run = simulate(
+        params, 1e9, times=[1e6, 1e9], domain=osmofilm.Domain(2000.0, "radial"), mesh="moving"
+    )
+    state = osmofilm.arrested_state(params, guess=run)
+    r_run = float(observables(run).front_position[-1])
+    r_steady = float(observables(state).front_position[0])
+    assert r_steady == pytest.approx(r_run, rel=5e-4)
+    assert state.attrs["steady_stable"] == 1 and state.attrs["grid_geometry"] == "radial"
+    assert r_steady > 1.2 * 320.0  # the planar film arrests at 320.7

@@ -398,6 +398,16 @@ def arrested_state(
     >>> r_steady = float(osmofilm.observables(steady).front_position[0])
     >>> r_steady < r_run  # the front still recedes at t = 1e4
     True
+
+    The same drop as a cap of revolution (a round drop; the grid's geometry decides):
+
+    >>> disc = grid.with_geometry("radial")
+    >>> run = osmofilm.simulate(params, t_end=1e4,
+    ...                         initial=osmofilm.parabolic_drop(disc, params, h0max=10.0),
+    ...                         times=[1e4], mesh="fixed")
+    >>> round_drop = arrested_state(params, guess=run)
+    >>> round_drop.attrs["grid_geometry"], round_drop.attrs["steady_stable"]
+    ('radial', 1)
     """
     if not isinstance(params, Parameters):
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
