@@ -399,13 +399,16 @@ def arrested_state(
     >>> r_steady < r_run  # the front still recedes at t = 1e4
     True
 
-    The same drop as a cap of revolution (a round drop; the grid's geometry decides):
+    The same drop as a cap of revolution (a round drop; the grid's geometry decides).
+    From this early state the pseudo-transient continuation follows a slow mode of
+    the round drop for about 230 Newton iterations (the planar drop needs 37), more
+    than the default cap:
 
     >>> disc = grid.with_geometry("radial")
     >>> run = osmofilm.simulate(params, t_end=1e4,
     ...                         initial=osmofilm.parabolic_drop(disc, params, h0max=10.0),
     ...                         times=[1e4], mesh="fixed")
-    >>> round_drop = arrested_state(params, guess=run)
+    >>> round_drop = arrested_state(params, guess=run, max_iter=400)
     >>> round_drop.attrs["grid_geometry"], round_drop.attrs["steady_stable"]
     ('radial', 1)
     """
