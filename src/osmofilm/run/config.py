@@ -30,6 +30,7 @@ import numpy as np
 from .. import defaults
 from ..model.parameters import require_positive
 from ..solve import kernels
+from ..solve.mesh import FAR_FIELDS
 from ..solve.regrid import RegridPolicy
 from ..solve.stepper import SolverSettings
 
@@ -118,6 +119,15 @@ class MeshSettings:
         Internal steps between checks of the front (all strategies' stop rules too).
     behind_spacing : float
         'moving': largest spacing behind the front, inside the film (units of L).
+    far_field : {'stretch', 'fixed'}
+        'moving': what the far field ahead of the band does as the band moves
+        (:class:`osmofilm.solve.mesh.BandMapping`).  'stretch' (the default): the
+        cells ahead of the centre keep their number and the far-field spacing
+        ahead changes with the length left, so nodes cross the band only at the
+        rate the film interior behind gains cells (fine_spacing / behind_spacing
+        of the band speed).  'fixed': ``max_spacing`` ahead at all times (the
+        nodes drift backwards through the band at about fine_spacing /
+        max_spacing of its speed; the map of osmofilm 0.2).
 
     Raises
     ------
@@ -145,9 +155,14 @@ class MeshSettings:
     trigger: float = RegridPolicy.trigger
     check_every: int = RegridPolicy.check_every
     behind_spacing: float = RegridPolicy.behind_spacing
+    far_field: str = "stretch"
+    hold: float = 0.05
 
     def __post_init__(self) -> None:
         _choice("strategy", self.strategy, MESH_STRATEGIES)
+        _choice("far_field", self.far_field, FAR_FIELDS)
+        if not (isinstance(self.hold, (int, float)) and 0.0 <= self.hold < 0.5):
+            raise ValueError(f"hold must be in [0, 0.5), got {self.hold!r}")
         self.layout()  # the layout's own checks, with its messages
 
     def layout(self) -> RegridPolicy:

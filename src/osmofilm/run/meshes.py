@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..model.grid import Grid, refined_grid
 from ..model.initial import State, drop_radius
 from ..run.config import Domain, MeshSettings
@@ -165,11 +167,13 @@ class MovingMesh(MeshStrategy):
 
     def __init__(self, settings: MeshSettings):
         super().__init__(settings)
-        self.controller = moving.BandController(band=settings.band)
+        self.controller = moving.BandController(band=settings.band, hold=settings.hold)
 
     default_grid = RegridMesh.default_grid
 
-    def _attach(self, length: float, geometry: str, motion, cells: int = 0) -> None:
+    def _attach(
+        self, length: float, geometry: str, motion, cells: int = 0, far_field: str | None = None
+    ) -> None:
         layout = self.layout
         mapping = moving.BandMapping(
             length=length,
@@ -178,6 +182,7 @@ class MovingMesh(MeshStrategy):
             max_spacing=layout.max_spacing,
             growth=layout.growth,
             behind_spacing=max(layout.behind_spacing, layout.max_spacing),
+            far_field=far_field or self.settings.far_field,
         )
         self.geometry = moving.MovingMesh(mapping, motion, cells=cells, geometry=geometry)
 
@@ -190,8 +195,17 @@ class MovingMesh(MeshStrategy):
 
     def restore(self, checkpoint) -> Grid:
         grid = checkpoint.grid
-        self._attach(grid.length, grid.geometry, checkpoint.motion, cells=checkpoint.cells)
-        return self.geometry.grid(checkpoint.time)
+        # A checkpoint written before MeshSettings.far_field existed (0.2: 'fixed') is
+        # continued on the map it was written with: the one whose nodes it holds.
+        for far_field in dict.fromkeys((self.settings.far_field,) + moving.FAR_FIELDS):
+            self._attach(grid.length, grid.geometry, checkpoint.motion, checkpoint.cells, far_field)
+            try:
+                moved = self.geometry.grid(checkpoint.time)
+            except ValueError:  # no such map with these cells
+                continue
+            if moved.size == grid.size and np.allclose(moved.nodes, grid.nodes, rtol=0, atol=1e-9):
+                break
+        return moved
 
     def check(self, run, front: float) -> None:
         self.controller.update(self.geometry.motion, run.t, front)

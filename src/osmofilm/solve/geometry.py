@@ -202,17 +202,49 @@ class MovingGeometry:
         self.reference_volumes = grid0.volumes
         self.inverse_reference_volumes = grid0.inverse_volumes
         self._last = (None, None)
+        compiled = mesh.compiled
+        if compiled is None:
+            from .kernels import numba_available
+
+            compiled = numba_available()
+        self._frame = None
+        if compiled:
+            from .kernels import compiled_frame
+
+            self._frame = compiled_frame()
+            self._codes = mesh.mapping.codes()
+            self._radial = mesh.geometry != "planar"
 
     def at(self, t: float) -> "MovingFrame":
-        """The frame at time t (units of T), rebuilt whenever the mesh gives new cells."""
-        value = self.mesh.at(t)
-        if self._last[0] is not value:
-            cells, velocities = value
+        """The frame at time t (units of T), rebuilt at every new time: by the compiled
+        :func:`osmofilm.solve.kernels.frame_kernel` in one call, or from the
+        mesh's numpy :meth:`~osmofilm.solve.mesh.MovingMesh.at`."""
+        if self._last[0] == t:
+            return self._last[1]
+        if self._frame is None:
+            cells, velocities = self.mesh.at(t)
             frame = MovingFrame(
                 cells, velocities, self.reference_volumes, self.inverse_reference_volumes
             )
-            self._last = (value, frame)
-        return self._last[1]
+        else:
+            centre, speed = self.mesh.motion.position(t)
+            size = self.reference_volumes.size
+            faces, nodes = np.empty((4, size - 1)), np.empty((7, size))
+            self._frame(
+                centre,
+                speed,
+                self._codes,
+                self._radial,
+                self.reference_volumes,
+                self.inverse_reference_volumes,
+                faces,
+                nodes,
+            )
+            frame = MovingFrame.from_packed(
+                faces, nodes, self.mesh.geometry, self.reference_volumes
+            )
+        self._last = (t, frame)
+        return frame
 
     def grid_at(self, t: float) -> Grid:
         """The cells at time t as a validated :class:`~osmofilm.model.grid.Grid`."""
@@ -272,6 +304,26 @@ class MovingFrame:
         self.inverse_content = inverse_reference_volumes
         self._packed = None
 
+    @classmethod
+    def from_packed(cls, faces, nodes, geometry, reference_volumes) -> "MovingFrame":
+        """The frame whose arrays are rows of ``faces`` (4, N - 1) and ``nodes`` (7, N),
+        as :func:`osmofilm.solve.kernels.frame_kernel` fills them (no copies)."""
+        from .mesh import Cells
+
+        cells = Cells.__new__(Cells)
+        cells.nodes, cells.geometry, cells.size = nodes[NODE_POSITION], geometry, nodes.shape[1]
+        cells.spacing, cells.inverse_spacing = faces[3], faces[FACE_INVERSE_SPACING]
+        cells.volumes, cells.inverse_volumes = nodes[6], nodes[NODE_INVERSE_VOLUME]
+        cells.face_areas, cells.face_weights = faces[FACE_AREA], faces[FACE_WEIGHT]
+        frame = cls.__new__(cls)
+        frame.cells, frame.velocities = cells, nodes[NODE_VELOCITY]
+        frame.reference_volumes = reference_volumes
+        frame.to_node, frame.to_cell = nodes[NODE_TO_NODE], nodes[NODE_TO_CELL]
+        frame.inverse_content = nodes[NODE_INVERSE_CONTENT]
+        # Leading rows of C-contiguous arrays: the kernel sees the types of a fixed grid.
+        frame._packed = (faces[:3], nodes[:6])
+        return frame
+
     def node_values(self, content: np.ndarray) -> np.ndarray:
         """Node values (N,) of a conserved field from its unknowns (N,): content V0/V."""
         return content * self.to_node
@@ -304,13 +356,14 @@ class MovingFrame:
         x = self.cells.nodes
         rate_xi[1:-1] += model.node_following(self.velocities[1:-1], xi[:-2], xi[2:], x[:-2], x[2:])
 
-    def packed(self) -> tuple[tuple, tuple]:
-        """(faces, nodes) for the compiled residual: tuples of the arrays
-        :data:`FACE_ROWS`, each shape (N - 1,), and :data:`NODE_ROWS`, each shape
-        (N,).  Built once per frame."""
+    def packed(self) -> tuple[np.ndarray, np.ndarray]:
+        """(faces, nodes) for the compiled residual: the arrays :data:`FACE_ROWS`
+        stacked, shape (3, N - 1), and :data:`NODE_ROWS`, shape (6, N), as for
+        :meth:`FixedGeometry.packed`.  Rows of the compiled frame's arrays
+        (:meth:`from_packed`), or stacked once per frame."""
         if self._packed is None:
-            # Tuples, not stacked copies: a moving mesh has a new frame at every new t.
-            self._packed = _pack(
+            faces, nodes = _pack(
                 self.cells, self.to_node, self.to_cell, self.inverse_content, self.velocities
             )
+            self._packed = (np.array(faces), np.array(nodes))
         return self._packed

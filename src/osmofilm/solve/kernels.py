@@ -34,9 +34,16 @@ from ..model import grid as operators
 from ..model import terms as model
 from . import geometry as G
 from . import layout as L
+from . import mesh as band_mesh
 from .dae import FilmDAE
 
-__all__ = ["numba_available", "compiled_residual", "resolve_backend", "BACKENDS"]
+__all__ = [
+    "numba_available",
+    "compiled_residual",
+    "compiled_frame",
+    "resolve_backend",
+    "BACKENDS",
+]
 
 #: Accepted values of ``SolverSettings.residual``.
 BACKENDS = ("auto", "numpy", "numba")
@@ -67,6 +74,11 @@ TERMS = {
 _evaluation_point = _disjoining_slope = _mobilities = _osmotic_flux = None
 _growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = _mesh_flux = None
 _pressure_residual = _node_following = _face_difference = _face_mean = _cell_divergence = None
+
+#: The scalar functions of :mod:`osmofilm.solve.mesh` that :func:`frame_kernel` calls.
+MAPPING_TERMS = ("side_count", "side_inverse", "side_density", "side_plateau", "far_spacing")
+_frame = None  # the compiled frame kernel, built on first use
+_side_count = _side_inverse = _side_density = _side_plateau = _far_spacing = None
 
 
 def numba_available() -> bool:
@@ -310,9 +322,147 @@ def residual_kernel(y, yp, res, layout, c, faces, nodes, work):
         left_h, left_psi, left_xi, left_surface = right_h, right_psi, right_xi, right_surface
 
 
+def frame_kernel(centre, speed, mapping, radial, reference, inverse_reference, faces, nodes):
+    """The moving mesh at one time, packed for :func:`residual_kernel`, in one pass.
+
+    The nodes and node velocities of :class:`osmofilm.solve.mesh.BandMapping`
+    (:meth:`~osmofilm.solve.mesh.BandMapping.nodes`,
+    :meth:`~osmofilm.solve.mesh.BandMapping.node_shift`) and the cell geometry of
+    :func:`osmofilm.model.grid.cell_geometry`, written as one loop over the
+    nodes with the scalar functions of :mod:`osmofilm.solve.mesh`
+    (:data:`MAPPING_TERMS`, compiled); equal to the numpy path to round-off
+    (the tests check it).  N is the number of nodes.
+
+    Parameters
+    ----------
+    centre, speed : float
+        Band centre c (units of L) and its speed c' (units of L/T).
+    mapping : ndarray, shape (8,)
+        :meth:`osmofilm.solve.mesh.BandMapping.codes`: length, fine spacing, band
+        (units of L), growth - 1, behind spacing, max spacing (units of L), 1.0
+        for stretching far fields (0.0 fixed), and the cells kept behind the
+        centre (:meth:`~osmofilm.solve.mesh.BandMapping.behind_cells`).
+    radial : bool
+        Radial cells (annuli) instead of planar ones.
+    reference, inverse_reference : ndarray, shape (N,)
+        The start volumes V0 and 1/V0.
+    faces, nodes : ndarray, shapes (4, N - 1) and (7, N)
+        Filled in place: the rows :data:`~osmofilm.solve.geometry.FACE_ROWS` and then
+        the spacing; :data:`~osmofilm.solve.geometry.NODE_ROWS` and then the
+        volumes V.
+
+    Returns
+    -------
+    float
+        The far-field spacing ahead (units of L).
+
+    Raises
+    ------
+    ValueError
+        If stretching far fields cannot hold their cells (:func:`osmofilm.solve.mesh.far_spacing`).
+
+    Examples
+    --------
+    Run as plain Python with the functions of :mod:`osmofilm.solve.mesh`, it gives
+    the nodes of the mapping:
+
+    >>> import types
+    >>> from osmofilm.solve import kernels, mesh
+    >>> terms = {f"_{name}": getattr(mesh, name) for name in kernels.MAPPING_TERMS}
+    >>> kernel = types.FunctionType(kernels.frame_kernel.__code__, dict(vars(kernels), **terms))
+    >>> mapping = mesh.BandMapping(length=300.0, fine_spacing=0.5, band=10.0, far_field="stretch")
+    >>> cells = mapping.cells(60.0)
+    >>> volumes = np.ones(cells + 1)
+    >>> faces, nodes = np.empty((4, cells)), np.empty((7, cells + 1))
+    >>> top = kernel(70.0, 0.01, mapping.codes(), False, volumes, volumes, faces, nodes)
+    >>> bool(np.allclose(nodes[5], mapping.nodes(70.0, cells), rtol=0, atol=1e-12))
+    True
+    >>> bool(np.isclose(top, mapping.far_spacings(70.0, cells)[1]))
+    True
+    """
+    length, fine, band, slope = mapping[0], mapping[1], mapping[2], mapping[3]
+    behind, ahead, stretch = mapping[4], mapping[5], mapping[6] > 0.5
+    kept = mapping[7]  # cells behind the centre of stretching far fields
+    x, w = nodes[G.NODE_POSITION], nodes[G.NODE_VELOCITY]
+    cells = x.size - 1
+    span = length - centre
+    if stretch:
+        behind = _far_spacing(centre, kept, fine, band, slope, behind)
+        ahead = _far_spacing(span, cells - kept, fine, band, slope, ahead)
+    left = _side_count(centre, fine, band, slope, behind)
+    right = _side_count(span, fine, band, slope, ahead)
+    rho_left = _side_density(centre, fine, band, slope, behind)
+    rho_right = _side_density(span, fine, band, slope, ahead)
+    end_left = _side_plateau(centre, fine, band, slope, behind)
+    end_right = _side_plateau(span, fine, band, slope, ahead)
+    for i in range(cells + 1):
+        fraction = i / cells
+        if stretch:
+            g = i - kept
+        else:
+            g = -left + fraction * (right + left)
+        if g < 0:
+            u = -_side_inverse(-g, fine, band, slope, behind)
+            rho = _side_density(-u, fine, band, slope, behind)
+        else:
+            u = _side_inverse(g, fine, band, slope, ahead)
+            rho = _side_density(u, fine, band, slope, ahead)
+        x[i] = centre + u
+        if stretch:
+            shift = 1.0
+            if u < 0 and end_left > 0:
+                shift -= _side_plateau(-u, fine, band, slope, behind) / end_left * rho_left / rho
+            elif u > 0 and end_right > 0:
+                shift -= _side_plateau(u, fine, band, slope, ahead) / end_right * rho_right / rho
+        else:
+            shift = 1.0 - (rho_left - fraction * (rho_left - rho_right)) / rho
+        w[i] = shift * speed
+    x[0], x[cells] = 0.0, length
+    w[0], w[cells] = 0.0, 0.0
+    inv_dx, weight, area, dx = (
+        faces[G.FACE_INVERSE_SPACING],
+        faces[G.FACE_WEIGHT],
+        faces[G.FACE_AREA],
+        faces[3],
+    )
+    volume = nodes[6]
+    for i in range(cells):
+        dx[i] = x[i + 1] - x[i]
+        inv_dx[i] = 1.0 / dx[i]
+    if radial:
+        inner = 0.0
+        for i in range(cells + 1):
+            outer = 0.5 * (x[i + 1] + x[i]) if i < cells else x[cells]
+            volume[i] = math.pi * (outer**2 - inner**2)
+            if i < cells:
+                area[i] = 2.0 * math.pi * outer
+                weight[i] = inv_dx[i] * area[i]
+            inner = outer
+    else:
+        volume[0], volume[cells] = 0.5 * dx[0], 0.5 * dx[cells - 1]
+        for i in range(1, cells):
+            volume[i] = 0.5 * (dx[i] + dx[i - 1])
+        for i in range(cells):
+            area[i] = 1.0
+            weight[i] = inv_dx[i]
+    inv_vol, to_node, to_cell, inv_content = (
+        nodes[G.NODE_INVERSE_VOLUME],
+        nodes[G.NODE_TO_NODE],
+        nodes[G.NODE_TO_CELL],
+        nodes[G.NODE_INVERSE_CONTENT],
+    )
+    for i in range(cells + 1):
+        inv_vol[i] = 1.0 / volume[i]
+        to_node[i] = reference[i] * inv_vol[i]
+        to_cell[i] = volume[i] * inverse_reference[i]
+        inv_content[i] = inverse_reference[i]
+    return ahead
+
+
 def _source_hash() -> str:
     digest = hashlib.sha1()
-    for path in [Path(__file__)] + [Path(module.__file__) for module in TERMS]:
+    modules = list(TERMS) + [band_mesh]
+    for path in [Path(__file__)] + [Path(module.__file__) for module in modules]:
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
@@ -355,6 +505,25 @@ def _scalar_versions(module, names, jit):
     return {name: namespace[name] for name in names}
 
 
+def _njit_cached(function):
+    """``numba.njit(function)`` cached in the hash-named folder (uncached if unwritable)."""
+    import numba
+
+    folder = _cache_dir()
+    if folder is None:
+        return numba.njit(cache=False)(function)
+    # numba reads its cache folder when a function is decorated; point it at the
+    # hash-named folder for this one decoration only.
+    previous = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = folder
+    try:
+        return numba.njit(cache=True)(function)
+    except RuntimeError:
+        return numba.njit(cache=False)(function)
+    finally:
+        numba.config.CACHE_DIR = previous
+
+
 def _build_kernel():
     import numba
 
@@ -363,19 +532,49 @@ def _build_kernel():
     for source, names in TERMS.items():
         for name, compiled in _scalar_versions(source, names, jit).items():
             module[f"_{name}"] = compiled
-    folder = _cache_dir()
-    if folder is None:
-        return numba.njit(cache=False)(residual_kernel)
-    # numba reads its cache folder when a function is decorated; point it at the
-    # hash-named folder for this one decoration only.
-    previous = numba.config.CACHE_DIR
-    numba.config.CACHE_DIR = folder
-    try:
-        return numba.njit(cache=True)(residual_kernel)
-    except RuntimeError:
-        return numba.njit(cache=False)(residual_kernel)
-    finally:
-        numba.config.CACHE_DIR = previous
+    return _njit_cached(residual_kernel)
+
+
+def compiled_frame() -> Callable:
+    """:func:`frame_kernel` compiled with numba (on first use; cached on disk).
+
+    Returns
+    -------
+    callable
+        The compiled ``frame_kernel(centre, speed, mapping, radial, reference,
+        inverse_reference, faces, nodes) -> float``.
+
+    Raises
+    ------
+    ValueError
+        If numba is not installed.
+
+    Examples
+    --------
+    >>> from osmofilm.solve import kernels, mesh
+    >>> mapping = mesh.BandMapping(length=300.0, fine_spacing=0.5, band=10.0)
+    >>> cells = mapping.cells()
+    >>> faces, nodes = np.empty((4, cells)), np.empty((7, cells + 1))
+    >>> if kernels.numba_available():
+    ...     frame = kernels.compiled_frame()
+    ...     _ = frame(60.0, 0.0, mapping.codes(), False, np.ones(cells + 1),
+    ...               np.ones(cells + 1), faces, nodes)
+    ...     print(bool(np.allclose(nodes[5], mapping.nodes(60.0, cells), atol=1e-12)))
+    ... else:
+    ...     print(True)
+    True
+    """
+    global _frame
+    resolve_backend("numba")
+    if _frame is None:
+        import numba
+
+        module = globals()
+        jit = numba.njit(inline="always")
+        for name, compiled in _scalar_versions(band_mesh, MAPPING_TERMS, jit).items():
+            module[f"_{name}"] = compiled
+        _frame = _njit_cached(frame_kernel)
+    return _frame
 
 
 def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, np.ndarray], None]:

@@ -38,7 +38,19 @@ from ..defaults import BAND, DOMAIN_LENGTH, FINE_SPACING, GROWTH, MAX_SPACING
 from ..model.grid import Grid, cell_geometry
 from ..model.parameters import require_positive
 
-__all__ = ["BandMapping", "BandMotion", "MovingMesh"]
+__all__ = [
+    "BandMapping",
+    "BandMotion",
+    "MovingMesh",
+    "far_spacing",
+    "side_count",
+    "FAR_FIELDS",
+]
+
+#: Values of ``BandMapping.far_field``: 'fixed' (the far field keeps ``max_spacing``,
+#: the nodes drift through the band) or 'stretch' (the cells ahead of the centre
+#: keep their number, the far field ahead takes up the change of length).
+FAR_FIELDS = ("fixed", "stretch")
 
 
 @dataclass(frozen=True)
@@ -96,8 +108,11 @@ class BandMapping:
     max_spacing: float = MAX_SPACING
     growth: float = GROWTH
     behind_spacing: float = 4.0
+    far_field: str = "fixed"
 
     def __post_init__(self) -> None:
+        if self.far_field not in FAR_FIELDS:
+            raise ValueError(f"far_field must be one of {FAR_FIELDS}, got {self.far_field!r}")
         for name in ("length", "fine_spacing", "band", "max_spacing"):
             require_positive(name, getattr(self, name))
         if not (1.0 < self.growth <= 1.5):
@@ -117,40 +132,102 @@ class BandMapping:
     def _slope(self) -> float:
         return self.growth - 1.0
 
-    def _side(self, u):
-        """Largest spacing on the side of u (behind the front for u < 0)."""
-        return np.where(u < 0, self.behind_spacing, self.max_spacing)
+    @property
+    def stretch(self) -> bool:
+        """Whether the far fields stretch (``far_field == 'stretch'``)."""
+        return self.far_field == "stretch"
 
-    def density(self, u):
-        """1/spacing at distance u = x - c from the centre (cells per unit length)."""
-        d = np.maximum(np.abs(u) - self.band, 0.0)
-        return 1.0 / np.minimum(self._side(u), self.fine_spacing + self._slope * d)
+    def _top(self, u, behind, ahead):
+        """The far-field spacing on the side of u (behind the front for u < 0)."""
+        behind = self.behind_spacing if behind is None else behind
+        return np.where(u < 0, behind, self.max_spacing if ahead is None else ahead)
 
-    def count(self, u):
+    def density(self, u, behind=None, ahead=None):
+        """1/spacing at distance u = x - c from the centre (cells per unit length).
+
+        ``behind``, ``ahead``: the far-field spacings (units of L; default
+        ``behind_spacing`` and ``max_spacing``); below ``fine_spacing`` the side is
+        uniform at that spacing (as in :func:`side_count`).
+        """
+        a, top = np.abs(u), self._top(u, behind, ahead)
+        d = np.maximum(a - self.band, 0.0)
+        graded = 1.0 / np.minimum(top, self.fine_spacing + self._slope * d)
+        regular = np.where(a <= self.band, 1.0 / self.fine_spacing, graded)
+        return np.where(top < self.fine_spacing, 1.0 / top, regular)
+
+    def count(self, u, behind=None, ahead=None):
         """G(u) = int_0^u density: the signed number of cells between c and c + u."""
-        a, top = np.abs(u), self._side(u)
-        graded_length = (top - self.fine_spacing) / self._slope
+        a, top = np.abs(u), self._top(u, behind, ahead)
+        graded_length = np.maximum(top - self.fine_spacing, 0.0) / self._slope
         fine = np.minimum(a, self.band) / self.fine_spacing
         d = np.maximum(a - self.band, 0.0)
         graded = (
             np.log1p(self._slope * np.minimum(d, graded_length) / self.fine_spacing) / self._slope
         )
         coarse = np.maximum(d - graded_length, 0.0) / top
-        return np.sign(u) * (fine + graded + coarse)
+        regular = fine + graded + coarse
+        return np.sign(u) * np.where(top < self.fine_spacing, a / top, regular)
 
-    def inverse_count(self, g):
+    def inverse_count(self, g, behind=None, ahead=None):
         """The u with count(u) = g."""
-        a, top = np.abs(g), self._side(g)
-        graded_count = np.log(top / self.fine_spacing) / self._slope
+        a, top = np.abs(g), self._top(g, behind, ahead)
+        graded_length = np.maximum(top - self.fine_spacing, 0.0) / self._slope
+        graded_count = np.log1p(self._slope * graded_length / self.fine_spacing) / self._slope
         fine_cells = self.band / self.fine_spacing
         rest = np.maximum(a - fine_cells, 0.0)
         graded = np.minimum(rest, graded_count)
         d = self.fine_spacing * np.expm1(self._slope * graded) / self._slope
         d = d + np.maximum(rest - graded_count, 0.0) * top
-        return np.sign(g) * (np.minimum(a, fine_cells) * self.fine_spacing + d)
+        regular = np.minimum(a, fine_cells) * self.fine_spacing + d
+        return np.sign(g) * np.where(top < self.fine_spacing, a * top, regular)
 
-    def cells(self) -> int:
-        """N: the largest cell count of the pattern over centres in the domain."""
+    def plateau(self, u, behind=None, ahead=None):
+        """Length (units of L) of the far field between c and c + u (on either side)."""
+        a, top = np.abs(u), self._top(u, behind, ahead)
+        graded_length = np.maximum(top - self.fine_spacing, 0.0) / self._slope
+        regular = np.maximum(a - self.band - graded_length, 0.0)
+        return np.where(top < self.fine_spacing, a, regular)
+
+    def behind_cells(self) -> int:
+        """K: the cells behind the centre of a stretching far field, at all times.
+
+        One more than a side as long as the domain holds without a far field
+        (fine band, then graded to x = 0), so that the far field behind can
+        stretch up to any centre in the domain.
+        """
+        reach = self.fine_spacing + self._slope * max(self.length - self.band, 0.0)
+        full = side_count(self.length, self.fine_spacing, self.band, self._slope, reach)
+        return int(math.ceil(full)) + 1
+
+    def far_spacings(self, centre: float, cells: int) -> tuple[float, float]:
+        """The far-field spacings (behind, ahead) of the band at ``centre`` (units of L).
+
+        ``(behind_spacing, max_spacing)`` for ``far_field='fixed'``; for
+        'stretch' the spacings that leave :meth:`behind_cells` cells behind the
+        centre and the other ``cells - behind_cells()`` ahead of it
+        (:func:`far_spacing`).
+        """
+        if not self.stretch:
+            return self.behind_spacing, self.max_spacing
+        behind = self.behind_cells()
+        args = (self.fine_spacing, self.band, self._slope)
+        return (
+            far_spacing(centre, behind, *args, self.behind_spacing),
+            far_spacing(self.length - centre, cells - behind, *args, self.max_spacing),
+        )
+
+    def cells(self, centre: float | None = None) -> int:
+        """N: the cell count a run keeps.
+
+        'fixed' far field: the largest cell count of the pattern over centres in
+        the domain.  'stretch': :meth:`behind_cells` and the cells of the pattern
+        ahead of ``centre`` (the band centre at the start, units of L; required).
+        """
+        if self.stretch:
+            if centre is None:
+                raise ValueError("a stretching far field needs the start centre for its cells")
+            ahead = float(self.count(self.length - centre))
+            return self.behind_cells() + max(4, int(math.ceil(ahead)))
         centres = np.linspace(0.0, self.length, 401)
         totals = self.count(self.length - centres) - self.count(-centres)
         return max(4, int(math.ceil(totals.max())))
@@ -158,23 +235,62 @@ class BandMapping:
     # -- nodes and velocities ---------------------------------------------------------
     def nodes(self, centre: float, cells: int) -> np.ndarray:
         """x_i (i = 0..cells) for the band centred at ``centre``, shape (cells + 1,)."""
-        left = self.count(-centre)
-        right = self.count(self.length - centre)
-        fraction = np.arange(cells + 1) / cells
-        x = centre + self.inverse_count(left + fraction * (right - left))
+        behind, ahead = self.far_spacings(centre, cells)
+        index = np.arange(cells + 1)
+        if self.stretch:
+            g = index - float(self.behind_cells())
+        else:
+            left = self.count(-centre, behind, ahead)
+            right = self.count(self.length - centre, behind, ahead)
+            g = left + (index / cells) * (right - left)
+        x = centre + self.inverse_count(g, behind, ahead)
         x[0], x[-1] = 0.0, self.length
         return x
 
     def node_shift(self, x: np.ndarray, centre: float) -> np.ndarray:
-        """dx_i/dc at the nodes ``x`` of :meth:`nodes`: w_i = node_shift * c'(t)."""
+        """dx_i/dc at the nodes ``x`` of :meth:`nodes`: w_i = node_shift * c'(t).
+
+        With stretching far fields, node i sits at ``c + G^-1(i - K; T(c))`` with
+        both far-field spacings T following c: the band and the graded zones
+        translate (dx/dc = 1), a far-field node moves by
+        ``1 - (P_i / P_end) rho_end / rho_i``, P the far-field length between the
+        centre and the node or the domain end, rho the densities there.
+        """
         cells = x.size - 1
-        rho = self.density(x - centre)
-        rho_left = self.density(-centre)
-        rho_right = self.density(self.length - centre)
-        fraction = np.arange(cells + 1) / cells
-        shift = 1.0 - (rho_left - fraction * (rho_left - rho_right)) / rho
+        behind, ahead = self.far_spacings(centre, cells)
+        u = x - centre
+        rho = self.density(u, behind, ahead)
+        rho_left = self.density(-centre, behind, ahead)
+        rho_right = self.density(self.length - centre, behind, ahead)
+        if self.stretch:
+            far = self.plateau(u, behind, ahead)
+            end_left = float(self.plateau(-centre, behind, ahead))
+            end_right = float(self.plateau(self.length - centre, behind, ahead))
+            left = far * rho_left / end_left if end_left > 0 else 0.0 * far
+            right = far * rho_right / end_right if end_right > 0 else 0.0 * far
+            shift = 1.0 - np.where(u < 0, left, right) / rho
+        else:
+            fraction = np.arange(cells + 1) / cells
+            shift = 1.0 - (rho_left - fraction * (rho_left - rho_right)) / rho
         shift[0] = shift[-1] = 0.0
         return shift
+
+    def codes(self) -> np.ndarray:
+        """The mapping for the compiled frame (:func:`osmofilm.solve.kernels.frame_kernel`):
+        length, fine_spacing, band, growth - 1, behind_spacing, max_spacing, 1.0
+        for stretching far fields (0.0 fixed), :meth:`behind_cells`; shape (8,)."""
+        return np.array(
+            [
+                self.length,
+                self.fine_spacing,
+                self.band,
+                self._slope,
+                self.behind_spacing,
+                self.max_spacing,
+                1.0 if self.stretch else 0.0,
+                float(self.behind_cells()),
+            ]
+        )
 
     def as_dict(self) -> dict:
         """All settings by name; ``BandMapping(**d)`` rebuilds it."""
@@ -185,7 +301,154 @@ class BandMapping:
             "max_spacing": self.max_spacing,
             "growth": self.growth,
             "behind_spacing": self.behind_spacing,
+            "far_field": self.far_field,
         }
+
+
+# -- one side of the pattern, scalar (also compiled by numba: osmofilm.solve.kernels) --
+# a >= 0 is the distance from the centre, g >= 0 a cell count, top the far-field
+# spacing of the side: the fine band, then spacings growing by ``slope`` per unit
+# length up to ``top``; a top below the fine spacing makes the whole side uniform
+# at spacing top (a stretching far field with more cells than the pattern needs).
+def side_count(a, fine, band, slope, top):
+    """Cells between the centre and distance ``a`` >= 0 on a side (dimensionless).
+
+    ``a``, ``band``, ``fine``, ``top`` in units of L, ``slope`` = growth - 1.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.mesh import side_count
+    >>> side_count(10.0, 0.5, 10.0, 0.05, 4.0), side_count(10.0, 0.5, 10.0, 0.05, 0.25)
+    (20.0, 40.0)
+    """
+    if top < fine:
+        return a / top
+    if a <= band:
+        return a / fine
+    d = a - band
+    graded_length = (top - fine) / slope
+    if d <= graded_length:
+        return band / fine + math.log1p(slope * d / fine) / slope
+    return (
+        band / fine + math.log1p(slope * graded_length / fine) / slope + (d - graded_length) / top
+    )
+
+
+def side_inverse(g, fine, band, slope, top):
+    """The distance (units of L) with ``side_count`` = g >= 0.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.mesh import side_count, side_inverse
+    >>> round(side_count(side_inverse(123.4, 0.25, 30.0, 0.05, 4.0), 0.25, 30.0, 0.05, 4.0), 9)
+    123.4
+    """
+    if top < fine:
+        return g * top
+    fine_cells = band / fine
+    if g <= fine_cells:
+        return g * fine
+    rest = g - fine_cells
+    graded_length = (top - fine) / slope
+    graded_count = math.log1p(slope * graded_length / fine) / slope
+    if rest <= graded_count:
+        return band + fine * math.expm1(slope * rest) / slope
+    return band + graded_length + (rest - graded_count) * top
+
+
+def side_density(a, fine, band, slope, top):
+    """1/spacing (1/L) at distance ``a`` >= 0 on a side.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.mesh import side_density
+    >>> side_density(5.0, 0.25, 30.0, 0.05, 4.0), side_density(500.0, 0.25, 30.0, 0.05, 4.0)
+    (4.0, 0.25)
+    """
+    if top < fine:
+        return 1.0 / top
+    if a <= band:
+        return 1.0 / fine
+    return 1.0 / min(top, fine + slope * (a - band))
+
+
+def side_plateau(a, fine, band, slope, top):
+    """Length (units of L) of the far field between the centre and distance ``a``.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.mesh import side_plateau
+    >>> side_plateau(500.0, 0.25, 30.0, 0.05, 4.0)  # band 30, graded 75
+    395.0
+    """
+    if top < fine:
+        return a
+    return max(a - band - (top - fine) / slope, 0.0)
+
+
+def far_spacing(length, count, fine, band, slope, guess):
+    """The far-field spacing T with ``side_count(length, ..., T) = count``.
+
+    A stretching far field: ``count`` cells fill the ``length`` between the band
+    centre and the domain end, the far field takes up what the band and the
+    graded zone leave.  The count decreases with T (d count / d ln T =
+    -plateau / T); Newton's method on ln T from ``guess``, safeguarded by
+    bisection.
+
+    Parameters
+    ----------
+    length : float
+        Distance from the centre to the domain end (units of L), > 0.
+    count : float
+        Cells to place there (dimensionless): more than a side without far field
+        (band, then graded to the end) holds.
+    fine, band, slope, guess : float
+        Fine spacing, band half-width (units of L), growth - 1, and a first guess
+        of T (units of L).
+
+    Returns
+    -------
+    float
+        T (units of L), to a relative 1e-15.
+
+    Raises
+    ------
+    ValueError
+        If no T gives ``count`` cells.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.mesh import far_spacing, side_count
+    >>> T = far_spacing(1000.0, 400.0, 0.25, 30.0, 0.05, 4.0)
+    >>> round(T, 4), round(side_count(1000.0, 0.25, 30.0, 0.05, T), 9)
+    (3.9858, 400.0)
+    >>> round(far_spacing(40.0, 200.0, 0.25, 30.0, 0.05, 4.0), 12)  # finer than the band
+    0.2
+    """
+    if not (length > 0 and count > 0):
+        raise ValueError("a stretching far field needs a positive length and count")
+    high = fine + slope * max(length - band, 0.0)  # from here on: no far field
+    if not count > side_count(length, fine, band, slope, high):
+        raise ValueError("the stretching far field has more length than its cells can cover")
+    low = length / count  # a uniform side of that many cells: at least count cells
+    if low < fine:
+        return low
+    top = min(max(guess, low), high)
+    for _ in range(200):
+        value = side_count(length, fine, band, slope, top) - count
+        if value > 0:
+            low = top  # too many cells: coarser
+        else:
+            high = top
+        plateau = side_plateau(length, fine, band, slope, top)
+        step = value * top / plateau if plateau > 0 else 0.0  # Newton in ln T
+        new = top * math.exp(min(max(step, -1.0), 1.0))
+        if not (low < new < high):
+            new = 0.5 * (low + high)
+        if abs(new - top) <= 1e-15 * top:
+            return new
+        top = new
+    return top
 
 
 def _ramp(s):
@@ -304,6 +567,11 @@ class MovingMesh:
         default) means ``mapping.cells()``.
     geometry : {'planar', 'radial'}
         Geometry of the cells (see :mod:`osmofilm.model.grid`).  Default 'planar'.
+    compiled : bool or None
+        Whether the frames the DAE reads at every new time
+        (:meth:`osmofilm.solve.geometry.MovingGeometry.at`) come from the compiled
+        :func:`osmofilm.solve.kernels.frame_kernel` (True) or from :meth:`at`
+        (False, numpy); None (the default): compiled if numba is installed.
 
     Examples
     --------
@@ -326,11 +594,12 @@ class MovingMesh:
     motion: BandMotion
     cells: int = 0
     geometry: str = "planar"
+    compiled: bool | None = None
     _cache: tuple = field(default=(None, None), repr=False)
 
     def __post_init__(self) -> None:
         if self.cells <= 0:
-            self.cells = self.mapping.cells()
+            self.cells = self.mapping.cells(self.motion.position(self.motion.start)[0])
 
     def at(self, t: float) -> tuple["Cells", np.ndarray]:
         """(cells, node velocities) at time t; cached for the last t asked.
@@ -436,8 +705,10 @@ class BandController:
     away from the centre, so c(t) changes rarely and smoothly; the time scales
     grow with t because the front decelerates on the scale of the elapsed time.
     While a ramp is under way no new one is planned unless the front is more
-    than half a band from the centre.  The attributes are also the
-    constructor's arguments.
+    than half a band from the centre.  Until its first re-plan the centre stays
+    where it started while the front is within ``hold * band`` of it: a drop
+    that first contracts and swells in place (the start of an active run) keeps
+    a mesh at rest.  The attributes are also the constructor's arguments.
 
     Attributes
     ----------
@@ -457,6 +728,10 @@ class BandController:
         (dimensionless).  Default 0.125.
     t0 : float
         Time offset of the scales above (units of T).  Default 1e3.
+    hold : float
+        Before the first re-plan, the lead of the front over the centre, as a
+        fraction of ``band``, below which the centre stays at rest
+        (dimensionless, in [0, 0.5)).  Default 0.05.
     times, fronts : list of float
         The recent checks: times (units of T) and front positions (units of L).
     replans : int
@@ -484,6 +759,7 @@ class BandController:
     ramp: float = 0.05
     tolerance: float = 0.125
     t0: float = 1e3
+    hold: float = 0.05
     times: list = field(default_factory=list)
     fronts: list = field(default_factory=list)
     replans: int = 0
@@ -498,8 +774,10 @@ class BandController:
         recent = times >= t - self.window * (t + self.t0)
         if np.count_nonzero(recent) < 3 or np.ptp(times[recent]) <= 0:
             return False  # too little history to estimate the front speed
-        speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
         centre, _ = motion.position(t)
+        if self.replans == 0 and -0.5 * self.band < front - centre < self.hold * self.band:
+            return False  # the drop contracts or swells in place: keep the mesh at rest
+        speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
         scale = t + self.t0
         horizon = self.relax * scale
         offset = front - centre
