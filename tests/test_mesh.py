@@ -171,3 +171,179 @@ def test_moving_mesh_rejects_the_analytic_jacobian():
         simulate(Parameters(), 10.0, mesh="moving", solver=SolverSettings(jacobian="sparse"))
     with pytest.raises(ValueError, match="strategy must be one of"):
         simulate(Parameters(), 10.0, mesh="sliding")
+
+
+# -- stretching far fields, the compiled frame, the hold ------------------------------
+
+
+@pytest.mark.parametrize("centre", [35.0, 48.8, 100.0, 300.0, 883.0, 1900.0])
+def test_stretching_far_fields_keep_their_cells_and_move_the_band_rigidly(centre):
+    mapping = BandMapping(length=2000.0, behind_spacing=16.0, far_field="stretch")
+    cells = mapping.cells(48.8)
+    kept = mapping.behind_cells()
+    x = mapping.nodes(centre, cells)
+    assert x[0] == 0.0 and x[-1] == 2000.0 and np.all(np.diff(x) > 0)
+    assert x[kept] == pytest.approx(centre, abs=1e-9)  # the centre keeps its node
+    spacing = np.diff(x)
+    behind, ahead = mapping.far_spacings(centre, cells)
+    if min(behind, ahead) >= 0.25:  # the band and the graded zones are the pattern's
+        band = (x[:-1] >= centre - 30.0 + 1e-9) & (x[1:] <= centre + 30.0 - 1e-9)
+        np.testing.assert_allclose(spacing[band], 0.25, rtol=1e-9)
+        assert (spacing[1:] / spacing[:-1]).max() < 1.06
+    shift = mapping.node_shift(x, centre)
+    numeric = (mapping.nodes(centre + 1e-4, cells) - mapping.nodes(centre - 1e-4, cells)) / 2e-4
+    np.testing.assert_allclose(shift, numeric, atol=1e-7)
+    inside = np.abs(x - centre) <= 30.0
+    if min(behind, ahead) >= 0.25:
+        np.testing.assert_allclose(shift[inside], 1.0, rtol=0, atol=1e-12)
+
+
+def test_far_spacing_solves_the_count_and_refuses_what_cannot_fit():
+    from osmofilm.solve.mesh import far_spacing, side_count
+
+    for length, count in [(1000.0, 400.0), (1000.0, 250.0), (500.0, 3000.0), (20.0, 200.0)]:
+        top = far_spacing(length, count, 0.25, 30.0, 0.05, 4.0)
+        assert side_count(length, 0.25, 30.0, 0.05, top) == pytest.approx(count, rel=1e-13)
+    with pytest.raises(ValueError, match="more length than its cells"):
+        far_spacing(1000.0, 200.0, 0.25, 30.0, 0.05, 4.0)  # a graded side needs 230
+
+
+@pytest.mark.parametrize("far_field", ["fixed", "stretch"])
+@pytest.mark.parametrize("geometry", ["planar", "radial"])
+def test_the_compiled_frame_equals_the_numpy_one(far_field, geometry):
+    """One compiled call per new time gives the nodes, velocities and cells of the
+    numpy mapping (BandMapping.nodes / node_shift, Cells) to round-off."""
+    pytest.importorskip("numba")
+    from osmofilm.solve.geometry import MovingGeometry
+
+    def geometry_of(compiled):
+        mesh = MovingMesh(
+            BandMapping(behind_spacing=16.0, far_field=far_field),
+            BandMotion(centre=48.8, speed=0.0, target=2e-5, ramp=1e5),
+            geometry=geometry,
+            compiled=compiled,
+        )
+        return MovingGeometry(mesh, mesh.grid(0.0), 0.0)
+
+    numpy_path, compiled = geometry_of(False), geometry_of(True)
+    for t in (0.0, 5e4, 3e7):
+        a, b = numpy_path.at(t), compiled.at(t)
+        assert b.velocities.max() > 0 or t == 0.0
+        for name in ("nodes", "spacing", "inverse_spacing", "volumes", "inverse_volumes",
+                     "face_areas", "face_weights"):  # fmt: skip
+            np.testing.assert_allclose(
+                getattr(b.cells, name), getattr(a.cells, name), rtol=1e-12, err_msg=name
+            )
+        scale = np.abs(a.velocities).max() + 1e-300
+        np.testing.assert_allclose(b.velocities, a.velocities, rtol=0, atol=1e-12 * scale)
+        for ours, theirs in zip(b.packed(), a.packed()):
+            assert ours.shape == theirs.shape and ours.flags.c_contiguous
+            np.testing.assert_allclose(ours, theirs, rtol=1e-12, atol=1e-12 * scale)
+
+
+@pytest.mark.parametrize("far_field", ["fixed", "stretch"])
+def test_a_stretching_far_field_conserves_the_budgets(far_field):
+    """int Psi (g = 0) and int h - int e to round-off while the far fields stretch."""
+    params = Parameters(softness=1e2)
+    mesh = MovingMesh(
+        BandMapping(
+            length=200.0,
+            fine_spacing=0.5,
+            band=8.0,
+            max_spacing=4.0,
+            behind_spacing=8.0,
+            far_field=far_field,
+        ),
+        BandMotion(start=0.0, centre=40.0, speed=2e-3, target=2e-3),
+        compiled=False,
+    )
+    grid = mesh.grid(0.0)
+    dae = FilmDAE(params, grid, track_exchange=True, mesh=mesh)
+    state = parabolic_drop(grid, params, h0max=10.0)
+    y, yp = dae.consistent_initial(state)
+    solver = IDA(dae.residual, **SolverSettings(residual="numpy").ida_options(dae))
+    solver.init_step(0.0, y, yp)
+    t = 0.0
+    while t < 1e4:
+        result = solver.step(1e4, method="onestep")
+        assert result.success
+        t, y = float(np.ravel(result.t)[-1]), np.ravel(result.y)
+    start, now = (
+        mesh.mapping.far_spacings(40.0, mesh.cells),
+        mesh.mapping.far_spacings(mesh.motion.position(t)[0], mesh.cells),
+    )
+    if far_field == "stretch":
+        assert abs(now[1] - start[1]) > 1e-3 * start[1]  # the far field ahead did change
+    fields = dae.fields(t, y)
+    cells, _ = mesh.at(t)
+    psi0 = state.psi @ dae.reference_volumes
+    assert abs(fields["psi"] @ cells.volumes - psi0) <= 1e-13 * psi0
+    volume0 = state.h @ dae.reference_volumes
+    change = fields["h"] @ cells.volumes - volume0
+    assert abs(change) > 1e-6 * volume0
+    assert abs(change - fields["exchange"] @ cells.volumes) <= 1e-13 * volume0
+
+
+def test_the_centre_holds_while_the_drop_contracts_and_swells_back():
+    from osmofilm.solve.mesh import BandController
+
+    controller = BandController(band=30.0, t0=10.0, hold=0.05)
+    motion = BandMotion(centre=50.0)
+    # Contracts by 12 and swells back: no re-plan, the mesh stays at rest.
+    for t in range(10, 3000, 10):
+        controller.update(motion, float(t), 50.0 - 12.0 * np.sin(np.pi * t / 3000.0))
+    assert controller.replans == 0 and motion.position(3000.0) == (50.0, 0.0)
+    # Then leads it outwards: the centre follows.
+    for t in range(3000, 6000, 10):
+        controller.update(motion, float(t), 50.0 + 0.01 * (t - 3000))
+    assert controller.replans > 0 and motion.position(6000.0)[1] > 0
+    # Without a hold the same contraction is followed.
+    eager = BandController(band=30.0, t0=10.0, hold=0.0)
+    motion = BandMotion(centre=50.0)
+    for t in range(10, 3000, 10):
+        eager.update(motion, float(t), 50.0 - 12.0 * np.sin(np.pi * t / 3000.0))
+    assert eager.replans > 0
+
+
+def test_mesh_settings_validate_the_moving_knobs():
+    assert MeshSettings("moving").far_field == "stretch"
+    with pytest.raises(ValueError, match="far_field must be one of"):
+        MeshSettings("moving", far_field="elastic")
+    with pytest.raises(ValueError, match="hold must be in"):
+        MeshSettings("moving", hold=0.5)
+
+
+def test_a_checkpoint_of_the_fixed_far_field_continues_on_it():
+    """A moving-mesh checkpoint written on the 0.2 map ('fixed') resumes on that map
+    even though the settings' default is now 'stretch'."""
+    from types import SimpleNamespace
+
+    from osmofilm.run.config import Domain
+    from osmofilm.run.meshes import MovingMesh as MovingStrategy
+
+    old = MovingStrategy(MeshSettings("moving", far_field="fixed"))
+    grid = old.default_grid(Domain(2000.0), h0max=20.0)
+    placed, _ = old.place(grid, parabolic_drop(grid), t0=0.0)
+    plan, cells = old.motion_at(0.0)
+    checkpoint = SimpleNamespace(grid=placed, motion=plan, cells=cells, time=0.0)
+    new = MovingStrategy(MeshSettings("moving"))
+    restored = new.restore(checkpoint)
+    assert new.geometry.mapping.far_field == "fixed"
+    np.testing.assert_array_equal(restored.nodes, placed.nodes)
+
+
+def test_a_stopped_front_brings_the_band_to_rest_and_keeps_it_there():
+    from osmofilm.solve.mesh import BandController
+
+    controller = BandController(band=30.0, t0=10.0, hold=0.0)
+    motion = BandMotion(centre=100.0, speed=1e-3, target=1e-3)
+    # The front moves with the band, then stops near 120 and creeps on slowly.
+    for t in range(10, 100_000, 10):
+        controller.update(motion, float(t), min(100.0 + 1e-3 * t, 120.0 + 1e-6 * t))
+    centre, speed = motion.position(1e5)
+    assert speed == 0.0 and motion.target == 0.0
+    assert abs(centre - 120.1) < 2 * controller.tolerance * controller.band
+    replans = controller.replans
+    for t in range(100_000, 400_000, 100):  # a creep of 0.3 more: no re-plan
+        controller.update(motion, float(t), 120.0 + 1e-6 * t)
+    assert controller.replans == replans

@@ -705,7 +705,10 @@ class BandController:
     away from the centre, so c(t) changes rarely and smoothly; the time scales
     grow with t because the front decelerates on the scale of the elapsed time.
     While a ramp is under way no new one is planned unless the front is more
-    than half a band from the centre.  Until its first re-plan the centre stays
+    than half a band from the centre and still moving away from it.  A front
+    that would move less than ``tolerance * band`` over the horizon has
+    stopped: the band is brought to rest and kept there while the front stays
+    within twice that of the centre.  Until its first re-plan the centre stays
     where it started while the front is within ``hold * band`` of it: a drop
     that first contracts and swells in place (the start of an active run) keeps
     a mesh at rest.  The attributes are also the constructor's arguments.
@@ -731,7 +734,8 @@ class BandController:
     hold : float
         Before the first re-plan, the lead of the front over the centre, as a
         fraction of ``band``, below which the centre stays at rest
-        (dimensionless, in [0, 0.5)).  Default 0.05.
+        (dimensionless, in [0, 0.5); 0: no hold, the centre follows the front
+        from the start).  Default 0.05.
     times, fronts : list of float
         The recent checks: times (units of T) and front positions (units of L).
     replans : int
@@ -775,7 +779,8 @@ class BandController:
         if np.count_nonzero(recent) < 3 or np.ptp(times[recent]) <= 0:
             return False  # too little history to estimate the front speed
         centre, _ = motion.position(t)
-        if self.replans == 0 and -0.5 * self.band < front - centre < self.hold * self.band:
+        held = self.hold > 0 and self.replans == 0
+        if held and -0.5 * self.band < front - centre < self.hold * self.band:
             return False  # the drop contracts or swells in place: keep the mesh at rest
         speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
         scale = t + self.t0
@@ -785,13 +790,26 @@ class BandController:
         # the horizon at the planned speed: every re-plan is a kink in c'' that costs
         # IDA a few short steps.
         slack = self.tolerance * self.band
-        if abs(offset) < slack and abs(offset + (speed - motion.target) * horizon) < slack:
+        # A front that moves less than the slack over the horizon has (nearly)
+        # stopped: stop the band near it and leave it there (following the last
+        # creep back and forth moves the cells under a contact line at rest).
+        stopped = abs(speed) * horizon < slack and abs(offset) < 2 * slack
+        if stopped:
+            if abs(motion.target) * horizon < slack:
+                return False
+            target = 0.0
+        elif abs(offset) < slack and abs(offset + (speed - motion.target) * horizon) < slack:
             return False
+        else:
+            target = speed + offset / horizon
         # Let a ramp finish before planning the next one (a ramp restarted every check
-        # never gets off its flat start), unless the front is leaving the band.
-        if t < motion.start + motion.ramp and abs(offset) < 0.5 * self.band:
-            return False
-        motion.replan(t, speed + offset / horizon, self.ramp * scale)
+        # never gets off its flat start), unless the front is leaving the band: more
+        # than half a band away and still moving away from the centre.
+        if t < motion.start + motion.ramp:
+            leaving = (speed - motion.position(t)[1]) * offset > 0
+            if abs(offset) < 0.5 * self.band or not leaving:
+                return False
+        motion.replan(t, target, self.ramp * scale)
         self.replans += 1
         # Keep the history short: only the fitting window is ever used.
         keep = times >= t - 2 * self.window * scale
