@@ -330,8 +330,9 @@ def frame_kernel(centre, speed, mapping, radial, reference, inverse_reference, f
     :meth:`~osmofilm.solve.mesh.BandMapping.node_shift`) and the cell geometry of
     :func:`osmofilm.model.grid.cell_geometry`, written as one loop over the
     nodes with the scalar functions of :mod:`osmofilm.solve.mesh`
-    (:data:`MAPPING_TERMS`, compiled); equal to the numpy path to round-off
-    (the tests check it).  N is the number of nodes.
+    (:data:`MAPPING_TERMS`, compiled; the inverse count per node written out
+    with each side's constants computed once); equal to the numpy path to
+    round-off (the tests check it).  N is the number of nodes.
 
     Parameters
     ----------
@@ -395,27 +396,50 @@ def frame_kernel(centre, speed, mapping, radial, reference, inverse_reference, f
     rho_right = _side_density(span, fine, band, slope, ahead)
     end_left = _side_plateau(centre, fine, band, slope, behind)
     end_right = _side_plateau(span, fine, band, slope, ahead)
+    # The inverse of side_count and the density there, written out with each side's
+    # constants computed once (side_inverse and side_density per node cost 3x more).
+    fine_cells = band / fine
+    graded_behind = (behind - fine) / slope if behind >= fine else 0.0
+    graded_ahead = (ahead - fine) / slope if ahead >= fine else 0.0
+    count_behind = math.log1p(slope * graded_behind / fine) / slope
+    count_ahead = math.log1p(slope * graded_ahead / fine) / slope
     for i in range(cells + 1):
-        fraction = i / cells
+        fraction = i / cells  # as the numpy map: the nodes of a mesh at rest bit for bit
         if stretch:
             g = i - kept
         else:
             g = -left + fraction * (right + left)
         if g < 0:
-            u = -_side_inverse(-g, fine, band, slope, behind)
-            rho = _side_density(-u, fine, band, slope, behind)
+            a, top, graded, graded_count, sign = -g, behind, graded_behind, count_behind, -1.0
+            end, rho_end = end_left, rho_left
         else:
-            u = _side_inverse(g, fine, band, slope, ahead)
-            rho = _side_density(u, fine, band, slope, ahead)
-        x[i] = centre + u
-        if stretch:
+            a, top, graded, graded_count, sign = g, ahead, graded_ahead, count_ahead, 1.0
+            end, rho_end = end_right, rho_right
+        plateau = 0.0
+        if top < fine:  # a uniform side
+            d = a * top
+            spacing = top
+            plateau = d
+        elif a <= fine_cells:
+            d = a * fine
+            spacing = fine
+        else:
+            rest = a - fine_cells
+            if rest <= graded_count:
+                grown = math.expm1(slope * rest)
+                d = band + fine * grown / slope
+                spacing = fine * (1.0 + grown)
+            else:
+                d = band + graded + (rest - graded_count) * top
+                spacing = top
+                plateau = d - band - graded
+        x[i] = centre + sign * d
+        if stretch:  # 1 - (P_i / P_end) rho_end / rho_i, rho = 1 / spacing
             shift = 1.0
-            if u < 0 and end_left > 0:
-                shift -= _side_plateau(-u, fine, band, slope, behind) / end_left * rho_left / rho
-            elif u > 0 and end_right > 0:
-                shift -= _side_plateau(u, fine, band, slope, ahead) / end_right * rho_right / rho
+            if plateau > 0 and end > 0:
+                shift -= plateau / end * rho_end * spacing
         else:
-            shift = 1.0 - (rho_left - fraction * (rho_left - rho_right)) / rho
+            shift = 1.0 - (rho_left - fraction * (rho_left - rho_right)) * spacing
         w[i] = shift * speed
     x[0], x[cells] = 0.0, length
     w[0], w[cells] = 0.0, 0.0
