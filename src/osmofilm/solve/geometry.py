@@ -16,8 +16,11 @@ frame everything that depends on whether the nodes move:
   the node-following rate of xi, :func:`osmofilm.model.terms.node_following`);
   nothing on fixed nodes;
 - ``packed()``: the same geometry for the compiled residual, as (faces, nodes):
-  two stacked arrays on fixed nodes (built once), two tuples of arrays on a
-  moving mesh (built per frame without copying); the kernel indexes either alike.
+  two stacked arrays, built once on fixed nodes and, on a moving mesh, filled
+  at every new time by one call of the compiled
+  :func:`osmofilm.solve.kernels.frame_kernel` (nodes, velocities and cells
+  together; numpy's :meth:`osmofilm.solve.mesh.MovingMesh.at` without numba), so
+  the kernel sees the same array types on either.
 
 A fixed grid is its own frame at every time.  Units: lengths in L, volumes in L
 (L^2 radial), velocities in L / T.

@@ -167,7 +167,7 @@ def residual_kernel(y, yp, res, layout, c, faces, nodes, work):
         0/1 flags track_exchange, growth (g != 0), radial, moving.
     c : ndarray, shape (N_CONSTANTS,)
         :func:`osmofilm.model.terms.constants`.
-    faces, nodes : ndarray of shapes (3, N - 1) and (6, N), or tuples of their rows
+    faces, nodes : ndarray of shapes (3, N - 1) and (6, N)
         The geometry at time t (:meth:`FixedGeometry.packed
         <osmofilm.solve.geometry.FixedGeometry.packed>`,
         :meth:`MovingFrame.packed <osmofilm.solve.geometry.MovingFrame.packed>`):

@@ -705,13 +705,14 @@ class BandController:
     away from the centre, so c(t) changes rarely and smoothly; the time scales
     grow with t because the front decelerates on the scale of the elapsed time.
     While a ramp is under way no new one is planned unless the front is more
-    than half a band from the centre and still moving away from it.  A front
-    that would move less than ``tolerance * band`` over the horizon has
-    stopped: the band is brought to rest and kept there while the front stays
-    within twice that of the centre.  Until its first re-plan the centre stays
-    where it started while the front is within ``hold * band`` of it: a drop
-    that first contracts and swells in place (the start of an active run) keeps
-    a mesh at rest.  The attributes are also the constructor's arguments.
+    than half a band from the centre and still moving away from it.  After
+    the first re-plan, a front that would move less than ``tolerance * band``
+    over the horizon has stopped: the band is brought to rest and kept there
+    while the front stays within twice that of the centre.  Until its first
+    re-plan the centre stays where it started while the front is less than
+    ``hold * band`` ahead of it and less than half a band behind: a drop that
+    first contracts and swells back in place (the start of an active run)
+    keeps a mesh at rest.  The attributes are also the constructor's arguments.
 
     Attributes
     ----------
@@ -790,10 +791,10 @@ class BandController:
         # the horizon at the planned speed: every re-plan is a kink in c'' that costs
         # IDA a few short steps.
         slack = self.tolerance * self.band
-        # A front that moves less than the slack over the horizon has (nearly)
+        # A front that would move less than the slack over the horizon has (nearly)
         # stopped: stop the band near it and leave it there (following the last
         # creep back and forth moves the cells under a contact line at rest).
-        stopped = abs(speed) * horizon < slack and abs(offset) < 2 * slack
+        stopped = self.replans > 0 and abs(speed) * horizon < slack and abs(offset) < 2 * slack
         if stopped:
             if abs(motion.target) * horizon < slack:
                 return False
