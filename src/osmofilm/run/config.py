@@ -528,7 +528,9 @@ def _legacy_config(ds) -> RunConfig:
     times = tuple(float(t) for t in ds["requested_time"].values)
     return RunConfig(
         domain=Domain(float(ds["x"].values[-1]), str(a.get("grid_geometry", "planar"))),
-        mesh=MeshSettings(strategy=strategy, **layout),
+        # 0.2's moving mesh: the fixed far-field map, no hold (so a resume continues
+        # with the numerics the file was made with).
+        mesh=MeshSettings(strategy=strategy, far_field="fixed", hold=0.0, **layout),
         solver=solver,
         stop=StopRules(
             front_distance=None if stop < 0 else stop,
