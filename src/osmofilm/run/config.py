@@ -30,7 +30,7 @@ import numpy as np
 from .. import defaults
 from ..model.parameters import require_positive
 from ..solve import kernels
-from ..solve.mesh import FAR_FIELDS
+from ..solve.mesh import BAND_PLANS, FAR_FIELDS
 from ..solve.regrid import RegridPolicy
 from ..solve.stepper import SolverSettings
 
@@ -128,6 +128,19 @@ class MeshSettings:
         of the band speed).  'fixed': ``max_spacing`` ahead at all times (the
         nodes drift backwards through the band at about fine_spacing /
         max_spacing of its speed; the map of osmofilm 0.2).
+    hold : float or None
+        'moving': before the band's first re-plan, the lead of the front over the
+        band centre, as a fraction of ``band``, below which the band stays at rest
+        (dimensionless, in [0, 0.5); :class:`osmofilm.solve.mesh.BandController`).
+        None (the default): 0 with ``plan='power'`` (the band follows the first
+        contraction of the drop), 0.05 with ``plan='constant'``.
+    plan : {'power', 'constant'}
+        'moving': the speed plan of the band centre.  'power' (the default): the
+        band keeps pace with the front, its speed decaying like the power of the
+        time fitted to the measured front, re-planned when the front would drift
+        ``pace * band`` from the band over a fifth of the elapsed time; offsets are
+        made up slowly.  'constant': piecewise-constant speeds that re-centre the
+        front once it is, or would be, ``tolerance * band`` off (osmofilm 0.3).
 
     Raises
     ------
@@ -156,12 +169,16 @@ class MeshSettings:
     check_every: int = RegridPolicy.check_every
     behind_spacing: float = RegridPolicy.behind_spacing
     far_field: str = "stretch"
-    hold: float = 0.05
+    hold: float | None = None
+    plan: str = "power"
 
     def __post_init__(self) -> None:
         _choice("strategy", self.strategy, MESH_STRATEGIES)
         _choice("far_field", self.far_field, FAR_FIELDS)
-        if not (isinstance(self.hold, (int, float)) and 0.0 <= self.hold < 0.5):
+        _choice("plan", self.plan, BAND_PLANS)
+        if self.hold is not None and not (
+            isinstance(self.hold, (int, float)) and 0.0 <= self.hold < 0.5
+        ):
             raise ValueError(f"hold must be in [0, 0.5), got {self.hold!r}")
         self.layout()  # the layout's own checks, with its messages
 

@@ -167,7 +167,10 @@ class MovingMesh(MeshStrategy):
 
     def __init__(self, settings: MeshSettings):
         super().__init__(settings)
-        self.controller = moving.BandController(band=settings.band, hold=settings.hold)
+        hold = settings.hold
+        if hold is None:  # a band that keeps pace follows the first contraction too
+            hold = 0.0 if settings.plan == "power" else 0.05
+        self.controller = moving.BandController(band=settings.band, hold=hold, plan=settings.plan)
 
     default_grid = RegridMesh.default_grid
 
@@ -214,7 +217,13 @@ class MovingMesh(MeshStrategy):
         return self.geometry.motion.position(t)[0]
 
     def motion_at(self, t: float):
-        return self.geometry.motion.plan_at(t), self.geometry.cells
+        plan = self.geometry.motion.plan_at(t)
+        if plan.decay:
+            # A checkpoint stores the five numbers of a constant-speed plan: re-base a
+            # decaying one at t (same centre and speed there, so the same nodes).
+            centre, speed = plan.position(t)
+            plan = moving.BandMotion(start=t, centre=centre, speed=speed, target=speed)
+        return plan, self.geometry.cells
 
     def attrs(self) -> dict:
         return {"run_band_replans": int(self.controller.replans)}

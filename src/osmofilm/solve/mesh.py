@@ -45,12 +45,17 @@ __all__ = [
     "far_spacing",
     "side_count",
     "FAR_FIELDS",
+    "BAND_PLANS",
 ]
 
 #: Values of ``BandMapping.far_field``: 'fixed' (the far field keeps ``max_spacing``,
 #: the nodes drift through the band) or 'stretch' (the cells ahead of the centre
 #: keep their number, the far field ahead takes up the change of length).
 FAR_FIELDS = ("fixed", "stretch")
+
+#: Values of ``BandController.plan``: 'constant' (c' piecewise constant between
+#: re-plans) or 'power' (c' decays like a power of the time fitted to the front).
+BAND_PLANS = ("constant", "power")
 
 
 @dataclass(frozen=True)
@@ -459,6 +464,30 @@ def _ramp(s):
     return s * s * (3.0 - 2.0 * s), s**3 - 0.5 * s**4
 
 
+_GAUSS = np.polynomial.legendre.leggauss(12)
+
+
+def _decay_integral(dt, decay, scale):
+    """int_0^dt (1 + tau / scale)^-decay dtau (units of T)."""
+    if abs(decay - 1.0) < 1e-12:
+        return scale * math.log1p(dt / scale)
+    return scale * ((1.0 + dt / scale) ** (1.0 - decay) - 1.0) / (1.0 - decay)
+
+
+def _decay_ramp_integral(a, ramp, decay, scale):
+    """int_0^a (1 + tau / scale)^-decay S(tau / ramp) dtau for 0 <= a <= ramp.
+
+    12-point Gauss-Legendre: the integrand is a cubic times a smooth power.
+    """
+    if a <= 0.0:
+        return 0.0
+    nodes, weights = _GAUSS
+    tau = 0.5 * a * (nodes + 1.0)
+    u = tau / ramp
+    smooth = u * u * (3.0 - 2.0 * u)
+    return 0.5 * a * float(np.dot(weights, smooth * (1.0 + tau / scale) ** -decay))
+
+
 @dataclass
 class BandMotion:
     """The band centre c(t): c' piecewise constant, joined by C1 ramps.
@@ -505,13 +534,16 @@ class BandMotion:
     speed: float = 0.0
     target: float = 0.0
     ramp: float = 1.0
-    #: Earlier plans (start, centre, speed, target, ramp), newest last, at most 16.
+    decay: float = 0.0
+    scale: float = 1.0
+    #: Earlier plans (start, centre, speed, target, ramp, decay, scale), newest last,
+    #: at most 16.
     #: Output times are interpolated behind the integrator, which may already have
     #: re-planned.
     previous: list = field(default_factory=list, repr=False)
 
     def _plan(self, t: float) -> tuple:
-        plan = (self.start, self.centre, self.speed, self.target, self.ramp)
+        plan = (self.start, self.centre, self.speed, self.target, self.ramp, self.decay, self.scale)
         for earlier in reversed(self.previous):
             if t >= plan[0]:
                 break
@@ -520,18 +552,36 @@ class BandMotion:
 
     def position(self, t: float) -> tuple[float, float]:
         """(c(t), c'(t)) from the plan in force at time t."""
-        start, centre, speed, target, ramp = self._plan(t)
+        start, centre, speed, target, ramp, decay, scale = self._plan(t)
         dt = max(t - start, 0.0)
         change = target - speed
         s_val, s_int = _ramp(dt / ramp)
-        return centre + speed * dt + change * ramp * s_int, speed + change * s_val
+        if decay == 0.0:
+            return centre + speed * dt + change * ramp * s_int, speed + change * s_val
+        # c'(t) = D(t) (speed + change S(dt / ramp)), D = (1 + dt / scale)^-decay
+        factor = (1.0 + dt / scale) ** -decay
+        ramped = _decay_ramp_integral(min(dt, ramp), ramp, decay, scale)
+        moved = speed * _decay_integral(dt, decay, scale) + change * ramped
+        if dt > ramp:
+            moved += change * (
+                _decay_integral(dt, decay, scale) - _decay_integral(ramp, decay, scale)
+            )
+        return centre + moved, factor * (speed + change * s_val)
 
-    def replan(self, t: float, target: float, ramp: float) -> None:
-        """From time t on, ramp the speed from its current value to ``target``."""
-        self.previous.append((self.start, self.centre, self.speed, self.target, self.ramp))
+    def replan(
+        self, t: float, target: float, ramp: float, decay: float = 0.0, scale: float = 1.0
+    ) -> None:
+        """From time t on, ramp the speed from its current value to ``target``.
+
+        With ``decay`` > 0 both the current speed and ``target`` are multiplied by
+        ``(1 + (t' - t) / scale)^-decay`` at later times t' (``scale`` in units of
+        T): a speed that decays like a power of the time.
+        """
+        self.previous.append(self._plan(math.inf))
         del self.previous[:-16]
         self.centre, self.speed = self.position(t)
         self.start, self.target, self.ramp = float(t), float(target), float(ramp)
+        self.decay, self.scale = float(decay), float(scale)
 
     def plan_at(self, t: float) -> "BandMotion":
         """The plan in force at time t, as a motion of its own (for checkpoints)."""
@@ -545,6 +595,7 @@ class BandMotion:
             "speed": self.speed,
             "target": self.target,
             "ramp": self.ramp,
+            **({"decay": self.decay, "scale": self.scale} if self.decay else {}),
         }
 
 
@@ -765,9 +816,23 @@ class BandController:
     tolerance: float = 0.125
     t0: float = 1e3
     hold: float = 0.05
+    plan: str = "constant"
+    pace: float = 0.02
+    offset_limit: float = 0.25
+    offset_relax: float = 3.0
+    max_decay: float = 2.0
     times: list = field(default_factory=list)
     fronts: list = field(default_factory=list)
     replans: int = 0
+
+    def _ahead(self, motion, t, front, speed, decay) -> float:
+        """The offset front - centre over the horizon, both at their present plans."""
+        scale = t + self.t0
+        horizon = self.relax * scale
+        if self.plan != "power":
+            return front - motion.position(t)[0] + (speed - motion.target) * horizon
+        future = front + speed * _decay_integral(horizon, decay, scale)
+        return future - motion.position(t + horizon)[0]
 
     def update(self, motion: BandMotion, t: float, front: float) -> bool:
         """Record the front at time t; re-plan ``motion`` if needed (True if it did)."""
@@ -783,23 +848,41 @@ class BandController:
         held = self.hold > 0 and self.replans == 0
         if held and -0.5 * self.band < front - centre < self.hold * self.band:
             return False  # the drop contracts or swells in place: keep the mesh at rest
-        speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
         scale = t + self.t0
         horizon = self.relax * scale
         offset = front - centre
+        decay = 0.0
+        if self.plan == "power" and np.count_nonzero(recent) >= 5:
+            # front ~ quadratic in t over the window: speed and its decay rate at t
+            # (speed ~ (t + t0)^-decay near t).
+            u = (times[recent] - t) / scale
+            coef = np.polyfit(u, np.asarray(self.fronts)[recent], 2)
+            speed = float(coef[1]) / scale
+            if speed != 0.0:
+                decay = min(max(-2.0 * float(coef[0]) / float(coef[1]), 0.0), self.max_decay)
+        else:
+            speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
         # Leave the plan alone while the front stays well inside the band now and over
         # the horizon at the planned speed: every re-plan is a kink in c'' that costs
         # IDA a few short steps.
-        slack = self.tolerance * self.band
+        slack = (self.pace if self.plan == "power" else self.tolerance) * self.band
         # A front that would move less than the slack over the horizon has (nearly)
         # stopped: stop the band near it and leave it there (following the last
         # creep back and forth moves the cells under a contact line at rest).
         stopped = self.replans > 0 and abs(speed) * horizon < slack and abs(offset) < 2 * slack
         if stopped:
-            if abs(motion.target) * horizon < slack:
+            planned = motion.position(t)[1] if self.plan == "power" else motion.target
+            if abs(planned) * horizon < slack:
                 return False
             target = 0.0
-        elif abs(offset) < slack and abs(offset + (speed - motion.target) * horizon) < slack:
+        elif self.plan == "power":
+            # Keep pace with the front rather than re-centre it: the band moves the
+            # front across its cells only by the drift between the two speeds.
+            drift = self._ahead(motion, t, front, speed, decay) - offset
+            if abs(offset) < self.offset_limit * self.band and abs(drift) < slack:
+                return False
+            target = speed + offset / (self.offset_relax * scale)
+        elif abs(offset) < slack and abs(self._ahead(motion, t, front, speed, decay)) < slack:
             return False
         else:
             target = speed + offset / horizon
@@ -810,7 +893,9 @@ class BandController:
             leaving = (speed - motion.position(t)[1]) * offset > 0
             if abs(offset) < 0.5 * self.band or not leaving:
                 return False
-        motion.replan(t, target, self.ramp * scale)
+        if stopped:
+            decay = 0.0
+        motion.replan(t, target, self.ramp * scale, decay=decay, scale=scale)
         self.replans += 1
         # Keep the history short: only the fitting window is ever used.
         keep = times >= t - 2 * self.window * scale
