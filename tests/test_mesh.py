@@ -347,3 +347,84 @@ def test_a_stopped_front_brings_the_band_to_rest_and_keeps_it_there():
     for t in range(100_000, 400_000, 100):  # a creep of 0.3 more: no re-plan
         controller.update(motion, float(t), 120.0 + 1e-6 * t)
     assert controller.replans == replans
+
+
+# -- the band that keeps pace (plan='power') -----------------------------------------
+def test_a_decaying_plan_is_c1_at_every_join_and_its_centre_integrates_its_speed():
+    motion = BandMotion(centre=50.0, speed=0.0, target=0.0)
+    joins = []
+    # Re-plans in the middle of ramps and after them, with and without decay.
+    for t, target, ramp, decay in [
+        (1e3, 4e-2, 200.0, 0.5),
+        (1.1e3, 3e-2, 300.0, 1.0),
+        (2e3, 2e-2, 100.0, 1.7),
+        (5e3, 1e-2, 400.0, 0.0),
+        (6e3, 5e-3, 500.0, 0.3),
+    ]:
+        motion.replan(t, target, ramp, decay=decay, scale=t + 1e3)
+        joins += [t, t + ramp]  # the plan's start and the end of its ramp
+    for t in joins:
+        (c_minus, v_minus), (c_plus, v_plus) = motion.position(t - 1e-7), motion.position(t + 1e-7)
+        c, v = motion.position(t)
+        # No jump in c or c' (only the change of a C1 curve over 2e-7).
+        assert (
+            abs(c_plus - c_minus - 2e-7 * v) < 1e-11
+            and abs(v_plus - v_minus) < 1e-6 * abs(v) + 1e-15
+        )
+    # The position is the integral of the speed (central differences, away from joins).
+    for t in np.linspace(900.0, 2e4, 397):
+        numeric = (motion.position(t + 1e-3)[0] - motion.position(t - 1e-3)[0]) / 2e-3
+        assert abs(numeric - motion.position(t)[1]) < 1e-8
+    # After its ramp a plan's speed decays as the power of the time it was given.
+    _, v1 = motion.position(7e3)
+    _, v2 = motion.position(1.4e4)
+    assert abs(v2 / v1 - ((1.4e4 - 6e3 + 7e3) / (7e3 - 6e3 + 7e3)) ** -0.3) < 1e-12
+
+
+@pytest.mark.parametrize("exponent, amplitude", [(0.5, 0.1), (0.8, 4e-4)])
+def test_the_band_keeps_pace_with_a_decelerating_front(exponent, amplitude):
+    from osmofilm.solve.mesh import BandController
+
+    controller = BandController(band=30.0, t0=1e3, hold=0.0, plan="power")
+    motion = BandMotion(centre=50.0)
+
+    def front(t):  # speed decaying like (t + 1e3)^(exponent - 1), to x ~ 1050 at 1e8
+        return 50.0 + amplitude * ((t + 1e3) ** exponent - 1e3**exponent)
+
+    times = np.geomspace(1e3, 1e8, 4000)  # checks ~0.3 % of t apart, as in a run
+    offsets = []
+    for t in times:
+        controller.update(motion, float(t), front(t))
+        offsets.append(front(t) - motion.position(t)[0])
+    # Within its offset limit all along, and on pace at the end.
+    assert np.abs(offsets).max() < controller.offset_limit * controller.band
+    _, speed = motion.position(1e8)
+    true_speed = amplitude * exponent * (1e8 + 1e3) ** (exponent - 1)
+    assert abs(speed / true_speed - 1) < 0.02
+    assert abs(motion.decay - (1 - exponent)) < 0.01  # the fitted decay of the speed
+    # Keeping pace needs few re-plans over five decades.
+    assert controller.replans < 20
+
+
+def test_a_checkpoint_of_a_decaying_plan_restores_the_same_nodes():
+    from types import SimpleNamespace
+
+    from osmofilm.run.config import Domain
+    from osmofilm.run.meshes import MovingMesh as MovingStrategy
+
+    strategy = MovingStrategy(MeshSettings("moving"))
+    grid = strategy.default_grid(Domain(2000.0), h0max=20.0)
+    placed, _ = strategy.place(grid, parabolic_drop(grid), t0=0.0)
+    strategy.geometry.motion.replan(1e3, 1e-3, 50.0, decay=0.6, scale=2e3)
+    t = 1.2e4
+    plan, cells = strategy.motion_at(t)
+    assert plan.position(t) == pytest.approx(strategy.geometry.motion.position(t), rel=1e-14)
+    checkpoint = SimpleNamespace(grid=strategy.geometry.grid(t), motion=plan, cells=cells, time=t)
+    restored = MovingStrategy(MeshSettings("moving")).restore(checkpoint)
+    np.testing.assert_allclose(restored.nodes, checkpoint.grid.nodes, rtol=0, atol=1e-9)
+
+
+def test_mesh_settings_validate_the_plan():
+    assert MeshSettings("moving").plan == "power"
+    with pytest.raises(ValueError, match="plan must be one of"):
+        MeshSettings("moving", plan="cubic")

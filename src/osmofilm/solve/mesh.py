@@ -22,8 +22,10 @@ pattern away from the ends; with the band near an end the cells are finer than
 the pattern asks.
 
 The centre follows the front through :class:`BandMotion`: c'(t) is piecewise
-constant joined by smooth (C1) ramps, re-planned from the measured front only
-forward in time, so the DAE residual stays continuous and IDA never restarts.
+constant or a decaying power of the time (fitted to the front by
+:class:`BandController` with ``plan='power'``), joined by smooth (C1) ramps,
+re-planned from the measured front only forward in time, so the DAE residual
+stays continuous and IDA never restarts.
 Units: lengths in L, times in T.
 """
 
@@ -490,7 +492,7 @@ def _decay_ramp_integral(a, ramp, decay, scale):
 
 @dataclass
 class BandMotion:
-    """The band centre c(t): c' piecewise constant, joined by C1 ramps.
+    """The band centre c(t): c' piecewise constant (or a decaying power), joined by C1 ramps.
 
     Each plan starts at ``start`` from the centre and speed the previous plan
     had there and ramps the speed to ``target`` over ``ramp`` (smoothstep), so
@@ -514,6 +516,12 @@ class BandMotion:
     ramp : float
         Duration of the smoothstep from ``speed`` to ``target`` (units of T),
         > 0.  Default 1.
+    decay : float
+        Exponent of the decay of the plan's speed (dimensionless, >= 0): c'(t) is
+        the ramped speed times ``(1 + (t - start) / scale)^-decay``, so a plan
+        can keep pace with a decelerating front.  Default 0 (constant speeds).
+    scale : float
+        Time scale of that decay (units of T), > 0.  Default 1.
 
     Examples
     --------
@@ -527,6 +535,12 @@ class BandMotion:
     (True, (61.5, 0.0))
     >>> motion.position(100.0)  # earlier times keep the earlier plan
     (60.5, 0.01)
+
+    A speed that decays like (t + 100)^-0.5 after t = 300, reached in a smooth ramp:
+
+    >>> motion.replan(300.0, target=0.01, ramp=100.0, decay=0.5, scale=400.0)
+    >>> motion.position(300.0) == (61.5, 0.0), round(motion.position(1500.0)[1], 6)
+    (True, 0.005)
     """
 
     start: float = 0.0
@@ -788,6 +802,29 @@ class BandController:
         fraction of ``band``, below which the centre stays at rest
         (dimensionless, in [0, 0.5); 0: no hold, the centre follows the front
         from the start).  Default 0.05.
+    plan : {'constant', 'power'}
+        'constant' (the default): the rules above, piecewise-constant speeds.
+        'power': keep pace with the front instead of re-centring it.  The front
+        is fitted over the window as a quadratic in ln(t + t0), which gives its
+        speed v at t and the exponent p of its decay, v ~ (t + t0)^-p (clipped
+        to [0, ``max_decay``]); the plan's speed then decays with that exponent.
+        A re-plan happens when the front would drift more than ``pace * band``
+        from the band over the horizon (both at their present plans), or is more
+        than ``offset_limit * band`` from the centre; the new speed is
+        ``v + offset / (offset_relax * (t + t0))``, so offsets are made up slowly
+        (every cell the front crosses costs IDA steps).  ``pace`` replaces
+        ``tolerance`` in the stop rule; the hold and the ramp rule are as above.
+    pace : float
+        'power': the drift, as a fraction of ``band``, that triggers a re-plan
+        (dimensionless).  Default 0.02.
+    offset_limit : float
+        'power': the offset, as a fraction of ``band``, that triggers a re-plan
+        (dimensionless).  Default 0.25.
+    offset_relax : float
+        'power': offsets are made up over ``offset_relax * (t + t0)``
+        (dimensionless).  Default 3.
+    max_decay : float
+        'power': the largest decay exponent fitted (dimensionless).  Default 2.
     times, fronts : list of float
         The recent checks: times (units of T) and front positions (units of L).
     replans : int
@@ -807,6 +844,18 @@ class BandController:
     (True, True)
     >>> round(speed, 2)  # the front speed
     0.02
+
+    A front whose speed decays like (t + 10)^-0.5, followed with ``plan='power'``:
+
+    >>> controller = BandController(band=10.0, t0=10.0, hold=0.0, plan="power")
+    >>> motion = BandMotion(centre=50.0)
+    >>> for t in np.geomspace(10.0, 1e6, 2000):
+    ...     replanned = controller.update(motion, float(t), 50.0 + 0.1 * np.sqrt(t + 10.0))
+    >>> centre, speed = motion.position(1e6)
+    >>> bool(abs(50.0 + 0.1 * np.sqrt(1e6 + 10.0) - centre) < 0.25 * controller.band)
+    True
+    >>> round(motion.decay, 2), bool(abs(speed / (0.05 / np.sqrt(1e6 + 10.0)) - 1) < 0.05)
+    (0.5, True)
     """
 
     band: float = BAND
@@ -853,13 +902,15 @@ class BandController:
         offset = front - centre
         decay = 0.0
         if self.plan == "power" and np.count_nonzero(recent) >= 5:
-            # front ~ quadratic in t over the window: speed and its decay rate at t
-            # (speed ~ (t + t0)^-decay near t).
-            u = (times[recent] - t) / scale
-            coef = np.polyfit(u, np.asarray(self.fronts)[recent], 2)
-            speed = float(coef[1]) / scale
-            if speed != 0.0:
-                decay = min(max(-2.0 * float(coef[0]) / float(coef[1]), 0.0), self.max_decay)
+            # The front as a quadratic in tau = ln(t + t0) over the window: for
+            # x - x0 ~ (t + t0)^(1 - decay), d2x/dtau2 = (1 - decay) dx/dtau, a ratio
+            # taken at the window's middle (where the fit is best); the speed at t.
+            tau = np.log(times[recent] + self.t0)
+            middle = float(tau.mean())
+            c2, c1, _ = np.polyfit(tau - middle, np.asarray(self.fronts)[recent], 2)
+            speed = float(c1 + 2.0 * c2 * (math.log(scale) - middle)) / scale
+            if c1 != 0.0:
+                decay = min(max(1.0 - 2.0 * float(c2) / float(c1), 0.0), self.max_decay)
         else:
             speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
         # Leave the plan alone while the front stays well inside the band now and over
