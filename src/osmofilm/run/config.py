@@ -140,7 +140,8 @@ class MeshSettings:
         time fitted to the measured front, re-planned when the front would drift
         ``pace * band`` from the band over a fifth of the elapsed time; offsets are
         made up slowly.  'constant': piecewise-constant speeds that re-centre the
-        front once it is, or would be, ``tolerance * band`` off (osmofilm 0.3).
+        front once it is, or would be, ``tolerance * band`` off (the controller
+        before the power plan).
 
     Raises
     ------
