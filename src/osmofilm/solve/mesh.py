@@ -22,8 +22,10 @@ pattern away from the ends; with the band near an end the cells are finer than
 the pattern asks.
 
 The centre follows the front through :class:`BandMotion`: c'(t) is piecewise
-constant joined by smooth (C1) ramps, re-planned from the measured front only
-forward in time, so the DAE residual stays continuous and IDA never restarts.
+constant or a decaying power of the time (fitted to the front by
+:class:`BandController` with ``plan='power'``), joined by smooth (C1) ramps,
+re-planned from the measured front only forward in time, so the DAE residual
+stays continuous and IDA never restarts.
 Units: lengths in L, times in T.
 """
 
@@ -45,12 +47,17 @@ __all__ = [
     "far_spacing",
     "side_count",
     "FAR_FIELDS",
+    "BAND_PLANS",
 ]
 
 #: Values of ``BandMapping.far_field``: 'fixed' (the far field keeps ``max_spacing``,
 #: the nodes drift through the band) or 'stretch' (the cells ahead of the centre
 #: keep their number, the far field ahead takes up the change of length).
 FAR_FIELDS = ("fixed", "stretch")
+
+#: Values of ``BandController.plan``: 'constant' (c' piecewise constant between
+#: re-plans) or 'power' (c' decays like a power of the time fitted to the front).
+BAND_PLANS = ("constant", "power")
 
 
 @dataclass(frozen=True)
@@ -459,9 +466,33 @@ def _ramp(s):
     return s * s * (3.0 - 2.0 * s), s**3 - 0.5 * s**4
 
 
+_GAUSS = np.polynomial.legendre.leggauss(12)
+
+
+def _decay_integral(dt, decay, scale):
+    """int_0^dt (1 + tau / scale)^-decay dtau (units of T)."""
+    if abs(decay - 1.0) < 1e-12:
+        return scale * math.log1p(dt / scale)
+    return scale * ((1.0 + dt / scale) ** (1.0 - decay) - 1.0) / (1.0 - decay)
+
+
+def _decay_ramp_integral(a, ramp, decay, scale):
+    """int_0^a (1 + tau / scale)^-decay S(tau / ramp) dtau for 0 <= a <= ramp.
+
+    12-point Gauss-Legendre: the integrand is a cubic times a smooth power.
+    """
+    if a <= 0.0:
+        return 0.0
+    nodes, weights = _GAUSS
+    tau = 0.5 * a * (nodes + 1.0)
+    u = tau / ramp
+    smooth = u * u * (3.0 - 2.0 * u)
+    return 0.5 * a * float(np.dot(weights, smooth * (1.0 + tau / scale) ** -decay))
+
+
 @dataclass
 class BandMotion:
-    """The band centre c(t): c' piecewise constant, joined by C1 ramps.
+    """The band centre c(t): c' piecewise constant (or a decaying power), joined by C1 ramps.
 
     Each plan starts at ``start`` from the centre and speed the previous plan
     had there and ramps the speed to ``target`` over ``ramp`` (smoothstep), so
@@ -485,6 +516,12 @@ class BandMotion:
     ramp : float
         Duration of the smoothstep from ``speed`` to ``target`` (units of T),
         > 0.  Default 1.
+    decay : float
+        Exponent of the decay of the plan's speed (dimensionless, >= 0): c'(t) is
+        the ramped speed times ``(1 + (t - start) / scale)^-decay``, so a plan
+        can keep pace with a decelerating front.  Default 0 (constant speeds).
+    scale : float
+        Time scale of that decay (units of T), > 0.  Default 1.
 
     Examples
     --------
@@ -498,6 +535,12 @@ class BandMotion:
     (True, (61.5, 0.0))
     >>> motion.position(100.0)  # earlier times keep the earlier plan
     (60.5, 0.01)
+
+    A speed that decays like (t + 100)^-0.5 after t = 300, reached in a smooth ramp:
+
+    >>> motion.replan(300.0, target=0.01, ramp=100.0, decay=0.5, scale=400.0)
+    >>> motion.position(300.0) == (61.5, 0.0), round(motion.position(1500.0)[1], 6)
+    (True, 0.005)
     """
 
     start: float = 0.0
@@ -505,13 +548,16 @@ class BandMotion:
     speed: float = 0.0
     target: float = 0.0
     ramp: float = 1.0
-    #: Earlier plans (start, centre, speed, target, ramp), newest last, at most 16.
+    decay: float = 0.0
+    scale: float = 1.0
+    #: Earlier plans (start, centre, speed, target, ramp, decay, scale), newest last,
+    #: at most 16.
     #: Output times are interpolated behind the integrator, which may already have
     #: re-planned.
     previous: list = field(default_factory=list, repr=False)
 
     def _plan(self, t: float) -> tuple:
-        plan = (self.start, self.centre, self.speed, self.target, self.ramp)
+        plan = (self.start, self.centre, self.speed, self.target, self.ramp, self.decay, self.scale)
         for earlier in reversed(self.previous):
             if t >= plan[0]:
                 break
@@ -520,18 +566,36 @@ class BandMotion:
 
     def position(self, t: float) -> tuple[float, float]:
         """(c(t), c'(t)) from the plan in force at time t."""
-        start, centre, speed, target, ramp = self._plan(t)
+        start, centre, speed, target, ramp, decay, scale = self._plan(t)
         dt = max(t - start, 0.0)
         change = target - speed
         s_val, s_int = _ramp(dt / ramp)
-        return centre + speed * dt + change * ramp * s_int, speed + change * s_val
+        if decay == 0.0:
+            return centre + speed * dt + change * ramp * s_int, speed + change * s_val
+        # c'(t) = D(t) (speed + change S(dt / ramp)), D = (1 + dt / scale)^-decay
+        factor = (1.0 + dt / scale) ** -decay
+        ramped = _decay_ramp_integral(min(dt, ramp), ramp, decay, scale)
+        moved = speed * _decay_integral(dt, decay, scale) + change * ramped
+        if dt > ramp:
+            moved += change * (
+                _decay_integral(dt, decay, scale) - _decay_integral(ramp, decay, scale)
+            )
+        return centre + moved, factor * (speed + change * s_val)
 
-    def replan(self, t: float, target: float, ramp: float) -> None:
-        """From time t on, ramp the speed from its current value to ``target``."""
-        self.previous.append((self.start, self.centre, self.speed, self.target, self.ramp))
+    def replan(
+        self, t: float, target: float, ramp: float, decay: float = 0.0, scale: float = 1.0
+    ) -> None:
+        """From time t on, ramp the speed from its current value to ``target``.
+
+        With ``decay`` > 0 both the current speed and ``target`` are multiplied by
+        ``(1 + (t' - t) / scale)^-decay`` at later times t' (``scale`` in units of
+        T): a speed that decays like a power of the time.
+        """
+        self.previous.append(self._plan(math.inf))
         del self.previous[:-16]
         self.centre, self.speed = self.position(t)
         self.start, self.target, self.ramp = float(t), float(target), float(ramp)
+        self.decay, self.scale = float(decay), float(scale)
 
     def plan_at(self, t: float) -> "BandMotion":
         """The plan in force at time t, as a motion of its own (for checkpoints)."""
@@ -545,6 +609,7 @@ class BandMotion:
             "speed": self.speed,
             "target": self.target,
             "ramp": self.ramp,
+            **({"decay": self.decay, "scale": self.scale} if self.decay else {}),
         }
 
 
@@ -737,6 +802,29 @@ class BandController:
         fraction of ``band``, below which the centre stays at rest
         (dimensionless, in [0, 0.5); 0: no hold, the centre follows the front
         from the start).  Default 0.05.
+    plan : {'constant', 'power'}
+        'constant' (the default): the rules above, piecewise-constant speeds.
+        'power': keep pace with the front instead of re-centring it.  The front
+        is fitted over the window as a quadratic in ln(t + t0), which gives its
+        speed v at t and the exponent p of its decay, v ~ (t + t0)^-p (clipped
+        to [0, ``max_decay``]); the plan's speed then decays with that exponent.
+        A re-plan happens when the front would drift more than ``pace * band``
+        from the band over the horizon (both at their present plans), or is more
+        than ``offset_limit * band`` from the centre; the new speed is
+        ``v + offset / (offset_relax * (t + t0))``, so offsets are made up slowly
+        (every cell the front crosses costs IDA steps).  ``pace`` replaces
+        ``tolerance`` in the stop rule; the hold and the ramp rule are as above.
+    pace : float
+        'power': the drift, as a fraction of ``band``, that triggers a re-plan
+        (dimensionless).  Default 0.02.
+    offset_limit : float
+        'power': the offset, as a fraction of ``band``, that triggers a re-plan
+        (dimensionless).  Default 0.25.
+    offset_relax : float
+        'power': offsets are made up over ``offset_relax * (t + t0)``
+        (dimensionless).  Default 3.
+    max_decay : float
+        'power': the largest decay exponent fitted (dimensionless).  Default 2.
     times, fronts : list of float
         The recent checks: times (units of T) and front positions (units of L).
     replans : int
@@ -756,6 +844,18 @@ class BandController:
     (True, True)
     >>> round(speed, 2)  # the front speed
     0.02
+
+    A front whose speed decays like (t + 10)^-0.5, followed with ``plan='power'``:
+
+    >>> controller = BandController(band=10.0, t0=10.0, hold=0.0, plan="power")
+    >>> motion = BandMotion(centre=50.0)
+    >>> for t in np.geomspace(10.0, 1e6, 2000):
+    ...     replanned = controller.update(motion, float(t), 50.0 + 0.1 * np.sqrt(t + 10.0))
+    >>> centre, speed = motion.position(1e6)
+    >>> bool(abs(50.0 + 0.1 * np.sqrt(1e6 + 10.0) - centre) < 0.25 * controller.band)
+    True
+    >>> round(motion.decay, 2), bool(abs(speed / (0.05 / np.sqrt(1e6 + 10.0)) - 1) < 0.05)
+    (0.5, True)
     """
 
     band: float = BAND
@@ -765,9 +865,23 @@ class BandController:
     tolerance: float = 0.125
     t0: float = 1e3
     hold: float = 0.05
+    plan: str = "constant"
+    pace: float = 0.02
+    offset_limit: float = 0.25
+    offset_relax: float = 3.0
+    max_decay: float = 2.0
     times: list = field(default_factory=list)
     fronts: list = field(default_factory=list)
     replans: int = 0
+
+    def _ahead(self, motion, t, front, speed, decay) -> float:
+        """The offset front - centre over the horizon, both at their present plans."""
+        scale = t + self.t0
+        horizon = self.relax * scale
+        if self.plan != "power":
+            return front - motion.position(t)[0] + (speed - motion.target) * horizon
+        future = front + speed * _decay_integral(horizon, decay, scale)
+        return future - motion.position(t + horizon)[0]
 
     def update(self, motion: BandMotion, t: float, front: float) -> bool:
         """Record the front at time t; re-plan ``motion`` if needed (True if it did)."""
@@ -783,23 +897,43 @@ class BandController:
         held = self.hold > 0 and self.replans == 0
         if held and -0.5 * self.band < front - centre < self.hold * self.band:
             return False  # the drop contracts or swells in place: keep the mesh at rest
-        speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
         scale = t + self.t0
         horizon = self.relax * scale
         offset = front - centre
+        decay = 0.0
+        if self.plan == "power" and np.count_nonzero(recent) >= 5:
+            # The front as a quadratic in tau = ln(t + t0) over the window: for
+            # x - x0 ~ (t + t0)^(1 - decay), d2x/dtau2 = (1 - decay) dx/dtau, a ratio
+            # taken at the window's middle (where the fit is best); the speed at t.
+            tau = np.log(times[recent] + self.t0)
+            middle = float(tau.mean())
+            c2, c1, _ = np.polyfit(tau - middle, np.asarray(self.fronts)[recent], 2)
+            speed = float(c1 + 2.0 * c2 * (math.log(scale) - middle)) / scale
+            if c1 != 0.0:
+                decay = min(max(1.0 - 2.0 * float(c2) / float(c1), 0.0), self.max_decay)
+        else:
+            speed = float(np.polyfit(times[recent], np.asarray(self.fronts)[recent], 1)[0])
         # Leave the plan alone while the front stays well inside the band now and over
         # the horizon at the planned speed: every re-plan is a kink in c'' that costs
         # IDA a few short steps.
-        slack = self.tolerance * self.band
+        slack = (self.pace if self.plan == "power" else self.tolerance) * self.band
         # A front that would move less than the slack over the horizon has (nearly)
         # stopped: stop the band near it and leave it there (following the last
         # creep back and forth moves the cells under a contact line at rest).
         stopped = self.replans > 0 and abs(speed) * horizon < slack and abs(offset) < 2 * slack
         if stopped:
-            if abs(motion.target) * horizon < slack:
+            planned = motion.position(t)[1] if self.plan == "power" else motion.target
+            if abs(planned) * horizon < slack:
                 return False
             target = 0.0
-        elif abs(offset) < slack and abs(offset + (speed - motion.target) * horizon) < slack:
+        elif self.plan == "power":
+            # Keep pace with the front rather than re-centre it: the band moves the
+            # front across its cells only by the drift between the two speeds.
+            drift = self._ahead(motion, t, front, speed, decay) - offset
+            if abs(offset) < self.offset_limit * self.band and abs(drift) < slack:
+                return False
+            target = speed + offset / (self.offset_relax * scale)
+        elif abs(offset) < slack and abs(self._ahead(motion, t, front, speed, decay)) < slack:
             return False
         else:
             target = speed + offset / horizon
@@ -810,7 +944,9 @@ class BandController:
             leaving = (speed - motion.position(t)[1]) * offset > 0
             if abs(offset) < 0.5 * self.band or not leaving:
                 return False
-        motion.replan(t, target, self.ramp * scale)
+        if stopped:
+            decay = 0.0
+        motion.replan(t, target, self.ramp * scale, decay=decay, scale=scale)
         self.replans += 1
         # Keep the history short: only the fitting window is ever used.
         keep = times >= t - 2 * self.window * scale
