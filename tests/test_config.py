@@ -78,8 +78,9 @@ def test_files_from_before_the_configuration_blocks_are_read():
         run_track_exchange=0,
     )
     config = RunConfig.from_dataset(legacy)
-    # 0.2 had the fixed far-field map and no hold: the file continues with them.
-    assert config.mesh == MeshSettings("moving", far_field="fixed", hold=0.0)
+    # 0.2 had the fixed far-field map, the constant plan and no hold: the file
+    # continues with them.
+    assert config.mesh == MeshSettings("moving", far_field="fixed", hold=0.0, plan="constant")
     assert config.solver == solver
     assert config.stop.front_distance is None and config.domain.length == 300.0
     np.testing.assert_array_equal(config.times, ds.requested_time.values)

@@ -546,9 +546,11 @@ def _legacy_config(ds) -> RunConfig:
     times = tuple(float(t) for t in ds["requested_time"].values)
     return RunConfig(
         domain=Domain(float(ds["x"].values[-1]), str(a.get("grid_geometry", "planar"))),
-        # 0.2's moving mesh: the fixed far-field map, no hold (so a resume continues
-        # with the numerics the file was made with).
-        mesh=MeshSettings(strategy=strategy, far_field="fixed", hold=0.0, **layout),
+        # 0.2's moving mesh: the fixed far-field map, the constant-speed plan, no hold
+        # (so a resume continues with the numerics the file was made with).
+        mesh=MeshSettings(
+            strategy=strategy, far_field="fixed", hold=0.0, plan="constant", **layout
+        ),
         solver=solver,
         stop=StopRules(
             front_distance=None if stop < 0 else stop,
