@@ -123,11 +123,11 @@ def constants(params: Parameters) -> np.ndarray:
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(softness=1e4))
-    >>> c.shape == (model.N_CONSTANTS,)
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(softness=1e4))
+    >>> c.shape == (terms.N_CONSTANTS,)
     True
-    >>> float(c[model.C_QO]), round(float(c[model.C_K]), 4), float(c[model.C_PSI_ONSET])
+    >>> float(c[terms.C_QO]), round(float(c[terms.C_K]), 4), float(c[terms.C_PSI_ONSET])
     (0.01, 13.1579, 1.0)
     """
     c = np.empty(N_CONSTANTS)
@@ -172,9 +172,9 @@ def evaluation_point(h, psi, c):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters())
-    >>> h, phi = model.evaluation_point(np.array([1e-3, 2.0]), np.array([0.0, 1.0]), c)
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters())
+    >>> h, phi = terms.evaluation_point(np.array([1e-3, 2.0]), np.array([0.0, 1.0]), c)
     >>> h.tolist(), phi.tolist()
     ([0.01, 2.0], [1e-12, 0.5])
     """
@@ -199,8 +199,8 @@ def disjoining_slope(h):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> model.disjoining_slope(1.0), model.disjoining_slope(2.0)  # 1/8 - 1/64
+    >>> from osmofilm.model import terms
+    >>> terms.disjoining_slope(1.0), terms.disjoining_slope(2.0)  # 1/8 - 1/64
     (0.0, 0.109375)
     """
     inv_h3 = 1.0 / (h * h * h)
@@ -223,12 +223,12 @@ def disjoining_curvature(h):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> model.disjoining_curvature(1.0)
+    >>> from osmofilm.model import terms
+    >>> terms.disjoining_curvature(1.0)
     3.0
     >>> h, e = 2.0, 1e-6
-    >>> fd = (model.disjoining_slope(h + e) - model.disjoining_slope(h - e)) / (2 * e)
-    >>> abs(fd - model.disjoining_curvature(h)) < 1e-8
+    >>> fd = (terms.disjoining_slope(h + e) - terms.disjoining_slope(h - e)) / (2 * e)
+    >>> abs(fd - terms.disjoining_curvature(h)) < 1e-8
     True
     """
     inv = 1.0 / h
@@ -261,11 +261,11 @@ def mobilities(h, phi, c):
     --------
     Pure solvent (phi = 0) has eta = 1 and no biomass flux:
 
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(viscosity_ratio=1e4))
-    >>> [float(q) for q in model.mobilities(2.0, 0.0, c)]
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(viscosity_ratio=1e4))
+    >>> [float(q) for q in terms.mobilities(2.0, 0.0, c)]
     [8.0, 0.0, 0.0]
-    >>> q_conv, q_cross, q_diff = model.mobilities(2.0, 0.5, c)  # eta = 5000.5
+    >>> q_conv, q_cross, q_diff = terms.mobilities(2.0, 0.5, c)  # eta = 5000.5
     >>> round(float(q_conv * 5000.5), 9), round(float(q_cross / q_conv), 9)
     (8.0, 0.5)
     """
@@ -298,14 +298,14 @@ def mobility_derivatives(h, phi, c):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters())
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters())
     >>> h, psi, e = 3.0, 1.2, 1e-6
-    >>> q = lambda h, psi: np.array(model.mobilities(h, psi / h, c))
+    >>> q = lambda h, psi: np.array(terms.mobilities(h, psi / h, c))
     >>> by_h = (q(h + e, psi) - q(h - e, psi)) / (2 * e)
     >>> by_psi = (q(h, psi + e) - q(h, psi - e)) / (2 * e)
     >>> fd = np.column_stack([by_h, by_psi]).ravel()  # (dQhh/dh, dQhh/dPsi, ...)
-    >>> np.allclose(model.mobility_derivatives(h, psi / h, c), fd, rtol=1e-6)
+    >>> np.allclose(terms.mobility_derivatives(h, psi / h, c), fd, rtol=1e-6)
     True
     """
     ratio = c[C_RATIO]
@@ -346,11 +346,11 @@ def entropic_pressure(log_solvent, c):
     Examples
     --------
     >>> import math
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(phi_eq=0.5, wetting_parameter=5.0))
-    >>> float(model.entropic_pressure(math.log(0.5), c))  # at phi_eq
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(phi_eq=0.5, wetting_parameter=5.0))
+    >>> float(terms.entropic_pressure(math.log(0.5), c))  # at phi_eq
     0.0
-    >>> round(float(model.entropic_pressure(math.log(0.25), c)), 6)  # phi = 3/4: ln(2) / 5
+    >>> round(float(terms.entropic_pressure(math.log(0.25), c)), 6)  # phi = 3/4: ln(2) / 5
     0.138629
     """
     return (c[C_LOG_SOLVENT_EQ] - log_solvent) * c[C_INV_WM]
@@ -378,11 +378,11 @@ def osmotic_flux(p, log_solvent, c):
     Examples
     --------
     >>> import math
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(phi_eq=0.5, osmotic_mobility=0.01))
-    >>> float(model.osmotic_flux(0.0, math.log(0.5), c)) == 0.0  # equilibrium
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(phi_eq=0.5, osmotic_mobility=0.01))
+    >>> float(terms.osmotic_flux(0.0, math.log(0.5), c)) == 0.0  # equilibrium
     True
-    >>> round(float(model.osmotic_flux(-1.0, math.log(0.5), c)), 6)  # suction: Qo * 1
+    >>> round(float(terms.osmotic_flux(-1.0, math.log(0.5), c)), 6)  # suction: Qo * 1
     0.01
     """
     return c[C_QO] * (-p + entropic_pressure(log_solvent, c))
@@ -412,13 +412,13 @@ def osmotic_flux_derivatives(h, phi, c):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters())
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters())
     >>> h, psi, e = 3.0, 1.2, 1e-6
-    >>> jo = lambda h, psi: model.osmotic_flux(0.0, np.log1p(-psi / h), c)
+    >>> jo = lambda h, psi: terms.osmotic_flux(0.0, np.log1p(-psi / h), c)
     >>> fd = [(jo(h + e, psi) - jo(h - e, psi)) / (2 * e),
     ...       (jo(h, psi + e) - jo(h, psi - e)) / (2 * e)]
-    >>> dp, dh, dpsi = model.osmotic_flux_derivatives(h, psi / h, c)
+    >>> dp, dh, dpsi = terms.osmotic_flux_derivatives(h, psi / h, c)
     >>> float(dp), np.allclose([dh, dpsi], fd)
     (-0.01, True)
     """
@@ -449,9 +449,9 @@ def growth_flux(h, phi, c):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(growth_rate=1e-5))  # h_u 2, h* 120
-    >>> j = model.growth_flux(np.array([1.0, 2.0, 20.0, 120.0]), 0.5, c)
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(growth_rate=1e-5))  # h_u 2, h* 120
+    >>> j = terms.growth_flux(np.array([1.0, 2.0, 20.0, 120.0]), 0.5, c)
     >>> (j[[0, 1, 3]] == 0).tolist(), bool(j[2] > 0)
     ([True, True, True], True)
     """
@@ -486,13 +486,13 @@ def growth_flux_derivatives(h, phi, c):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(growth_rate=1e-5))
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(growth_rate=1e-5))
     >>> h, psi, e = 20.0, 9.0, 1e-6
-    >>> jg = lambda h, psi: model.growth_flux(h, psi / h, c)
+    >>> jg = lambda h, psi: terms.growth_flux(h, psi / h, c)
     >>> fd = [(jg(h + e, psi) - jg(h - e, psi)) / (2 * e),
     ...       (jg(h, psi + e) - jg(h, psi - e)) / (2 * e)]
-    >>> np.allclose(model.growth_flux_derivatives(h, psi / h, c), fd, rtol=1e-6)
+    >>> np.allclose(terms.growth_flux_derivatives(h, psi / h, c), fd, rtol=1e-6)
     True
     """
     psi = phi * h
@@ -532,11 +532,11 @@ def biomass_potential(phi, log_solvent, c):
     Examples
     --------
     >>> import math
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(wetting_parameter=5.0))
-    >>> float(model.biomass_potential(0.5, math.log(0.5), c))
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(wetting_parameter=5.0))
+    >>> float(terms.biomass_potential(0.5, math.log(0.5), c))
     0.0
-    >>> round(float(model.biomass_potential(0.75, math.log(0.25), c)), 6)  # ln(3) / 5
+    >>> round(float(terms.biomass_potential(0.75, math.log(0.25), c)), 6)  # ln(3) / 5
     0.219722
     """
     return (np.log(phi) - log_solvent) * c[C_INV_WM]
@@ -564,13 +564,13 @@ def biomass_potential_derivatives(h, phi, c):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters())
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters())
     >>> h, psi, e = 20.0, 9.0, 1e-6
-    >>> mu = lambda h, psi: model.biomass_potential(psi / h, np.log1p(-psi / h), c)
+    >>> mu = lambda h, psi: terms.biomass_potential(psi / h, np.log1p(-psi / h), c)
     >>> fd = [(mu(h + e, psi) - mu(h - e, psi)) / (2 * e),
     ...       (mu(h, psi + e) - mu(h, psi - e)) / (2 * e)]
-    >>> np.allclose(model.biomass_potential_derivatives(h, psi / h, c), fd)
+    >>> np.allclose(terms.biomass_potential_derivatives(h, psi / h, c), fd)
     True
     """
     scale = c[C_INV_WM] / (1.0 - phi)
@@ -607,11 +607,11 @@ def substrate_rate(disjoining, p, laplacian_xi, xi, c):
     pressure, xi = s (f_w'(h) - p): raised under suction (p < 0); an undeformed
     substrate under a positive pressure sinks:
 
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(softness=1e4))
-    >>> abs(float(model.substrate_rate(0.0, -1e-4, 0.0, 1.0, c))) < 1e-15
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(softness=1e4))
+    >>> abs(float(terms.substrate_rate(0.0, -1e-4, 0.0, 1.0, c))) < 1e-15
     True
-    >>> bool(model.substrate_rate(0.0, 1e-4, 0.0, 0.0, c) < 0)
+    >>> bool(terms.substrate_rate(0.0, 1e-4, 0.0, 0.0, c) < 0)
     True
     """
     return c[C_K] * (disjoining - p + c[C_SIGMA] * laplacian_xi - xi * c[C_INV_S])
@@ -634,12 +634,12 @@ def substrate_rate_derivatives(c):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> c = model.constants(osmofilm.Parameters(softness=1e4, tension_ratio=0.1))
+    >>> from osmofilm.model import terms
+    >>> c = terms.constants(osmofilm.Parameters(softness=1e4, tension_ratio=0.1))
     >>> args, e = np.array([0.1, -0.2, 0.3, 2.0]), 1e-3
-    >>> fd = [(model.substrate_rate(*(args + e * u), c) - model.substrate_rate(*(args - e * u), c))
+    >>> fd = [(terms.substrate_rate(*(args + e * u), c) - terms.substrate_rate(*(args - e * u), c))
     ...       / (2 * e) for u in np.eye(4)]
-    >>> np.allclose(model.substrate_rate_derivatives(c), fd)
+    >>> np.allclose(terms.substrate_rate_derivatives(c), fd)
     True
     """
     k = c[C_K]
@@ -670,8 +670,8 @@ def pressure_residual(p, disjoining, laplacian_surface):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> model.pressure_residual(0.25, 0.5, 0.25)  # p = f_w' - (h+xi)_xx solves it
+    >>> from osmofilm.model import terms
+    >>> terms.pressure_residual(0.25, 0.5, 0.25)  # p = f_w' - (h+xi)_xx solves it
     0.0
     """
     return p - disjoining + laplacian_surface
@@ -687,11 +687,11 @@ def pressure_residual_derivatives():
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
+    >>> from osmofilm.model import terms
     >>> args, e = (0.3, 0.2, 0.1), 1e-3
-    >>> fd = [round((model.pressure_residual(*(a + e * (k == j) for k, a in enumerate(args)))
-    ...              - model.pressure_residual(*args)) / e, 9) for j in range(3)]
-    >>> fd == list(model.pressure_residual_derivatives())
+    >>> fd = [round((terms.pressure_residual(*(a + e * (k == j) for k, a in enumerate(args)))
+    ...              - terms.pressure_residual(*args)) / e, 9) for j in range(3)]
+    >>> fd == list(terms.pressure_residual_derivatives())
     True
     """
     return 1.0, -1.0, 1.0
@@ -721,8 +721,8 @@ def node_following(w, u_left, u_right, x_left, x_right):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> model.node_following(0.5, 1.0, 3.0, 0.0, 4.0)  # slope 1/2 passed at 1/2 L/T
+    >>> from osmofilm.model import terms
+    >>> terms.node_following(0.5, 1.0, 3.0, 0.0, 4.0)  # slope 1/2 passed at 1/2 L/T
     0.25
     """
     return w * ((u_right - u_left) / (x_right - x_left))
@@ -760,8 +760,8 @@ def face_fluxes(q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_diff_r, dp
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> model.face_fluxes(8.0, 8.0, 4.0, 4.0, 1.0, 1.0, dp=1.0, dm=0.0)  # down the gradient
+    >>> from osmofilm.model import terms
+    >>> terms.face_fluxes(8.0, 8.0, 4.0, 4.0, 1.0, 1.0, dp=1.0, dm=0.0)  # down the gradient
     (-8.0, -4.0)
     """
     flux_h = -0.5 * (q_conv_r + q_conv_l) * dp
@@ -794,13 +794,13 @@ def face_flux_derivatives(q_conv_l, q_conv_r, q_cross_l, q_cross_r, q_diff_l, q_
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
+    >>> from osmofilm.model import terms
     >>> args, e = np.array([8.0, 6.0, 4.0, 3.0, 1.0, 2.0, 0.5, -0.3]), 1e-4
     >>> def fd(j):  # d(F_h, F_Psi) / d(argument j)
     ...     u = e * np.eye(8)[j]
-    ...     return (np.array(model.face_fluxes(*(args + u)))
-    ...             - np.array(model.face_fluxes(*(args - u)))) / (2 * e)
-    >>> dh_dq, dh_ddp, dpsi_dqx, dpsi_dqd, dpsi_ddp, dpsi_ddm = model.face_flux_derivatives(*args)
+    ...     return (np.array(terms.face_fluxes(*(args + u)))
+    ...             - np.array(terms.face_fluxes(*(args - u)))) / (2 * e)
+    >>> dh_dq, dh_ddp, dpsi_dqx, dpsi_dqd, dpsi_ddp, dpsi_ddm = terms.face_flux_derivatives(*args)
     >>> checks = [(fd(0)[0], dh_dq), (fd(1)[0], dh_dq), (fd(6)[0], dh_ddp), (fd(2)[1], dpsi_dqx),
     ...           (fd(5)[1], dpsi_dqd), (fd(6)[1], dpsi_ddp), (fd(7)[1], dpsi_ddm)]
     >>> all(np.isclose(a, b) for a, b in checks)
@@ -835,8 +835,8 @@ def mesh_flux(w_face, u_left, u_right):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> model.mesh_flux(1.0, 2.0, 2.0)  # seen from a face moving right, h = 2 flows left
+    >>> from osmofilm.model import terms
+    >>> terms.mesh_flux(1.0, 2.0, 2.0)  # seen from a face moving right, h = 2 flows left
     -2.0
     """
     return -0.5 * w_face * (u_left + u_right)
@@ -862,12 +862,12 @@ def first_unphysical(h, psi):
 
     Examples
     --------
-    >>> from osmofilm.model import terms as model
-    >>> model.first_unphysical(np.array([1.0, 2.0]), np.array([0.5, 1.0])) is None
+    >>> from osmofilm.model import terms
+    >>> terms.first_unphysical(np.array([1.0, 2.0]), np.array([0.5, 1.0])) is None
     True
-    >>> model.first_unphysical(np.array([1.0, 2.0]), np.array([0.5, 2.0]))  # phi = 1
+    >>> terms.first_unphysical(np.array([1.0, 2.0]), np.array([0.5, 2.0]))  # phi = 1
     ('phi', 1)
-    >>> model.first_unphysical(np.array([np.nan, 2.0]), np.array([0.5, 3.0]))
+    >>> terms.first_unphysical(np.array([np.nan, 2.0]), np.array([0.5, 3.0]))
     ('h', 0)
     """
     # Reductions first (this runs after every step); NaN fails every comparison.

@@ -43,6 +43,8 @@ class MeshStrategy:
     ----------
     settings : MeshSettings
         As given.
+    layout : osmofilm.solve.regrid.RegridPolicy
+        The band layout of ``settings`` (spacings in units of L).
     geometry : osmofilm.solve.mesh.MovingMesh or None
         What the DAE receives as its ``mesh``: the moving geometry, or None on a
         grid that is fixed between restarts.
@@ -63,12 +65,9 @@ class MeshStrategy:
 
     def __init__(self, settings: MeshSettings):
         self.settings = settings
+        # Built once: the regrid check asks for it every check_every steps.
+        self.layout: RegridPolicy = settings.layout()
         self.geometry: moving.MovingMesh | None = None
-
-    @property
-    def layout(self) -> RegridPolicy:
-        """The band layout (spacings in units of L)."""
-        return self.settings.layout()
 
     def default_grid(self, domain: Domain, h0max: float) -> Grid:
         """The grid of the default initial drop of apex ``h0max`` (units of h_a)."""

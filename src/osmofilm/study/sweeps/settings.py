@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ...model.parameters import require_positive
 from ...run.config import RunConfig, StopRules, default_times
@@ -74,7 +74,7 @@ class SweepSettings:
         if self.config.output.times is not None:
             # The points' output times follow t_end; a fixed list would be a second route.
             object.__setattr__(
-                self, "config", self.config.replace(output=_without_times(self.config))
+                self, "config", self.config.replace(output=replace(self.config.output, times=None))
             )
 
     # -- views the sweep's own code uses (derived, not settings of their own) ----------
@@ -134,9 +134,3 @@ class SweepSettings:
         out["config"] = {k.removeprefix("config_"): json.loads(v) for k, v in out["config"].items()}
         out["residual_backend"] = resolve_backend(self.config.solver.residual)
         return out
-
-
-def _without_times(config: RunConfig):
-    from dataclasses import replace
-
-    return replace(config.output, times=None)
