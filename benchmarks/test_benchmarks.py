@@ -24,6 +24,7 @@ import scipy.linalg.lapack as lapack
 
 import osmofilm
 from osmofilm.model.initial import drop_radius, parabolic_drop
+from osmofilm.run.trackers import ProgressTracker
 from osmofilm.solve.dae import FilmDAE
 from osmofilm.solve.kernels import compiled_residual, numba_available
 from osmofilm.solve.regrid import RegridPolicy
@@ -502,3 +503,67 @@ def test_radial_run_against_planar(benchmark):
     _report("radial_vs_planar", info)
     assert runs["radial"].attrs["grid_geometry"] == "radial"
     assert runs["radial"].attrs["status"] == "completed"
+
+
+#: Regridding at the band layout of osmofilm 0.2 (the default until the moving mesh).
+REGRID_0_2 = osmofilm.MeshSettings(
+    "regrid", fine_spacing=0.25, max_spacing=4.0, growth=1.05, behind_spacing=16.0
+)
+#: Converged fronts of the headline case (L) at 1e7, 2e7, 4e7: Richardson from the whole
+#: mapping refined three times (benchmarks/convergence/default_spacing.py analyse).
+CONVERGED_FRONTS = {1e7: 299.100, 2e7: 493.496, 4e7: 881.013}
+
+
+def test_default_mesh_against_regridding_at_0_2_spacing(benchmark):
+    """The headline run 0 -> 4e7 with the default mesh (moving for this active film,
+    fine spacing 0.125) against regridding at 0.2's layout (0.25), same tolerances and
+    residual, in this one process: wall time, steps by phase, cost per step and node,
+    and each one's front error against the converged fronts."""
+    backend = BACKENDS[-1]
+    check = [1e7, 2e7, 4e7] if not QUICK else [T_HEADLINE]
+    times = np.union1d(osmofilm.default_times(T_HEADLINE), check)
+    phases = [1e6, 1e7, 4e7] if not QUICK else [1e6, T_HEADLINE]
+    osmofilm.simulate(HEADLINE, 10.0, solver=osmofilm.SolverSettings(residual=backend))  # warm
+    info = {"t_end": T_HEADLINE, "residual": backend}
+    for name, mesh in (("regrid_0_2", REGRID_0_2), ("default", osmofilm.MeshSettings())):
+        log = []
+
+        def run(mesh=mesh, log=log):
+            log.clear()
+            return osmofilm.simulate(
+                HEADLINE,
+                T_HEADLINE,
+                times=np.union1d(times, phases),
+                mesh=mesh,
+                solver=osmofilm.SolverSettings(residual=backend),
+                trackers=[ProgressTracker(lambda t, te, s: log.append((t, s)))],
+            )
+
+        t0 = time.perf_counter()
+        if name == "default":
+            ds = benchmark.pedantic(run, rounds=1, iterations=1)
+        else:
+            ds = run()
+        wall = time.perf_counter() - t0
+        steps = int(ds.attrs["stats_steps"])
+        nodes = int(ds.attrs["solver_neq"]) // 5
+        info[f"{name}_strategy"] = osmofilm.RunConfig.from_dataset(ds).mesh.strategy
+        info[f"{name}_wall_s"] = wall
+        info[f"{name}_steps"] = steps
+        info[f"{name}_nodes"] = nodes
+        info[f"{name}_ms_per_step"] = 1e3 * wall / steps
+        info[f"{name}_us_per_step_and_node"] = 1e6 * wall / steps / nodes
+        before = 0
+        for t_phase in phases:
+            at = max(s for t, s in log if t <= t_phase * (1 + 1e-9))
+            info[f"{name}_steps_to_{t_phase:g}"] = at - before
+            before = at
+        for t in check:
+            if t in CONVERGED_FRONTS:
+                info[f"{name}_front_error_{t:g}"] = _front_at(ds, t)[0] / CONVERGED_FRONTS[t] - 1
+    info["wall_ratio"] = info["regrid_0_2_wall_s"] / info["default_wall_s"]
+    info["step_ratio"] = info["regrid_0_2_steps"] / info["default_steps"]
+    info["cost_per_step_ratio"] = info["default_ms_per_step"] / info["regrid_0_2_ms_per_step"]
+    benchmark.extra_info.update(info)
+    _report("default_mesh", info)
+    assert info["default_strategy"] == "moving" and info["regrid_0_2_strategy"] == "regrid"

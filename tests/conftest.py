@@ -21,7 +21,9 @@ def passive_rigid_run():
 
 @pytest.fixture(scope="session")
 def short_active_run():
-    """An active film on s = 1e4 for a short time on a small domain."""
+    """An active film on s = 1e4 for a short time on a small domain, on its given
+    grid (regridding never acts this early, so the output grid is the computational
+    one and the profiles are the run's own node values)."""
     params = Parameters(softness=1e4, growth_rate=5.3e-6)
     grid = refined_grid(400.0, centres=[drop_radius(20.0)], fine_spacing=0.5, max_spacing=4.0)
     return simulate(
@@ -30,6 +32,7 @@ def short_active_run():
         initial=parabolic_drop(grid, params),
         times=np.geomspace(1.0, 1e4, 12),
         config=RunConfig(output=OutputSettings(track_exchange=True)),
+        mesh="regrid",
     )
 
 

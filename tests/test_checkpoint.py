@@ -17,7 +17,7 @@ from osmofilm.run.driver import resume
 from osmofilm.solve.regrid import RegridPolicy
 
 PARAMS = Parameters(softness=1.0, growth_rate=1e-5)
-POLICY = RegridPolicy(fine_spacing=0.5, band=10.0)
+POLICY = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0, growth=1.05)
 TIMES = np.linspace(0, 1.2e6, 7)[1:]
 
 
@@ -34,7 +34,7 @@ def uninterrupted():
         initial=parabolic_drop(g, PARAMS),
         times=TIMES,
         config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
-        mesh=osmofilm.MeshSettings(**POLICY.as_dict()),
+        mesh=osmofilm.MeshSettings("regrid", **POLICY.as_dict()),
     )
 
 
@@ -47,7 +47,7 @@ def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
         initial=parabolic_drop(g, PARAMS),
         times=TIMES[:3],
         config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
-        mesh=osmofilm.MeshSettings(**POLICY.as_dict()),
+        mesh=osmofilm.MeshSettings("regrid", **POLICY.as_dict()),
         trackers=[osmofilm.Checkpoint(path, every=0)],
     )
     assert load(path).attrs["checkpoint_time"] == pytest.approx(TIMES[2])

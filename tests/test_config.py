@@ -116,3 +116,30 @@ def test_a_radial_domain_gives_a_radial_run():
     ds = osmofilm.simulate(params, 10.0, domain=Domain(300.0, "radial"))
     assert ds.attrs["grid_geometry"] == "radial"
     assert RunConfig.from_dataset(ds).domain.geometry == "radial"
+
+
+# -- the default mesh: 'auto' chosen per run --------------------------------------------
+def test_auto_mesh_is_moving_for_active_films_and_regrid_for_passive_ones():
+    from osmofilm.run.meshes import mesh_strategy
+
+    short = dict(t_end=10.0, domain=osmofilm.Domain(300.0))
+    cases = [
+        (osmofilm.Parameters(growth_rate=5.3e-6), osmofilm.SolverSettings(), "moving"),
+        (osmofilm.Parameters(), osmofilm.SolverSettings(), "regrid"),
+        # the analytic Jacobian is written for fixed grids: 'auto' regrids then
+        (
+            osmofilm.Parameters(growth_rate=5.3e-6),
+            osmofilm.SolverSettings(jacobian="sparse"),
+            "regrid",
+        ),
+    ]
+    for params, solver, expected in cases:
+        assert osmofilm.MeshSettings().strategy == "auto"
+        ds = osmofilm.simulate(params, solver=solver, **short)
+        mesh = osmofilm.RunConfig.from_dataset(ds).mesh
+        assert mesh.strategy == expected  # the file records what ran, not 'auto'
+        assert mesh == osmofilm.MeshSettings(expected)
+    with pytest.raises(ValueError, match="resolved first"):
+        mesh_strategy(osmofilm.MeshSettings())
+    with pytest.raises(ValueError, match="strategy must be one of 'auto', 'fixed'"):
+        osmofilm.MeshSettings("sliding")

@@ -66,6 +66,7 @@ def test_band_and_sparse_jacobians_agree():
             1e4,
             initial=parabolic_drop(grid, params),
             times=[1e3, 1e4],
+            mesh="regrid",  # the analytic Jacobian is written for fixed grids
             solver=SolverSettings(jacobian=j),
         )
         for j in ("band", "sparse")

@@ -44,6 +44,7 @@ def test_backends_give_the_same_run():
             1e5,
             initial=parabolic_drop(grid, params),
             times=[1e4, 1e5],
+            mesh="regrid",  # one output grid for both (the moving mesh's depends on its path)
             solver=SolverSettings(residual=r),
         )
         for r in ("numpy", "numba")

@@ -23,7 +23,9 @@ from osmofilm.solve.regrid import RegridPolicy
 
 @pytest.mark.parametrize("behind", [4.0, 16.0])
 def test_the_map_is_a_smooth_graded_grid_with_exact_node_velocities(behind):
-    mapping = BandMapping(length=2000.0, behind_spacing=behind)
+    mapping = BandMapping(
+        length=2000.0, fine_spacing=0.25, max_spacing=4.0, growth=1.05, behind_spacing=behind
+    )
     cells = mapping.cells()
     for centre in (0.0, 40.0, 700.0, 1990.0):
         x = mapping.nodes(centre, cells)
@@ -136,7 +138,9 @@ def test_budgets_hold_to_round_off_on_a_moving_mesh(geometry):
 def moving_and_regridded():
     params = Parameters(softness=1.0, growth_rate=1e-5)
     times = np.linspace(0, 1.6e6, 9)[1:]
-    pol = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0, behind_spacing=8.0)
+    pol = RegridPolicy(
+        fine_spacing=0.5, band=10.0, max_spacing=4.0, growth=1.05, behind_spacing=8.0
+    )
     g = pol.grid_for(250.0, drop_radius(20.0))
     runs = {
         mesh: simulate(
@@ -178,7 +182,14 @@ def test_moving_mesh_rejects_the_analytic_jacobian():
 
 @pytest.mark.parametrize("centre", [35.0, 48.8, 100.0, 300.0, 883.0, 1900.0])
 def test_stretching_far_fields_keep_their_cells_and_move_the_band_rigidly(centre):
-    mapping = BandMapping(length=2000.0, behind_spacing=16.0, far_field="stretch")
+    mapping = BandMapping(
+        length=2000.0,
+        fine_spacing=0.25,
+        max_spacing=4.0,
+        growth=1.05,
+        behind_spacing=16.0,
+        far_field="stretch",
+    )
     cells = mapping.cells(48.8)
     kept = mapping.behind_cells()
     x = mapping.nodes(centre, cells)

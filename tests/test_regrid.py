@@ -19,7 +19,7 @@ from osmofilm.solve.regrid import RegridPolicy, transfer
 
 def test_transfer_conserves_and_stays_physical():
     params = Parameters()
-    pol = RegridPolicy(fine_spacing=0.25, band=10.0)
+    pol = RegridPolicy(fine_spacing=0.25, band=10.0, max_spacing=4.0, growth=1.05)
     old = pol.grid_for(300.0, 50.0)
     new = pol.grid_for(300.0, 58.0)
     st = parabolic_drop(old, params, h0max=30.0)
@@ -60,7 +60,7 @@ def regridded_and_uniform():
         initial=parabolic_drop(g, params),
         times=times,
         config=RunConfig(output=OutputSettings(track_exchange=True)),
-        mesh=MeshSettings(**pol.as_dict()),
+        mesh=MeshSettings("regrid", **pol.as_dict()),
     )
     u = uniform_grid(250.0, 0.5)
     fixed = simulate(
@@ -100,7 +100,7 @@ def test_front_reaching_the_end_stops_the_run():
         params,
         1e7,
         initial=parabolic_drop(g, params),
-        mesh=MeshSettings(**pol.as_dict()),
+        mesh=MeshSettings("regrid", **pol.as_dict()),
         stop=StopRules(front_distance=30.0),
     )
     assert ds.attrs["status"] == "front_reached_end"

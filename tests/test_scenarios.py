@@ -72,14 +72,14 @@ def test_fig2_fits_the_ridge_of_each_passive_regime(tmp_path):
 def test_fig3_keeps_both_runs_and_their_growth_rates():
     seen = []
 
-    def short(params, t_end, times, fine_spacing):
-        seen.append((params.growth_rate, params.softness, t_end, fine_spacing))
+    def short(params, t_end, times):
+        seen.append((params.growth_rate, params.softness, t_end))
         return osmofilm.simulate(
             params, 1e3, times=times[times <= 1e3], domain=osmofilm.Domain(300)
         )
 
     ds = fig3.build(True, run=short)
-    assert seen == [(1.3e-6, 1e4, 1e8, 0.5), (5.3e-6, 1e4, 3e7, 0.5)]
+    assert seen == [(1.3e-6, 1e4, 1e8), (5.3e-6, 1e4, 3e7)]
     for name, g in fig3.RUNS.items():
         assert ds.attrs[f"growth_rate_{name}"] == g
         assert ds[f"front_position_{name}"].dims == (f"time_{name}",)

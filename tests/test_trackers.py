@@ -18,7 +18,7 @@ from osmofilm.run.driver import resume
 from osmofilm.run.trackers import Tracker
 from osmofilm.solve.regrid import RegridPolicy
 
-POLICY = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0)
+POLICY = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0, growth=1.05)
 ACTIVE = Parameters(softness=1.0, growth_rate=1e-5)
 
 

@@ -50,9 +50,9 @@ STOP_DISTANCE = RunConfig().stop.front_distance
 #: The README's main job, an active film on a soft substrate (Fig. 3b of the paper).
 DEFAULT_RUN = dict(defaults.MAIN_JOB)
 DEFAULT_T_END = defaults.MAIN_JOB_T_END
-#: `osmofilm sweep`'s own defaults: shorter runs on a coarser band than a single run.
+#: `osmofilm sweep`'s own default: shorter runs than a single run (on the same mesh: a
+#: coarser band pins fronts to the nodes).
 SWEEP_T_END = 3e7
-SWEEP_FINE_SPACING = 0.5
 
 
 class _Parser(argparse.ArgumentParser):
@@ -271,11 +271,11 @@ def _config_options() -> argparse.ArgumentParser:
     )
     group.add_argument(
         "--mesh",
-        choices=("regrid", "moving"),
+        choices=("auto", "moving", "regrid"),
         default=base.mesh.strategy,
-        help="how the fine band follows the front: a new grid when the front "
-        "has left it (regrid), or nodes that move with it (moving; several "
-        f"times fewer steps); default {base.mesh.strategy}",
+        help="how the fine band follows the front: nodes that move with it "
+        "(moving), or a new grid when the front has left it (regrid); auto: "
+        f"moving for active films, regrid for passive ones; default {base.mesh.strategy}",
     )
     group.add_argument(
         "--fine-spacing",
@@ -437,8 +437,7 @@ def _add_sweep(sub, parents) -> None:
         default=Path("osmofilm-sweep"),
         help="folder for the per-point results (default ./osmofilm-sweep)",
     )
-    # A sweep's own defaults: shorter runs, a coarser band (see SweepSettings).
-    sw.set_defaults(handler=_cmd_sweep, fine_spacing=SWEEP_FINE_SPACING)
+    sw.set_defaults(handler=_cmd_sweep)
 
 
 def _add_scenario(sub, parents) -> None:
@@ -526,7 +525,7 @@ def build_parser() -> argparse.ArgumentParser:
     >>> from osmofilm.cli import build_parser
     >>> args = build_parser().parse_args(["run", "--softness", "1e3"])
     >>> args.command, args.softness, args.growth_rate, args.t_end, args.mesh
-    ('run', 1000.0, 5.3e-06, 40000000.0, 'regrid')
+    ('run', 1000.0, 5.3e-06, 40000000.0, 'auto')
     >>> build_parser().parse_args(["sweep", "--softness", "log:2:5:4"]).softness  # parsed later
     'log:2:5:4'
     >>> try:
@@ -876,11 +875,11 @@ def main(argv=None) -> int:
     >>> main(["run", "--t-end", "1e3", "--length", "300", "--outputs", "4", "--quiet",
     ...       "-o", "run.nc"])
     wrote .../run.nc
-    completed: t = 1000, front r = 48.0..., V = 934.3..., h_max = 19.9..., ridge = ...
+    completed: t = 1000, front r = 48.0..., V = 934.2..., h_max = 19.9..., ridge = ...
     0
     >>> main(["info", "run.nc"])
-    run.nc: osmofilm ... run, 6 times x 365 nodes, planar geometry
-    configuration: domain [0, 300], mesh 'regrid' (fine spacing 0.25), rtol 1e-06, atol 1e-08
+    run.nc: osmofilm ... run, 6 times x 578 nodes, planar geometry
+    configuration: domain [0, 300], mesh 'moving' (fine spacing 0.125), rtol 1e-06, atol 1e-08
     parameters: softness = 10000, growth_rate = 5.3e-06, ...
     stored profiles: h psi xi phi pressure (left out: chemical_potential osmotic_flux growth); ...
     completed: t = 1000, ...

@@ -822,7 +822,11 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
     of the model (no derivatives).  ``osmotic_flux`` and ``growth`` come out as
     the run computed them; ``chemical_potential`` is the DAE's algebraic unknown,
     which satisfies its identity to the integration tolerance ``atol_potentials``,
-    so the derived one differs from the run's by at most about that.
+    so the derived one differs from the run's by at most about that on the
+    computational grid.  Where the output grid is not the computational one (a
+    moving or regridded mesh), the run's profiles were interpolated onto it
+    and the identity holds only to the interpolation error (relative 1e-3 in
+    the tests).
 
     Parameters
     ----------

@@ -673,9 +673,9 @@ def refined_grid(
     >>> grid.nodes[[0, -1]].tolist()
     [0.0, 300.0]
     >>> round(grid.min_spacing, 2), round(float(grid.spacing.max()), 1)
-    (0.5, 4.0)
+    (0.5, 8.0)
     >>> round(grid.max_ratio, 3)
-    1.051
+    1.105
     """
     require_positive("length", length)
     require_positive("fine_spacing", fine_spacing)

@@ -216,7 +216,7 @@ def parabolic_drop(
     >>> float(drop.psi[0]), float(abs(drop.xi).max())
     (10.0, 0.0)
     >>> cap = float(grid.integrate(drop.h - 1.0))  # volume above the layer, half domain
-    >>> abs(cap - 2.0 / 3.0 * 19.0 * drop_radius(20.0)) < 0.1  # that of the parabola
+    >>> abs(cap / (2.0 / 3.0 * 19.0 * drop_radius(20.0)) - 1) < 5e-4  # that of the parabola
     True
 
     The cap of revolution on a radial grid (volume in h_a L^2):

@@ -48,8 +48,9 @@ __all__ = [
 
 #: The geometries of a domain: a planar film (x) or an axisymmetric colony (radius r).
 GEOMETRIES = ("planar", "radial")
-#: How the refined band follows the contact line.
-MESH_STRATEGIES = ("fixed", "regrid", "moving")
+#: How the refined band follows the contact line ('auto': chosen per run, see
+#: :meth:`MeshSettings.resolved`).
+MESH_STRATEGIES = ("auto", "fixed", "regrid", "moving")
 
 
 def _choice(name: str, value, choices) -> None:
@@ -99,7 +100,10 @@ class MeshSettings:
 
     Parameters
     ----------
-    strategy : {'regrid', 'moving', 'fixed'}
+    strategy : {'auto', 'moving', 'regrid', 'fixed'}
+        'auto' (the default): 'moving' for active films (growth_rate > 0) and
+        'regrid' for passive ones (:meth:`resolved`; a file records the strategy
+        it was resolved to).
         'regrid': a new grid centred on the front whenever it has moved
         ``trigger * band`` (IDA restarts; the state is moved conservatively).
         'moving': the nodes move with the front (ALE form of the equations, no
@@ -155,13 +159,13 @@ class MeshSettings:
     >>> mesh = MeshSettings("moving", fine_spacing=0.125)
     >>> mesh.strategy, mesh.policy().fine_spacing, MeshSettings("fixed").policy()
     ('moving', 0.125, None)
-    >>> MeshSettings(band=1.0)
+    >>> MeshSettings(band=0.8)
     Traceback (most recent call last):
     ...
-    ValueError: trigger * band (0.5) must exceed 4 fine spacings (1.0)
+    ValueError: trigger * band (0.4) must exceed 4 fine spacings (0.5)
     """
 
-    strategy: str = "regrid"
+    strategy: str = defaults.MESH_STRATEGY
     fine_spacing: float = RegridPolicy.fine_spacing
     band: float = RegridPolicy.band
     max_spacing: float = RegridPolicy.max_spacing
@@ -186,6 +190,30 @@ class MeshSettings:
     def layout(self) -> RegridPolicy:
         """The band layout (also that of the moving mesh and of the fixed default grid)."""
         return RegridPolicy(**{f.name: getattr(self, f.name) for f in fields(RegridPolicy)})
+
+    def resolved(self, params, jacobian: str = "band") -> MeshSettings:
+        """These settings with 'auto' replaced by the strategy it stands for.
+
+        'moving' for an active film (``params.growth_rate > 0``) with the banded
+        Jacobian: its front travels, and the moving mesh follows it in 8-18x fewer
+        steps than regridding (BENCHMARKS.md).  'regrid' otherwise: a passive drop
+        barely moves, so regridding seldom restarts and its steps are cheaper (the
+        moving mesh took 1.3-1.9x the wall time on passive drops), and the analytic
+        ('sparse') Jacobian is written for fixed grids.  Other strategies are
+        returned unchanged.
+
+        >>> from osmofilm.run.config import MeshSettings
+        >>> active = osmofilm.Parameters(growth_rate=5.3e-6)
+        >>> MeshSettings().resolved(active).strategy, MeshSettings().resolved(
+        ...     osmofilm.Parameters()).strategy
+        ('moving', 'regrid')
+        >>> MeshSettings("regrid").resolved(active).strategy
+        'regrid'
+        """
+        if self.strategy != "auto":
+            return self
+        active = params.growth_rate > 0 and jacobian == "band"
+        return replace(self, strategy="moving" if active else "regrid")
 
     def policy(self) -> RegridPolicy | None:
         """The layout of a band that follows the front; None on a fixed grid."""

@@ -109,8 +109,8 @@ class Run:
     >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
     ...                        t_end=1e3, domain=osmofilm.Domain(300), trackers=[keep])
     >>> run = keep.run
-    >>> isinstance(run, Run), run.t >= 1e3, run.length, run.mesh.name
-    (True, True, 300.0, 'regrid')
+    >>> isinstance(run, Run), run.t >= 1e3, run.length, run.mesh.name  # 'auto': active
+    (True, True, 300.0, 'moving')
     >>> run.y.shape == (5 * run.dae.grid.size,)
     True
     >>> run.counts()[0] == ds.attrs["stats_steps"]
@@ -371,13 +371,16 @@ def simulate(
         Output times (strictly increasing, in [0, t_end]); default
         :func:`~osmofilm.run.config.default_times` (``config.output.count``).
     config : RunConfig, optional
-        The configuration (default ``RunConfig()``: regridding at fine spacing
-        0.25 on [0, 2000], rtol 1e-6, stop 50 before the domain end).
+        The configuration (default ``RunConfig()``: mesh 'auto', i.e. the moving
+        mesh for active films and regridding for passive ones, fine spacing 0.125
+        on [0, 2000], rtol 1e-6, stop 50 before the domain end).
     domain : Domain, optional
         The domain [0, length] and its geometry (with a given ``initial`` State:
         must agree with its grid, which is the default).
-    mesh : MeshSettings or {'regrid', 'moving', 'fixed'}, optional
-        How the mesh follows the front (a name means ``MeshSettings(name)``).
+    mesh : MeshSettings or {'auto', 'moving', 'regrid', 'fixed'}, optional
+        How the mesh follows the front (a name means ``MeshSettings(name)``);
+        'auto' is resolved for ``params`` (:meth:`MeshSettings.resolved
+        <osmofilm.run.config.MeshSettings.resolved>`) and the file records the result.
     solver : SolverSettings, optional
         IDA tolerances and options.
     stop : StopRules, optional
@@ -469,6 +472,7 @@ def simulate(
         "stop": _block("stop", stop, StopRules),
     }
     config = config.replace(**{k: v for k, v in blocks.items() if v is not None})
+    config = config.replace(mesh=config.mesh.resolved(params, config.solver.jacobian))
     if trackers is not None and not all(isinstance(t, Tracker) for t in trackers):
         raise ValueError("trackers must be a list of osmofilm.run.trackers.Tracker")
     if config.mesh.strategy == "moving" and config.solver.jacobian != "band":

@@ -241,4 +241,8 @@ def mesh_strategy(settings: MeshSettings) -> MeshStrategy:
     >>> type(mesh_strategy(MeshSettings("moving"))).__name__
     'MovingMesh'
     """
+    if settings.strategy not in _STRATEGIES:  # 'auto' depends on the parameters
+        raise ValueError(
+            f"mesh strategy {settings.strategy!r} must be resolved first: settings.resolved(params)"
+        )
     return _STRATEGIES[settings.strategy](settings)

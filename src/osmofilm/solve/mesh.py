@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..defaults import BAND, DOMAIN_LENGTH, FINE_SPACING, GROWTH, MAX_SPACING
+from ..defaults import BAND, BEHIND_SPACING, DOMAIN_LENGTH, FINE_SPACING, GROWTH, MAX_SPACING
 from ..model.grid import Grid, cell_geometry
 from ..model.parameters import require_positive
 
@@ -114,7 +114,7 @@ class BandMapping:
     band: float = BAND
     max_spacing: float = MAX_SPACING
     growth: float = GROWTH
-    behind_spacing: float = 4.0
+    behind_spacing: float = BEHIND_SPACING
     far_field: str = "fixed"
 
     def __post_init__(self) -> None:
@@ -228,13 +228,20 @@ class BandMapping:
 
         'fixed' far field: the largest cell count of the pattern over centres in
         the domain.  'stretch': :meth:`behind_cells` and the cells of the pattern
-        ahead of ``centre`` (the band centre at the start, units of L; required).
+        ahead of ``centre`` (the band centre at the start, units of L; required),
+        at least one more than a side without far field needs to reach the end
+        from a band half-width behind ``centre``: the band may retreat while the
+        drop contracts, and a side with fewer cells could not stretch (on short
+        domains with a steep grading; on long ones the pattern's count is larger).
         """
         if self.stretch:
             if centre is None:
                 raise ValueError("a stretching far field needs the start centre for its cells")
             ahead = float(self.count(self.length - centre))
-            return self.behind_cells() + max(4, int(math.ceil(ahead)))
+            retreat = self.length - max(centre - self.band, 0.0)
+            reach = self.fine_spacing + self._slope * max(retreat - self.band, 0.0)
+            graded = side_count(retreat, self.fine_spacing, self.band, self._slope, reach) + 1
+            return self.behind_cells() + max(4, int(math.ceil(max(ahead, graded))))
         centres = np.linspace(0.0, self.length, 401)
         totals = self.count(self.length - centres) - self.count(-centres)
         return max(4, int(math.ceil(totals.max())))

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..defaults import BAND, FINE_SPACING, GROWTH, MAX_SPACING
+from ..defaults import BAND, BEHIND_SPACING, FINE_SPACING, GROWTH, MAX_SPACING
 from ..model.grid import Grid, refined_grid
 from ..model.initial import State
 from ..model.parameters import require_positive
@@ -76,7 +76,7 @@ class RegridPolicy:
     growth: float = GROWTH
     trigger: float = 0.5
     check_every: int = 10
-    behind_spacing: float = 16.0
+    behind_spacing: float = BEHIND_SPACING
 
     def __post_init__(self) -> None:
         for name in ("fine_spacing", "band", "max_spacing"):

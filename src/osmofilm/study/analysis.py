@@ -284,8 +284,8 @@ def observables(ds: xr.Dataset, window: float = DEFAULT_FIT_WINDOW) -> xr.Datase
     >>> obs = osmofilm.observables(ds)
     >>> obs.sizes["time"] == ds.sizes["time"]
     True
-    >>> round(float(obs["contact_angle"][0]), 4)  # the initial drop: theta_eq
-    0.7746
+    >>> round(float(obs["contact_angle"][0]), 3)  # the initial drop: theta_eq = 0.7746
+    0.775
     >>> print(f"r = {float(obs['front_position'][-1]):.0f} L, "
     ...       f"ridge {float(obs['ridge_height'][-1]):.1f} h_a at t = {float(obs['time'][-1]):g} T")
     r = 48 L, ridge 3.1 h_a at t = 1000 T

@@ -71,12 +71,12 @@ def settings(quick: bool) -> SweepSettings:
     --------
     >>> from osmofilm.study.figures import fig2
     >>> [fig2.settings(quick).config.mesh.fine_spacing for quick in (True, False)]
-    [0.5, 0.25]
+    [0.125, 0.125]
     """
     return SweepSettings(
         t_end=1e7,
         config=RunConfig(
-            mesh=MeshSettings(fine_spacing=0.5 if quick else 0.25),
+            mesh=MeshSettings(),
             output=OutputSettings(count=30),
             initial=InitialDrop(100.0),
             stop=StopRules(when_arrested=False),
@@ -90,7 +90,7 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
     Parameters
     ----------
     quick : bool
-        10 softnesses and fine spacing 0.5 instead of 19 and 0.25.
+        10 softnesses instead of 19 (the same mesh).
     store : path
         The sweep's store folder.
     workers : int

@@ -39,13 +39,12 @@ def build(quick: bool, store=None, workers: int = 2, progress: bool = True, *, r
     Parameters
     ----------
     quick : bool
-        Shorter runs (1e8 and 3e7 instead of 4.44e8 and 9e7) at fine spacing
-        0.5 instead of 0.25.
+        Shorter runs (1e8 and 3e7 instead of 4.44e8 and 9e7), on the same mesh.
     store, workers, progress :
         Unused (two single runs, no sweep); there for the common signature.
     run : callable
         :func:`~osmofilm.run.driver.simulate`, or a stand-in with its
-        arguments ``(params, t_end, times=..., fine_spacing=...)``.
+        arguments ``(params, t_end, times=...)`` (the default mesh).
 
     Returns
     -------
@@ -63,7 +62,7 @@ def build(quick: bool, store=None, workers: int = 2, progress: bool = True, *, r
     With short stand-in runs (the real ones take minutes):
 
     >>> from osmofilm.study.figures import fig3
-    >>> def short(params, t_end, times, fine_spacing):
+    >>> def short(params, t_end, times):
     ...     return osmofilm.simulate(params, 1e3, times=times[times <= 1e3],
     ...                              domain=osmofilm.Domain(300))
     >>> ds = fig3.build(True, run=short)
@@ -81,7 +80,6 @@ def build(quick: bool, store=None, workers: int = 2, progress: bool = True, *, r
             Parameters(softness=SOFTNESS, growth_rate=g),
             t_end[name],
             times=times,
-            fine_spacing=0.5 if quick else 0.25,
         )
         obs = observables(result)
         dim = f"time_{name}"
@@ -196,7 +194,7 @@ def draw(ds: xr.Dataset):
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> from osmofilm.study.figures import fig3
-    >>> def short(params, t_end, times, fine_spacing):
+    >>> def short(params, t_end, times):
     ...     return osmofilm.simulate(params, 1e3, times=times[times <= 1e3],
     ...                              domain=osmofilm.Domain(300))
     >>> fig = fig3.draw(fig3.build(True, run=short))

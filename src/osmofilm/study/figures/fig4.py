@@ -59,20 +59,23 @@ def phase_axes() -> tuple[np.ndarray, np.ndarray]:
 def phase_settings(quick: bool) -> SweepSettings:
     """Run settings of the phase diagrams (Fig. 4, S3 and 6).
 
-    Fine spacing 0.5 keeps 80 points affordable; its speeds are 0.4-0.9 % off
-    the converged ones in the s = 1e4 case (benchmarks/convergence/REPORT.md).
-    The full diagram runs 5x longer to tell arrest from spreading.
+    The default mesh (the moving mesh for these active films, fine spacing
+    0.125: fronts within 0.1 % of converged, benchmarks/convergence/REPORT.md);
+    a coarser band would pin fronts to the nodes.  A run stops once its front is
+    stationary or near the domain end, so the long full runs (to 1e9) cost only
+    where the front still creeps, next to the arrest boundary.  The quick
+    diagram runs to 1e8: shorter, on the same mesh.
 
     Examples
     --------
     >>> from osmofilm.study.figures.fig4 import phase_settings
     >>> phase_settings(True).t_end, phase_settings(False).t_end
-    (30000000.0, 150000000.0)
+    (100000000.0, 1000000000.0)
     """
     return SweepSettings(
-        t_end=3e7 if quick else 1.5e8,
+        t_end=1e8 if quick else 1e9,
         config=RunConfig(
-            mesh=MeshSettings(fine_spacing=0.5),
+            mesh=MeshSettings(),
             output=OutputSettings(count=60),
             stop=StopRules(when_arrested=True),
         ),

@@ -1,7 +1,7 @@
 """Fig. 4 for round colonies: the (s, g) phase diagram in radial geometry beside the planar one.
 
-The same sweep in both geometries with equal settings (the moving mesh at fine
-spacing 0.5 on [0, 2000], the h0max = 20 initial cap, stop when arrested), so
+The same sweep in both geometries with equal settings (the default mesh on
+[0, 2000], the h0max = 20 initial cap, stop when arrested), so
 that a cell's change of regime, the ratio of the colony's dR/dt to the planar
 front speed and the ratio of the arrested radius to the arrested planar front
 are differences of geometry only.  :func:`phase_sweeps` runs both,
@@ -62,7 +62,7 @@ def phase_axes(quick: bool) -> tuple[np.ndarray, np.ndarray]:
 
 
 def phase_settings(quick: bool, geometry: str) -> SweepSettings:
-    """The sweep settings of one geometry: Fig. 4's times, the moving mesh, [0, 2000].
+    """The sweep settings of one geometry: the default mesh on [0, 2000].
 
     Parameters
     ----------
@@ -82,7 +82,7 @@ def phase_settings(quick: bool, geometry: str) -> SweepSettings:
     >>> from osmofilm.study.figures.fig4_radial import phase_settings
     >>> radial = phase_settings(True, "radial")
     >>> radial.t_end, radial.config.domain, radial.config.mesh.strategy
-    (30000000.0, Domain(length=2000.0, geometry='radial'), 'moving')
+    (30000000.0, Domain(length=2000.0, geometry='radial'), 'auto')
     >>> phase_settings(True, "planar").config.mesh == radial.config.mesh
     True
     """
@@ -90,7 +90,7 @@ def phase_settings(quick: bool, geometry: str) -> SweepSettings:
         t_end=3e7 if quick else 1.5e8,
         config=RunConfig(
             domain=Domain(LENGTH, geometry),
-            mesh=MeshSettings("moving", fine_spacing=0.5),
+            mesh=MeshSettings(),
             output=OutputSettings(count=60),
             stop=StopRules(when_arrested=True),
         ),

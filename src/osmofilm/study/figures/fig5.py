@@ -32,7 +32,7 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
     Parameters
     ----------
     quick : bool
-        4 softnesses to t = 2e8 at fine spacing 0.5 instead of 7 to 5e8 at 0.25.
+        4 softnesses to t = 2e8 instead of 7 to 5e8 (the same mesh).
     store : path
         The sweep's store folder.
     workers : int
@@ -66,7 +66,7 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
     settings = SweepSettings(
         t_end=2e8 if quick else 5e8,
         config=RunConfig(
-            mesh=MeshSettings(fine_spacing=0.5 if quick else 0.25),
+            mesh=MeshSettings(),
             output=OutputSettings(count=60),
             stop=StopRules(when_arrested=True),
         ),
