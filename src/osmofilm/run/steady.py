@@ -21,11 +21,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from dataclasses import fields as dataclass_fields
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import xarray as xr
+from scipy.interpolate import CubicSpline
 
 from ..io.checkpoint import read_state
 from ..io.results import build_dataset
@@ -33,12 +35,27 @@ from ..model.grid import Grid
 from ..model.initial import State
 from ..model.parameters import Parameters
 from ..model.terms import first_unphysical
-from ..run.config import Domain
+from ..run.config import Domain, MeshSettings
 from ..run.driver import simulate
-from ..solve.dae import EQ_H, EQ_PSI, EQ_XI, PSI, XI, FilmDAE, H, M, P
+from ..run.front import front_position
+from ..solve.dae import EQ_PSI, PSI, FilmDAE, H
+from ..solve.mesh import BandMapping
+from ..solve.pinned import (
+    BorderedNewtonError,
+    BorderedResult,
+    PinnedProblem,
+    bordered_newton,
+    row_scales,
+)
+from ..solve.regrid import transfer
 
 __all__ = [
     "arrested_state",
+    "pinned_state",
+    "pin_level",
+    "smooth_transfer",
+    "band_mapping_of",
+    "METHODS",
     "SteadyStateError",
     "NewtonResult",
     "newton",
@@ -133,23 +150,9 @@ class NewtonResult:
     history: tuple
 
 
-def _row_scales(dae: FilmDAE, y: np.ndarray) -> np.ndarray:
-    """Scale of each residual row: differential rows (rates, units of h_a / T) against
-    the rate that would change the local value by its own size over 1e9 T, algebraic
-    rows against the size of the potentials."""
-    n = dae.nvar
-    scale = np.empty(dae.size)
-    for var, eq in ((H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)):
-        scale[eq::n] = (np.abs(y[var::n]) + 1.0) * 1e-9
-    for eq in range(n):
-        if eq not in (EQ_H, EQ_PSI, EQ_XI):
-            scale[eq::n] = np.abs(y[P::n]).max() + np.abs(y[M::n]).max() + 1e-12
-    return scale
-
-
 def _scaled_residual(dae: FilmDAE, y: np.ndarray, res: np.ndarray) -> float:
-    """max_i |F_i| / scale_i (see :func:`_row_scales`)."""
-    return float(np.max(np.abs(res) / _row_scales(dae, y)))
+    """max_i |F_i| / scale_i (see :func:`osmofilm.solve.pinned.row_scales`)."""
+    return float(np.max(np.abs(res) / row_scales(dae, y)))
 
 
 def newton(
@@ -310,9 +313,155 @@ def newton(
 
 
 def _guess(params: Parameters, t_guess: float, mesh: str, domain: Domain | None):
+    return simulate(params, t_guess, times=[t_guess / 100, t_guess], mesh=mesh, domain=domain)
 
-    ds = simulate(params, t_guess, times=[t_guess / 100, t_guess], mesh=mesh, domain=domain)
-    return ds
+
+#: Values of ``arrested_state(method=...)``.
+METHODS = ("auto", "pinned", "fixed")
+
+
+def band_mapping_of(grid: Grid, settings: MeshSettings | None = None) -> BandMapping:
+    """The band mapping a pinned steady solve places its nodes with.
+
+    The moving mesh's own map if ``grid`` is one of its meshes (``settings['kind']
+    == 'moving'``), otherwise that of ``settings`` (default ``MeshSettings('moving')``)
+    on the grid's length.
+
+    Examples
+    --------
+    >>> from osmofilm.run.steady import band_mapping_of
+    >>> mapping = band_mapping_of(osmofilm.refined_grid(500.0))
+    >>> mapping.length, mapping.far_field, mapping.fine_spacing
+    (500.0, 'stretch', 0.25)
+    """
+    recorded = dict(grid.settings)
+    if settings is None and recorded.get("kind") == "moving":
+        names = [f.name for f in dataclass_fields(BandMapping)]
+        values = {k: v for k, v in recorded.items() if k in names}
+        return BandMapping(
+            **{k: (str(v) if k == "far_field" else float(v)) for k, v in values.items()}
+        )
+    settings = settings or MeshSettings("moving")
+    layout = settings.layout()
+    return BandMapping(
+        length=grid.length,
+        fine_spacing=layout.fine_spacing,
+        band=layout.band,
+        max_spacing=layout.max_spacing,
+        growth=layout.growth,
+        behind_spacing=max(layout.behind_spacing, layout.max_spacing),
+        far_field=settings.far_field,
+    )
+
+
+def pin_level(x: np.ndarray, h: np.ndarray) -> tuple[float, float]:
+    """(level, crossing): the height pinned at the band centre, and where h falls through it.
+
+    The level is h at the front (the inflection, :func:`osmofilm.run.front.front_position`),
+    kept within 2 % and 50 % of the way from the adsorption layer to h_max, so
+    that it sits on the steep edge of the film (on a rounded arrested cap the
+    half height lies tens of L behind the contact line); the crossing is the
+    outermost one, linearly interpolated (units of h_a and L).
+
+    Raises
+    ------
+    ValueError
+        No film (h_max < 1.5).
+
+    Examples
+    --------
+    >>> from osmofilm.run.steady import pin_level
+    >>> x = np.linspace(0.0, 300.0, 1201)
+    >>> h = 1.0 + 9.5 * (1.0 - np.tanh((x - 120.0) / 3.0))
+    >>> level, crossing = pin_level(x, h)
+    >>> round(level, 3), round(crossing, 3)
+    (10.5, 120.0)
+    """
+    x, h = np.asarray(x, float), np.asarray(h, float)
+    front = front_position(x, h)
+    if not math.isfinite(front):
+        raise ValueError("no film to pin (h_max < 1.5)")
+    top = float(h.max())
+    level = float(np.interp(front, x, h))
+    level = min(max(level, 1.0 + 0.02 * (top - 1.0)), 1.0 + 0.5 * (top - 1.0))
+    i = int(np.flatnonzero(h >= level)[-1])
+    if i == h.size - 1:
+        raise ValueError("the film reaches the end of the domain: no front to pin")
+    crossing = x[i] + (level - h[i]) * (x[i + 1] - x[i]) / (h[i + 1] - h[i])
+    return level, float(crossing)
+
+
+def smooth_transfer(old: Grid, new: Grid, state: State) -> State:
+    """(h, Psi, xi) moved from ``old`` to ``new`` by cubic splines (or unchanged if the
+    nodes agree).
+
+    A steady solve starts from the pressure p = f_w'(h) - (h + xi)_xx of the moved
+    state: linear interpolation onto finer nodes leaves kinks whose curvature
+    makes the scaled residual ~4e8 and Newton diverge, a cubic spline (C2) keeps
+    it near that of the guess on its own grid.  Where the spline leaves the
+    physical range (overshoot at the foot of the front) the conservative linear
+    :func:`osmofilm.solve.regrid.transfer` is used instead.
+
+    Examples
+    --------
+    >>> from osmofilm.run.steady import smooth_transfer
+    >>> coarse, fine = osmofilm.refined_grid(200.0), osmofilm.refined_grid(200.0, fine_spacing=0.1)
+    >>> moved = smooth_transfer(coarse, fine, osmofilm.parabolic_drop(coarse))
+    >>> moved.h.shape == fine.nodes.shape, bool(moved.h.min() > 0)
+    (True, True)
+    """
+    if old.size == new.size and np.allclose(old.nodes, new.nodes, rtol=0.0, atol=1e-12):
+        return state
+    h, psi, xi = (CubicSpline(old.nodes, u)(new.nodes) for u in (state.h, state.psi, state.xi))
+    if first_unphysical(h, psi) is not None:
+        return transfer(old, new, state)
+    return State(h, psi, xi)
+
+
+def pinned_state(
+    params: Parameters,
+    grid: Grid,
+    state: State,
+    mapping: BandMapping,
+    tol: float = 1e-3,
+    max_iter: int = 200,
+    pseudo_step: float = math.inf,
+) -> tuple[PinnedProblem, BorderedResult]:
+    """Newton on the pinned problem (:class:`osmofilm.solve.pinned.PinnedProblem`) from
+    ``state`` on ``grid``: the band is centred on the crossing of :func:`pin_level`,
+    the state moved onto the mapped nodes conservatively
+    (:func:`smooth_transfer`), then solved with the centre c free.
+
+    Returns
+    -------
+    (problem, result)
+        The problem (its ``dae(c)`` is the fixed-grid DAE at the solution) and the
+        :class:`~osmofilm.solve.pinned.BorderedResult` (``z = (y, c)``).
+
+    Raises
+    ------
+    SteadyStateError
+        Newton failed (with the last iterate's state and residual norm).
+    """
+    level, crossing = pin_level(grid.nodes, state.h)
+    if grid.settings.get("kind") == "moving" and mapping == band_mapping_of(grid):
+        cells = grid.size - 1  # the guess's own map and cells: no change of resolution
+    else:
+        cells = mapping.cells(crossing) if mapping.stretch else mapping.cells()
+    problem = PinnedProblem(params, mapping, cells, level, geometry=grid.geometry)
+    start = problem.grid(crossing)
+    y0, _ = problem.dae(crossing).consistent_initial(smooth_transfer(grid, start, state))
+    try:
+        result = bordered_newton(
+            problem, problem.pack(y0, crossing), tol=tol, max_iter=max_iter, pseudo_step=pseudo_step
+        )
+    except BorderedNewtonError as exc:
+        raise SteadyStateError(
+            f"pinned steady solver failed: {exc}",
+            None if exc.z is None else problem.state(exc.z),
+            exc.residual,
+        ) from exc
+    return problem, result
 
 
 def arrested_state(
@@ -324,22 +473,33 @@ def arrested_state(
     max_iter: int = 200,
     mesh: str = "moving",
     domain: Domain | None = None,
+    method: str = "auto",
+    mapping: BandMapping | None = None,
 ) -> xr.Dataset:
-    """The arrested (steady) film of ``params`` by Newton's method.
+    """The arrested (steady) film of ``params``: the front position is an unknown.
 
-    In either geometry: the steady problem is solved on the computational grid of
-    ``guess`` in its geometry (a round colony for a radial run), or of the default
-    guess run on ``domain``.
+    ``method='pinned'``: the steady equations F(y, 0) = 0 are solved on the nodes
+    x_i = X_i(c) of the moving mesh's band mapping with the band centre c as an
+    extra unknown and the pinning equation h(c) = level (h at the guess's front,
+    :func:`pin_level`), by Newton's method on the bordered sparse system
+    (:mod:`osmofilm.solve.pinned`).  Newton moves the refined band with the
+    contact line, so a guess whose front is still tens of L short of its arrest
+    converges (s = 1e4, g = 1.3e-6 from the default run to t = 1e8: 4 iterations).
+    ``method='fixed'``: Newton with a pseudo-transient continuation on the guess's
+    own grid (:func:`newton`; osmofilm 0.2's solver, which needs a front within a
+    fraction of a cell of its final place).  ``'auto'`` (the default): 'pinned'
+    for g > 0, and 'fixed' if the pinned solve fails; 'fixed' for g = 0 (a
+    passive drop's steady states are a family in the biomass, held at the
+    guess's).
 
     Parameters
     ----------
     params : Parameters
-        Model parameters; g = 0 fixes the biomass of ``guess`` (passive films
-        have a family of steady states).
+        Model parameters.
     guess : Dataset, optional
-        A result of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` (its last
-        computational state is the initial iterate, on its computational grid); default: a
-        run to ``t_guess``.
+        A result of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` (its
+        last computational state is the initial iterate); default: a run to
+        ``t_guess``.
     t_guess : float
         Length of the default guess run (units of T).
     tol, max_iter :
@@ -350,21 +510,29 @@ def arrested_state(
         Domain (length and geometry) of the default guess run (default
         ``Domain()``, planar on [0, 2000]); ``Domain(1500.0, 'radial')`` for a round
         colony.  Not allowed with ``guess`` (whose grid decides).
+    method : {'auto', 'pinned', 'fixed'}
+        As above.
+    mapping : osmofilm.solve.mesh.BandMapping, optional
+        'pinned': the node map (default :func:`band_mapping_of` the guess's grid:
+        its own map on a moving mesh, else ``MeshSettings('moving')``'s).
 
     Returns
     -------
     xarray.Dataset
         One time (``time = inf``) shaped like a simulation result, so that
         :func:`osmofilm.observables <osmofilm.study.analysis.observables>` works on it: dims
-        (time: 1, x: N) with ``x`` the computational grid of the guess (units of L);
-        profiles ``h``, ``psi``, ``xi`` (h_a), ``phi``, ``pressure``,
-        ``chemical_potential``, ``osmotic_flux``, ``growth`` over (time, x) and
-        ``volume``, ``biomass``, ``free_energy``, ``grand_potential`` over (time,), in the
-        units of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` (no
-        ``tracked_front``, ``regrid_*`` or ``checkpoint_*``: it cannot be resumed).
-        Attributes ``status = 'steady'``, ``kind = 'arrested_state'``, ``param_*``,
-        ``grid_*``, ``steady_residual`` (scaled residual norm), ``steady_iterations``,
-        ``steady_guess_time`` (units of T), and ``steady_stable`` (1 or 0) /
+        (time: 1, x: N) with ``x`` the nodes of the solve (units of L: the guess's
+        grid for 'fixed', X(c) for 'pinned'); profiles ``h``, ``psi``, ``xi`` (h_a),
+        ``phi``, ``pressure``, ``chemical_potential``, ``osmotic_flux``, ``growth``
+        over (time, x) and ``volume``, ``biomass``, ``free_energy``,
+        ``grand_potential`` over (time,), in the units of :func:`osmofilm.simulate
+        <osmofilm.run.driver.simulate>` (no ``tracked_front``, ``regrid_*`` or
+        ``checkpoint_*``: it cannot be resumed).  Attributes ``status = 'steady'``,
+        ``kind = 'arrested_state'``, ``param_*``, ``grid_*``, ``steady_method``,
+        ``steady_residual`` (scaled residual norm), ``steady_iterations``,
+        ``steady_guess_time`` (units of T), ``steady_centre`` and
+        ``steady_level`` ('pinned': the band centre, units of L, and the height
+        pinned there, h_a), and ``steady_stable`` (1 or 0) /
         ``steady_leading_growth_rate`` (units of 1/T; see :func:`stability`).
 
     Raises
@@ -372,8 +540,9 @@ def arrested_state(
     SteadyStateError
         Newton failed; the message gives the residual norm reached.
     ValueError
-        ``params`` is not a Parameters, ``guess`` has no checkpoint state, or both
-        ``guess`` and ``domain`` are given.
+        ``params`` is not a Parameters, ``guess`` has no checkpoint state, both
+        ``guess`` and ``domain`` are given, an unknown ``method``, or 'pinned'
+        for g = 0 or a guess without a film.
 
     Examples
     --------
@@ -392,6 +561,8 @@ def arrested_state(
     ('steady', 1, True)
     >>> steady.attrs["steady_residual"] < 1e-3, steady.attrs["steady_stable"]
     (True, 1)
+    >>> steady.attrs["steady_method"]
+    'fixed'
     >>> float(abs(steady.osmotic_flux).max()) < 1e-10  # no exchange with the substrate
     True
     >>> r_run = float(osmofilm.observables(run).front_position[-1])
@@ -416,6 +587,14 @@ def arrested_state(
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
     if domain is not None and not isinstance(domain, Domain):
         raise ValueError(f"domain must be an osmofilm.Domain, got {type(domain).__name__}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if method == "pinned" and params.growth_rate == 0.0:
+        raise ValueError("method='pinned' needs g > 0 (passive drops: method='fixed')")
+    if mapping is not None and not isinstance(mapping, BandMapping):
+        raise ValueError(f"mapping must be a BandMapping, got {type(mapping).__name__}")
+    if guess is not None and not (isinstance(guess, xr.Dataset) and "checkpoint_h" in guess):
+        raise ValueError("guess must be a result of osmofilm.simulate (with its checkpoint state)")
     if guess is None:
         guess = _guess(params, float(t_guess), mesh, domain)
     elif domain is not None:
@@ -423,22 +602,49 @@ def arrested_state(
     if not isinstance(guess, xr.Dataset) or "checkpoint_h" not in guess:
         raise ValueError("guess must be a result of osmofilm.simulate (with its checkpoint state)")
     state = read_state(guess)
-    grid = Grid(
-        state.grid.nodes,
-        settings=dict(state.grid.settings, kind="steady"),
-        geometry=state.grid.geometry,
-    )
-    dae = FilmDAE(params, grid)
-    y0, _ = dae.consistent_initial(
-        State(state.fields["h"], state.fields["psi"], state.fields["xi"])
-    )
-    result = newton(dae, y0, tol=tol, max_iter=max_iter, conserve_biomass=params.growth_rate == 0.0)
+    fields0 = State(state.fields["h"], state.fields["psi"], state.fields["xi"])
+    extra = {}
+    result = None
+    if method == "pinned" or (method == "auto" and params.growth_rate > 0.0):
+        try:
+            problem, solved = pinned_state(
+                params,
+                state.grid,
+                fields0,
+                mapping or band_mapping_of(state.grid),
+                tol=tol,
+                max_iter=max_iter,
+            )
+        except (SteadyStateError, ValueError):
+            if method == "pinned":
+                raise
+        else:
+            centre = problem.centre(solved.z)
+            dae = problem.dae(centre)
+            grid = dae.grid
+            result = NewtonResult(
+                problem.state(solved.z), solved.residual, solved.iterations, solved.history
+            )
+            extra = {"method": "pinned", "centre": centre, "level": problem.level}
+    if result is None:
+        grid = Grid(
+            state.grid.nodes,
+            settings=dict(state.grid.settings, kind="steady"),
+            geometry=state.grid.geometry,
+        )
+        dae = FilmDAE(params, grid)
+        y0, _ = dae.consistent_initial(fields0)
+        result = newton(
+            dae, y0, tol=tol, max_iter=max_iter, conserve_biomass=params.growth_rate == 0.0
+        )
+        extra = {"method": "fixed"}
     growth_rate = stability(dae, result.y)
     fields = {k: v[None, :] for k, v in dae.fields(0.0, result.y).items() if k != "x"}
     attrs = {
         "status": "steady",
         "kind": "arrested_state",
         "steady": {
+            **extra,
             "residual": result.residual,
             "iterations": result.iterations,
             "guess_time": float(state.time),
