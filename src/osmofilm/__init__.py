@@ -29,6 +29,7 @@ from .run.config import (
     default_times,
 )
 from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
+from .run.fronts import TravellingFront, travelling_front
 from .run.steady import arrested_state
 from .run.trackers import Checkpoint, ProgressBar, Tracker
 from .solve.stepper import SolverSettings
@@ -54,6 +55,7 @@ __all__ = [
     "StopRules",
     "SweepSettings",
     "Tracker",
+    "TravellingFront",
     "arrested_state",
     "classify",
     "default_times",
@@ -68,6 +70,7 @@ __all__ = [
     "spreading_speed",
     "sweep",
     "to_si",
+    "travelling_front",
     "uniform_grid",
     "__version__",
     # subpackages, by pipeline stage

@@ -6,5 +6,7 @@ mesh follows the front: fixed, regrid, moving), :mod:`~osmofilm.run.driver`
 (:func:`~osmofilm.run.driver.simulate`, :func:`~osmofilm.run.driver.resume`),
 :mod:`~osmofilm.run.trackers` (run-time hooks: progress, checkpoints, stop rules),
 :mod:`~osmofilm.run.history` (output samples), :mod:`~osmofilm.run.front` (front
-detection), :mod:`~osmofilm.run.steady` (arrested states by Newton's method).
+detection), :mod:`~osmofilm.run.steady` (arrested states by Newton's method, the
+front position an unknown), :mod:`~osmofilm.run.fronts` (travelling fronts in the
+co-moving frame).
 """

@@ -1,0 +1,293 @@
+"""Travelling fronts computed directly: the steady problem in the co-moving frame.
+
+A film that spreads at a constant speed v and shape is a steady state in the
+coordinate zeta = x - c(t), c' = v.  :func:`travelling_front` solves it with v an
+unknown fixed by a pinning (phase) condition, h(zeta_0) = level, on a domain
+truncated ``behind`` the front (inside the film, where the biomass has
+saturated and the film is a flat plateau) and ``ahead`` of it (the adsorption
+layer): :class:`osmofilm.solve.pinned.CoMovingProblem`.  At both ends the
+gradients vanish and the film is carried through the end faces at the frame's
+speed (out behind, the precursor in ahead), which makes the truncated problem
+translation-free; the truncation lengths are checked to leave v unchanged
+(tests/test_fronts.py).  Units: lengths in L, heights in h_a, speeds in L / T.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from scipy.interpolate import CubicSpline
+
+from ..io.checkpoint import read_state
+from ..io.results import build_dataset
+from ..model.grid import Grid, refined_grid
+from ..model.initial import State
+from ..model.parameters import Parameters
+from ..model.terms import first_unphysical
+from ..run.driver import simulate
+from ..run.front import front_position
+from ..run.steady import SteadyStateError, pin_level
+from ..solve.pinned import BorderedNewtonError, CoMovingProblem, bordered_newton
+
+__all__ = ["TravellingFront", "travelling_front", "front_guess", "capillary_length"]
+
+
+@dataclass(frozen=True)
+class TravellingFront:
+    """A front travelling at constant speed and shape (:func:`travelling_front`).
+
+    Attributes
+    ----------
+    speed : float
+        The front speed v (units of L / T; > 0 spreading).
+    front : float
+        The front position (the inflection, :func:`osmofilm.run.front.front_position`)
+        in the co-moving coordinate of ``dataset`` (units of L).
+    dataset : xarray.Dataset
+        The profile in the co-moving frame, one time (``time = inf``), dims (time: 1,
+        x: N), shaped like a result of :func:`osmofilm.simulate
+        <osmofilm.run.driver.simulate>` so that :func:`osmofilm.observables
+        <osmofilm.study.analysis.observables>` works on it; ``x`` runs from the
+        truncated end behind the front (0) to the one ahead (units of L).  Attributes
+        ``kind = 'travelling_front'``, ``front_speed`` (L / T), ``front_residual``,
+        ``front_iterations``, ``front_behind``, ``front_ahead`` (L), ``front_level``
+        (h_a), ``front_pin`` (the pinned node's x, L).
+    residual : float
+        Scaled residual norm (:func:`osmofilm.solve.pinned.row_scales`).
+    iterations : int
+        Newton iterations.
+    problem : osmofilm.solve.pinned.CoMovingProblem
+        The discrete problem (its ``dae`` on the co-moving grid).
+    z : numpy.ndarray
+        The solution (y, v / speed_scale).
+    """
+
+    speed: float
+    front: float
+    dataset: xr.Dataset
+    residual: float
+    iterations: int
+    problem: CoMovingProblem
+    z: np.ndarray
+
+
+def _guess_run(params: Parameters, t_guess: float) -> xr.Dataset:
+    times = np.linspace(0.5 * t_guess, t_guess, 11)
+    return simulate(params, t_guess, times=times, mesh="moving")
+
+
+def _speed_of(guess: xr.Dataset) -> float:
+    """The late spreading speed of a run (units of L / T), NaN if it has none."""
+    x, h = guess.x.values, guess.h.values
+    t = guess.time.values.astype(float)
+    r = np.array([front_position(x, row) for row in h])
+    ok = np.isfinite(r) & np.isfinite(t)
+    t, r = t[ok], r[ok]
+    if t.size < 2:
+        return math.nan
+    late = t >= t[-1] / 2
+    if np.count_nonzero(late) >= 2:
+        return float(np.polyfit(t[late], r[late], 1)[0])
+    return float((r[-1] - r[-2]) / (t[-1] - t[-2]))
+
+
+def capillary_length(params: Parameters, speed: float) -> float:
+    """(Q / v)^(1/3) (units of L): the length over which capillary flow in the
+    saturated film behind a front moving at ``speed`` (L / T) relaxes its shape;
+    Q = h*^3 / eta(phi_eq) with h* = ``params.max_height``.
+
+    Examples
+    --------
+    >>> from osmofilm.run.fronts import capillary_length
+    >>> round(capillary_length(osmofilm.Parameters(), 1.94e-5))
+    261
+    """
+    phi = params.phi_eq
+    eta = 1.0 - phi + params.viscosity_ratio * phi
+    return float((params.max_height**3 / eta / speed) ** (1.0 / 3.0))
+
+
+def front_guess(
+    grid: Grid, state: State, behind: float, ahead: float, **layout
+) -> tuple[Grid, int, float, State]:
+    """The co-moving grid and the guess's last state cut around its front.
+
+    The grid is :func:`osmofilm.model.grid.refined_grid` of length ``behind +
+    ahead`` with its band on x = ``behind``; the pinned node is the one nearest
+    it, placed on the crossing of :func:`osmofilm.run.steady.pin_level` of
+    ``state``.  The fields are moved by cubic splines; beyond the guess's ends
+    its end values are used (behind x = 0 the film interior, not the mirror image).
+
+    Returns
+    -------
+    (grid, pin, level, state)
+        Co-moving grid, index of the pinned node, pinned height (h_a) and the
+        state on the grid.
+    """
+    level, crossing = pin_level(grid.nodes, state.h)
+    comoving = refined_grid(behind + ahead, centres=[behind], **layout)
+    pin = int(np.argmin(np.abs(comoving.nodes - behind)))
+    lab = comoving.nodes - comoving.nodes[pin] + crossing
+    # Beyond the guess's ends its end values: behind x = 0 the film interior (not
+    # the mirror image, whose far side is a second front), ahead the precursor.
+    lab = np.clip(lab, grid.nodes[0], grid.nodes[-1])
+    fields = [CubicSpline(grid.nodes, u)(lab) for u in (state.h, state.psi, state.xi)]
+    moved = State(*fields)
+    if first_unphysical(moved.h, moved.psi) is not None:
+        moved = State(*(np.interp(lab, grid.nodes, u) for u in (state.h, state.psi, state.xi)))
+    return comoving, pin, level, moved
+
+
+def travelling_front(
+    params: Parameters,
+    guess: xr.Dataset | None = None,
+    *,
+    t_guess: float = 3e7,
+    speed: float | None = None,
+    behind: float | None = None,
+    ahead: float | None = None,
+    fine_spacing: float = 0.0625,
+    band: float = 30.0,
+    max_spacing: float = 2.0,
+    growth: float = 1.025,
+    tol: float = 1e-3,
+    max_iter: int = 60,
+) -> TravellingFront:
+    """The front of ``params`` that travels at a constant speed, by Newton in its frame.
+
+    The steady equations in the co-moving coordinate zeta = x - c(t)
+    (:class:`osmofilm.solve.pinned.CoMovingProblem`: the residual of the
+    time-stepped model with all nodes moving at the front speed v, the end faces
+    included) are solved for the profile and v together, with h = level pinned
+    at the band centre (the guess's height at its front, :func:`osmofilm.run.steady.pin_level`).
+    The domain is truncated ``behind`` the front (inside the film) and ``ahead``
+    of it (the adsorption layer); both ends have zero gradients and carry the
+    film through at speed v.
+
+    Parameters
+    ----------
+    params : Parameters
+        Model parameters, growth_rate > 0 (a passive film does not spread at a
+        constant speed).
+    guess : Dataset, optional
+        A result of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` that
+        spreads (its last computational state, cut around the front, is the
+        initial iterate; its late front speed the initial speed); default: a
+        moving-mesh run to ``t_guess``.
+    t_guess : float
+        Length of the default guess run (units of T).
+    speed : float, optional
+        Initial speed (units of L / T); default the guess's late front speed.
+    behind, ahead : float, optional
+        Truncation lengths behind and ahead of the front (units of L).  Default
+        ``behind``: max(800, 5 l_c) with the capillary length of the film
+        interior l_c = (Q / v)^(1/3), Q = h*^3 / eta the mobility of the
+        saturated film (h* = ``max_height``, eta at phi_eq), over which the rear
+        of the front relaxes to the flat saturated film (s = 1e4, g = 5.3e-6:
+        l_c = 261, behind 1305; truncating at 600 lowers v by 0.035 %, at 1000 and
+        more v changes by < 1e-6).  Default ``ahead``: max(300, 8 sqrt((1 + sigma)
+        s)), eight decay lengths of the substrate deformation.
+    fine_spacing, band, max_spacing, growth :
+        Layout of the co-moving grid (:func:`osmofilm.model.grid.refined_grid`;
+        units of L).  The defaults (0.0625 in a band of 30 either side of the
+        front, graded by 1.025 to 2) give v within 0.02 % of its limit under
+        refinement at s = 1e4, g = 5.3e-6 (second order: 1.944795, 1.940026,
+        1.938848, 1.938552 e-5 at 0.25/8/1.1 and three halvings).
+    tol, max_iter :
+        Newton tolerance on the scaled residual and iteration cap.
+
+    Returns
+    -------
+    TravellingFront
+        ``.speed`` (L / T), ``.front`` (L), ``.dataset`` (profile in the co-moving frame).
+
+    Raises
+    ------
+    ValueError
+        ``params`` not a Parameters, g = 0, a guess that is not a result of
+        simulate, in radial geometry, or without a film; non-positive lengths.
+    SteadyStateError
+        Newton did not converge (the message gives the residual reached), or the
+        solution does not spread (v <= 0).
+
+    Examples
+    --------
+    >>> from osmofilm.run.fronts import travelling_front
+    >>> travelling_front(osmofilm.Parameters(growth_rate=0.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: a travelling front needs growth_rate > 0 (a passive film does not spread)
+    """
+    if not isinstance(params, Parameters):
+        raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
+    if not params.growth_rate > 0.0:
+        raise ValueError(
+            "a travelling front needs growth_rate > 0 (a passive film does not spread)"
+        )
+    if ahead is None:
+        ahead = max(300.0, 8.0 * math.sqrt((1.0 + params.tension_ratio) * params.softness))
+    if guess is not None and not (isinstance(guess, xr.Dataset) and "checkpoint_h" in guess):
+        raise ValueError("guess must be a result of osmofilm.simulate (with its checkpoint state)")
+    if guess is None:
+        guess = _guess_run(params, float(t_guess))
+    state = read_state(guess)
+    if state.grid.geometry != "planar":
+        raise ValueError(
+            "travelling fronts are planar (a round colony's front is not a translation)"
+        )
+    v0 = _speed_of(guess) if speed is None else float(speed)
+    if not (math.isfinite(v0) and v0 > 0):
+        raise ValueError(f"the guess does not spread (late front speed {v0:.3g} L/T): give speed=")
+    if behind is None:
+        behind = max(800.0, 5.0 * capillary_length(params, v0))
+    for name, value in (("behind", behind), ("ahead", ahead)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > band):
+            raise ValueError(f"{name} must be a length (units of L) > band = {band}, got {value!r}")
+    fields0 = State(state.fields["h"], state.fields["psi"], state.fields["xi"])
+    grid, pin, level, moved = front_guess(
+        state.grid,
+        fields0,
+        float(behind),
+        float(ahead),
+        fine_spacing=fine_spacing,
+        band=band,
+        max_spacing=max_spacing,
+        growth=growth,
+    )
+    problem = CoMovingProblem(
+        params, grid, pin, level, speed_scale=10.0 ** math.floor(math.log10(v0))
+    )
+    y0, _ = problem.dae.consistent_initial(moved)
+    try:
+        result = bordered_newton(problem, problem.pack(y0, v0), tol=tol, max_iter=max_iter)
+    except BorderedNewtonError as exc:
+        raise SteadyStateError(f"travelling front not found: {exc}", None, exc.residual) from exc
+    z = result.z
+    v = problem.speed(z)
+    if not v > 0:
+        raise SteadyStateError(
+            f"the front found does not spread (v = {v:.3g} L/T)", None, result.residual
+        )
+    values = problem.dae.fields(0.0, problem.state(z))
+    front = front_position(values["x"], values["h"])
+    attrs = {
+        "status": "steady",
+        "kind": "travelling_front",
+        "front": {
+            "speed": v,
+            "residual": result.residual,
+            "iterations": result.iterations,
+            "behind": float(behind),
+            "ahead": float(ahead),
+            "level": level,
+            "pin": float(grid.nodes[pin]),
+            "guess_time": float(state.time),
+        },
+        "grid": dict(grid.settings, nodes=grid.size, geometry=grid.geometry),
+    }
+    profiles = {k: u[None, :] for k, u in values.items() if k != "x"}
+    dataset = build_dataset(grid, np.array([np.inf]), profiles, params, attrs)
+    return TravellingFront(v, float(front), dataset, result.residual, result.iterations, problem, z)
