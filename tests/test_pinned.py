@@ -137,7 +137,6 @@ def test_fixed_method_is_the_old_solver_and_bad_methods_are_rejected(arrest_runs
         steady.arrested_state(params, guess=short.drop_vars("checkpoint_h"))
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize(
     "softness, growth_rate, front",
     [(1e6, 1.3e-6, 118.63), (1e5, 2.5e-6, 144.02)],

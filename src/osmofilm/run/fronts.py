@@ -42,7 +42,8 @@ class TravellingFront:
     Attributes
     ----------
     speed : float
-        The front speed v (units of L / T; > 0 spreading).
+        The front speed v (units of L / T): > 0 spreading, < 0 receding (the edge
+        of a semi-infinite film that retreats).
     front : float
         The front position (the inflection, :func:`osmofilm.run.front.front_position`)
         in the co-moving coordinate of ``dataset`` (units of L).
@@ -180,16 +181,19 @@ def travelling_front(
     t_guess : float
         Length of the default guess run (units of T).
     speed : float, optional
-        Initial speed (units of L / T); default the guess's late front speed.
+        Initial speed (units of L / T, non-zero); default the guess's late front
+        speed (which must be > 0).
     behind, ahead : float, optional
         Truncation lengths behind and ahead of the front (units of L).  Default
-        ``behind``: max(800, 5 l_c) with the capillary length of the film
+        ``behind``: max(1000, 10 l_c) with the capillary length of the film
         interior l_c = (Q / v)^(1/3), Q = h*^3 / eta the mobility of the
-        saturated film (h* = ``max_height``, eta at phi_eq), over which the rear
-        of the front relaxes to the flat saturated film (s = 1e4, g = 5.3e-6:
-        l_c = 261, behind 1305; truncating at 600 lowers v by 0.035 %, at 1000 and
-        more v changes by < 1e-6).  Default ``ahead``: max(300, 8 sqrt((1 + sigma)
-        s)), eight decay lengths of the substrate deformation.
+        saturated film (h* = ``max_height``, eta at phi_eq): the rear of the
+        front relaxes to the flat saturated film in damped oscillations over a
+        few l_c (s = 1e4, g = 5.3e-6: l_c = 261; truncating at 600 lowers v by
+        0.035 %, at 1000 and more v changes by < 1e-6; s = 1e-2, g = 6e-6: at 1000
+        the rear is 0.2 % below h* but v is within 3e-7 of its value at 2500).
+        Default ``ahead``: max(300, 8 sqrt((1 + sigma) s)), eight decay lengths of
+        the substrate deformation.
     fine_spacing, band, max_spacing, growth :
         Layout of the co-moving grid (:func:`osmofilm.model.grid.refined_grid`;
         units of L).  The defaults (0.0625 in a band of 30 either side of the
@@ -208,10 +212,16 @@ def travelling_front(
     ------
     ValueError
         ``params`` not a Parameters, g = 0, a guess that is not a result of
-        simulate, in radial geometry, or without a film; non-positive lengths.
+        simulate, in radial geometry, or without a film; a guess that does not
+        spread without ``speed``; a zero speed; truncation lengths below ``band``.
     SteadyStateError
-        Newton did not converge (the message gives the residual reached), or the
-        solution does not spread (v <= 0).
+        Newton did not converge (the message gives the residual reached).
+
+    Notes
+    -----
+    Newton may also find a receding front (v < 0): at s = 1e4, g = 1.3e-6 (a
+    film that arrests when time stepped from a drop) the edge of a semi-infinite
+    saturated film recedes at v = -5.4e-7 L/T, from initial speeds 1e-6 to 1e-5.
 
     Examples
     --------
@@ -239,10 +249,12 @@ def travelling_front(
             "travelling fronts are planar (a round colony's front is not a translation)"
         )
     v0 = _speed_of(guess) if speed is None else float(speed)
-    if not (math.isfinite(v0) and v0 > 0):
+    if speed is None and not (math.isfinite(v0) and v0 > 0):
         raise ValueError(f"the guess does not spread (late front speed {v0:.3g} L/T): give speed=")
+    if not (math.isfinite(v0) and v0 != 0.0):
+        raise ValueError(f"speed must be a non-zero speed (units of L/T), got {speed!r}")
     if behind is None:
-        behind = max(800.0, 5.0 * capillary_length(params, v0))
+        behind = max(1000.0, 10.0 * capillary_length(params, abs(v0)))
     for name, value in (("behind", behind), ("ahead", ahead)):
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > band):
             raise ValueError(f"{name} must be a length (units of L) > band = {band}, got {value!r}")
@@ -258,7 +270,7 @@ def travelling_front(
         growth=growth,
     )
     problem = CoMovingProblem(
-        params, grid, pin, level, speed_scale=10.0 ** math.floor(math.log10(v0))
+        params, grid, pin, level, speed_scale=10.0 ** math.floor(math.log10(abs(v0)))
     )
     y0, _ = problem.dae.consistent_initial(moved)
     try:
@@ -267,10 +279,6 @@ def travelling_front(
         raise SteadyStateError(f"travelling front not found: {exc}", None, exc.residual) from exc
     z = result.z
     v = problem.speed(z)
-    if not v > 0:
-        raise SteadyStateError(
-            f"the front found does not spread (v = {v:.3g} L/T)", None, result.residual
-        )
     values = problem.dae.fields(0.0, problem.state(z))
     front = front_position(values["x"], values["h"])
     attrs = {
