@@ -91,8 +91,9 @@ def run(key: str) -> dict:
         "taken": taken,
         "commit": _commit(),
         "osmofilm_version": osmofilm.__version__,
-        "settings": dict(zip(("strategy", "fine_spacing", "max_spacing", "behind_spacing",
-                              "growth"), RUNS[key])),
+        "settings": dict(
+            zip(("strategy", "fine_spacing", "max_spacing", "behind_spacing", "growth"), RUNS[key])
+        ),
         "status": str(ds.attrs["status"]),
         "t_last": float(ds.time[-1]),
         "nodes": int(ds.attrs["solver_neq"]) // 5,
@@ -105,8 +106,9 @@ def run(key: str) -> dict:
     OUT.parent.mkdir(parents=True, exist_ok=True)
     with OUT.open("a") as f:
         f.write(json.dumps(entry) + "\n")
-    print(json.dumps({k: entry[k] for k in ("key", "status", "nodes", "steps", "wall_s")}),
-          flush=True)
+    print(
+        json.dumps({k: entry[k] for k in ("key", "status", "nodes", "steps", "wall_s")}), flush=True
+    )
     return entry
 
 
@@ -155,7 +157,8 @@ def analyse() -> str:
             errs.append(f"{100 * (v / ref[t]['value'] - 1):+.3f} %" if math.isfinite(v) else "-")
         lines.append(
             f"| {key} | {row['nodes']} | {row['steps']} | {row['wall_s']:.1f} | "
-            + " | ".join(errs) + " |"
+            + " | ".join(errs)
+            + " |"
         )
     taken = sorted(r["taken"] for r in rows.values())
     commits = sorted({r["commit"] for r in rows.values()})

@@ -64,6 +64,14 @@ class TravellingFront:
         The discrete problem (its ``dae`` on the co-moving grid).
     z : numpy.ndarray
         The solution (y, v / speed_scale).
+
+    Examples
+    --------
+    See :func:`travelling_front`, which returns one:
+
+    >>> from osmofilm.run.fronts import TravellingFront
+    >>> sorted(TravellingFront.__dataclass_fields__)[:4]
+    ['dataset', 'front', 'iterations', 'problem']
     """
 
     speed: float
@@ -127,6 +135,19 @@ def front_guess(
     (grid, pin, level, state)
         Co-moving grid, index of the pinned node, pinned height (h_a) and the
         state on the grid.
+
+    Examples
+    --------
+    >>> from osmofilm.run.fronts import front_guess
+    >>> lab = osmofilm.refined_grid(600.0, centres=[300.0])
+    >>> x = lab.nodes
+    >>> h = 1.0 + 59.5 * (1.0 - np.tanh((x - 300.0) / 5.0))
+    >>> drop = osmofilm.State(h, 0.5 * h, 0.0 * h)
+    >>> grid, pin, level, moved = front_guess(lab, drop, behind=200.0, ahead=100.0)
+    >>> float(grid.nodes[-1]), abs(float(grid.nodes[pin]) - 200.0) < 0.25
+    (300.0, True)
+    >>> bool(abs(moved.h[pin] - level) < 0.5), round(float(moved.h[0]), 3)  # film behind
+    (True, 120.0)
     """
     level, crossing = pin_level(grid.nodes, state.h)
     comoving = refined_grid(behind + ahead, centres=[behind], **layout)
@@ -225,7 +246,22 @@ def travelling_front(
 
     Examples
     --------
+    A rigid substrate (s = 1e-2) at g = 6e-6, from the default guess (a run to 3e7,
+    about 2 s): the front spreads at 4.289e-5 L/T (time stepping: 4.290e-5):
+
     >>> from osmofilm.run.fronts import travelling_front
+    >>> params = osmofilm.Parameters(softness=1e-2, growth_rate=6e-6)
+    >>> front = travelling_front(params)
+    >>> round(front.speed / 1e-5, 3), front.iterations < 10
+    (4.289, True)
+    >>> obs = osmofilm.observables(front.dataset)
+    >>> bool(abs(float(obs.front_position[0]) - front.front) < 1e-9)
+    True
+    >>> round(float(front.dataset.h[0, 0]), 2)  # the saturated film behind the front
+    120.0
+
+    A passive film has no travelling front:
+
     >>> travelling_front(osmofilm.Parameters(growth_rate=0.0))
     Traceback (most recent call last):
     ...

@@ -442,6 +442,23 @@ def pinned_state(
     ------
     SteadyStateError
         Newton failed (with the last iterate's state and residual norm).
+
+    Examples
+    --------
+    A film that swells towards its arrest (s = 1e6, g = 1.3e-6), from a state at
+    t = 1e6 on a short domain:
+
+    >>> from osmofilm.run.steady import band_mapping_of, pinned_state
+    >>> from osmofilm.model.initial import State
+    >>> params = osmofilm.Parameters(softness=1e6, growth_rate=1.3e-6)
+    >>> run = osmofilm.simulate(params, 1e6, times=[1e6], mesh="moving",
+    ...                         domain=osmofilm.Domain(600.0))
+    >>> from osmofilm.io.checkpoint import read_state
+    >>> last = read_state(run)
+    >>> state = State(last.fields["h"], last.fields["psi"], last.fields["xi"])
+    >>> problem, result = pinned_state(params, last.grid, state, band_mapping_of(last.grid))
+    >>> result.residual < 1e-3, problem.centre(result.z) > 50.0
+    (True, True)
     """
     level, crossing = pin_level(grid.nodes, state.h)
     if grid.settings.get("kind") == "moving" and mapping == band_mapping_of(grid):

@@ -125,8 +125,10 @@ def comoving_operator(dae: FilmDAE) -> sp.csc_matrix:
     >>> y[H::dae.nvar] = 3.0
     >>> float(np.abs(B @ y).max())
     0.0
+    >>> from osmofilm.solve.dae import EQ_H
     >>> y[H::dae.nvar] = grid.nodes  # h_x = 1: -v h_x in the interior
-    >>> (B @ y)[1 * dae.nvar + 1]  # doctest: +SKIP
+    >>> (B @ y)[EQ_H::dae.nvar][1:-1].tolist() == [-1.0] * (grid.size - 2)
+    True
     """
     if dae.moving or dae.track_exchange or dae.grid.geometry != "planar":
         raise ValueError("the co-moving frame needs a fixed planar grid without the exchange")
@@ -448,7 +450,14 @@ class CoMovingProblem:
 @dataclass(frozen=True)
 class BorderedResult:
     """The solution z of :func:`bordered_newton`, its scaled residual norm, the
-    Newton iterations in all and the norm after every accepted step."""
+    Newton iterations in all and the norm after every accepted step.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.pinned import BorderedResult
+    >>> BorderedResult(np.zeros(3), 1e-5, 4, (1.0, 1e-5)).iterations
+    4
+    """
 
     z: np.ndarray
     residual: float
@@ -457,7 +466,15 @@ class BorderedResult:
 
 
 class BorderedNewtonError(RuntimeError):
-    """No convergence; ``z`` the last accepted iterate, ``residual`` its scaled norm."""
+    """No convergence; ``z`` the last accepted iterate, ``residual`` its scaled norm.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.pinned import BorderedNewtonError
+    >>> error = BorderedNewtonError("did not converge", np.ones(2), 3.5)
+    >>> error.residual, error.z.shape
+    (3.5, (2,))
+    """
 
     def __init__(self, message: str, z=None, residual: float = math.nan):
         super().__init__(message)
@@ -507,6 +524,24 @@ def bordered_newton(
     ------
     BorderedNewtonError
         No convergence within ``max_iter``, or pseudo-time steps failing down to 1e-3.
+
+    Examples
+    --------
+    Any object with the six methods will do; here x^2 = 2 bordered by y = x:
+
+    >>> import scipy.sparse as sp
+    >>> from osmofilm.solve.pinned import bordered_newton
+    >>> class Root:
+    ...     def residual(self, z): return np.array([z[0] ** 2 - 2.0, z[1] - z[0]])
+    ...     def jacobian(self, z, cj=0.0):
+    ...         return sp.csc_matrix([[2.0 * z[0] + cj, 0.0], [-1.0, 1.0]])
+    ...     def scaled_norm(self, z, res): return float(np.abs(res).max()) / 1e-9
+    ...     def mass(self): return sp.csc_matrix(([1.0], ([0], [0])), shape=(2, 2))
+    ...     def physical(self, z): return bool(z[0] > 0)
+    ...     def floor(self, z): return np.full(2, 1e-12)
+    >>> result = bordered_newton(Root(), np.array([1.0, 0.0]))
+    >>> round(float(result.z[1]), 12), result.iterations < 10
+    (1.414213562373, True)
     """
     mass = problem.mass()
     z = np.array(z0, dtype=float)
