@@ -56,6 +56,25 @@ def test_the_travelling_wave_balances_its_budgets(rigid_spreading):
     assert float(ds.psi[0]) == pytest.approx(params.max_height * params.phi_eq, rel=1e-3)
 
 
+def test_the_front_is_stable_with_the_translation_mode_removed(rigid_spreading):
+    """The bordered eigenproblem drops sigma = 0 (translation) that the unbordered one
+    has; the slowest mode left is the decay of biomass in the adsorption layer ahead,
+    g phi_eq (1 - phi_eq) (h_u - 1) (1 - 1 / h*) (h = 1 ahead)."""
+    from osmofilm.run.fronts import front_stability
+    from osmofilm.solve.pinned import growth_rates
+
+    params, _, front = rigid_spreading
+    problem, z = front.problem, front.z
+    rate = front_stability(problem, z)
+    g, phi = params.growth_rate, params.phi_eq
+    hu, top = params.onset_height, params.max_height
+    assert rate == pytest.approx(-g * phi * (1 - phi) * (hu - 1) * (1 - 1 / top), rel=1e-3)
+    n = problem.dae.size
+    jac = problem.dae.jacobian_matrix(problem.state(z), 0.0) + front.speed * problem.operator
+    unbordered = growth_rates(jac, problem.mass()[:n, :n], count=4)
+    assert abs(unbordered[0]) < 1e-3 * abs(rate)  # translation: sigma = 0
+
+
 def test_observables_work_on_the_front(rigid_spreading):
     _, _, front = rigid_spreading
     obs = observables(front.dataset).isel(time=0)

@@ -30,9 +30,15 @@ from ..model.terms import first_unphysical
 from ..run.driver import simulate
 from ..run.front import front_position
 from ..run.steady import SteadyStateError, pin_level
-from ..solve.pinned import BorderedNewtonError, CoMovingProblem, bordered_newton
+from ..solve.pinned import BorderedNewtonError, CoMovingProblem, bordered_newton, growth_rates
 
-__all__ = ["TravellingFront", "travelling_front", "front_guess", "capillary_length"]
+__all__ = [
+    "TravellingFront",
+    "travelling_front",
+    "front_stability",
+    "front_guess",
+    "capillary_length",
+]
 
 
 @dataclass(frozen=True)
@@ -64,14 +70,20 @@ class TravellingFront:
         The discrete problem (its ``dae`` on the co-moving grid).
     z : numpy.ndarray
         The solution (y, v / speed_scale).
+    leading_growth_rate : float
+        With ``travelling_front(..., stability=True)``: the largest real part of the
+        growth rates of perturbations in the co-moving frame, the translation mode
+        removed (:func:`front_stability`; units of 1/T), else NaN.
+    stable : int or None
+        1 if ``leading_growth_rate < 0``, 0 if not, None if not computed.
 
     Examples
     --------
     See :func:`travelling_front`, which returns one:
 
     >>> from osmofilm.run.fronts import TravellingFront
-    >>> sorted(TravellingFront.__dataclass_fields__)[:4]
-    ['dataset', 'front', 'iterations', 'problem']
+    >>> [name in TravellingFront.__dataclass_fields__ for name in ("speed", "dataset", "stable")]
+    [True, True, True]
     """
 
     speed: float
@@ -81,6 +93,8 @@ class TravellingFront:
     iterations: int
     problem: CoMovingProblem
     z: np.ndarray
+    leading_growth_rate: float = math.nan
+    stable: int | None = None
 
 
 def _guess_run(params: Parameters, t_guess: float) -> xr.Dataset:
@@ -177,6 +191,7 @@ def travelling_front(
     growth: float = 1.025,
     tol: float = 1e-3,
     max_iter: int = 60,
+    stability: bool = False,
 ) -> TravellingFront:
     """The front of ``params`` that travels at a constant speed, by Newton in its frame.
 
@@ -223,6 +238,9 @@ def travelling_front(
         1.938848, 1.938552 e-5 at 0.25/8/1.1 and three halvings).
     tol, max_iter :
         Newton tolerance on the scaled residual and iteration cap.
+    stability : bool
+        Also compute the leading growth rate of perturbations
+        (:func:`front_stability`; 0.5-1 s more).
 
     Returns
     -------
@@ -246,19 +264,28 @@ def travelling_front(
 
     Examples
     --------
-    A rigid substrate (s = 1e-2) at g = 6e-6, from the default guess (a run to 3e7,
-    about 2 s): the front spreads at 4.289e-5 L/T (time stepping: 4.290e-5):
+    A rigid substrate (s = 1e-2) at g = 6e-6, from a moving-mesh run to 3e7 (the
+    default guess, about 2 s): the front spreads at 4.289e-5 L/T (time stepping:
+    4.290e-5), the saturated film (h* = 120) behind it:
 
     >>> from osmofilm.run.fronts import travelling_front
     >>> params = osmofilm.Parameters(softness=1e-2, growth_rate=6e-6)
-    >>> front = travelling_front(params)
+    >>> run = osmofilm.simulate(params, 3e7, times=np.linspace(1.5e7, 3e7, 11), mesh="moving")
+    >>> front = travelling_front(params, guess=run, stability=True)
     >>> round(front.speed / 1e-5, 3), front.iterations < 10
     (4.289, True)
     >>> obs = osmofilm.observables(front.dataset)
     >>> bool(abs(float(obs.front_position[0]) - front.front) < 1e-9)
     True
-    >>> round(float(front.dataset.h[0, 0]), 2)  # the saturated film behind the front
+    >>> round(float(front.dataset.h[0, 0]), 2)
     120.0
+
+    It is stable (the translation mode removed); the slowest perturbations decay at
+    g phi_eq (1 - phi_eq) (h_u - 1) (1 - 1/h*) = 1.4875e-6 / T, in the adsorption
+    layer ahead:
+
+    >>> front.stable, round(front.leading_growth_rate / 1e-6, 4)
+    (1, -1.4875)
 
     A passive film has no travelling front:
 
@@ -332,6 +359,54 @@ def travelling_front(
         },
         "grid": dict(grid.settings, nodes=grid.size, geometry=grid.geometry),
     }
+    rate, stable = math.nan, None
+    if stability:
+        rate = front_stability(problem, z)
+        stable = int(rate < 0)
+        attrs["front"].update(leading_growth_rate=rate, stable=stable)
     profiles = {k: u[None, :] for k, u in values.items() if k != "x"}
     dataset = build_dataset(grid, np.array([np.inf]), profiles, params, attrs)
-    return TravellingFront(v, float(front), dataset, result.residual, result.iterations, problem, z)
+    return TravellingFront(
+        v, float(front), dataset, result.residual, result.iterations, problem, z, rate, stable
+    )
+
+
+def front_stability(
+    problem: CoMovingProblem, z: np.ndarray, count: int = 6, shift: float = 1e-6
+) -> float:
+    """Leading growth rate (units of 1/T) of perturbations of a travelling front.
+
+    The generalised eigenproblem A v = -sigma B v of the bordered system
+    (:func:`osmofilm.solve.pinned.growth_rates`): A the bordered Jacobian of the
+    co-moving problem (J + v B_x, the speed column and the pinning row), B its mass
+    matrix, zero in the speed column and the pinning row, so the translation mode
+    (sigma = 0 on an unbounded domain) is removed.  < 0: linearly stable.  On a
+    truncated domain the slowest modes are those of the far fields (measured: the
+    leading rate is the local decay of biomass in the adsorption layer ahead,
+    -g phi_eq (1 - phi_eq) (h_u - 1) (1 - 1 / h*) (h = 1 there), at (s, g) =
+    (1e-2, 6e-6), (1e2, 1.3e-6), (1e3, 2.5e-6)).
+
+    Parameters
+    ----------
+    problem : osmofilm.solve.pinned.CoMovingProblem
+        The problem, e.g. ``front.problem`` of :func:`travelling_front`.
+    z : numpy.ndarray
+        Its solution (``front.z``).
+    count, shift :
+        As for :func:`osmofilm.solve.pinned.growth_rates`.
+
+    Returns
+    -------
+    float
+        The largest real part of the computed sigma (units of 1/T).
+
+    Examples
+    --------
+    See :func:`travelling_front` with ``stability=True``:
+
+    >>> from osmofilm.run.fronts import front_stability
+    >>> front_stability.__name__
+    'front_stability'
+    """
+    sigma = growth_rates(problem.jacobian(z), problem.mass(), count=count, shift=shift)
+    return float(np.max(sigma.real))

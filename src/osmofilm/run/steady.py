@@ -45,6 +45,7 @@ from ..solve.pinned import (
     BorderedResult,
     PinnedProblem,
     bordered_newton,
+    growth_rates,
     row_scales,
 )
 from ..solve.regrid import transfer
@@ -752,19 +753,7 @@ def stability(dae: FilmDAE, y: np.ndarray, count: int = 6, shift: float = 1e-6) 
     >>> -1e-6 < sigma < 0
     True
     """
-    jac = dae.jacobian_matrix(y, 0.0)
-    mass = mass_matrix(dae, y)
-    lu = spla.splu(sp.csc_matrix(jac + shift * mass))
-    operator = spla.LinearOperator(jac.shape, matvec=lambda v: lu.solve(mass @ v), dtype=float)
-    mu = spla.eigs(
-        operator,
-        k=min(count, dae.size - 2),
-        which="LM",
-        return_eigenvectors=False,
-        tol=1e-10,
-        maxiter=5000,
-    )
-    sigma = shift - 1.0 / mu[np.abs(mu) > 0]
+    sigma = growth_rates(dae.jacobian_matrix(y, 0.0), mass_matrix(dae, y), count, shift)
     if dae.params.growth_rate == 0.0:
         sigma = sigma[np.abs(sigma) > 1e-6 * shift]
     return float(np.max(sigma.real))

@@ -50,6 +50,7 @@ __all__ = [
     "BorderedResult",
     "BorderedNewtonError",
     "bordered_newton",
+    "growth_rates",
 ]
 
 #: Scale of the pinning row (units of h_a): |h(c) - level| below tol * this is converged.
@@ -591,3 +592,49 @@ def bordered_newton(
         z,
         norm,
     )
+
+
+def growth_rates(
+    jac: sp.spmatrix, mass: sp.spmatrix, count: int = 6, shift: float = 1e-6
+) -> np.ndarray:
+    """The ``count`` eigenvalues sigma of J v = -sigma M v nearest ``shift`` (units of 1/T).
+
+    Perturbations of a steady state obey M v' = -J v; M (singular: zero rows for the
+    algebraic equations and for a bordering row, and non-symmetric) goes into the
+    standard-mode operator (J + shift M)^-1 M, whose largest eigenvalues
+    mu = 1 / (shift - sigma) are the slow, decisive modes; the infinite eigenvalues
+    of the singular M map to mu = 0 and are never selected.  For a bordered system
+    (a travelling front: J with the speed column and the pinning row, M zero in
+    both) the translation mode is removed: the pinning row forbids it.
+
+    Parameters
+    ----------
+    jac, mass : scipy.sparse matrix, shape (K, K)
+        J = dF/dy and M = dF/dy'.
+    count : int
+        Eigenvalues computed.
+    shift : float
+        Shift of the shift-invert (units of 1/T).
+
+    Returns
+    -------
+    numpy.ndarray of complex, shape (<= count,)
+        sigma (units of 1/T), largest real part first.
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> from osmofilm.solve.pinned import growth_rates
+    >>> jac = sp.csc_matrix(np.diag([1e-6, 2e-6, 1.0]))  # decay rates 1e-6, 2e-6
+    >>> mass = sp.csc_matrix(np.diag([1.0, 1.0, 0.0]))   # the last row algebraic
+    >>> np.round(growth_rates(jac, mass, count=1).real, 12).tolist()
+    [-1e-06]
+    """
+    lu = spla.splu(sp.csc_matrix(jac + shift * mass))
+    operator = spla.LinearOperator(jac.shape, matvec=lambda v: lu.solve(mass @ v), dtype=float)
+    k = min(count, jac.shape[0] - 2)
+    if k < 1:
+        raise ValueError("too few unknowns for an eigenvalue problem")
+    mu = spla.eigs(operator, k=k, which="LM", return_eigenvectors=False, tol=1e-10, maxiter=5000)
+    sigma = shift - 1.0 / mu[np.abs(mu) > 0]
+    return sigma[np.argsort(-sigma.real)]
