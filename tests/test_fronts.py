@@ -108,3 +108,10 @@ def test_an_arresting_cell_has_a_receding_front():
     assert speeds[0] < 0
     assert speeds[0] == pytest.approx(-5.4e-7, rel=0.02)
     assert speeds[1] == pytest.approx(speeds[0], rel=1e-6)
+
+
+def test_a_spreading_film_has_no_arrested_state(rigid_spreading):
+    """arrested_state from a spreading run fails, and says that both solvers did."""
+    params, run, _ = rigid_spreading
+    with pytest.raises(osmofilm.run.steady.SteadyStateError, match="no arrested state found"):
+        osmofilm.arrested_state(params, guess=run, max_iter=40)

@@ -622,7 +622,7 @@ def arrested_state(
     state = read_state(guess)
     fields0 = State(state.fields["h"], state.fields["psi"], state.fields["xi"])
     extra = {}
-    result = None
+    result, pinned_failure = None, None
     if method == "pinned" or (method == "auto" and params.growth_rate > 0.0):
         try:
             problem, solved = pinned_state(
@@ -633,9 +633,10 @@ def arrested_state(
                 tol=tol,
                 max_iter=max_iter,
             )
-        except (SteadyStateError, ValueError):
+        except (SteadyStateError, ValueError) as exc:
             if method == "pinned":
                 raise
+            pinned_failure = exc
         else:
             centre = problem.centre(solved.z)
             dae = problem.dae(centre)
@@ -652,9 +653,19 @@ def arrested_state(
         )
         dae = FilmDAE(params, grid)
         y0, _ = dae.consistent_initial(fields0)
-        result = newton(
-            dae, y0, tol=tol, max_iter=max_iter, conserve_biomass=params.growth_rate == 0.0
-        )
+        try:
+            result = newton(
+                dae, y0, tol=tol, max_iter=max_iter, conserve_biomass=params.growth_rate == 0.0
+            )
+        except SteadyStateError as exc:
+            if pinned_failure is None:
+                raise
+            # Both failed: say so (a spreading film has no arrested state nearby).
+            raise SteadyStateError(
+                f"no arrested state found: {pinned_failure}; then the fixed grid: {exc}",
+                exc.state,
+                exc.residual,
+            ) from exc
         extra = {"method": "fixed"}
     growth_rate = stability(dae, result.y)
     fields = {k: v[None, :] for k, v in dae.fields(0.0, result.y).items() if k != "x"}
