@@ -53,7 +53,7 @@ __all__ = [
     "growth_rates",
 ]
 
-#: Scale of the pinning row (units of h_a): |h(c) - level| below tol * this is converged.
+#: Scale of the pinning row (units of h_a): ``abs(h(c) - level)`` below tol times this is converged.
 PIN_SCALE = 1e-6
 
 
