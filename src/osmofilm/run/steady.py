@@ -5,16 +5,23 @@ with the same residual and analytic (block-tridiagonal) Jacobian the time
 stepper uses (:mod:`osmofilm.solve.dae`, assembled from :mod:`osmofilm.model.terms`).  Time
 stepping reaches it only after a creep of 1e8-1e9 time units.  The steady
 problem has a slow, strongly nonlinear mode (the translation of the contact line
-across the cells, rate ~1e-8 / T), so Newton converges only from a state whose
-front is already within a fraction of a cell of its final place: measured for
-s = 1e4, g = 1.3e-6, a time-stepped state at t = 1e9 converges in 19 iterations
-(0.4 s), one at t = 1e8 (front 30 L short) does not.  :func:`newton` therefore
-starts with backward-Euler steps of growing length (a pseudo-transient
-continuation) and ends as Newton's method.
+across the cells, rate ~1e-8 / T): on a grid fixed during Newton, Newton converges
+only from a state whose front is already within a fraction of a cell of its final
+place (s = 1e4, g = 1.3e-6: from the time-stepped state at t = 1e9 in 19
+iterations, from the one at t = 1e8, front 22 L short, not at all), even with the
+backward-Euler steps of growing length :func:`newton` starts with (a
+pseudo-transient continuation).
+
+:func:`arrested_state` therefore makes the front position an unknown
+(:func:`pinned_state`, :class:`osmofilm.solve.pinned.PinnedProblem`): the nodes
+are those of the moving mesh's band mapping x_i = X_i(c), the band centre c is
+solved for with the film height pinned there, and a translation of the front is
+a change of c.  From the run to t = 1e8 it converges in 4 iterations.
 
 Passive films (g = 0) conserve int Psi: the steady problem then has a
 one-parameter family of solutions (the total biomass), and one biomass equation
-is replaced by int Psi = int Psi(guess).  Units: heights in h_a, lengths in L.
+is replaced by int Psi = int Psi(guess) (on the guess's grid, :func:`newton`).
+Units: heights in h_a, lengths in L.
 """
 
 from __future__ import annotations

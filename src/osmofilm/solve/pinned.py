@@ -40,6 +40,7 @@ from ..model.grid import Grid
 from ..model.parameters import Parameters
 from ..model.terms import first_unphysical
 from .dae import EQ_H, EQ_PSI, EQ_XI, PSI, XI, FilmDAE, H, M, P
+from .layout import Layout
 from .mesh import BandMapping
 
 __all__ = [
@@ -53,6 +54,8 @@ __all__ = [
     "growth_rates",
 ]
 
+#: Unknowns per node of a steady problem (no exchange variable: osmofilm.solve.layout).
+NVAR = Layout(3).nvar
 #: Scale of the pinning row (units of h_a): ``abs(h(c) - level)`` below tol times this is converged.
 PIN_SCALE = 1e-6
 
@@ -233,7 +236,7 @@ class PinnedProblem:
         self.params, self.mapping, self.cells = params, mapping, int(cells)
         self.level, self.geometry, self.step = float(level), geometry, float(step)
         self._cache: dict[float, FilmDAE] = {}
-        self.size = 5 * (self.cells + 1) + 1
+        self.size = NVAR * (self.cells + 1) + 1
 
     def grid(self, c: float) -> Grid:
         """The nodes X(c) as a Grid."""
@@ -270,7 +273,7 @@ class PinnedProblem:
     def _pin(self, y: np.ndarray, c: float) -> tuple[float, int, float]:
         x = self.mapping.nodes(c, self.cells)
         j, t = _interpolation(x, c)
-        h = y[H::5]
+        h = y[H::NVAR]
         return (1.0 - t) * h[j] + t * h[j + 1] - self.level, j, t
 
     def _steady(self, y: np.ndarray, c: float) -> np.ndarray:
@@ -295,7 +298,7 @@ class PinnedProblem:
         )
         _, j, t = self._pin(y, c)
         row = np.zeros(jac.shape[0])
-        row[j * 5 + H], row[(j + 1) * 5 + H] = 1.0 - t, t
+        row[j * NVAR + H], row[(j + 1) * NVAR + H] = 1.0 - t, t
         return sp.bmat(
             [
                 [jac, sp.csc_matrix(column[:-1, None])],
@@ -314,7 +317,7 @@ class PinnedProblem:
     def mass(self) -> sp.csc_matrix:
         """M: 1 where a differential equation meets its unknown, 0 elsewhere (the c
         column and the pinning row included), shape (NEQ + 1, NEQ + 1)."""
-        n, N = 5, self.cells + 1
+        n, N = NVAR, self.cells + 1
         base = np.arange(N) * n
         rows = np.concatenate([base + EQ_H, base + EQ_PSI, base + EQ_XI])
         cols = np.concatenate([base + H, base + PSI, base + XI])
@@ -324,13 +327,13 @@ class PinnedProblem:
         """h > 0, 0 < phi < 1 and c inside the domain."""
         y, c = self.state(z), self.centre(z)
         inside = self.mapping.band < c < self.mapping.length - self.mapping.band
-        return bool(inside and first_unphysical(y[H::5], y[PSI::5]) is None)
+        return bool(inside and first_unphysical(y[H::NVAR], y[PSI::NVAR]) is None)
 
     def floor(self, z: np.ndarray) -> np.ndarray:
         """Absolute weights of the update test (1e-10 on h, Psi, xi, 1e-6 on the
         potentials, 1e-8 L on c)."""
         out = np.full(self.size, 1e-10)
-        out[P:-1:5] = out[M:-1:5] = 1e-6
+        out[P:-1:NVAR] = out[M:-1:NVAR] = 1e-6
         out[-1] = 1e-8
         return out
 
@@ -410,7 +413,7 @@ class CoMovingProblem:
         res = np.empty(self.size)
         self.dae.residual(0.0, y, self._zero, res[:-1])
         res[:-1] += self.speed(z) * (self.operator @ y)
-        res[-1] = y[self.pin * 5 + H] - self.level
+        res[-1] = y[self.pin * NVAR + H] - self.level
         return res
 
     def jacobian(self, z: np.ndarray, cj: float = 0.0) -> sp.csc_matrix:
@@ -418,7 +421,7 @@ class CoMovingProblem:
         y = self.state(z)
         jac = self.dae.jacobian_matrix(y, cj) + self.speed(z) * self.operator
         column = (self.operator @ y) * self.speed_scale
-        row = sp.csr_matrix(([1.0], ([0], [self.pin * 5 + H])), shape=(1, self.dae.size))
+        row = sp.csr_matrix(([1.0], ([0], [self.pin * NVAR + H])), shape=(1, self.dae.size))
         return sp.bmat([[jac, sp.csc_matrix(column[:, None])], [row, None]], format="csc")
 
     def scaled_norm(self, z: np.ndarray, res: np.ndarray) -> float:
@@ -428,7 +431,7 @@ class CoMovingProblem:
 
     def mass(self) -> sp.csc_matrix:
         """M of the differential rows (the speed column and the pin row zero)."""
-        n, N = 5, self.grid.size
+        n, N = NVAR, self.grid.size
         base = np.arange(N) * n
         rows = np.concatenate([base + EQ_H, base + EQ_PSI, base + EQ_XI])
         cols = np.concatenate([base + H, base + PSI, base + XI])
@@ -437,13 +440,13 @@ class CoMovingProblem:
     def physical(self, z: np.ndarray) -> bool:
         """h > 0 and 0 < phi < 1."""
         y = self.state(z)
-        return first_unphysical(y[H::5], y[PSI::5]) is None
+        return first_unphysical(y[H::NVAR], y[PSI::NVAR]) is None
 
     def floor(self, z: np.ndarray) -> np.ndarray:
         """Absolute weights of the update test (1e-10 on h, Psi, xi, 1e-6 on the
         potentials, 1e-8 on the scaled speed)."""
         out = np.full(self.size, 1e-10)
-        out[P:-1:5] = out[M:-1:5] = 1e-6
+        out[P:-1:NVAR] = out[M:-1:NVAR] = 1e-6
         out[-1] = 1e-8
         return out
 
