@@ -46,6 +46,8 @@ RUNS = {
     "moving_f0.15_far1": ("moving", 0.15, 8.0, 32.0, 1.1),
     "moving_f0.1_far1": ("moving", 0.1, 8.0, 32.0, 1.1),
     "moving_f0.125_far2_behind32": ("moving", 0.125, 4.0, 32.0, 1.05),
+    "moving_f0.125_max8_b32_g1.05": ("moving", 0.125, 8.0, 32.0, 1.05),
+    "moving_f0.125_max8_b16_g1.05": ("moving", 0.125, 8.0, 16.0, 1.05),
     "regrid_L2": ("regrid", 0.25, 4.0, 16.0, 1.05),
 }
 REFERENCE = ("moving_L2", "moving_L3", "moving_L4")

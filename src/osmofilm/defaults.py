@@ -11,8 +11,8 @@ ACTIVE_H0MAX = 20.0
 #: for passive drops (:meth:`osmofilm.run.config.MeshSettings.resolved`).
 MESH_STRATEGY = "auto"
 #: Grid spacing at the contact line (units of L).  The error of fronts and speeds is
-#: the band's: at 0.125 the reference spreading front is within 0.1 % of its converged
-#: value from t = 1e7 to 9e7 (benchmarks/convergence/REPORT.md); 0.25 gives 0.15-0.2 %
+#: the band's: at 0.125 the reference spreading front is within 0.07 % of its converged
+#: value from t = 1e7 to 9e7 (benchmarks/convergence/REPORT.md); 0.25 gives 0.14-0.26 %
 #: and 0.5 pins fronts to the nodes.
 FINE_SPACING = 0.125
 #: Half-width of the refined band that follows the contact line (units of L).
@@ -20,10 +20,11 @@ BAND = 30.0
 #: Coarsest spacing away from the band (units of L): the far field can be coarse once
 #: the band is fine (it moves fronts by < 0.04 %).
 MAX_SPACING = 8.0
-#: Largest ratio of neighbouring spacings outside the band.
-GROWTH = 1.1
+#: Largest ratio of neighbouring spacings outside the band (1.1 moves the arrested
+#: front of s = 1e4, g = 1.3e-6 by +0.08 %, 1.05 by +0.02 %).
+GROWTH = 1.05
 #: Largest spacing behind the front, inside the film, on the moving mesh (units of L).
-BEHIND_SPACING = 32.0
+BEHIND_SPACING = 16.0
 #: The README's main job (`osmofilm run`): an active film on a soft substrate (Fig. 3b).
 MAIN_JOB = {"softness": 1e4, "growth_rate": 5.3e-6}
 MAIN_JOB_T_END = 4e7

@@ -675,7 +675,7 @@ def refined_grid(
     >>> round(grid.min_spacing, 2), round(float(grid.spacing.max()), 1)
     (0.5, 8.0)
     >>> round(grid.max_ratio, 3)
-    1.105
+    1.051
     """
     require_positive("length", length)
     require_positive("fine_spacing", fine_spacing)
