@@ -477,7 +477,9 @@ def test_a_point_that_stops_early_is_recorded_at_its_stop(tmp_path):
         assert float(point.sample_time[-1]) == t_final and t_final not in t
         assert float(ds.final_front_position[k]) == float(point.front_position[-1])
         assert float(ds.final_front_position[k]) > np.nanmax(r)
-        assert float(ds.final_front_position[k]) >= settings.length - 50.0
+        # (the stop rule reads the front on the computational grid, this one is on
+        # the output grid: equal to the interpolation error)
+        assert float(ds.final_front_position[k]) >= settings.length - 50.0 - 1e-2
     # Stopped points are finished points: a restart runs nothing.
     sweep(
         Parameters(growth_rate=5.3e-6),

@@ -47,6 +47,7 @@ RUNS = {
     "moving_f0.1_far1": ("moving", 0.1, 8.0, 32.0, 1.1),
     "moving_f0.125_far2_behind32": ("moving", 0.125, 4.0, 32.0, 1.05),
     "moving_f0.125_max8_b32_g1.05": ("moving", 0.125, 8.0, 32.0, 1.05),
+    # the default of osmofilm 0.3 (MeshSettings(); 'auto' is 'moving' for this film)
     "moving_f0.125_max8_b16_g1.05": ("moving", 0.125, 8.0, 16.0, 1.05),
     "regrid_L2": ("regrid", 0.25, 4.0, 16.0, 1.05),
 }
@@ -172,6 +173,11 @@ if __name__ == "__main__":
     if len(sys.argv) < 2 or sys.argv[1] not in ("run", "analyse"):
         sys.exit(__doc__)
     if sys.argv[1] == "run":
+        import osmofilm
+
+        # Compile (or load) the kernels first: the first run's wall time must not hold it.
+        osmofilm.simulate(osmofilm.Parameters(growth_rate=5.3e-6), 10.0, mesh="moving")
+        osmofilm.simulate(osmofilm.Parameters(growth_rate=5.3e-6), 10.0, mesh="regrid")
         for key in sys.argv[2:] or RUNS:
             run(key)
     else:

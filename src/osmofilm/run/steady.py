@@ -340,7 +340,7 @@ def band_mapping_of(grid: Grid, settings: MeshSettings | None = None) -> BandMap
     >>> from osmofilm.run.steady import band_mapping_of
     >>> mapping = band_mapping_of(osmofilm.refined_grid(500.0))
     >>> mapping.length, mapping.far_field, mapping.fine_spacing
-    (500.0, 'stretch', 0.25)
+    (500.0, 'stretch', 0.125)
     """
     recorded = dict(grid.settings)
     if settings is None and recorded.get("kind") == "moving":

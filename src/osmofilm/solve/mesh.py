@@ -655,8 +655,8 @@ class MovingMesh:
     ...     grid = mesh.grid(t)    # the same nodes as a validated Grid
     ...     print(cells.size == grid.size == mesh.cells + 1, grid.settings["centre"],
     ...           round(float(grid.min_spacing), 2), float(w[0]), float(w[-1]))
-    True 60.0 0.5 0.0 0.0
-    True 110.0 0.5 0.0 0.0
+    True 60.0 0.47 0.0 0.0
+    True 110.0 0.49 0.0 0.0
     >>> cells, w = mesh.at(5000.0)
     >>> bool(np.allclose(cells.volumes, mesh.grid(5000.0).volumes)), bool(w.max() < 0.01)
     (True, True)
