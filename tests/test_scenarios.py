@@ -107,7 +107,7 @@ def test_fig4_and_figS3_share_every_point(tmp_path):
         }
         for b, k in rec.calls
     ]
-    assert names[0] == names[1] and len(names[0]) == 80
+    assert names[0] == names[1] and len(names[0]) == 25  # the quick 5 x 5
     sw = rec.result()
     np.testing.assert_array_equal(ds4.front_final, sw.final_front_position)
     np.testing.assert_array_equal(ds4.speed, sw.speed)
@@ -115,12 +115,12 @@ def test_fig4_and_figS3_share_every_point(tmp_path):
     # figS3: the ridge at the last sample with the front in the inner 3/4 of the domain.
     length = k4["settings"].length
     r, t = sw.front_position.values, sw.sample_time.values
-    for i, j in [(0, 0), (0, 7), (9, 7)]:
+    for i, j in [(0, 0), (0, 4), (4, 4)]:
         inner = np.flatnonzero(r[i, j] < 0.75 * length)
         assert dsS3.ridge_time.values[i, j] == t[inner[-1]]
         assert dsS3.ridge_height.values[i, j] == sw.ridge_height.values[i, j, inner[-1]]
-    fast = r[0, 7]  # rigid and fast: its front leaves the inner 3/4 before t_end
-    assert fast[-1] > 0.75 * length and dsS3.ridge_time.values[0, 7] < t[-1]
+    fast = r[0, 4]  # rigid and fast: its front leaves the inner 3/4 before t_end
+    assert fast[-1] > 0.75 * length and dsS3.ridge_time.values[0, 4] < t[-1]
 
 
 def test_fig5_splits_the_pressure_difference_into_its_parts(tmp_path):

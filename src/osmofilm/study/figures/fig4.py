@@ -41,8 +41,12 @@ FLUX_GROWTH_RATE = 1.3e-6
 FLUX_SOFTNESS = (300.0, 9000.0)
 
 
-def phase_axes() -> tuple[np.ndarray, np.ndarray]:
-    """(softness, growth_rate) of the phase diagram; quick and full share them.
+def phase_axes(quick: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """(softness, growth_rate) of the phase diagram (1, 1/T).
+
+    The full diagram: 10 softnesses x 8 growth rates; the quick one a 5 x 5 subset
+    of them (every other decade of s), cheaper by fewer points, not by a coarser
+    mesh.
 
     Examples
     --------
@@ -50,7 +54,12 @@ def phase_axes() -> tuple[np.ndarray, np.ndarray]:
     >>> softness, growth = phase_axes()
     >>> softness.size, growth.size, growth.max()
     (10, 8, np.float64(1.2e-05))
+    >>> softness, growth = phase_axes(quick=True)
+    >>> softness.tolist(), growth.tolist()
+    ([0.01, 1.0, 100.0, 10000.0, 1000000.0], [5e-07, 1.3e-06, 2e-06, 5.3e-06, 1.2e-05])
     """
+    if quick:
+        return np.logspace(-2, 6, 5), np.array([5e-7, 1.3e-6, 2e-6, 5.3e-6, 1.2e-5])
     softness = np.logspace(-2, 7, 10)
     growth = np.array([5e-7, 1e-6, 1.3e-6, 2e-6, 3e-6, 5.3e-6, 8e-6, 1.2e-5])
     return softness, growth
@@ -64,7 +73,10 @@ def phase_settings(quick: bool) -> SweepSettings:
     a coarser band would pin fronts to the nodes.  A run stops once its front is
     stationary or near the domain end, so the long full runs (to 1e9) cost only
     where the front still creeps, next to the arrest boundary.  The quick
-    diagram runs to 1e8: shorter, on the same mesh.
+    diagram runs to 1e8: shorter, on the same mesh.  The full one samples 240
+    log-spaced and 120 evenly spaced times (60 and 30 when quick), so that a fast
+    front that reaches the domain end by t = 3e7 still has a late window for its
+    speed fit (with 60 to 1e9 it had 3 samples there, and no speed).
 
     Examples
     --------
@@ -76,7 +88,7 @@ def phase_settings(quick: bool) -> SweepSettings:
         t_end=1e8 if quick else 1e9,
         config=RunConfig(
             mesh=MeshSettings(),
-            output=OutputSettings(count=60),
+            output=OutputSettings(count=60 if quick else 240),
             stop=StopRules(when_arrested=True),
         ),
     )
@@ -100,9 +112,9 @@ def phase_sweep(quick: bool, store, workers: int = 2, progress: bool = True, *, 
     >>> from osmofilm.study.figures.fig4 import phase_sweep
     >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
     >>> dict(phase_sweep(True, "store", run_sweep=synthetic_sweep).speed.sizes)
-    {'softness': 10, 'growth_rate': 8}
+    {'softness': 5, 'growth_rate': 5}
     """
-    softness, growth = phase_axes()
+    softness, growth = phase_axes(quick)
     return run_sweep(
         Parameters(),
         store=store,
@@ -120,7 +132,7 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
     Parameters
     ----------
     quick : bool
-        Runs to 3e7 instead of 1.5e8 (the same 80 points).
+        25 points to 1e8 instead of 80 to 1e9 (:func:`phase_axes`), the same mesh.
     store : path
         The sweep's store folder.
     workers : int

@@ -56,9 +56,7 @@ def phase_axes(quick: bool) -> tuple[np.ndarray, np.ndarray]:
     >>> [a.size for a in phase_axes(False)]
     [10, 8]
     """
-    if quick:
-        return np.logspace(-2, 6, 5), np.array([5e-7, 1.3e-6, 2e-6, 5.3e-6, 1.2e-5])
-    return fig4.phase_axes()
+    return fig4.phase_axes(quick)
 
 
 def phase_settings(quick: bool, geometry: str) -> SweepSettings:
