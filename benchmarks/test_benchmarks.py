@@ -567,3 +567,55 @@ def test_default_mesh_against_regridding_at_0_2_spacing(benchmark):
     benchmark.extra_info.update(info)
     _report("default_mesh", info)
     assert info["default_strategy"] == "moving" and info["regrid_0_2_strategy"] == "regrid"
+
+
+def test_default_mesh_on_passive_drops(benchmark):
+    """Passive drops (s = 1e2, 0 -> 1e6, planar and radial) with the default mesh
+    ('auto' regrids them, at the new layout) against regridding at 0.2's layout: the
+    switch of the default must not make them slower."""
+    backend = BACKENDS[-1]
+    t_end = 1e5 if QUICK else 1e6
+    params = osmofilm.Parameters(softness=1e2)
+    info = {"t_end": t_end, "residual": backend}
+    for geometry, length in (("planar", 2000.0), ("radial", 1000.0)):
+        domain = osmofilm.Domain(length, geometry)
+        osmofilm.simulate(
+            params, 10.0, domain=domain, solver=osmofilm.SolverSettings(residual=backend)
+        )
+        for name, mesh in (("regrid_0_2", REGRID_0_2), ("default", osmofilm.MeshSettings())):
+
+            def run(mesh=mesh, domain=domain):
+                return osmofilm.simulate(
+                    params,
+                    t_end,
+                    domain=domain,
+                    mesh=mesh,
+                    solver=osmofilm.SolverSettings(residual=backend),
+                )
+
+            walls = []
+            for _ in range(3):  # the best of three: these runs take a fraction of a second
+                t0 = time.perf_counter()
+                ds = run()
+                walls.append(time.perf_counter() - t0)
+            key = f"{geometry}_{name}"
+            info[f"{key}_strategy"] = osmofilm.RunConfig.from_dataset(ds).mesh.strategy
+            info[f"{key}_wall_s"] = min(walls)
+            info[f"{key}_steps"] = int(ds.attrs["stats_steps"])
+            info[f"{key}_nodes"] = int(ds.attrs["solver_neq"]) // 5
+            obs = osmofilm.observables(ds)
+            info[f"{key}_front"] = float(obs.front_position[-1])
+        info[f"{geometry}_wall_ratio_default_over_0_2"] = (
+            info[f"{geometry}_default_wall_s"] / info[f"{geometry}_regrid_0_2_wall_s"]
+        )
+    planar = osmofilm.Domain(2000.0)
+    benchmark.pedantic(  # the timed item: the default planar passive drop once more
+        lambda: osmofilm.simulate(
+            params, t_end, domain=planar, solver=osmofilm.SolverSettings(residual=backend)
+        ),
+        rounds=1,
+        iterations=1,
+    )
+    benchmark.extra_info.update(info)
+    _report("default_mesh_passive", info)
+    assert info["planar_default_strategy"] == "regrid"

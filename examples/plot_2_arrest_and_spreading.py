@@ -15,8 +15,8 @@ and a regime (:func:`osmofilm.classify`).
 # %%
 # Two runs
 # --------
-# ``mesh="moving"`` lets the grid nodes follow the front (no regrids), which
-# makes these long runs cheap.  The arresting film is run with
+# The default mesh of active films (``mesh="moving"``) lets the grid nodes follow
+# the front (no regrids), which makes these long runs cheap.  The arresting film is run with
 # ``stop=osmofilm.StopRules(when_arrested=True)``: it stops once its front has been stationary
 # (to 0.1 %) over the last 2/3 of the elapsed time, well before ``t_end``.  The
 # spreading film stops when its front comes within 50 L of the domain end, or
@@ -34,7 +34,9 @@ CASES = {  # name: (growth rate, t_end)
     "arrests": (1.3e-6, 1e7 if QUICK else 3e9),
     "spreads": (5.3e-6, 3e6 if QUICK else 4e7),
 }
-FINE = 0.5 if QUICK else 0.25  # grid spacing at the contact line (0.25: the default)
+# Grid spacing at the contact line: the default (0.125) for the real runs; the quick
+# smoke test of the docs build uses 0.5, where fronts pin to the nodes.
+FINE = 0.5 if QUICK else osmofilm.MeshSettings().fine_spacing
 
 runs, obs = {}, {}
 for name, (g, t_end) in CASES.items():

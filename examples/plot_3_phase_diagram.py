@@ -14,8 +14,8 @@ the regime and the spreading speed of each point.
 # Run the sweep
 # -------------
 # :class:`osmofilm.SweepSettings` holds what every point shares.  To keep the
-# example short the domain is [0, 800] (the default is 2000) and the nodes
-# follow the front (``mesh="moving"``); runs stop early when the front reaches
+# example short the domain is [0, 800] (the default is 2000); the default mesh
+# moves the nodes with the front of these active films; runs stop early when the front reaches
 # the domain end or has arrested.  Each finished point is written into the
 # ``store`` folder, here a temporary directory.  ``QUICK`` (set by the test
 # suite) runs a 2 x 2 grid on a shorter domain and a coarser grid for a much
@@ -38,10 +38,9 @@ settings = osmofilm.SweepSettings(
     t_end=3e6 if QUICK else 1.2e8,
     config=osmofilm.RunConfig(
         domain=osmofilm.Domain(250.0 if QUICK else 800.0),
-        mesh=osmofilm.MeshSettings(
-            "moving",
-            fine_spacing=0.5 if QUICK else 0.25,
-        ),
+        # the default mesh (moving for these active films, spacing 0.125); the quick
+        # smoke test of the docs build uses 0.5, where fronts pin to the nodes
+        mesh=osmofilm.MeshSettings(fine_spacing=0.5) if QUICK else osmofilm.MeshSettings(),
         output=osmofilm.OutputSettings(count=60),
         stop=osmofilm.StopRules(when_arrested=True),
     ),
