@@ -28,7 +28,7 @@ from ..run.front import front_position
 from ..run.fronts import TravellingFront
 from ..run.steady import stability
 from ..solve.continuation import SCALES, ParameterFamily, pseudo_arclength
-from ..solve.dae import H, P
+from ..solve.dae import H
 from ..solve.mesh import BandMapping
 from ..solve.pinned import NVAR, CoMovingProblem, PinnedProblem, bordered_newton, growth_rates
 from ..version import __version__
@@ -96,7 +96,7 @@ def start_of(solution):
     >>> start_of("a drop")
     Traceback (most recent call last):
     ...
-    ValueError: continuation starts from a result of osmofilm.arrested_state or osmofilm.travelling_front, got str
+    ValueError: continuation starts from a result of arrested_state or travelling_front, got str
     """
     if isinstance(solution, TravellingFront):
         p = solution.problem
@@ -111,8 +111,7 @@ def start_of(solution):
         if isinstance(solution, xr.Dataset):
             what = f"a Dataset of kind {kind!r}"
         raise ValueError(
-            "continuation starts from a result of osmofilm.arrested_state or "
-            f"osmofilm.travelling_front, got {what}"
+            f"continuation starts from a result of arrested_state or travelling_front, got {what}"
         )
     attrs, params = solution.attrs, parameters_of(solution)
     fields = State(*(solution[k].values[-1] for k in ("h", "psi", "xi")))
@@ -255,7 +254,7 @@ def continuation(
     >>> continuation("a drop", "growth_rate", 2e-6)
     Traceback (most recent call last):
     ...
-    ValueError: continuation starts from a result of osmofilm.arrested_state or osmofilm.travelling_front, got str
+    ValueError: continuation starts from a result of arrested_state or travelling_front, got str
     """
     if parameter not in Parameters.names():
         from ..model.parameters import unknown_parameter_message
