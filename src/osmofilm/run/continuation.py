@@ -28,7 +28,7 @@ from ..run.front import front_position
 from ..run.fronts import TravellingFront
 from ..run.steady import stability
 from ..solve.continuation import SCALES, ParameterFamily, pseudo_arclength
-from ..solve.dae import H
+from ..solve.dae import PSI, XI, H
 from ..solve.mesh import BandMapping
 from ..solve.pinned import NVAR, CoMovingProblem, PinnedProblem, bordered_newton, growth_rates
 from ..version import __version__
@@ -106,6 +106,9 @@ def start_of(solution):
 
         return "travelling_front", p.params, factory, np.array(solution.z, float)
     kind = solution.attrs.get("kind") if isinstance(solution, xr.Dataset) else None
+    if kind == "branch":  # its last point
+        solution = _end_of(solution)
+        kind = solution.attrs["kind"]
     if kind not in ("arrested_state", "travelling_front"):
         what = type(solution).__name__
         if isinstance(solution, xr.Dataset):
@@ -114,7 +117,7 @@ def start_of(solution):
             f"continuation starts from a result of arrested_state or travelling_front, got {what}"
         )
     attrs, params = solution.attrs, parameters_of(solution)
-    fields = State(*(solution[k].values[-1] for k in ("h", "psi", "xi")))
+    fields = State(*(np.atleast_2d(solution[k].values)[-1] for k in ("h", "psi", "xi")))
     if kind == "arrested_state":
         if attrs.get("steady_method") != "pinned":
             raise ValueError(
@@ -146,6 +149,36 @@ def start_of(solution):
         z = problem.pack(y, speed)
     z = bordered_newton(problem, z, max_iter=20).z
     return kind, params, factory, z
+
+
+def _end_of(branch: xr.Dataset) -> xr.Dataset:
+    """The last point of a branch as the solution Dataset :func:`start_of` reads."""
+    attrs = {k[4:]: v for k, v in branch.attrs.items() if k.startswith("end_")}
+    fields = {k: ("x", branch[f"end_{k}"].values) for k in ("h", "psi", "xi")}
+    return xr.Dataset(fields, coords={"x": branch.x.values}, attrs=attrs)
+
+
+def _end_record(kind, params, problem, z):
+    """Variables and attributes (``end_*``) of the branch's last solution."""
+    y = problem.state(z)
+    attrs = {"kind": kind, "param": params.as_dict()}
+    if kind == "arrested_state":
+        c = problem.centre(z)
+        x = problem.dae(c).grid.nodes
+        attrs["grid"] = dict(problem.mapping.as_dict(), geometry=problem.geometry)
+        attrs["steady"] = {"method": "pinned", "centre": c, "level": problem.level}
+    else:
+        x = problem.grid.nodes
+        attrs["front"] = {
+            "pin": float(x[problem.pin]),
+            "level": problem.level,
+            "speed": problem.speed(z),
+        }
+    variables = {
+        f"end_{name}": ("x", y[var::NVAR], {"units": "h_a"})
+        for name, var in (("h", H), ("psi", PSI), ("xi", XI))
+    }
+    return variables, {"x": x}, netcdf_attrs(attrs, prefix="end_")
 
 
 def _weights(z: np.ndarray) -> np.ndarray:
@@ -340,12 +373,16 @@ def continuation(
         "newton_iterations": "1",
         "residual": "1",
     }
-    ds = xr.Dataset(
-        {k: ("point", np.asarray(v)) for k, v in data.items()},
-        coords={"point": np.arange(len(points))},
+    end_lam = points[-1].lam
+    end_vars, end_coords, end_attrs = _end_record(
+        kind, family.parameters(end_lam), family.problem(end_lam), points[-1].z
     )
-    for k in ds.data_vars:
-        ds[k].attrs["units"] = units.get(k, "1")
+    ds = xr.Dataset(
+        {k: ("point", np.asarray(v), {"units": units.get(k, "1")}) for k, v in data.items()},
+        coords={"point": np.arange(len(points)), **end_coords},
+    )
+    ds = ds.assign(end_vars)
+    ds.x.attrs["units"] = "L"
     folds = [family.value(p.lam) for p in branch.folds]
     fixed = {k: v for k, v in params.as_dict().items() if k != parameter}
     attrs = {
@@ -370,6 +407,7 @@ def continuation(
         "osmofilm_version": __version__,
     }
     ds.attrs.update(netcdf_attrs(attrs))
+    ds.attrs.update(end_attrs)
     if branch.status == "failed" and raise_on_failure:
         last = points[-1]
         raise ContinuationError(

@@ -8,9 +8,10 @@ is corrected by Newton's method on the bordered system
 
     R(z, lambda) = 0,   <tz, W (z - z_pred)> + tl (lambda - lambda_pred) = 0,
 
-whose (K + 1) x (K + 1) Jacobian [[J, R_lambda], [(W tz)^T, tl]] is factorised
-with ``splu`` (J the problem's own sparse Jacobian, R_lambda = dR/dlambda one
-forward difference, one extra residual per Newton iteration).  The next tangent
+whose (K + 1) x (K + 1) Jacobian [[J, R_lambda], [(W tz)^T, tl]] is solved by
+block elimination on the ``splu`` factors of J (J the problem's own sparse
+Jacobian; R_lambda = dR/dlambda one forward difference, one extra residual per
+Newton iteration), refined once.  The next tangent
 solves [[J, R_lambda], [(W t_k)^T, tl_k]] t = (0, 1), normalised, so it keeps the
 orientation of t_k and passes folds.  A fold (a limit point in lambda) is where
 tl changes sign between two points; it is then located by a regula falsi in the
@@ -302,14 +303,23 @@ def pseudo_arclength(
     z = np.array(z0, float)
     lam = float(lam0)
 
-    def bordered(J, r_lam, tz, tl):
-        return sp.bmat(
-            [
-                [sp.csc_matrix(J), sp.csc_matrix(r_lam[:, None])],
-                [sp.csr_matrix((weights * tz)[None, :]), sp.csc_matrix([[tl]])],
-            ],
-            format="csc",
-        )
+    def bordered(J, r_lam, tz, tl, rhs):
+        """Solve [[J, r_lam], [(W tz)^T, tl]] x = rhs by block elimination on the LU of
+        J (the dense border row would make SuperLU fill in: 1 s instead of 10 ms for
+        5e3 unknowns), with one step of iterative refinement (J is near-singular at
+        a fold)."""
+        lu = spla.splu(sp.csc_matrix(J))
+        a = lu.solve(r_lam)
+        row = weights * tz
+
+        def solve(f):
+            b = lu.solve(f[:-1])
+            mu = (f[-1] - row @ b) / (tl - row @ a)
+            return np.append(b - mu * a, mu)
+
+        x = solve(rhs)
+        defect = rhs - np.append(J @ x[:-1] + r_lam * x[-1], row @ x[:-1] + tl * x[-1])
+        return x + solve(defect)
 
     def tangent(z, lam, previous):
         res = family.residual(z, lam)
@@ -322,7 +332,7 @@ def pseudo_arclength(
         else:
             rhs = np.zeros(z.size + 1)
             rhs[-1] = 1.0
-            t = spla.splu(bordered(J, r_lam, previous[:-1], previous[-1])).solve(rhs)
+            t = bordered(J, r_lam, previous[:-1], previous[-1], rhs)
         size = math.sqrt(float(np.sum(weights * t[:-1] ** 2) + t[-1] ** 2))
         return t / size
 
@@ -338,7 +348,7 @@ def pseudo_arclength(
             except ValueError as exc:  # parameters out of their range
                 raise _Failure(str(exc)) from exc
             arc = float(np.sum(weights * t[:-1] * (x - zp)) + t[-1] * (lx - lp))
-            delta = spla.splu(bordered(J, r_lam, t[:-1], t[-1])).solve(-np.append(res, arc))
+            delta = bordered(J, r_lam, t[:-1], t[-1], -np.append(res, arc))
             x, lx = x + delta[:-1], float(lx + delta[-1])
             if not (np.all(np.isfinite(x)) and math.isfinite(lx)):
                 raise _Failure("non-finite iterate")
