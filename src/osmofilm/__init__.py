@@ -29,6 +29,7 @@ from .run.config import (
     default_times,
 )
 from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
+from .run.continuation import ContinuationError, continuation, phase_boundary
 from .run.fronts import TravellingFront, travelling_front
 from .run.steady import arrested_state
 from .run.trackers import Checkpoint, ProgressBar, Tracker
@@ -39,6 +40,7 @@ from .version import __version__
 
 __all__ = [
     "Checkpoint",
+    "ContinuationError",
     "Domain",
     "Grid",
     "InitialDrop",
@@ -58,11 +60,13 @@ __all__ = [
     "TravellingFront",
     "arrested_state",
     "classify",
+    "continuation",
     "default_times",
     "load",
     "load_sweep",
     "observables",
     "parabolic_drop",
+    "phase_boundary",
     "refined_grid",
     "resume",
     "save",

@@ -8,5 +8,6 @@ mesh follows the front: fixed, regrid, moving), :mod:`~osmofilm.run.driver`
 :mod:`~osmofilm.run.history` (output samples), :mod:`~osmofilm.run.front` (front
 detection), :mod:`~osmofilm.run.steady` (arrested states by Newton's method, the
 front position an unknown), :mod:`~osmofilm.run.fronts` (travelling fronts in the
-co-moving frame).
+co-moving frame), :mod:`~osmofilm.run.continuation` (their branches in a parameter,
+the arrest boundary g_c(s)).
 """

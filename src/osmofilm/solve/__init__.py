@@ -7,6 +7,7 @@ Modules: :mod:`~osmofilm.solve.layout` (where each unknown and equation sits, ba
 :mod:`~osmofilm.solve.regrid` (grids that follow the front by regridding, conservative
 transfer), :mod:`~osmofilm.solve.mesh` (the moving mesh),
 :mod:`~osmofilm.solve.stepper` (IDA on one DAE), :mod:`~osmofilm.solve.pinned` (steady
-problems with the front position or speed as an unknown, bordered Newton).  Uses only
+problems with the front position or speed as an unknown, bordered Newton),
+:mod:`~osmofilm.solve.continuation` (pseudo-arclength continuation, folds).  Uses only
 :mod:`osmofilm.model`.
 """
