@@ -28,8 +28,8 @@ from .run.config import (
     StopRules,
     default_times,
 )
-from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
 from .run.continuation import ContinuationError, continuation, phase_boundary
+from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
 from .run.fronts import TravellingFront, travelling_front
 from .run.steady import arrested_state
 from .run.trackers import Checkpoint, ProgressBar, Tracker

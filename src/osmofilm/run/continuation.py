@@ -30,7 +30,14 @@ from ..run.steady import stability
 from ..solve.continuation import SCALES, ParameterFamily, pseudo_arclength
 from ..solve.dae import PSI, XI, H
 from ..solve.mesh import BandMapping
-from ..solve.pinned import NVAR, CoMovingProblem, PinnedProblem, bordered_newton, growth_rates
+from ..solve.pinned import (
+    NVAR,
+    BorderedNewtonError,
+    CoMovingProblem,
+    PinnedProblem,
+    bordered_newton,
+    growth_rates,
+)
 from ..version import __version__
 
 __all__ = ["ContinuationError", "continuation", "phase_boundary", "start_of"]
@@ -88,7 +95,8 @@ def start_of(solution):
     Raises
     ------
     ValueError
-        Anything else (a simulation result, a fixed-grid or passive arrested state).
+        Anything else (a simulation result, a fixed-grid or passive arrested state),
+        or a start that is not a solution (Newton from it fails in 20 iterations).
 
     Examples
     --------
@@ -147,7 +155,13 @@ def start_of(solution):
         problem = factory(params)
         y, _ = problem.dae.consistent_initial(fields)
         z = problem.pack(y, speed)
-    z = bordered_newton(problem, z, max_iter=20).z
+    try:
+        z = bordered_newton(problem, z, max_iter=20).z
+    except BorderedNewtonError as exc:
+        raise ValueError(
+            f"the start is not a solution of its parameters ({kind}: Newton from it ends at "
+            f"scaled residual {exc.residual:.3g})"
+        ) from exc
     return kind, params, factory, z
 
 

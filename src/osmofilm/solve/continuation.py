@@ -164,7 +164,7 @@ def parameter_derivative(family, z: np.ndarray, lam: float, res: np.ndarray | No
     return (family.residual(z, lam + delta) - res) / delta
 
 
-@dataclass
+@dataclass(eq=False)
 class BranchPoint:
     """One point of a branch: the solution, lambda, the tangent's lambda component
     ``tl`` (d lambda / d sigma), the arclength, the Newton iterations and scaled
