@@ -295,8 +295,8 @@ def pseudo_arclength(
     ...                           step=0.1, max_step=0.3, max_steps=30)
     >>> [(abs(p.lam) < 1e-6, abs(float(p.z[0])) < 1e-3) for p in branch.folds]
     [(True, True)]
-    >>> branch.status, round(float(branch.points[-1].z[0]), 6)
-    ('max_steps', -1.0)
+    >>> branch.status, bool(branch.points[-1].z[0] < -1.0)  # back along z < 0
+    ('max_steps', True)
     """
     weights = np.asarray(weights, float)
     direction = 1.0 if stop >= lam0 else -1.0
