@@ -75,7 +75,7 @@ def _mapping_of(attrs: dict) -> BandMapping:
     return BandMapping(**values, far_field=str(attrs.get("grid_far_field", "stretch")))
 
 
-def start_of(solution):
+def start_of(solution, tol: float = 1e-3):
     """(kind, params, factory, z) of a solution to continue.
 
     ``factory(params)`` builds the discrete problem (a
@@ -156,7 +156,7 @@ def start_of(solution):
         y, _ = problem.dae.consistent_initial(fields)
         z = problem.pack(y, speed)
     try:
-        z = bordered_newton(problem, z, max_iter=20).z
+        z = bordered_newton(problem, z, tol=tol, max_iter=20).z
     except BorderedNewtonError as exc:
         raise ValueError(
             f"the start is not a solution of its parameters ({kind}: Newton from it ends at "
@@ -196,12 +196,13 @@ def _end_record(kind, params, problem, z):
 
 
 def _weights(z: np.ndarray) -> np.ndarray:
-    """1 / (K scale^2) per unknown: scale the largest |value| of each field (the
-    extra unknown: max(|value|, 1)), so the state counts as its relative RMS change."""
+    """1 / (K scale^2) per unknown: scale the largest |value| of each field at z (the
+    extra unknown: max(|value|, 1)), so the state counts as its relative RMS change;
+    evaluated afresh at every point (xi grows like s along a branch in s)."""
     w = np.empty(z.size)
     n_state = z.size - 1
     for k in range(NVAR):
-        scale = max(float(np.abs(z[k:-1:NVAR]).max()), 1e-12)
+        scale = max(float(np.abs(z[k:-1:NVAR]).max()), 1e-8)
         w[k:-1:NVAR] = 1.0 / (n_state * scale**2)
     w[-1] = 1.0 / max(abs(float(z[-1])), 1.0) ** 2
     return w
@@ -219,6 +220,7 @@ def continuation(
     scale: str | None = None,
     stability_every: int = 1,
     stop_at_fold: bool = False,
+    values=(),
     tol: float = 1e-3,
     raise_on_failure: bool = True,
     log=None,
@@ -257,6 +259,9 @@ def continuation(
         removed (:func:`osmofilm.run.fronts.front_stability`).  0.1-0.5 s a point.
     stop_at_fold : bool
         End at the first fold.
+    values : sequence of float
+        Parameter values to land on exactly on the way (marked ``on_value = 1``):
+        a curve on a chosen grid with long steps in between.
     tol : float
         Corrector tolerance on the scaled residual
         (:func:`osmofilm.solve.pinned.row_scales`).
@@ -274,7 +279,8 @@ def continuation(
         arrested), ``front`` (the inflection, :func:`osmofilm.run.front.front_position`,
         L: lab frame for arrested states, co-moving for fronts), ``h_max`` (h_a),
         ``leading_growth_rate`` (1/T, NaN where not computed), ``stable`` (1, 0, or
-        -1 where not computed), ``fold`` (1 at a located fold), ``newton_iterations``
+        -1 where not computed), ``fold`` (1 at a located fold), ``on_value`` (1 at
+        the points landed on ``values``), ``newton_iterations``
         and ``residual`` (scaled).  Attributes: ``kind = 'branch'``, ``branch_of``
         ('arrested_state' or 'travelling_front'), ``parameter``, ``scale``,
         ``stop``, ``status`` ('reached', 'fold', 'max_steps' or 'failed'),
@@ -310,7 +316,7 @@ def continuation(
     scale = scale or ("log" if parameter in ("softness", "growth_rate") else "linear")
     if scale not in SCALES:
         raise ValueError(f"scale must be one of {SCALES}, got {scale!r}")
-    kind, params, factory, z0 = start_of(solution)
+    kind, params, factory, z0 = start_of(solution, tol)
     params.replace(**{parameter: float(stop)})  # validates the target
     family = ParameterFamily(factory, params, parameter, scale)
     lam0 = family.coordinate(getattr(params, parameter))
@@ -348,13 +354,14 @@ def continuation(
         z0,
         lam0,
         lam_stop,
-        weights=_weights(z0),
+        weights=_weights,
         step=step,
         min_step=min_step,
         max_step=max_step,
         max_steps=max_steps,
         tol=tol,
         stop_at_fold=stop_at_fold,
+        marks=[family.coordinate(float(v)) for v in values],
         measure=measure,
         log=log,
     )
@@ -364,6 +371,7 @@ def continuation(
         parameter: [family.value(p.lam) for p in points],
         "arclength": [p.arclength for p in points],
         "fold": [int(p.fold) for p in points],
+        "on_value": [int(p.mark) for p in points],
         "newton_iterations": [p.iterations for p in points],
         "residual": [p.residual for p in points],
     }
@@ -378,6 +386,7 @@ def continuation(
         parameter: "1",
         "arclength": "1",
         "fold": "1",
+        "on_value": "1",
         "centre": "L",
         "front": "L",
         "speed": "L T-1",

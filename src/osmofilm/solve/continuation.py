@@ -168,8 +168,9 @@ def parameter_derivative(family, z: np.ndarray, lam: float, res: np.ndarray | No
 class BranchPoint:
     """One point of a branch: the solution, lambda, the tangent's lambda component
     ``tl`` (d lambda / d sigma), the arclength, the Newton iterations and scaled
-    residual, the step length that reached it, whether it is a located fold, and
-    ``extra`` (what the caller's ``measure`` returned).
+    residual, the step length that reached it, whether it is a located fold,
+    ``extra`` (what the caller's ``measure`` returned) and whether it was landed on
+    one of the ``marks`` of :func:`pseudo_arclength`.
 
     Examples
     --------
@@ -187,6 +188,7 @@ class BranchPoint:
     step: float = math.nan
     fold: bool = False
     extra: dict = field(default_factory=dict)
+    mark: bool = False
 
 
 @dataclass
@@ -222,7 +224,7 @@ def pseudo_arclength(
     lam0: float,
     stop: float,
     *,
-    weights: np.ndarray,
+    weights,
     step: float = 0.02,
     min_step: float = 1e-5,
     max_step: float = 0.2,
@@ -233,6 +235,7 @@ def pseudo_arclength(
     grow: float = 1.6,
     stop_at_fold: bool = False,
     fold_tol: float = 1e-3,
+    marks=(),
     measure: Callable | None = None,
     log: Callable | None = None,
 ) -> Branch:
@@ -248,9 +251,11 @@ def pseudo_arclength(
         A solution at ``lam0`` (its norm below ``tol``).
     lam0, stop : float
         Start and target of lambda; the branch sets out towards ``stop``.
-    weights : numpy.ndarray, shape (K,)
+    weights : numpy.ndarray, shape (K,), or callable
         w_i of the arclength norm (e.g. 1 / (K scale_i^2), so that the state
-        counts as its relative RMS change).
+        counts as its relative RMS change), or ``weights(z)`` returning them,
+        evaluated afresh at every point (for fields whose size changes by orders
+        of magnitude along the branch).
     step, min_step, max_step : float
         First, smallest and largest arclength step.
     max_steps : int
@@ -266,6 +271,10 @@ def pseudo_arclength(
         End the branch at the first located fold (status 'fold').
     fold_tol : float
         A fold is located when ``|tl|`` < fold_tol (or after 8 trials).
+    marks : sequence of float
+        Values of lambda to land on exactly on the way (Newton at fixed lambda from
+        the interpolated state when a step passes one; ``mark = True``), so that
+        the steps can be long and the output still on a chosen grid.
     measure : callable, optional
         ``measure(z, lam)`` returns a dict stored in each point's ``extra``
         (e.g. the stability), evaluated at every point kept.
@@ -298,7 +307,15 @@ def pseudo_arclength(
     >>> branch.status, bool(branch.points[-1].z[0] < -1.0)  # back along z < 0
     ('max_steps', True)
     """
-    weights = np.asarray(weights, float)
+    if callable(weights):
+        weigh = weights
+    else:
+        fixed_weights = np.asarray(weights, float)
+
+        def weigh(z):
+            return fixed_weights
+
+    weights = weigh(np.asarray(z0, float))
     direction = 1.0 if stop >= lam0 else -1.0
     z = np.array(z0, float)
     lam = float(lam0)
@@ -398,6 +415,8 @@ def pseudo_arclength(
     points: list[BranchPoint] = []
     keep(BranchPoint(z, lam, float(t[-1]), 0.0, 0, norm0, 0.0))
     sigma, ds = 0.0, float(step)
+    pending = sorted((float(m) for m in marks), key=lambda m: direction * m)
+    pending = [m for m in pending if (m - lam) * direction > 0 and (stop - m) * direction > 0]
     for _ in range(max_steps):
         while True:
             try:
@@ -430,6 +449,18 @@ def pseudo_arclength(
                     )
                 )
                 return Branch(points, "reached")
+        # Marks passed by this step (before any fold of it: the branch is monotone in lambda
+        # between folds, and a step that passes a fold is caught below).
+        if np.sign(tn[-1]) == np.sign(t[-1]):
+            while pending and (ln - pending[0]) * direction >= 0.0:
+                m = pending.pop(0)
+                frac = (m - lam) / (ln - lam)
+                try:
+                    zm, itm, nm = fixed(z + frac * (zn - z), m, m)
+                except _Failure:
+                    continue
+                tlm = float(t[-1] + frac * (tn[-1] - t[-1]))
+                keep(BranchPoint(zm, m, tlm, sigma + frac * ds, itm, nm, ds, mark=True))
         # A fold between (z, lam) and (zn, ln): locate it by regula falsi in the arclength.
         if np.sign(tn[-1]) != np.sign(t[-1]) and t[-1] != 0.0:
             a, fa, b, fb = 0.0, float(t[-1]), ds, float(tn[-1])
@@ -455,6 +486,7 @@ def pseudo_arclength(
                     return Branch(points, "fold")
         sigma += ds
         z, lam, t = zn, ln, tn
+        weights = weigh(z)
         keep(BranchPoint(z, lam, float(t[-1]), sigma, iterations, norm, ds))
         if iterations <= fast:
             ds = min(ds * grow, max_step)

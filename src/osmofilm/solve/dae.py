@@ -29,6 +29,9 @@ from ..model.parameters import Parameters
 from .geometry import FixedGeometry, MovingGeometry
 from .layout import EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, PSI, XI, E, H, Layout, M, P
 
+#: Jacobian patterns by (size, track_exchange): they depend on the layout only.
+_PATTERNS: dict = {}
+
 __all__ = [
     "FilmDAE",
     "H",
@@ -385,7 +388,11 @@ class FilmDAE:
         return blocks
 
     def sparsity(self) -> sp.csc_matrix:
-        """Block-tridiagonal CSC pattern of the Jacobian (cached)."""
+        """Block-tridiagonal CSC pattern of the Jacobian (cached, and shared by all DAEs
+        of the same layout: steady solvers and continuation build many)."""
+        key = (self.size, self.track_exchange)
+        if self._pattern is None and key in _PATTERNS:
+            self._pattern, self._csc_order = _PATTERNS[key]
         if self._pattern is None:
             rows, cols, valid = self.layout.block_coordinates()
             order = np.flatnonzero(valid.ravel())
@@ -399,6 +406,9 @@ class FilmDAE:
             self._csc_order = csc.data.astype(np.int64) - 1  # index into the flat blocks
             csc.data[:] = 1.0
             self._pattern = csc
+            if len(_PATTERNS) > 8:
+                _PATTERNS.clear()
+            _PATTERNS[key] = (self._pattern, self._csc_order)
         return self._pattern
 
     def jacobian_sparse(self, t, y, yp, res, cj, JJ) -> None:
