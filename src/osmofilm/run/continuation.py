@@ -230,6 +230,10 @@ def continuation(
     Pseudo-arclength continuation (:func:`osmofilm.solve.continuation.pseudo_arclength`)
     on the bordered sparse system of the solver: the nodal unknowns and the front
     position c (arrested states) or the speed v (fronts), plus the parameter.
+    The grid stays that of the start: along a long branch (e.g. a front continued
+    over decades of s) the front's shape drifts from the band it was pinned in and
+    the corrector needs more iterations (5-7 instead of 2-3 at s ~ 10-300 for a
+    front started at s = 1e-2).
     Steps grow after fast corrector convergence and shrink after a failure; a
     fold (the parameter's tangent component changing sign) is located between
     the two points that bracket it and marked.
@@ -499,6 +503,15 @@ def phase_boundary(
     g* = 1.386e-6 < g_c = 1.416e-6; in between a stable cap and a stable
     spreading front coexist, and a drop that starts small, as in the time-stepped
     phase diagram, arrests as the smaller cap.)
+
+    Measured (``benchmarks/studies/continuation.py``, 19 softnesses in 38 s):
+    g_c = 5.102e-7 for s <= 1 (the rigid limit), 5.33e-7 (1e2), 6.50e-7 (1e3),
+    1.416e-6 (1e4), 4.283e-6 (1e5), 5.590e-6 (1e6), 5.748e-6 (1e7); every cell of
+    the time-stepped phase diagram (Fig. 4) classified arrested lies below, every
+    spreading one above.  The caps at the fold span 640 L (rigid) to 200 L (s >=
+    1e6).  At s = 3.16e4 the branch rises to g* almost monotonically and its fold
+    lies at a cap of 1020 L, where the domain end matters: there g_c is known to
+    ~4e-4 only (two seeds gave 2.7935e-6 and 2.7945e-6).
 
     The states at the softnesses are reached by continuation in log s at g =
     ``growth_rate_start`` from one ``seed`` (default: :func:`arrested_state
