@@ -53,6 +53,20 @@ def test_the_stepper_locates_the_fold_of_an_algebraic_branch_and_passes_it():
     reached = pseudo_arclength(Parabola(), np.array([1.0, 2.0]), -1.0, -0.25, weights=np.ones(2))
     assert reached.status == "reached" and reached.points[-1].lam == -0.25
     assert reached.points[-1].z[0] == pytest.approx(0.5, rel=1e-8)
+    # Long steps, and still the points on a chosen grid of lambda.
+    marked = pseudo_arclength(
+        Parabola(),
+        np.array([1.0, 2.0]),
+        -1.0,
+        -0.25,
+        weights=np.ones(2),
+        step=0.5,
+        max_step=0.5,
+        marks=[-0.9, -0.6, -0.4],
+    )
+    on = [p for p in marked.points if p.mark]
+    assert [p.lam for p in on] == [-0.9, -0.6, -0.4]
+    assert [p.z[0] for p in on] == pytest.approx(np.sqrt([0.9, 0.6, 0.4]), rel=1e-8)
 
 
 def test_the_stepper_keeps_the_branch_when_it_fails():

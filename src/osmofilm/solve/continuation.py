@@ -433,6 +433,23 @@ def pseudo_arclength(
                         f"{ds:.3g} < min_step = {min_step:g} (last scaled residual "
                         f"{points[-1].residual:.3g})",
                     )
+        # Marks passed by this step (before any fold of it: the branch is monotone in lambda
+        # between folds, and a step that passes a fold is caught below).
+        if np.sign(tn[-1]) == np.sign(t[-1]):
+            while pending and (ln - pending[0]) * direction >= 0.0:
+                m = pending.pop(0)
+                frac = (m - lam) / (ln - lam)
+                try:
+                    zm, itm, nm = fixed(z + frac * (zn - z), m, m)
+                except _Failure:
+                    try:  # from the nearer end of the step
+                        zm, itm, nm = fixed((z if frac < 0.5 else zn).copy(), m, m)
+                    except _Failure:
+                        if log is not None:
+                            log(f"mark lambda = {m:.6g} not landed on (Newton failed)")
+                        continue
+                tlm = float(t[-1] + frac * (tn[-1] - t[-1]))
+                keep(BranchPoint(zm, m, tlm, sigma + frac * ds, itm, nm, ds, mark=True))
         # Passed the target: land on it exactly.
         if (ln - stop) * direction >= 0.0 and not (lam - stop) * direction >= 0.0:
             frac = (stop - lam) / (ln - lam)
@@ -449,18 +466,6 @@ def pseudo_arclength(
                     )
                 )
                 return Branch(points, "reached")
-        # Marks passed by this step (before any fold of it: the branch is monotone in lambda
-        # between folds, and a step that passes a fold is caught below).
-        if np.sign(tn[-1]) == np.sign(t[-1]):
-            while pending and (ln - pending[0]) * direction >= 0.0:
-                m = pending.pop(0)
-                frac = (m - lam) / (ln - lam)
-                try:
-                    zm, itm, nm = fixed(z + frac * (zn - z), m, m)
-                except _Failure:
-                    continue
-                tlm = float(t[-1] + frac * (tn[-1] - t[-1]))
-                keep(BranchPoint(zm, m, tlm, sigma + frac * ds, itm, nm, ds, mark=True))
         # A fold between (z, lam) and (zn, ln): locate it by regula falsi in the arclength.
         if np.sign(tn[-1]) != np.sign(t[-1]) and t[-1] != 0.0:
             a, fa, b, fb = 0.0, float(t[-1]), ds, float(tn[-1])
