@@ -28,6 +28,7 @@ from .run.config import (
     StopRules,
     default_times,
 )
+from .run.continuation import ContinuationError, continuation, phase_boundary
 from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
 from .run.fronts import TravellingFront, travelling_front
 from .run.steady import arrested_state
@@ -39,6 +40,7 @@ from .version import __version__
 
 __all__ = [
     "Checkpoint",
+    "ContinuationError",
     "Domain",
     "Grid",
     "InitialDrop",
@@ -58,11 +60,13 @@ __all__ = [
     "TravellingFront",
     "arrested_state",
     "classify",
+    "continuation",
     "default_times",
     "load",
     "load_sweep",
     "observables",
     "parabolic_drop",
+    "phase_boundary",
     "refined_grid",
     "resume",
     "save",

@@ -1,0 +1,674 @@
+"""Branches of arrested states and travelling fronts, continued in a model parameter.
+
+:func:`continuation` follows the solution of :func:`osmofilm.arrested_state
+<osmofilm.run.steady.arrested_state>` (the pinned problem: band centre c an
+unknown) or of :func:`osmofilm.travelling_front <osmofilm.run.fronts.travelling_front>`
+(the co-moving problem: speed v an unknown) in one field of
+:class:`~osmofilm.Parameters`, by the pseudo-arclength stepper of
+:mod:`osmofilm.solve.continuation` on the bordered sparse system (the solver's own
+unknowns plus the parameter; dR/dlambda one forward difference).  The grid (the
+band mapping and cell count of an arrested state, the co-moving grid of a front)
+stays that of the start along the branch.  Units: lengths in L, speeds in L / T,
+growth rates in 1 / T.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import xarray as xr
+
+from ..io.results import netcdf_attrs
+from ..model.grid import Grid
+from ..model.initial import State
+from ..model.parameters import Parameters, parameters_of
+from ..run.front import front_position
+from ..run.fronts import TravellingFront
+from ..run.steady import stability
+from ..solve.continuation import SCALES, ParameterFamily, pseudo_arclength
+from ..solve.dae import PSI, XI, H
+from ..solve.mesh import BandMapping
+from ..solve.pinned import (
+    NVAR,
+    BorderedNewtonError,
+    CoMovingProblem,
+    PinnedProblem,
+    bordered_newton,
+    growth_rates,
+)
+from ..version import __version__
+
+__all__ = ["ContinuationError", "continuation", "phase_boundary", "start_of"]
+
+
+class ContinuationError(RuntimeError):
+    """A branch that could not be continued to its end.
+
+    Attributes
+    ----------
+    branch : xarray.Dataset
+        The branch computed so far (as :func:`continuation` returns it, with
+        ``status = 'failed'``).
+    value : float
+        The parameter value of the last point reached.
+    residual : float
+        The scaled residual norm of the last point.
+
+    Examples
+    --------
+    >>> from osmofilm.run.continuation import ContinuationError
+    >>> error = ContinuationError("stopped", None, 2e-6, 1e-4)
+    >>> error.value, error.residual
+    (2e-06, 0.0001)
+    """
+
+    def __init__(self, message: str, branch=None, value: float = math.nan, residual=math.nan):
+        super().__init__(message)
+        self.branch, self.value, self.residual = branch, value, residual
+
+
+def _mapping_of(attrs: dict) -> BandMapping:
+    names = ("length", "fine_spacing", "band", "max_spacing", "growth", "behind_spacing")
+    values = {k: float(attrs[f"grid_{k}"]) for k in names if f"grid_{k}" in attrs}
+    return BandMapping(**values, far_field=str(attrs.get("grid_far_field", "stretch")))
+
+
+def start_of(solution, tol: float = 1e-3):
+    """(kind, params, factory, z) of a solution to continue.
+
+    ``factory(params)`` builds the discrete problem (a
+    :class:`~osmofilm.solve.pinned.PinnedProblem` or
+    :class:`~osmofilm.solve.pinned.CoMovingProblem`) on the solution's grid, and
+    z solves it (polished by Newton to the solver's tolerance).
+
+    Parameters
+    ----------
+    solution : xarray.Dataset or TravellingFront
+        A result of :func:`osmofilm.arrested_state
+        <osmofilm.run.steady.arrested_state>` with ``steady_method = 'pinned'``
+        (g > 0), or of :func:`osmofilm.travelling_front
+        <osmofilm.run.fronts.travelling_front>` (the TravellingFront or its
+        ``.dataset``).
+
+    Raises
+    ------
+    ValueError
+        Anything else (a simulation result, a fixed-grid or passive arrested state),
+        or a start that is not a solution (Newton from it fails in 20 iterations).
+
+    Examples
+    --------
+    >>> from osmofilm.run.continuation import start_of
+    >>> start_of("a drop")
+    Traceback (most recent call last):
+    ...
+    ValueError: continuation starts from a result of arrested_state or travelling_front, got str
+    """
+    if isinstance(solution, TravellingFront):
+        p = solution.problem
+
+        def factory(params):
+            return CoMovingProblem(params, p.grid, p.pin, p.level, p.speed_scale)
+
+        return "travelling_front", p.params, factory, np.array(solution.z, float)
+    kind = solution.attrs.get("kind") if isinstance(solution, xr.Dataset) else None
+    if kind == "branch":  # its last point
+        solution = _end_of(solution)
+        kind = solution.attrs["kind"]
+    if kind not in ("arrested_state", "travelling_front"):
+        what = type(solution).__name__
+        if isinstance(solution, xr.Dataset):
+            what = f"a Dataset of kind {kind!r}"
+        raise ValueError(
+            f"continuation starts from a result of arrested_state or travelling_front, got {what}"
+        )
+    attrs, params = solution.attrs, parameters_of(solution)
+    fields = State(*(np.atleast_2d(solution[k].values)[-1] for k in ("h", "psi", "xi")))
+    if kind == "arrested_state":
+        if attrs.get("steady_method") != "pinned":
+            raise ValueError(
+                "continuation needs an arrested state of the pinned solver (front an unknown, "
+                f"g > 0), got steady_method = {attrs.get('steady_method')!r}"
+            )
+        mapping = _mapping_of(attrs)
+        centre, level = float(attrs["steady_centre"]), float(attrs["steady_level"])
+        cells, geometry = solution.sizes["x"] - 1, str(attrs.get("grid_geometry", "planar"))
+
+        def factory(params):
+            return PinnedProblem(params, mapping, cells, level, geometry=geometry)
+
+        problem = factory(params)
+        y, _ = problem.dae(centre).consistent_initial(fields)
+        z = problem.pack(y, centre)
+    else:
+        x = solution.x.values
+        grid = Grid(x, settings={"kind": "comoving"}, geometry="planar")
+        pin = int(np.argmin(np.abs(x - float(attrs["front_pin"]))))
+        level, speed = float(attrs["front_level"]), float(attrs["front_speed"])
+        scale = 10.0 ** math.floor(math.log10(abs(speed)))
+
+        def factory(params):
+            return CoMovingProblem(params, grid, pin, level, scale)
+
+        problem = factory(params)
+        y, _ = problem.dae.consistent_initial(fields)
+        z = problem.pack(y, speed)
+    try:
+        z = bordered_newton(problem, z, tol=tol, max_iter=20).z
+    except BorderedNewtonError as exc:
+        raise ValueError(
+            f"the start is not a solution of its parameters ({kind}: Newton from it ends at "
+            f"scaled residual {exc.residual:.3g})"
+        ) from exc
+    return kind, params, factory, z
+
+
+def _end_of(branch: xr.Dataset) -> xr.Dataset:
+    """The last point of a branch as the solution Dataset :func:`start_of` reads."""
+    attrs = {k[4:]: v for k, v in branch.attrs.items() if k.startswith("end_")}
+    fields = {k: ("x", branch[f"end_{k}"].values) for k in ("h", "psi", "xi")}
+    return xr.Dataset(fields, coords={"x": branch.x.values}, attrs=attrs)
+
+
+def _end_record(kind, params, problem, z):
+    """Variables and attributes (``end_*``) of the branch's last solution."""
+    y = problem.state(z)
+    attrs = {"kind": kind, "param": params.as_dict()}
+    if kind == "arrested_state":
+        c = problem.centre(z)
+        x = problem.dae(c).grid.nodes
+        attrs["grid"] = dict(problem.mapping.as_dict(), geometry=problem.geometry)
+        attrs["steady"] = {"method": "pinned", "centre": c, "level": problem.level}
+    else:
+        x = problem.grid.nodes
+        attrs["front"] = {
+            "pin": float(x[problem.pin]),
+            "level": problem.level,
+            "speed": problem.speed(z),
+        }
+    variables = {
+        f"end_{name}": ("x", y[var::NVAR], {"units": "h_a"})
+        for name, var in (("h", H), ("psi", PSI), ("xi", XI))
+    }
+    return variables, {"x": x}, netcdf_attrs(attrs, prefix="end_")
+
+
+def _weights(z: np.ndarray) -> np.ndarray:
+    """1 / (K scale^2) per unknown: scale the largest |value| of each field at z (the
+    extra unknown: max(|value|, 1)), so the state counts as its relative RMS change;
+    evaluated afresh at every point (xi grows like s along a branch in s)."""
+    w = np.empty(z.size)
+    n_state = z.size - 1
+    for k in range(NVAR):
+        scale = max(float(np.abs(z[k:-1:NVAR]).max()), 1e-8)
+        w[k:-1:NVAR] = 1.0 / (n_state * scale**2)
+    w[-1] = 1.0 / max(abs(float(z[-1])), 1.0) ** 2
+    return w
+
+
+def continuation(
+    solution,
+    parameter: str,
+    stop: float,
+    *,
+    step: float = 0.02,
+    max_step: float = 0.1,
+    min_step: float = 1e-4,
+    max_steps: int = 100,
+    scale: str | None = None,
+    stability_every: int = 1,
+    stop_at_fold: bool = False,
+    values=(),
+    tol: float = 1e-3,
+    raise_on_failure: bool = True,
+    log=None,
+) -> xr.Dataset:
+    """Continue an arrested state or a travelling front in ``parameter`` towards ``stop``.
+
+    Pseudo-arclength continuation (:func:`osmofilm.solve.continuation.pseudo_arclength`)
+    on the bordered sparse system of the solver: the nodal unknowns and the front
+    position c (arrested states) or the speed v (fronts), plus the parameter.
+    The grid stays that of the start: along a long branch (e.g. a front continued
+    over decades of s) the front's shape drifts from the band it was pinned in and
+    the corrector needs more iterations (5-7 instead of 2-3 at s ~ 10-300 for a
+    front started at s = 1e-2).
+    Steps grow after fast corrector convergence and shrink after a failure; a
+    fold (the parameter's tangent component changing sign) is located between
+    the two points that bracket it and marked.
+
+    Parameters
+    ----------
+    solution : xarray.Dataset or TravellingFront
+        The start: a result of :func:`osmofilm.arrested_state
+        <osmofilm.run.steady.arrested_state>` (pinned, g > 0) or of
+        :func:`osmofilm.travelling_front <osmofilm.run.fronts.travelling_front>`.
+    parameter : str
+        A field of :class:`~osmofilm.Parameters` ('growth_rate', 'softness', 'phi_eq', ...).
+    stop : float
+        The target value of the parameter (its units, dimensionless).
+    step, max_step, min_step : float
+        First, largest and smallest arclength step, in units of the continuation
+        coordinate: decades of the parameter (scale 'log') or multiples of its
+        starting value ('linear'), the state counted as its relative RMS change.
+    max_steps : int
+        Cap on the steps.
+    scale : {'log', 'linear'}, optional
+        Default 'log' for softness and growth_rate, 'linear' otherwise.
+    stability_every : int
+        The leading growth rate at every n-th point (and at folds and the last
+        point); 0: never.  Arrested states: :func:`osmofilm.run.steady.stability`
+        on the nodes X(c); fronts: the bordered eigenproblem, the translation mode
+        removed (:func:`osmofilm.run.fronts.front_stability`).  0.1-0.5 s a point.
+    stop_at_fold : bool
+        End at the first fold.
+    values : sequence of float
+        Parameter values to land on exactly on the way (marked ``on_value = 1``):
+        a curve on a chosen grid with long steps in between.
+    tol : float
+        Corrector tolerance on the scaled residual
+        (:func:`osmofilm.solve.pinned.row_scales`).
+    raise_on_failure : bool
+        Raise :class:`ContinuationError` (with ``.branch``) if the branch stops
+        short of ``stop`` by a failure; False: return it with ``status = 'failed'``.
+    log : callable, optional
+        Called with one line of text per point (e.g. ``print``).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``point`` (in arclength order): ``<parameter>`` (the value),
+        ``arclength``, ``speed`` (L/T; fronts) or ``centre`` (band centre, L;
+        arrested), ``front`` (the inflection, :func:`osmofilm.run.front.front_position`,
+        L: lab frame for arrested states, co-moving for fronts), ``h_max`` (h_a),
+        ``leading_growth_rate`` (1/T, NaN where not computed), ``stable`` (1, 0, or
+        -1 where not computed), ``fold`` (1 at a located fold), ``on_value`` (1 at
+        the points landed on ``values``), ``newton_iterations``
+        and ``residual`` (scaled).  Attributes: ``kind = 'branch'``, ``branch_of``
+        ('arrested_state' or 'travelling_front'), ``parameter``, ``scale``,
+        ``stop``, ``status`` ('reached', 'fold', 'max_steps' or 'failed'),
+        ``message``, ``folds`` (the parameter at the folds), ``elapsed`` (s), the
+        settings (``setting_*``), the fixed parameters (``param_*``) and
+        ``osmofilm_version``.
+
+    Raises
+    ------
+    ValueError
+        An unknown parameter (with the closest name), a start that is no result
+        of arrested_state / travelling_front or not a solution, a 'log' scale of a
+        parameter <= 0, a stop out of the parameter's range.
+    ContinuationError
+        The branch could not be continued (``.branch`` the points so far,
+        ``.value`` and ``.residual`` where it stopped).
+
+    Examples
+    --------
+    The receding front of a semi-infinite film at s = 1e4 continued in g: its speed
+    rises through zero (see :func:`phase_boundary`):
+
+    >>> from osmofilm.run.continuation import continuation
+    >>> continuation("a drop", "growth_rate", 2e-6)
+    Traceback (most recent call last):
+    ...
+    ValueError: continuation starts from a result of arrested_state or travelling_front, got str
+    """
+    if parameter not in Parameters.names():
+        from ..model.parameters import unknown_parameter_message
+
+        raise ValueError(unknown_parameter_message(parameter))
+    scale = scale or ("log" if parameter in ("softness", "growth_rate") else "linear")
+    if scale not in SCALES:
+        raise ValueError(f"scale must be one of {SCALES}, got {scale!r}")
+    kind, params, factory, z0 = start_of(solution, tol)
+    params.replace(**{parameter: float(stop)})  # validates the target
+    family = ParameterFamily(factory, params, parameter, scale)
+    lam0 = family.coordinate(getattr(params, parameter))
+    lam_stop = family.coordinate(float(stop))
+    count = {"n": 0}
+
+    def measure(z, lam):
+        problem = family.problem(lam)
+        out = {}
+        if kind == "arrested_state":
+            c = problem.centre(z)
+            dae = problem.dae(c)
+            y = problem.state(z)
+            out["centre"] = c
+            out["front"] = float(front_position(dae.grid.nodes, y[H::NVAR]))
+        else:
+            out["speed"] = problem.speed(z)
+            y = problem.state(z)
+            out["front"] = float(front_position(problem.grid.nodes, y[H::NVAR]))
+        out["h_max"] = float(y[H::NVAR].max())
+        rate = math.nan
+        if stability_every and count["n"] % stability_every == 0:
+            if kind == "arrested_state":
+                rate = stability(problem.dae(problem.centre(z)), problem.state(z))
+            else:
+                sigma = growth_rates(problem.jacobian(z), problem.mass())
+                rate = float(np.max(sigma.real))
+        count["n"] += 1
+        out["leading_growth_rate"] = rate
+        return out
+
+    started = time.perf_counter()
+    branch = pseudo_arclength(
+        family,
+        z0,
+        lam0,
+        lam_stop,
+        weights=_weights,
+        step=step,
+        min_step=min_step,
+        max_step=max_step,
+        max_steps=max_steps,
+        tol=tol,
+        stop_at_fold=stop_at_fold,
+        marks=[family.coordinate(float(v)) for v in values],
+        measure=measure,
+        log=log,
+    )
+    elapsed = time.perf_counter() - started
+    points = branch.points
+    data = {
+        parameter: [family.value(p.lam) for p in points],
+        "arclength": [p.arclength for p in points],
+        "fold": [int(p.fold) for p in points],
+        "on_value": [int(p.mark) for p in points],
+        "newton_iterations": [p.iterations for p in points],
+        "residual": [p.residual for p in points],
+    }
+    names = ["centre", "front", "h_max", "leading_growth_rate"]
+    if kind == "travelling_front":
+        names[0] = "speed"
+    for name in names:
+        data[name] = [p.extra.get(name, math.nan) for p in points]
+    rates = np.array(data["leading_growth_rate"], float)
+    data["stable"] = np.where(np.isfinite(rates), (rates < 0).astype(int), -1)
+    units = {
+        parameter: "1",
+        "arclength": "1",
+        "fold": "1",
+        "on_value": "1",
+        "centre": "L",
+        "front": "L",
+        "speed": "L T-1",
+        "h_max": "h_a",
+        "leading_growth_rate": "T-1",
+        "stable": "1",
+        "newton_iterations": "1",
+        "residual": "1",
+    }
+    end_lam = points[-1].lam
+    end_vars, end_coords, end_attrs = _end_record(
+        kind, family.parameters(end_lam), family.problem(end_lam), points[-1].z
+    )
+    ds = xr.Dataset(
+        {k: ("point", np.asarray(v), {"units": units.get(k, "1")}) for k, v in data.items()},
+        coords={"point": np.arange(len(points)), **end_coords},
+    )
+    ds = ds.assign(end_vars)
+    ds.x.attrs["units"] = "L"
+    folds = [family.value(p.lam) for p in branch.folds]
+    fixed = {k: v for k, v in params.as_dict().items() if k != parameter}
+    attrs = {
+        "kind": "branch",
+        "branch_of": kind,
+        "parameter": parameter,
+        "scale": scale,
+        "stop": float(stop),
+        "status": branch.status,
+        "message": branch.message,
+        "folds": folds if folds else "none",
+        "elapsed": round(elapsed, 3),
+        "setting": {
+            "step": step,
+            "max_step": max_step,
+            "min_step": min_step,
+            "max_steps": max_steps,
+            "tol": tol,
+            "stability_every": stability_every,
+        },
+        "param": fixed,
+        "osmofilm_version": __version__,
+    }
+    ds.attrs.update(netcdf_attrs(attrs))
+    ds.attrs.update(end_attrs)
+    if branch.status == "failed" and raise_on_failure:
+        last = points[-1]
+        raise ContinuationError(
+            f"{branch.message} ({parameter} = {family.value(last.lam):.6g})",
+            ds,
+            family.value(last.lam),
+            last.residual,
+        )
+    return ds
+
+
+def _fold_search(start, g_max: float, max_steps: int, log) -> dict:
+    """The first fold of the arrested branch through ``start`` as g rises."""
+    br = continuation(
+        start,
+        "growth_rate",
+        g_max,
+        step=0.02,
+        max_step=0.1,
+        max_steps=max_steps,
+        stability_every=0,
+        stop_at_fold=True,
+        raise_on_failure=False,
+        log=log,
+    )
+    out = {"steps": int(br.sizes["point"]), "status": str(br.attrs["status"])}
+    if br.attrs["status"] == "fold":
+        fold = br.isel(point=int(np.flatnonzero(br.fold.values)[0]))
+        out.update(
+            growth_rate=float(fold.growth_rate),
+            front=float(fold.front),
+            h_max=float(fold.h_max),
+        )
+    else:
+        out.update(
+            growth_rate=math.nan,
+            front=math.nan,
+            h_max=math.nan,
+            message=str(br.attrs["message"]) or f"no fold up to g = {g_max:g}",
+        )
+    return out
+
+
+def phase_boundary(
+    softness,
+    params: Parameters | None = None,
+    *,
+    seed: xr.Dataset | None = None,
+    growth_rate_start: float = 1e-6,
+    growth_rate_min: float = 1e-8,
+    growth_rate_max: float = 1e-4,
+    max_steps: int = 60,
+    log=None,
+) -> xr.Dataset:
+    """The arrest boundary g_c(s): the fold of the branch of arrested states in g.
+
+    At each softness the arrested state (a finite cap, :func:`osmofilm.arrested_state
+    <osmofilm.run.steady.arrested_state>`) is continued upwards in g
+    (:func:`continuation`) to the first fold: there the stable branch of caps
+    (their front growing with g) meets an unstable one and both end; above it no
+    arrested state exists near the lower branch and the film spreads.  That fold
+    is ``growth_rate_critical``.  (The branch beyond the fold returns to lower g
+    and approaches, as the cap grows, the g* at which the front of a
+    semi-infinite film stops, the zero of v(g) of :func:`osmofilm.travelling_front
+    <osmofilm.run.fronts.travelling_front>`, which lies below the fold: at s = 1e4
+    g* = 1.386e-6 < g_c = 1.416e-6; in between a stable cap and a stable
+    spreading front coexist, and a drop that starts small, as in the time-stepped
+    phase diagram, arrests as the smaller cap.)
+
+    Measured (``benchmarks/studies/continuation.py``, 19 softnesses in 38 s):
+    g_c = 5.102e-7 for s <= 1 (the rigid limit), 5.33e-7 (1e2), 6.50e-7 (1e3),
+    1.416e-6 (1e4), 4.283e-6 (1e5), 5.590e-6 (1e6), 5.748e-6 (1e7); every cell of
+    the time-stepped phase diagram (Fig. 4) classified arrested lies below, every
+    spreading one above.  The caps at the fold span 640 L (rigid) to 200 L (s >=
+    1e6).  At s = 3.16e4 the branch rises to g* almost monotonically and its fold
+    lies at a cap of 1020 L, where the domain end matters: there g_c is known to
+    ~4e-4 only (two seeds gave 2.7935e-6 and 2.7945e-6).
+
+    The states at the softnesses are reached by continuation in log s at g =
+    ``growth_rate_start`` from one ``seed`` (default: :func:`arrested_state
+    <osmofilm.run.steady.arrested_state>` at the listed softness nearest 1e5, from
+    its default guess run), outwards in both directions; where the arrested
+    state at that g ends (a fold in s) g is lowered 3x and the step retried, down
+    to ``growth_rate_min``.  The grid stays that of the seed (the band mapping of
+    the default planar domain [0, 2000], as the phase diagram's runs).
+
+    Parameters
+    ----------
+    softness : sequence of float
+        The softnesses s (> 0), any order.
+    params : Parameters, optional
+        The other parameters (default ``Parameters()``); softness and growth_rate
+        are set here.
+    seed : xarray.Dataset, optional
+        A pinned arrested state (g > 0) to start from, instead of the default.
+    growth_rate_start, growth_rate_min, growth_rate_max : float
+        g of the continuation in s, the lowest g tried, and the highest g the
+        fold search goes to (units of 1/T).
+    max_steps : int
+        Cap on the steps of each continuation.
+    log : callable, optional
+        Called with a line of text per step.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``softness`` (ascending): ``growth_rate_critical`` (1/T; NaN where
+        no fold was found), ``front_critical`` (the cap's front at the fold, L),
+        ``h_max_critical`` (h_a), ``growth_rate_start`` (the g the fold search
+        set out from), ``steps`` and ``status`` ('fold' or why not).  Attributes:
+        ``method = 'fold'``, ``elapsed`` (s), the fixed parameters (``param_*``),
+        ``osmofilm_version``.
+
+    Raises
+    ------
+    ValueError
+        No softness, a softness <= 0, or a seed that is not a pinned arrested state.
+
+    Examples
+    --------
+    >>> from osmofilm.run.continuation import phase_boundary
+    >>> phase_boundary([])
+    Traceback (most recent call last):
+    ...
+    ValueError: softness must be a non-empty sequence of values > 0, got []
+    """
+    values = np.sort(np.asarray(softness, dtype=float).ravel())
+    if values.size == 0 or not np.all(values > 0):
+        raise ValueError(
+            f"softness must be a non-empty sequence of values > 0, got {list(softness)!r}"
+        )
+    params = params or Parameters()
+    started = time.perf_counter()
+    if seed is None:
+        i0 = int(np.argmin(np.abs(np.log10(values) - 5.0)))
+        seed = _arrested_seed(params.replace(softness=values[i0], growth_rate=growth_rate_start))
+    start_of(seed)  # validates
+    s_seed = float(seed.attrs["param_softness"])
+    g_seed = float(seed.attrs["param_growth_rate"])
+    rows: dict[float, dict] = {}
+
+    def search(state, s, g):
+        result = _fold_search(state, growth_rate_max, max_steps, log)
+        result["growth_rate_start"] = g
+        rows[s] = result
+        if log is not None:
+            log(f"s = {s:g}: g_c = {result['growth_rate']:.6g} ({result['status']})")
+
+    lower = [s for s in values[::-1] if s < s_seed]
+    upper = [s for s in values if s > s_seed]
+    if np.any(values == s_seed):
+        search(seed, s_seed, g_seed)
+    for leg in (lower, upper):
+        current, g = seed, g_seed
+        for s in leg:
+            while True:
+                br = continuation(
+                    current,
+                    "softness",
+                    s,
+                    step=0.05,
+                    max_step=0.2,
+                    max_steps=max_steps,
+                    stability_every=0,
+                    stop_at_fold=True,
+                    raise_on_failure=False,
+                    log=log,
+                )
+                if br.attrs["status"] == "reached":
+                    current = br
+                    break
+                g /= 3.0
+                if g < growth_rate_min:
+                    break
+                lowered = continuation(
+                    current,
+                    "growth_rate",
+                    g,
+                    stability_every=0,
+                    max_steps=max_steps,
+                    raise_on_failure=False,
+                    log=log,
+                )
+                if lowered.attrs["status"] != "reached":
+                    g = 0.0
+                    break
+                current = lowered
+            if g < growth_rate_min:
+                for rest in leg[leg.index(s) :]:
+                    rows[rest] = {
+                        "growth_rate": math.nan,
+                        "front": math.nan,
+                        "h_max": math.nan,
+                        "growth_rate_start": math.nan,
+                        "steps": 0,
+                        "status": f"no arrested state reached at g >= {growth_rate_min:g}",
+                    }
+                break
+            search(current, s, g)
+    order = [rows[s] for s in values]
+    ds = xr.Dataset(
+        {
+            "growth_rate_critical": ("softness", [r["growth_rate"] for r in order]),
+            "front_critical": ("softness", [r["front"] for r in order]),
+            "h_max_critical": ("softness", [r["h_max"] for r in order]),
+            "growth_rate_start": ("softness", [r["growth_rate_start"] for r in order]),
+            "steps": ("softness", [r["steps"] for r in order]),
+            "status": ("softness", [r["status"] for r in order]),
+        },
+        coords={"softness": values},
+    )
+    for name, unit in (
+        ("growth_rate_critical", "T-1"),
+        ("front_critical", "L"),
+        ("h_max_critical", "h_a"),
+        ("growth_rate_start", "T-1"),
+        ("softness", "1"),
+    ):
+        ds[name].attrs["units"] = unit
+    fixed = {k: v for k, v in params.as_dict().items() if k not in ("softness", "growth_rate")}
+    attrs = {
+        "kind": "phase_boundary",
+        "method": "fold",
+        "seed_softness": s_seed,
+        "seed_growth_rate": g_seed,
+        "elapsed": round(time.perf_counter() - started, 3),
+        "param": fixed,
+        "osmofilm_version": __version__,
+    }
+    ds.attrs.update(netcdf_attrs(attrs))
+    return ds
+
+
+def _arrested_seed(params: Parameters) -> xr.Dataset:
+    from ..run.steady import arrested_state
+
+    return arrested_state(params, method="pinned")
