@@ -196,9 +196,10 @@ class MeshSettings:
 
         'moving' for an active film (``params.growth_rate > 0``) with the banded
         Jacobian: its front travels, and the moving mesh follows it in 7-14x fewer
-        steps than regridding (the arrest and headline runs, BENCHMARKS.md).  'regrid' otherwise: a passive drop
-        barely moves, so regridding seldom restarts and its steps are cheaper (the
-        moving mesh took 1.3-1.9x the wall time on passive drops), and the analytic
+        steps than regridding (the arrest and headline runs, BENCHMARKS.md).
+        'regrid' otherwise: a passive drop barely moves, so regridding seldom
+        restarts and its steps are cheaper (the
+        moving mesh took 1.7-2.5x the wall time on passive drops), and the analytic
         ('sparse') Jacobian is written for fixed grids.  Other strategies are
         returned unchanged.
 
