@@ -3,9 +3,12 @@
 The reference is the grid-convergence study committed in benchmarks/convergence/REPORT.md
 (raw data: data/convergence/spread_levels.json): s = 1e4, g = 5.3e-6, the h0max = 20
 drop on [0, 2000], rtol 1e-6, atol 1e-8.  Its Richardson limit of levels 2, 3, 4 is
-r(1e7) = 299.098 (moving mesh; 299.099 regrid), and the default mapping (level 2: fine
+r(1e7) = 299.098 (moving mesh; 299.099 regrid), and 0.2's default mapping (level 2: fine
 spacing 0.25, band 30, max spacing 4, behind spacing 16, growth 1.05) lies above it by
-+0.144 % (moving) and +0.175 % (regrid).  The time error is <= 0.003 % (the report's
++0.144 % (moving) and +0.175 % (regrid).  Today's default (fine spacing 0.125, max
+spacing 8; the moving mesh for this active film) lies +0.038 % above the limit 299.100
+of the study of that default (benchmarks/convergence/default_spacing.py), i.e. +0.039 %
+above 299.098.  The time error is <= 0.003 % (the report's
 "time err L2"); the margin below is ten times that.
 
 A run that moves the front by more than that (a wrong factor in a flux, a changed
@@ -21,7 +24,7 @@ import osmofilm
 #: Richardson limit of the front at t = 1e7 (REPORT.md, q_inf(2,3,4)).
 FRONT_LIMIT = 299.098
 #: The level-2 error against that limit, per mesh (REPORT.md, "err L2" of p(2,3,4)).
-KNOWN_ERROR = {"moving": 0.144e-2, "regrid": 0.175e-2}
+KNOWN_ERROR = {"moving": 0.144e-2, "regrid": 0.175e-2, "default": 0.039e-2}
 #: Ten times the time-integration error of the report.
 MARGIN = 0.03e-2
 #: Level 2 of the study, given explicitly so that a change of the defaults does not
@@ -32,8 +35,8 @@ LEVEL_2 = osmofilm.solve.regrid.RegridPolicy(
 
 
 @pytest.mark.parametrize(
-    "mesh", ["moving", pytest.param("regrid", marks=pytest.mark.slow)]
-)  # moving about 6 s, regrid about 12 s
+    "mesh", ["default", "moving", pytest.param("regrid", marks=pytest.mark.slow)]
+)  # default about 4 s, moving about 6 s, regrid about 12 s
 def test_front_at_1e7_is_the_converged_value_within_the_known_grid_error(mesh):
     params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     times = np.union1d(osmofilm.default_times(1e7), [1e7])  # the study's samples up to 1e7
@@ -41,7 +44,11 @@ def test_front_at_1e7_is_the_converged_value_within_the_known_grid_error(mesh):
         params,
         1e7,
         times=times,
-        mesh=osmofilm.MeshSettings(mesh, **LEVEL_2.as_dict()),
+        mesh=(
+            osmofilm.MeshSettings()
+            if mesh == "default"
+            else osmofilm.MeshSettings(mesh, **LEVEL_2.as_dict())
+        ),
         solver=osmofilm.SolverSettings(rtol=1e-6, atol=1e-8, atol_potentials=0.0001),
     )
     assert ds.attrs["status"] == "completed"
