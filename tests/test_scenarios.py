@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+import xarray as xr
 
 from osmofilm.study.figures.fig2 import fit_power_law
 from osmofilm.study.figures.fig6 import _trend
@@ -185,5 +186,48 @@ def test_every_drawing_needs_only_its_file(name, tmp_path):
     fig = scenario.draw(back)
     try:
         assert all(ax.has_data() for ax in fig.axes if ax.get_xlabel())
+    finally:
+        plt.close(fig)
+
+
+def test_fig4_boundary_answers_every_cell_by_its_side_of_the_fold(tmp_path):
+    """The synthetic sweep arrests below g = 1e-6 (sweeps.synthetic.ARREST_GROWTH; on
+    soft substrates its slow fronts look arrested too, and its fastest ones stop at
+    0.9 of the domain, which looks arrested): a stand-in boundary there confirms every
+    decided cell of s <= 1e2, g < 1e-5, a wrong one contradicts cells, and the drawing
+    needs only the file."""
+    plt = pytest.importorskip("matplotlib.pyplot")
+    from osmofilm.study.figures import fig4_boundary
+    from osmofilm.study.sweeps.synthetic import ARREST_GROWTH
+
+    def boundary_at(g_c):
+        def boundary(softness):
+            return xr.Dataset(
+                {
+                    "growth_rate_critical": ("softness", np.full(len(softness), g_c)),
+                    "status": ("softness", ["fold"] * len(softness)),
+                },
+                coords={"softness": softness},
+            )
+
+        return boundary
+
+    ds = fig4_boundary.build(
+        True, tmp_path, run_sweep=synthetic_sweep, boundary=boundary_at(ARREST_GROWTH)
+    )
+    regime, side = ds.regime.values.astype(str), ds.boundary_regime.values.astype(str)
+    decided = np.isin(regime, ("arrested", "spreading"))
+    decided &= (ds.softness.values <= 1e2)[:, None] & (ds.growth_rate.values < 1e-5)[None, :]
+    assert decided.any() and np.all(regime[decided] == side[decided])
+    assert ds.attrs["agree"] >= int(decided.sum())
+    wrong = fig4_boundary.build(
+        True, tmp_path, run_sweep=synthetic_sweep, boundary=boundary_at(3e-6)
+    )
+    assert wrong.attrs["disagree"] > 0
+    stamped = ds.assign_attrs(scenario="fig4-boundary", osmofilm_version=osmofilm.__version__)
+    back = osmofilm.load(osmofilm.save(stamped, tmp_path / "b.nc"))  # as run_scenario writes
+    fig = fig4_boundary.draw(back)
+    try:
+        assert fig.axes[0].has_data()
     finally:
         plt.close(fig)

@@ -23,7 +23,7 @@ from ..defaults import SCENARIO_OUT
 from ..hints import unknown_name_message
 from ..io.results import save
 from ..version import __version__
-from .figures import fig2, fig3, fig4, fig4_radial, fig5, fig6, figS3
+from .figures import fig2, fig3, fig4, fig4_boundary, fig4_radial, fig5, fig6, figS3
 
 __all__ = ["SCENARIOS", "Scenario", "run_scenario"]
 
@@ -41,7 +41,7 @@ class Scenario:
     ----------
     name : str
         Key in :data:`SCENARIOS` and stem of the output file (``fig2``, ``fig3``,
-        ``fig4``, ``fig4-radial``, ``figS3``, ``fig5``, ``fig6``).
+        ``fig4``, ``fig4-boundary``, ``fig4-radial``, ``figS3``, ``fig5``, ``fig6``).
     figure : str
         The figures of the paper (and its SI) it reproduces, e.g. ``"Fig. 3, S2"``.
     description : str
@@ -58,7 +58,7 @@ class Scenario:
     --------
     >>> from osmofilm.study.scenarios import SCENARIOS, Scenario
     >>> sorted(SCENARIOS)
-    ['fig2', 'fig3', 'fig4', 'fig4-radial', 'fig5', 'fig6', 'figS3']
+    ['fig2', 'fig3', 'fig4', 'fig4-boundary', 'fig4-radial', 'fig5', 'fig6', 'figS3']
     >>> fig3 = SCENARIOS["fig3"]
     >>> isinstance(fig3, Scenario), fig3.figure
     (True, 'Fig. 3, S2')
@@ -89,9 +89,11 @@ class Scenario:
         return cls(module.NAME, module.FIGURE, module.DESCRIPTION, module.build, module.draw)
 
 
-#: The scenarios by name (fig2, fig3, fig4, fig4-radial, figS3, fig5, fig6), see :class:`Scenario`.
+#: The scenarios by name (fig2, fig3, fig4, fig4-boundary, fig4-radial, figS3, fig5, fig6),
+#: see :class:`Scenario`.
 SCENARIOS: dict[str, Scenario] = {
-    m.NAME: Scenario.of(m) for m in (fig2, fig3, fig4, fig4_radial, figS3, fig5, fig6)
+    m.NAME: Scenario.of(m)
+    for m in (fig2, fig3, fig4, fig4_boundary, fig4_radial, figS3, fig5, fig6)
 }
 
 
@@ -108,7 +110,7 @@ def run_scenario(
     Parameters
     ----------
     name : str
-        A key of :data:`SCENARIOS`: 'fig2', 'fig3', 'fig4', 'fig4-radial',
+        A key of :data:`SCENARIOS`: 'fig2', 'fig3', 'fig4', 'fig4-boundary', 'fig4-radial',
         'figS3', 'fig5' or 'fig6'.
     quick : bool
         The quick resolution (shorter runs and, for most scenarios, fewer points
