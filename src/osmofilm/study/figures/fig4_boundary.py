@@ -166,11 +166,15 @@ def draw(ds: xr.Dataset):
     regime_markers(ax, S.ravel(), G.ravel(), regime.ravel(), "k", ms=7)
     side = ds.boundary_regime.values.astype(str)
     wrong = (regime != side) & np.isin(regime, ("arrested", "spreading"))
-    if wrong.any():
-        ax.plot(S[wrong], G[wrong], "o", mfc="none", mec="red", ms=13, label="contradicts g_c")
     gc = ds.growth_rate_critical.values
     ok = np.isfinite(gc)
-    ax.plot(ds.boundary_softness.values[ok], gc[ok], "-", color="C3", lw=2, label="g_c(s): fold")
+    lines = ax.plot(
+        ds.boundary_softness.values[ok], gc[ok], "-", color="C3", lw=2, label="g_c(s): fold"
+    )
+    if wrong.any():
+        lines += ax.plot(
+            S[wrong], G[wrong], "o", mfc="none", mec="red", ms=13, label="contradicts g_c"
+        )
     ax.set(
         xscale="log",
         yscale="log",
@@ -185,5 +189,5 @@ def draw(ds: xr.Dataset):
     legend = regime_legend(ax, regime, loc="upper left", fontsize=8)
     if legend is not None:
         ax.add_artist(legend)
-    ax.legend(loc="lower right", fontsize=8)  # the boundary (and contradicted cells)
+    ax.legend(handles=lines, loc="lower right", fontsize=8)  # the boundary, contradictions
     return fig
