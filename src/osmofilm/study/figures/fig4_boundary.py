@@ -29,6 +29,8 @@ DESCRIPTION = "the arrest boundary g_c(s) by continuation over the time-stepped 
 def boundary_softness(quick: bool) -> np.ndarray:
     """Softnesses at which g_c is computed: 9 (quick) or 19 log-spaced values (1).
 
+    Examples
+    --------
     >>> from osmofilm.study.figures.fig4_boundary import boundary_softness
     >>> [boundary_softness(q).size for q in (True, False)]
     [9, 19]
@@ -157,6 +159,22 @@ def draw(ds: xr.Dataset):
     -------
     matplotlib.figure.Figure
         One panel (not shown, not saved).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from osmofilm.study.figures import fig4_boundary
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
+    >>> def flat(softness):
+    ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), 1e-6)),
+    ...                        "status": ("softness", ["fold"] * len(softness))},
+    ...                       coords={"softness": softness})
+    >>> fig = fig4_boundary.draw(
+    ...     fig4_boundary.build(True, "store", run_sweep=synthetic_sweep, boundary=flat))
+    >>> [ax.get_xlabel() for ax in fig.axes]
+    ['softness s']
+    >>> fig4_boundary.pyplot().close(fig)
     """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 5.0), constrained_layout=True)
