@@ -32,31 +32,8 @@ GEOMETRIES = ("radial", "planar")
 LENGTH = 2000.0
 
 
-def phase_axes(quick: bool) -> tuple[np.ndarray, np.ndarray]:
-    """(softness, growth_rate) of the diagram: 5 x 5 points (quick) or Fig. 4's 10 x 8.
-
-    Parameters
-    ----------
-    quick : bool
-        The quick axes.
-
-    Returns
-    -------
-    softness : ndarray
-        Softnesses s (dimensionless).
-    growth_rate : ndarray
-        Growth rates g (units of 1/T).
-
-    Examples
-    --------
-    >>> from osmofilm.study.figures.fig4_radial import phase_axes
-    >>> softness, growth = phase_axes(True)
-    >>> softness.tolist(), growth.tolist()
-    ([0.01, 1.0, 100.0, 10000.0, 1000000.0], [5e-07, 1.3e-06, 2e-06, 5.3e-06, 1.2e-05])
-    >>> [a.size for a in phase_axes(False)]
-    [10, 8]
-    """
-    return fig4.phase_axes(quick)
+#: The axes of the diagram: Fig. 4's own (the same cells in both geometries).
+phase_axes = fig4.phase_axes
 
 
 def phase_settings(quick: bool, geometry: str) -> SweepSettings:
