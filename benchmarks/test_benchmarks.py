@@ -509,33 +509,44 @@ def test_radial_run_against_planar(benchmark):
 REGRID_0_2 = osmofilm.MeshSettings(
     "regrid", fine_spacing=0.25, max_spacing=4.0, growth=1.05, behind_spacing=16.0
 )
+#: The tolerances of osmofilm 0.2 (one atol of 1e-8, on xi too).
+ATOL_0_2 = {"atol": 1e-8, "atol_substrate": 1e-8}
 #: Converged fronts of the headline case (L) at 1e7, 2e7, 4e7: Richardson from the whole
 #: mapping refined three times (benchmarks/convergence/default_spacing.py analyse).
 CONVERGED_FRONTS = {1e7: 299.100, 2e7: 493.496, 4e7: 881.013}
+#: Converged arrested front of s = 1e4, g = 1.3e-6 (L; benchmarks/studies/arrest_by_layout.py).
+CONVERGED_ARREST = 380.733
 
 
 def test_default_mesh_against_regridding_at_0_2_spacing(benchmark):
-    """The headline run 0 -> 4e7 with the default mesh (moving for this active film,
-    fine spacing 0.125) against regridding at 0.2's layout (0.25), same tolerances and
-    residual, in this one process: wall time, steps by phase, cost per step and node,
-    and each one's front error against the converged fronts."""
+    """The headline run 0 -> 4e7 with the defaults (the moving mesh for this active
+    film, fine spacing 0.125, atol 1e-6) against 0.2's defaults (regridding at fine
+    spacing 0.25, atol 1e-8) and against regridding at the new layout and tolerances
+    (the cost per step at the same band), one residual, in this one process: wall
+    time, steps by phase, cost per step and node, and each one's front error against
+    the converged fronts."""
     backend = BACKENDS[-1]
     check = [1e7, 2e7, 4e7] if not QUICK else [T_HEADLINE]
     times = np.union1d(osmofilm.default_times(T_HEADLINE), check)
     phases = [1e6, 1e7, 4e7] if not QUICK else [1e6, T_HEADLINE]
     osmofilm.simulate(HEADLINE, 10.0, solver=osmofilm.SolverSettings(residual=backend))  # warm
     info = {"t_end": T_HEADLINE, "residual": backend}
-    for name, mesh in (("regrid_0_2", REGRID_0_2), ("default", osmofilm.MeshSettings())):
+    cases = (
+        ("regrid_0_2", REGRID_0_2, ATOL_0_2),
+        ("default", osmofilm.MeshSettings(), {}),
+        ("regrid_same_layout", osmofilm.MeshSettings("regrid"), {}),
+    )
+    for name, mesh, tolerances in cases:
         log = []
 
-        def run(mesh=mesh, log=log):
+        def run(mesh=mesh, log=log, tolerances=tolerances):
             log.clear()
             return osmofilm.simulate(
                 HEADLINE,
                 T_HEADLINE,
                 times=np.union1d(times, phases),
                 mesh=mesh,
-                solver=osmofilm.SolverSettings(residual=backend),
+                solver=osmofilm.SolverSettings(residual=backend, **tolerances),
                 trackers=[ProgressTracker(lambda t, te, s: log.append((t, s)))],
             )
 
@@ -564,15 +575,19 @@ def test_default_mesh_against_regridding_at_0_2_spacing(benchmark):
     info["wall_ratio"] = info["regrid_0_2_wall_s"] / info["default_wall_s"]
     info["step_ratio"] = info["regrid_0_2_steps"] / info["default_steps"]
     info["cost_per_step_ratio"] = info["default_ms_per_step"] / info["regrid_0_2_ms_per_step"]
+    for unit in ("ms_per_step", "us_per_step_and_node"):
+        info[f"{unit}_ratio_same_layout"] = (
+            info[f"default_{unit}"] / info[f"regrid_same_layout_{unit}"]
+        )
     benchmark.extra_info.update(info)
     _report("default_mesh", info)
     assert info["default_strategy"] == "moving" and info["regrid_0_2_strategy"] == "regrid"
 
 
 def test_default_mesh_on_passive_drops(benchmark):
-    """Passive drops (s = 1e2, 0 -> 1e6, planar and radial) with the default mesh
-    ('auto' regrids them, at the new layout) against regridding at 0.2's layout: the
-    switch of the default must not make them slower."""
+    """Passive drops (s = 1e2, 0 -> 1e6, planar and radial) with the defaults ('auto'
+    regrids them at 0.2's layout for passive drops, atol 1e-6) against 0.2's defaults
+    (the same layout, atol 1e-8): the switch of the default must not make them slower."""
     backend = BACKENDS[-1]
     t_end = 1e5 if QUICK else 1e6
     params = osmofilm.Parameters(softness=1e2)
@@ -582,15 +597,16 @@ def test_default_mesh_on_passive_drops(benchmark):
         osmofilm.simulate(
             params, 10.0, domain=domain, solver=osmofilm.SolverSettings(residual=backend)
         )
-        for name, mesh in (("regrid_0_2", REGRID_0_2), ("default", osmofilm.MeshSettings())):
+        cases = (("regrid_0_2", REGRID_0_2, ATOL_0_2), ("default", osmofilm.MeshSettings(), {}))
+        for name, mesh, tolerances in cases:
 
-            def run(mesh=mesh, domain=domain):
+            def run(mesh=mesh, domain=domain, tolerances=tolerances):
                 return osmofilm.simulate(
                     params,
                     t_end,
                     domain=domain,
                     mesh=mesh,
-                    solver=osmofilm.SolverSettings(residual=backend),
+                    solver=osmofilm.SolverSettings(residual=backend, **tolerances),
                 )
 
             walls = []
@@ -605,6 +621,7 @@ def test_default_mesh_on_passive_drops(benchmark):
             info[f"{key}_nodes"] = int(ds.attrs["solver_neq"]) // 5
             obs = osmofilm.observables(ds)
             info[f"{key}_front"] = float(obs.front_position[-1])
+            info[f"{key}_fine_spacing"] = osmofilm.RunConfig.from_dataset(ds).mesh.fine_spacing
         info[f"{geometry}_wall_ratio_default_over_0_2"] = (
             info[f"{geometry}_default_wall_s"] / info[f"{geometry}_regrid_0_2_wall_s"]
         )
@@ -619,3 +636,37 @@ def test_default_mesh_on_passive_drops(benchmark):
     benchmark.extra_info.update(info)
     _report("default_mesh_passive", info)
     assert info["planar_default_strategy"] == "regrid"
+
+
+def test_default_mesh_on_the_arrest_run(benchmark):
+    """The arrest run (s = 1e4, g = 1.3e-6, 0 -> 1e9) with the defaults against 0.2's
+    defaults (regridding at fine spacing 0.25, atol 1e-8), in this one process: steps
+    (issue 21's target: at most 3 000), wall time and the last front against the
+    converged arrested front."""
+    backend = BACKENDS[-1]
+    t_end = 2e6 if QUICK else 1e9
+    info = {"t_end": t_end, "residual": backend, "converged_front": CONVERGED_ARREST}
+    cases = (("regrid_0_2", REGRID_0_2, ATOL_0_2), ("default", osmofilm.MeshSettings(), {}))
+    for name, mesh, tolerances in cases:
+
+        def run(mesh=mesh, tolerances=tolerances):
+            return osmofilm.simulate(
+                ARREST,
+                t_end,
+                mesh=mesh,
+                solver=osmofilm.SolverSettings(residual=backend, **tolerances),
+            )
+
+        t0 = time.perf_counter()
+        ds = benchmark.pedantic(run, rounds=1, iterations=1) if name == "default" else run()
+        info[f"{name}_wall_s"] = time.perf_counter() - t0
+        info[f"{name}_steps"] = int(ds.attrs["stats_steps"])
+        info[f"{name}_strategy"] = osmofilm.RunConfig.from_dataset(ds).mesh.strategy
+        front = float(osmofilm.observables(ds).front_position[-1])
+        info[f"{name}_front"] = front
+        info[f"{name}_front_error"] = front / CONVERGED_ARREST - 1
+    info["wall_ratio"] = info["regrid_0_2_wall_s"] / info["default_wall_s"]
+    info["step_ratio"] = info["regrid_0_2_steps"] / info["default_steps"]
+    benchmark.extra_info.update(info)
+    _report("default_mesh_arrest", info)
+    assert info["default_strategy"] == "moving"

@@ -19,6 +19,10 @@ from osmofilm.solve.regrid import RegridPolicy
 PARAMS = Parameters(softness=1.0, growth_rate=1e-5)
 POLICY = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0, growth=1.05)
 TIMES = np.linspace(0, 1.2e6, 7)[1:]
+#: 0.2's tolerances: the resumed and the uninterrupted run differ by the integration
+#: error, here below the 1e-5 the volumes are compared to (the default atol, 1e-6,
+#: gives 1.2e-5).
+TIGHT = osmofilm.SolverSettings(atol=1e-8)
 
 
 def _grid():
@@ -35,6 +39,7 @@ def uninterrupted():
         times=TIMES,
         config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
         mesh=osmofilm.MeshSettings("regrid", **POLICY.as_dict()),
+        solver=TIGHT,
     )
 
 
@@ -48,6 +53,7 @@ def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
         times=TIMES[:3],
         config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
         mesh=osmofilm.MeshSettings("regrid", **POLICY.as_dict()),
+        solver=TIGHT,
         trackers=[osmofilm.Checkpoint(path, every=0)],
     )
     assert load(path).attrs["checkpoint_time"] == pytest.approx(TIMES[2])

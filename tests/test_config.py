@@ -1,5 +1,6 @@
 """The run configuration: one object, validated blocks, an exact inverse through files."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -50,7 +51,9 @@ def test_a_files_settings_rebuild_its_run(tmp_path):
     path = osmofilm.save(first, tmp_path / "run.nc")
     back = osmofilm.load(path)
     rebuilt = RunConfig.from_dataset(back)
-    assert rebuilt == config.until(500.0)
+    # the file holds the configuration as run: the layout's None filled in for the film
+    assert rebuilt == config.until(500.0).replace(mesh=config.mesh.resolved(params))
+    assert rebuilt.mesh.max_spacing == 8.0
     again = osmofilm.simulate(
         osmofilm.model.parameters.parameters_of(back),
         rebuilt.t_end,
@@ -59,6 +62,10 @@ def test_a_files_settings_rebuild_its_run(tmp_path):
     )
     np.testing.assert_array_equal(again.h.values, first.h.values)
     assert again.attrs["stats_steps"] == first.attrs["stats_steps"]
+
+
+LAYOUT_ACTIVE = {"fine_spacing": 0.125, "max_spacing": 8.0}
+LAYOUT_PASSIVE = {"fine_spacing": 0.25, "max_spacing": 4.0}
 
 
 def test_files_from_before_the_configuration_blocks_are_read():
@@ -80,8 +87,11 @@ def test_files_from_before_the_configuration_blocks_are_read():
     config = RunConfig.from_dataset(legacy)
     # 0.2 had the fixed far-field map, the constant plan and no hold: the file
     # continues with them.
-    assert config.mesh == MeshSettings("moving", far_field="fixed", hold=0.0, plan="constant")
-    assert config.solver == solver
+    assert config.mesh == MeshSettings(
+        "moving", far_field="fixed", hold=0.0, plan="constant", **LAYOUT_ACTIVE
+    )
+    # 0.2 had one atol, on xi too: the file continues with it
+    assert config.solver == dataclasses.replace(solver, atol_substrate=solver.atol)
     assert config.stop.front_distance is None and config.domain.length == 300.0
     np.testing.assert_array_equal(config.times, ds.requested_time.values)
 
@@ -125,6 +135,7 @@ def test_auto_mesh_is_moving_for_active_films_and_regrid_for_passive_ones():
     short = dict(t_end=10.0, domain=osmofilm.Domain(300.0))
     cases = [
         (osmofilm.Parameters(growth_rate=5.3e-6), osmofilm.SolverSettings(), "moving"),
+        # a passive drop also gets the coarser band of 0.2 (its contact line barely moves)
         (osmofilm.Parameters(), osmofilm.SolverSettings(), "regrid"),
         # the analytic Jacobian is written for fixed grids: 'auto' regrids then
         (
@@ -138,7 +149,14 @@ def test_auto_mesh_is_moving_for_active_films_and_regrid_for_passive_ones():
         ds = osmofilm.simulate(params, solver=solver, **short)
         mesh = osmofilm.RunConfig.from_dataset(ds).mesh
         assert mesh.strategy == expected  # the file records what ran, not 'auto'
-        assert mesh == osmofilm.MeshSettings(expected)
+        layout = LAYOUT_ACTIVE if params.growth_rate > 0 else LAYOUT_PASSIVE
+        assert mesh == osmofilm.MeshSettings(expected, **layout)
+        # the file's node spacing at the contact line is the layout's
+        assert min(np.diff(ds.x.values)) == pytest.approx(layout["fine_spacing"], rel=0.05)
+    # a layout given by hand is kept for either kind of film
+    given = osmofilm.MeshSettings(fine_spacing=0.2)
+    assert given.resolved(osmofilm.Parameters()).fine_spacing == 0.2
+    assert given.resolved(osmofilm.Parameters()).max_spacing == 4.0
     with pytest.raises(ValueError, match="resolved first"):
         mesh_strategy(osmofilm.MeshSettings())
     with pytest.raises(ValueError, match="strategy must be one of 'auto', 'fixed'"):

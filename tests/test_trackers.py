@@ -77,7 +77,9 @@ def test_the_configuration_has_one_route_for_each_setting():
     config = osmofilm.RunConfig(mesh=MeshSettings("moving"), domain=osmofilm.Domain(300.0))
     ds = simulate(Parameters(), 10.0, config=config, mesh=MeshSettings("regrid", band=20.0))
     back = osmofilm.RunConfig.from_dataset(ds)
-    assert back.mesh == MeshSettings("regrid", band=20.0) and back.domain.length == 300.0
+    # (the file holds the layout as run: a passive drop's, where none was given)
+    expected = MeshSettings("regrid", band=20.0, fine_spacing=0.25, max_spacing=4.0)
+    assert back.mesh == expected and back.domain.length == 300.0
 
 
 def test_a_grid_that_cannot_carry_the_drop_is_rejected():

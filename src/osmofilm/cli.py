@@ -284,7 +284,11 @@ def _config_options() -> argparse.ArgumentParser:
         type=_positive,
         default=base.mesh.fine_spacing,
         metavar="DX",
-        help=f"grid spacing at the contact line in units of L (default {base.mesh.fine_spacing})",
+        help=(
+            f"grid spacing at the contact line in units of L (default "
+            f"{defaults.FINE_SPACING:g} for active films, {defaults.PASSIVE_FINE_SPACING:g} "
+            "for passive drops)"
+        ),
     )
     group.add_argument(
         "--rtol",
@@ -296,8 +300,8 @@ def _config_options() -> argparse.ArgumentParser:
         "--atol",
         type=_positive,
         default=base.solver.atol,
-        help=f"absolute tolerance of IDA on h, Psi, xi (default {base.solver.atol:g}; "
-        "1e4 times it on the potentials)",
+        help=f"absolute tolerance of IDA on h and Psi (default {base.solver.atol:g}; "
+        "100 times it on the potentials, min(1, softness) times it on xi)",
     )
     group.add_argument(
         "--residual",
@@ -326,7 +330,8 @@ def _config_options() -> argparse.ArgumentParser:
 
 def _config(args) -> RunConfig:
     """The run configuration the options of :func:`_config_options` ask for (the
-    shorthand ``--atol`` sets the potentials' tolerance to 1e4 times it)."""
+    shorthand ``--atol`` sets the potentials' tolerance to 100 times it, so that the
+    default is the API's)."""
     base = RunConfig()
     return RunConfig(
         domain=Domain(args.length, args.geometry),
@@ -334,7 +339,7 @@ def _config(args) -> RunConfig:
         solver=SolverSettings(
             rtol=args.rtol,
             atol=args.atol,
-            atol_potentials=1e4 * args.atol,
+            atol_potentials=base.solver.atol_potentials * args.atol / base.solver.atol,
             jacobian=args.jacobian,
             residual=args.residual,
         ),
@@ -879,7 +884,7 @@ def main(argv=None) -> int:
     0
     >>> main(["info", "run.nc"])
     run.nc: osmofilm ... run, 6 times x 624 nodes, planar geometry
-    configuration: domain [0, 300], mesh 'moving' (fine spacing 0.125), rtol 1e-06, atol 1e-08
+    configuration: domain [0, 300], mesh 'moving' (fine spacing 0.125), rtol 1e-06, atol 1e-06
     parameters: softness = 10000, growth_rate = 5.3e-06, ...
     stored profiles: h psi xi phi pressure (left out: chemical_potential osmotic_flux growth); ...
     completed: t = 1000, ...

@@ -15,6 +15,12 @@ MESH_STRATEGY = "auto"
 #: value from t = 1e7 to 9e7 (benchmarks/convergence/REPORT.md); 0.25 gives 0.14-0.26 %
 #: and 0.5 pins fronts to the nodes.
 FINE_SPACING = 0.125
+#: The band layout of passive drops (growth_rate = 0), where a layout is not given:
+#: 0.2's default.  A passive drop's contact line barely moves, so the finer band of
+#: active films buys nothing there (the drop radius at s = 1e2, t = 1e6 is 40.45 at
+#: both) and costs 1.2x in wall time (BENCHMARKS.md).
+PASSIVE_FINE_SPACING = 0.25
+PASSIVE_MAX_SPACING = 4.0
 #: Half-width of the refined band that follows the contact line (units of L).
 BAND = 30.0
 #: Coarsest spacing away from the band (units of L): the far field can be coarse once

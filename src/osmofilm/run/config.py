@@ -94,6 +94,14 @@ class Domain:
         _choice("geometry", self.geometry, GEOMETRIES)
 
 
+#: The layouts that fill a ``fine_spacing`` / ``max_spacing`` of None (MeshSettings).
+_ACTIVE_LAYOUT = {"fine_spacing": defaults.FINE_SPACING, "max_spacing": defaults.MAX_SPACING}
+_PASSIVE_LAYOUT = {
+    "fine_spacing": defaults.PASSIVE_FINE_SPACING,
+    "max_spacing": defaults.PASSIVE_MAX_SPACING,
+}
+
+
 @dataclass(frozen=True)
 class MeshSettings:
     """The mesh strategy and the layout of the refined band around the contact line.
@@ -109,12 +117,17 @@ class MeshSettings:
         'moving': the nodes move with the front (ALE form of the equations, no
         restarts, :mod:`osmofilm.solve.mesh`).  'fixed': the grid of the initial
         state stays as it is.
-    fine_spacing : float
-        Spacing in the band (units of L), > 0.
+    fine_spacing : float or None
+        Spacing in the band (units of L), > 0.  None (the default): chosen with the
+        strategy by :meth:`resolved`, 0.125 for active films (their fronts within
+        0.07 % of converged, ``benchmarks/convergence/REPORT.md``) and 0.25 for
+        passive drops (whose contact line barely moves; 0.2's layout, which keeps
+        them as fast as before).  Unresolved settings use the active value.
     band : float
         Half-width of the band (units of L), > 0.
-    max_spacing : float
-        Coarsest spacing outside the band (units of L), > 0.
+    max_spacing : float or None
+        Coarsest spacing outside the band (units of L), > 0.  None (the default):
+        8 for active films and 4 for passive drops, as ``fine_spacing``.
     growth : float
         Largest ratio of neighbouring spacings outside the band.
     trigger : float
@@ -166,9 +179,9 @@ class MeshSettings:
     """
 
     strategy: str = defaults.MESH_STRATEGY
-    fine_spacing: float = RegridPolicy.fine_spacing
+    fine_spacing: float | None = None
     band: float = RegridPolicy.band
-    max_spacing: float = RegridPolicy.max_spacing
+    max_spacing: float | None = None
     growth: float = RegridPolicy.growth
     trigger: float = RegridPolicy.trigger
     check_every: int = RegridPolicy.check_every
@@ -188,11 +201,18 @@ class MeshSettings:
         self.layout()  # the layout's own checks, with its messages
 
     def layout(self) -> RegridPolicy:
-        """The band layout (also that of the moving mesh and of the fixed default grid)."""
-        return RegridPolicy(**{f.name: getattr(self, f.name) for f in fields(RegridPolicy)})
+        """The band layout (also that of the moving mesh and of the fixed default grid);
+        a ``fine_spacing`` or ``max_spacing`` left None takes the active films' value."""
+        values = {f.name: getattr(self, f.name) for f in fields(RegridPolicy)}
+        for name, value in _ACTIVE_LAYOUT.items():
+            if values[name] is None:
+                values[name] = value
+        return RegridPolicy(**values)
 
     def resolved(self, params, jacobian: str = "band") -> MeshSettings:
-        """These settings with 'auto' replaced by the strategy it stands for.
+        """These settings with 'auto' replaced by the strategy it stands for, and a
+        ``fine_spacing`` or ``max_spacing`` left None by the film's layout: 0.125 and 8
+        for an active film, 0.25 and 4 for a passive drop.
 
         'moving' for an active film (``params.growth_rate > 0``) with the banded
         Jacobian: its front travels, and the moving mesh follows it in 7-14x fewer
@@ -210,11 +230,16 @@ class MeshSettings:
         ('moving', 'regrid')
         >>> MeshSettings("regrid").resolved(active).strategy
         'regrid'
+        >>> passive = MeshSettings().resolved(osmofilm.Parameters())
+        >>> passive.fine_spacing, passive.max_spacing, MeshSettings().resolved(active).fine_spacing
+        (0.25, 4.0, 0.125)
         """
-        if self.strategy != "auto":
-            return self
-        active = params.growth_rate > 0 and jacobian == "band"
-        return replace(self, strategy="moving" if active else "regrid")
+        layout = _ACTIVE_LAYOUT if params.growth_rate > 0 else _PASSIVE_LAYOUT
+        filled = {k: v for k, v in layout.items() if getattr(self, k) is None}
+        if self.strategy == "auto":
+            active = params.growth_rate > 0 and jacobian == "band"
+            filled["strategy"] = "moving" if active else "regrid"
+        return replace(self, **filled) if filled else self
 
     def policy(self) -> RegridPolicy | None:
         """The layout of a band that follows the front; None on a fixed grid."""
@@ -525,6 +550,8 @@ class RunConfig:
                 value["times"] = tuple(value["times"])
             if name == "solver":
                 value["residual"] = _resumable_residual(value.get("residual", "auto"))
+                # files from before atol_substrate ran with atol on xi too: continue so
+                value.setdefault("atol_substrate", value["atol"])
             blocks[name] = kind(**value)
         return cls(**blocks)
 
@@ -555,6 +582,7 @@ def _legacy_config(ds) -> RunConfig:
         rtol=float(a["solver_rtol"]),
         atol=float(a["solver_atol"]),
         atol_potentials=float(a["solver_atol_potentials"]),
+        atol_substrate=float(a["solver_atol"]),  # 0.2 had one atol for h, Psi and xi
         jacobian=str(a["solver_jacobian"]),
         residual=_resumable_residual(str(a.get("solver_residual", "auto"))),
         max_step=float(a["solver_max_step"]),

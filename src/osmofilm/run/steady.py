@@ -32,7 +32,6 @@ from dataclasses import fields as dataclass_fields
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 import xarray as xr
 from scipy.interpolate import CubicSpline
 
@@ -46,6 +45,7 @@ from ..run.config import Domain, MeshSettings
 from ..run.driver import simulate
 from ..run.front import front_position
 from ..solve.dae import EQ_PSI, PSI, FilmDAE, H
+from ..solve.linear import factorize
 from ..solve.mesh import BandMapping
 from ..solve.pinned import (
     BorderedNewtonError,
@@ -288,7 +288,7 @@ def newton(
                 jac = jac.tolil()
                 jac[row, :] = 0.0
                 jac[row, columns] = volumes * 1e-6
-            step = spla.splu(sp.csc_matrix(jac)).solve(-g)
+            step = factorize(jac).solve(-g)
             x = x + step
             if not (np.all(np.isfinite(x)) and physical(x)):
                 break

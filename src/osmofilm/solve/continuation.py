@@ -9,9 +9,10 @@ is corrected by Newton's method on the bordered system
     R(z, lambda) = 0,   <tz, W (z - z_pred)> + tl (lambda - lambda_pred) = 0,
 
 whose (K + 1) x (K + 1) Jacobian [[J, R_lambda], [(W tz)^T, tl]] is solved by
-block elimination on the ``splu`` factors of J (J the problem's own sparse
-Jacobian; R_lambda = dR/dlambda one forward difference, one extra residual per
-Newton iteration), refined once.  The next tangent
+block elimination on the factors of J (J the problem's own sparse Jacobian, a
+band with its own border: :func:`osmofilm.solve.linear.factorize`; R_lambda =
+dR/dlambda one forward difference, one extra residual per Newton iteration),
+refined once.  The next tangent
 solves [[J, R_lambda], [(W t_k)^T, tl_k]] t = (0, 1), normalised, so it keeps the
 orientation of t_k and passes folds.  A fold (a limit point in lambda) is where
 tl changes sign between two points; it is then located by a regula falsi in the
@@ -31,9 +32,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from ..model.parameters import Parameters, unknown_parameter_message
+from .linear import factorize
 
 __all__ = [
     "SCALES",
@@ -325,7 +326,7 @@ def pseudo_arclength(
         J (the dense border row would make SuperLU fill in: 1 s instead of 10 ms for
         5e3 unknowns), with one step of iterative refinement (J is near-singular at
         a fold)."""
-        lu = spla.splu(sp.csc_matrix(J))
+        lu = factorize(J)
         a = lu.solve(r_lam)
         row = weights * tz
 
@@ -343,7 +344,7 @@ def pseudo_arclength(
         r_lam = parameter_derivative(family, z, lam, res)
         J = family.jacobian(z, lam)
         if previous is None:
-            dz = spla.splu(sp.csc_matrix(J)).solve(-r_lam)
+            dz = factorize(J).solve(-r_lam)
             t = np.append(dz, 1.0)
             t *= direction
         else:
@@ -384,7 +385,7 @@ def pseudo_arclength(
         x = z.copy()
         for it in range(1, max_newton + 1):
             res = family.residual(x, target)
-            x = x + spla.splu(sp.csc_matrix(family.jacobian(x, target))).solve(-res)
+            x = x + factorize(family.jacobian(x, target)).solve(-res)
             if not family.physical(x, target):
                 raise _Failure(f"unphysical iterate at lambda = {target:.6g}")
             norm = family.norm(x, target, family.residual(x, target))

@@ -41,6 +41,7 @@ from ..model.parameters import Parameters
 from ..model.terms import first_unphysical
 from .dae import EQ_H, EQ_PSI, EQ_XI, PSI, XI, FilmDAE, H, M, P
 from .layout import Layout
+from .linear import factorize
 from .mesh import BandMapping
 
 __all__ = [
@@ -561,7 +562,7 @@ def bordered_newton(
             g = problem.residual(x)
             if cj:
                 g = g + cj * (mass @ (x - z))
-            step = spla.splu(problem.jacobian(x, cj)).solve(-g)
+            step = factorize(problem.jacobian(x, cj)).solve(-g)
             x = x + step
             if not (np.all(np.isfinite(x)) and problem.physical(x)):
                 break
@@ -633,7 +634,7 @@ def growth_rates(
     >>> np.round(growth_rates(jac, mass, count=1).real, 12).tolist()
     [-1e-06]
     """
-    lu = spla.splu(sp.csc_matrix(jac + shift * mass))
+    lu = factorize(jac + shift * mass)
     operator = spla.LinearOperator(jac.shape, matvec=lambda v: lu.solve(mass @ v), dtype=float)
     k = min(count, jac.shape[0] - 2)
     if k < 1:

@@ -20,7 +20,7 @@ from sksundae.ida import IDA
 
 from ..model.parameters import require_positive
 from ..model.terms import first_unphysical
-from ..solve.dae import PSI, FilmDAE, H
+from ..solve.dae import PSI, XI, FilmDAE, H
 from ..solve.kernels import compiled_residual, resolve_backend
 
 __all__ = [
@@ -139,7 +139,21 @@ class SolverSettings:
     rtol : float
         Relative tolerance.
     atol : float
-        Absolute tolerance on h, Psi, xi and the exchange (units of h_a).
+        Absolute tolerance on h, Psi and the exchange (units of h_a), and the scale of
+        that on xi.  1e-6: h >= 1 and Psi >= 0.46 in the precursor of the
+        reference run, so the relative tolerance rules nearly everywhere; the 1e-8 of
+        0.2 took 3 394 steps for the headline run and 3 824 for the arrest run (s =
+        1e4, g = 1.3e-6, to 1e9), 1e-6 takes 2 606 and 2 958 and moves their fronts
+        by 2e-6 and 3e-5 (relative) from those of rtol = 1e-7, atol = 1e-9, against
+        6e-4 for the spatial error (``benchmarks/studies/tolerance_scan.py``,
+        BENCHMARKS.md).
+    atol_substrate : float or None
+        Absolute tolerance on the substrate displacement xi (units of h_a), > 0.
+        None (the default): ``atol * min(1, softness)``.  The substrate's far field
+        rests near xi = 0, where this tolerance alone decides how finely xi is
+        resolved: it set the step size (``benchmarks/studies/atol_by_field.py``).
+        The factor min(1, s) follows the ridge height, about 0.25 s h_a on stiff
+        substrates (s < 1), so the tolerance stays near 5e-6 of it there.
     atol_potentials : float
         Absolute tolerance on the algebraic p and mu_Psi.  They are functions of
         (h, Psi, xi), so their error is already controlled; IDA (through
@@ -180,12 +194,14 @@ class SolverSettings:
     >>> osmofilm.RunConfig.from_dataset(ds).solver == settings  # the file's config_solver
     True
 
-    The command line's ``--atol`` sets ``atol_potentials = 1e4 * atol``.
+    The command line's ``--atol`` sets ``atol_potentials = 100 * atol`` (the defaults'
+    ratio).
     """
 
     rtol: float = 1e-6
-    atol: float = 1e-8
+    atol: float = 1e-6
     atol_potentials: float = 1e-4
+    atol_substrate: float | None = None
     jacobian: str = "band"
     residual: str = "auto"
     max_step: float = 0.0
@@ -195,6 +211,8 @@ class SolverSettings:
     def __post_init__(self) -> None:
         for name in ("rtol", "atol", "atol_potentials"):
             require_positive(name, getattr(self, name))
+        if self.atol_substrate is not None:
+            require_positive("atol_substrate", self.atol_substrate)
         if not self.rtol < 0.1:
             raise ValueError(f"rtol must be < 0.1, got {self.rtol!r}")
         if self.jacobian not in ("band", "sparse"):
@@ -214,12 +232,24 @@ class SolverSettings:
                 f"stall_fraction must be a finite number > 0, got {self.stall_fraction!r}"
             )
 
+    def substrate_atol(self, softness: float) -> float:
+        """The absolute tolerance on xi of a run at this softness (units of h_a).
+
+        >>> settings = osmofilm.SolverSettings()
+        >>> settings.substrate_atol(1e4), settings.substrate_atol(1e-2)
+        (1e-06, 1e-08)
+        """
+        if self.atol_substrate is not None:
+            return float(self.atol_substrate)
+        return self.atol * min(1.0, float(softness))
+
     def ida_options(self, dae: FilmDAE) -> dict:
         """Keyword arguments of :class:`sksundae.ida.IDA` for ``dae``: tolerances (the
         absolute one per unknown, shape (NEQ,)), the algebraic indices and the
         linear solver (band with ``dae.lband``, ``dae.uband``, or sparse with the
         analytic Jacobian)."""
         atol = np.full(dae.size, float(self.atol))
+        atol[XI :: dae.nvar] = self.substrate_atol(dae.params.softness)
         atol[dae.algebraic_indices] = self.atol_potentials
         options = dict(
             rtol=self.rtol,

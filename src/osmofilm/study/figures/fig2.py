@@ -70,8 +70,9 @@ def settings(quick: bool) -> SweepSettings:
     Examples
     --------
     >>> from osmofilm.study.figures import fig2
-    >>> [fig2.settings(quick).config.mesh.fine_spacing for quick in (True, False)]
-    [0.125, 0.125]
+    >>> mesh = fig2.settings(quick=True).config.mesh
+    >>> mesh.resolved(osmofilm.Parameters()).fine_spacing  # the passive drops' layout
+    0.25
     """
     return SweepSettings(
         t_end=1e7,

@@ -1,0 +1,156 @@
+"""The steady solvers (issue 22, item 6): one front solve, one arrested solve, a
+19-point v(s) curve and the whole g_c(s) curve, each with a baseline in this process.
+
+Run:  .venv/bin/python -m pytest benchmarks/test_steady_solvers.py --benchmark-only -s
+Targets on 2 cores: a front solve under 1 s, v(s) under 20 s, g_c(s) under 2 minutes.
+The summaries land in ``benchmarks/results/steady_*.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+import osmofilm
+from osmofilm.solve import continuation as continuation_module
+from osmofilm.solve import pinned as pinned_module
+
+QUICK = os.environ.get("OSMOFILM_BENCH_QUICK") == "1"
+RESULTS = Path(__file__).parent / "results"
+#: The softnesses of the curves: 1e-2 ... 1e7 in half decades (3 in the smoke test).
+SOFTNESS = 10.0 ** np.arange(-2.0, 7.01, 4.5 if QUICK else 0.5)
+
+
+def _report(name, info):
+    info = {
+        "taken_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "osmofilm_version": osmofilm.__version__,
+        **info,
+    }
+    if not QUICK:
+        RESULTS.mkdir(exist_ok=True)
+        (RESULTS / f"{name}.json").write_text(json.dumps(info, indent=1, default=float))
+    print(f"\n{name}: " + ", ".join(f"{k} = {v}" for k, v in info.items()))
+
+
+def _timed(function, *args, **kwargs):
+    t0 = time.perf_counter()
+    out = function(*args, **kwargs)
+    return out, time.perf_counter() - t0
+
+
+def _superlu(matrix):
+    return spla.splu(sp.csc_matrix(matrix))
+
+
+def test_front_solve(benchmark):
+    """The travelling front at s = 1e4, g = 5.3e-6 from a default guess run, against
+    the time-stepped run that gave the guess."""
+    params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    t_end = 3e6 if QUICK else 3e7
+    guess, run_s = _timed(osmofilm.simulate, params, t_end, times=np.linspace(t_end / 2, t_end, 11))
+    solves = [_timed(osmofilm.travelling_front, params, guess=guess) for _ in range(3)]
+    front, solve_s = solves[0][0], min(t for _, t in solves)
+    benchmark.pedantic(osmofilm.travelling_front, args=(params,), kwargs={"guess": guess})
+    info = {
+        "guess_run_s": run_s,
+        "solve_s_best_of_3": solve_s,
+        "speed": front.speed,
+        "iterations": front.iterations,
+        "nodes": int(front.dataset.sizes["x"]),
+        "solve_over_guess_run": solve_s / run_s,
+    }
+    benchmark.extra_info.update(info)
+    _report("steady_front", info)
+    assert front.speed > 0
+
+
+def test_arrested_solve(benchmark):
+    """The arrested state at s = 1e4, g = 1.3e-6 from a default guess run to 1e8 (front
+    30 L short of its place), against that run."""
+    params = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
+    t_end = 2e6 if QUICK else 1e8
+    guess, run_s = _timed(osmofilm.simulate, params, t_end, times=[t_end / 100, t_end])
+    solves = [_timed(osmofilm.arrested_state, params, guess=guess) for _ in range(3)]
+    state, solve_s = solves[0][0], min(t for _, t in solves)
+    benchmark.pedantic(osmofilm.arrested_state, args=(params,), kwargs={"guess": guess})
+    info = {
+        "guess_run_s": run_s,
+        "solve_s_best_of_3": solve_s,
+        "front": float(osmofilm.observables(state).front_position[0]),
+        "iterations": int(state.attrs["steady_iterations"]),
+        "solve_over_guess_run": solve_s / run_s,
+    }
+    benchmark.extra_info.update(info)
+    _report("steady_arrested", info)
+
+
+def _speed_curve():
+    """v(s) at g = 8e-6: one front at s = 1e-2 on a co-moving grid that reaches eight
+    decay lengths sqrt((1 + sigma) s) ahead at s = 1e7, continued in log s through the
+    19 softnesses (the far field graded to spacing 32, 8 moves no speed by > 1e-6)."""
+    params = osmofilm.Parameters(softness=float(SOFTNESS[0]), growth_rate=8e-6)
+    start = osmofilm.travelling_front(params, max_spacing=32.0, ahead=27000.0)
+    curve = osmofilm.continuation(
+        start,
+        "softness",
+        float(SOFTNESS[-1]),
+        values=SOFTNESS[1:-1],
+        stability_every=0,
+        step=0.1,
+        max_step=1.0,
+        max_steps=200,
+        tol=1e-2,
+    )
+    kept = (curve.on_value == 1) | (curve.point == 0) | (curve.point == curve.point[-1])
+    return start, curve, kept
+
+
+def test_speed_softness_curve(benchmark, monkeypatch):
+    """The 19-point v(s) curve with the band-border LU (osmofilm.solve.linear), against
+    the same curve with SuperLU's factors of the bordered Jacobians (before)."""
+    (start, curve, kept), band_s = _timed(_speed_curve)
+    with monkeypatch.context() as patch:
+        patch.setattr(continuation_module, "factorize", _superlu)
+        patch.setattr(pinned_module, "factorize", _superlu)
+        (_, before, before_kept), superlu_s = _timed(_speed_curve)
+    benchmark.pedantic(lambda: None, rounds=1)  # the timings above are the measurement
+    speeds = curve.speed.values[kept]
+    info = {
+        "g": 8e-6,
+        "seconds": band_s,
+        "seconds_superlu": superlu_s,
+        "superlu_over_band": superlu_s / band_s,
+        "points": int(curve.sizes["point"]),
+        "nodes": int(start.dataset.sizes["x"]),
+        "softness": curve.softness.values[kept].tolist(),
+        "speed": speeds.tolist(),
+        "largest_speed_difference_to_superlu": float(
+            np.max(np.abs(speeds / before.speed.values[before_kept] - 1))
+        ),
+    }
+    benchmark.extra_info.update(info)
+    _report("steady_speed_softness", info)
+    assert int(np.count_nonzero(kept)) == SOFTNESS.size
+
+
+def test_arrest_boundary_curve(benchmark):
+    """The whole g_c(s) curve (osmofilm.phase_boundary over the 19 softnesses)."""
+    boundary, seconds = _timed(osmofilm.phase_boundary, SOFTNESS)
+    benchmark.pedantic(lambda: None, rounds=1)
+    info = {
+        "seconds": seconds,
+        "seconds_per_softness": seconds / SOFTNESS.size,
+        "softness": SOFTNESS.tolist(),
+        "growth_rate_critical": boundary.growth_rate_critical.values.tolist(),
+        "status": [str(x) for x in boundary.status.values],
+    }
+    benchmark.extra_info.update(info)
+    _report("steady_boundary", info)
+    assert np.all(np.isfinite(boundary.growth_rate_critical.values))
