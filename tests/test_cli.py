@@ -39,10 +39,13 @@ def test_run_writes_a_file_and_says_where(tmp_path, capsys):
 def test_bad_parameter_value_is_an_error_naming_it(tmp_path, capsys):
     import pytest
 
-    with pytest.raises(SystemExit) as exit_:
-        main(["run", "--phi_eq", "1.5", "-o", str(tmp_path / "x.nc")])
-    assert exit_.value.code == 2
-    assert "--phi_eq" in capsys.readouterr().err
+    for option in ("--phi-eq", "--phi_eq"):  # named as the user spelt it
+        with pytest.raises(SystemExit) as exit_:
+            main(["run", option, "1.5", "-o", str(tmp_path / "x.nc")])
+        assert exit_.value.code == 2
+        err = capsys.readouterr().err
+        assert f"argument {option}: must be in the open interval (0, 1)" in err
+    assert not (tmp_path / "x.nc").exists()
 
 
 def test_misspelt_option_gets_a_suggestion():
@@ -74,7 +77,7 @@ def test_sweep_command_runs_and_resumes(tmp_path, capsys):
         "sweep",
         "--softness",
         "1,1e4",
-        "--growth_rate",
+        "--growth-rate",
         "5.3e-6",
         "--t-end",
         "1e5",
@@ -252,11 +255,12 @@ def test_help_has_no_markup_and_explains_every_option():
     for text in (top, run, sweep, _help("resume")):
         assert "``" not in text and "`" not in text
     for name, info in PARAMETER_INFO.items():
-        entry = _option_help(run, f"--{name}")
+        option = "--" + name.replace("_", "-")
+        entry = _option_help(run, option)
         assert " ".join(info["meaning"].split())[:30] in entry, entry
         assert f"symbol {info['symbol']}" in entry
         assert ("dimensionless" if info["unit"] == "1" else f"unit {info['unit']}") in entry
-        assert f"symbol {info['symbol']}" in _option_help(sweep, f"--{name}")
+        assert f"symbol {info['symbol']}" in _option_help(sweep, option)
     outputs = _option_help(run, "--outputs")
     assert "N/2" in outputs and "90" in outputs
     for option in ("--t-end", "--workers", "--store", "--time-limit", "--residual"):
@@ -467,7 +471,7 @@ def test_interrupted_sweep_stops_its_workers_and_says_how_to_resume(tmp_path):
         "sweep",
         "--softness",
         "1,10,100,1e3,1e4,1e5,1e6,1e7",
-        "--growth_rate",
+        "--growth-rate",
         "5.3e-6",
         "--t-end",
         "1e9",
@@ -519,3 +523,104 @@ def test_scenarios_never_write_into_the_committed_data_by_default():
     assert args.out == Path(defaults.SCENARIO_OUT) != Path("data")
     assert inspect.signature(run_scenario).parameters["out"].default == defaults.SCENARIO_OUT
     assert build_parser().parse_args(["scenario", "fig2", "--out", "data"]).out == Path("data")
+
+
+# -- one spelling: words joined by hyphens; osmofilm 0.1's underscores still work --------
+def _subparsers():
+    import argparse
+
+    from osmofilm.cli import build_parser
+
+    parser = build_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return sub.choices
+
+
+#: The underscore spellings that osmofilm 0.1 documented (its README and --help).
+OLD_SPELLINGS = {
+    "run": {
+        "--growth_rate",
+        "--phi_eq",
+        "--wetting_parameter",
+        "--viscosity_ratio",
+        "--osmotic_mobility",
+        "--relaxation_time",
+        "--tension_ratio",
+        "--max_height",
+        "--onset_height",
+        "--t_end",
+        "--fine_spacing",
+        "--checkpoint_every",
+    },
+    "resume": {"--t_end", "--checkpoint_every"},
+    "sweep": {"--growth_rate", "--phi_eq", "--max_height", "--t_end", "--fine_spacing"}
+    | {"--time_limit"},
+}
+
+
+def _value_for(action) -> str:
+    """A value the option takes other than its default (1 % off it, or 7 for none)."""
+    return "7" if action.default is None else repr(1.01 * action.default)
+
+
+def test_help_and_usage_show_only_hyphenated_options():
+    import re
+
+    for words in [(), *((name,) for name in _subparsers())]:
+        text = _help(*words)
+        options = set(re.findall(r"(?<![\w-])--[\w-]+", text))
+        assert options, text
+        assert not [o for o in options if "_" in o], (words, options)
+    run = _help("run")
+    for option in ("--growth-rate", "--phi-eq", "--t-end", "--fine-spacing", "--checkpoint-every"):
+        assert _option_help(run, option).split()[0] == option
+    assert "--time-limit" in _help("sweep") and "--t-end" in _help("resume")
+
+
+def test_old_underscore_spellings_parse_to_the_same_values_with_a_note(capsys):
+    import argparse
+
+    from osmofilm.cli import build_parser
+
+    seen = {}
+    for command, sub in _subparsers().items():
+        base = ["file.nc"] if command in ("resume", "plot", "info") else []
+        base = ["fig2"] if command == "scenario" else base
+        for old in [a for a in sub._actions if a.help == argparse.SUPPRESS]:
+            (old_option,) = old.option_strings
+            new_option = old_option.replace("_", "-")
+            (new,) = [a for a in sub._actions if new_option in a.option_strings]
+            assert new.help != argparse.SUPPRESS and new.dest == old.dest
+            value = _value_for(new)
+            parser = build_parser()
+            via_new = parser.parse_args([command, *base, new_option, value])
+            assert capsys.readouterr().err == ""
+            via_old = parser.parse_args([command, *base, old_option, value])
+            assert vars(via_old) == vars(via_new)
+            err = capsys.readouterr().err
+            assert err.count("\n") == 1, err  # one line
+            assert f"{old_option} is now spelt {new_option}" in err and "deprecated" in err
+            assert getattr(via_old, old.dest) != getattr(
+                parser.parse_args([command, *base]), old.dest
+            )  # the value given, not the default
+            seen.setdefault(command, set()).add(old_option)
+    for command, spellings in OLD_SPELLINGS.items():
+        assert spellings <= seen[command], (command, spellings - seen[command])
+    assert "plot" not in seen and "info" not in seen  # nothing to keep there
+
+
+def test_old_spelling_works_in_a_run_and_with_equals(tmp_path, capsys):
+    out = tmp_path / "run.nc"
+    argv = ["run", "--length", "300", "--outputs", "3", "-o", str(out), "--quiet"]
+    assert main([*argv, "--t_end=20", "--growth_rate", "1e-6"]) == 0
+    err = capsys.readouterr().err
+    assert "--t_end is now spelt --t-end" in err
+    assert "--growth_rate is now spelt --growth-rate" in err
+    ds = load(out)
+    assert float(ds.time[-1]) == 20.0 and ds.attrs["param_growth_rate"] == 1e-6
+
+
+def test_a_misspelt_old_spelling_is_pointed_to_the_new_one(capsys):
+    with pytest.raises(SystemExit):
+        main(["run", "--growth_rat", "1e-6"])
+    assert "did you mean --growth-rate?" in capsys.readouterr().err

@@ -74,14 +74,66 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _all_options(parser: argparse.ArgumentParser) -> list[str]:
-    """Option strings of ``parser`` and of all its subcommands."""
+    """Option strings of ``parser`` and of all its subcommands (not the hidden old
+    spellings: a hint names the documented one)."""
     options = []
     for action in parser._actions:
-        options.extend(action.option_strings)
+        if not isinstance(action, _OldSpelling):
+            options.extend(action.option_strings)
         if isinstance(action, argparse._SubParsersAction):
             for sub in action.choices.values():
                 options.extend(_all_options(sub))
     return options
+
+
+def _option(name: str) -> str:
+    """The documented spelling of the option for ``name``: ``--growth-rate`` for
+    ``growth_rate`` (one style for every option: words joined by hyphens)."""
+    return "--" + name.replace("_", "-")
+
+
+class _OldSpelling(argparse.Action):
+    """An old spelling of an option (``--growth_rate`` for ``--growth-rate``): hidden
+    from ``--help`` and the usage, it still works and says the new one on stderr."""
+
+    def __init__(self, option_strings, dest, new: str, **kwargs):
+        self.new = new
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        _say(
+            f"note: {option_string} is now spelt {self.new}; the old spelling still "
+            "works but is deprecated"
+        )
+        setattr(namespace, self.dest, values)
+
+
+def _add_old_spellings(parser: argparse.ArgumentParser) -> None:
+    """Accept ``--name_with_underscores`` for every option ``--name-with-hyphens`` whose
+    destination is ``name_with_underscores`` (the model parameters, ``--t_end``,
+    ``--fine_spacing``, ``--checkpoint_every``, ``--time_limit``: the spellings of
+    osmofilm 0.1), in ``parser`` and all its subcommands."""
+    for action in list(parser._actions):
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                _add_old_spellings(sub)
+            continue
+        old = f"--{action.dest}"
+        new = _option(action.dest)
+        if "_" not in action.dest or new not in action.option_strings:
+            continue
+        assert isinstance(action, argparse._StoreAction), action  # takes one value
+        parser.add_argument(
+            old,
+            action=_OldSpelling,
+            new=new,
+            dest=action.dest,
+            type=action.type,
+            choices=action.choices,
+            metavar=action.metavar,
+            default=argparse.SUPPRESS,
+            help=argparse.SUPPRESS,
+        )
 
 
 def _parameter_help(name: str) -> str:
@@ -111,7 +163,8 @@ def _parameter_value(name: str):
 
 
 def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict | None) -> None:
-    """One option per model parameter, ``--name`` and ``--name-with-dashes``.
+    """One option per model parameter, ``--name-with-hyphens`` (``--growth-rate``; the
+    Python name ``--growth_rate`` is an old spelling, see :func:`_add_old_spellings`).
 
     ``defaults`` given: each option takes one number (checked by Parameters) and
     defaults to ``defaults`` or the Parameters default.  None (sweeps): each takes
@@ -127,9 +180,7 @@ def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict | Non
     group = parser.add_argument_group(title)
     base = Parameters()
     for name in Parameters.names():
-        flags = [f"--{name}"]
-        if "_" in name:
-            flags.append(f"--{name.replace('_', '-')}")
+        flags = [_option(name)]
         if defaults is None:
             kind = dict(type=str, default=None, metavar="VALUES", help=_parameter_help(name))
         else:
@@ -216,7 +267,6 @@ def _t_end_options(default: float | None, help_text: str) -> argparse.ArgumentPa
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument(
         "--t-end",
-        "--t_end",
         dest="t_end",
         type=_positive,
         default=default,
@@ -230,7 +280,6 @@ def _checkpoint_every_options() -> argparse.ArgumentParser:
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument(
         "--checkpoint-every",
-        "--checkpoint_every",
         dest="checkpoint_every",
         type=_non_negative,
         default=60.0,
@@ -279,7 +328,6 @@ def _config_options() -> argparse.ArgumentParser:
     )
     group.add_argument(
         "--fine-spacing",
-        "--fine_spacing",
         dest="fine_spacing",
         type=_positive,
         default=base.mesh.fine_spacing,
@@ -354,7 +402,7 @@ def _add_run(sub, parents) -> None:
         description="Simulate one biofilm from the parabolic drop of height h0max and\n"
         "write the result to netCDF.\n\n"
         "The defaults differ from the Python API: this command runs the README's\n"
-        "main job, an ACTIVE film (softness 1e4, growth_rate 5.3e-6) to t_end 4e7,\n"
+        "main job, an ACTIVE film (--softness 1e4 --growth-rate 5.3e-6) to --t-end 4e7,\n"
         "while osmofilm.simulate() defaults to a PASSIVE film (Parameters():\n"
         "growth_rate 0) and t_end 1e6.\n\n"
         "Ctrl-C or SIGTERM ends the run cleanly (exit code 130), writing what was\n"
@@ -424,7 +472,6 @@ def _add_sweep(sub, parents) -> None:
     )
     sw.add_argument(
         "--time-limit",
-        "--time_limit",
         dest="time_limit",
         type=_positive,
         default=None,
@@ -561,6 +608,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_scenario(sub, [quiet])
     _add_plot(sub, [])
     _add_info(sub, [])
+    _add_old_spellings(parser)
     return parser
 
 
@@ -578,7 +626,8 @@ def _axis(name: str, text: str) -> np.ndarray:
         return np.array([float(v) for v in text.split(",")])
     except ValueError:
         raise ValueError(
-            f"--{name}: cannot read {text!r}; use 'a,b,c', 'log:START:STOP:N' or 'lin:START:STOP:N'"
+            f"{_option(name)}: cannot read {text!r}; use 'a,b,c', 'log:START:STOP:N' or "
+            "'lin:START:STOP:N'"
         ) from None
 
 
