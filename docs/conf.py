@@ -1,7 +1,8 @@
 """Sphinx configuration of the osmofilm documentation.
 
 Build with ``python -m sphinx -W -b html docs docs/_build/html`` (after
-``pip install '.[docs]'``); no network access is needed.  The gallery executes
+``pip install '.[docs]'``); no network access is needed to build or to read it
+(MathJax is copied into the site).  The gallery executes
 ``examples/plot_*.py``; set ``OSMOFILM_EXAMPLES_QUICK=1`` for short runs (what
 the test suite does) and ``OSMOFILM_DOCS_GALLERY=0`` to leave the gallery out.
 """
@@ -22,8 +23,12 @@ extensions = [
     "sphinx.ext.autosummary",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
+    # MathJax from the build's _static/mathjax, not a CDN: equations render offline.
+    "sphinx-mathjax-offline",
     "sphinx.ext.viewcode",
     "sphinx.ext.intersphinx",
+    # The command-line reference (docs/cli.md) is generated from osmofilm.cli.build_parser.
+    "sphinxarg.ext",
 ]
 
 # The gallery is on unless switched off (docstring-only builds while editing).
@@ -46,13 +51,21 @@ if GALLERY:
         "show_memory": False,
         "reset_modules": ("matplotlib",),
         "run_stale_examples": True,
+        # Its timing page loads jQuery and DataTables from CDNs: the site must work offline.
+        "write_computation_times": False,
     }
 
-exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
+# The gallery's timing pages, left from builds before it stopped writing them.
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "sg_execution_times.rst"]
+exclude_patterns += ["auto_examples/sg_execution_times.rst"]
 if not GALLERY:
     # The gallery's pages do not exist then; the index still lists them.
-    exclude_patterns += ["auto_examples/**", "sg_execution_times.rst"]
+    exclude_patterns += ["auto_examples/**"]
     suppress_warnings = ["toc.excluded", "toc.not_readable", "ref.doc"]
+
+# Quotes and ellipses, but "--" stays two hyphens: option names (--t-end) in the
+# command-line reference and the docstrings are not en dashes.
+smartquotes_action = "qe"
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"

@@ -555,7 +555,10 @@ def build_parser() -> argparse.ArgumentParser:
     once.  Option values are checked as they are parsed (model parameters by
     :class:`~osmofilm.model.parameters.Parameters`, positive times and spacings,
     ...); a bad value or a misspelt option (with a "did you mean" hint) makes
-    ``parse_args`` print the usage and raise ``SystemExit(2)``.  The ``run``
+    ``parse_args`` print the usage and raise ``SystemExit(2)``.  Every option is spelt
+    with hyphens (``--growth-rate``, ``--t-end``); the underscore spellings of
+    osmofilm 0.1 (``--growth_rate``, ``--t_end``) are accepted but hidden from
+    ``--help``, with a deprecation note on stderr.  The ``run``
     defaults are the README's main job (an active film, softness 1e4,
     growth_rate 5.3e-6, to t_end = 4e7), not those of
     :func:`osmofilm.simulate <osmofilm.run.driver.simulate>`.
@@ -573,6 +576,10 @@ def build_parser() -> argparse.ArgumentParser:
     >>> args = build_parser().parse_args(["run", "--softness", "1e3"])
     >>> args.command, args.softness, args.growth_rate, args.t_end, args.mesh
     ('run', 1000.0, 5.3e-06, 40000000.0, 'auto')
+    >>> build_parser().parse_args(["run", "--growth-rate", "1e-6", "--t-end", "5e6"]).t_end
+    5000000.0
+    >>> build_parser().parse_args(["run", "--growth_rate", "1e-6"]).growth_rate  # note on stderr
+    1e-06
     >>> build_parser().parse_args(["sweep", "--softness", "log:2:5:4"]).softness  # parsed later
     'log:2:5:4'
     >>> try:
