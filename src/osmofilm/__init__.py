@@ -28,7 +28,7 @@ from .run.config import (
     StopRules,
     default_times,
 )
-from .run.continuation import ContinuationError, continuation, phase_boundary
+from .run.continuation import ContinuationError, continuation, phase_boundary, speed_curve
 from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
 from .run.fronts import TravellingFront, travelling_front
 from .run.steady import arrested_state
@@ -67,6 +67,7 @@ __all__ = [
     "observables",
     "parabolic_drop",
     "phase_boundary",
+    "speed_curve",
     "refined_grid",
     "resume",
     "save",

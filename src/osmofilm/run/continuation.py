@@ -40,7 +40,7 @@ from ..solve.pinned import (
 )
 from ..version import __version__
 
-__all__ = ["ContinuationError", "continuation", "phase_boundary", "start_of"]
+__all__ = ["ContinuationError", "continuation", "phase_boundary", "speed_curve", "start_of"]
 
 
 class ContinuationError(RuntimeError):
@@ -672,3 +672,128 @@ def _arrested_seed(params: Parameters) -> xr.Dataset:
     from ..run.steady import arrested_state
 
     return arrested_state(params, method="pinned")
+
+
+def speed_curve(
+    growth_rate: float,
+    softness,
+    params: Parameters | None = None,
+    *,
+    max_spacing: float = 32.0,
+    ahead: float | None = None,
+    max_steps: int = 200,
+    log=None,
+) -> xr.Dataset:
+    """The speed v(s) of the travelling front at one growth rate over softnesses.
+
+    One front (:func:`osmofilm.travelling_front <osmofilm.run.fronts.travelling_front>`)
+    at the smallest softness is continued in log s (:func:`continuation`, landing on
+    every listed value) on one co-moving grid that reaches eight decay lengths
+    sqrt((1 + sigma) s) ahead at the largest softness, its far field graded to
+    ``max_spacing``.  Where the branch ends early (a fold in s or a failure of the
+    corrector) the speeds beyond are NaN and ``status`` says why.  A speed < 0 is a
+    receding front (below g*(s), where a semi-infinite film retracts).
+
+    Measured (``benchmarks/test_steady_solvers.py``): g = 8e-6 over the 19 softnesses
+    1e-2 ... 1e7 in about 15 s on 2 cores; the far field at spacing 32 instead of 8
+    moves no speed by more than 1e-6 (relative).
+
+    Parameters
+    ----------
+    growth_rate : float
+        g (1/T), > 0.
+    softness : sequence of float
+        The softnesses s (> 0), any order.
+    params : Parameters, optional
+        The other parameters (default ``Parameters()``).
+    max_spacing : float
+        Coarsest spacing of the co-moving grid (units of L).
+    ahead : float, optional
+        Length of the grid ahead of the front (units of L); default
+        max(300, 8 sqrt((1 + sigma) s_max)).
+    max_steps : int
+        Cap on the continuation steps.
+    log : callable, optional
+        Called with a line of text per continuation step.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``softness`` (ascending): ``speed`` (L/T; NaN where not reached) and
+        ``stable`` (-1 not computed).  Attributes ``growth_rate``, ``status``
+        ('reached', or why the branch ended), ``points`` (continuation steps),
+        ``nodes``, ``elapsed`` (s), ``osmofilm_version``.
+
+    Raises
+    ------
+    ValueError
+        A growth rate <= 0, or no softness or one <= 0.
+
+    Examples
+    --------
+    >>> from osmofilm.run.continuation import speed_curve
+    >>> speed_curve(0.0, [1.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: growth_rate must be > 0 (a passive film does not spread), got 0.0
+    """
+    from ..run.fronts import travelling_front
+
+    if not (growth_rate > 0):
+        raise ValueError(
+            f"growth_rate must be > 0 (a passive film does not spread), got {growth_rate!r}"
+        )
+    values = np.sort(np.asarray(softness, dtype=float).ravel())
+    if values.size == 0 or not np.all(values > 0):
+        raise ValueError(
+            f"softness must be a non-empty sequence of values > 0, got {list(softness)!r}"
+        )
+    params = (params or Parameters()).replace(softness=float(values[0]), growth_rate=growth_rate)
+    started = time.perf_counter()
+    if ahead is None:
+        ahead = max(300.0, 8.0 * math.sqrt((1.0 + params.tension_ratio) * float(values[-1])))
+    speed = np.full(values.size, np.nan)
+    stable = np.full(values.size, -1, dtype=int)
+    start = travelling_front(params, max_spacing=max_spacing, ahead=ahead)
+    speed[0] = start.speed
+    status, points = "reached", 1
+    if values.size > 1:
+        try:
+            branch = continuation(
+                start,
+                "softness",
+                float(values[-1]),
+                values=values[1:-1],
+                stability_every=0,
+                step=0.1,
+                max_step=1.0,
+                max_steps=max_steps,
+                tol=1e-2,
+                log=log,
+            )
+        except ContinuationError as exc:
+            branch, status = exc.branch, f"ended at s = {exc.value:.4g}: {exc}"
+        points = int(branch.sizes["point"])
+        if status == "reached" and branch.attrs["status"] != "reached":
+            status = str(branch.attrs["status"])
+        s_branch, v_branch = branch.softness.values, branch.speed.values
+        for i, s in enumerate(values[1:], start=1):
+            hit = np.flatnonzero(np.isclose(s_branch, s, rtol=1e-9, atol=0.0))
+            if hit.size:
+                speed[i] = v_branch[hit[-1]]
+    ds = xr.Dataset(
+        {
+            "speed": ("softness", speed, {"long_name": "front speed v", "units": "L T-1"}),
+            "stable": ("softness", stable),
+        },
+        coords={"softness": ("softness", values, {"units": "1"})},
+    )
+    ds.attrs.update(
+        growth_rate=float(growth_rate),
+        status=status,
+        points=points,
+        nodes=int(start.dataset.sizes["x"]),
+        elapsed=time.perf_counter() - started,
+        osmofilm_version=__version__,
+    )
+    return ds

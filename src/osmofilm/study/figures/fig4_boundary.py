@@ -6,7 +6,9 @@ problem: :func:`osmofilm.run.continuation.phase_boundary` follows the branch of
 arrested drops in g to its fold g_c(s) (beyond it no arrested drop is left, and a
 film that starts as a small drop spreads).  :func:`build` runs Fig. 4's sweep (it
 shares its points with ``fig4``) and the boundary, and answers every cell by the
-side of g_c(s) it lies on; :func:`draw` shows both.
+side of g_c(s) it lies on; it also computes the travelling fronts' speeds v(s) at
+growth rates of Fig. 4h (:func:`osmofilm.run.continuation.speed_curve`) for the
+time-stepped speeds to be read against.  :func:`draw` shows both.
 """
 
 from __future__ import annotations
@@ -14,12 +16,12 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ...run.continuation import phase_boundary
+from ...run.continuation import phase_boundary, speed_curve
 from ..sweeps import sweep
 from . import fig4
-from .style import G_LABEL, S_LABEL, pyplot, regime_legend, regime_markers
+from .style import G_LABEL, S_LABEL, V_LABEL, pyplot, regime_legend, regime_markers
 
-__all__ = ["build", "draw", "boundary_softness", "side_of_boundary"]
+__all__ = ["build", "draw", "boundary_softness", "curve_growth_rates", "side_of_boundary"]
 
 NAME = "fig4-boundary"
 FIGURE = "Fig. 4 (arrest boundary)"
@@ -36,6 +38,21 @@ def boundary_softness(quick: bool) -> np.ndarray:
     [9, 19]
     """
     return np.logspace(-2, 6, 9) if quick else np.logspace(-2, 7, 19)
+
+
+def curve_growth_rates(quick: bool) -> np.ndarray:
+    """Growth rates of the v(s) curves (1/T): those of Fig. 4's diagram from 1.3e-6
+    (the paper's green curve of Fig. 4h) up, every other one in the quick variant.
+
+    Examples
+    --------
+    >>> from osmofilm.study.figures.fig4_boundary import curve_growth_rates
+    >>> curve_growth_rates(True).tolist()
+    [1.3e-06, 5.3e-06, 1.2e-05]
+    """
+    if quick:
+        return np.array([1.3e-6, 5.3e-6, 1.2e-5])
+    return np.array([1.3e-6, 2e-6, 3e-6, 5.3e-6, 8e-6, 1.2e-5])
 
 
 def side_of_boundary(softness, growth_rate, boundary_s, boundary_g) -> np.ndarray:
@@ -78,8 +95,10 @@ def build(
     *,
     run_sweep=sweep,
     boundary=phase_boundary,
+    curves=speed_curve,
 ):
-    """Fig. 4's time-stepped diagram, the boundary g_c(s), and each cell's side of it.
+    """Fig. 4's time-stepped diagram, the boundary g_c(s), each cell's side of it, and
+    the fronts' v(s) at :func:`curve_growth_rates`.
 
     Parameters
     ----------
@@ -89,13 +108,20 @@ def build(
         :func:`~osmofilm.run.continuation.phase_boundary`, or a stand-in with its
         call ``boundary(softness)`` returning ``growth_rate_critical`` and ``status``
         over ``softness``.
+    curves : callable
+        :func:`~osmofilm.run.continuation.speed_curve`, or a stand-in with its call
+        ``curves(growth_rate, softness)`` returning ``speed`` over ``softness`` and a
+        ``status`` attribute.
 
     Returns
     -------
     xarray.Dataset
         Over (softness, growth_rate): ``regime`` and ``speed`` of time stepping,
         ``boundary_regime`` (the side of g_c); over ``boundary_softness``:
-        ``growth_rate_critical`` (1/T) and ``boundary_status``.  Attributes
+        ``growth_rate_critical`` (1/T) and ``boundary_status``; over
+        (``curve_growth_rate``, ``boundary_softness``): ``front_speed`` (L/T, the
+        travelling front's, NaN where its branch did not reach), with
+        ``curve_status`` over ``curve_growth_rate``.  Attributes
         ``agree``, ``disagree`` (cells decided by time stepping whose class the
         boundary confirms or contradicts) and ``undecided_answered``.
 
@@ -109,10 +135,17 @@ def build(
     ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), 1e-6)),
     ...                        "status": ("softness", ["fold"] * len(softness))},
     ...                       coords={"softness": softness})
-    >>> ds = fig4_boundary.build(True, "store", run_sweep=synthetic_sweep, boundary=flat)
+    >>> def linear(g, softness):
+    ...     curve = xr.Dataset({"speed": ("softness", 10.0 * g * np.ones(len(softness)))},
+    ...                        coords={"softness": softness})
+    ...     return curve.assign_attrs(status="reached")
+    >>> ds = fig4_boundary.build(True, "store", run_sweep=synthetic_sweep, boundary=flat,
+    ...                          curves=linear)
     >>> a = ds.attrs
     >>> ds.boundary_regime.dims, a["agree"] + a["disagree"] + a["undecided_answered"]
     (('softness', 'growth_rate'), 25)
+    >>> ds.front_speed.dims
+    ('curve_growth_rate', 'boundary_softness')
     """
     diagram = fig4.build(quick, store, workers, progress, run_sweep=run_sweep)
     s_b = boundary_softness(quick)
@@ -136,6 +169,18 @@ def build(
         ds.softness.values, ds.growth_rate.values, s_b, ds.growth_rate_critical.values
     )
     ds["boundary_regime"] = (("softness", "growth_rate"), side)
+    g_curves = curve_growth_rates(quick)
+    found_curves = [curves(float(g), s_b) for g in g_curves]
+    ds = ds.assign_coords(curve_growth_rate=("curve_growth_rate", g_curves, {"units": "T-1"}))
+    ds["front_speed"] = (
+        ("curve_growth_rate", "boundary_softness"),
+        np.array([np.asarray(c.speed.values, float) for c in found_curves]),
+        {"long_name": "speed of the travelling front (continuation in s)", "units": "L T-1"},
+    )
+    ds["curve_status"] = (
+        "curve_growth_rate",
+        np.array([str(c.attrs.get("status", "")) for c in found_curves]),
+    )
     regime = ds.regime.values.astype(str)
     decided = np.isin(regime, ("arrested", "spreading"))
     ds.attrs.update(
@@ -158,7 +203,9 @@ def draw(ds: xr.Dataset):
     Returns
     -------
     matplotlib.figure.Figure
-        One panel (not shown, not saved).
+        (a) the classes and g_c(s); (b) v(s) of the travelling fronts with the
+        time-stepped speeds (not shown, not saved).  A file without ``front_speed``
+        (written before it) gets panel (a) only.
 
     Examples
     --------
@@ -170,14 +217,22 @@ def draw(ds: xr.Dataset):
     ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), 1e-6)),
     ...                        "status": ("softness", ["fold"] * len(softness))},
     ...                       coords={"softness": softness})
-    >>> fig = fig4_boundary.draw(
-    ...     fig4_boundary.build(True, "store", run_sweep=synthetic_sweep, boundary=flat))
+    >>> def linear(g, softness):
+    ...     curve = xr.Dataset({"speed": ("softness", 10.0 * g * np.ones(len(softness)))},
+    ...                        coords={"softness": softness})
+    ...     return curve.assign_attrs(status="reached")
+    >>> fig = fig4_boundary.draw(fig4_boundary.build(
+    ...     True, "store", run_sweep=synthetic_sweep, boundary=flat, curves=linear))
     >>> [ax.get_xlabel() for ax in fig.axes]
-    ['softness s']
+    ['softness s', 'softness s']
     >>> fig4_boundary.pyplot().close(fig)
     """
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7.0, 5.0), constrained_layout=True)
+    curves = "front_speed" in ds
+    fig, axes = plt.subplots(
+        1, 2 if curves else 1, figsize=(13.0 if curves else 7.0, 5.0), constrained_layout=True
+    )
+    ax = axes[0] if curves else axes
     softness, growth = ds.softness.values, ds.growth_rate.values
     regime = ds.regime.values.astype(str)
     S, G = np.meshgrid(softness, growth, indexing="ij")
@@ -208,4 +263,34 @@ def draw(ds: xr.Dataset):
     if legend is not None:
         ax.add_artist(legend)
     ax.legend(handles=lines, loc="lower right", fontsize=8)  # the boundary, contradictions
+    if curves:
+        _draw_speed_curves(axes[1], ds)
     return fig
+
+
+def _draw_speed_curves(ax, ds: xr.Dataset) -> None:
+    """(b): v(s) of the fronts (lines) and the time-stepped speeds (markers)."""
+    plt = pyplot()
+    g_curves = ds.curve_growth_rate.values
+    colours = plt.cm.plasma(np.linspace(0, 0.85, g_curves.size))
+    regime = ds.regime.values.astype(str)
+    for colour, g, v in zip(colours, g_curves, ds.front_speed.values):
+        ax.plot(ds.boundary_softness.values, v, "-", color=colour, label=f"g = {g:.2g}")
+        j = np.flatnonzero(np.isclose(ds.growth_rate.values, g, rtol=1e-9))
+        if j.size:
+            spreading = regime[:, j[0]] == "spreading"
+            ax.plot(
+                ds.softness.values[spreading],
+                ds.speed.values[spreading, j[0]],
+                "o",
+                color=colour,
+                ms=5,
+            )
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set(
+        xscale="log",
+        xlabel=S_LABEL,
+        ylabel=V_LABEL,
+        title="(b) v(s): lines travelling fronts (continuation), dots time stepping",
+    )
+    ax.legend(fontsize=8)
