@@ -178,3 +178,68 @@ def test_front_speed_rises_with_g():
     assert v[0] == pytest.approx(front.speed) and np.all(np.diff(g) < 0)
     assert np.all(np.diff(v) < 0) and v[-1] > 0
     assert np.all(branch.stable.values == 1)
+
+
+# -- folds continued in a second parameter ---------------------------------------------
+class Cusp:
+    """z^3 - a z + lam = 0 at fixed (a, lam): folds where 3 z^2 = a, i.e. on the curve
+    lam = 2 (a / 3)^(3/2) (the fold branch z = +sqrt(a / 3))."""
+
+    def __init__(self, a, lam):
+        self.a, self.lam = a, lam
+
+    def residual(self, z):
+        return np.array([z[0] ** 3 - self.a * z[0] + self.lam])
+
+    def jacobian(self, z):
+        return sp.csc_matrix([[3.0 * z[0] ** 2 - self.a]])
+
+    def scaled_norm(self, z, res):
+        return float(abs(res[0])) / 1e-12
+
+    def physical(self, z):
+        return True
+
+
+def test_the_fold_of_an_algebraic_family_is_followed_in_a_second_parameter():
+    from osmofilm.solve.fold import FoldFamily
+
+    a0 = 3.0  # fold at z = 1, lam = 2
+    family = FoldFamily(Cusp, np.array([1.0]), a0, 2.0, a_tol=1e-9)
+    Z0 = np.array([1.0, a0])
+    assert np.allclose(family.residual(Z0, 2.0), 0.0, atol=1e-12)
+    curve = pseudo_arclength(
+        family,
+        Z0,
+        2.0,
+        0.25,
+        weights=np.ones(2),
+        step=0.05,
+        max_step=0.2,
+        tol=1e-3,
+        measure=lambda Z, lam: (family.refresh(), {})[1],
+    )
+    assert curve.status == "reached"
+    for point in curve.points:
+        z, a = point.z
+        assert z == pytest.approx(np.sqrt(a / 3.0), rel=1e-6)
+        assert point.lam == pytest.approx(2.0 * (a / 3.0) ** 1.5, rel=1e-6)
+    assert curve.points[-1].z[1] == pytest.approx(3.0 * (0.125) ** (2.0 / 3.0), rel=1e-6)
+
+
+def test_the_arrest_boundary_followed_as_a_fold_curve_matches_single_fold_searches(arrested):
+    # The fold of the s = 1e4 arrested branch in g, followed in s to 1.2e4 ...
+    folded = osmofilm.continuation(arrested, "growth_rate", 3e-6, stop_at_fold=True)
+    curve = osmofilm.fold_curve(folded, "softness", 1.2e4)
+    assert curve.attrs["status"] == "reached" and curve.attrs["kind"] == "fold_curve"
+    assert float(curve.softness[0]) == pytest.approx(1e4)
+    assert float(curve.growth_rate[0]) == pytest.approx(1.41596e-6, rel=1e-4)
+    assert np.all(np.diff(curve.growth_rate.values) > 0)  # g_c rises with s here
+    # ... against the fold found afresh at s = 1.2e4 (the cap continued in s, then in g)
+    moved = osmofilm.continuation(arrested, "softness", 1.2e4, stability_every=0)
+    again = osmofilm.continuation(moved, "growth_rate", 3e-6, stop_at_fold=True)
+    assert float(curve.growth_rate[-1]) == pytest.approx(again.attrs["folds"], rel=1e-4)
+    with pytest.raises(ValueError, match="ending at a fold"):
+        osmofilm.fold_curve(moved, "softness", 1e5)
+    with pytest.raises(ValueError, match="must differ"):
+        osmofilm.fold_curve(folded, "growth_rate", 1e-5)

@@ -28,7 +28,13 @@ from .run.config import (
     StopRules,
     default_times,
 )
-from .run.continuation import ContinuationError, continuation, phase_boundary, speed_curve
+from .run.continuation import (
+    ContinuationError,
+    continuation,
+    fold_curve,
+    phase_boundary,
+    speed_curve,
+)
 from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
 from .run.fronts import TravellingFront, travelling_front
 from .run.steady import arrested_state
@@ -66,6 +72,7 @@ __all__ = [
     "load_sweep",
     "observables",
     "parabolic_drop",
+    "fold_curve",
     "phase_boundary",
     "speed_curve",
     "refined_grid",

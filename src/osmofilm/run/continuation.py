@@ -29,6 +29,8 @@ from ..run.fronts import TravellingFront
 from ..run.steady import stability
 from ..solve.continuation import SCALES, ParameterFamily, pseudo_arclength
 from ..solve.dae import PSI, XI, H
+from ..solve.fold import FoldFamily
+from ..solve.linear import factorize
 from ..solve.mesh import BandMapping
 from ..solve.pinned import (
     NVAR,
@@ -40,7 +42,14 @@ from ..solve.pinned import (
 )
 from ..version import __version__
 
-__all__ = ["ContinuationError", "continuation", "phase_boundary", "speed_curve", "start_of"]
+__all__ = [
+    "ContinuationError",
+    "continuation",
+    "fold_curve",
+    "phase_boundary",
+    "speed_curve",
+    "start_of",
+]
 
 
 class ContinuationError(RuntimeError):
@@ -796,4 +805,196 @@ def speed_curve(
         elapsed=time.perf_counter() - started,
         osmofilm_version=__version__,
     )
+    return ds
+
+
+def fold_curve(
+    branch: xr.Dataset,
+    parameter: str,
+    stop: float,
+    *,
+    values=(),
+    step: float = 0.05,
+    max_step: float = 0.25,
+    max_steps: int = 100,
+    tol: float = 1e-3,
+    raise_on_failure: bool = True,
+    log=None,
+) -> xr.Dataset:
+    """Continue the fold at the end of an arrested branch in a second parameter.
+
+    ``branch`` is a result of :func:`continuation` of an arrested state in its
+    first parameter (e.g. growth_rate) stopped at a fold (``stop_at_fold=True``,
+    status 'fold').  The fold is followed in ``parameter`` (e.g. softness) towards
+    ``stop`` as the branch of the minimally augmented system
+    (:class:`osmofilm.solve.fold.FoldFamily`): the pinned problem plus the condition
+    that its Jacobian be singular, with the first parameter an unknown.  This is
+    the arrest boundary as one curve, g_c(s) where the first parameter is
+    growth_rate, instead of one fold search per softness (:func:`phase_boundary`).
+    Both parameters are continued on a log scale; the grid stays that of the branch.
+
+    Parameters
+    ----------
+    branch : xarray.Dataset
+        An arrested-state branch ending at its fold.
+    parameter : str
+        The second parameter (a field of :class:`~osmofilm.Parameters` > 0).
+    stop : float
+        Its target value.
+    values : sequence of float
+        Values of ``parameter`` to land on exactly.
+    step, max_step, max_steps, tol :
+        As for :func:`continuation` (steps in decades and the state's relative change).
+    raise_on_failure : bool
+        Raise :class:`ContinuationError` (with the curve so far) when the curve
+        cannot be continued; else return it with ``status = 'failed'``.
+    log : callable, optional
+        Called with a line of text per step.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``point``: ``parameter`` (the second parameter), the first parameter
+        at the fold (e.g. ``growth_rate`` = g_c), ``front`` (the cap's front at the
+        fold, L), ``h_max`` (h_a), ``on_value``, ``arclength``, ``newton_iterations``.
+        Attributes ``kind = 'fold_curve'``, ``first_parameter``, ``parameter``,
+        ``status``, ``message``, ``elapsed`` (s), ``osmofilm_version``.
+
+    Raises
+    ------
+    ValueError
+        A branch that is not an arrested-state branch ending at a fold, an unknown
+        parameter, or a parameter or stop <= 0.
+    ContinuationError
+        The curve could not be continued (with ``raise_on_failure``).
+
+    Examples
+    --------
+    >>> from osmofilm.run.continuation import fold_curve
+    >>> fold_curve(xr.Dataset(attrs={"kind": "branch", "status": "reached"}), "softness", 1e5)
+    Traceback (most recent call last):
+    ...
+    ValueError: fold_curve needs an arrested-state branch ending at a fold ...
+    """
+    ok = (
+        isinstance(branch, xr.Dataset)
+        and branch.attrs.get("kind") == "branch"
+        and branch.attrs.get("status") == "fold"
+        and branch.attrs.get("branch_of") == "arrested_state"
+    )
+    if not ok:
+        attrs = branch.attrs if isinstance(branch, xr.Dataset) else {}
+        raise ValueError(
+            "fold_curve needs an arrested-state branch ending at a fold ("
+            "continuation(..., stop_at_fold=True)), got kind "
+            f"{attrs.get('kind')!r}, status {attrs.get('status')!r}"
+        )
+    if parameter not in Parameters.names():
+        from ..model.parameters import unknown_parameter_message
+
+        raise ValueError(unknown_parameter_message(parameter))
+    first = str(branch.attrs["parameter"])
+    if parameter == first:
+        raise ValueError(f"the second parameter must differ from the first ({first!r})")
+    if not (float(stop) > 0):
+        raise ValueError(f"stop must be > 0 (log scale), got {stop!r}")
+    kind, params, factory, z = start_of(branch)
+    a0 = math.log10(float(getattr(params, first)))
+    lam0 = math.log10(float(getattr(params, parameter)))
+    cache: dict = {}
+
+    def problem(a, lam):
+        key = (float(a), float(lam))
+        if key not in cache:
+            if len(cache) > 8:
+                cache.clear()
+            cache[key] = factory(params.replace(**{first: 10.0**a, parameter: 10.0**lam}))
+        return cache[key]
+
+    family = FoldFamily(problem, z, a0, lam0)
+    Z = np.append(z, a0)
+    norm = math.inf
+    for _ in range(12):  # onto the fold exactly (the branch located it to |tl| < 1e-3)
+        res = family.residual(Z, lam0)
+        norm = family.norm(Z, lam0, res)
+        if norm < tol:
+            break
+        Z = Z + factorize(family.jacobian(Z, lam0)).solve(-res)
+        family.refresh()
+    if not norm < tol:
+        raise ValueError(f"the branch's fold does not converge (scaled residual {norm:.3g})")
+
+    def weights(Z):
+        return np.append(_weights(Z[:-1]), 1.0)
+
+    def measure(Z, lam):
+        family.refresh()
+        pb = problem(float(Z[-1]), lam)
+        z = Z[:-1]
+        c, y = pb.centre(z), pb.state(z)
+        nodes = pb.dae(c).grid.nodes
+        return {
+            "front": float(front_position(nodes, y[H::NVAR])),
+            "h_max": float(y[H::NVAR].max()),
+            first: 10.0 ** float(Z[-1]),
+        }
+
+    started = time.perf_counter()
+    curve = pseudo_arclength(
+        family,
+        Z,
+        lam0,
+        math.log10(float(stop)),
+        weights=weights,
+        step=step,
+        max_step=max_step,
+        max_steps=max_steps,
+        tol=tol,
+        marks=[math.log10(float(v)) for v in values],
+        measure=measure,
+        log=log,
+    )
+    elapsed = time.perf_counter() - started
+    points = curve.points
+    data = {
+        parameter: ("point", [10.0**p.lam for p in points], {"units": "1"}),
+        first: (
+            "point",
+            [p.extra.get(first, 10.0 ** float(p.z[-1])) for p in points],
+            {
+                "long_name": f"{first} at the fold",
+                "units": "T-1" if first == "growth_rate" else "1",
+            },
+        ),
+        "front": ("point", [p.extra.get("front", math.nan) for p in points], {"units": "L"}),
+        "h_max": ("point", [p.extra.get("h_max", math.nan) for p in points], {"units": "h_a"}),
+        "on_value": ("point", [int(p.mark) for p in points], {"units": "1"}),
+        "arclength": ("point", [p.arclength for p in points], {"units": "1"}),
+        "newton_iterations": ("point", [p.iterations for p in points], {"units": "1"}),
+    }
+    ds = xr.Dataset(data, coords={"point": np.arange(len(points))})
+    fixed = {k: v for k, v in params.as_dict().items() if k not in (first, parameter)}
+    ds.attrs.update(
+        netcdf_attrs(
+            {
+                "kind": "fold_curve",
+                "first_parameter": first,
+                "parameter": parameter,
+                "stop": float(stop),
+                "status": curve.status,
+                "message": curve.message,
+                "elapsed": round(elapsed, 3),
+                "param": fixed,
+                "osmofilm_version": __version__,
+            }
+        )
+    )
+    if curve.status == "failed" and raise_on_failure:
+        last = points[-1]
+        raise ContinuationError(
+            f"{curve.message} ({parameter} = {10.0**last.lam:.6g})",
+            ds,
+            10.0**last.lam,
+            last.residual,
+        )
     return ds
