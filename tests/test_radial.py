@@ -4,6 +4,7 @@ regularity at the axis, grid convergence, and the steady solver."""
 import matplotlib
 import numpy as np
 import pytest
+import xarray as xr
 
 import osmofilm
 from osmofilm import (
@@ -351,8 +352,20 @@ def test_fig4_radial_compares_equal_settings_and_draws_from_its_file(tmp_path):
         calls.append(kwargs["settings"])
         return synthetic_sweep(params, **kwargs)
 
+    def boundary(softness, domain):  # a stand-in for phase_boundary, per geometry
+        g_c = 1.2e-6 if domain.geometry == "radial" else 1e-6
+        return xr.Dataset(
+            {
+                "growth_rate_critical": ("softness", np.full(len(softness), g_c)),
+                "front_critical": ("softness", np.full(len(softness), 400.0)),
+                "status": ("softness", ["fold"] * len(softness)),
+            },
+            coords={"softness": softness},
+        )
+
     scenario = SCENARIOS["fig4-radial"]
-    ds = scenario.build(True, tmp_path / "store", 1, False, run_sweep=recording)
+    ds = scenario.build(True, tmp_path / "store", 1, False, run_sweep=recording, boundary=boundary)
+    assert ds.growth_rate_critical.sel(geometry="radial").values.tolist() == [1.2e-6] * 9
     radial, planar = calls
     assert radial.config.domain.geometry == "radial" and planar.config.domain.geometry == "planar"
     assert radial.config.replace(domain=planar.config.domain) == planar.config

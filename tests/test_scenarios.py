@@ -212,8 +212,18 @@ def test_fig4_boundary_answers_every_cell_by_its_side_of_the_fold(tmp_path):
 
         return boundary
 
+    def curves(growth_rate, softness):  # a stand-in for speed_curve: v = 10 g
+        speed = ("softness", np.full(len(softness), 10.0 * growth_rate))
+        return xr.Dataset({"speed": speed}, coords={"softness": softness}).assign_attrs(
+            status="reached"
+        )
+
     ds = fig4_boundary.build(
-        True, tmp_path, run_sweep=synthetic_sweep, boundary=boundary_at(ARREST_GROWTH)
+        True,
+        tmp_path,
+        run_sweep=synthetic_sweep,
+        boundary=boundary_at(ARREST_GROWTH),
+        curves=curves,
     )
     regime, side = ds.regime.values.astype(str), ds.boundary_regime.values.astype(str)
     decided = np.isin(regime, ("arrested", "spreading"))
@@ -221,13 +231,14 @@ def test_fig4_boundary_answers_every_cell_by_its_side_of_the_fold(tmp_path):
     assert decided.any() and np.all(regime[decided] == side[decided])
     assert ds.attrs["agree"] >= int(decided.sum())
     wrong = fig4_boundary.build(
-        True, tmp_path, run_sweep=synthetic_sweep, boundary=boundary_at(3e-6)
+        True, tmp_path, run_sweep=synthetic_sweep, boundary=boundary_at(3e-6), curves=curves
     )
     assert wrong.attrs["disagree"] > 0
     stamped = ds.assign_attrs(scenario="fig4-boundary", osmofilm_version=osmofilm.__version__)
     back = osmofilm.load(osmofilm.save(stamped, tmp_path / "b.nc"))  # as run_scenario writes
+    np.testing.assert_allclose(back.front_speed.sel(curve_growth_rate=1.3e-6).values, 1.3e-5)
     fig = fig4_boundary.draw(back)
     try:
-        assert fig.axes[0].has_data()
+        assert fig.axes[0].has_data() and fig.axes[1].has_data()  # (b): the v(s) curves
     finally:
         plt.close(fig)

@@ -492,6 +492,7 @@ def phase_boundary(
     params: Parameters | None = None,
     *,
     seed: xr.Dataset | None = None,
+    domain=None,
     growth_rate_start: float = 1e-6,
     growth_rate_min: float = 1e-8,
     growth_rate_max: float = 1e-4,
@@ -539,6 +540,10 @@ def phase_boundary(
         are set here.
     seed : xarray.Dataset, optional
         A pinned arrested state (g > 0) to start from, instead of the default.
+    domain : Domain, optional
+        Domain of the default seed's guess run (default ``Domain()``, planar on
+        [0, 2000]); ``Domain(2000.0, 'radial')`` gives the boundary of round
+        colonies (the seed's grid and geometry are kept along every branch).
     growth_rate_start, growth_rate_min, growth_rate_max : float
         g of the continuation in s, the lowest g tried, and the highest g the
         fold search goes to (units of 1/T).
@@ -579,7 +584,9 @@ def phase_boundary(
     started = time.perf_counter()
     if seed is None:
         i0 = int(np.argmin(np.abs(np.log10(values) - 5.0)))
-        seed = _arrested_seed(params.replace(softness=values[i0], growth_rate=growth_rate_start))
+        seed = _arrested_seed(
+            params.replace(softness=values[i0], growth_rate=growth_rate_start), domain
+        )
     start_of(seed)  # validates
     s_seed = float(seed.attrs["param_softness"])
     g_seed = float(seed.attrs["param_growth_rate"])
@@ -669,6 +676,7 @@ def phase_boundary(
         "method": "fold",
         "seed_softness": s_seed,
         "seed_growth_rate": g_seed,
+        "geometry": str(seed.attrs.get("grid_geometry", "planar")),
         "elapsed": round(time.perf_counter() - started, 3),
         "param": fixed,
         "osmofilm_version": __version__,
@@ -677,10 +685,10 @@ def phase_boundary(
     return ds
 
 
-def _arrested_seed(params: Parameters) -> xr.Dataset:
+def _arrested_seed(params: Parameters, domain=None) -> xr.Dataset:
     from ..run.steady import arrested_state
 
-    return arrested_state(params, method="pinned")
+    return arrested_state(params, method="pinned", domain=domain)
 
 
 def speed_curve(

@@ -254,7 +254,7 @@ def draw(ds: xr.Dataset):
         xlabel=S_LABEL,
         ylabel=G_LABEL,
         title=(
-            f"arrest boundary by continuation: {ds.attrs.get('agree', '?')} cells agree, "
+            f"(a) arrest boundary by continuation: {ds.attrs.get('agree', '?')} cells agree, "
             f"{ds.attrs.get('disagree', '?')} contradict, "
             f"{ds.attrs.get('undecided_answered', '?')} undecided answered"
         ),

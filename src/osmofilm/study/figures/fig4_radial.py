@@ -5,8 +5,10 @@ The same sweep in both geometries with equal settings (the default mesh on
 that a cell's change of regime, the ratio of the colony's dR/dt to the planar
 front speed and the ratio of the arrested radius to the arrested planar front
 are differences of geometry only.  :func:`phase_sweeps` runs both,
-:func:`build` keeps them over a ``geometry`` dimension, :func:`draw` shows the
-two diagrams, the speed ratio and the arrested-size ratio.
+:func:`build` keeps them over a ``geometry`` dimension with the arrest boundary
+g_c(s) of each geometry by continuation (:func:`osmofilm.run.continuation.phase_boundary`
+seeded in that geometry), :func:`draw` shows the two diagrams with both boundaries,
+the speed ratio and the arrested-size ratio.
 """
 
 from __future__ import annotations
@@ -16,8 +18,9 @@ import xarray as xr
 
 from ...model.parameters import Parameters
 from ...run.config import Domain, MeshSettings, OutputSettings, RunConfig, StopRules
+from ...run.continuation import phase_boundary
 from ..sweeps import SweepSettings, sweep
-from . import fig4
+from . import fig4, fig4_boundary
 from .style import G_LABEL, REGIME_STYLE, S_LABEL, V_LABEL, edges, pyplot, regime_legend
 
 __all__ = ["build", "draw", "phase_axes", "phase_settings", "phase_sweeps", "GEOMETRIES"]
@@ -109,7 +112,15 @@ def phase_sweeps(quick: bool, store, workers: int = 2, progress: bool = True, *,
     }
 
 
-def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sweep=sweep):
+def build(
+    quick: bool,
+    store,
+    workers: int = 2,
+    progress: bool = True,
+    *,
+    run_sweep=sweep,
+    boundary=phase_boundary,
+):
     """Run the diagram in both geometries and keep what the figure shows.
 
     Parameters
@@ -126,13 +137,19 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
     run_sweep : callable
         :func:`~osmofilm.study.sweeps.driver.sweep`, or a stand-in with its
         arguments such as :func:`~osmofilm.study.sweeps.synthetic.synthetic_sweep`.
+    boundary : callable
+        :func:`~osmofilm.run.continuation.phase_boundary`, or a stand-in with its
+        call ``boundary(softness, domain=Domain(...))`` returning
+        ``growth_rate_critical``, ``front_critical`` and ``status`` over ``softness``.
 
     Returns
     -------
     xarray.Dataset
-        Over (geometry, softness, growth_rate): ``speed``, ``speed_error`` (L/T;
-        dR/dt of the colony radius in radial geometry), ``regime``, ``status``,
-        ``t_final`` (T), ``front_final`` (L: the colony radius or the planar
+        Over (geometry, boundary_softness): ``growth_rate_critical`` (1/T, the fold
+        of the arrested branch in g), ``front_critical`` (L) and
+        ``boundary_status``.  Over (geometry, softness, growth_rate): ``speed``,
+        ``speed_error`` (L/T; dR/dt of the colony radius in radial geometry),
+        ``regime``, ``status``, ``t_final`` (T), ``front_final`` (L: the colony radius or the planar
         front); ``h`` (h_a) over (geometry, softness, growth_rate, profile_x);
         over (softness, growth_rate): ``speed_ratio`` (radial / planar, where
         both spread) and ``size_ratio`` (final radius / final planar front,
@@ -144,9 +161,17 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
     --------
     >>> from osmofilm.study.figures import fig4_radial
     >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
-    >>> ds = fig4_radial.build(True, "store", run_sweep=synthetic_sweep)
+    >>> def flat(softness, domain):
+    ...     value = 1e-6 if domain.geometry == "planar" else 1.1e-6
+    ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), value)),
+    ...                        "front_critical": ("softness", np.full(len(softness), 500.0)),
+    ...                        "status": ("softness", ["fold"] * len(softness))},
+    ...                       coords={"softness": softness})
+    >>> ds = fig4_radial.build(True, "store", run_sweep=synthetic_sweep, boundary=flat)
     >>> ds.geometry.values.tolist(), ds.h.dims
     (['radial', 'planar'], ('geometry', 'softness', 'growth_rate', 'profile_x'))
+    >>> ds.growth_rate_critical.sel(geometry="radial").values[0]
+    np.float64(1.1e-06)
     >>> ds.attrs["grid_geometry"], ds.attrs["config_domain_radial"]
     ('radial', '{"length": 2000.0, "geometry": "radial"}')
     """
@@ -175,6 +200,20 @@ def build(quick: bool, store, workers: int = 2, progress: bool = True, *, run_sw
     neither_spreads = (r_regime != "spreading") & (p_regime != "spreading")
     ds["speed_ratio"] = (radial.speed / planar.speed).where(both_spread)
     ds["size_ratio"] = (radial.front_final / planar.front_final).where(neither_spreads)
+    s_b = fig4_boundary.boundary_softness(quick)
+    found = {g: boundary(s_b, domain=Domain(LENGTH, g)) for g in GEOMETRIES}
+    ds = ds.assign_coords(boundary_softness=("boundary_softness", s_b, {"units": "1"}))
+    for var, unit in (("growth_rate_critical", "T-1"), ("front_critical", "L")):
+        ds[var] = (
+            ("geometry", "boundary_softness"),
+            np.array([np.asarray(found[g][var].values, float) for g in GEOMETRIES]),
+            {"units": unit},
+        )
+    ds["growth_rate_critical"].attrs["long_name"] = "arrest boundary: fold of the arrested branch"
+    ds["boundary_status"] = (
+        ("geometry", "boundary_softness"),
+        np.array([np.asarray(found[g].status.values).astype(str) for g in GEOMETRIES]),
+    )
     ds["speed_ratio"].attrs = {"long_name": "dR/dt of the colony / planar front speed"}
     ds["size_ratio"].attrs = {
         "long_name": "final colony radius / final planar front (neither spreading, at t_final)"
@@ -214,6 +253,18 @@ def _diagram(ax, ds, geometry, vmax):
         ax.plot(S[changed], G[changed], "o", ms=13, mfc="none", mec="C3", mew=1.5)
     ax.set(xscale="log", yscale="log", xlabel=S_LABEL, ylabel=G_LABEL)
     regime_legend(ax, regime[regime != "spreading"], loc="upper right", framealpha=0.9)
+    if "growth_rate_critical" in ds:  # both boundaries: this geometry's solid
+        for other_geometry in GEOMETRIES:
+            gc = ds.growth_rate_critical.sel(geometry=other_geometry).values
+            ok = np.isfinite(gc)
+            ax.plot(
+                ds.boundary_softness.values[ok],
+                gc[ok],
+                "-" if other_geometry == geometry else "--",
+                color="C3" if other_geometry == "radial" else "k",
+                lw=1.8,
+                label=f"g_c(s), {other_geometry}",
+            )
     return im
 
 
@@ -221,7 +272,9 @@ def draw(ds: xr.Dataset):
     """(a) the round colonies' diagram, (b) the planar one, (c) dR/dt over the planar
     speed, (d) final radius over the final planar front where neither spreads.
 
-    Red rings in (a) and (b) mark cells whose regime differs between the geometries.
+    Red rings in (a) and (b) mark cells whose regime differs between the geometries;
+    the lines are the arrest boundaries g_c(s) by continuation (red: round
+    colonies, black: planar films; solid the panel's own geometry).
 
     Parameters
     ----------
@@ -239,7 +292,13 @@ def draw(ds: xr.Dataset):
     >>> matplotlib.use("Agg")
     >>> from osmofilm.study.figures import fig4_radial
     >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
-    >>> fig = fig4_radial.draw(fig4_radial.build(True, "store", run_sweep=synthetic_sweep))
+    >>> def flat(softness, domain):
+    ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), 1e-6)),
+    ...                        "front_critical": ("softness", np.full(len(softness), 500.0)),
+    ...                        "status": ("softness", ["fold"] * len(softness))},
+    ...                       coords={"softness": softness})
+    >>> fig = fig4_radial.draw(
+    ...     fig4_radial.build(True, "store", run_sweep=synthetic_sweep, boundary=flat))
     >>> [ax.get_title()[:3] for ax in fig.axes if ax.get_title()]
     ['(a)', '(b)', '(c)', '(d)']
     >>> matplotlib.pyplot.close(fig)
