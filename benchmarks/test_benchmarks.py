@@ -351,7 +351,7 @@ def test_peak_memory_of_headline_run(benchmark, backend):
     code = (
         f"import osmofilm; "
         f"osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), {T_HEADLINE}, "
-        f"residual={backend!r}); "
+        f"solver=osmofilm.SolverSettings(residual={backend!r})); "
         f"print([l for l in open('/proc/self/status') if l.startswith('VmHWM')][0])"
     )
     out = benchmark.pedantic(
