@@ -115,3 +115,13 @@ def test_a_spreading_film_has_no_arrested_state(rigid_spreading):
     params, run, _ = rigid_spreading
     with pytest.raises(osmofilm.run.steady.SteadyStateError, match="no arrested state found"):
         osmofilm.arrested_state(params, guess=run, max_iter=40)
+
+
+def test_a_speed_curve_continues_one_front_through_the_softnesses():
+    # v(s) at g = 8e-6 on s = 1, 1e2 (one front continued in log s) against the front
+    # solved afresh at s = 1e2, and the rise of v between them (Fig. 4h)
+    curve = osmofilm.speed_curve(8e-6, [1.0, 1e2])
+    assert curve.attrs["status"] == "reached" and curve.softness.values.tolist() == [1.0, 1e2]
+    direct = osmofilm.travelling_front(Parameters(softness=1e2, growth_rate=8e-6))
+    assert float(curve.speed[-1]) == pytest.approx(direct.speed, rel=2e-3)
+    assert float(curve.speed[-1]) > 1.05 * float(curve.speed[0])

@@ -252,6 +252,20 @@ def test_arrested_state_takes_a_domain_for_its_guess_but_not_with_a_guess(rigid_
         osmofilm.arrested_state(Parameters(), domain="radial")
 
 
+def test_the_arrested_branch_of_a_round_colony_folds_above_the_planar_one():
+    # The fold g_c of the arrested branch in g (the arrest boundary) at s = 1e4 on
+    # [0, 2000]: the round colony's lies above the planar film's 1.41596e-6 (issue 23:
+    # the direct solvers in radial geometry), at a larger cap.
+    params = Parameters(softness=1e4, growth_rate=1.3e-6)
+    state = osmofilm.arrested_state(params, domain=osmofilm.Domain(2000.0, "radial"))
+    assert state.attrs["grid_geometry"] == "radial" and state.attrs["steady_method"] == "pinned"
+    branch = osmofilm.continuation(state, "growth_rate", 3e-6, stop_at_fold=True, stability_every=0)
+    assert branch.attrs["status"] == "fold" and branch.attrs["end_grid_geometry"] == "radial"
+    g_c = float(branch.attrs["folds"])
+    assert 1.03 * 1.41596e-6 < g_c < 1.06 * 1.41596e-6
+    assert float(branch.front[-1]) > 1.3 * 509.5  # the planar cap at its fold: 509.5 L
+
+
 # -- bad input ----------------------------------------------------------------------------
 def test_an_unknown_geometry_is_rejected_clearly():
     import xarray as xr
