@@ -242,3 +242,36 @@ def test_fig4_boundary_answers_every_cell_by_its_side_of_the_fold(tmp_path):
         assert fig.axes[0].has_data() and fig.axes[1].has_data()  # (b): the v(s) curves
     finally:
         plt.close(fig)
+
+
+def test_a_scenario_file_says_which_numerics_made_it():
+    """run_scenario notes the settings of every sweep (or run) its build makes, and the
+    figure of the file carries them with the version."""
+    plt = pytest.importorskip("matplotlib.pyplot")
+    from osmofilm.study.plot import plot_dataset
+    from osmofilm.study.scenarios import _recording, numerics_summary
+
+    used = []
+
+    def build(quick, store, workers=2, progress=True, *, run_sweep=synthetic_sweep):
+        return run_sweep(
+            osmofilm.Parameters(),
+            store=store,
+            settings=osmofilm.study.figures.fig4.phase_settings(quick),
+            softness=[1.0],
+            growth_rate=[1e-6],
+        )
+
+    build(True, "store", **_recording(build, used))
+    settings = osmofilm.study.figures.fig4.phase_settings(True)
+    assert used == [numerics_summary(settings.t_end, settings.config)]
+    assert used[0].startswith("t_end 1e+08, mesh auto") and "atol 1e-06" in used[0]
+    ds = osmofilm.study.figures.fig4.build(True, "store", run_sweep=synthetic_sweep)
+    ds = ds.assign_attrs(
+        scenario="fig4", resolution="quick", numerics=used[0], osmofilm_version="x.y"
+    )
+    fig = plot_dataset(ds)
+    try:
+        assert fig.texts[-1].get_text() == f"fig4 (quick): {used[0]}; osmofilm x.y"
+    finally:
+        plt.close(fig)

@@ -132,9 +132,35 @@ def plot_dataset(ds: xr.Dataset, si: bool = False):
     if si and (scenario or "swept" in ds.attrs):
         raise ValueError("SI axes are drawn for runs and time series, not for sweeps or scenarios")
     if scenario:
-        return SCENARIOS[scenario].draw(ds)
+        return stamp(SCENARIOS[scenario].draw(ds), ds)
     if "swept" in ds.attrs:
         return draw_sweep(ds)
     if "x" not in ds.dims and "front_position" in ds:
         return draw_series(ds, si=si)
     return draw_run(ds, si=si)
+
+
+def stamp(fig, ds):
+    """Write what made a scenario's figure along its bottom edge: the scenario, quick
+    or full, its runs' numerics (t_end, mesh, tolerances) and the osmofilm version
+    (from the dataset's attributes; returns ``fig``).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> from osmofilm.study.plot import stamp
+    >>> fig = stamp(plt.figure(), xr.Dataset(attrs={"scenario": "fig4", "resolution": "full",
+    ...     "numerics": "t_end 1e+09", "osmofilm_version": "0.3"}))
+    >>> fig.texts[-1].get_text()
+    'fig4 (full): t_end 1e+09; osmofilm 0.3'
+    >>> plt.close(fig)
+    """
+    a = ds.attrs
+    text = f"{a.get('scenario', '?')} ({a.get('resolution', '?')})"
+    if a.get("numerics"):
+        text += f": {a['numerics']}"
+    text += f"; osmofilm {a.get('osmofilm_version', '?')}"
+    fig.text(0.995, 0.002, text, ha="right", va="bottom", fontsize=7, color="0.35")
+    return fig

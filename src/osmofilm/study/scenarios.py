@@ -13,6 +13,7 @@ ranges).
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -25,7 +26,7 @@ from ..io.results import save
 from ..version import __version__
 from .figures import fig2, fig3, fig4, fig4_boundary, fig4_radial, fig5, fig6, figS3
 
-__all__ = ["SCENARIOS", "Scenario", "run_scenario"]
+__all__ = ["SCENARIOS", "Scenario", "numerics_summary", "run_scenario"]
 
 
 @dataclass(frozen=True)
@@ -97,6 +98,64 @@ SCENARIOS: dict[str, Scenario] = {
 }
 
 
+def numerics_summary(t_end: float, config) -> str:
+    """One line on the numerics of a run configuration: t_end, mesh and tolerances.
+
+    Parameters
+    ----------
+    t_end : float
+        The runs' last output time (units of T).
+    config : osmofilm.RunConfig
+        Their configuration (a sweep's settings' or a file's).
+
+    Examples
+    --------
+    >>> from osmofilm.study.scenarios import numerics_summary
+    >>> numerics_summary(1e9, osmofilm.RunConfig())
+    't_end 1e+09, mesh auto (fine spacing 0.125 active / 0.25 passive), rtol 1e-06, atol 1e-06'
+    """
+    mesh, solver = config.mesh, config.solver
+    if mesh.strategy == "fixed":
+        layout = "the initial grid"
+    elif mesh.fine_spacing is None:
+        layout = "fine spacing 0.125 active / 0.25 passive"
+    else:
+        layout = f"fine spacing {mesh.fine_spacing:g}"
+    return (
+        f"t_end {t_end:g}, mesh {mesh.strategy} ({layout}), "
+        f"rtol {solver.rtol:g}, atol {solver.atol:g}"
+    )
+
+
+def _recording(build, used: list) -> dict:
+    """Keyword arguments for ``build`` that pass its sweeps (``run_sweep``) or runs
+    (``run``) through, noting the numerics of each in ``used``."""
+    parameters = inspect.signature(build).parameters
+    if "run_sweep" in parameters:
+        run_sweep = parameters["run_sweep"].default
+
+        def recording_sweep(*args, **kwargs):
+            settings = kwargs.get("settings")
+            if settings is not None:
+                used.append(numerics_summary(settings.t_end, settings.config))
+            return run_sweep(*args, **kwargs)
+
+        return {"run_sweep": recording_sweep}
+    if "run" in parameters:
+        run = parameters["run"].default
+
+        def recording_run(*args, **kwargs):
+            from ..run.config import RunConfig
+
+            ds = run(*args, **kwargs)
+            config = RunConfig.from_dataset(ds)
+            used.append(numerics_summary(config.t_end, config))
+            return ds
+
+        return {"run": recording_run}
+    return {}
+
+
 def run_scenario(
     name: str, quick: bool = True, out=SCENARIO_OUT, workers: int = 2, progress: bool = True
 ) -> tuple[xr.Dataset, Path]:
@@ -128,6 +187,7 @@ def run_scenario(
         The figure's data, in the model's units (lengths L, heights h_a, times
         T, speeds L/T, pressures gamma_h h_a / L^2), with attributes
         ``scenario``, ``figure``, ``description``, ``resolution``,
+        ``numerics`` (:func:`numerics_summary` of each kind of run it made),
         ``osmofilm_version`` and ``Conventions`` added to what the figure
         module's ``build`` returns (its variables are listed there, e.g.
         :func:`osmofilm.study.figures.fig4.build`).
@@ -158,12 +218,16 @@ def run_scenario(
     scenario = SCENARIOS[name]
     out = Path(out)
     resolution = "quick" if quick else "full"
-    ds = scenario.build(quick, out / "store" / resolution, workers, progress)
+    used: list[str] = []
+    ds = scenario.build(
+        quick, out / "store" / resolution, workers, progress, **_recording(scenario.build, used)
+    )
     ds.attrs.update(
         scenario=name,
         figure=scenario.figure,
         description=scenario.description,
         resolution=resolution,
+        numerics="; ".join(dict.fromkeys(used)) or "not recorded",
         osmofilm_version=__version__,
         Conventions="CF-1.8",
     )
