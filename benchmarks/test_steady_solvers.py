@@ -92,52 +92,38 @@ def test_arrested_solve(benchmark):
 
 
 def _speed_curve():
-    """v(s) at g = 8e-6: one front at s = 1e-2 on a co-moving grid that reaches eight
-    decay lengths sqrt((1 + sigma) s) ahead at s = 1e7, continued in log s through the
-    19 softnesses (the far field graded to spacing 32, 8 moves no speed by > 1e-6)."""
-    params = osmofilm.Parameters(softness=float(SOFTNESS[0]), growth_rate=8e-6)
-    start = osmofilm.travelling_front(params, max_spacing=32.0, ahead=27000.0)
-    curve = osmofilm.continuation(
-        start,
-        "softness",
-        float(SOFTNESS[-1]),
-        values=SOFTNESS[1:-1],
-        stability_every=0,
-        step=0.1,
-        max_step=1.0,
-        max_steps=200,
-        tol=1e-2,
-    )
-    kept = (curve.on_value == 1) | (curve.point == 0) | (curve.point == curve.point[-1])
-    return start, curve, kept
+    """v(s) at g = 8e-6 over the softnesses (osmofilm.speed_curve: one front at s = 1e-2
+    continued in log s on a grid eight decay lengths long at s = 1e7, far field graded
+    to spacing 32)."""
+    return osmofilm.speed_curve(8e-6, SOFTNESS)
 
 
 def test_speed_softness_curve(benchmark, monkeypatch):
     """The 19-point v(s) curve with the band-border LU (osmofilm.solve.linear), against
     the same curve with SuperLU's factors of the bordered Jacobians (before)."""
-    (start, curve, kept), band_s = _timed(_speed_curve)
+    curve, band_s = _timed(_speed_curve)
     with monkeypatch.context() as patch:
         patch.setattr(continuation_module, "factorize", _superlu)
         patch.setattr(pinned_module, "factorize", _superlu)
-        (_, before, before_kept), superlu_s = _timed(_speed_curve)
+        before, superlu_s = _timed(_speed_curve)
     benchmark.pedantic(lambda: None, rounds=1)  # the timings above are the measurement
-    speeds = curve.speed.values[kept]
+    speeds = curve.speed.values
     info = {
         "g": 8e-6,
         "seconds": band_s,
         "seconds_superlu": superlu_s,
         "superlu_over_band": superlu_s / band_s,
-        "points": int(curve.sizes["point"]),
-        "nodes": int(start.dataset.sizes["x"]),
-        "softness": curve.softness.values[kept].tolist(),
+        "points": int(curve.attrs["points"]),
+        "nodes": int(curve.attrs["nodes"]),
+        "softness": curve.softness.values.tolist(),
         "speed": speeds.tolist(),
         "largest_speed_difference_to_superlu": float(
-            np.max(np.abs(speeds / before.speed.values[before_kept] - 1))
+            np.max(np.abs(speeds / before.speed.values - 1))
         ),
     }
     benchmark.extra_info.update(info)
     _report("steady_speed_softness", info)
-    assert int(np.count_nonzero(kept)) == SOFTNESS.size
+    assert curve.attrs["status"] == "reached" and np.all(np.isfinite(speeds))
 
 
 def test_arrest_boundary_curve(benchmark):
