@@ -266,6 +266,19 @@ def test_the_arrested_branch_of_a_round_colony_folds_above_the_planar_one():
     assert float(branch.front[-1]) > 1.3 * 509.5  # the planar cap at its fold: 509.5 L
 
 
+@pytest.mark.slow
+def test_the_boundary_of_round_colonies_on_very_soft_substrates():
+    # s = 3.16e6: the pinned problem's scaled residual stalls at ~5e-4 there, and the
+    # boundary's continuations retry with a corrector tolerance of 1e-2 (about 25 s)
+    s = [3.16227766e6]
+    radial = osmofilm.phase_boundary(s, domain=osmofilm.Domain(2000.0, "radial"))
+    planar = osmofilm.phase_boundary(s)
+    assert radial.status.values.tolist() == ["fold"] == planar.status.values.tolist()
+    assert radial.attrs["geometry"] == "radial" and planar.attrs["geometry"] == "planar"
+    ratio = float(radial.growth_rate_critical[0] / planar.growth_rate_critical[0])
+    assert 1.03 < ratio < 1.12  # 1.08 on rigid and on other very soft substrates
+
+
 # -- bad input ----------------------------------------------------------------------------
 def test_an_unknown_geometry_is_rejected_clearly():
     import xarray as xr

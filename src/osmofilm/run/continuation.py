@@ -455,9 +455,25 @@ def continuation(
     return ds
 
 
+#: Corrector tolerances tried in turn by the boundary's continuations: on very soft
+#: substrates (s >= 3e6, round colonies) the scaled residual of the pinned problem
+#: stalls at ~5e-4 in round-off, so 1e-3 fails there and 1e-2 converges.
+BOUNDARY_TOLERANCES = (1e-3, 1e-2)
+
+
+def _tolerant_continuation(*args, **kwargs) -> xr.Dataset:
+    """:func:`continuation` without raising, at the first of :data:`BOUNDARY_TOLERANCES`
+    whose branch does not fail (the last one's branch if all fail)."""
+    for tol in BOUNDARY_TOLERANCES:
+        br = continuation(*args, tol=tol, raise_on_failure=False, **kwargs)
+        if br.attrs["status"] != "failed":
+            break
+    return br
+
+
 def _fold_search(start, g_max: float, max_steps: int, log) -> dict:
     """The first fold of the arrested branch through ``start`` as g rises."""
-    br = continuation(
+    br = _tolerant_continuation(
         start,
         "growth_rate",
         g_max,
@@ -466,7 +482,6 @@ def _fold_search(start, g_max: float, max_steps: int, log) -> dict:
         max_steps=max_steps,
         stability_every=0,
         stop_at_fold=True,
-        raise_on_failure=False,
         log=log,
     )
     out = {"steps": int(br.sizes["point"]), "status": str(br.attrs["status"])}
@@ -607,7 +622,7 @@ def phase_boundary(
         current, g = seed, g_seed
         for s in leg:
             while True:
-                br = continuation(
+                br = _tolerant_continuation(
                     current,
                     "softness",
                     s,
@@ -616,7 +631,6 @@ def phase_boundary(
                     max_steps=max_steps,
                     stability_every=0,
                     stop_at_fold=True,
-                    raise_on_failure=False,
                     log=log,
                 )
                 if br.attrs["status"] == "reached":
@@ -625,13 +639,12 @@ def phase_boundary(
                 g /= 3.0
                 if g < growth_rate_min:
                     break
-                lowered = continuation(
+                lowered = _tolerant_continuation(
                     current,
                     "growth_rate",
                     g,
                     stability_every=0,
                     max_steps=max_steps,
-                    raise_on_failure=False,
                     log=log,
                 )
                 if lowered.attrs["status"] != "reached":
