@@ -61,6 +61,12 @@ NVAR = Layout(3).nvar
 PIN_SCALE = 1e-6
 
 
+#: The smallest row scale of :func:`row_scales` relative to the size of the row's
+#: terms: a residual 1e3 times smaller than this (1e-14 of the terms, some 45 units
+#: of round-off, where the stalled residuals sat near 1) counts as converged.
+ROUND_OFF = 1e-11
+
+
 def row_scales(dae: FilmDAE, y: np.ndarray) -> np.ndarray:
     """Scale of each residual row of ``dae`` at ``y``, shape (NEQ,).
 
@@ -68,7 +74,11 @@ def row_scales(dae: FilmDAE, y: np.ndarray) -> np.ndarray:
     that would change the local value by its own size over 1e9 T, (``|y_i|`` + 1)
     1e-9; algebraic rows against the size of the potentials, the largest ``|p|``
     plus the largest ``|mu_Psi|``.  A scaled residual max_i ``|F_i|`` / scale_i
-    below 1e-3 is what the steady solvers call converged.
+    below 1e-3 is what the steady solvers call converged.  No row's scale is below
+    :data:`ROUND_OFF` times the size of its terms, ``(|J| |y|)_i`` with J the
+    Jacobian at y: in the thick film of a very soft substrate the fluxes are large
+    and cancel, and their round-off alone left the scaled residual at 1e-3 (round
+    colonies at s = 1e6, fronts at small relaxation times).
 
     Examples
     --------
@@ -89,7 +99,9 @@ def row_scales(dae: FilmDAE, y: np.ndarray) -> np.ndarray:
     for eq in range(n):
         if eq not in (EQ_H, EQ_PSI, EQ_XI):
             scale[eq::n] = np.abs(y[P::n]).max() + np.abs(y[M::n]).max() + 1e-12
-    return scale
+    jacobian = dae.jacobian_matrix(y, 0.0)
+    terms = abs(jacobian) @ np.abs(y)
+    return np.maximum(scale, ROUND_OFF * terms)
 
 
 def comoving_operator(dae: FilmDAE) -> sp.csc_matrix:

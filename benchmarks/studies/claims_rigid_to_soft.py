@@ -1,0 +1,44 @@
+"""Issue 24, claim 4(a): a front grown on a rigid substrate recedes when it is continued
+on a soft one at the same growth rate.
+
+    python benchmarks/studies/claims_rigid_to_soft.py [> results/claims_rigid_to_soft_<time>.txt]
+
+1. Time stepping: the film grown on s = 1e-2 (g = 1.3e-6, the default drop, to t = 3e7)
+   is the initial state of runs on s = 1e4 and 1e5 (same g, to 3e7 more); prints the
+   front at the switch and after, and its speed over the last third.
+2. The steady fronts: osmofilm.speed_curve at the same g over s = 1e-2 ... 1e7 (the
+   front of a semi-infinite film continued in s); v < 0 is a receding front.
+"""
+
+import time
+
+import numpy as np
+
+import osmofilm
+from osmofilm.io.checkpoint import read_state
+from osmofilm.model.initial import State
+
+G = 1.3e-6
+print(f"# {time.strftime('%Y-%m-%dT%H:%MZ', time.gmtime())}, osmofilm {osmofilm.__version__}")
+grown = osmofilm.simulate(osmofilm.Parameters(softness=1e-2, growth_rate=G), 3e7)
+front = osmofilm.observables(grown).front_position
+print(f"grown on s = 1e-2 to t = 3e7: front {float(front[-1]):.2f}, status {grown.attrs['status']}")
+last = read_state(grown)
+initial = State(*(last.fields[k] for k in ("h", "psi", "xi")), grid=last.grid)
+for s in (1e4, 1e5):
+    times = np.linspace(0.0, 3e7, 31)
+    run = osmofilm.simulate(
+        osmofilm.Parameters(softness=s, growth_rate=G), 3e7, times=times, initial=initial
+    )
+    r = osmofilm.observables(run).front_position.values
+    late = times >= 2e7
+    slope = np.polyfit(times[late], r[late], 1)[0]
+    print(
+        f"continued on s = {s:g}: front {r[0]:.2f} -> {r[10]:.2f} (1e7) -> {r[-1]:.2f} (3e7), "
+        f"minimum {r.min():.2f}, late speed {slope:.3e} L/T, status {run.attrs['status']}"
+    )
+softness = 10.0 ** np.arange(-2.0, 7.01, 1.0)
+curve = osmofilm.speed_curve(G, softness)
+print(f"steady fronts at g = {G:g} (speed_curve, status {curve.attrs['status']}):")
+for s, v in zip(curve.softness.values, curve.speed.values):
+    print(f"  s = {s:g}: v = {v:+.4e} L/T")
