@@ -161,3 +161,19 @@ def test_auto_mesh_is_moving_for_active_films_and_regrid_for_passive_ones():
         mesh_strategy(osmofilm.MeshSettings())
     with pytest.raises(ValueError, match="strategy must be one of 'auto', 'fixed'"):
         osmofilm.MeshSettings("sliding")
+
+
+def test_the_substrate_tolerance_follows_the_softness_and_bad_values_are_refused():
+    from osmofilm.solve.dae import XI, FilmDAE, H
+
+    grid = osmofilm.uniform_grid(50.0, 1.0)
+    for s, expected in ((1e4, 1e-6), (1e-2, 1e-8)):
+        dae = FilmDAE(Parameters(softness=s), grid)
+        atol = SolverSettings().ida_options(dae)["atol"]
+        assert np.all(atol[XI :: dae.nvar] == pytest.approx(expected))
+        assert np.all(atol[H :: dae.nvar] == 1e-6)
+    dae = FilmDAE(Parameters(softness=1e4), grid)
+    given = SolverSettings(atol_substrate=3e-9).ida_options(dae)["atol"]
+    assert np.all(given[XI :: dae.nvar] == 3e-9)
+    with pytest.raises(ValueError, match="atol_substrate"):
+        SolverSettings(atol_substrate=-1.0)
