@@ -430,3 +430,21 @@ def test_arrested_round_colony_equals_the_long_time_limit():
     assert r_steady == pytest.approx(r_run, rel=5e-4)
     assert state.attrs["steady_stable"] == 1 and state.attrs["grid_geometry"] == "radial"
     assert r_steady > 1.2 * 320.0  # the planar film arrests at 320.7
+
+
+def test_a_round_colony_resumes_round_from_its_checkpoint(tmp_path):
+    from osmofilm.run.driver import resume
+
+    params = Parameters(softness=1e4, growth_rate=5.3e-6)
+    path = tmp_path / "colony.nc"
+    first = osmofilm.simulate(
+        params,
+        2e3,
+        times=[1e3, 2e3],
+        domain=osmofilm.Domain(300.0, "radial"),
+        trackers=[osmofilm.Checkpoint(path, every=0)],
+    )
+    resumed = resume(path, t_end=4e3)
+    assert resumed.attrs["status"] == "completed" and float(resumed.time[-1]) == 4e3
+    assert resumed.attrs["grid_geometry"] == "radial" == first.attrs["grid_geometry"]
+    assert osmofilm.RunConfig.from_dataset(resumed).domain == osmofilm.Domain(300.0, "radial")
