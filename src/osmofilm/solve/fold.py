@@ -109,8 +109,8 @@ class FoldFamily:
     ...     def physical(self, z): return True
     >>> family = FoldFamily(Parabola, np.array([1e-3]), 0.0, 0.0)
     >>> Z = np.array([0.0, 0.5])
-    >>> np.round(family.residual(Z, 0.5), 12).tolist()  # on the fold curve
-    [0.0, 0.0]
+    >>> bool(np.allclose(family.residual(Z, 0.5), 0.0, atol=1e-12))  # on the fold curve
+    True
     """
 
     def __init__(self, problem: Callable, z: np.ndarray, a: float, lam: float, a_tol=1e-7):
@@ -157,7 +157,7 @@ class FoldFamily:
         )
 
     def norm(self, Z: np.ndarray, lam: float, res: np.ndarray) -> float:
-        """max(base norm of R, |g / (dg/da)| / a_tol)."""
+        """max(base norm of R, ``|g / (dg/da)| / a_tol``)."""
         z, a = Z[:-1], float(Z[-1])
         base = self.problem(a, lam).scaled_norm(z, res[:-1])
         g_a = self._last[2] if self._last is not None else math.nan

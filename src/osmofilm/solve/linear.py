@@ -48,13 +48,13 @@ class BandBorderLU:
     --------
     >>> import scipy.sparse as sp
     >>> from osmofilm.solve.linear import factorize
-    >>> J = sp.diags([1.0, 4.0, 1.0], [-1, 0, 1], shape=(6, 6)).tolil()
-    >>> J[:, 5] = 1.0  # a dense last column
-    >>> J[5, :] = 0.5
+    >>> J = sp.diags([1.0, 4.0, 1.0], [-1, 0, 1], shape=(60, 60)).tolil()
+    >>> J[:, 59] = 1.0  # a dense last column
+    >>> J[59, :] = 0.5
     >>> lu = factorize(J.tocsc())
     >>> type(lu).__name__, lu.border, (lu.lband, lu.uband)
     ('BandBorderLU', 1, (1, 1))
-    >>> b = np.arange(6.0)
+    >>> b = np.arange(60.0)
     >>> bool(np.allclose(J @ lu.solve(b), b))
     True
     """
@@ -115,6 +115,17 @@ def factorize(matrix, max_band: int = MAX_BAND, max_border: int = MAX_BORDER):
     leaves a band of kl + ku <= ``max_band`` are taken as the border of a
     :class:`BandBorderLU`; a matrix with no such band, or whose band LU fails, gets
     SuperLU's (:func:`scipy.sparse.linalg.splu`).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> from osmofilm.solve.linear import factorize
+    >>> banded = sp.diags([1.0, 3.0, 1.0], [-1, 0, 1], shape=(50, 50), format="csc")
+    >>> type(factorize(banded)).__name__, factorize(banded).border
+    ('BandBorderLU', 0)
+    >>> dense = sp.csc_matrix(np.eye(50) + np.ones((50, 50)))  # no band
+    >>> type(factorize(dense)).__name__
+    'SuperLU'
     """
     matrix = sp.csc_matrix(matrix)
     n = matrix.shape[0]
