@@ -62,8 +62,9 @@ PIN_SCALE = 1e-6
 
 
 #: The smallest row scale of :func:`row_scales` relative to the size of the row's
-#: terms: a residual 1e3 times smaller than this (1e-14 of the terms, some 45 units
-#: of round-off, where the stalled residuals sat near 1) counts as converged.
+#: terms: a residual 1e3 times smaller than this (1e-14 of the terms, about 45 units
+#: of round-off; the residuals that stalled were of the order of one unit) counts as
+#: converged.
 ROUND_OFF = 1e-11
 
 
