@@ -212,11 +212,7 @@ def test_fig4_boundary_answers_every_cell_by_its_side_of_the_fold(tmp_path):
 
         return boundary
 
-    def curves(growth_rate, softness):  # a stand-in for speed_curve: v = 10 g
-        speed = ("softness", np.full(len(softness), 10.0 * growth_rate))
-        return xr.Dataset({"speed": speed}, coords={"softness": softness}).assign_attrs(
-            status="reached"
-        )
+    from osmofilm.study.sweeps.synthetic import synthetic_speed_curve as curves  # v = 10 g
 
     ds = fig4_boundary.build(
         True,

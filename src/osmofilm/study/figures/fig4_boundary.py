@@ -127,18 +127,12 @@ def build(
 
     Examples
     --------
-    With the synthetic sweep (arrest below g = 1e-6) and a stand-in boundary:
+    With the synthetic sweep (arrest below g = 1e-6) and stand-ins for the boundary and v(s):
 
     >>> from osmofilm.study.figures import fig4_boundary
     >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
-    >>> def flat(softness):
-    ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), 1e-6)),
-    ...                        "status": ("softness", ["fold"] * len(softness))},
-    ...                       coords={"softness": softness})
-    >>> def linear(g, softness):
-    ...     curve = xr.Dataset({"speed": ("softness", 10.0 * g * np.ones(len(softness)))},
-    ...                        coords={"softness": softness})
-    ...     return curve.assign_attrs(status="reached")
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_boundary as flat
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_speed_curve as linear
     >>> ds = fig4_boundary.build(True, "store", run_sweep=synthetic_sweep, boundary=flat,
     ...                          curves=linear)
     >>> a = ds.attrs
@@ -213,14 +207,8 @@ def draw(ds: xr.Dataset):
     >>> matplotlib.use("Agg")
     >>> from osmofilm.study.figures import fig4_boundary
     >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
-    >>> def flat(softness):
-    ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), 1e-6)),
-    ...                        "status": ("softness", ["fold"] * len(softness))},
-    ...                       coords={"softness": softness})
-    >>> def linear(g, softness):
-    ...     curve = xr.Dataset({"speed": ("softness", 10.0 * g * np.ones(len(softness)))},
-    ...                        coords={"softness": softness})
-    ...     return curve.assign_attrs(status="reached")
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_boundary as flat
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_speed_curve as linear
     >>> fig = fig4_boundary.draw(fig4_boundary.build(
     ...     True, "store", run_sweep=synthetic_sweep, boundary=flat, curves=linear))
     >>> [ax.get_xlabel() for ax in fig.axes]

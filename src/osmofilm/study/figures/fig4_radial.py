@@ -161,12 +161,7 @@ def build(
     --------
     >>> from osmofilm.study.figures import fig4_radial
     >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
-    >>> def flat(softness, domain):
-    ...     value = 1e-6 if domain.geometry == "planar" else 1.1e-6
-    ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), value)),
-    ...                        "front_critical": ("softness", np.full(len(softness), 500.0)),
-    ...                        "status": ("softness", ["fold"] * len(softness))},
-    ...                       coords={"softness": softness})
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_boundary as flat
     >>> ds = fig4_radial.build(True, "store", run_sweep=synthetic_sweep, boundary=flat)
     >>> ds.geometry.values.tolist(), ds.h.dims
     (['radial', 'planar'], ('geometry', 'softness', 'growth_rate', 'profile_x'))
@@ -292,11 +287,7 @@ def draw(ds: xr.Dataset):
     >>> matplotlib.use("Agg")
     >>> from osmofilm.study.figures import fig4_radial
     >>> from osmofilm.study.sweeps.synthetic import synthetic_sweep
-    >>> def flat(softness, domain):
-    ...     return xr.Dataset({"growth_rate_critical": ("softness", np.full(len(softness), 1e-6)),
-    ...                        "front_critical": ("softness", np.full(len(softness), 500.0)),
-    ...                        "status": ("softness", ["fold"] * len(softness))},
-    ...                       coords={"softness": softness})
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_boundary as flat
     >>> fig = fig4_radial.draw(
     ...     fig4_radial.build(True, "store", run_sweep=synthetic_sweep, boundary=flat))
     >>> [ax.get_title()[:3] for ax in fig.axes if ax.get_title()]

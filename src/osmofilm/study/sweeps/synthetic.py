@@ -22,7 +22,7 @@ from ..analysis import classify, spreading_speed
 from .combine import combine
 from .settings import SweepSettings
 
-__all__ = ["synthetic_sweep", "synthetic_point"]
+__all__ = ["synthetic_boundary", "synthetic_speed_curve", "synthetic_sweep", "synthetic_point"]
 
 #: Below this growth rate (units of 1/T) a made-up film is arrested, on any substrate.
 ARREST_GROWTH = 1e-6
@@ -171,3 +171,45 @@ def synthetic_sweep(
         for values in itertools.product(*axes.values())
     ]
     return combine(axes, records, settings, base_params)
+
+
+def synthetic_boundary(softness, domain=None) -> xr.Dataset:
+    """A made-up arrest boundary with the variables of
+    :func:`~osmofilm.run.continuation.phase_boundary`'s: g_c = ``ARREST_GROWTH`` on
+    planar films and 1.1 times it for round colonies (``domain.geometry ==
+    'radial'``), caps of 500 L at every fold.
+
+    Examples
+    --------
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_boundary
+    >>> synthetic_boundary([1.0, 1e4]).growth_rate_critical.values.tolist()
+    [1e-06, 1e-06]
+    """
+    radial = domain is not None and domain.geometry == "radial"
+    n = len(softness)
+    g_c = ARREST_GROWTH * (1.1 if radial else 1.0)
+    return xr.Dataset(
+        {
+            "growth_rate_critical": ("softness", np.full(n, g_c)),
+            "front_critical": ("softness", np.full(n, 500.0)),
+            "status": ("softness", ["fold"] * n),
+        },
+        coords={"softness": np.asarray(softness, float)},
+    )
+
+
+def synthetic_speed_curve(growth_rate: float, softness) -> xr.Dataset:
+    """A made-up v(s) with the variables of :func:`~osmofilm.run.continuation.speed_curve`:
+    v = 10 g at every softness, status 'reached'.
+
+    Examples
+    --------
+    >>> from osmofilm.study.sweeps.synthetic import synthetic_speed_curve
+    >>> synthetic_speed_curve(1e-6, [1.0, 1e2]).speed.values.round(12).tolist()
+    [1e-05, 1e-05]
+    """
+    speed = np.full(len(softness), 10.0 * growth_rate)
+    curve = xr.Dataset(
+        {"speed": ("softness", speed)}, coords={"softness": np.asarray(softness, float)}
+    )
+    return curve.assign_attrs(status="reached")
