@@ -160,10 +160,6 @@ class FilmDAE:
         self.growth = params.growth_rate != 0.0
         self._lap = grid.laplacian_stencil()
         self._pattern = None
-        #: (cj, y, CSC values) of the last jacobian_matrix: the steady solvers' residual
-        #: norm (osmofilm.solve.pinned.row_scales) asks for the Jacobian at the iterate
-        #: whose Jacobian Newton asks for next.
-        self._last_jacobian = None
 
     # -- layout ---------------------------------------------------------------
     def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
@@ -422,16 +418,10 @@ class FilmDAE:
         JJ[:] = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
 
     def jacobian_matrix(self, y: np.ndarray, cj: float) -> sp.csc_matrix:
-        """The Jacobian dF/dy + cj dF/dy' as a sparse matrix (a new one at every call;
-        the last one's values are reused for the same y and cj)."""
+        """The Jacobian dF/dy + cj dF/dy' as a sparse matrix (for checks and baselines)."""
         pattern = self.sparsity()
-        last = self._last_jacobian
-        if last is not None and last[0] == cj and np.array_equal(last[1], y):
-            values = last[2]
-        else:
-            values = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
-            self._last_jacobian = (float(cj), np.array(y, dtype=float), values)
+        values = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
         # copies: the pattern's index arrays are shared by every DAE of this layout
         return sp.csc_matrix(
-            (values.copy(), pattern.indices.copy(), pattern.indptr.copy()), shape=pattern.shape
+            (values, pattern.indices.copy(), pattern.indptr.copy()), shape=pattern.shape
         )
