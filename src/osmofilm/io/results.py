@@ -51,6 +51,7 @@ attributes ``stored_fields`` and ``omitted_fields`` of a file say which is which
 from __future__ import annotations
 
 import os
+import re
 import signal
 import tempfile
 import threading
@@ -78,6 +79,8 @@ __all__ = [
     "netcdf_attrs",
     "cf_units",
     "MODEL_SCALES",
+    "LEGACY_UNIT_SPELLINGS",
+    "model_scale_key",
     "DEFAULT_FIELDS",
     "DERIVED_FIELDS",
     "FILE_TIME_DIM",
@@ -185,18 +188,71 @@ def cf_units(model_units: str) -> dict:
     >>> cf_units("Pa")
     {'units': 'Pa'}
     """
-    key = str(model_units).replace(" ", "")
-    if key in MODEL_SCALES:
+    key = model_scale_key(model_units)
+    if key is not None:
         return {"units": "1", "scale": MODEL_SCALES[key][0]}
     return {"units": model_units}
 
 
+#: Spellings of model units written by osmofilm 0.2 (``T-1``, ``L T-1``), read as the
+#: one spelling of :data:`MODEL_SCALES` so that files written then still convert.
+LEGACY_UNIT_SPELLINGS = {"T-1": "1/T", "LT-1": "L/T"}
+#: Symbols of the model's scales: a units string made of them that is not a key of
+#: :data:`MODEL_SCALES` is a misspelt model unit, which :func:`to_si` must not pass
+#: through unconverted as if it were SI.
+_MODEL_SYMBOLS = frozenset({"L", "T", "h_a", "gamma_h", "A", "eta_0"})
+
+
+def model_scale_key(units) -> str | None:
+    """The :data:`MODEL_SCALES` key of a units string, or None for SI or pure numbers.
+
+    Spaces are ignored and 0.2's spellings (:data:`LEGACY_UNIT_SPELLINGS`) are read as
+    today's.
+
+    Parameters
+    ----------
+    units : str
+        A ``units`` attribute (e.g. "L/T", "gamma_h h_a / L^2", "m s-1", "1").
+
+    Returns
+    -------
+    str or None
+        The key, or None if ``units`` names no model scale.
+
+    Raises
+    ------
+    ValueError
+        ``units`` is written in the model's symbols (L, T, h_a, ...) but is no key of
+        :data:`MODEL_SCALES`: converting it is unknown, and leaving it would label a
+        model value as SI.
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import model_scale_key
+    >>> model_scale_key("L T-1"), model_scale_key("gamma_h h_a / L^2"), model_scale_key("m")
+    ('L/T', 'gamma_hh_a/L^2', None)
+    >>> model_scale_key("L^3")
+    Traceback (most recent call last):
+        ...
+    ValueError: units 'L^3' are in model scales but no key of MODEL_SCALES ...
+    """
+    key = str(units).replace(" ", "")
+    key = LEGACY_UNIT_SPELLINGS.get(key, key)
+    if key in MODEL_SCALES:
+        return key
+    if _MODEL_SYMBOLS.intersection(re.findall(r"[A-Za-z_0-9]+", key)):
+        raise ValueError(
+            f"units {units!r} are in model scales but no key of MODEL_SCALES "
+            f"(known: {', '.join(MODEL_SCALES)})"
+        )
+    return None
+
+
 def _scale_key(attrs) -> str | None:
-    """The MODEL_SCALES key of a variable, from a ``scale`` attribute or old-style units."""
+    """The MODEL_SCALES key of a variable, from a ``scale`` attribute or its units."""
     if "scale" in attrs and attrs["scale"] in _SCALE_BY_DESCRIPTION:
         return _SCALE_BY_DESCRIPTION[attrs["scale"]]
-    key = str(attrs.get("units", "")).replace(" ", "")
-    return key if key in MODEL_SCALES else None
+    return model_scale_key(attrs.get("units", ""))
 
 
 def _cf_attrs(attrs: dict) -> dict:
@@ -933,7 +989,9 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     Raises
     ------
     ValueError
-        ``ds`` is already in SI units, or ``scales`` is not a Scales.
+        ``ds`` is already in SI units, ``scales`` is not a Scales, or a variable's
+        units are written in the model's symbols but name no key of
+        :data:`MODEL_SCALES` (see :func:`model_scale_key`).
     TypeError
         ``ds`` is not a Dataset.
 
@@ -965,7 +1023,10 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     out = ds.drop_vars(state)
     for name in list(out.variables):
         var = out.variables[name]
-        key = _scale_key(var.attrs)
+        try:
+            key = _scale_key(var.attrs)
+        except ValueError as err:
+            raise ValueError(f"to_si: variable {name!r}: {err}") from None
         if key is None:
             continue
         _, factor, si_units = MODEL_SCALES[key]

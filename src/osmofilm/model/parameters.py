@@ -23,6 +23,7 @@ __all__ = [
     "parameters_of",
     "require_positive",
     "unknown_parameter_message",
+    "parameter_units",
 ]
 
 
@@ -412,6 +413,40 @@ PARAMETER_INFO: dict[str, dict[str, str]] = {
     f.name: {key: f.metadata[key] for key in ("meaning", "symbol", "unit")}
     for f in fields(Parameters)
 }
+
+
+def parameter_units(name: str) -> str:
+    """The ``units`` attribute of a :class:`Parameters` field in a file.
+
+    The model unit of :data:`PARAMETER_INFO` without its remarks, so that a
+    parameter written as a variable (a continuation's parameter axis, a fold's
+    coordinate) converts to SI like any other (``growth_rate`` is ``1/T``,
+    ``relaxation_time`` is ``T``, ``softness`` a pure number).
+
+    Parameters
+    ----------
+    name : str
+        A :class:`Parameters` field name.
+
+    Returns
+    -------
+    str
+        The unit, e.g. "1/T", "T", "h_a" or "1".
+
+    Raises
+    ------
+    ValueError
+        ``name`` is no Parameters field.
+
+    Examples
+    --------
+    >>> from osmofilm.model.parameters import parameter_units
+    >>> parameter_units("growth_rate"), parameter_units("diffusivity")
+    ('1/T', '1')
+    """
+    if name not in PARAMETER_INFO:
+        raise ValueError(unknown_parameter_message(name))
+    return PARAMETER_INFO[name]["unit"].split(" (")[0]
 
 
 def unknown_parameter_message(name: str) -> str:

@@ -23,7 +23,7 @@ import xarray as xr
 from ..io.results import netcdf_attrs
 from ..model.grid import Grid
 from ..model.initial import State
-from ..model.parameters import Parameters, parameters_of
+from ..model.parameters import Parameters, parameter_units, parameters_of
 from ..run.front import front_position
 from ..run.fronts import TravellingFront
 from ..run.steady import stability
@@ -396,15 +396,15 @@ def continuation(
     rates = np.array(data["leading_growth_rate"], float)
     data["stable"] = np.where(np.isfinite(rates), (rates < 0).astype(int), -1)
     units = {
-        parameter: "1",
+        parameter: parameter_units(parameter),
         "arclength": "1",
         "fold": "1",
         "on_value": "1",
         "centre": "L",
         "front": "L",
-        "speed": "L T-1",
+        "speed": "L/T",
         "h_max": "h_a",
-        "leading_growth_rate": "T-1",
+        "leading_growth_rate": "1/T",
         "stable": "1",
         "newton_iterations": "1",
         "residual": "1",
@@ -676,10 +676,10 @@ def phase_boundary(
         coords={"softness": values},
     )
     for name, unit in (
-        ("growth_rate_critical", "T-1"),
+        ("growth_rate_critical", "1/T"),
         ("front_critical", "L"),
         ("h_max_critical", "h_a"),
-        ("growth_rate_start", "T-1"),
+        ("growth_rate_start", "1/T"),
         ("softness", "1"),
     ):
         ds[name].attrs["units"] = unit
@@ -813,7 +813,7 @@ def speed_curve(
                 speed[i] = v_branch[hit[-1]]
     ds = xr.Dataset(
         {
-            "speed": ("softness", speed, {"long_name": "front speed v", "units": "L T-1"}),
+            "speed": ("softness", speed, {"long_name": "front speed v", "units": "L/T"}),
             "stable": ("softness", stable),
         },
         coords={"softness": ("softness", values, {"units": "1"})},
@@ -978,13 +978,13 @@ def fold_curve(
     elapsed = time.perf_counter() - started
     points = curve.points
     data = {
-        parameter: ("point", [10.0**p.lam for p in points], {"units": "1"}),
+        parameter: ("point", [10.0**p.lam for p in points], {"units": parameter_units(parameter)}),
         first: (
             "point",
             [p.extra.get(first, 10.0 ** float(p.z[-1])) for p in points],
             {
                 "long_name": f"{first} at the fold",
-                "units": "T-1" if first == "growth_rate" else "1",
+                "units": parameter_units(first),
             },
         ),
         "front": ("point", [p.extra.get("front", math.nan) for p in points], {"units": "L"}),

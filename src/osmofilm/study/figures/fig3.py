@@ -170,7 +170,11 @@ def build(
         ds = ds.assign_coords(
             {
                 xdim: (xdim, result.x.values, {"units": "L"}),
-                f"snapshot_{name}": (f"snapshot_{name}", snap.time.values),
+                f"snapshot_{name}": (
+                    f"snapshot_{name}",
+                    snap.time.values,
+                    {"long_name": "time of the profile snapshot", "units": "T"},
+                ),
             }
         )
         for var in ("h", "xi", "psi"):

@@ -163,7 +163,7 @@ def build(
     ds["growth_rate_critical"] = (
         "boundary_softness",
         np.asarray(found.growth_rate_critical.values, float),
-        {"long_name": "arrest boundary: fold of the arrested branch in g", "units": "T-1"},
+        {"long_name": "arrest boundary: fold of the arrested branch in g", "units": "1/T"},
     )
     ds["boundary_status"] = ("boundary_softness", np.asarray(found.status.values).astype(str))
     side = side_of_boundary(
@@ -172,11 +172,11 @@ def build(
     ds["boundary_regime"] = (("softness", "growth_rate"), side)
     g_curves = curve_growth_rates(quick)
     found_curves = [curves(float(g), s_b) for g in g_curves]
-    ds = ds.assign_coords(curve_growth_rate=("curve_growth_rate", g_curves, {"units": "T-1"}))
+    ds = ds.assign_coords(curve_growth_rate=("curve_growth_rate", g_curves, {"units": "1/T"}))
     ds["front_speed"] = (
         ("curve_growth_rate", "boundary_softness"),
         np.array([np.asarray(c.speed.values, float) for c in found_curves]),
-        {"long_name": "speed of the travelling front (continuation in s)", "units": "L T-1"},
+        {"long_name": "speed of the travelling front (continuation in s)", "units": "L/T"},
     )
     ds["curve_status"] = (
         "curve_growth_rate",

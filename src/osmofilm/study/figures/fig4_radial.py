@@ -216,7 +216,7 @@ def build(
     s_b = fig4_boundary.boundary_softness(quick)
     found = {g: boundary(s_b, domain=domain_choice(domain, g)) for g in GEOMETRIES}
     ds = ds.assign_coords(boundary_softness=("boundary_softness", s_b, {"units": "1"}))
-    for var, unit in (("growth_rate_critical", "T-1"), ("front_critical", "L")):
+    for var, unit in (("growth_rate_critical", "1/T"), ("front_critical", "L")):
         ds[var] = (
             ("geometry", "boundary_softness"),
             np.array([np.asarray(found[g][var].values, float) for g in GEOMETRIES]),
@@ -227,9 +227,13 @@ def build(
         ("geometry", "boundary_softness"),
         np.array([np.asarray(found[g].status.values).astype(str) for g in GEOMETRIES]),
     )
-    ds["speed_ratio"].attrs = {"long_name": "dR/dt of the colony / planar front speed"}
+    ds["speed_ratio"].attrs = {
+        "long_name": "dR/dt of the colony / planar front speed",
+        "units": "1",
+    }
     ds["size_ratio"].attrs = {
-        "long_name": "final colony radius / final planar front (neither spreading, at t_final)"
+        "long_name": "final colony radius / final planar front (neither spreading, at t_final)",
+        "units": "1",
     }
     ds.attrs.update(
         grid_geometry="radial",

@@ -148,8 +148,8 @@ def build(
     ).reshape(picked.shape[0], 3)
     for k, (var, long_name, unit) in enumerate(
         (
-            ("transition_growth_rate", "first g of steady spreading above an arrest", "T-1"),
-            ("ridge_minimum_growth_rate", "g of a ridge minimum within a cell of it", "T-1"),
+            ("transition_growth_rate", "first g of steady spreading above an arrest", "1/T"),
+            ("ridge_minimum_growth_rate", "g of a ridge minimum within a cell of it", "1/T"),
             ("ridge_minimum_depth", "rise of the ridge to its lower neighbour", "1"),
         )
     ):
