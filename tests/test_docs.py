@@ -1,5 +1,6 @@
 """The documentation site builds without a warning, its examples executed, and
-works offline.
+works offline (the build and its pages in the slow suite; the configuration checks in
+the default one).
 
 This is the build `python -m sphinx -W -b html docs docs/_build/html` of the
 README, run once for this module on a copy of the sources (the gallery writes its
@@ -58,6 +59,11 @@ DOCS_MODULES = (
 )
 
 
+#: The -W build executes the gallery (about 40 s), whose scripts the default suite runs
+#: already (tests/test_examples.py): the built site's tests run in the slow suite.
+site_build = pytest.mark.slow
+
+
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
     """The built site (its html folder); the build must succeed with -W."""
@@ -91,6 +97,7 @@ def site(tmp_path_factory) -> Path:
     return out
 
 
+@site_build
 def test_the_documentation_builds_with_warnings_as_errors(site):
     out = site
     # The pages the issue asks for exist and carry their content.
@@ -109,6 +116,7 @@ def test_the_documentation_builds_with_warnings_as_errors(site):
 
 
 # -- the API reference: the user API, and the internals apart ------------------------------
+@site_build
 def test_the_api_reference_keeps_internals_off_the_user_pages(site):
     api = site / "api"
     user = {p.name: p.read_text() for p in api.glob("*.html") if p.name != "genindex.html"}
@@ -141,6 +149,7 @@ def _subcommands() -> dict[str, argparse.ArgumentParser]:
     return sub.choices
 
 
+@site_build
 def test_the_cli_page_shows_every_subcommand_and_option_as_parsed(site):
     page = (site / "cli.html").read_text()
     index = (site / "index.html").read_text()
@@ -183,6 +192,7 @@ def _resources(page: Path) -> list[str]:
     return parser.urls
 
 
+@site_build
 def test_the_built_pages_load_nothing_from_the_network(site):
     pages = sorted(site.rglob("*.html"))
     assert len(pages) > 20
@@ -203,6 +213,7 @@ def test_the_built_pages_load_nothing_from_the_network(site):
         assert "url(http" not in text and "@import url(//" not in text, css
 
 
+@site_build
 def test_the_equations_render_with_the_bundled_mathjax(site):
     model = site / "model.html"
     scripts = [u for u in _resources(model) if "mathjax" in u.lower()]

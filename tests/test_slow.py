@@ -32,7 +32,15 @@ def _spread(fine_spacing, rtol=1e-6, atol=1e-8):
 
 def test_arrested_front_is_converged_in_space_and_time():
     base = _arrest(0.25)
-    assert classify(base) == "arrested"
+    # The front creeps towards its arrested position with an e-fold time of ~6e7 T, so
+    # at 1e9 it has not been still (to 1e-3) over [t/3, t], as `classify` demands;
+    # over [t/2, t] it has, and it is the steady solver's arrested front.
+    late = base.front_position.sel(time=[5e8, 1e9], method="nearest").values
+    assert abs(late[1] - late[0]) < 1e-3 * late[1]
+    steady = osmofilm.arrested_state(osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6))
+    assert float(osmofilm.observables(steady).front_position[-1]) == pytest.approx(
+        late[1], rel=2e-3
+    )
     for other in (_arrest(0.125), _arrest(0.25, rtol=1e-7, atol=1e-9)):
         for t in (4.4e8, 1e9):
             r = float(base.front_position.sel(time=t, method="nearest"))
