@@ -94,21 +94,28 @@ def test_version_lives_in_its_own_module():
     assert osmofilm.__version__ == __version__
 
 
-def test_ci_runs_exactly_the_readme_test_command():
+def test_ci_runs_exactly_the_readme_test_commands():
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    ci = [
+    lines = [
         line
         for line in (root / ".ci" / "run").read_text().splitlines()
         if line and not line.startswith("#")
-    ][-1]
-    readme_commands = [
+    ]
+    # after the set-up (set -e, cd, rm -rf .venv): the install with the default suite,
+    # then the slow suite
+    ci = lines[lines.index("rm -rf .venv") + 1 :]
+    readme_commands = {
         line.strip()
         for line in (root / "README.md").read_text().splitlines()
-        if line.startswith("    python3 -m venv")
-    ]
-    assert ci in readme_commands, f".ci/run runs {ci!r}, which the README does not give"
+        if line.startswith("    ")
+    }
+    assert len(ci) == 2 and ci[1].endswith("-m pytest -m slow"), ci
+    for command in ci:
+        assert command in readme_commands, (
+            f".ci/run runs {command!r}, which the README does not give"
+        )
     # The docs module list and the package's modules agree (every module has an API page).
     # (user pages in docs/api/, the internals in docs/api/internals/)
     pages = {p.stem for p in (root / "docs" / "api").rglob("*.rst")}
