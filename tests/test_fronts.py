@@ -8,7 +8,7 @@ import pytest
 import osmofilm
 from osmofilm import MeshSettings, Parameters, observables, simulate, spreading_speed
 
-#: The mesh of the time-stepped references (issue 22: spacing 0.125 in the band).
+#: The mesh of the time-stepped references: spacing 0.125 in the band.
 FINE = MeshSettings("moving", fine_spacing=0.125, max_spacing=8, behind_spacing=32, growth=1.1)
 
 

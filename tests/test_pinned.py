@@ -143,7 +143,8 @@ def test_fixed_method_is_the_old_solver_and_bad_methods_are_rejected(arrest_runs
     ids=["s1e6", "s1e5"],
 )
 def test_pinned_arrested_state_keeps_the_cells_that_worked(softness, growth_rate, front):
-    """From the default guess (t = 1e8) to the references of issue 22 within 0.05 %."""
+    """From the default guess (t = 1e8) to the fronts recorded for these cells when the
+    pinned solver came in (118.63 and 144.02 L) within 0.05 %."""
     params = Parameters(softness=softness, growth_rate=growth_rate)
     state = osmofilm.arrested_state(params)
     assert state.attrs["steady_method"] == "pinned" and state.attrs["steady_stable"] == 1

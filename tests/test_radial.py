@@ -254,7 +254,7 @@ def test_arrested_state_takes_a_domain_for_its_guess_but_not_with_a_guess(rigid_
 
 def test_the_arrested_branch_of_a_round_colony_folds_above_the_planar_one():
     # The fold g_c of the arrested branch in g (the arrest boundary) at s = 1e4 on
-    # [0, 2000]: the round colony's lies above the planar film's 1.41596e-6 (issue 23:
+    # [0, 2000]: the round colony's lies above the planar film's 1.41596e-6 (found by
     # the direct solvers in radial geometry), at a larger cap.
     params = Parameters(softness=1e4, growth_rate=1.3e-6)
     state = osmofilm.arrested_state(params, domain=osmofilm.Domain(2000.0, "radial"))
