@@ -26,7 +26,7 @@ from ..model.initial import State
 from ..model.parameters import Parameters, parameter_units, parameters_of
 from ..run.front import front_position
 from ..run.fronts import TravellingFront
-from ..run.steady import stability
+from ..run.steady import STABILITY_HORIZON, judge_stability, pinned_stability
 from ..solve.continuation import SCALES, ParameterFamily, pseudo_arclength
 from ..solve.dae import PSI, XI, H
 from ..solve.fold import FoldFamily
@@ -38,6 +38,7 @@ from ..solve.pinned import (
     CoMovingProblem,
     PinnedProblem,
     bordered_newton,
+    eigenvalue_error,
     growth_rates,
 )
 from ..version import __version__
@@ -232,6 +233,7 @@ def continuation(
     values=(),
     tol: float = 1e-3,
     raise_on_failure: bool = True,
+    horizon: float = STABILITY_HORIZON,
     log=None,
 ) -> xr.Dataset:
     """Continue an arrested state or a travelling front in ``parameter`` towards ``stop``.
@@ -267,9 +269,11 @@ def continuation(
         Default 'log' for softness and growth_rate, 'linear' otherwise.
     stability_every : int
         The leading growth rate at every n-th point (and at folds and the last
-        point); 0: never.  Arrested states: :func:`osmofilm.run.steady.stability`
-        on the nodes X(c); fronts: the bordered eigenproblem, the translation mode
-        removed (:func:`osmofilm.run.fronts.front_stability`).  0.1-0.5 s a point.
+        point); 0: never.  Arrested states: :func:`osmofilm.run.steady.pinned_stability`
+        (the nodes following the front, so the rate is 0 at the folds, judged
+        against the fixed-grid pencil on X(c)); fronts: the bordered
+        eigenproblem, the translation mode removed
+        (:func:`osmofilm.run.fronts.front_stability`).  0.1-0.5 s a point.
     stop_at_fold : bool
         End at the first fold.
     values : sequence of float
@@ -281,6 +285,10 @@ def continuation(
     raise_on_failure : bool
         Raise :class:`ContinuationError` (with ``.branch``) if the branch stops
         short of ``stop`` by a failure; False: return it with ``status = 'failed'``.
+    horizon : float
+        Time horizon of the stability verdicts (units of T; default
+        :data:`osmofilm.run.steady.STABILITY_HORIZON`, see
+        :class:`osmofilm.run.steady.StabilityVerdict`).
     log : callable, optional
         Called with one line of text per point (e.g. ``print``).
 
@@ -291,8 +299,14 @@ def continuation(
         ``arclength``, ``speed`` (L/T; fronts) or ``centre`` (band centre, L;
         arrested), ``front`` (the inflection, :func:`osmofilm.run.front.front_position`,
         L: lab frame for arrested states, co-moving for fronts), ``h_max`` (h_a),
-        ``leading_growth_rate`` (1/T, NaN where not computed), ``stable`` (1, 0, or
-        -1 where not computed), ``fold`` (1 at a located fold), ``on_value`` (1 at
+        ``leading_growth_rate`` (1/T, NaN where not computed), ``stability``
+        ('stable', 'unstable', 'marginal' where ``|rate|`` is not above
+        ``stability_scale``, or 'not computed'), ``stability_scale`` (1/T:
+        max(1 / horizon, discretisation, round-off), see
+        :class:`osmofilm.run.steady.StabilityVerdict`), ``growth_rate_fixed_grid``
+        (1/T, arrested states: the fixed-grid pencil's rate the discretisation
+        term compares with), ``stable`` (1 where 'stable', 0 where 'unstable'
+        or 'marginal', -1 where not computed), ``fold`` (1 at a located fold), ``on_value`` (1 at
         the points landed on ``values``), ``newton_iterations``
         and ``residual`` (scaled).  Attributes: ``kind = 'branch'``, ``branch_of``
         ('arrested_state' or 'travelling_front'), ``parameter``, ``scale``,
@@ -350,15 +364,20 @@ def continuation(
             y = problem.state(z)
             out["front"] = float(front_position(problem.grid.nodes, y[H::NVAR]))
         out["h_max"] = float(y[H::NVAR].max())
-        rate = math.nan
         if stability_every and count["n"] % stability_every == 0:
             if kind == "arrested_state":
-                rate = stability(problem.dae(problem.centre(z)), problem.state(z))
+                verdict = pinned_stability(problem, z, horizon)
             else:
-                sigma = growth_rates(problem.jacobian(z), problem.mass())
-                rate = float(np.max(sigma.real))
+                jac, mass = problem.jacobian(z), problem.mass()
+                lead = complex(growth_rates(jac, mass)[0])
+                verdict = judge_stability(
+                    lead.real, horizon, round_off=eigenvalue_error(jac, mass, lead)
+                )
+            out["leading_growth_rate"] = verdict.rate
+            out["stability"] = verdict.verdict
+            out["stability_scale"] = verdict.scale
+            out["growth_rate_fixed_grid"] = verdict.fixed_grid_rate
         count["n"] += 1
-        out["leading_growth_rate"] = rate
         return out
 
     started = time.perf_counter()
@@ -393,8 +412,13 @@ def continuation(
         names[0] = "speed"
     for name in names:
         data[name] = [p.extra.get(name, math.nan) for p in points]
-    rates = np.array(data["leading_growth_rate"], float)
-    data["stable"] = np.where(np.isfinite(rates), (rates < 0).astype(int), -1)
+    for name in ("stability_scale", "growth_rate_fixed_grid"):
+        data[name] = [p.extra.get(name, math.nan) for p in points]
+    data["stability"] = [p.extra.get("stability", "not computed") for p in points]
+    verdicts = np.array(data["stability"], dtype=object)
+    data["stable"] = np.where(
+        verdicts == "not computed", -1, (verdicts == "stable").astype(int)
+    ).astype(int)
     units = {
         parameter: parameter_units(parameter),
         "arclength": "1",
@@ -406,6 +430,8 @@ def continuation(
         "h_max": "h_a",
         "leading_growth_rate": "1/T",
         "stable": "1",
+        "stability_scale": "T-1",
+        "growth_rate_fixed_grid": "T-1",
         "newton_iterations": "1",
         "residual": "1",
     }
@@ -414,7 +440,10 @@ def continuation(
         kind, family.parameters(end_lam), family.problem(end_lam), points[-1].z
     )
     ds = xr.Dataset(
-        {k: ("point", np.asarray(v), {"units": units.get(k, "1")}) for k, v in data.items()},
+        {
+            k: ("point", np.asarray(v), {} if k == "stability" else {"units": units.get(k, "1")})
+            for k, v in data.items()
+        },
         coords={"point": np.arange(len(points)), **end_coords},
     )
     ds = ds.assign(end_vars)
@@ -438,6 +467,7 @@ def continuation(
             "max_steps": max_steps,
             "tol": tol,
             "stability_every": stability_every,
+            "stability_horizon": horizon,
         },
         "param": fixed,
         "osmofilm_version": __version__,

@@ -29,8 +29,14 @@ from ..model.parameters import Parameters
 from ..model.terms import first_unphysical
 from ..run.driver import simulate
 from ..run.front import front_position
-from ..run.steady import SteadyStateError, pin_level
-from ..solve.pinned import BorderedNewtonError, CoMovingProblem, bordered_newton, growth_rates
+from ..run.steady import SteadyStateError, judge_stability, pin_level
+from ..solve.pinned import (
+    BorderedNewtonError,
+    CoMovingProblem,
+    bordered_newton,
+    eigenvalue_error,
+    growth_rates,
+)
 
 __all__ = [
     "TravellingFront",
@@ -75,7 +81,10 @@ class TravellingFront:
         growth rates of perturbations in the co-moving frame, the translation mode
         removed (:func:`front_stability`; units of 1/T), else NaN.
     stable : int or None
-        1 if ``leading_growth_rate < 0``, 0 if not, None if not computed.
+        1 if the verdict is 'stable' (``leading_growth_rate`` below minus the scale
+        of :class:`osmofilm.run.steady.StabilityVerdict`), 0 if 'unstable' or
+        'marginal', None if not computed; the verdict and its scale are the
+        dataset's ``front_stability`` and ``front_stability_scale`` (1/T).
 
     Examples
     --------
@@ -288,6 +297,8 @@ def travelling_front(
 
     >>> front.stable, round(front.leading_growth_rate / 1e-6, 4)
     (1, -1.4875)
+    >>> front.dataset.attrs["front_stability"], front.dataset.attrs["front_stability_scale"]
+    ('stable', 1e-10)
 
     A passive film has no travelling front:
 
@@ -363,9 +374,16 @@ def travelling_front(
     }
     rate, stable = math.nan, None
     if stability:
-        rate = front_stability(problem, z)
-        stable = int(rate < 0)
-        attrs["front"].update(leading_growth_rate=rate, stable=stable)
+        jac, mass = problem.jacobian(z), problem.mass()
+        lead = complex(growth_rates(jac, mass)[0])
+        verdict = judge_stability(lead.real, round_off=eigenvalue_error(jac, mass, lead))
+        rate, stable = verdict.rate, verdict.stable
+        attrs["front"].update(
+            leading_growth_rate=rate,
+            stable=stable,
+            stability=verdict.verdict,
+            stability_scale=verdict.scale,
+        )
     profiles = {k: u[None, :] for k, u in values.items() if k != "x"}
     dataset = build_dataset(grid, np.array([np.inf]), profiles, params, attrs)
     return TravellingFront(

@@ -52,6 +52,7 @@ from ..solve.pinned import (
     BorderedResult,
     PinnedProblem,
     bordered_newton,
+    eigenvalue_error,
     growth_rates,
     row_scales,
 )
@@ -68,6 +69,11 @@ __all__ = [
     "NewtonResult",
     "newton",
     "stability",
+    "STABILITY_HORIZON",
+    "StabilityVerdict",
+    "judge_stability",
+    "pinned_stability",
+    "fixed_stability",
     "mass_matrix",
 ]
 
@@ -557,8 +563,15 @@ def arrested_state(
         ``steady_residual`` (scaled residual norm), ``steady_iterations``,
         ``steady_guess_time`` (units of T), ``steady_centre`` and
         ``steady_level`` ('pinned': the band centre, units of L, and the height
-        pinned there, h_a), and ``steady_stable`` (1 or 0) /
-        ``steady_leading_growth_rate`` (units of 1/T; see :func:`stability`).
+        pinned there, h_a), and the stability (:class:`StabilityVerdict`,
+        'pinned': :func:`pinned_stability`, 'fixed': :func:`fixed_stability`):
+        ``steady_leading_growth_rate`` (units of 1/T), ``steady_stability``
+        ('stable', 'unstable' or 'marginal': ``|rate|`` not above the scale),
+        ``steady_stability_scale`` = max(1 / horizon, discretisation, round-off)
+        (1/T) with its terms ``steady_stability_horizon`` (T, default
+        :data:`STABILITY_HORIZON`), ``steady_stability_discretisation`` and
+        ``steady_stability_round_off`` (1/T), ``steady_growth_rate_fixed_grid``
+        (1/T) and ``steady_stable`` (1 for 'stable', 0 otherwise).
 
     Raises
     ------
@@ -586,6 +599,8 @@ def arrested_state(
     ('steady', 1, True)
     >>> steady.attrs["steady_residual"] < 1e-3, steady.attrs["steady_stable"]
     (True, 1)
+    >>> steady.attrs["steady_stability"], steady.attrs["steady_stability_scale"]
+    ('stable', 1e-10)
     >>> steady.attrs["steady_method"]
     'fixed'
     >>> float(abs(steady.osmotic_flux).max()) < 1e-10  # no exchange with the substrate
@@ -674,7 +689,10 @@ def arrested_state(
                 exc.residual,
             ) from exc
         extra = {"method": "fixed"}
-    growth_rate = stability(dae, result.y)
+    if extra["method"] == "pinned":
+        verdict = pinned_stability(problem, solved.z)
+    else:
+        verdict = fixed_stability(dae, result.y)
     fields = {k: v[None, :] for k, v in dae.fields(0.0, result.y).items() if k != "x"}
     attrs = {
         "status": "steady",
@@ -684,8 +702,7 @@ def arrested_state(
             "residual": result.residual,
             "iterations": result.iterations,
             "guess_time": float(state.time),
-            "leading_growth_rate": growth_rate,
-            "stable": int(growth_rate < 0),
+            **verdict.as_attrs(),
         },
         "grid": dict(grid.settings, nodes=grid.size, geometry=grid.geometry),
     }
@@ -771,7 +788,248 @@ def stability(dae: FilmDAE, y: np.ndarray, count: int = 6, shift: float = 1e-6) 
     >>> -1e-6 < sigma < 0
     True
     """
+    return float(_leading(dae, y, count, shift).real)
+
+
+def _leading(dae: FilmDAE, y: np.ndarray, count: int = 6, shift: float = 1e-6) -> complex:
+    """The eigenvalue of largest real part of :func:`stability` (complex)."""
     sigma = growth_rates(dae.jacobian_matrix(y, 0.0), mass_matrix(dae, y), count, shift)
     if dae.params.growth_rate == 0.0:
         sigma = sigma[np.abs(sigma) > 1e-6 * shift]
-    return float(np.max(sigma.real))
+    return complex(sigma[np.argmax(sigma.real)])
+
+
+#: The time horizon of a stability verdict (units of T): the longest runs the package's
+#: checks make (integrations to 1e9-1e10; a passive drop loses its biomass on 1e10).  A
+#: mode growing or decaying at ``|sigma|`` < 1 / horizon changes by less than a factor
+#: e within it, so no run to that time tells its sign.
+STABILITY_HORIZON = 1e10
+
+
+@dataclass(frozen=True)
+class StabilityVerdict:
+    """The leading growth rate of a steady state and what it is judged against.
+
+    ``verdict`` is 'stable' if ``rate < -scale``, 'unstable' if ``rate > scale``
+    and 'marginal' in between (the sign is not resolved), with
+
+        scale = max(1 / horizon, discretisation, round_off)
+
+    (units of 1/T): the rate the time horizon resolves, the disagreement of two
+    consistent discretisations of the same linearisation, and what round-off
+    leaves of the eigenvalue (:func:`osmofilm.solve.pinned.eigenvalue_error`).
+    See :func:`pinned_stability` and :func:`fixed_stability`.
+
+    Attributes
+    ----------
+    rate : float
+        The leading growth rate (largest real part, units of 1/T).
+    scale : float
+        As above (units of 1/T).
+    verdict : {'stable', 'unstable', 'marginal'}
+        As above.
+    horizon : float
+        The time horizon (units of T).
+    discretisation : float
+        ``|rate - fixed_grid_rate|`` (NaN where only one discretisation exists).
+    round_off : float
+        The round-off bound of ``rate`` (units of 1/T).
+    fixed_grid_rate : float
+        The leading rate of the fixed-grid pencil on the same nodes (units of 1/T).
+
+    Examples
+    --------
+    >>> from osmofilm.run.steady import judge_stability
+    >>> judge_stability(-1.5e-8).verdict, judge_stability(4e-11).verdict
+    ('stable', 'marginal')
+    >>> judge_stability(4e-10).stable, judge_stability(-5e-10, discretisation=7e-10).verdict
+    (0, 'marginal')
+    """
+
+    rate: float
+    scale: float
+    verdict: str
+    horizon: float = STABILITY_HORIZON
+    discretisation: float = math.nan
+    round_off: float = 0.0
+    fixed_grid_rate: float = math.nan
+
+    @property
+    def stable(self) -> int:
+        """1 for a 'stable' verdict, 0 for 'unstable' or 'marginal'."""
+        return int(self.verdict == "stable")
+
+    def as_attrs(self) -> dict:
+        """The ``steady_*`` attributes of :func:`arrested_state` (without the prefix)."""
+        return {
+            "leading_growth_rate": self.rate,
+            "stable": self.stable,
+            "stability": self.verdict,
+            "stability_scale": self.scale,
+            "stability_horizon": self.horizon,
+            "stability_discretisation": self.discretisation,
+            "stability_round_off": self.round_off,
+            "growth_rate_fixed_grid": self.fixed_grid_rate,
+        }
+
+
+def judge_stability(
+    rate: float,
+    horizon: float = STABILITY_HORIZON,
+    discretisation: float = math.nan,
+    round_off: float = 0.0,
+    fixed_grid_rate: float = math.nan,
+) -> StabilityVerdict:
+    """The verdict on a leading growth rate (see :class:`StabilityVerdict`).
+
+    Parameters
+    ----------
+    rate : float
+        The leading growth rate (units of 1/T).
+    horizon : float
+        Time horizon (units of T, > 0; default :data:`STABILITY_HORIZON`).
+    discretisation, round_off : float
+        The other two terms of the scale (units of 1/T; NaN: not known, not counted).
+    fixed_grid_rate : float
+        Recorded as given.
+
+    Returns
+    -------
+    StabilityVerdict
+
+    Examples
+    --------
+    >>> from osmofilm.run.steady import judge_stability
+    >>> v = judge_stability(-3e-10, horizon=1e9)
+    >>> v.verdict, v.scale
+    ('marginal', 1e-09)
+    """
+    if not horizon > 0:
+        raise ValueError(f"horizon must be > 0 (units of T), got {horizon!r}")
+    terms = [1.0 / float(horizon)] + [
+        float(t) for t in (discretisation, round_off) if math.isfinite(float(t))
+    ]
+    scale = max(terms)
+    rate = float(rate)
+    if not math.isfinite(rate):
+        raise ValueError(f"the growth rate must be finite, got {rate!r}")
+    verdict = "stable" if rate < -scale else "unstable" if rate > scale else "marginal"
+    return StabilityVerdict(
+        rate,
+        scale,
+        verdict,
+        float(horizon),
+        float(discretisation),
+        float(round_off),
+        float(fixed_grid_rate),
+    )
+
+
+def pinned_stability(
+    problem: PinnedProblem,
+    z: np.ndarray,
+    horizon: float = STABILITY_HORIZON,
+    count: int = 6,
+    shift: float = 1e-6,
+) -> StabilityVerdict:
+    """Stability of a pinned arrested state, judged against what is resolved.
+
+    The rate is the leading eigenvalue of the pinned problem's own linearisation,
+    the nodes following the front (:meth:`PinnedProblem.stability_mass
+    <osmofilm.solve.pinned.PinnedProblem.stability_mass>`): it is 0 exactly at
+    the folds the continuation finds.  The second discretisation is the
+    fixed-grid pencil on the same nodes (:func:`stability`); the two are
+    consistent linearisations of one steady state (they differ in how a
+    perturbation moves the contact line across the cells), so their difference
+    is the discretisation term of the scale (:class:`StabilityVerdict`): a rate
+    smaller than it has a sign the discretisation decides.  The round-off term
+    is :func:`osmofilm.solve.pinned.eigenvalue_error` of the rate.
+
+    Measured on the arrested branch in g at s = 1e4 (``benchmarks`` default grid,
+    fine spacing 0.125): the two pencils differ by 6.6e-11 to 8.2e-11 / T along
+    the branch (6.3e-11 at fine spacing 0.0625, 2.3e-8 at 0.25, where the fixed
+    grid pins the contact line), round-off 2e-14 / T, so the horizon's 1e-10 / T
+    sets the scale; rates -1.5e-8 (g = 1.3e-6), -6.0e-10 (g = 1.41526e-6, just
+    before the fold), +4e-11 at the located fold (marginal), +7.0e-10 beyond it.
+    The bordered pencil of the Newton solve (c massless) is not used: its rates
+    near a fold are spurious (+1.8e-6 / T just before it).  About 0.25 s at 4600
+    unknowns.
+
+    Parameters
+    ----------
+    problem : osmofilm.solve.pinned.PinnedProblem
+        The problem.
+    z : numpy.ndarray, shape (problem.size,)
+        Its solution.
+    horizon : float
+        Time horizon (units of T).
+    count, shift :
+        As for :func:`osmofilm.solve.pinned.growth_rates`.
+
+    Returns
+    -------
+    StabilityVerdict
+
+    Examples
+    --------
+    See :func:`arrested_state` (its ``steady_stability*`` attributes):
+
+    >>> from osmofilm.run.steady import pinned_stability
+    >>> pinned_stability.__name__
+    'pinned_stability'
+    """
+    jac, mass = problem.jacobian(z), problem.stability_mass(z)
+    sigma = growth_rates(jac, mass, count, shift)
+    lead = complex(sigma[0])
+    round_off = eigenvalue_error(jac, mass, lead)
+    dae = problem.dae(problem.centre(z))
+    fixed = _leading(dae, problem.state(z), count, shift).real
+    return judge_stability(lead.real, horizon, abs(lead.real - fixed), round_off, fixed)
+
+
+def fixed_stability(
+    dae: FilmDAE,
+    y: np.ndarray,
+    horizon: float = STABILITY_HORIZON,
+    count: int = 6,
+    shift: float = 1e-6,
+) -> StabilityVerdict:
+    """Stability of a steady state on a fixed grid (:func:`stability`), judged.
+
+    The scale is max(1 / horizon, round-off) (:class:`StabilityVerdict`): a fixed
+    grid has no second discretisation on the same nodes to compare with, so the
+    discretisation term is NaN (not counted).  A fixed grid coarse at the contact
+    line makes the cap look more stable than it is (s = 1e4, g = 1.3e-6 at fine
+    spacing 0.25: -3.8e-8 / T against -1.55e-8 / T with the nodes following the
+    front), which is why arrested states are solved pinned where they can be.
+
+    Parameters
+    ----------
+    dae : osmofilm.solve.dae.FilmDAE
+        The discretised model.
+    y : numpy.ndarray, shape (NEQ,)
+        The steady state.
+    horizon, count, shift :
+        As for :func:`pinned_stability`.
+
+    Returns
+    -------
+    StabilityVerdict
+
+    Examples
+    --------
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> params = osmofilm.Parameters(softness=1.0, growth_rate=0.0)
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(params, grid)
+    >>> y0, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params, h0max=10.0))
+    >>> from osmofilm.run.steady import fixed_stability, newton
+    >>> verdict = fixed_stability(dae, newton(dae, y0, conserve_biomass=True).y)
+    >>> verdict.verdict, verdict.scale
+    ('stable', 1e-10)
+    """
+    lead = _leading(dae, y, count, shift)
+    jac, mass = dae.jacobian_matrix(y, 0.0), mass_matrix(dae, y)
+    round_off = eigenvalue_error(jac, mass, lead)
+    return judge_stability(lead.real, horizon, math.nan, round_off, lead.real)

@@ -53,6 +53,7 @@ __all__ = [
     "BorderedNewtonError",
     "bordered_newton",
     "growth_rates",
+    "eigenvalue_error",
 ]
 
 #: Unknowns per node of a steady problem (no exchange variable: osmofilm.solve.layout).
@@ -330,12 +331,62 @@ class PinnedProblem:
 
     def mass(self) -> sp.csc_matrix:
         """M: 1 where a differential equation meets its unknown, 0 elsewhere (the c
-        column and the pinning row included), shape (NEQ + 1, NEQ + 1)."""
+        column and the pinning row included), shape (NEQ + 1, NEQ + 1).
+
+        The weight of the pseudo-time steps of :func:`bordered_newton`, not a
+        stability pencil: with c massless, (``jacobian``, ``mass``) forbids the
+        front's translation and its eigenvalues near a fold are spurious
+        (s = 1e4: +1.8e-6 / T just before the fold of the branch in g, where the
+        physical rate is -6e-10 / T).  Stability: :meth:`stability_mass`.
+        """
         n, N = NVAR, self.cells + 1
         base = np.arange(N) * n
         rows = np.concatenate([base + EQ_H, base + EQ_PSI, base + EQ_XI])
         cols = np.concatenate([base + H, base + PSI, base + XI])
         return sp.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(self.size, self.size))
+
+    def stability_mass(self, z: np.ndarray) -> sp.csc_matrix:
+        """B of the stability pencil (``jacobian(z)``, B), shape (NEQ + 1, NEQ + 1).
+
+        The linearisation of the dynamics on nodes that follow the front: with
+        x_i = X_i(c(t)) the nodal value changes as u_t + w_i u_x, w_i = dX_i/dc c'
+        (:meth:`osmofilm.solve.mesh.BandMapping.node_shift`), so the residual is
+        M (y' - (dX/dc) u_x c') + F(y, c) and B is :meth:`mass` plus, in the c
+        column of the differential rows, -(dX_i/dc) (u_x)_i (u = h, Psi, xi, u_x by
+        second-order differences, ``numpy.gradient``); the pinning row stays
+        algebraic (c is where h crosses the level).  Perturbations obey
+        B dz' = -A dz, so :func:`growth_rates` ``(jacobian(z), stability_mass(z))``
+        are the physical growth rates, the front's translation included; at a
+        fold A is singular and so one of them is 0 exactly where the continuation
+        finds the fold.
+
+        Examples
+        --------
+        >>> from osmofilm.solve.mesh import BandMapping
+        >>> from osmofilm.solve.pinned import PinnedProblem
+        >>> mapping = BandMapping(length=200.0, fine_spacing=0.5, band=10.0, far_field="stretch")
+        >>> problem = PinnedProblem(osmofilm.Parameters(), mapping, mapping.cells(40.0), 10.0)
+        >>> grid = problem.grid(40.0)
+        >>> z = problem.pack(problem.dae(40.0).consistent_initial(
+        ...     osmofilm.parabolic_drop(grid, h0max=20.0))[0], 40.0)
+        >>> B = problem.stability_mass(z)
+        >>> B.shape == (problem.size, problem.size), float(abs(B - problem.mass()).sum()) > 0
+        (True, True)
+        >>> bool(B[-1, :].nnz == 0)  # the pinning row: algebraic
+        True
+        """
+        y, c = self.state(z), self.centre(z)
+        x = self.mapping.nodes(c, self.cells)
+        shift = self.mapping.node_shift(x, c)
+        column = np.zeros(self.size)
+        for var, eq in ((H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)):
+            column[eq:-1:NVAR] = -shift * np.gradient(y[var::NVAR], x)
+        keep = np.flatnonzero(column)
+        border = sp.csc_matrix(
+            (column[keep], (keep, np.full(keep.size, self.size - 1))),
+            shape=(self.size, self.size),
+        )
+        return sp.csc_matrix(self.mass() + border)
 
     def physical(self, z: np.ndarray) -> bool:
         """h > 0, 0 < phi < 1 and c inside the domain."""
@@ -655,3 +706,72 @@ def growth_rates(
     mu = spla.eigs(operator, k=k, which="LM", return_eigenvectors=False, tol=1e-10, maxiter=5000)
     sigma = shift - 1.0 / mu[np.abs(mu) > 0]
     return sigma[np.argsort(-sigma.real)]
+
+
+#: Margin of :func:`eigenvalue_error` over the first-order bound with entry-wise
+#: perturbations of size eps: for the growth of the LU factors and the round-off of
+#: the assembly (cancelling fluxes, the difference quotient of the c column).
+ROUND_OFF_MARGIN = 100.0
+
+
+def eigenvalue_error(jac: sp.spmatrix, mass: sp.spmatrix, sigma: complex) -> float:
+    """What round-off leaves of the eigenvalue sigma of J v = -sigma M v (units of 1/T).
+
+    The first-order change of a simple eigenvalue when every entry of J and M is
+    perturbed by its own size times eps (the componentwise condition number of a
+    generalised eigenvalue):
+
+        |d sigma| <= c eps (|w|^T |J| |v| + |sigma| |w|^T |M| |v|) / |w^H M v|,
+
+    v and w the right and left eigenvectors, c = :data:`ROUND_OFF_MARGIN`.  The
+    vectors come from four steps of inverse iteration (one LU of J + tau M, tau
+    next to sigma, and its transpose), about 20 ms at 4600 unknowns.  A rate
+    below this cannot be told from zero in double precision, whatever the
+    discretisation.  s = 1e4, g = 1.3e-6 (arrested cap): 2e-14 / T against a rate
+    of -1.5e-8 / T (|w^H M v| = 0.12: a well-conditioned mode).
+
+    Parameters
+    ----------
+    jac, mass : scipy.sparse matrix, shape (K, K)
+        The pencil, as for :func:`growth_rates`.
+    sigma : complex
+        An eigenvalue of it (e.g. ``growth_rates(jac, mass)[0]``).
+
+    Returns
+    -------
+    float
+        The bound (units of 1/T); inf if the eigenvectors do not converge.
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> from osmofilm.solve.pinned import eigenvalue_error
+    >>> jac = sp.csc_matrix(np.diag([1e-6, 2e-6, 1.0]))
+    >>> mass = sp.csc_matrix(np.diag([1.0, 1.0, 0.0]))
+    >>> error = eigenvalue_error(jac, mass, -1e-6)
+    >>> bool(0 < error < 1e-19)  # 2 * 100 * eps * 1e-6
+    True
+    """
+    sigma = complex(sigma)
+    jac, mass = sp.csc_matrix(jac), sp.csc_matrix(mass)
+    offset = 1e-6 * abs(sigma) + 1e-300
+    tau = sigma + offset
+    dtype = complex if sigma.imag else float
+    shifted = sp.csc_matrix(jac + (tau if sigma.imag else tau.real) * mass, dtype=dtype)
+    try:
+        lu = spla.splu(shifted)
+    except RuntimeError:  # exactly singular: sigma is an eigenvalue to round-off
+        lu = spla.splu(sp.csc_matrix(jac + (tau + offset).real * mass, dtype=dtype))
+    rng = np.random.default_rng(0)
+    v = rng.standard_normal(jac.shape[0]).astype(dtype)
+    w = v.copy()
+    for _ in range(4):
+        v = lu.solve(mass @ v)
+        v /= np.linalg.norm(v)
+        w = lu.solve(mass.T @ w, trans="H" if sigma.imag else "T")
+        w /= np.linalg.norm(w)
+    overlap = abs(np.vdot(w, mass @ v))
+    if not (np.isfinite(overlap) and overlap > 0):
+        return math.inf
+    size = abs(w) @ (abs(jac) @ abs(v)) + abs(sigma) * (abs(w) @ (abs(mass) @ abs(v)))
+    return float(ROUND_OFF_MARGIN * np.finfo(float).eps * size / overlap)
