@@ -230,7 +230,7 @@ LEVELS = {  # whole mapping: fine, max, behind spacing, growth - 1
 def convergence(t_end: float = 1e7) -> None:
     """Active colony s = 1e4, g = 5.3e-6 to t = 1e7 (moving mesh, domain 1500) at three
     levels of the whole mapping, radial and planar; observed orders of the front, h_max
-    and volume at t_end (the passive radial case is tests/test_radial.py)."""
+    and volume at t_end (the passive radial case is tests/physics/test_radial.py)."""
     params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     for geometry in ("radial", "planar"):
         values = {}

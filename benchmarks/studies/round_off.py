@@ -3,8 +3,8 @@
     python benchmarks/studies/round_off.py [REV]
 
 1. Budgets: int Psi (g = 0) and int h - int e on the passive rigid drop of
-   tests/conftest.py, and int h - int e across the regrids of tests/test_regrid.py.
-2. The Jacobian check of tests/test_dae.py: the row-relative error of the intact
+   tests/conftest.py, and int h - int e across the regrids of tests/solve/test_regrid.py.
+2. The Jacobian check of tests/solve/test_dae.py: the row-relative error of the intact
    analytic Jacobian and with each single derivative of osmofilm.model.terms deleted.
 3. With REV (e.g. cf3491a): the numpy and numba residuals of this tree against those
    of REV on the perturbed states of tests/conftest.py (number of differing entries).
@@ -20,6 +20,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "tests" / "solve"))
 
 import osmofilm  # noqa: E402
 from osmofilm import Parameters, parabolic_drop, refined_grid, simulate  # noqa: E402
@@ -60,6 +61,7 @@ print(
 
 # 2. the Jacobian check
 import test_dae as T  # noqa: E402
+
 from conftest import _perturbed_problem  # noqa: E402
 
 dae, y, yp = T._strong_problem(_perturbed_problem, "planar")

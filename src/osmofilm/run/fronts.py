@@ -9,7 +9,7 @@ layer): :class:`osmofilm.solve.pinned.CoMovingProblem`.  At both ends the
 gradients vanish and the film is carried through the end faces at the frame's
 speed (out behind, the precursor in ahead), which makes the truncated problem
 translation-free; the truncation lengths are checked to leave v unchanged
-(tests/test_fronts.py).  Units: lengths in L, heights in h_a, speeds in L / T.
+(tests/run/test_fronts.py).  Units: lengths in L, heights in h_a, speeds in L / T.
 """
 
 from __future__ import annotations

@@ -1,3 +1,6 @@
+"""Parameter sweeps (osmofilm.study.sweeps): store layout, isolated failures, timeouts,
+killed workers and sweeps resumed without redoing points, locks, dask."""
+
 import os
 import signal
 import subprocess
@@ -82,7 +85,7 @@ def test_real_sweep_layout(tmp_path):
     # CF-valid units in the combined file and in every point file.
     import netCDF4
 
-    from test_results import OLD_UNITS
+    from helpers import OLD_UNITS
 
     cf_units = pytest.importorskip("cf_units")
     for path in [tmp_path / "sweep.nc", *tmp_path.glob("point-*.nc")]:

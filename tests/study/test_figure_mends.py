@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from osmofilm.io.results import load  # noqa: E402
 from osmofilm.study.figures import fig2, fig3, figS3  # noqa: E402
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+DATA = Path(__file__).resolve().parents[2] / "data"
 
 
 def _texts(fig):

@@ -97,7 +97,7 @@ def test_version_lives_in_its_own_module():
 def test_ci_runs_exactly_the_readme_test_commands():
     from pathlib import Path
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     lines = [
         line
         for line in (root / ".ci" / "run").read_text().splitlines()

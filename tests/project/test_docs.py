@@ -24,7 +24,7 @@ from urllib.parse import unquote, urlsplit
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 # Everything the pages include or show: the docs, the gallery scripts, the
 # top-level pages (REPRODUCTION, BENCHMARKS, CHANGELOG) and the figures in data/.
 SOURCES = ["docs", "examples", "REPRODUCTION.md", "BENCHMARKS.md", "CHANGELOG.md"]
@@ -60,7 +60,7 @@ DOCS_MODULES = (
 
 
 #: The -W build executes the gallery (about 40 s), whose scripts the default suite runs
-#: already (tests/test_examples.py): the built site's tests run in the slow suite.
+#: already (tests/project/test_examples.py): the built site's tests run in the slow suite.
 site_build = pytest.mark.slow
 
 

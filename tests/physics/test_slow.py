@@ -3,7 +3,7 @@
 import pytest
 
 import osmofilm
-from osmofilm.study.analysis import classify, spreading_speed
+from osmofilm.study.analysis import spreading_speed
 
 pytestmark = pytest.mark.slow
 

@@ -1,3 +1,6 @@
+"""The paper's scenarios (osmofilm.study.scenarios, osmofilm.study.figures): each figure's
+builder on synthetic or short runs, fits, trends, units."""
+
 import numpy as np
 import pytest
 import xarray as xr

@@ -311,11 +311,13 @@ def test_a_planar_initial_state_in_a_radial_domain_is_rejected():
 def test_the_radial_jacobian_check_sees_every_flux_and_pressure_derivative(
     name, index, perturbed_problem, monkeypatch
 ):
-    """As tests/test_dae.py in planar geometry: the radial face weights (2 pi r / dr) and
+    """As tests/solve/test_dae.py in planar geometry: the radial face weights (2 pi r / dr) and
     annulus volumes multiply every transport derivative, and deleting any one of them
     makes the finite-difference check fail."""
+    from helpers import fd_jacobian as _fd_jacobian
+    from helpers import jacobian_error
+    from helpers import strong_problem as _strong_problem
     from osmofilm.model import terms as model
-    from test_dae import _fd_jacobian, _strong_problem, jacobian_error
 
     dae, y, yp = _strong_problem(perturbed_problem, "radial")
     numeric = _fd_jacobian(dae, y, yp, 3.7)

@@ -1,3 +1,6 @@
+"""The run driver (osmofilm.run.driver): inputs rejected before computing, band against
+sparse Jacobians, partial output of a failing run, progress, step counts."""
+
 import numpy as np
 import pytest
 

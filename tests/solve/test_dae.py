@@ -3,55 +3,15 @@
 import numpy as np
 import pytest
 
+from helpers import fd_jacobian as _fd_jacobian
+from helpers import jacobian_error
+from helpers import residual as _residual
+from helpers import strong_problem as _strong_problem
 from osmofilm import Parameters, State, parabolic_drop, refined_grid
 from osmofilm.model import physics
 from osmofilm.model import terms as model
 from osmofilm.model.physics import disjoining_slope
 from osmofilm.solve.dae import EQ_P, EQ_XI, PSI, XI, FilmDAE, H, M, P
-
-# Parameters chosen so that every term of the Jacobian matters in its row: growth and
-# osmotic exchange strong, a soft substrate with tension.  Correctness of a derivative
-# does not depend on the size of its term; the check's power to see it does.
-STRONG = Parameters(
-    softness=30.0,
-    growth_rate=0.05,
-    osmotic_mobility=2.0,
-    tension_ratio=0.7,
-    viscosity_ratio=20.0,
-    diffusivity=3.0,
-)
-
-
-def _residual(dae, y, yp):
-    out = np.empty(dae.size)
-    dae.residual(0.0, y, yp, out)
-    return out
-
-
-def _fd_jacobian(dae, y, yp, cj):
-    """dF/dy + cj dF/dy' by central differences of the residual."""
-    jac = np.zeros((dae.size, dae.size))
-    for j in range(dae.size):
-        eps = 1e-6 * max(1.0, abs(y[j]))
-        e = np.zeros(dae.size)
-        e[j] = eps
-        jac[:, j] = (_residual(dae, y + e, yp + cj * e) - _residual(dae, y - e, yp - cj * e)) / (
-            2 * eps
-        )
-    return jac
-
-
-def jacobian_error(analytic, numeric):
-    """Largest row-relative error: max_ij |A_ij - N_ij| / max_j |N_ij| over rows i."""
-    scale = np.abs(numeric).max(axis=1)
-    return float((np.abs(analytic - numeric).max(axis=1) / scale).max())
-
-
-def _strong_problem(perturbed_problem, geometry, track_exchange=False):
-    grid = refined_grid(60.0, centres=[20.0], fine_spacing=0.5, band=3.0, max_spacing=2.0)
-    return perturbed_problem(
-        STRONG, 1, track_exchange, grid=grid.with_geometry(geometry), h0max=6.0
-    )
 
 
 @pytest.mark.parametrize("geometry", ["planar", "radial"])

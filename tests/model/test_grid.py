@@ -1,3 +1,6 @@
+"""Grids (osmofilm.model.grid): refinement at the centres, validation, exact conservation
+of the divergence and second-order operators, planar and radial."""
+
 import numpy as np
 import pytest
 

@@ -1,3 +1,6 @@
+"""Parameters and scales (osmofilm.model.parameters): Table S1's defaults, the paper's
+calibration, validation that names the parameter."""
+
 import math
 
 import pytest

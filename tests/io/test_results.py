@@ -1,3 +1,6 @@
+"""Result files (osmofilm.io.results): the Dataset layout, exact netCDF round trips, CF-
+valid units, to_si, clear errors on foreign or truncated files."""
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -94,20 +97,7 @@ def test_truncated_file_gives_clear_error(short_active_run, tmp_path):
 
 
 # -- CF-valid units ---------------------------------------------------------------------
-#: Units strings of earlier versions, which UDUNITS reads as something else or nothing.
-OLD_UNITS = {
-    "h_a",
-    "L",
-    "T",
-    "h_a / T",
-    "h_a/T",
-    "h_a L",
-    "L/T",
-    "h_a/L",
-    "1/T",
-    "gamma_h h_a / L^2",
-    "gamma_h h_a^2 / L",
-}
+from helpers import OLD_UNITS  # noqa: E402
 
 
 def _all_units(path):
@@ -357,7 +347,7 @@ def test_files_of_earlier_versions_still_load(short_active_run, tmp_path):
     assert back.h.dims == ("time", "x")
     np.testing.assert_array_equal(back.time.values, short_active_run.time.values)
     # A scenario file written before the CF units (units 'T', no 'scale') converts too.
-    raw = xr.open_dataset(Path(__file__).resolve().parents[1] / "data" / "fig3-quick.nc").load()
+    raw = xr.open_dataset(Path(__file__).resolve().parents[2] / "data" / "fig3-quick.nc").load()
     raw["time_arrest"].attrs = {"units": "T"}
     raw.to_netcdf(tmp_path / "fig3-old.nc")
     old_style = load(tmp_path / "fig3-old.nc")

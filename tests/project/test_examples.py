@@ -23,7 +23,7 @@ import pytest
 import osmofilm
 from osmofilm.model import terms
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 SCRIPTS = sorted(EXAMPLES.glob("plot_*.py"))
 
 
@@ -67,7 +67,7 @@ def check_results_in_si_units(g):
 def check_checkpoint_resume(g):
     """The resumed run has the uninterrupted run's output times and its front
     position at each of them to 1e-3 relative (the agreement of
-    tests/test_checkpoint.py: the restart changes the time steps, not the physics)."""
+    tests/run/test_checkpoint.py: the restart changes the time steps, not the physics)."""
     full, resumed = g["obs_full"], g["obs_res"]
     np.testing.assert_array_equal(resumed.time.values, full.time.values)
     np.testing.assert_allclose(resumed.front_position.values, full.front_position.values, rtol=1e-3)

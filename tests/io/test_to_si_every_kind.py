@@ -38,7 +38,7 @@ from osmofilm.study.sweeps.synthetic import (
     synthetic_sweep,
 )
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 # key (units without spaces) -> (factor from the Scales base values, SI units)
 EXPECTED = {

@@ -1,3 +1,6 @@
+"""The command line (osmofilm.cli): run, sweep, scenario, resume, info and plot as a user
+types them; errors as one line, interrupts, help texts."""
+
 import functools
 import subprocess
 import sys

@@ -152,7 +152,7 @@ def test_the_module_lists_are_the_reference_s_two_parts():
     that are not user API on a page of the same name)."""
     from pathlib import Path
 
-    api = Path(__file__).resolve().parents[1] / "docs" / "api"
+    api = Path(__file__).resolve().parents[2] / "docs" / "api"
 
     def modules(folder):
         stems = {p.stem for p in folder.glob("*.rst")}

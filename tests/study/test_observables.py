@@ -1,3 +1,6 @@
+"""Observables (osmofilm.study.analysis): contact angle, front position, ridge, speed and
+the spreading/arrested/undecided classification on known profiles."""
+
 import numpy as np
 import pytest
 import xarray as xr

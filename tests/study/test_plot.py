@@ -14,7 +14,7 @@ from osmofilm.io.results import load  # noqa: E402
 from osmofilm.study.figures.fig3 import spreading_onset  # noqa: E402
 from osmofilm.study.plot import plot_dataset, plot_file  # noqa: E402
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+DATA = Path(__file__).resolve().parents[2] / "data"
 FILES = sorted(DATA.glob("*.nc")) + sorted(DATA.glob("convergence/*.nc"))
 
 #: Smallest number of data panels (axes with an x label) of each scenario's figure.

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TEXT = (ROOT / "REPRODUCTION.md").read_text().replace("−", "-")
 
 

@@ -1,3 +1,6 @@
+"""Regridding (osmofilm.solve.regrid): the conservative transfer, its policy, agreement
+with a uniformly fine grid, budgets across regrids."""
+
 import numpy as np
 import pytest
 
