@@ -4,9 +4,13 @@ Run:  .venv/bin/python -m pytest benchmarks --benchmark-only -s
 Smoke test (short runs, no timing):  OSMOFILM_BENCH_QUICK=1 .venv/bin/python -m pytest
 benchmarks --benchmark-disable
 
+pytest-benchmark times the work itself: each test's timed item (its table row, its
+``--benchmark-json`` entry, what ``--benchmark-compare`` compares) is the osmofilm run
+or evaluation it names, one round for the long runs (``benchmark.pedantic``).
 Wall-clock numbers on a shared machine are noisy; every speed claim is a ratio of
-two measurements taken in this one process (``benchmark.extra_info``), printed at
-the end of each test with ``-s``.
+two measurements taken in this one process (the baselines are timed beside the
+timed item and kept, with the ratios, in ``benchmark.extra_info``), printed at the
+end of each test with ``-s``.
 """
 
 from __future__ import annotations
@@ -56,6 +60,19 @@ def _report(name, info):
             f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}" for k, v in info.items()
         )
     )
+
+
+def _recording(function, seconds):
+    """``function`` with each call's wall time appended to ``seconds`` (so that the
+    smoke test, where pytest-benchmark times nothing, still has the numbers)."""
+
+    def timed(*args, **kwargs):
+        t0 = time.perf_counter()
+        out = function(*args, **kwargs)
+        seconds.append(time.perf_counter() - t0)
+        return out
+
+    return timed
 
 
 def _solver_grid():
@@ -139,7 +156,7 @@ def test_ida_cost_per_step_with_a_trivial_residual(benchmark):
     def residual(t, y, yp, res):
         np.add(yp, rates * (y - np.cos(1e-2 * t)), out=res)
 
-    def run():
+    def setup():  # not timed: the solver and its first step
         solver = IDA(
             residual,
             linsolver="band",
@@ -151,12 +168,15 @@ def test_ida_cost_per_step_with_a_trivial_residual(benchmark):
             first_step=1e-4,
         )
         solver.init_step(0.0, np.ones(dae.size), np.zeros(dae.size))
+        return (solver,), {}
+
+    def run(solver):  # the timed item: the steps
         t0 = time.perf_counter()
         for _ in range(steps):
             result = solver.step(1e9, method="onestep")
         return (time.perf_counter() - t0) / steps, result.nfev / steps
 
-    per_step, residuals_per_step = benchmark.pedantic(run, rounds=1, iterations=1)
+    per_step, residuals_per_step = benchmark.pedantic(run, setup=setup, rounds=1, iterations=1)
     info = {
         "neq": dae.size,
         "lband": dae.lband,
@@ -311,7 +331,8 @@ def test_small_sweep(benchmark, tmp_path):
 
 
 def test_cost_per_step_scales_linearly_with_neq(benchmark):
-    """Cost per step on ever longer domains (same band, so more coarse nodes)."""
+    """Cost per step on ever longer domains (same band, so more coarse nodes); the
+    timed item is the four runs together."""
     rows = []
 
     def run():
@@ -587,7 +608,9 @@ def test_default_mesh_against_regridding_at_0_2_spacing(benchmark):
 def test_default_mesh_on_passive_drops(benchmark):
     """Passive drops (s = 1e2, 0 -> 1e6, planar and radial) with the defaults ('auto'
     regrids them at 0.2's layout for passive drops, atol 1e-6) against 0.2's defaults
-    (the same layout, atol 1e-8): the switch of the default must not make them slower."""
+    (the same layout, atol 1e-8): the switch of the default must not make them slower.
+    The timed item is the default planar drop (three rounds); the others are the best
+    of three beside it."""
     backend = BACKENDS[-1]
     t_end = 1e5 if QUICK else 1e6
     params = osmofilm.Parameters(softness=1e2)
@@ -609,12 +632,13 @@ def test_default_mesh_on_passive_drops(benchmark):
                     solver=osmofilm.SolverSettings(residual=backend, **tolerances),
                 )
 
-            walls = []
-            for _ in range(3):  # the best of three: these runs take a fraction of a second
-                t0 = time.perf_counter()
-                ds = run()
-                walls.append(time.perf_counter() - t0)
             key = f"{geometry}_{name}"
+            walls = []
+            if key == "planar_default":  # the timed item, three rounds
+                ds = benchmark.pedantic(_recording(run, walls), rounds=3, iterations=1)
+            else:
+                for _ in range(3):  # the best of three: these runs take a fraction of a second
+                    ds = _recording(run, walls)()
             info[f"{key}_strategy"] = osmofilm.RunConfig.from_dataset(ds).mesh.strategy
             info[f"{key}_wall_s"] = min(walls)
             info[f"{key}_steps"] = int(ds.attrs["stats_steps"])
@@ -625,14 +649,6 @@ def test_default_mesh_on_passive_drops(benchmark):
         info[f"{geometry}_wall_ratio_default_over_0_2"] = (
             info[f"{geometry}_default_wall_s"] / info[f"{geometry}_regrid_0_2_wall_s"]
         )
-    planar = osmofilm.Domain(2000.0)
-    benchmark.pedantic(  # the timed item: the default planar passive drop once more
-        lambda: osmofilm.simulate(
-            params, t_end, domain=planar, solver=osmofilm.SolverSettings(residual=backend)
-        ),
-        rounds=1,
-        iterations=1,
-    )
     benchmark.extra_info.update(info)
     _report("default_mesh_passive", info)
     assert info["planar_default_strategy"] == "regrid"

@@ -3,6 +3,9 @@
 
 Run:  .venv/bin/python -m pytest benchmarks/test_steady_solvers.py --benchmark-only -s
 Targets on 2 cores: a front solve under 1 s, v(s) under 20 s, g_c(s) under 2 minutes.
+pytest-benchmark times the solves and curves themselves (its table and JSON are the
+measurement); the baselines (the guess run, the curve with SuperLU's factors) are
+timed beside them in this process and kept, with the ratios, in ``extra_info``.
 The summaries land in ``benchmarks/results/steady_*.json``.
 """
 
@@ -45,6 +48,19 @@ def _timed(function, *args, **kwargs):
     return out, time.perf_counter() - t0
 
 
+def _recording(function, seconds):
+    """``function`` with each call's wall time appended to ``seconds`` (so that the
+    smoke test, where pytest-benchmark times nothing, still has the numbers)."""
+
+    def timed(*args, **kwargs):
+        t0 = time.perf_counter()
+        out = function(*args, **kwargs)
+        seconds.append(time.perf_counter() - t0)
+        return out
+
+    return timed
+
+
 def _superlu(matrix):
     return spla.splu(sp.csc_matrix(matrix))
 
@@ -55,9 +71,15 @@ def test_front_solve(benchmark):
     params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     t_end = 3e6 if QUICK else 3e7
     guess, run_s = _timed(osmofilm.simulate, params, t_end, times=np.linspace(t_end / 2, t_end, 11))
-    solves = [_timed(osmofilm.travelling_front, params, guess=guess) for _ in range(3)]
-    front, solve_s = solves[0][0], min(t for _, t in solves)
-    benchmark.pedantic(osmofilm.travelling_front, args=(params,), kwargs={"guess": guess})
+    seconds = []
+    front = benchmark.pedantic(
+        _recording(osmofilm.travelling_front, seconds),
+        args=(params,),
+        kwargs={"guess": guess},
+        rounds=3,
+        iterations=1,
+    )
+    solve_s = min(seconds)
     info = {
         "guess_run_s": run_s,
         "solve_s_best_of_3": solve_s,
@@ -77,9 +99,15 @@ def test_arrested_solve(benchmark):
     params = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
     t_end = 2e6 if QUICK else 1e8
     guess, run_s = _timed(osmofilm.simulate, params, t_end, times=[t_end / 100, t_end])
-    solves = [_timed(osmofilm.arrested_state, params, guess=guess) for _ in range(3)]
-    state, solve_s = solves[0][0], min(t for _, t in solves)
-    benchmark.pedantic(osmofilm.arrested_state, args=(params,), kwargs={"guess": guess})
+    seconds = []
+    state = benchmark.pedantic(
+        _recording(osmofilm.arrested_state, seconds),
+        args=(params,),
+        kwargs={"guess": guess},
+        rounds=3,
+        iterations=1,
+    )
+    solve_s = min(seconds)
     info = {
         "guess_run_s": run_s,
         "solve_s_best_of_3": solve_s,
@@ -101,12 +129,13 @@ def _speed_curve():
 def test_speed_softness_curve(benchmark, monkeypatch):
     """The 19-point v(s) curve with the band-border LU (osmofilm.solve.linear), against
     the same curve with SuperLU's factors of the bordered Jacobians (before)."""
-    curve, band_s = _timed(_speed_curve)
-    with monkeypatch.context() as patch:
+    seconds = []
+    curve = benchmark.pedantic(_recording(_speed_curve, seconds), rounds=1, iterations=1)
+    band_s = seconds[0]
+    with monkeypatch.context() as patch:  # the baseline, beside it in this process
         patch.setattr(continuation_module, "factorize", _superlu)
         patch.setattr(pinned_module, "factorize", _superlu)
         before, superlu_s = _timed(_speed_curve)
-    benchmark.pedantic(lambda: None, rounds=1)  # the timings above are the measurement
     speeds = curve.speed.values
     info = {
         "g": 8e-6,
@@ -128,8 +157,11 @@ def test_speed_softness_curve(benchmark, monkeypatch):
 
 def test_arrest_boundary_curve(benchmark):
     """The whole g_c(s) curve (osmofilm.phase_boundary over the 19 softnesses)."""
-    boundary, seconds = _timed(osmofilm.phase_boundary, SOFTNESS)
-    benchmark.pedantic(lambda: None, rounds=1)
+    timings = []
+    boundary = benchmark.pedantic(
+        _recording(osmofilm.phase_boundary, timings), args=(SOFTNESS,), rounds=1, iterations=1
+    )
+    seconds = timings[0]
     info = {
         "seconds": seconds,
         "seconds_per_softness": seconds / SOFTNESS.size,

@@ -6,9 +6,12 @@ One guess run (the default mesh to t = 1e8), then `arrested_state` (the front an
 unknown, on the moving mesh's mapping) with the mapping of each layout
 (fine, max, behind spacing, growth), and the time-stepped default run to 1e9.
 Converged value under refinement of the mapping: 380.733 (results/arrested_state.jsonl).
+``--quick``: the first two layouts, the time-stepped run to 1e8.
 """
 
 import time
+
+from _harness import quick_flag
 
 import osmofilm
 from osmofilm.run import steady
@@ -25,6 +28,10 @@ LAYOUTS = [
     (0.25, 4.0, 16.0, 1.05),  # 0.2's default
     (0.0625, 2.0, 4.0, 1.025),
 ]
+quick = quick_flag()
+if quick:
+    LAYOUTS = LAYOUTS[:2]
+T_RUN = 1e8 if quick else 1e9
 params = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
 print(
     f"# taken {time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}, osmofilm {osmofilm.__version__}"
@@ -47,6 +54,8 @@ for fine, top, behind, growth in LAYOUTS:
         f"{fine} {top} {behind} {growth}  {front:.4f}  {100 * (front / CONVERGED - 1):+.3f} %"
         f"  {time.perf_counter() - t0:.2f}"
     )
-run = osmofilm.simulate(params, 1e9, times=[1e6, 1e9])
+run = osmofilm.simulate(params, T_RUN, times=[1e6, T_RUN])
 front = float(osmofilm.observables(run).front_position[-1])
-print(f"time-stepped, default mesh, t = 1e9: {front:.4f}  {100 * (front / CONVERGED - 1):+.3f} %")
+print(
+    f"time-stepped, default mesh, t = {T_RUN:g}: {front:.4f}  {100 * (front / CONVERGED - 1):+.3f} %"
+)

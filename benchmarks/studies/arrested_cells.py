@@ -4,18 +4,22 @@ t = 1e8), against the last front of the cell's time-stepped run to 1e9 in
 data/fig4-full.nc (and its last time).  Also the undecided cells that the boundary
 answers 'arrested' (data/fig4-boundary-full.nc).
 
-    python benchmarks/studies/arrested_cells.py [FIG4_FULL] [BOUNDARY_FULL]
+    python benchmarks/studies/arrested_cells.py [FIG4_FULL] [BOUNDARY_FULL] [--quick]
 
 One line per cell: s, g, time-stepped class, its last front and time, the pinned
 front, the relative difference, the Newton iterations, the wall time and the status.
+``--quick``: the first cell only.
 """
 
 import sys
 import time
 
 import xarray as xr
+from _harness import quick_flag
 
 import osmofilm
+
+quick = quick_flag()
 
 diagram = xr.open_dataset(sys.argv[1] if len(sys.argv) > 1 else "data/fig4-full.nc")
 boundary = xr.open_dataset(sys.argv[2] if len(sys.argv) > 2 else "data/fig4-boundary-full.nc")
@@ -28,6 +32,8 @@ for i, s in enumerate(diagram.softness.values):
         arrested = regime[i, j] == "arrested"
         if not (arrested or (regime[i, j] == "undecided" and answer[i, j] == "arrested")):
             continue
+        if quick and differences:
+            break
         params = osmofilm.Parameters(softness=float(s), growth_rate=float(g))
         stepped = float(diagram.front_final.values[i, j])
         t0 = time.perf_counter()

@@ -4,20 +4,26 @@ moving-mesh run to 1e8), on the default map and three halvings of fine spacing, 
 spacings and growth - 1 together, against the time-stepped fronts.
 
     python benchmarks/studies/arrested_pinned_convergence.py [>> results/arrested_state.jsonl]
+
+``--quick``: the default map and one halving.
 """
 
 import json
 import time
 
+from _harness import quick_flag
+
 import osmofilm
 from osmofilm.solve.mesh import BandMapping
+
+quick = quick_flag()
 
 params = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
 t0 = time.perf_counter()
 run = osmofilm.simulate(params, 1e8, times=[1e6, 1e8], mesh="moving")
 guess_s = time.perf_counter() - t0
 fronts = []
-for level in (1, 2, 4, 8):
+for level in (1, 2) if quick else (1, 2, 4, 8):
     mapping = BandMapping(
         length=2000.0,
         fine_spacing=0.25 / level,

@@ -1,16 +1,21 @@
 """The arrested state of s = 1e4, g = 1.3e-6 by osmofilm.arrested_state, from the
 moving-mesh state at t = 1e9, against that time-stepped state; its stability.
 
-    python benchmarks/studies/arrested_state.py [T_GUESS]
+    python benchmarks/studies/arrested_state.py [T_GUESS] [--quick]
+
+``--quick``: T_GUESS 1e8 (unless given).
 """
 
 import json
 import sys
 import time
 
+from _harness import quick_flag
+
 import osmofilm
 
-t_guess = float(sys.argv[1]) if len(sys.argv) > 1 else 1e9
+quick = quick_flag()
+t_guess = float(sys.argv[1]) if len(sys.argv) > 1 else 1e8 if quick else 1e9
 params = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
 t0 = time.perf_counter()
 run = osmofilm.simulate(params, t_guess, times=[1e6, t_guess], mesh="moving")

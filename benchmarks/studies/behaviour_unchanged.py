@@ -1,7 +1,7 @@
 """The headline, arrest and passive runs with the code of an earlier commit and with the
 working tree, each in a fresh process: are the results equal (bitwise or to round-off)?
 
-    python benchmarks/studies/behaviour_unchanged.py REV
+    python benchmarks/studies/behaviour_unchanged.py REV [--quick]
 
 Cases: headline (s = 1e4, g = 5.3e-6, 0 -> 4e7, regrid), arrest (s = 1e4, g = 1.3e-6,
 0 -> 1e9, moving mesh), passive (s = 1e2 drop, 0 -> 1e6, regrid); numba residual.
@@ -9,14 +9,14 @@ Prints one JSON line per case: steps and final front of both, the largest differ
 of the final h, psi, xi (absolute, units of h_a) and whether they are bitwise equal.
 Both APIs are handled: before the run configuration (0.2: shorthands such as
 ``residual=``, ``mesh=``) and after it (``solver=SolverSettings(...)``).
+``--quick``: every run to 1e5.
 """
 
 import json
 import subprocess
 import sys
-import tempfile
-import time
-from pathlib import Path
+
+from _harness import quick_flag, source_of, taken_at
 
 RUN = r"""
 import sys, json
@@ -28,7 +28,7 @@ case = sys.argv[2]
 p = {"headline": osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
      "arrest": osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6),
      "passive": osmofilm.Parameters(softness=1e2)}[case]
-t_end = {"headline": 4e7, "arrest": 1e9, "passive": 1e6}[case]
+t_end = {"headline": 4e7, "arrest": 1e9, "passive": 1e6}[case] if sys.argv[3] == "0" else 1e5
 mesh = "moving" if case == "arrest" else "regrid"
 if hasattr(osmofilm, "RunConfig"):
     ds = osmofilm.simulate(p, t_end, mesh=mesh,
@@ -43,9 +43,12 @@ print(json.dumps(out))
 """
 
 
-def run(path: str, case: str) -> dict:
+def run(path: str, case: str, quick: bool) -> dict:
     out = subprocess.run(
-        [sys.executable, "-c", RUN, path, case], check=True, capture_output=True, text=True
+        [sys.executable, "-c", RUN, path, case, str(int(quick))],
+        check=True,
+        capture_output=True,
+        text=True,
     ).stdout
     return json.loads(out.strip().splitlines()[-1])
 
@@ -53,15 +56,11 @@ def run(path: str, case: str) -> dict:
 def main() -> None:
     import numpy as np
 
+    quick = quick_flag()
     rev = sys.argv[1]
-    root = Path(__file__).resolve().parents[2]
-    with tempfile.TemporaryDirectory() as tmp:
-        archive = subprocess.run(
-            ["git", "-C", str(root), "archive", rev, "src"], check=True, capture_output=True
-        ).stdout
-        subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
+    with source_of(rev) as src:
         for case in ("headline", "arrest", "passive"):
-            old, new = run(str(Path(tmp) / "src"), case), run("", case)
+            old, new = run(src, case, quick), run("", case, quick)
             row = {
                 "case": case,
                 "rev": rev,
@@ -77,7 +76,7 @@ def main() -> None:
                     row[f"bitwise_{k}"] = bool(np.array_equal(a, b))
                 else:
                     row[f"bitwise_{k}"] = False
-            row["taken_at"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+            row["taken_at"] = taken_at()
             print(json.dumps(row), flush=True)
 
 

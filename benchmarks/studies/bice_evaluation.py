@@ -24,21 +24,23 @@ Runs in a separate venv with bice installed (bice is not a dependency of osmofil
 
     PYTHONPATH=src nice /tmp/bicevenv/bin/python benchmarks/studies/bice_evaluation.py \
         > benchmarks/studies/results/bice_evaluation_<UTC>.txt
+
+``--quick``: one round of osmofilm's branch and at most 3 bice steps per variant (the
+branches stop before the fold).
 """
 
 import contextlib
 import io
 import math
-import subprocess
 import sys
 import time
 import traceback
-from pathlib import Path
 
 import bice
 import numpy as np
 import scipy
 import scipy.sparse as sp
+from _harness import commit, quick_flag
 from bice import EigenSolver, Equation, Problem
 from bice.continuation import BifurcationConstraint, PseudoArclengthContinuation
 
@@ -49,10 +51,8 @@ from osmofilm.run.steady import mass_matrix, stability
 from osmofilm.solve.continuation import ParameterFamily
 from osmofilm.solve.pinned import NVAR, PIN_SCALE, H, growth_rates, row_scales
 
-ROOT = Path(__file__).resolve().parents[2]
-COMMIT = subprocess.run(
-    ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
-).stdout.strip()
+QUICK = quick_flag()
+COMMIT = commit()
 FOLD_REFERENCE = 1.41596e-6
 TIME_UNIT = 1e9  # bice's time unit in T (for its absolute eigenvalue tolerances)
 
@@ -94,19 +94,20 @@ say("\n## (a) osmofilm.continuation(state, 'growth_rate', 3e-6, stop_at_fold=Tru
 own = {}
 for label, every in (("with stability", 1), ("no stability", 0)):
     best = None
-    for _ in range(3):
+    for _ in range(1 if QUICK else 3):
         branch, seconds = timed(
             osmofilm.continuation,
             state,
             "growth_rate",
             3e-6,
             stop_at_fold=True,
-            max_steps=60,
+            max_steps=4 if QUICK else 60,
             stability_every=every,
         )
         best = seconds if best is None else min(best, seconds)
     own[label] = branch
-    fold = float(np.atleast_1d(branch.attrs["folds"])[0])
+    folds = np.atleast_1d(branch.attrs.get("folds", [np.nan]))
+    fold = float(folds[0]) if folds.size else math.nan
     say(
         f"{label}: best of 3 {best:.2f} s; points {branch.sizes['point']} (status "
         f"{branch.attrs['status']}); Newton iterations {int(branch.newton_iterations.sum())}; "
@@ -258,6 +259,8 @@ def osmofilm_norm(eq, u, lam):
 
 def run_bice(label, max_steps=60, max_seconds=600.0, **options):
     """Step bice until the parameter turns (the fold passed) or a cap; report."""
+    if QUICK:
+        max_steps = min(max_steps, 3)
     say(f"\n## (b) bice: {label} ({options})")
     problem, eq, family, holder = bice_problem(**options)
     rows, lam_prev, stopped = [], holder.lam, "max_steps"

@@ -4,6 +4,8 @@ theta_h rises.  Prints the extrema of theta_h, r, h_max and V over 0 <= t <= 1e7
 draws them (results/claims_early_transient.png).
 
     python benchmarks/studies/claims_early_transient.py [> results/claims_early_transient_<time>.txt]
+
+``--quick``: 40 output times, the figure not written.
 """
 
 import time
@@ -14,11 +16,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from _harness import quick_flag  # noqa: E402
 
 import osmofilm  # noqa: E402
 
+quick = quick_flag()
 OUT = Path(__file__).parent / "results" / "claims_early_transient.png"
-times = np.concatenate([[0.0], np.geomspace(1.0, 1e7, 160)])
+times = np.concatenate([[0.0], np.geomspace(1.0, 1e7, 40 if quick else 160)])
 print(f"# {time.strftime('%Y-%m-%dT%H:%MZ', time.gmtime())}, osmofilm {osmofilm.__version__}")
 fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
 for g, colour in ((1.3e-6, "C0"), (5.3e-6, "C3")):
@@ -53,5 +57,6 @@ fig.suptitle(
     f"osmofilm {osmofilm.__version__}",
     fontsize=10,
 )
-fig.savefig(OUT, dpi=100)
-print(f"wrote {OUT.relative_to(Path(__file__).parents[2])}")
+if not quick:
+    fig.savefig(OUT, dpi=100)
+    print(f"wrote {OUT.relative_to(Path(__file__).parents[2])}")

@@ -5,17 +5,22 @@ soft (s = 1e4) and a very soft (s = 1e6) substrate, g = 5.3e-6 and 8e-6; and one
 time-stepped check at tau = 760.
 
     python benchmarks/studies/claims_relaxation_time.py [> results/claims_relaxation_time_<time>.txt]
+
+``--quick``: s = 1e4 only, tau from 0.76 to 76, the time-stepped check to 4e6.
 """
 
 import time
 
 import numpy as np
+from _harness import quick_flag
 
 import osmofilm
 
-TAUS = 7.6 * 10.0 ** np.arange(-3.0, 3.01, 1.0)
+quick = quick_flag()
+TAUS = 7.6 * 10.0 ** np.arange(-1.0 if quick else -3.0, (1 if quick else 3) + 0.01, 1.0)
+T_CHECK = 4e6 if quick else 4e7
 print(f"# {time.strftime('%Y-%m-%dT%H:%MZ', time.gmtime())}, osmofilm {osmofilm.__version__}")
-for s, g in ((1e4, 5.3e-6), (1e6, 8e-6)):
+for s, g in ((1e4, 5.3e-6),) if quick else ((1e4, 5.3e-6), (1e6, 8e-6)):
     params = osmofilm.Parameters(softness=s, growth_rate=g)
     front = osmofilm.travelling_front(params)
     speeds = {7.6: front.speed}
@@ -39,8 +44,11 @@ for s, g in ((1e4, 5.3e-6), (1e6, 8e-6)):
             f"  tau = {tau:9.4g}: v = {speeds[tau]:.5e}, v / v(7.6) - 1 = {speeds[tau] / front.speed - 1:+.2e}"
         )
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6, relaxation_time=760.0)
-run = osmofilm.simulate(params, 4e7, times=np.linspace(2e7, 4e7, 21))
+run = osmofilm.simulate(params, T_CHECK, times=np.linspace(T_CHECK / 2, T_CHECK, 21))
 r = osmofilm.observables(run).front_position.values
 t = run.time.values
-slope = np.polyfit(t[t >= 2e7], r[t >= 2e7], 1)[0]
-print(f"time stepped, s = 1e4, g = 5.3e-6, tau = 760: late speed {slope:.5e} L/T (2e7 ... 4e7)")
+slope = np.polyfit(t, r, 1)[0]
+print(
+    f"time stepped, s = 1e4, g = 5.3e-6, tau = 760: late speed {slope:.5e} L/T "
+    f"({T_CHECK / 2:g} ... {T_CHECK:g})"
+)

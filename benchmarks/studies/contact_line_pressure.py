@@ -25,12 +25,15 @@ plateau).  Then a profile at offsets from the front, and the front and Delta Pi 
 front and ridge on meshes with every spacing (and growth - 1) halved.
 
     python benchmarks/studies/contact_line_pressure.py > benchmarks/studies/results/contact_line_pressure_<stamp>.txt
+
+``--quick``: one arrested state (s = 9000) and one front (s = 300), no refined meshes.
 """
 
 import sys
 import time
 
 import numpy as np
+from _harness import quick_flag
 
 import osmofilm
 from osmofilm.model import physics
@@ -40,6 +43,9 @@ from osmofilm.solve.mesh import BandMapping
 G = 1.3e-6
 ARRESTED = [9000.0, 3e4, 1e5]
 SPREADING = [300.0, 10.0]
+QUICK = quick_flag()
+if QUICK:
+    ARRESTED, SPREADING = ARRESTED[:1], SPREADING[:1]
 OFFSETS = [-40.0, -20.0, -10.0, -5.0, -2.0, -1.0, 0.0, 1.0, 2.0, 5.0, 10.0, 20.0]
 
 
@@ -189,6 +195,8 @@ for s in ARRESTED:
         f"residual {a['steady_residual']:.1e}, stable {a['steady_stable']}, "
         f"{time.perf_counter() - t0:.1f} s",
     )
+    if QUICK:
+        continue
     # The same from arrested_state's default guess on the band mapping with every
     # spacing and growth - 1 halved.
     run = osmofilm.simulate(params, 1e8, times=[1e6, 1e8], mesh="moving")
@@ -212,6 +220,8 @@ for s in SPREADING:
         f"speed {front.speed:.4e} L/T, residual {front.residual:.1e}, "
         f"{time.perf_counter() - t0:.1f} s",
     )
+    if QUICK:
+        continue
     refined_line(
         osmofilm.travelling_front(
             params, fine_spacing=0.03125, max_spacing=1.0, growth=1.0125

@@ -7,22 +7,23 @@ Targets on 2 cores (issue 22): front solve < 1 s, v(s) < 20 s, g_c(s) < 2 minute
 times of a shared machine; one JSON line per case with the commit and the time taken.
 
     python benchmarks/studies/continuation.py [>> benchmarks/studies/results/continuation.jsonl]
+
+``--quick``: guess runs to 1e7, branches of 4 steps, g_c(s) at 3 softnesses, v(s) to s = 1e-1.
 """
 
 import json
-import subprocess
 import time
-from pathlib import Path
 
 import numpy as np
+from _harness import commit, quick_flag
 
 import osmofilm
 
-ROOT = Path(__file__).resolve().parents[2]
-COMMIT = subprocess.run(
-    ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
-).stdout.strip()
-SOFTNESS = 10.0 ** np.arange(-2.0, 7.01, 0.5)
+QUICK = quick_flag()
+COMMIT = commit()
+SOFTNESS = 10.0 ** np.arange(-2.0, 7.01, 4.5 if QUICK else 0.5)
+T_GUESS = 1e7 if QUICK else 1e8
+STEPS = 4 if QUICK else 60
 
 
 def emit(case, **values):
@@ -44,7 +45,7 @@ def timed(function, *args, **kwargs):
 
 # One arrested solve (s = 1e4, g = 1.3e-6): the default guess run, then the pinned solve.
 params = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
-guess, run_s = timed(osmofilm.simulate, params, 1e8, times=[1e6, 1e8], mesh="moving")
+guess, run_s = timed(osmofilm.simulate, params, T_GUESS, times=[1e6, T_GUESS], mesh="moving")
 state, solve_s = timed(osmofilm.arrested_state, params, guess=guess)
 emit(
     "arrested_solve",
@@ -59,14 +60,16 @@ emit(
 
 # The arrested branch in g, stability at every point, to the first fold.
 branch, branch_s = timed(
-    osmofilm.continuation, state, "growth_rate", 3e-6, stop_at_fold=True, max_steps=60
+    osmofilm.continuation, state, "growth_rate", 3e-6, stop_at_fold=True, max_steps=STEPS
 )
+folds = branch.attrs.get("folds", "none")  # the string 'none' where no fold was passed
+folds = np.atleast_1d([] if isinstance(folds, str) else folds)
 emit(
     "arrested_branch_g",
     s=1e4,
     seconds=round(branch_s, 2),
     points=int(branch.sizes["point"]),
-    fold_growth_rate=float(np.atleast_1d(branch.attrs["folds"])[0]),
+    fold_growth_rate=float(folds[0]) if folds.size else None,
     fold_front=float(branch.front[-1]),
     fold_leading_growth_rate=float(branch.leading_growth_rate[-1]),
     growth_rate=branch.growth_rate.values.tolist(),
@@ -77,7 +80,11 @@ emit(
 # One front solve (s = 1e4, g = 5.3e-6) from a default guess run; the solve best of 3.
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
 guess, run_s = timed(
-    osmofilm.simulate, params, 3e7, times=np.linspace(1.5e7, 3e7, 11), mesh="moving"
+    osmofilm.simulate,
+    params,
+    3 * T_GUESS / 10,
+    times=np.linspace(0.15, 0.3, 11) * T_GUESS,
+    mesh="moving",
 )
 solves = [timed(osmofilm.travelling_front, params, guess=guess) for _ in range(3)]
 front = solves[0][0]
@@ -94,10 +101,11 @@ emit(
 )
 
 # The front branch v(g) at s = 1e4 down to g = 1.2e-6, and where v = 0.
-vbranch, vbranch_s = timed(osmofilm.continuation, front, "growth_rate", 1.2e-6, max_steps=60)
+vbranch, vbranch_s = timed(osmofilm.continuation, front, "growth_rate", 1.2e-6, max_steps=STEPS)
 g, v = vbranch.growth_rate.values, vbranch.speed.values
-i = int(np.flatnonzero(np.sign(v[:-1]) != np.sign(v[1:]))[0])
-g_zero = float(10 ** np.interp(0.0, [v[i + 1], v[i]], np.log10([g[i + 1], g[i]])))
+g_zero = None
+for i in np.flatnonzero(np.sign(v[:-1]) != np.sign(v[1:]))[:1]:
+    g_zero = float(10 ** np.interp(0.0, [v[i + 1], v[i]], np.log10([g[i + 1], g[i]])))
 emit(
     "front_branch_g",
     s=1e4,
@@ -129,8 +137,8 @@ curve, curve_s = timed(
     osmofilm.continuation,
     start,
     "softness",
-    1e7,
-    values=SOFTNESS[1:-1],
+    1e-1 if QUICK else 1e7,
+    values=[] if QUICK else SOFTNESS[1:-1],
     stability_every=0,
     step=0.1,
     max_step=1.0,

@@ -15,9 +15,14 @@ centred runs are new.  Prints a report (and writes it with ``--out FILE``).
 
     python benchmarks/studies/domain_question.py [--store data/store/full]
         [--cases data/fig4-cases-full.nc] [--out benchmarks/studies/results/domain_question.md]
+
+``--quick``: Fig. 2's quick sweep (10 softnesses), one Fig. 4 cell (s = 1e5, g = 5.3e-6)
+with the quick diagram's settings (to 1e8), the quick cases file, a store in a temporary
+folder unless ``--store`` is given.
 """
 
 import argparse
+import tempfile
 import time
 
 import numpy as np
@@ -30,11 +35,16 @@ from osmofilm.study.figures.fig4 import phase_settings
 from osmofilm.study.sweeps import sweep
 
 parser = argparse.ArgumentParser()
-parser.add_argument("--store", default="data/store/full")
-parser.add_argument("--cases", default="data/fig4-cases-full.nc")
+parser.add_argument("--store", default=None)
+parser.add_argument("--cases", default=None)
+parser.add_argument("--quick", action="store_true")
 parser.add_argument("--out", default=None)
 parser.add_argument("--workers", type=int, default=2)
 args = parser.parse_args()
+if args.store is None:
+    args.store = tempfile.mkdtemp(prefix="domain-question-") if args.quick else "data/store/full"
+if args.cases is None:
+    args.cases = f"data/fig4-cases-{'quick' if args.quick else 'full'}.nc"
 
 lines = []
 
@@ -52,7 +62,10 @@ for name in DOMAINS:
 say()
 
 # 1. Fig. 2 on both readings.
-say("## 1. Passive drops (Fig. 2, S1; full sweep, 19 softnesses, t = 1e7)")
+say(
+    f"## 1. Passive drops (Fig. 2, S1; {'quick sweep, 10' if args.quick else 'full sweep, 19'} "
+    "softnesses, t = 1e7)"
+)
 say()
 say("| reading | exponent rigid | soft | very soft | V whole drop at s = 1e-2 / 1e4 / 1e7 |")
 say("|---|---|---|---|---|")
@@ -64,7 +77,7 @@ for name in DOMAINS:
         kw["settings"] = with_domain(kw["settings"], _name)
         return sweep(*a, **kw)
 
-    ds = fig2.build(False, args.store, args.workers, False, run_sweep=run_sweep)
+    ds = fig2.build(args.quick, args.store, args.workers, False, run_sweep=run_sweep)
     fig2_sets[name] = ds
     v = 2.0 * ds.volume
     vols = " / ".join(f"{float(v.sel(softness=s, method='nearest')):.4g}" for s in (1e-2, 1e4, 1e7))
@@ -91,12 +104,14 @@ say()
 say("## 2. Fig. 4 cells g >= 5.3e-6, s >= 1e5 (full settings, to 1e9)")
 say()
 softness, growth = [1e5, 1e6, 1e7], [5.3e-6, 8e-6, 1.2e-5]
+if args.quick:
+    softness, growth = softness[:1], growth[:1]
 cells = {}
 for name in DOMAINS:
     cells[name] = sweep(
         Parameters(),
         store=args.store,
-        settings=with_domain(phase_settings(False), name),
+        settings=with_domain(phase_settings(args.quick), name),
         workers=args.workers,
         progress=False,
         softness=softness,

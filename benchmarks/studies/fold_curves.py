@@ -2,20 +2,25 @@
 branch in g at s = 1e4 followed upwards in s, and that at s = 1e5 followed up to 1e7
 and down towards 1e4.  Shows the cusps of the fold set between s = 1e4 and 1e5.
 
-    python benchmarks/studies/fold_curves.py [> results/fold_curves_<time>.txt]
+    python benchmarks/studies/fold_curves.py [> results/fold_curves_<time>.txt] [--quick]
 
 Prints per curve: its start, status, points, wall time, and per point s, g_c and the
-cap's front; the turning points in s (cusps) are marked.
+cap's front; the turning points in s (cusps) are marked.  ``--quick``: the first curve,
+3 steps.
 """
 
 import time
 
 import numpy as np
+from _harness import quick_flag
 
 import osmofilm
 
+quick = quick_flag()
 print(f"# {time.strftime('%Y-%m-%dT%H:%MZ', time.gmtime())}, osmofilm {osmofilm.__version__}")
 cases = [(1e4, 1.3e-6, 1e5, 60), (1e5, 2.5e-6, 1e7, 40), (1e5, 2.5e-6, 1e4, 40)]
+if quick:
+    cases = [(1e4, 1.3e-6, 1e5, 3)]
 for s0, g0, stop, steps in cases:
     state = osmofilm.arrested_state(osmofilm.Parameters(softness=s0, growth_rate=g0))
     folded = osmofilm.continuation(

@@ -1,18 +1,21 @@
 """The travelling fronts' v(s) of fig4-boundary against the time-stepped speeds of the
 same cells (every spreading cell at the curves' growth rates).
 
-    python benchmarks/studies/front_speeds_vs_stepped.py [data/fig4-boundary-full.nc]
+    python benchmarks/studies/front_speeds_vs_stepped.py [data/fig4-boundary-full.nc] [--quick]
 
 Prints the number of cells, the median and largest relative difference (front over
-time-stepped, minus 1) and the five largest.
+time-stepped, minus 1) and the five largest.  ``--quick``: data/fig4-boundary-quick.nc
+unless a file is given.
 """
 
 import sys
 
 import numpy as np
 import xarray as xr
+from _harness import ROOT, quick_flag
 
-ds = xr.open_dataset(sys.argv[1] if len(sys.argv) > 1 else "data/fig4-boundary-full.nc")
+default = ROOT / f"data/fig4-boundary-{'quick' if quick_flag() else 'full'}.nc"
+ds = xr.open_dataset(sys.argv[1] if len(sys.argv) > 1 else default)
 regime = ds.regime.values.astype(str)
 rows = []
 for k, g in enumerate(ds.curve_growth_rate.values):

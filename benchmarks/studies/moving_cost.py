@@ -1,6 +1,6 @@
 """Cost of a moving-mesh step against a regridding one (issue #21, item 1).
 
-python benchmarks/studies/moving_cost.py [T_END] [ROUNDS]      (defaults 2e7, 2)
+python benchmarks/studies/moving_cost.py [T_END] [ROUNDS] [--quick]     (defaults 2e7, 2)
 
 In one process, alternating (the machine is noisy):
 1. the compiled residual on a moving mesh against the same kernel on the fixed grid
@@ -10,12 +10,14 @@ In one process, alternating (the machine is noisy):
 2. the headline run (s = 1e4, g = 5.3e-6, numba residual) from 0 to T_END with
    mesh='moving' and mesh='regrid': ms per IDA step, and per step and node.
 Prints the medians and the ratios moving / fixed and moving / regrid.
+``--quick``: 100 kernel calls 3 times, one round of the runs to 1e5.
 """
 
 import sys
 import time
 
 import numpy as np
+from _harness import quick_flag
 
 import osmofilm
 from osmofilm.model.initial import parabolic_drop
@@ -23,12 +25,13 @@ from osmofilm.solve import kernels
 from osmofilm.solve.dae import FilmDAE
 from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
 
-t_end = float(sys.argv[1]) if len(sys.argv) > 1 else 2e7
-rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 2
+quick = quick_flag()
+t_end = float(sys.argv[1]) if len(sys.argv) > 1 else 1e5 if quick else 2e7
+rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 1 if quick else 2
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
 
 
-def kernel_times(calls=1000, repeats=25):
+def kernel_times(calls=100 if quick else 1000, repeats=3 if quick else 25):
     out = {"fixed": [], "moving, one time": [], "moving, new times": [], "numpy map, new times": []}
     mapping = BandMapping(behind_spacing=16.0, far_field="stretch")
     motion = BandMotion(centre=300.0, speed=2e-5, target=2e-5)

@@ -2,7 +2,7 @@
 headline run (s = 1e4, g = 5.3e-6) on the moving mesh and with regridding, both at the
 default layout and tolerances (issue 21, item 1: the cost per step).
 
-    python benchmarks/studies/moving_step_profile.py [T_END]        (default 3e6)
+    python benchmarks/studies/moving_step_profile.py [T_END] [--quick]   (default 3e6; quick 1e5)
 
 Prints per mesh: steps, residual evaluations counted by IDA, Jacobian evaluations,
 the calls of the residual kernel (those of the banded difference quotient included,
@@ -13,9 +13,12 @@ import cProfile
 import pstats
 import sys
 
+from _harness import quick_flag
+
 import osmofilm as o
 
-t_end = float(sys.argv[1]) if len(sys.argv) > 1 else 3e6
+quick = quick_flag()
+t_end = float(sys.argv[1]) if len(sys.argv) > 1 else 1e5 if quick else 3e6
 params = o.Parameters(softness=1e4, growth_rate=5.3e-6)
 solver = o.SolverSettings(residual="numba")
 o.simulate(params, 10.0, solver=solver)  # compile

@@ -10,12 +10,18 @@ steps, wall time, time taken):
   and 0.25 (the default), regridding and moving mesh;
 - s = 1e4, g = 1.3e-6 on the moving mesh to exactly t = 1e9 (the README's arrest
   snippet) and with stop_when_arrested to 3e9 (examples/plot_2).
+
+``--quick``: one run of each case, to 1e6.
 """
 
 import json
 import time
 
+from _harness import quick_flag
+
 import osmofilm
+
+quick = quick_flag()
 
 
 def run(s, g, t_end, fine, mesh, stop):
@@ -51,6 +57,10 @@ def run(s, g, t_end, fine, mesh, stop):
     )
 
 
+if quick:
+    run(1e6, 5.3e-6, 1e6, 0.5, "regrid", True)
+    run(1e4, 1.3e-6, 1e6, 0.25, "moving", False)
+    raise SystemExit(0)
 for fine in (0.5, 0.25):
     for mesh in ("regrid", "moving"):
         run(1e6, 5.3e-6, 1.5e8, fine, mesh, True)

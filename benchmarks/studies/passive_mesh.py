@@ -5,11 +5,17 @@
 s = 1e2 planar ([0, 2000]) and radial ([0, 1000]), 0 -> 1e6, numba residual: the
 regridding and the moving mesh at the default layout and at 0.2's (fine 0.25, max 4),
 best of three wall times in one process, steps, nodes, last front.
+``--quick``: to 1e5, one run each.
 """
 
 import time
 
+from _harness import quick_flag
+
 import osmofilm
+
+quick = quick_flag()
+T_END = 1e5 if quick else 1e6
 
 LAYOUT_0_2 = dict(fine_spacing=0.25, max_spacing=4.0, growth=1.05, behind_spacing=16.0)
 MESHES = {
@@ -28,9 +34,9 @@ for geometry, length in (("planar", 2000.0), ("radial", 1000.0)):
         osmofilm.simulate(params, 10.0, domain=domain, mesh=mesh)
     for name, mesh in MESHES.items():
         walls = []
-        for _ in range(3):
+        for _ in range(1 if quick else 3):
             t0 = time.perf_counter()
-            ds = osmofilm.simulate(params, 1e6, domain=domain, mesh=mesh)
+            ds = osmofilm.simulate(params, T_END, domain=domain, mesh=mesh)
             walls.append(time.perf_counter() - t0)
         front = float(osmofilm.observables(ds).front_position[-1])
         print(

@@ -1,6 +1,7 @@
 """The phase diagram of a fig4 dataset as a markdown table (REPRODUCTION.md, section 3).
 
     python benchmarks/studies/phase_table.py data/fig4-full.nc [OLD.nc]
+    python benchmarks/studies/phase_table.py --quick      (data/fig4-quick.nc)
 
 Prints speeds in 1e-5 L/T where the film spreads (with a speed), A = arrested,
 U = undecided, S = spreading without a fitted speed; the class counts; and, given
@@ -12,6 +13,7 @@ import sys
 
 import numpy as np
 import xarray as xr
+from _harness import ROOT, quick_flag
 
 
 def cell(regime: str, speed: float) -> str:
@@ -57,4 +59,6 @@ def main(path: str, old: str | None = None) -> None:
 
 
 if __name__ == "__main__":
+    if quick_flag() and len(sys.argv) < 2:
+        sys.argv.append(str(ROOT / "data/fig4-quick.nc"))
     main(*sys.argv[1:3])

@@ -2,6 +2,7 @@
 
     pip install pebble loky   # not osmofilm dependencies
     python benchmarks/studies/pool_choice.py
+    python benchmarks/studies/pool_choice.py --quick   # ours and concurrent.futures only
 
 Every executor runs the same three batches with 2 workers, one fresh process per
 job where it offers that (ours, pebble; concurrent.futures and loky reuse theirs):
@@ -34,6 +35,8 @@ import multiprocessing as mp
 import os
 import signal
 import time
+
+from _harness import quick_flag
 
 from osmofilm.study.sweeps.pool import _child, run_processes
 
@@ -186,7 +189,10 @@ def loky_runner(jobs, limit, ended):
         ended("stuck", None, float("nan"))
 
 
-if __name__ == "__main__":
+if __name__ == "__main__" and quick_flag():  # without pebble and loky
+    measure("osmofilm run_processes (ours)", ours)
+    measure("concurrent.futures (fork)", cf_runner)
+elif __name__ == "__main__":
     import loky
     import pebble
 

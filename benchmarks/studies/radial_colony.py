@@ -11,6 +11,7 @@ time and the osmofilm version; the committed outputs are
 ``benchmarks/studies/results/radial_<part>.jsonl``.  Default settings unless
 stated: IDA rtol 1e-6, atol 1e-8, the moving mesh with fine spacing 0.25, the
 h0max = 20 initial cap (of revolution in radial geometry), domain [0, 2000].
+``PART --quick``: the part on short runs and one case (``QUICK`` below).
 """
 
 from __future__ import annotations
@@ -20,9 +21,19 @@ import sys
 import time
 
 import numpy as np
+from _harness import quick_flag
 
 import osmofilm
 from osmofilm.model.initial import drop_radius
+
+#: The arguments of each part in its quick mode (seconds, not the committed results).
+QUICK = {
+    "spreading": {"t_end": 3e6},
+    "arrested": {"growth_rates": (1.3e-6,), "t_end": 1e8},
+    "cap": {"h0maxes": (5.0,), "t_end": 1e5},
+    "convergence": {"t_end": 1e6},
+    "budget": {"t_end": 1e8},
+}
 
 
 def _emit(record: dict) -> None:
@@ -85,6 +96,8 @@ def spreading(t_end: float = 9e7) -> None:
     # transient of the initial cap, before the planar front feels the domain end).
     deficit = 1.0 - v / v_planar
     late = (r >= 500.0) & (r <= 1500.0)
+    if late.sum() < 3:  # a short run (--quick): its second half
+        late = t >= t[t.size // 2]
     c = float(np.sum(deficit[late] / r[late]) / np.sum(1.0 / r[late] ** 2))
     slope, intercept = np.polyfit(np.log(r[late]), np.log(deficit[late]), 1)
     _emit(
@@ -246,7 +259,7 @@ def convergence(t_end: float = 1e7) -> None:
             ds = osmofilm.simulate(
                 params,
                 t_end,
-                times=[1e6, t_end],
+                times=[t_end / 10, t_end],
                 domain=osmofilm.Domain(1500.0, geometry),
                 mesh=mesh,
             )
@@ -277,6 +290,7 @@ def convergence(t_end: float = 1e7) -> None:
 
 
 if __name__ == "__main__":
+    quick = quick_flag()
     part = sys.argv[1] if len(sys.argv) > 1 else "spreading"
     {
         "spreading": spreading,
@@ -284,4 +298,4 @@ if __name__ == "__main__":
         "cap": cap,
         "convergence": convergence,
         "budget": budget,
-    }[part]()
+    }[part](**(QUICK[part] if quick else {}))

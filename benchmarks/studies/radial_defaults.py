@@ -3,25 +3,29 @@ as a round colony to t = 2e7 with mesh='regrid' (the default) and mesh='moving',
 default layout (fine spacing 0.25) on Domain(2000, 'radial'); fronts, h_max, volume
 and steps.
 
-    python benchmarks/studies/radial_defaults.py
+    python benchmarks/studies/radial_defaults.py [--quick]
+
+``--quick``: to 1e6.
 """
 
 import json
 import time
 
 import numpy as np
+from _harness import quick_flag
 
 import osmofilm
 
+quick = quick_flag()
 params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
-check = [5e6, 1e7, 2e7]
+check = [2.5e5, 5e5, 1e6] if quick else [5e6, 1e7, 2e7]
 out = {}
 for mesh in ("regrid", "moving"):
     t0 = time.perf_counter()
     ds = osmofilm.simulate(
         params,
-        2e7,
-        times=np.union1d(osmofilm.default_times(2e7), check),
+        check[-1],
+        times=np.union1d(osmofilm.default_times(check[-1]), check),
         domain=osmofilm.Domain(geometry="radial"),
         mesh=mesh,
     )

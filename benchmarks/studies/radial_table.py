@@ -2,17 +2,21 @@
 the cells whose class differs, each geometry's cells against its own boundary g_c(s),
 the speed and size ratios and the boundary ratio.
 
-    python benchmarks/studies/radial_table.py [data/fig4-radial-full.nc]
+    python benchmarks/studies/radial_table.py [data/fig4-radial-full.nc] [--quick]
+
+``--quick``: data/fig4-radial-quick.nc unless a file is given.
 """
 
 import sys
 
 import numpy as np
 import xarray as xr
+from _harness import ROOT, quick_flag
 
 from osmofilm.study.figures.fig4_boundary import side_of_boundary
 
-ds = xr.open_dataset(sys.argv[1] if len(sys.argv) > 1 else "data/fig4-radial-full.nc")
+default = ROOT / f"data/fig4-radial-{'quick' if quick_flag() else 'full'}.nc"
+ds = xr.open_dataset(sys.argv[1] if len(sys.argv) > 1 else default)
 S, G = ds.softness.values, ds.growth_rate.values
 regime = ds.regime.values.astype(str)
 for k, geometry in enumerate(ds.geometry.values):

@@ -1,6 +1,6 @@
 """The round-off and sensitivity numbers quoted in the tests' comments and the notes.
 
-    python benchmarks/studies/round_off.py [REV]
+    python benchmarks/studies/round_off.py [REV] [--quick]
 
 1. Budgets: int Psi (g = 0) and int h - int e on the passive rigid drop of
    tests/conftest.py, and int h - int e across the regrids of tests/solve/test_regrid.py.
@@ -8,17 +8,18 @@
    analytic Jacobian and with each single derivative of osmofilm.model.terms deleted.
 3. With REV (e.g. cf3491a): the numpy and numba residuals of this tree against those
    of REV on the perturbed states of tests/conftest.py (number of differing entries).
+
+``--quick``: the budget runs to 1e5 (the Jacobian check and the residuals as they are).
 """
 
 import json
 import subprocess
 import sys
-import tempfile
-from pathlib import Path
 
 import numpy as np
+from _harness import ROOT, quick_flag, source_of
 
-ROOT = Path(__file__).resolve().parents[2]
+quick = quick_flag()
 sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT / "tests" / "solve"))
 
@@ -33,7 +34,7 @@ params = Parameters(softness=1e-2, growth_rate=0.0)
 grid = refined_grid(300.0, centres=[drop_radius(30.0)], fine_spacing=0.25, band=15, max_spacing=2.0)
 ds = simulate(
     params,
-    1e7,
+    1e5 if quick else 1e7,
     initial=parabolic_drop(grid, params, h0max=30.0),
     config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
 )
@@ -45,11 +46,12 @@ print(
 active = Parameters(softness=1.0, growth_rate=1e-5)
 pol = RegridPolicy(fine_spacing=0.5, band=10.0, max_spacing=4.0)
 g = pol.grid_for(250.0, drop_radius(20.0))
+t_active = 2e5 if quick else 1.6e6
 m = simulate(
     active,
-    1.6e6,
+    t_active,
     initial=parabolic_drop(g, active),
-    times=np.linspace(0, 1.6e6, 9)[1:],
+    times=np.linspace(0, t_active, 9)[1:],
     config=osmofilm.RunConfig(output=osmofilm.OutputSettings(track_exchange=True)),
     mesh=osmofilm.MeshSettings(**pol.as_dict()),
 )
@@ -101,13 +103,9 @@ for g, tr in [(0.0, False), (5.3e-6, False), (5.3e-6, True)]:
     out.append([a.tolist(), b.tolist()])
 print(json.dumps(out))
 """
-    with tempfile.TemporaryDirectory() as tmp:
-        archive = subprocess.run(
-            ["git", "-C", str(ROOT), "archive", rev, "src"], check=True, capture_output=True
-        ).stdout
-        subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
+    with source_of(rev) as old:
         results = {}
-        for label, src in ((rev, str(Path(tmp) / "src")), ("tree", str(ROOT / "src"))):
+        for label, src in ((rev, old), ("tree", str(ROOT / "src"))):
             run = subprocess.run(
                 [sys.executable, "-c", code, src, str(ROOT / "tests")],
                 check=True,

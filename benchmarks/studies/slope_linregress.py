@@ -8,7 +8,9 @@ of data/fig3-*.nc): the speed and error of ``spreading_speed`` with the old slop
 other, and the stderr of the whole late window of each against exact rational
 arithmetic.  linregress takes the stderr from ``1 - r**2``, which loses digits on
 nearly perfect lines (spreading fronts): up to 1.6e-6 relative here, far below the
-half-window spread that ``error`` takes when it is larger.
+half-window spread that ``error`` takes when it is larger.  Patches ``analysis._slope``.
+
+``--quick``: the first two series.
 """
 
 import glob
@@ -18,11 +20,12 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+from _harness import ROOT, quick_flag
 
 from osmofilm.io.results import load
 from osmofilm.study import analysis
 
-ROOT = Path(__file__).resolve().parents[2]
+quick = quick_flag()
 
 
 def lstsq_slope(t, r):
@@ -63,7 +66,9 @@ print(
     f" {'rel. change':>11s} {'lstsq stderr/exact-1':>20s} {'linregress stderr/exact-1':>25s}"
 )
 worst = [0.0, 0.0]
-for name, obs in series():
+for k, (name, obs) in enumerate(series()):
+    if quick and k == 2:
+        break
     analysis._slope = lstsq_slope
     old = analysis.spreading_speed(obs)
     analysis._slope = linregress_slope

@@ -5,10 +5,14 @@ osmofilm.travelling_front from it (initial speed: the run's last front speed, at
 arresting cell has one, and its semi-infinite film's front recedes (v < 0).
 
     python benchmarks/studies/steady_cells.py [>> results/steady_cells.jsonl]
+
+``--quick``: the first cell only.
 """
 
 import json
 import time
+
+from _harness import quick_flag
 
 import osmofilm
 
@@ -21,7 +25,7 @@ CELLS = [
     (1e6, 5.3e-6),
     (1e4, 2.5e-6),
 ]
-for s, g in CELLS:
+for s, g in CELLS[:1] if quick_flag() else CELLS:
     params = osmofilm.Parameters(softness=s, growth_rate=g)
     t0 = time.perf_counter()
     run = osmofilm.simulate(params, 1e8, times=[1e6, 5e7, 1e8], mesh="moving")

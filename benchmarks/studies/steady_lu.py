@@ -5,16 +5,19 @@ with its orderings against osmofilm.solve.linear's band LU plus border.
     python benchmarks/studies/steady_lu.py
 
 Prints the best of 5 per method (ms), the relative residual of one solve and the
-fill of SuperLU's factors.
+fill of SuperLU's factors.  ``--quick``: one factorisation per method.
 """
 
 import time
 
 import numpy as np
 import scipy.sparse.linalg as spla
+from _harness import quick_flag
 
 import osmofilm
 from osmofilm.solve.linear import factorize
+
+ROUNDS = 1 if quick_flag() else 5
 
 params = osmofilm.Parameters(softness=1e4, growth_rate=8e-6)
 front = osmofilm.travelling_front(params, max_spacing=32.0, ahead=27000.0)
@@ -23,7 +26,7 @@ rhs = np.random.default_rng(0).standard_normal(J.shape[0])
 print(f"unknowns {J.shape[0]}, nonzeros {J.nnz}")
 
 
-def best(function, rounds=5):
+def best(function, rounds=ROUNDS):
     times, out = [], None
     for _ in range(rounds):
         t0 = time.perf_counter()

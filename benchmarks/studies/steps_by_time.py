@@ -1,6 +1,7 @@
 """Cumulative IDA steps at t = 1e3 ... 1e9 of one run (from the progress callback).
 
 python benchmarks/studies/steps_by_time.py MESH GROWTH_RATE T_END [SETTINGS]     (s = 1e4)
+python benchmarks/studies/steps_by_time.py --quick       (moving 5.3e-6 1e5)
 
 SETTINGS: optional JSON of further MeshSettings fields, e.g. '{"far_field": "fixed"}'.
 Prints the steps by time, then the run's steps, wall time, ms per step and the
@@ -12,9 +13,12 @@ import sys
 import time
 
 import numpy as np
+from _harness import quick_flag
 
 import osmofilm
 
+if quick_flag() and len(sys.argv) < 4:
+    sys.argv[1:] = ["moving", "5.3e-6", "1e5"]
 p = osmofilm.Parameters(softness=1e4, growth_rate=float(sys.argv[2]))
 settings = json.loads(sys.argv[4]) if len(sys.argv) > 4 else {}
 log = []

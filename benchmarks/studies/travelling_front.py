@@ -8,14 +8,19 @@ default and 1.5x; then the front from the default guess (a default moving-mesh r
 3e7, timed separately).  One JSON line per cell.
 
     python benchmarks/studies/travelling_front.py [>> benchmarks/studies/results/travelling_front.jsonl]
+
+``--quick``: the first cell, its reference run to 4e6, the solves once.
 """
 
 import json
 import time
 
 import numpy as np
+from _harness import quick_flag
 
 import osmofilm
+
+quick = quick_flag()
 
 #: (s, g, t_end of the reference run); s = 1e4's converged time-stepped speed is
 #: 1.937865e-5 (benchmarks/convergence/REPORT.md, Richardson over four levels).
@@ -32,14 +37,15 @@ def timed(function, *args, **kwargs):
     return out, time.perf_counter() - t0
 
 
-for s, g, t_end in CELLS:
+for s, g, t_end in [(1e4, 5.3e-6, 4e6)] if quick else CELLS:
     params = osmofilm.Parameters(softness=s, growth_rate=g)
     run, run_s = timed(
         osmofilm.simulate, params, t_end, times=np.linspace(t_end / 20, t_end, 40), mesh=FINE
     )
     stepped = osmofilm.spreading_speed(osmofilm.observables(run))
     front, first_s = timed(osmofilm.travelling_front, params, guess=run)
-    repeat_s = min(timed(osmofilm.travelling_front, params, guess=run)[1] for _ in range(3))
+    repeats = 1 if quick else 3
+    repeat_s = min(timed(osmofilm.travelling_front, params, guess=run)[1] for _ in range(repeats))
     behind = front.dataset.attrs["front_behind"]
     longer = osmofilm.travelling_front(params, guess=run, behind=1.5 * behind)
     default, default_s = timed(osmofilm.travelling_front, params)
