@@ -19,7 +19,7 @@ import xarray as xr
 
 import osmofilm
 from osmofilm import Parameters
-from osmofilm.io.results import MODEL_SCALES
+from osmofilm.io.results import LEGACY_UNIT_SPELLINGS, MODEL_SCALES
 from osmofilm.study.figures import (
     fig2,
     fig3,
@@ -231,6 +231,13 @@ KINDS = {
 @pytest.mark.parametrize("kind", KINDS)
 def test_to_si_scales_every_variable_in_memory_and_from_its_file(kind, arrested, tmp_path):
     ds = KINDS[kind](arrested, tmp_path)
+    # one spelling of the model units: what osmofilm writes today is never a legacy one
+    legacy = {
+        name: var.attrs["units"]
+        for name, var in ds.variables.items()
+        if str(var.attrs.get("units", "")).replace(" ", "") in LEGACY_UNIT_SPELLINGS
+    }
+    assert not legacy, f"units in a spelling of 0.2: {legacy}"
     assert check_to_si(ds) > 0
     path = tmp_path / "result.nc"
     osmofilm.save(ds, path)

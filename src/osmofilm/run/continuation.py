@@ -430,8 +430,8 @@ def continuation(
         "h_max": "h_a",
         "leading_growth_rate": "1/T",
         "stable": "1",
-        "stability_scale": "T-1",
-        "growth_rate_fixed_grid": "T-1",
+        "stability_scale": "1/T",
+        "growth_rate_fixed_grid": "1/T",
         "newton_iterations": "1",
         "residual": "1",
     }
