@@ -252,7 +252,7 @@ def test_to_si_scales_every_variable_in_memory_and_from_its_file(kind, arrested,
 #: they are regenerated; strict, so a regenerated file must leave this list.
 STALE_FILES = {
     f"{name}-{res}.nc"
-    for name in ("fig2", "fig3", "fig4", "fig4-radial")
+    for name in ("fig4", "fig4-radial")
     for res in ("quick", "full")
 }
 
