@@ -250,11 +250,7 @@ def test_to_si_scales_every_variable_in_memory_and_from_its_file(kind, arrested,
 #: Committed files written (2026-12-17) before their profiles carried a scale: their
 #: h and xi read as pure numbers, so to_si leaves them in h_a.  They fail here until
 #: they are regenerated; strict, so a regenerated file must leave this list.
-STALE_FILES = {
-    f"{name}-{res}.nc"
-    for name in ("fig4", "fig4-radial")
-    for res in ("quick", "full")
-}
+STALE_FILES = {f"{name}-{res}.nc" for name in ("fig4-radial",) for res in ("quick", "full")}
 
 
 @pytest.mark.parametrize(
