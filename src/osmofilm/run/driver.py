@@ -38,6 +38,7 @@ from ..run.meshes import MeshStrategy, mesh_strategy
 from ..run.trackers import ArrestTracker, Checkpoint, StopDistanceTracker, Tracker
 from ..solve import kernels
 from ..solve.dae import E, FilmDAE
+from ..solve.mesh import BandPlacementError
 from ..solve.stepper import IDAStepper, SimulationError, SimulationInterrupted, SolverSettings
 from ..version import __version__
 
@@ -242,7 +243,10 @@ class Run:
         new grid), then the trackers judge."""
         check_every = self.config.mesh.check_every
         while self.t < t_out:
-            self.stepper.step(t_out)
+            try:
+                self.stepper.step(t_out)
+            except BandPlacementError as exc:
+                raise self.mesh.failure(self, exc) from exc
             self.t, self.y = self.stepper.t, self.stepper.y
             if self.t >= t_out:
                 break

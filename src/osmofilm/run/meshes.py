@@ -27,6 +27,7 @@ from ..run.config import Domain, MeshSettings
 from ..run.front import front_position
 from ..solve import mesh as moving
 from ..solve.regrid import RegridPolicy, interpolate_conservative, transfer
+from ..solve.stepper import SimulationError
 
 __all__ = ["MeshStrategy", "FixedMesh", "RegridMesh", "MovingMesh", "mesh_strategy"]
 
@@ -97,6 +98,12 @@ class MeshStrategy:
     def attrs(self) -> dict:
         """Attributes of the run that this strategy contributes (``run_*``)."""
         return {}
+
+    def failure(self, run, error: Exception) -> SimulationError:
+        """The :class:`~osmofilm.solve.stepper.SimulationError` a run raises when its
+        mesh could not be laid out during a step (``error``, e.g. a
+        :class:`~osmofilm.solve.mesh.BandPlacementError`)."""
+        return SimulationError(str(error), status="mesh_failure", time=run.t)
 
 
 class FixedMesh(MeshStrategy):
@@ -189,10 +196,25 @@ class MovingMesh(MeshStrategy):
         self.geometry = moving.MovingMesh(mapping, motion, cells=cells, geometry=geometry)
 
     def place(self, grid: Grid, state: State, t0: float) -> tuple[Grid, State]:
-        centre = front_position(grid.nodes, state.h)
-        motion = moving.BandMotion(start=t0, centre=float(centre) if math.isfinite(centre) else 0.0)
-        self._attach(grid.length, grid.geometry, motion)
-        moved = self.geometry.grid(t0)
+        centre = float(front_position(grid.nodes, state.h))
+        if not math.isfinite(centre):
+            # The band's mapping needs its centre inside the domain (c = 0 cannot be
+            # laid out): a state without a contact line parks the band a band
+            # half-width from the axis, where a film would appear first.
+            centre = min(self.layout.band, 0.25 * grid.length)
+        motion = moving.BandMotion(start=t0, centre=centre)
+        try:
+            self._attach(grid.length, grid.geometry, motion)
+            moved = self.geometry.grid(t0)
+        except ValueError as exc:
+            raise SimulationError(
+                f"the moving mesh cannot start: its band cannot be laid out around the "
+                f"front at x = {centre:.6g} of the initial state ({exc}); use "
+                f"mesh='regrid', or a state whose front lies well inside [0, {grid.length:g}]",
+                status="mesh_failure",
+                time=t0,
+                position=centre,
+            ) from exc
         return moved, transfer(grid, moved, state)
 
     def restore(self, checkpoint) -> Grid:
@@ -226,6 +248,21 @@ class MovingMesh(MeshStrategy):
 
     def attrs(self) -> dict:
         return {"run_band_replans": int(self.controller.replans)}
+
+    def failure(self, run, error: Exception) -> SimulationError:
+        if not isinstance(error, moving.BandPlacementError):
+            return super().failure(run, error)
+        front = run.front()
+        where = f"the front is at x = {front:.6g}" if math.isfinite(front) else "no front"
+        return SimulationError(
+            f"the moving mesh lost the front: its band centre reached c = {error.centre:.6g} "
+            f"at t = {error.time:.6g} ({where}), where its {self.geometry.cells} cells cannot "
+            f"be laid out ({error.reason}); use mesh='regrid', or a state whose front "
+            f"the band can follow from where it starts",
+            status="mesh_failure",
+            time=run.t,
+            position=error.centre,
+        )
 
 
 _STRATEGIES = {cls.name: cls for cls in (FixedMesh, RegridMesh, MovingMesh)}

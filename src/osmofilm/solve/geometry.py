@@ -233,16 +233,21 @@ class MovingGeometry:
             centre, speed = self.mesh.motion.position(t)
             size = self.reference_volumes.size
             faces, nodes = np.empty((4, size - 1)), np.empty((7, size))
-            self._frame(
-                centre,
-                speed,
-                self._codes,
-                self._radial,
-                self.reference_volumes,
-                self.inverse_reference_volumes,
-                faces,
-                nodes,
-            )
+            try:
+                self._frame(
+                    centre,
+                    speed,
+                    self._codes,
+                    self._radial,
+                    self.reference_volumes,
+                    self.inverse_reference_volumes,
+                    faces,
+                    nodes,
+                )
+            except ValueError as exc:  # the compiled far_spacing's bare ValueError
+                from .mesh import BandPlacementError
+
+                raise BandPlacementError(centre, t, self.mesh.mapping.length, str(exc)) from exc
             frame = MovingFrame.from_packed(
                 faces, nodes, self.mesh.geometry, self.reference_volumes
             )

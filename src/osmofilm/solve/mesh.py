@@ -44,6 +44,7 @@ __all__ = [
     "BandMapping",
     "BandMotion",
     "MovingMesh",
+    "BandPlacementError",
     "far_spacing",
     "side_count",
     "FAR_FIELDS",
@@ -58,6 +59,55 @@ FAR_FIELDS = ("fixed", "stretch")
 #: Values of ``BandController.plan``: 'constant' (c' piecewise constant between
 #: re-plans) or 'power' (c' decays like a power of the time fitted to the front).
 BAND_PLANS = ("constant", "power")
+
+
+class BandPlacementError(ValueError):
+    """The band pattern cannot be laid out around a centre c (e.g. c outside the domain).
+
+    Raised by :meth:`MovingMesh.at`, :meth:`MovingMesh.grid` and the frames of
+    :class:`~osmofilm.solve.geometry.MovingGeometry` in place of the bare ValueError
+    of the mapping (:func:`far_spacing`), so that a run can tell a band that has
+    lost its front from other failures and say so.
+
+    Parameters
+    ----------
+    centre : float
+        The band centre asked for (units of L).
+    time : float
+        The time it was asked for (units of T).
+    length : float
+        The domain length (units of L).
+    reason : str
+        What the mapping reported.
+
+    Attributes
+    ----------
+    centre, time, length, reason :
+        As given.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.mesh import BandMapping, BandMotion, BandPlacementError, MovingMesh
+    >>> mapping = BandMapping(length=300.0, fine_spacing=0.5, band=10.0, far_field="stretch")
+    >>> mesh = MovingMesh(mapping, BandMotion(centre=60.0, speed=-0.1, target=-0.1))
+    >>> try:
+    ...     mesh.grid(700.0)  # the centre has run to c = -10
+    ... except BandPlacementError as exc:
+    ...     print(round(exc.centre, 6), exc.time)
+    -10.0 700.0
+    """
+
+    def __init__(self, centre: float, time: float, length: float, reason: str):
+        self.centre, self.time, self.length, self.reason = (
+            float(centre),
+            float(time),
+            float(length),
+            reason,
+        )
+        super().__init__(
+            f"the moving band cannot be laid out at centre c = {self.centre:.6g} "
+            f"(t = {self.time:.6g}) on [0, {self.length:g}]: {reason}"
+        )
 
 
 @dataclass(frozen=True)
@@ -682,7 +732,7 @@ class MovingMesh:
         if self._cache[0] == t:
             return self._cache[1]
         centre, speed = self.motion.position(t)
-        x = self.mapping.nodes(centre, self.cells)
+        x = self.nodes(centre, t)
         velocity = self.mapping.node_shift(x, centre) * speed
         value = (Cells(x, self.geometry), velocity)
         self._cache = (t, value)
@@ -692,10 +742,19 @@ class MovingMesh:
         """The mesh at time t as a :class:`~osmofilm.model.grid.Grid` (for output)."""
         centre, _ = self.motion.position(t)
         return Grid(
-            self.mapping.nodes(centre, self.cells),
+            self.nodes(centre, t),
             settings={"kind": "moving", **self.mapping.as_dict(), "centre": float(centre)},
             geometry=self.geometry,
         )
+
+    def nodes(self, centre: float, t: float) -> np.ndarray:
+        """The nodes for the band at ``centre`` (units of L), asked for at time ``t``
+        (units of T); raises :class:`BandPlacementError` where the mapping cannot
+        lay its cells out."""
+        try:
+            return self.mapping.nodes(centre, self.cells)
+        except ValueError as exc:
+            raise BandPlacementError(centre, t, self.mapping.length, str(exc)) from exc
 
 
 class Cells:
@@ -947,13 +1006,19 @@ class BandController:
         # Let a ramp finish before planning the next one (a ramp restarted every check
         # never gets off its flat start), unless the front is leaving the band: more
         # than half a band away and still moving away from the centre.
+        ramp = self.ramp * scale
         if t < motion.start + motion.ramp:
             leaving = (speed - motion.position(t)[1]) * offset > 0
             if abs(offset) < 0.5 * self.band or not leaving:
                 return False
+            # A ramp replaced while under way ends when it would have: a new full
+            # ramp at every check would start flat every time and the speed would
+            # never leave its present value (the band ran out of the domain behind
+            # a cap it should have turned back to).
+            ramp = motion.start + motion.ramp - t
         if stopped:
             decay = 0.0
-        motion.replan(t, target, self.ramp * scale, decay=decay, scale=scale)
+        motion.replan(t, target, ramp, decay=decay, scale=scale)
         self.replans += 1
         # Keep the history short: only the fitting window is ever used.
         keep = times >= t - 2 * self.window * scale

@@ -1,0 +1,83 @@
+"""Runs and steady solvers started from states a careful user builds by hand.
+
+A compressed arrested cap on the moving mesh, a state on a grid coarser at its front
+than the default fine spacing (time stepped with regridding, or handed to
+``arrested_state``), and the phase boundary from its default start at a rigid
+substrate: each either works or fails at once with an error saying what to change.
+"""
+
+import numpy as np
+import pytest
+
+import osmofilm
+from osmofilm.run.trackers import Tracker
+
+ARRESTED = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
+
+
+@pytest.fixture(scope="module")
+def arrested_cap():
+    """The arrested cap of s = 1e4, g = 1.3e-6 (front ~380.8 L) on its pinned grid."""
+    return osmofilm.arrested_state(ARRESTED, t_guess=1e7)
+
+
+def compressed(cap, factor=1.3):
+    """The cap's fields f(x) replaced by f(factor x) on the same grid: the film
+    squeezed towards the axis, its front at ~380.8 / factor."""
+    x = cap.x.values
+    fields = {
+        name: np.interp(x * factor, x, cap[name].isel(time=0).values) for name in ("h", "psi", "xi")
+    }
+    return osmofilm.State(**fields, grid=osmofilm.Grid(x))
+
+
+def test_a_compressed_arrested_cap_runs_on_the_moving_mesh(arrested_cap):
+    """The band follows the first fast retreat of the squeezed cap and turns back to
+    its front (it used to keep replanning a ramp that never started, ran out of the
+    domain behind the cap and failed with a bare ValueError at t ~ 680)."""
+    state = compressed(arrested_cap)
+    start = osmofilm.observables(
+        osmofilm.simulate(ARRESTED, 1.0, initial=state, mesh="fixed", times=[1.0])
+    ).front_position
+    ds = osmofilm.simulate(ARRESTED, 2e3, initial=state, mesh="moving")
+    assert ds.attrs["status"] == "completed"
+    front = osmofilm.observables(ds).front_position.values
+    assert 280 < float(start[0]) < 300 and np.all(np.abs(front - float(start[0])) < 10)
+    # The band is where the front is, not at the axis.
+    assert abs(float(ds.tracked_front[-1]) - front[-1]) < 1.0
+    assert ds.attrs["run_band_replans"] > 0
+
+
+class SendBandBack(Tracker):
+    """Drives the band centre backwards at 10 L/T: out of the domain after ~5 T."""
+
+    def check(self, run, front):
+        motion = run.mesh.geometry.motion
+        if motion.target != -10.0:
+            motion.replan(run.t, target=-10.0, ramp=1.0)
+
+
+def test_a_band_that_leaves_the_domain_fails_as_a_simulation_error():
+    """Not a bare ValueError from inside IDA: a SimulationError, its one-line message
+    naming the band's centre and the way out, with the run so far."""
+    params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    with pytest.raises(osmofilm.SimulationError) as caught:
+        osmofilm.simulate(
+            params, 1e3, domain=osmofilm.Domain(300), mesh="moving", trackers=[SendBandBack()]
+        )
+    exc = caught.value
+    message = str(exc)
+    assert exc.status == "mesh_failure" and "\n" not in message
+    assert "band centre reached c = " in message and "mesh='regrid'" in message
+    assert exc.dataset.attrs["status"] == "mesh_failure" and exc.position < 0
+
+
+def test_a_state_without_a_film_starts_on_the_moving_mesh():
+    """No contact line: the band is parked inside the domain (its centre used to be
+    put at x = 0, where a stretching far field cannot be laid out)."""
+    grid = osmofilm.uniform_grid(300.0, 0.5)
+    ones = np.ones(grid.size)
+    state = osmofilm.State(ones, 0.5 * ones, 0.0 * ones, grid=grid)
+    ds = osmofilm.simulate(ARRESTED, 10.0, initial=state, mesh="moving")
+    assert ds.attrs["status"] == "completed"
+    assert float(ds.h.max()) == pytest.approx(1.0, abs=1e-6)
