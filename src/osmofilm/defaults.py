@@ -15,6 +15,12 @@ MESH_STRATEGY = "auto"
 #: value from t = 1e7 to 9e7 (benchmarks/convergence/REPORT.md); 0.25 gives 0.14-0.26 %
 #: and 0.5 pins fronts to the nodes.
 FINE_SPACING = 0.125
+#: The coarsest grid spacing at the contact line that a run or a steady solve takes from
+#: a user's grid as it is (units of L).  On coarser cells the front sticks to the nodes:
+#: the main job's drop on uniform grids is 0.1 L off the refined run's front at t = 1e6
+#: at 0.5, 2 L at 1, and pinned where it started at 2 and 4.  Regridding refines such a
+#: grid around the front first; a steady solve on it refuses.
+COARSEST_FRONT_SPACING = 0.5
 #: The band layout of passive drops (growth_rate = 0), where a layout is not given:
 #: 0.2's default.  A passive drop's contact line barely moves, so the finer band of
 #: active films buys nothing there (the drop radius at s = 1e2, t = 1e6 is 40.45 at

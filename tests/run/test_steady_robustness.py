@@ -81,3 +81,40 @@ def test_a_state_without_a_film_starts_on_the_moving_mesh():
     ds = osmofilm.simulate(ARRESTED, 10.0, initial=state, mesh="moving")
     assert ds.attrs["status"] == "completed"
     assert float(ds.h.max()) == pytest.approx(1.0, abs=1e-6)
+
+
+def coarse_drop(params, spacing=4.0):
+    """The default drop sampled on a uniform grid of ``spacing`` over [0, 2000]."""
+    return osmofilm.parabolic_drop(osmofilm.uniform_grid(2000.0, spacing), params)
+
+
+def test_regridding_refines_a_coarse_initial_grid_around_the_front_first():
+    """A drop on 4 L cells is moved onto the refined grid around its front at t = 0
+    and run as if it had been given there (it used to stay on the coarse cells, its
+    front pinned within one of them, as the front never left the band)."""
+    params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    coarse = coarse_drop(params)
+    ds = osmofilm.simulate(params, 1e5, initial=coarse, mesh="regrid")
+    assert ds.attrs["stats_regrids"] >= 1 and float(ds.regrid_time[0]) == 0.0
+    assert np.isnan(float(ds.regrid_old_centre[0]))  # the uniform grid has no band
+    front, spacing = osmofilm.run.front.front_spacing(ds.checkpoint_x.values, ds.checkpoint_h)
+    assert spacing <= 0.125 * (1 + 1e-9)
+    # The same run from the state moved onto that grid by hand.
+    layout = osmofilm.MeshSettings("regrid").layout()
+    start = float(ds.regrid_new_centre[0])
+    grid = layout.grid_for(2000.0, start)
+    moved = osmofilm.solve.regrid.transfer(coarse.grid, grid, coarse)
+    by_hand = osmofilm.simulate(
+        params, 1e5, initial=osmofilm.State(moved.h, moved.psi, moved.xi, grid=grid), mesh="regrid"
+    )
+    fronts = [osmofilm.observables(r).front_position.values for r in (ds, by_hand)]
+    assert np.abs(fronts[0] - fronts[1]).max() < 1e-6
+    assert np.ptp(fronts[0]) > 4.0  # the front moves across more than one coarse cell
+
+
+def test_regridding_keeps_a_grid_that_resolves_the_front():
+    """0.5 L at the front (the coarsest kept) is run on as given."""
+    params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
+    drop = coarse_drop(params, spacing=0.5)
+    ds = osmofilm.simulate(params, 10.0, initial=drop, mesh="regrid")
+    assert ds.attrs["stats_regrids"] == 0 and ds.sizes["x"] == drop.grid.size

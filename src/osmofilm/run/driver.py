@@ -393,6 +393,10 @@ def simulate(
         How the mesh follows the front (a name means ``MeshSettings(name)``);
         'auto' is resolved for ``params`` (:meth:`MeshSettings.resolved
         <osmofilm.run.config.MeshSettings.resolved>`) and the file records the result.
+        'regrid' first moves an ``initial`` State whose grid is coarser at its
+        front than the fine spacing and than
+        :data:`~osmofilm.defaults.COARSEST_FRONT_SPACING` (0.5) onto its refined
+        grid around the front (a regrid at the start time in ``regrid_*``).
     solver : SolverSettings, optional
         IDA tolerances and options.
     stop : StopRules, optional
@@ -523,7 +527,7 @@ def simulate(
     run = Run(params, config, list(trackers or []))
     run.grid_attrs = dict(grid.settings, nodes=grid.size, geometry=grid.geometry)
     t0 = float(config.times[0])
-    grid, initial = run.mesh.place(grid, initial, t0)
+    grid, initial = run.mesh.place(grid, initial, t0, run.history)
     run.start(grid, initial, t0)
     run.record(t0)
     return run.execute(config.times[1:])

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["LAYER_HEIGHT", "front_position", "stationary_front"]
+__all__ = ["LAYER_HEIGHT", "front_position", "front_spacing", "stationary_front"]
 
 #: Height of the adsorption layer (units of h_a).
 LAYER_HEIGHT = 1.0
@@ -78,6 +78,48 @@ def front_position(x: np.ndarray, h: np.ndarray) -> float:
             if x0 <= vertex <= x2:
                 return float(vertex)
     return float(xf[k])
+
+
+def front_spacing(x: np.ndarray, h: np.ndarray, reach: float = 2.0) -> tuple[float, float]:
+    """(front, spacing): the front position and the coarsest grid spacing around it.
+
+    The spacing is the largest of the cells that overlap ``[front - reach, front +
+    reach]``, the contact line's width: what decides whether the front can move
+    across the cells or sticks to them.
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Nodes (units of L), increasing.
+    h : array_like, shape (N,)
+        Film height on the nodes (units of h_a).
+    reach : float
+        Half-width of the neighbourhood of the front (units of L).  Default 2.
+
+    Returns
+    -------
+    (float, float)
+        The front (:func:`front_position`) and the spacing there (units of L);
+        (NaN, NaN) without a film.
+
+    Examples
+    --------
+    >>> from osmofilm.run.front import front_spacing
+    >>> x = np.linspace(0.0, 300.0, 76)  # spacing 4
+    >>> h = 1.0 + 9.5 * (1.0 - np.tanh((x - 120.0) / 3.0))
+    >>> front, spacing = front_spacing(x, h)
+    >>> abs(front - 120.0) < 2.0, spacing
+    (True, 4.0)
+    >>> front_spacing(x, np.ones_like(x))
+    (nan, nan)
+    """
+    x = np.asarray(x, float)
+    front = front_position(x, h)
+    if not np.isfinite(front):
+        return float("nan"), float("nan")
+    lo = max(int(np.searchsorted(x, front - reach, side="right")) - 1, 0)
+    hi = min(int(np.searchsorted(x, front + reach, side="left")), x.size - 1)
+    return front, float(np.diff(x[lo : max(hi, lo + 1) + 1]).max())
 
 
 def stationary_front(times, fronts, tolerance: float = 1e-3, min_time: float = 1e6) -> bool:

@@ -21,10 +21,11 @@ import math
 
 import numpy as np
 
+from ..defaults import COARSEST_FRONT_SPACING
 from ..model.grid import Grid, refined_grid
 from ..model.initial import State, drop_radius
 from ..run.config import Domain, MeshSettings
-from ..run.front import front_position
+from ..run.front import front_position, front_spacing
 from ..solve import mesh as moving
 from ..solve.regrid import RegridPolicy, interpolate_conservative, transfer
 from ..solve.stepper import SimulationError
@@ -75,8 +76,9 @@ class MeshStrategy:
         grid = refined_grid(domain.length, centres=[drop_radius(h0max)])
         return grid.with_geometry(domain.geometry)
 
-    def place(self, grid: Grid, state: State, t0: float) -> tuple[Grid, State]:
-        """The computational mesh at ``t0`` (units of T) and ``state`` on it."""
+    def place(self, grid: Grid, state: State, t0: float, history=None) -> tuple[Grid, State]:
+        """The computational mesh at ``t0`` (units of T) and ``state`` on it; a regrid
+        this makes is noted in ``history`` (:class:`~osmofilm.run.history.History`)."""
         return grid, state
 
     def restore(self, checkpoint) -> Grid:
@@ -120,7 +122,8 @@ class FixedMesh(MeshStrategy):
 
 class RegridMesh(MeshStrategy):
     """'regrid': a new grid centred on the front once ``|front - centre|`` exceeds
-    ``trigger * band``; the state moves conservatively and IDA restarts.
+    ``trigger * band``; the state moves conservatively and IDA restarts.  A given
+    grid too coarse at the front is replaced at the start (:meth:`place`).
 
     Examples
     --------
@@ -137,6 +140,22 @@ class RegridMesh(MeshStrategy):
     def default_grid(self, domain: Domain, h0max: float) -> Grid:
         grid = self.layout.grid_for(domain.length, drop_radius(h0max))
         return grid.with_geometry(domain.geometry)
+
+    def place(self, grid: Grid, state: State, t0: float, history=None) -> tuple[Grid, State]:
+        """The given grid, or, if it is coarser at the front than both the layout's
+        fine spacing and :data:`~osmofilm.defaults.COARSEST_FRONT_SPACING`, the
+        layout's grid around the front with the state moved onto it (the front would
+        stick to the coarse cells, and regridding only follows a front that moves)."""
+        front, spacing = front_spacing(grid.nodes, state.h)
+        limit = max(COARSEST_FRONT_SPACING, self.layout.fine_spacing)
+        if not spacing > limit * (1.0 + 1e-9):  # also False without a film (NaN)
+            return grid, state
+        new = self.layout.grid_for(grid.length, front).with_geometry(grid.geometry)
+        if history is not None:
+            centres = grid.settings.get("centres")
+            old = float(centres[0]) if centres else math.nan  # no band (e.g. uniform)
+            history.add_regrid(t0, old, front, new.size)
+        return new, transfer(grid, new, state)
 
     def check(self, run, front: float) -> None:
         layout = self.layout
@@ -195,7 +214,7 @@ class MovingMesh(MeshStrategy):
         )
         self.geometry = moving.MovingMesh(mapping, motion, cells=cells, geometry=geometry)
 
-    def place(self, grid: Grid, state: State, t0: float) -> tuple[Grid, State]:
+    def place(self, grid: Grid, state: State, t0: float, history=None) -> tuple[Grid, State]:
         centre = float(front_position(grid.nodes, state.h))
         if not math.isfinite(centre):
             # The band's mapping needs its centre inside the domain (c = 0 cannot be
