@@ -118,3 +118,33 @@ def test_regridding_keeps_a_grid_that_resolves_the_front():
     drop = coarse_drop(params, spacing=0.5)
     ds = osmofilm.simulate(params, 10.0, initial=drop, mesh="regrid")
     assert ds.attrs["stats_regrids"] == 0 and ds.sizes["x"] == drop.grid.size
+
+
+@pytest.mark.parametrize("method", ["auto", "fixed", "pinned"])
+def test_arrested_state_refuses_a_guess_pinned_on_coarse_cells(method):
+    """A drop time-stepped on 4 L cells keeps its front where it started (x ~ 40, the
+    arrested front is at ~380.8): Newton on that grid used to accept it as a stable
+    arrested state after 0 iterations.  Now one line names both spacings."""
+    coarse = coarse_drop(ARRESTED)
+    guess = osmofilm.simulate(ARRESTED, 1e8, initial=coarse, mesh="fixed", times=[1e8])
+    with pytest.raises(ValueError) as caught:
+        osmofilm.arrested_state(ARRESTED, guess=guess, method=method)
+    message = str(caught.value)
+    assert "\n" not in message
+    assert "spacing 4 L at its front" in message and "the 0.5 L a steady solve needs" in message
+    assert "mesh='regrid'" in message
+
+
+def test_arrested_state_from_a_coarse_drop_regridded_finds_the_arrested_cap(arrested_cap):
+    """The way out the message names: the same drop run with regridding (refined at the
+    start) gives a guess that arrested_state turns into the arrested cap."""
+    guess = osmofilm.simulate(
+        ARRESTED, 1e7, initial=coarse_drop(ARRESTED), mesh="regrid", times=[1e7]
+    )
+    steady = osmofilm.arrested_state(ARRESTED, guess=guess)
+    assert steady.attrs["steady_method"] == "pinned"
+    assert steady.attrs["steady_stability"] == "stable"
+    front = float(osmofilm.observables(steady).front_position[0])
+    assert front == pytest.approx(
+        float(osmofilm.observables(arrested_cap).front_position[0]), abs=0.1
+    )

@@ -148,7 +148,7 @@ class RegridMesh(MeshStrategy):
         stick to the coarse cells, and regridding only follows a front that moves)."""
         front, spacing = front_spacing(grid.nodes, state.h)
         limit = max(COARSEST_FRONT_SPACING, self.layout.fine_spacing)
-        if not spacing > limit * (1.0 + 1e-9):  # also False without a film (NaN)
+        if not spacing > limit * (1.0 + 1e-6):  # also False without a film (NaN)
             return grid, state
         new = self.layout.grid_for(grid.length, front).with_geometry(grid.geometry)
         if history is not None:

@@ -35,6 +35,7 @@ import scipy.sparse as sp
 import xarray as xr
 from scipy.interpolate import CubicSpline
 
+from ..defaults import COARSEST_FRONT_SPACING
 from ..io.checkpoint import read_state
 from ..io.results import build_dataset
 from ..model.grid import Grid
@@ -43,7 +44,7 @@ from ..model.parameters import Parameters
 from ..model.terms import first_unphysical
 from ..run.config import Domain, MeshSettings
 from ..run.driver import simulate
-from ..run.front import front_position
+from ..run.front import front_position, front_spacing
 from ..solve.dae import EQ_PSI, PSI, FilmDAE, H
 from ..solve.linear import factorize
 from ..solve.mesh import BandMapping
@@ -579,8 +580,11 @@ def arrested_state(
         Newton failed; the message gives the residual norm reached.
     ValueError
         ``params`` is not a Parameters, ``guess`` has no checkpoint state, both
-        ``guess`` and ``domain`` are given, an unknown ``method``, or 'pinned'
-        for g = 0 or a guess without a film.
+        ``guess`` and ``domain`` are given, an unknown ``method``, 'pinned'
+        for g = 0 or a guess without a film, or a guess whose grid is coarser
+        at the front than :data:`~osmofilm.defaults.COARSEST_FRONT_SPACING`
+        (0.5 L: the front of the run sticks to the cells, so the guess is pinned,
+        not arrested).
 
     Examples
     --------
@@ -643,6 +647,9 @@ def arrested_state(
         raise ValueError("guess must be a result of osmofilm.simulate (with its checkpoint state)")
     state = read_state(guess)
     fields0 = State(state.fields["h"], state.fields["psi"], state.fields["xi"])
+    coarse = _coarse_front(state.grid, fields0.h)
+    if coarse is not None:
+        raise ValueError(coarse)
     extra = {}
     result, pinned_failure = None, None
     if method == "pinned" or (method == "auto" and params.growth_rate > 0.0):
@@ -707,6 +714,30 @@ def arrested_state(
         "grid": dict(grid.settings, nodes=grid.size, geometry=grid.geometry),
     }
     return build_dataset(grid, np.array([np.inf]), fields, params, attrs)
+
+
+def _coarse_front(grid: Grid, h: np.ndarray) -> str | None:
+    """Why a steady solve on ``grid`` cannot be trusted (one line), or None.
+
+    On cells coarser than :data:`~osmofilm.defaults.COARSEST_FRONT_SPACING` at the
+    front the contact line sticks to the nodes: the guess's front is where the
+    coarse run pinned it, and Newton on that grid accepts it as arrested (from a
+    drop on 4 L cells at s = 1e4, g = 1.3e-6: 'stable' at x = 40.5 after 0
+    iterations, where the arrested front is at 380.8).
+    """
+    front, spacing = front_spacing(grid.nodes, h)
+    # The pinned solve lays out its own, fine nodes, but from a pinned guess it finds
+    # no arrested state (200 iterations) or, falling back to the guess's grid, the
+    # pinned one: refused for every method.
+    if not spacing > COARSEST_FRONT_SPACING * (1.0 + 1e-6):  # also False without a film
+        return None
+    return (
+        f"the guess's grid has spacing {spacing:.3g} L at its front (x = {front:.6g}), "
+        f"coarser than the {COARSEST_FRONT_SPACING:g} L a steady solve needs there (the "
+        f"front sticks to coarser cells, so the guess is pinned, not arrested): compute "
+        f"the guess on a finer grid, e.g. with simulate(..., mesh='regrid'), which "
+        f"refines it around the front"
+    )
 
 
 def mass_matrix(dae: FilmDAE, y: np.ndarray) -> sp.csc_matrix:
