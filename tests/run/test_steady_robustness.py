@@ -148,3 +148,14 @@ def test_arrested_state_from_a_coarse_drop_regridded_finds_the_arrested_cap(arre
     assert front == pytest.approx(
         float(osmofilm.observables(arrested_cap).front_position[0]), abs=0.1
     )
+
+
+def test_the_phase_boundary_starts_by_default_on_a_rigid_substrate():
+    """At s = 1e-2 the default g of the seed (1e-6) lies above the boundary (g_c =
+    5.1e-7): the film spreads and there was no seed (a SteadyStateError).  The seed's
+    g is lowered until it arrests, and the fold is the one found from
+    growth_rate_start=3e-7 (5.101969404824046e-07 before the change)."""
+    ds = osmofilm.phase_boundary([1e-2])
+    assert str(ds.status.values[0]) == "fold"
+    assert float(ds.growth_rate_start[0]) < 5.1e-7 < 1e-6
+    assert float(ds.growth_rate_critical[0]) == pytest.approx(5.101969404824046e-07, rel=1e-6)

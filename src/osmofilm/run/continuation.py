@@ -571,7 +571,9 @@ def phase_boundary(
     The states at the softnesses are reached by continuation in log s at g =
     ``growth_rate_start`` from one ``seed`` (default: :func:`arrested_state
     <osmofilm.run.steady.arrested_state>` at the listed softness nearest 1e5, from
-    its default guess run), outwards in both directions; where the arrested
+    its default guess run; where that softness has no arrested state at
+    ``growth_rate_start``, as s <= 1e3 at 1e-6, g is lowered 3x until it has one),
+    outwards in both directions; where the arrested
     state at that g ends (a fold in s) g is lowered 3x and the step retried, down
     to ``growth_rate_min``.  The grid stays that of the seed (the band mapping of
     the default planar domain [0, 2000], as the phase diagram's runs).
@@ -611,6 +613,8 @@ def phase_boundary(
     ------
     ValueError
         No softness, a softness <= 0, or a seed that is not a pinned arrested state.
+    ContinuationError
+        No default seed: no arrested state down to ``growth_rate_min``.
 
     Examples
     --------
@@ -630,7 +634,7 @@ def phase_boundary(
     if seed is None:
         i0 = int(np.argmin(np.abs(np.log10(values) - 5.0)))
         seed = _arrested_seed(
-            params.replace(softness=values[i0], growth_rate=growth_rate_start), domain
+            params.replace(softness=values[i0]), growth_rate_start, growth_rate_min, domain, log
         )
     start_of(seed)  # validates
     s_seed = float(seed.attrs["param_softness"])
@@ -728,10 +732,35 @@ def phase_boundary(
     return ds
 
 
-def _arrested_seed(params: Parameters, domain=None) -> xr.Dataset:
-    from ..run.steady import arrested_state
+def _arrested_seed(
+    params: Parameters, growth_rate: float, growth_rate_min: float, domain=None, log=None
+) -> xr.Dataset:
+    """The pinned arrested state at ``params.softness`` and the first g of
+    ``growth_rate``, ``growth_rate / 3``, ... (not below ``growth_rate_min``, units
+    of 1/T) that has one.
 
-    return arrested_state(params, method="pinned", domain=domain)
+    Above the boundary at that softness (g = 1e-6 on a rigid substrate, where g_c =
+    5.1e-7) the guess run spreads and has no arrested state: g is lowered 3x, as the
+    continuation in s does where its branch ends.
+    """
+    from ..run.steady import SteadyStateError, arrested_state
+    from ..solve.stepper import SimulationError
+
+    g = float(growth_rate)
+    while True:
+        try:
+            return arrested_state(params.replace(growth_rate=g), method="pinned", domain=domain)
+        except (SteadyStateError, SimulationError, ValueError) as exc:
+            if g / 3.0 < growth_rate_min:
+                raise ContinuationError(
+                    f"no arrested state to start from at s = {params.softness:g} for g from "
+                    f"{growth_rate:g} down to {g:g} (growth_rate_min = {growth_rate_min:g}): "
+                    f"{exc}",
+                    value=g,
+                ) from exc
+            if log is not None:
+                log(f"s = {params.softness:g}: no arrested state at g = {g:.6g}; g / 3")
+            g /= 3.0
 
 
 def speed_curve(
