@@ -21,6 +21,10 @@ FINE_SPACING = 0.125
 #: at 0.5, 2 L at 1, and pinned where it started at 2 and 4.  Regridding refines such a
 #: grid around the front first; a steady solve on it refuses.
 COARSEST_FRONT_SPACING = 0.5
+#: A grid laid out at a nominal spacing has cells a little wider where whole cells fill
+#: its band (0.5003 L for 0.5 over the 30 L band of a 600 L domain): a spacing counts as
+#: coarser than a limit only above ``FRONT_SPACING_SLACK * limit``.
+FRONT_SPACING_SLACK = 1.1
 #: The band layout of passive drops (growth_rate = 0), where a layout is not given:
 #: 0.2's default.  A passive drop's contact line barely moves, so the finer band of
 #: active films buys nothing there (the drop radius at s = 1e2, t = 1e6 is 40.45 at

@@ -120,6 +120,22 @@ def test_regridding_keeps_a_grid_that_resolves_the_front():
     assert ds.attrs["stats_regrids"] == 0 and ds.sizes["x"] == drop.grid.size
 
 
+def test_regridding_keeps_its_own_grid_at_a_nominal_fine_spacing_of_the_limit():
+    """The package's grid at fine spacing 0.5 has cells of 0.5003 L where whole cells
+    fill its band: it is not 'coarser than 0.5' and is run on as laid out (no regrid at
+    t = 0, the front where it was)."""
+    params = osmofilm.Parameters(softness=1e4, growth_rate=0.0)
+    ds = osmofilm.simulate(
+        params,
+        10.0,
+        domain=osmofilm.Domain(600.0),
+        mesh=osmofilm.MeshSettings("regrid", fine_spacing=0.5),
+    )
+    _, spacing = osmofilm.run.front.front_spacing(ds.x.values, ds.h.values[0])
+    assert 0.5 < spacing < 0.51
+    assert ds.attrs["stats_regrids"] == 0
+
+
 @pytest.mark.parametrize("method", ["auto", "fixed", "pinned"])
 def test_arrested_state_refuses_a_guess_pinned_on_coarse_cells(method):
     """A drop time-stepped on 4 L cells keeps its front where it started (x ~ 40, the

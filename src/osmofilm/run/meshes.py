@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..defaults import COARSEST_FRONT_SPACING
+from ..defaults import COARSEST_FRONT_SPACING, FRONT_SPACING_SLACK
 from ..model.grid import Grid, refined_grid
 from ..model.initial import State, drop_radius
 from ..run.config import Domain, MeshSettings
@@ -148,7 +148,7 @@ class RegridMesh(MeshStrategy):
         stick to the coarse cells, and regridding only follows a front that moves)."""
         front, spacing = front_spacing(grid.nodes, state.h)
         limit = max(COARSEST_FRONT_SPACING, self.layout.fine_spacing)
-        if not spacing > limit * (1.0 + 1e-6):  # also False without a film (NaN)
+        if not spacing > limit * FRONT_SPACING_SLACK:  # also False without a film (NaN)
             return grid, state
         new = self.layout.grid_for(grid.length, front).with_geometry(grid.geometry)
         if history is not None:

@@ -35,7 +35,7 @@ import scipy.sparse as sp
 import xarray as xr
 from scipy.interpolate import CubicSpline
 
-from ..defaults import COARSEST_FRONT_SPACING
+from ..defaults import COARSEST_FRONT_SPACING, FRONT_SPACING_SLACK
 from ..io.checkpoint import read_state
 from ..io.results import build_dataset
 from ..model.grid import Grid
@@ -729,7 +729,7 @@ def _coarse_front(grid: Grid, h: np.ndarray) -> str | None:
     # The pinned solve lays out its own, fine nodes, but from a pinned guess it finds
     # no arrested state (200 iterations) or, falling back to the guess's grid, the
     # pinned one: refused for every method.
-    if not spacing > COARSEST_FRONT_SPACING * (1.0 + 1e-6):  # also False without a film
+    if not spacing > COARSEST_FRONT_SPACING * FRONT_SPACING_SLACK:  # False without a film
         return None
     return (
         f"the guess's grid has spacing {spacing:.3g} L at its front (x = {front:.6g}), "
