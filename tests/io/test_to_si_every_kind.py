@@ -247,24 +247,8 @@ def test_to_si_scales_every_variable_in_memory_and_from_its_file(kind, arrested,
     check_to_si(ds, other)
 
 
-#: Committed files written (2026-12-17) before their profiles carried a scale: their
-#: h and xi read as pure numbers, so to_si leaves them in h_a.  They fail here until
-#: they are regenerated; strict, so a regenerated file must leave this list.
-STALE_FILES = {f"{name}-{res}.nc" for name in ("fig4-radial",) for res in ("quick", "full")}
-
-
 @pytest.mark.parametrize(
-    "path",
-    [
-        pytest.param(
-            p,
-            marks=[pytest.mark.xfail(strict=True, reason="written before profiles had a scale")]
-            if os.path.basename(p) in STALE_FILES
-            else [],
-        )
-        for p in sorted(glob.glob(os.path.join(ROOT, "data", "*.nc")))
-    ],
-    ids=os.path.basename,
+    "path", sorted(glob.glob(os.path.join(ROOT, "data", "*.nc"))), ids=os.path.basename
 )
 def test_to_si_scales_every_variable_of_a_committed_scenario_file(path):
     with xr.open_dataset(path) as ds:
