@@ -1,8 +1,9 @@
 """osmofilm's speed, measured against a hand-written scipy baseline in the same process.
 
-Run:  .venv/bin/python -m pytest benchmarks --benchmark-only -s
+Run:  .venv/bin/python -m pytest benchmarks -n 0 --benchmark-only -s
 Smoke test (short runs, no timing):  OSMOFILM_BENCH_QUICK=1 .venv/bin/python -m pytest
-benchmarks --benchmark-disable
+benchmarks -n 0 --benchmark-disable
+(``-n 0``: in one process; the test suite's ``-n auto`` would disable pytest-benchmark.)
 
 pytest-benchmark times the work itself: each test's timed item (its table row, its
 ``--benchmark-json`` entry, what ``--benchmark-compare`` compares) is the osmofilm run

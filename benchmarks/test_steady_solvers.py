@@ -1,7 +1,7 @@
 """The steady solvers (issue 22, item 6): one front solve, one arrested solve, a
 19-point v(s) curve and the whole g_c(s) curve, each with a baseline in this process.
 
-Run:  .venv/bin/python -m pytest benchmarks/test_steady_solvers.py --benchmark-only -s
+Run:  .venv/bin/python -m pytest benchmarks/test_steady_solvers.py -n 0 --benchmark-only -s
 Targets on 2 cores: a front solve under 1 s, v(s) under 20 s, g_c(s) under 2 minutes.
 pytest-benchmark times the solves and curves themselves (its table and JSON are the
 measurement); the baselines (the guess run, the curve with SuperLU's factors) are
