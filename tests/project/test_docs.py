@@ -60,8 +60,10 @@ DOCS_MODULES = (
 
 
 #: The -W build executes the gallery (about 40 s), whose scripts the default suite runs
-#: already (tests/project/test_examples.py): the built site's tests run in the slow suite.
-site_build = pytest.mark.slow
+#: already (tests/project/test_examples.py): the built site's tests run in the slow suite,
+#: all on one xdist worker (``--dist loadgroup``), so that the site is built once.
+def site_build(test):
+    return pytest.mark.slow(pytest.mark.xdist_group("docs-site")(test))
 
 
 @pytest.fixture(scope="module")

@@ -719,7 +719,7 @@ def eigenvalue_error(jac: sp.spmatrix, mass: sp.spmatrix, sigma: complex) -> flo
 
     The first-order change of a simple eigenvalue when every entry of J and M is
     perturbed by its own size times eps (the componentwise condition number of a
-    generalised eigenvalue):
+    generalised eigenvalue)::
 
         |d sigma| <= c eps (|w|^T |J| |v| + |sigma| |w|^T |M| |v|) / |w^H M v|,
 
@@ -728,7 +728,7 @@ def eigenvalue_error(jac: sp.spmatrix, mass: sp.spmatrix, sigma: complex) -> flo
     next to sigma, and its transpose), about 20 ms at 4600 unknowns.  A rate
     below this cannot be told from zero in double precision, whatever the
     discretisation.  s = 1e4, g = 1.3e-6 (arrested cap): 2e-14 / T against a rate
-    of -1.5e-8 / T (|w^H M v| = 0.12: a well-conditioned mode).
+    of -1.5e-8 / T (``|w^H M v|`` = 0.12: a well-conditioned mode).
 
     Parameters
     ----------
