@@ -102,7 +102,7 @@ def site(tmp_path_factory) -> Path:
 @site_build
 def test_the_documentation_builds_with_warnings_as_errors(site):
     out = site
-    # The pages the issue asks for exist and carry their content.
+    # The pages a user looks for exist and carry their content.
     model = (out / "model.html").read_text()
     assert "Parameters (Table S1)" in model and "boundary conditions" in model.lower()
     api = (out / "api" / "run.driver.html").read_text()
@@ -122,7 +122,7 @@ def test_the_documentation_builds_with_warnings_as_errors(site):
 def test_the_api_reference_keeps_internals_off_the_user_pages(site):
     api = site / "api"
     user = {p.name: p.read_text() for p in api.glob("*.html") if p.name != "genindex.html"}
-    # What the issue found at user level: the driver's Run, the moving mesh's
+    # What a user found on the API pages: the driver's Run, the moving mesh's
     # BandController, the DAE's index constants, raw dicts like PARAMETER_INFO.
     for target in (
         "osmofilm.run.driver.Run",
