@@ -18,8 +18,9 @@ example computes both boundaries at a few softnesses and compares them.
 # 1e5, from a time-stepped guess), continues it in s to each softness and
 # searches the fold in g there; it takes 10-25 s for three softnesses.
 # ``QUICK`` (set by the test suite) computes one softness from a seed on a
-# shorter domain (500 L) and a coarse band (0.5 L), whose g_c is a few %
-# lower.
+# shorter domain (500 L) and a coarse band (0.5 L), whose g_c differs from
+# the fine grid's by a few % (tests/project/test_examples.py holds the planar
+# one at s = 1e5 within 5 % of 4.283e-6).
 import os
 
 import matplotlib.pyplot as plt
