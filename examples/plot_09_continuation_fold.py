@@ -43,7 +43,9 @@ else:
     start = osmofilm.arrested_state(params)
 print(
     f"start: g = {params.growth_rate:g}, front r = {start.attrs['steady_centre']:.2f} L, "
-    f"stable: {bool(start.attrs['steady_stable'])}"
+    f"stability: {start.attrs['steady_stability']} (leading growth rate "
+    f"{start.attrs['steady_leading_growth_rate']:.3g} / T judged against "
+    f"{start.attrs['steady_stability_scale']:.2g} / T)"
 )
 
 # %%
@@ -53,41 +55,46 @@ print(
 # back to lower g; ``max_steps`` ends it once its caps have grown to about
 # 900 L (past a second, much weaker fold, beyond which the caps are so wide
 # that the domain end [0, 2000] starts to matter).  At every point the leading
-# growth rate of perturbations is computed: < 0 stable, > 0 unstable.
+# growth rate of perturbations is computed and judged against the scale that
+# the time horizon and the discretisation resolve (``stability_scale``): below
+# -scale 'stable', above +scale 'unstable', in between 'marginal' (on the
+# coarse band of the quick mode the two discretisations of the linearisation
+# disagree by about 3e-7 / T, so there every point is 'marginal').
 branch = osmofilm.continuation(start, "growth_rate", 2e-6, max_steps=8 if QUICK else 16)
 print(
     f"{branch.sizes['point']} points in {branch.attrs['elapsed']:.1f} s, "
     f"status {branch.attrs['status']!r}"
 )
-print(f"{'g':>12} {'front r':>9} {'h_max':>7} {'growth rate':>12} {'stable':>6} {'fold':>4}")
+print(f"{'g':>12} {'front r':>9} {'h_max':>7} {'growth rate':>12} {'verdict':>9} {'fold':>4}")
 for i in range(branch.sizes["point"]):
     p = branch.isel(point=i)
     print(
         f"{float(p.growth_rate):12.6g} {float(p.front):9.2f} {float(p.h_max):7.2f} "
-        f"{float(p.leading_growth_rate):12.3g} {int(p.stable):6d} {int(p.fold):4d}"
+        f"{float(p.leading_growth_rate):12.3g} {str(p.stability.values):>9} {int(p.fold):4d}"
     )
 
 # %%
 # The branch
 # ----------
-# Left: the front of the arrested cap against g, solid where it is stable and
-# dashed where not; the folds (red stars) are where the branch turns.  Right:
+# Left: the front of the arrested cap against g, solid where it is stable,
+# dashed where unstable and dotted where the sign is not resolved; the folds
+# (red stars) are where the branch turns.  Right:
 # the leading growth rate along the branch against the front: it changes sign
 # at each fold.  Between the two folds' growth rates a small stable cap and a
 # wide one coexist.
 g, r = branch.growth_rate.values, branch.front.values
-stable = branch.stable.values == 1
+verdict = branch.stability.values.astype(str)
+STYLE = {"stable": ("C0", "-"), "unstable": ("C3", "--"), "marginal": ("0.5", ":")}
 folds = np.flatnonzero(branch.fold.values == 1)
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4), layout="constrained")
 for i in range(g.size - 1):
-    ax1.plot(
-        g[i : i + 2] * 1e6,
-        r[i : i + 2],
-        color="C0" if stable[i] and stable[i + 1] else "C3",
-        ls="-" if stable[i] and stable[i + 1] else "--",
-    )
-ax1.plot([], [], "C0-", label="stable caps")
-ax1.plot([], [], "C3--", label="unstable caps")
+    # a segment takes the verdict of its less certain end
+    ends = {verdict[i], verdict[i + 1]}
+    kind = "marginal" if "marginal" in ends or len(ends) > 1 else verdict[i]
+    color, ls = STYLE.get(kind, STYLE["marginal"])
+    ax1.plot(g[i : i + 2] * 1e6, r[i : i + 2], color=color, ls=ls)
+for kind, (color, ls) in STYLE.items():
+    ax1.plot([], [], color=color, ls=ls, label=f"{kind} caps")
 ax1.plot(g[0] * 1e6, r[0], "ko", label="start (arrested_state)")
 ax1.plot(g[folds] * 1e6, r[folds], "r*", ms=14, label="fold")
 for k in folds:
