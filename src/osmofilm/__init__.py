@@ -19,6 +19,7 @@ from .io.results import load, save, to_si
 from .model.grid import Grid, refined_grid, uniform_grid
 from .model.initial import State, parabolic_drop
 from .model.parameters import Parameters, Scales
+from .run.branches import arrested_states
 from .run.config import (
     Domain,
     InitialDrop,
@@ -65,6 +66,7 @@ __all__ = [
     "Tracker",
     "TravellingFront",
     "arrested_state",
+    "arrested_states",
     "classify",
     "continuation",
     "default_times",

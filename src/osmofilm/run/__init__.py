@@ -9,5 +9,6 @@ mesh follows the front: fixed, regrid, moving), :mod:`~osmofilm.run.driver`
 detection), :mod:`~osmofilm.run.steady` (arrested states by Newton's method, the
 front position an unknown), :mod:`~osmofilm.run.fronts` (travelling fronts in the
 co-moving frame), :mod:`~osmofilm.run.continuation` (their branches in a parameter,
-the arrest boundary g_c(s)).
+the arrest boundary g_c(s)), :mod:`~osmofilm.run.branches` (every arrested state at
+one (s, g), stable and unstable).
 """

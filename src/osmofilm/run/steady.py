@@ -61,6 +61,7 @@ from ..solve.regrid import transfer
 
 __all__ = [
     "arrested_state",
+    "steady_dataset",
     "pinned_state",
     "pin_level",
     "smooth_transfer",
@@ -700,20 +701,62 @@ def arrested_state(
         verdict = pinned_stability(problem, solved.z)
     else:
         verdict = fixed_stability(dae, result.y)
-    fields = {k: v[None, :] for k, v in dae.fields(0.0, result.y).items() if k != "x"}
+    steady = {
+        **extra,
+        "residual": result.residual,
+        "iterations": result.iterations,
+        "guess_time": float(state.time),
+        **verdict.as_attrs(),
+    }
+    return steady_dataset(dae, result.y, steady)
+
+
+def steady_dataset(dae: FilmDAE, y: np.ndarray, steady: dict) -> xr.Dataset:
+    """The Dataset of :func:`arrested_state` for the steady state ``y`` of ``dae``.
+
+    One time (``time = inf``) on ``dae.grid``, the profiles and integrals of
+    ``dae.fields(0.0, y)``, ``status = 'steady'``, ``kind = 'arrested_state'``,
+    the ``grid_*`` and ``param_*`` attributes, and ``steady`` as the ``steady_*``
+    attributes (whatever the solver records: method, residual, the verdict's
+    :meth:`StabilityVerdict.as_attrs`, ...).  Shared by :func:`arrested_state` and
+    :func:`osmofilm.run.branches.arrested_states`, so that their results agree
+    variable for variable.
+
+    Parameters
+    ----------
+    dae : osmofilm.solve.dae.FilmDAE
+        The discretised model on the nodes of the solve (units of L).
+    y : numpy.ndarray, shape (NEQ,)
+        The steady state, laid out as the DAE's ``y``.
+    steady : dict
+        The ``steady_*`` attributes without the prefix.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (time: 1, x: N), as :func:`arrested_state` describes.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> from osmofilm.run.steady import steady_dataset
+    >>> grid = osmofilm.refined_grid(100.0, centres=[25.0], band=10.0, fine_spacing=0.5,
+    ...                              max_spacing=2.0)
+    >>> dae = FilmDAE(osmofilm.Parameters(), grid)
+    >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, h0max=10.0))
+    >>> ds = steady_dataset(dae, y, {"method": "fixed", "residual": 1.0})
+    >>> ds.attrs["kind"], ds.attrs["steady_method"], ds.sizes["time"]
+    ('arrested_state', 'fixed', 1)
+    """
+    grid = dae.grid
+    fields = {k: v[None, :] for k, v in dae.fields(0.0, y).items() if k != "x"}
     attrs = {
         "status": "steady",
         "kind": "arrested_state",
-        "steady": {
-            **extra,
-            "residual": result.residual,
-            "iterations": result.iterations,
-            "guess_time": float(state.time),
-            **verdict.as_attrs(),
-        },
+        "steady": dict(steady),
         "grid": dict(grid.settings, nodes=grid.size, geometry=grid.geometry),
     }
-    return build_dataset(grid, np.array([np.inf]), fields, params, attrs)
+    return build_dataset(grid, np.array([np.inf]), fields, dae.params, attrs)
 
 
 def _coarse_front(grid: Grid, h: np.ndarray) -> str | None:
