@@ -134,3 +134,15 @@ def test_time_stepping_leaves_the_unstable_cap_and_keeps_the_stable_one(caps):
     assert swollen[-1] > wide + 50.0
     kept = fronts(caps[0], 1.0)
     assert kept == pytest.approx(small, rel=1e-3)
+
+
+@pytest.mark.slow  # its own guess run and branch at s = 1e5 (~6 s)
+def test_two_stable_caps_coexist_on_a_stiffer_s_shaped_branch():
+    """s = 1e5: folds at g = 4.28309e-6 (front 236 L), 4.24750e-6 (327 L) and 4.30576e-6
+    (1037 L), so at 4.27e-6 the verdicts alternate along the branch: the small cap,
+    an unstable one, a second stable cap and the unstable one near the domain end."""
+    caps = osmofilm.arrested_states(Parameters(softness=1e5, growth_rate=4.27e-6))
+    verdicts = [ds.attrs["steady_stability"] for ds in caps]
+    assert verdicts == ["stable", "unstable", "stable", "unstable"]
+    assert [ds.attrs["steady_branch_folds"] for ds in caps] == [0, 1, 2, 3]
+    assert [_front(ds) for ds in caps] == pytest.approx([219.3, 264.9, 427.1, 1660.0], abs=1.0)

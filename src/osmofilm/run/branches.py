@@ -4,8 +4,8 @@ At fixed softness the arrested caps form a branch in g that is not single-valued
 at s = 1e4 the small stable caps grow with g up to a fold (g = 1.41596e-6, front
 509 L), the branch returns to lower g as unstable, wider caps towards the g* at
 which a semi-infinite front stops (1.386e-6), turns twice more close to it
-(1.38584e-6 at a front of 902 L, 1.38650e-6 at 1279 L) and finally runs down in
-g as the film fills the domain.  :func:`osmofilm.arrested_state
+(1.38584e-6 at a front of 902 L, 1.38650e-6 at 1279 L; default domain [0, 2000])
+and finally runs down in g as the film fills the domain.  :func:`osmofilm.arrested_state
 <osmofilm.run.steady.arrested_state>` finds the one cap the default drop reaches;
 :func:`arrested_states` finds all of them: it follows the branch through a seed
 (the pinned problem, :func:`osmofilm.solve.continuation.pseudo_arclength` in log
@@ -87,13 +87,14 @@ def _leg(family, z0, lam0, stop, lam_range, end, *, max_steps, tol, log):
 
 
 def _crossings(points, lam, problem, tol):
-    """(z, folds, index) of each solution at ``lam`` where the leg crosses it.
+    """(z, iterations, folds, index) of each solution at ``lam`` where the leg crosses it.
 
     ``folds`` counts the turns of lambda along the leg before the crossing, ``index``
-    is the point before it.  Each crossing is solved at fixed g by Newton from the
-    linear interpolation between the two points that bracket it (from the nearer of
-    the two if that fails): the leg's own marks are landed only once, in the
-    direction it set out, so the crossings after a fold would be missed.
+    is the point before it, ``iterations`` Newton's (0 at a point of the leg).  Each
+    crossing is solved at fixed g by Newton from the linear interpolation between the
+    two points that bracket it (from the nearer of the two if that fails): the
+    stepper's own marks are landed only once, in the direction it set out, so the
+    crossings after a fold would be missed.
     """
     found = []
     folds, previous = 0, 0.0
@@ -105,7 +106,7 @@ def _crossings(points, lam, problem, tol):
             if dlam != 0.0:
                 previous = dlam
         if lam_k == lam:
-            found.append((z_k, folds, k))
+            found.append((z_k, 0, folds, k))
             continue
         if k + 1 == len(points):
             break
@@ -115,10 +116,10 @@ def _crossings(points, lam, problem, tol):
         frac = (lam - lam_k) / (lam_n - lam_k)
         for guess in (z_k + frac * (z_n - z_k), z_k if frac < 0.5 else z_n):
             try:
-                z = bordered_newton(problem, guess, tol=tol, max_iter=20).z
+                solved = bordered_newton(problem, guess, tol=tol, max_iter=20)
             except BorderedNewtonError:
                 continue
-            found.append((z, folds, k))
+            found.append((solved.z, solved.iterations, folds, k))
             break
     return found
 
@@ -171,11 +172,18 @@ def arrested_states(
     does).  States on a part of the branch not connected to a seed (an isola)
     are not found: give a state on it in ``seeds``.
 
-    Measured at s = 1e4 (default domain [0, 2000]): g = 1.40e-6 gives a stable cap
-    (front 447 L) and an unstable one (529 L); g = 1.3e-6 the stable cap alone
-    (the other crossing lies at 1835 L, within ``end_margin``); g = 1.5e-6
-    (above the fold at 1.41596e-6) none.  About 10 s, 7 of them the seed's guess
-    run.
+    Measured on the default domain [0, 2000]: at s = 1e4, g = 1.40e-6 a stable cap
+    (front 447.06 L) and an unstable one (629.7 L); g = 1.386e-6 (between the
+    second and third fold) four, stable at 429.7 L and unstable at 841.7 L, then
+    two 'marginal' ones (960.1 and 1564 L, ``|rate|`` < 6e-11 / T); g = 1.3e-6 the
+    stable cap alone (380.8 L; the other crossing lies at 1835 L, within
+    ``end_margin``); g = 1.5e-6 (above the fold at 1.41596e-6) none.  At s = 1e5
+    (folds at 4.28309e-6, 4.24750e-6, 4.30576e-6), g = 4.27e-6: stable 219.3 L,
+    unstable 264.9 L, stable 427.1 L, unstable 1660 L; g = 4.29e-6, above the
+    first fold, where the default drop spreads: stable 546.8 L (the seed at
+    g / 3), unstable 1534 L.  At s = 5e4 (one fold, 3.46676e-6 at 1037 L), g =
+    3.46e-6: stable 621.9 L, unstable 1466 L.  3.5-7.5 s each on one core, half
+    of it the default seed's guess run (0.25 s per verdict).
 
     Parameters
     ----------
@@ -210,7 +218,8 @@ def arrested_states(
         <osmofilm.run.steady.arrested_state>` returns it (``steady_method =
         'pinned'``, the ``steady_stability*`` verdict, ``steady_leading_growth_rate``
         in 1/T), with ``steady_guess_time`` the guess time of its seed (NaN for a
-        seed without one) and where it was found: ``steady_front`` (the front,
+        seed without one), ``steady_iterations`` Newton's at g (0 where a point of
+        the branch lies on g) and where it was found: ``steady_front`` (the front,
         L), ``steady_branch_index`` (its place in the list), ``steady_branch_count``
         (the list's length), ``steady_branch_seed`` (0 the default seed, 1, 2, ...
         ``seeds`` in turn; without the default seed from 0), ``steady_branch_direction``
@@ -276,7 +285,7 @@ def arrested_states(
                 points = _leg(
                     family, z0, lam0, stop, lam_range, end, max_steps=max_steps, tol=tol, log=log
                 )
-            for z, folds, index in _crossings(points, lam, problem, tol):
+            for z, iterations, folds, index in _crossings(points, lam, problem, tol):
                 front = _front(problem, z)
                 if front > end:
                     continue
@@ -285,6 +294,7 @@ def arrested_states(
                     "direction": direction,
                     "folds": folds,
                     "point": index,
+                    "iterations": iterations,
                 }
                 # The seed's own problem: its pinned level and cells are the state's.
                 found.append((front, z, where, problem, guess_time))
@@ -302,12 +312,12 @@ def arrested_states(
             "centre": c,
             "level": problem.level,
             "residual": problem.scaled_norm(z, problem.residual(z)),
-            "iterations": 0,
             "guess_time": guess_time,
             **verdict.as_attrs(),
             "front": front,
             "branch_index": index,
             "branch_count": len(states),
+            "iterations": where.pop("iterations"),
             **{f"branch_{k}": v for k, v in where.items()},
             "branch_growth_rate_range": [g_min, g_max],
         }
