@@ -4,8 +4,10 @@ At s = 1e4 the branch of caps is S-shaped (a fold at g = 1.41596e-6): at g = 1.4
 a small stable cap and a wider unstable one, each a solution of the steady
 equations on its own nodes (checked afresh on a fixed grid), the stable one the
 cap arrested_state finds; below g* (1.3e-6) the stable cap alone, above the fold
-(1.5e-6) none.  The slow test checks the verdicts by a second route, time stepping
-from the caps.  Bad input is refused with one-line messages.
+(1.5e-6) none; a state saves, loads and seeds a continuation.  The slow tests
+check the verdicts by a second route, time stepping from the caps, and the
+alternating verdicts of the three-fold branch at s = 1e5.  Bad input is refused
+with one-line messages.
 """
 
 import numpy as np
@@ -14,6 +16,7 @@ import pytest
 import osmofilm
 from osmofilm import Grid, Parameters, State
 from osmofilm.model.parameters import parameters_of
+from osmofilm.run.continuation import start_of
 from osmofilm.solve.dae import PSI, XI, FilmDAE, H, M, P
 from osmofilm.solve.pinned import row_scales
 
@@ -70,6 +73,17 @@ def test_the_stable_cap_is_the_one_arrested_state_finds(caps):
     assert _front(caps[0]) == pytest.approx(_front(single), rel=1e-4)
     assert set(single.data_vars) == set(caps[0].data_vars)
     assert {k for k in single.attrs if k.startswith("steady_")} <= set(caps[0].attrs)
+
+
+def test_a_state_saves_loads_and_starts_a_continuation(caps, tmp_path):
+    osmofilm.save(caps[1], tmp_path / "cap.nc")
+    back = osmofilm.load(tmp_path / "cap.nc")
+    assert back.attrs["steady_stability"] == "unstable"
+    assert back.attrs["steady_branch_direction"] == "up"
+    assert back.attrs["steady_branch_growth_rate_range"] == pytest.approx([1.4e-6 / 3, 4.2e-6])
+    kind, params, _, z = start_of(back)  # Newton from it: a solution of its parameters
+    assert kind == "arrested_state" and params.growth_rate == 1.40e-6
+    assert float(z[-1]) == pytest.approx(back.attrs["steady_centre"], abs=1e-6)
 
 
 def test_below_g_star_only_the_stable_cap_and_above_the_fold_none(caps):
