@@ -192,7 +192,13 @@ def arrested_states(
     seeds : sequence of xarray.Dataset
         Further starts: pinned results of :func:`osmofilm.arrested_state
         <osmofilm.run.steady.arrested_state>` with the parameters of ``params``
-        except g (any g in the range).
+        except g (any g in the range).  A wide one: ``arrested_state(params,
+        guess=simulate(params, 1e8, initial=InitialDrop(h0max=300.0)))`` (s = 1e4,
+        g = 1.386e-6: 1.5 s, the cap at 844.7 L).  Each seed keeps its own grid
+        (cells and pinned level): where the branch is nearly flat in g (s = 1e4
+        between its second and third fold) the same state solved on two grids
+        differs by more than the 1e-3 that merges them (844.7 L there, 841.7 L
+        from the default seed), and both are listed.
     default_seed : bool
         Start from the default seed too (False: from ``seeds`` only).
     growth_rate_min, growth_rate_max : float, optional
