@@ -29,6 +29,7 @@ USER_MODULES = [
     "run.driver",
     "run.trackers",
     "run.steady",
+    "run.branches",
     "run.fronts",
     "run.continuation",
     "study.analysis",
