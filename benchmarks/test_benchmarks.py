@@ -37,6 +37,7 @@ from osmofilm.study.sweeps import SweepSettings, sweep
 
 sys.path.insert(0, str(Path(__file__).parent))
 from baseline import scipy_run  # noqa: E402
+from timing import recording  # noqa: E402
 
 QUICK = os.environ.get("OSMOFILM_BENCH_QUICK") == "1"
 HEADLINE = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
@@ -61,19 +62,6 @@ def _report(name, info):
             f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}" for k, v in info.items()
         )
     )
-
-
-def _recording(function, seconds):
-    """``function`` with each call's wall time appended to ``seconds`` (so that the
-    smoke test, where pytest-benchmark times nothing, still has the numbers)."""
-
-    def timed(*args, **kwargs):
-        t0 = time.perf_counter()
-        out = function(*args, **kwargs)
-        seconds.append(time.perf_counter() - t0)
-        return out
-
-    return timed
 
 
 def _solver_grid():
@@ -636,10 +624,10 @@ def test_default_mesh_on_passive_drops(benchmark):
             key = f"{geometry}_{name}"
             walls = []
             if key == "planar_default":  # the timed item, three rounds
-                ds = benchmark.pedantic(_recording(run, walls), rounds=3, iterations=1)
+                ds = benchmark.pedantic(recording(run, walls), rounds=3, iterations=1)
             else:
                 for _ in range(3):  # the best of three: these runs take a fraction of a second
-                    ds = _recording(run, walls)()
+                    ds = recording(run, walls)()
             info[f"{key}_strategy"] = osmofilm.RunConfig.from_dataset(ds).mesh.strategy
             info[f"{key}_wall_s"] = min(walls)
             info[f"{key}_steps"] = int(ds.attrs["stats_steps"])

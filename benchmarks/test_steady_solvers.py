@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import time
 from pathlib import Path
 
@@ -23,6 +24,9 @@ import scipy.sparse.linalg as spla
 import osmofilm
 from osmofilm.solve import continuation as continuation_module
 from osmofilm.solve import pinned as pinned_module
+
+sys.path.insert(0, str(Path(__file__).parent))
+from timing import recording  # noqa: E402
 
 QUICK = os.environ.get("OSMOFILM_BENCH_QUICK") == "1"
 RESULTS = Path(__file__).parent / "results"
@@ -48,19 +52,6 @@ def _timed(function, *args, **kwargs):
     return out, time.perf_counter() - t0
 
 
-def _recording(function, seconds):
-    """``function`` with each call's wall time appended to ``seconds`` (so that the
-    smoke test, where pytest-benchmark times nothing, still has the numbers)."""
-
-    def timed(*args, **kwargs):
-        t0 = time.perf_counter()
-        out = function(*args, **kwargs)
-        seconds.append(time.perf_counter() - t0)
-        return out
-
-    return timed
-
-
 def _superlu(matrix):
     return spla.splu(sp.csc_matrix(matrix))
 
@@ -73,7 +64,7 @@ def test_front_solve(benchmark):
     guess, run_s = _timed(osmofilm.simulate, params, t_end, times=np.linspace(t_end / 2, t_end, 11))
     seconds = []
     front = benchmark.pedantic(
-        _recording(osmofilm.travelling_front, seconds),
+        recording(osmofilm.travelling_front, seconds),
         args=(params,),
         kwargs={"guess": guess},
         rounds=3,
@@ -101,7 +92,7 @@ def test_arrested_solve(benchmark):
     guess, run_s = _timed(osmofilm.simulate, params, t_end, times=[t_end / 100, t_end])
     seconds = []
     state = benchmark.pedantic(
-        _recording(osmofilm.arrested_state, seconds),
+        recording(osmofilm.arrested_state, seconds),
         args=(params,),
         kwargs={"guess": guess},
         rounds=3,
@@ -130,7 +121,7 @@ def test_speed_softness_curve(benchmark, monkeypatch):
     """The 19-point v(s) curve with the band-border LU (osmofilm.solve.linear), against
     the same curve with SuperLU's factors of the bordered Jacobians (before)."""
     seconds = []
-    curve = benchmark.pedantic(_recording(_speed_curve, seconds), rounds=1, iterations=1)
+    curve = benchmark.pedantic(recording(_speed_curve, seconds), rounds=1, iterations=1)
     band_s = seconds[0]
     with monkeypatch.context() as patch:  # the baseline, beside it in this process
         patch.setattr(continuation_module, "factorize", _superlu)
@@ -159,7 +150,7 @@ def test_arrest_boundary_curve(benchmark):
     """The whole g_c(s) curve (osmofilm.phase_boundary over the 19 softnesses)."""
     timings = []
     boundary = benchmark.pedantic(
-        _recording(osmofilm.phase_boundary, timings), args=(SOFTNESS,), rounds=1, iterations=1
+        recording(osmofilm.phase_boundary, timings), args=(SOFTNESS,), rounds=1, iterations=1
     )
     seconds = timings[0]
     info = {
