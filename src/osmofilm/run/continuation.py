@@ -559,11 +559,12 @@ def phase_boundary(
     spreading front coexist, and a drop that starts small, as in the time-stepped
     phase diagram, arrests as the smaller cap.)
 
-    This reading holds outside the cusps of the fold set: between them (2.6e4 < s <
-    7.4e4, :func:`fold_curve`) and on a stretch above the upper one
-    the branch has another shape, the first fold is not the largest g with a
-    stable cap, and ``growth_rate_critical`` is the first fold only, not the
-    boundary of the default drop.
+    This reading holds outside the cusps of the fold set.  Between them (2.6e4 < s <
+    7.4e4, :func:`fold_curve`) and on a stretch above the upper one, the branch has
+    another shape: the first fold is not the largest g with a stable cap (see
+    :func:`osmofilm.arrested_states <osmofilm.run.branches.arrested_states>`), and
+    ``growth_rate_critical`` is the first fold only, not the boundary of the
+    default drop.
 
     Measured (``benchmarks/studies/continuation.py``, 19 softnesses in 38 s):
     g_c = 5.102e-7 for s <= 1 (the rigid limit), 5.33e-7 (1e2), 6.50e-7 (1e3),
