@@ -19,6 +19,7 @@ from .io.results import load, save, to_si
 from .model.grid import Grid, refined_grid, uniform_grid
 from .model.initial import State, parabolic_drop
 from .model.parameters import Parameters, Scales
+from .run.boundaries import front_stop, phase_boundary
 from .run.branches import arrested_states
 from .run.config import (
     Domain,
@@ -33,7 +34,6 @@ from .run.continuation import (
     ContinuationError,
     continuation,
     fold_curve,
-    phase_boundary,
     speed_curve,
 )
 from .run.driver import SimulationError, SimulationInterrupted, resume, simulate
@@ -76,6 +76,7 @@ __all__ = [
     "parabolic_drop",
     "fold_curve",
     "phase_boundary",
+    "front_stop",
     "speed_curve",
     "refined_grid",
     "resume",

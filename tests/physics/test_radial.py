@@ -271,9 +271,9 @@ def test_the_boundary_of_round_colonies_on_very_soft_substrates():
     # s = 3.16e6: the pinned problem's scaled residual stalls at ~5e-4 there, and the
     # boundary's continuations retry with a corrector tolerance of 1e-2 (about 25 s)
     s = [3.16227766e6]
-    radial = osmofilm.phase_boundary(s, domain=osmofilm.Domain(2000.0, "radial"))
-    planar = osmofilm.phase_boundary(s)
-    assert radial.status.values.tolist() == ["fold"] == planar.status.values.tolist()
+    radial = osmofilm.phase_boundary(s, domain=osmofilm.Domain(2000.0, "radial"), front=False)
+    planar = osmofilm.phase_boundary(s, front=False)
+    assert radial.status.values.tolist() == ["ok"] == planar.status.values.tolist()
     assert radial.attrs["geometry"] == "radial" and planar.attrs["geometry"] == "planar"
     ratio = float(radial.growth_rate_critical[0] / planar.growth_rate_critical[0])
     assert 1.03 < ratio < 1.12  # 1.08 on rigid and on other very soft substrates

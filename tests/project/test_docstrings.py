@@ -30,6 +30,7 @@ USER_MODULES = [
     "run.trackers",
     "run.steady",
     "run.branches",
+    "run.boundaries",
     "run.fronts",
     "run.continuation",
     "study.analysis",

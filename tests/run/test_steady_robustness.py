@@ -166,12 +166,13 @@ def test_arrested_state_from_a_coarse_drop_regridded_finds_the_arrested_cap(arre
     )
 
 
-def test_the_phase_boundary_starts_by_default_on_a_rigid_substrate():
-    """At s = 1e-2 the default g of the seed (1e-6) lies above the boundary (g_c =
-    5.1e-7): the film spreads and there was no seed (a SteadyStateError).  The seed's
-    g is lowered until it arrests, and the fold is the one found from
-    growth_rate_start=3e-7 (5.101969404824046e-07 before the change)."""
-    ds = osmofilm.phase_boundary([1e-2])
-    assert str(ds.status.values[0]) == "fold"
-    assert float(ds.growth_rate_start[0]) < 5.1e-7 < 1e-6
-    assert float(ds.growth_rate_critical[0]) == pytest.approx(5.101969404824046e-07, rel=1e-6)
+def test_the_phase_boundary_lowers_a_seed_g_above_the_boundary():
+    """At s = 1e-2 a seed's g of 1e-6 lies above the boundary (g_c = 5.1e-7): the
+    film spreads and there is no seed there.  The seed's g is lowered 3x until it
+    arrests, and the fold is the one found from the default start (2.5e-7 since
+    the boundaries' rework; 5.101969404824046e-07 from 3e-7 before it, on the seed's
+    grid of a guess run to 1e8)."""
+    ds = osmofilm.phase_boundary([1e-2], growth_rate_start=1e-6, front=False)
+    assert str(ds.status.values[0]) == "ok"
+    assert float(ds.growth_rate_start[0]) == pytest.approx(1e-6 / 3.0)
+    assert float(ds.growth_rate_critical[0]) == pytest.approx(5.101969404824046e-07, rel=1e-5)

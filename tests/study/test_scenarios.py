@@ -303,7 +303,7 @@ def test_fig4_boundary_answers_every_cell_by_its_side_of_the_fold(tmp_path):
             return xr.Dataset(
                 {
                     "growth_rate_critical": ("softness", np.full(len(softness), g_c)),
-                    "status": ("softness", ["fold"] * len(softness)),
+                    "status": ("softness", ["ok"] * len(softness)),
                 },
                 coords={"softness": softness},
             )

@@ -168,7 +168,7 @@ def arrested_states(
     The default seed is the arrested state the default drop reaches
     (:func:`osmofilm.arrested_state <osmofilm.run.steady.arrested_state>` at g, or,
     where it spreads, at g / 3, g / 9, ... down to ``growth_rate_min``, as
-    :func:`osmofilm.phase_boundary <osmofilm.run.continuation.phase_boundary>`
+    :func:`osmofilm.phase_boundary <osmofilm.run.boundaries.phase_boundary>`
     does).  States on a part of the branch not connected to a seed (an isola)
     are not found: give a state on it in ``seeds``.
 

@@ -47,7 +47,6 @@ __all__ = [
     "ContinuationError",
     "continuation",
     "fold_curve",
-    "phase_boundary",
     "speed_curve",
     "start_of",
 ]
@@ -485,262 +484,13 @@ def continuation(
     return ds
 
 
-#: Corrector tolerances tried in turn by the boundary's continuations: on very soft
-#: substrates (s >= 3e6, round colonies) the scaled residual of the pinned problem
-#: stalls at ~5e-4 in round-off, so 1e-3 fails there and 1e-2 converges.
-BOUNDARY_TOLERANCES = (1e-3, 1e-2)
-
-
-def _tolerant_continuation(*args, **kwargs) -> xr.Dataset:
-    """:func:`continuation` without raising, at the first of :data:`BOUNDARY_TOLERANCES`
-    whose branch does not fail (the last one's branch if all fail)."""
-    for tol in BOUNDARY_TOLERANCES:
-        br = continuation(*args, tol=tol, raise_on_failure=False, **kwargs)
-        if br.attrs["status"] != "failed":
-            break
-    return br
-
-
-def _fold_search(start, g_max: float, max_steps: int, log) -> dict:
-    """The first fold of the arrested branch through ``start`` as g rises."""
-    br = _tolerant_continuation(
-        start,
-        "growth_rate",
-        g_max,
-        step=0.02,
-        max_step=0.1,
-        max_steps=max_steps,
-        stability_every=0,
-        stop_at_fold=True,
-        log=log,
-    )
-    out = {"steps": int(br.sizes["point"]), "status": str(br.attrs["status"])}
-    if br.attrs["status"] == "fold":
-        fold = br.isel(point=int(np.flatnonzero(br.fold.values)[0]))
-        out.update(
-            growth_rate=float(fold.growth_rate),
-            front=float(fold.front),
-            h_max=float(fold.h_max),
-        )
-    else:
-        out.update(
-            growth_rate=math.nan,
-            front=math.nan,
-            h_max=math.nan,
-            message=str(br.attrs["message"]) or f"no fold up to g = {g_max:g}",
-        )
-    return out
-
-
-def phase_boundary(
-    softness,
-    params: Parameters | None = None,
-    *,
-    seed: xr.Dataset | None = None,
-    domain=None,
-    growth_rate_start: float = 1e-6,
-    growth_rate_min: float = 1e-8,
-    growth_rate_max: float = 1e-4,
-    max_steps: int = 60,
-    log=None,
-) -> xr.Dataset:
-    """The arrest boundary g_c(s): the fold of the branch of arrested states in g.
-
-    At each softness the arrested state (a finite cap, :func:`osmofilm.arrested_state
-    <osmofilm.run.steady.arrested_state>`) is continued upwards in g
-    (:func:`continuation`) to the first fold: there the stable branch of caps
-    (their front growing with g) meets an unstable one and both end; above it no
-    arrested state exists near the lower branch and the film spreads.  That fold
-    is ``growth_rate_critical``.  (The branch beyond the fold returns to lower g
-    and approaches, as the cap grows, the g* at which the front of a
-    semi-infinite film stops, the zero of v(g) of :func:`osmofilm.travelling_front
-    <osmofilm.run.fronts.travelling_front>`, which lies below the fold: at s = 1e4
-    g* = 1.386e-6 < g_c = 1.416e-6; in between a stable cap and a stable
-    spreading front coexist, and a drop that starts small, as in the time-stepped
-    phase diagram, arrests as the smaller cap.)
-
-    This reading holds outside the cusps of the fold set.  Between them (2.6e4 < s <
-    7.4e4, :func:`fold_curve`) and on a stretch above the upper one, the branch has
-    another shape: the first fold is not the largest g with a stable cap (see
-    :func:`osmofilm.arrested_states <osmofilm.run.branches.arrested_states>`), and
-    ``growth_rate_critical`` is the first fold only, not the boundary of the
-    default drop.
-
-    Measured (``benchmarks/studies/continuation.py``, 19 softnesses in 38 s):
-    g_c = 5.102e-7 for s <= 1 (the rigid limit), 5.33e-7 (1e2), 6.50e-7 (1e3),
-    1.416e-6 (1e4), 4.283e-6 (1e5), 5.590e-6 (1e6), 5.748e-6 (1e7); every cell of
-    the time-stepped phase diagram (Fig. 4) classified arrested lies below, every
-    spreading one above.  The caps at the fold span 640 L (rigid) to 200 L (s >=
-    1e6).  At s = 3.16e4 the branch rises to g* almost monotonically and its fold
-    lies at a cap of 1020 L, where the domain end matters: there g_c is known to
-    ~4e-4 only (two seeds gave 2.7935e-6 and 2.7945e-6).
-
-    The states at the softnesses are reached by continuation in log s at g =
-    ``growth_rate_start`` from one ``seed`` (default: :func:`arrested_state
-    <osmofilm.run.steady.arrested_state>` at the listed softness nearest 1e5, from
-    its default guess run; where that softness has no arrested state at
-    ``growth_rate_start``, as s <= 1e3 at 1e-6, g is lowered 3x until it has one),
-    outwards in both directions; where the arrested
-    state at that g ends (a fold in s) g is lowered 3x and the step retried, down
-    to ``growth_rate_min``.  The grid stays that of the seed (the band mapping of
-    the default planar domain [0, 2000], as the phase diagram's runs).
-
-    Parameters
-    ----------
-    softness : sequence of float
-        The softnesses s (> 0), any order.
-    params : Parameters, optional
-        The other parameters (default ``Parameters()``); softness and growth_rate
-        are set here.
-    seed : xarray.Dataset, optional
-        A pinned arrested state (g > 0) to start from, instead of the default.
-    domain : Domain, optional
-        Domain of the default seed's guess run (default ``Domain()``, planar on
-        [0, 2000]); ``Domain(2000.0, 'radial')`` gives the boundary of round
-        colonies (the seed's grid and geometry are kept along every branch).
-    growth_rate_start, growth_rate_min, growth_rate_max : float
-        g of the continuation in s, the lowest g tried, and the highest g the
-        fold search goes to (units of 1/T).
-    max_steps : int
-        Cap on the steps of each continuation.
-    log : callable, optional
-        Called with a line of text per step.
-
-    Returns
-    -------
-    xarray.Dataset
-        Over ``softness`` (ascending): ``growth_rate_critical`` (1/T; NaN where
-        no fold was found), ``front_critical`` (the cap's front at the fold, L),
-        ``h_max_critical`` (h_a), ``growth_rate_start`` (the g the fold search
-        set out from), ``steps`` and ``status`` ('fold' or why not).  Attributes:
-        ``method = 'fold'``, ``elapsed`` (s), the fixed parameters (``param_*``),
-        ``osmofilm_version``.
-
-    Raises
-    ------
-    ValueError
-        No softness, a softness <= 0, or a seed that is not a pinned arrested state.
-    ContinuationError
-        No default seed: no arrested state down to ``growth_rate_min``.
-
-    Examples
-    --------
-    >>> from osmofilm.run.continuation import phase_boundary
-    >>> phase_boundary([])
-    Traceback (most recent call last):
-    ...
-    ValueError: softness must be a non-empty sequence of values > 0, got []
-    """
-    values = np.sort(np.asarray(softness, dtype=float).ravel())
-    if values.size == 0 or not np.all(values > 0):
-        raise ValueError(
-            f"softness must be a non-empty sequence of values > 0, got {list(softness)!r}"
-        )
-    params = params or Parameters()
-    started = time.perf_counter()
-    if seed is None:
-        i0 = int(np.argmin(np.abs(np.log10(values) - 5.0)))
-        seed = _arrested_seed(
-            params.replace(softness=values[i0]), growth_rate_start, growth_rate_min, domain, log
-        )
-    start_of(seed)  # validates
-    s_seed = float(seed.attrs["param_softness"])
-    g_seed = float(seed.attrs["param_growth_rate"])
-    rows: dict[float, dict] = {}
-
-    def search(state, s, g):
-        result = _fold_search(state, growth_rate_max, max_steps, log)
-        result["growth_rate_start"] = g
-        rows[s] = result
-        if log is not None:
-            log(f"s = {s:g}: g_c = {result['growth_rate']:.6g} ({result['status']})")
-
-    lower = [s for s in values[::-1] if s < s_seed]
-    upper = [s for s in values if s > s_seed]
-    if np.any(values == s_seed):
-        search(seed, s_seed, g_seed)
-    for leg in (lower, upper):
-        current, g = seed, g_seed
-        for s in leg:
-            while True:
-                br = _tolerant_continuation(
-                    current,
-                    "softness",
-                    s,
-                    step=0.05,
-                    max_step=0.2,
-                    max_steps=max_steps,
-                    stability_every=0,
-                    stop_at_fold=True,
-                    log=log,
-                )
-                if br.attrs["status"] == "reached":
-                    current = br
-                    break
-                g /= 3.0
-                if g < growth_rate_min:
-                    break
-                lowered = _tolerant_continuation(
-                    current,
-                    "growth_rate",
-                    g,
-                    stability_every=0,
-                    max_steps=max_steps,
-                    log=log,
-                )
-                if lowered.attrs["status"] != "reached":
-                    g = 0.0
-                    break
-                current = lowered
-            if g < growth_rate_min:
-                for rest in leg[leg.index(s) :]:
-                    rows[rest] = {
-                        "growth_rate": math.nan,
-                        "front": math.nan,
-                        "h_max": math.nan,
-                        "growth_rate_start": math.nan,
-                        "steps": 0,
-                        "status": f"no arrested state reached at g >= {growth_rate_min:g}",
-                    }
-                break
-            search(current, s, g)
-    order = [rows[s] for s in values]
-    ds = xr.Dataset(
-        {
-            "growth_rate_critical": ("softness", [r["growth_rate"] for r in order]),
-            "front_critical": ("softness", [r["front"] for r in order]),
-            "h_max_critical": ("softness", [r["h_max"] for r in order]),
-            "growth_rate_start": ("softness", [r["growth_rate_start"] for r in order]),
-            "steps": ("softness", [r["steps"] for r in order]),
-            "status": ("softness", [r["status"] for r in order]),
-        },
-        coords={"softness": values},
-    )
-    for name, unit in (
-        ("growth_rate_critical", "1/T"),
-        ("front_critical", "L"),
-        ("h_max_critical", "h_a"),
-        ("growth_rate_start", "1/T"),
-        ("softness", "1"),
-    ):
-        ds[name].attrs["units"] = unit
-    fixed = {k: v for k, v in params.as_dict().items() if k not in ("softness", "growth_rate")}
-    attrs = {
-        "kind": "phase_boundary",
-        "method": "fold",
-        "seed_softness": s_seed,
-        "seed_growth_rate": g_seed,
-        "geometry": str(seed.attrs.get("grid_geometry", "planar")),
-        "elapsed": round(time.perf_counter() - started, 3),
-        "param": fixed,
-        "osmofilm_version": __version__,
-    }
-    ds.attrs.update(netcdf_attrs(attrs))
-    return ds
-
-
 def _arrested_seed(
-    params: Parameters, growth_rate: float, growth_rate_min: float, domain=None, log=None
+    params: Parameters,
+    growth_rate: float,
+    growth_rate_min: float,
+    domain=None,
+    log=None,
+    t_guess: float = 1e8,
 ) -> xr.Dataset:
     """The pinned arrested state at ``params.softness`` and the first g of
     ``growth_rate``, ``growth_rate / 3``, ... (not below ``growth_rate_min``, units
@@ -756,7 +506,9 @@ def _arrested_seed(
     g = float(growth_rate)
     while True:
         try:
-            return arrested_state(params.replace(growth_rate=g), method="pinned", domain=domain)
+            return arrested_state(
+                params.replace(growth_rate=g), method="pinned", domain=domain, t_guess=t_guess
+            )
         except (SteadyStateError, SimulationError, ValueError) as exc:
             if g / 3.0 < growth_rate_min:
                 raise ContinuationError(

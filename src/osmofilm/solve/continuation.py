@@ -196,7 +196,7 @@ class BranchPoint:
 class Branch:
     """The points of :func:`pseudo_arclength` in order (folds included where located),
     and how it ended: ``status`` 'reached' (lambda = stop), 'fold' (stopped at the
-    first fold), 'max_steps' or 'failed' (``message`` says where and why).
+    first fold), 'ended' (by ``end``), 'max_steps' or 'failed' (``message`` says where and why).
 
     Examples
     --------
@@ -238,6 +238,7 @@ def pseudo_arclength(
     fold_tol: float = 1e-3,
     marks=(),
     measure: Callable | None = None,
+    end: Callable | None = None,
     log: Callable | None = None,
 ) -> Branch:
     """Follow the branch through (z0, lam0) towards lambda = ``stop``.
@@ -393,7 +394,8 @@ def pseudo_arclength(
                 return x, it, norm
         raise _Failure(f"no convergence at lambda = {target:.6g} (scaled residual {norm:.3g})")
 
-    def keep(point):
+    def keep(point) -> str:
+        """Store the point; the reason to end the branch there ('' to go on)."""
         if measure is not None:
             point.extra = dict(measure(point.z, point.lam))
         points.append(point)
@@ -404,6 +406,7 @@ def pseudo_arclength(
                 f"{kind}point {len(points) - 1}: lambda={point.lam:.6g} tl={point.tl:+.3g} "
                 f"ds={point.step:.3g} newton={point.iterations} {extra}"
             )
+        return str(end(point) or "") if end is not None else ""
 
     res0 = family.residual(z, lam)
     norm0 = family.norm(z, lam, res0)
@@ -414,7 +417,9 @@ def pseudo_arclength(
         )
     t = tangent(z, lam, None)
     points: list[BranchPoint] = []
-    keep(BranchPoint(z, lam, float(t[-1]), 0.0, 0, norm0, 0.0))
+    why = keep(BranchPoint(z, lam, float(t[-1]), 0.0, 0, norm0, 0.0))
+    if why:
+        return Branch(points, "ended", why)
     sigma, ds = 0.0, float(step)
     pending = sorted((float(m) for m in marks), key=lambda m: direction * m)
     pending = [m for m in pending if (m - lam) * direction > 0 and (stop - m) * direction > 0]
@@ -450,7 +455,9 @@ def pseudo_arclength(
                             log(f"mark lambda = {m:.6g} not landed on (Newton failed)")
                         continue
                 tlm = float(t[-1] + frac * (tn[-1] - t[-1]))
-                keep(BranchPoint(zm, m, tlm, sigma + frac * ds, itm, nm, ds, mark=True))
+                why = keep(BranchPoint(zm, m, tlm, sigma + frac * ds, itm, nm, ds, mark=True))
+                if why:
+                    return Branch(points, "ended", why)
         # Passed the target: land on it exactly.
         if (ln - stop) * direction >= 0.0 and not (lam - stop) * direction >= 0.0:
             frac = (stop - lam) / (ln - lam)
@@ -487,13 +494,19 @@ def pseudo_arclength(
                     b, fb, fa = trial, float(tf[-1]), 0.5 * fa
             if best is not None:
                 zf, lf, tf, itf, nf, trial = best
-                keep(BranchPoint(zf, lf, float(tf[-1]), sigma + trial, itf, nf, trial, fold=True))
+                why = keep(
+                    BranchPoint(zf, lf, float(tf[-1]), sigma + trial, itf, nf, trial, fold=True)
+                )
                 if stop_at_fold:
                     return Branch(points, "fold")
+                if why:
+                    return Branch(points, "ended", why)
         sigma += ds
         z, lam, t = zn, ln, tn
         weights = weigh(z)
-        keep(BranchPoint(z, lam, float(t[-1]), sigma, iterations, norm, ds))
+        why = keep(BranchPoint(z, lam, float(t[-1]), sigma, iterations, norm, ds))
+        if why:
+            return Branch(points, "ended", why)
         if iterations <= fast:
             ds = min(ds * grow, max_step)
         elif iterations > max_newton - 2:

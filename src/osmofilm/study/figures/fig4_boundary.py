@@ -2,7 +2,7 @@
 
 Time stepping tells arrest from spreading only after 1e8-1e9 T and leaves cells next
 to the boundary 'undecided'.  The boundary itself is a property of the steady
-problem: :func:`osmofilm.run.continuation.phase_boundary` follows the branch of
+problem: :func:`osmofilm.run.boundaries.phase_boundary` follows the branch of
 arrested drops in g to its fold g_c(s) (beyond it no arrested drop is left, and a
 film that starts as a small drop spreads).  :func:`build` runs Fig. 4's sweep (it
 shares its points with ``fig4``) and the boundary, and answers every cell by the
@@ -16,7 +16,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ...run.continuation import phase_boundary, speed_curve
+from ...run.boundaries import phase_boundary
+from ...run.continuation import speed_curve
 from ..domains import DEFAULT_DOMAIN, domain_attrs, domain_choice
 from ..sweeps import sweep
 from . import fig4
@@ -107,7 +108,7 @@ def build(
     quick, store, workers, progress, domain, run_sweep :
         As for :func:`osmofilm.study.figures.fig4.build` (the same sweep).
     boundary : callable
-        :func:`~osmofilm.run.continuation.phase_boundary`, or a stand-in with its
+        :func:`~osmofilm.run.boundaries.phase_boundary`, or a stand-in with its
         call ``boundary(softness, domain=Domain(...))`` (the arrested caps on the
         named domain) returning ``growth_rate_critical`` and ``status`` over
         ``softness``.

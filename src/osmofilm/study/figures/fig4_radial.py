@@ -6,7 +6,7 @@ that a cell's change of regime, the ratio of the colony's dR/dt to the planar
 front speed and the ratio of the arrested radius to the arrested planar front
 are differences of geometry only.  :func:`phase_sweeps` runs both,
 :func:`build` keeps them over a ``geometry`` dimension with the arrest boundary
-g_c(s) of each geometry by continuation (:func:`osmofilm.run.continuation.phase_boundary`
+g_c(s) of each geometry by continuation (:func:`osmofilm.run.boundaries.phase_boundary`
 seeded in that geometry), :func:`draw` shows the two diagrams with both boundaries,
 the speed ratio and the arrested-size ratio.
 """
@@ -17,8 +17,8 @@ import numpy as np
 import xarray as xr
 
 from ...model.parameters import Parameters
+from ...run.boundaries import phase_boundary
 from ...run.config import Domain, MeshSettings, OutputSettings, RunConfig, StopRules
-from ...run.continuation import phase_boundary
 from ..domains import DEFAULT_DOMAIN, domain_attrs, domain_choice, with_domain
 from ..sweeps import SweepSettings, sweep
 from . import fig4, fig4_boundary
@@ -155,7 +155,7 @@ def build(
         :func:`~osmofilm.study.sweeps.driver.sweep`, or a stand-in with its
         arguments such as :func:`~osmofilm.study.sweeps.synthetic.synthetic_sweep`.
     boundary : callable
-        :func:`~osmofilm.run.continuation.phase_boundary`, or a stand-in with its
+        :func:`~osmofilm.run.boundaries.phase_boundary`, or a stand-in with its
         call ``boundary(softness, domain=Domain(...))`` returning
         ``growth_rate_critical``, ``front_critical`` and ``status`` over ``softness``.
 

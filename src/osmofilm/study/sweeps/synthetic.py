@@ -181,9 +181,10 @@ def synthetic_sweep(
 
 def synthetic_boundary(softness, domain=None) -> xr.Dataset:
     """A made-up arrest boundary with the variables of
-    :func:`~osmofilm.run.continuation.phase_boundary`'s: g_c = ``ARREST_GROWTH`` on
+    :func:`~osmofilm.run.boundaries.phase_boundary`'s: g_c = ``ARREST_GROWTH`` on
     planar films and 1.1 times it for round colonies (``domain.geometry ==
-    'radial'``), caps of 500 L at every fold.
+    'radial'``), g_arrest_max equal to it and g_front 2 % below, caps of 500 L at
+    every fold.
 
     Examples
     --------
@@ -197,8 +198,10 @@ def synthetic_boundary(softness, domain=None) -> xr.Dataset:
     return xr.Dataset(
         {
             "growth_rate_critical": ("softness", np.full(n, g_c)),
+            "growth_rate_arrest_max": ("softness", np.full(n, g_c)),
+            "growth_rate_front_stops": ("softness", np.full(n, 0.98 * g_c)),
             "front_critical": ("softness", np.full(n, 500.0)),
-            "status": ("softness", ["fold"] * n),
+            "status": ("softness", ["ok"] * n),
         },
         coords={"softness": np.asarray(softness, float)},
     )
