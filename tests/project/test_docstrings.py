@@ -70,6 +70,7 @@ INTERNAL_MODULES = [
     "study.figures.fig3",
     "study.figures.fig4",
     "study.figures.fig4_boundary",
+    "study.figures.fig4_regions",
     "study.figures.fig4_cases",
     "study.figures.fig4_radial",
     "study.figures.figS3",

@@ -18,7 +18,16 @@ DATA = Path(__file__).resolve().parents[2] / "data"
 FILES = sorted(DATA.glob("*.nc")) + sorted(DATA.glob("convergence/*.nc"))
 
 #: Smallest number of data panels (axes with an x label) of each scenario's figure.
-PANELS = {"fig2": 3, "fig3": 10, "fig4": 9, "fig4-boundary": 1, "figS3": 2, "fig5": 4, "fig6": 5}
+PANELS = {
+    "fig2": 3,
+    "fig3": 10,
+    "fig4": 9,
+    "fig4-boundary": 1,
+    "fig4-regions": 3,
+    "figS3": 2,
+    "fig5": 4,
+    "fig6": 5,
+}
 
 
 def _data_axes(fig):

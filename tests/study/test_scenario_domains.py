@@ -13,7 +13,7 @@ import xarray as xr
 import osmofilm
 from osmofilm.study import scenarios
 from osmofilm.study.domains import DEFAULT_DOMAIN, describe_domain
-from osmofilm.study.figures import fig2, fig3, fig4, fig4_boundary, fig4_radial, figS3
+from osmofilm.study.figures import fig2, fig3, fig4, fig4_boundary, fig4_radial, fig4_regions, figS3
 from osmofilm.study.sweeps.synthetic import (
     synthetic_boundary,
     synthetic_speed_curve,
@@ -44,8 +44,9 @@ def _sweep_lengths(build, **stand_ins):
         (figS3.build, {}),
         (fig4_boundary.build, {"boundary": synthetic_boundary, "curves": synthetic_speed_curve}),
         (fig4_radial.build, {"boundary": synthetic_boundary}),
+        (fig4_regions.build, {"boundary": synthetic_boundary}),
     ],
-    ids=["fig2", "fig4", "figS3", "fig4-boundary", "fig4-radial"],
+    ids=["fig2", "fig4", "figS3", "fig4-boundary", "fig4-radial", "fig4-regions"],
 )
 def test_sweeps_run_on_the_chosen_domain_and_the_dataset_says_so(build, stand_ins):
     seen, ds = _sweep_lengths(build, **stand_ins)

@@ -266,14 +266,20 @@ def test_fig6_marks_its_trends_on_the_panels(tmp_path):
         plt.close(fig)
 
 
-@pytest.mark.parametrize("name", ["fig2", "fig4", "figS3", "fig5", "fig6"])
+@pytest.mark.parametrize("name", ["fig2", "fig4", "fig4-regions", "figS3", "fig5", "fig6"])
 def test_every_drawing_needs_only_its_file(name, tmp_path):
     """Through netCDF and back (every attribute the drawing reads survives), drawn."""
     plt = pytest.importorskip("matplotlib.pyplot")
     from osmofilm.study.scenarios import SCENARIOS
 
     scenario = SCENARIOS[name]
-    stand_ins = {"cases": synthetic_cases} if name == "fig4" else {}
+    from osmofilm.study.sweeps.synthetic import synthetic_boundary
+
+    stand_ins = {
+        "fig4": {"cases": synthetic_cases},
+        "fig4-regions": {"boundary": synthetic_boundary},
+    }
+    stand_ins = stand_ins.get(name, {})
     ds = scenario.build(True, tmp_path / "store", 1, False, run_sweep=synthetic_sweep, **stand_ins)
     stamped = ds.assign_attrs(scenario=name, osmofilm_version=osmofilm.__version__)
     back = osmofilm.load(osmofilm.save(stamped, tmp_path / "f.nc"))

@@ -27,7 +27,18 @@ from ..hints import unknown_name_message
 from ..io.results import save
 from ..version import __version__
 from .domains import DEFAULT_DOMAIN, domain_choice
-from .figures import fig2, fig3, fig4, fig4_boundary, fig4_cases, fig4_radial, fig5, fig6, figS3
+from .figures import (
+    fig2,
+    fig3,
+    fig4,
+    fig4_boundary,
+    fig4_cases,
+    fig4_radial,
+    fig4_regions,
+    fig5,
+    fig6,
+    figS3,
+)
 
 __all__ = ["SCENARIOS", "Scenario", "numerics_summary", "run_scenario", "scenario_file_name"]
 
@@ -45,8 +56,8 @@ class Scenario:
     ----------
     name : str
         Key in :data:`SCENARIOS` and stem of the output file (``fig2``, ``fig3``,
-        ``fig4``, ``fig4-cases``, ``fig4-boundary``, ``fig4-radial``, ``figS3``, ``fig5``,
-        ``fig6``).
+        ``fig4``, ``fig4-cases``, ``fig4-boundary``, ``fig4-regions``, ``fig4-radial``,
+        ``figS3``, ``fig5``, ``fig6``).
     figure : str
         The figures of the paper (and its SI) it reproduces, e.g. ``"Fig. 3, S2"``.
     description : str
@@ -62,8 +73,9 @@ class Scenario:
     Examples
     --------
     >>> from osmofilm.study.scenarios import SCENARIOS, Scenario
-    >>> sorted(SCENARIOS)
-    ['fig2', 'fig3', 'fig4', 'fig4-boundary', 'fig4-cases', 'fig4-radial', 'fig5', 'fig6', 'figS3']
+    >>> sorted(SCENARIOS)  # doctest: +NORMALIZE_WHITESPACE
+    ['fig2', 'fig3', 'fig4', 'fig4-boundary', 'fig4-cases', 'fig4-radial', 'fig4-regions',
+     'fig5', 'fig6', 'figS3']
     >>> fig3 = SCENARIOS["fig3"]
     >>> isinstance(fig3, Scenario), fig3.figure
     (True, 'Fig. 3, S2')
@@ -94,11 +106,22 @@ class Scenario:
         return cls(module.NAME, module.FIGURE, module.DESCRIPTION, module.build, module.draw)
 
 
-#: The scenarios by name (fig2, fig3, fig4, fig4-cases, fig4-boundary, fig4-radial, figS3,
-#: fig5, fig6), see :class:`Scenario`.
+#: The scenarios by name (fig2, fig3, fig4, fig4-cases, fig4-boundary, fig4-regions,
+#: fig4-radial, figS3, fig5, fig6), see :class:`Scenario`.
 SCENARIOS: dict[str, Scenario] = {
     m.NAME: Scenario.of(m)
-    for m in (fig2, fig3, fig4, fig4_cases, fig4_boundary, fig4_radial, figS3, fig5, fig6)
+    for m in (
+        fig2,
+        fig3,
+        fig4,
+        fig4_cases,
+        fig4_boundary,
+        fig4_regions,
+        fig4_radial,
+        figS3,
+        fig5,
+        fig6,
+    )
 }
 
 

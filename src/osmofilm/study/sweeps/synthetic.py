@@ -179,31 +179,44 @@ def synthetic_sweep(
     return combine(axes, records, settings, base_params)
 
 
-def synthetic_boundary(softness, domain=None) -> xr.Dataset:
-    """A made-up arrest boundary with the variables of
+def synthetic_boundary(softness, domain=None, workers: int = 1) -> xr.Dataset:
+    """A made-up phase boundary with the variables of
     :func:`~osmofilm.run.boundaries.phase_boundary`'s: g_c = ``ARREST_GROWTH`` on
     planar films and 1.1 times it for round colonies (``domain.geometry ==
-    'radial'``), g_arrest_max equal to it and g_front 2 % below, caps of 500 L at
-    every fold.
+    'radial'``), g_arrest_max equal to it and g_front 2 % below (a bistable band),
+    caps of 500 L at every fold; three folds (max, min, max) below s = 3e4 and
+    above 1e5, one between (two cusps).  ``workers`` is accepted and unused.
 
     Examples
     --------
     >>> from osmofilm.study.sweeps.synthetic import synthetic_boundary
     >>> synthetic_boundary([1.0, 1e4]).growth_rate_critical.values.tolist()
     [1e-06, 1e-06]
+    >>> synthetic_boundary([1.0, 5e4]).fold_type.values.tolist()
+    [['max', 'min', 'max'], ['max', '', '']]
     """
     radial = domain is not None and domain.geometry == "radial"
-    n = len(softness)
+    s = np.asarray(softness, float)
+    n = s.size
     g_c = ARREST_GROWTH * (1.1 if radial else 1.0)
+    s_shape = (s < 3e4) | (s > 1e5)
+    folds = np.where(s_shape[:, None], g_c * np.array([1.0, 0.97, 0.99]), np.nan)
+    folds[~s_shape, 0] = g_c
+    kinds = np.where(np.isfinite(folds), np.array(["max", "min", "max"]), "")
     return xr.Dataset(
         {
             "growth_rate_critical": ("softness", np.full(n, g_c)),
             "growth_rate_arrest_max": ("softness", np.full(n, g_c)),
             "growth_rate_front_stops": ("softness", np.full(n, 0.98 * g_c)),
             "front_critical": ("softness", np.full(n, 500.0)),
+            "front_arrest_max": ("softness", np.full(n, 500.0)),
+            "band": ("softness", ["bistable"] * n),
             "status": ("softness", ["ok"] * n),
+            "growth_rate_fold": (("softness", "fold"), folds),
+            "front_fold": (("softness", "fold"), np.where(np.isfinite(folds), 500.0, np.nan)),
+            "fold_type": (("softness", "fold"), kinds),
         },
-        coords={"softness": np.asarray(softness, float)},
+        coords={"softness": s, "fold": np.arange(3)},
     )
 
 
