@@ -1,8 +1,9 @@
 """The steady solvers (issue 22, item 6): one front solve, one arrested solve, a
-19-point v(s) curve and the whole g_c(s) curve, each with a baseline in this process.
+19-point v(s) curve and the three phase boundaries over s, each with a baseline in this process.
 
 Run:  .venv/bin/python -m pytest benchmarks/test_steady_solvers.py -n 0 --benchmark-only -s
-Targets on 2 cores: a front solve under 1 s, v(s) under 20 s, g_c(s) under 2 minutes.
+Targets on 2 cores: a front solve under 1 s, v(s) under 20 s, the three boundaries
+(g_c, g_arrest_max, g_front) at the 19 softnesses under 3 minutes on 2 workers.
 pytest-benchmark times the solves and curves themselves (its table and JSON are the
 measurement); the baselines (the guess run, the curve with SuperLU's factors) are
 timed beside them in this process and kept, with the ratios, in ``extra_info``.
@@ -147,19 +148,33 @@ def test_speed_softness_curve(benchmark, monkeypatch):
 
 
 def test_arrest_boundary_curve(benchmark):
-    """The whole g_c(s) curve (osmofilm.phase_boundary over the 19 softnesses)."""
+    """The three boundaries over the 19 softnesses (osmofilm.phase_boundary, workers=2:
+    g_c, g_arrest_max and g_front, every fold), against the sum of the per-softness times
+    (what one process would take; their ratio is the pool's speed-up)."""
     timings = []
     boundary = benchmark.pedantic(
-        recording(osmofilm.phase_boundary, timings), args=(SOFTNESS,), rounds=1, iterations=1
+        recording(osmofilm.phase_boundary, timings),
+        args=(SOFTNESS,),
+        kwargs={"workers": 2},
+        rounds=1,
+        iterations=1,
     )
     seconds = timings[0]
+    serial = float(np.sum(boundary.elapsed_softness.values))
     info = {
         "seconds": seconds,
+        "workers": 2,
         "seconds_per_softness": seconds / SOFTNESS.size,
+        "sum_of_softness_seconds": serial,
+        "speed_up_over_one_process": serial / seconds,
         "softness": SOFTNESS.tolist(),
         "growth_rate_critical": boundary.growth_rate_critical.values.tolist(),
+        "growth_rate_arrest_max": boundary.growth_rate_arrest_max.values.tolist(),
+        "growth_rate_front_stops": boundary.growth_rate_front_stops.values.tolist(),
+        "band": [str(x) for x in boundary.band.values],
         "status": [str(x) for x in boundary.status.values],
     }
     benchmark.extra_info.update(info)
     _report("steady_boundary", info)
-    assert np.all(np.isfinite(boundary.growth_rate_critical.values))
+    for name in ("growth_rate_critical", "growth_rate_arrest_max", "growth_rate_front_stops"):
+        assert np.all(np.isfinite(boundary[name].values))
