@@ -90,12 +90,14 @@ def test_arrested_branch_folds_alternate_and_end_at_the_domain_end():
 def test_above_the_upper_cusp_g_c_follows_the_switch_of_fold():
     """Between s = 7.3e4 and 7.5e4 the largest fold of a stable sheet switches from the
     first fold to the third: g_c (the first fold alone before) dropped by 1 % there.
-    Now it is continuous: it rises with s by less than 1 % per step, and the fold
-    that carries it changes."""
+    Now it is continuous and smooth: its slope d ln g_c / d ln s stays near 0.3 (0.26 to
+    0.31) across the switch, where a jump of 1 % would give -0.9, and the fold that
+    carries it changes."""
     s = [7.0e4, 7.3e4, 7.5e4, 8.0e4, 1e5]
     ds = osmofilm.phase_boundary(s, workers=2)
     g_c = ds.growth_rate_critical.values
-    assert np.all(np.diff(g_c) > 0) and np.all(np.diff(g_c) / g_c[:-1] < 0.01)
+    slope = np.diff(np.log(g_c)) / np.diff(np.log(s))
+    assert np.all(slope > 0.2) and np.all(slope < 0.4), slope
     which = [
         int(np.nanargmin(np.abs(ds.growth_rate_fold.values[i] - g_c[i]))) for i in range(len(s))
     ]
@@ -111,8 +113,12 @@ def test_workers_give_the_result_of_one_process():
     one = osmofilm.phase_boundary(s, front=False)
     two = osmofilm.phase_boundary(s, front=False, workers=2)
     assert two.attrs["workers"] == 2
-    for name in ("growth_rate_critical", "growth_rate_fold", "sheet_leading_growth_rate"):
+    for name in ("growth_rate_critical", "growth_rate_fold", "front_fold"):
         np.testing.assert_array_equal(one[name].values, two[name].values)
+    # The eigenvalue solver starts from a random vector: the rates agree to round-off.
+    np.testing.assert_allclose(
+        one.sheet_leading_growth_rate.values, two.sheet_leading_growth_rate.values, rtol=1e-6
+    )
 
 
 def test_bad_input_is_rejected_clearly():
