@@ -15,12 +15,15 @@ end), each compared with the prediction:
   film spreads;
 - at s = 1e5, between the first fold and g_c, the drop arrests (on the wider stable sheet:
   g_c is not the first fold there);
-- a wide film just below g_front recedes (its late front speed < 0).
+- a wide film just below g_front recedes (it ends behind its start and does not advance).
 
     python benchmarks/studies/boundary_checks.py [--quick]
+    python benchmarks/studies/boundary_checks.py --judge [FILE]
 
 One JSON line per run, appended to results/boundary_checks.jsonl (not in quick mode), the
-boundaries first; a final line counts the runs that agree.
+boundaries first.  ``--judge`` reads the runs back (default that file) and prints each with
+its verdict by :func:`judge` and the count that agree; the run lines keep the raw outcome,
+so the rule can be read and rechecked without running again.
 """
 
 from __future__ import annotations
@@ -94,7 +97,56 @@ def outcome(ds) -> dict:
     }
 
 
+#: A run has arrested when its late front moves slower than this (L/T) ...
+ARRESTED_SPEED = 1e-9
+#: ... within this distance of a stable cap of the steady solver (L).
+CAP_DISTANCE = 2.0
+#: A run spreads when it reached the domain end, or advanced at least this far (L) and
+#: still advances at the end.
+ADVANCE = 200.0
+
+
+def judge(record: dict) -> bool:
+    """Whether a run went where its prediction says (the rule of the module docstring):
+    'arrested': its late front stopped (|dr/dt| < ARRESTED_SPEED over the last half of the
+    run) within CAP_DISTANCE of a stable cap of the steady solver at that g;
+    'spreading': it reached the domain end, or advanced by ADVANCE and still advances
+    (a slow front, near g_front, need not reach the end by 1e10); 'receding': it ended
+    behind its start and does not advance at the end."""
+    kind = record["predicted"]
+    late, advanced = record["late_speed"], record["front_final"] - record["front_initial"]
+    if kind == "arrested":
+        return abs(late) < ARRESTED_SPEED and record.get("distance_to_stable_cap", np.inf) < (
+            CAP_DISTANCE
+        )
+    if kind == "spreading":
+        return record["status"] == "front_reached_end" or (advanced > ADVANCE and late > 0.0)
+    return advanced < 0.0 and not late > ARRESTED_SPEED
+
+
+def judge_file(path: Path) -> None:
+    records = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+    runs = [r for r in records if r.get("kind") == "run"]
+    for r in runs:
+        print(
+            f"s = {r['s']:g}, g = {r['g']:.6g}, h0max = {r['h0max']:g} ({r['case']}): "
+            f"{r['predicted']} predicted; front {r['front_initial']:.1f} -> "
+            f"{r['front_final']:.2f} L at t = {r['t_final']:.3g}, late dr/dt "
+            f"{r['late_speed']:.3g} L/T, {r['status']}"
+            + (
+                f", {r['distance_to_stable_cap']:.3g} L from a stable cap"
+                if "distance_to_stable_cap" in r
+                else ""
+            )
+            + f": {'agrees' if judge(r) else 'DISAGREES'}"
+        )
+    print(f"{sum(judge(r) for r in runs)} of {len(runs)} runs agree")
+
+
 def main() -> None:
+    if "--judge" in sys.argv:
+        rest = sys.argv[sys.argv.index("--judge") + 1 :]
+        return judge_file(Path(rest[0]) if rest else OUT)
     started = time.perf_counter()
     boundaries = osmofilm.phase_boundary(SOFTNESS, front=True)
     for s in SOFTNESS:
@@ -143,13 +195,8 @@ def main() -> None:
                 record["steady_stable_fronts"] = stable
                 near = min((abs(f - record["front_final"]) for f in stable), default=np.inf)
                 record["distance_to_stable_cap"] = near
-                ok = record["regime"] == "arrested" and near < 2.0
-            elif predicted == "spreading":
-                ok = record["regime"] == "spreading"
-            else:  # receding
-                ok = record["late_speed"] < 0.0
-            record["agrees"] = bool(ok)
-            agree += int(ok)
+            record["agrees"] = bool(judge(record))
+            agree += int(record["agrees"])
             total += 1
             emit(record)
     emit(
