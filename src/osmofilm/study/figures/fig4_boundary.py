@@ -3,8 +3,9 @@
 Time stepping tells arrest from spreading only after 1e8-1e9 T and leaves cells next
 to the boundary 'undecided'.  The boundary itself is a property of the steady
 problem: :func:`osmofilm.run.boundaries.phase_boundary` follows the branch of
-arrested drops in g to its fold g_c(s) (beyond it no arrested drop is left, and a
-film that starts as a small drop spreads).  :func:`build` runs Fig. 4's sweep (it
+arrested drops in g through its folds to g_c(s), the default drop's boundary (above
+it the drop meets no stable cap and spreads; the ``fig4-regions`` scenario shows
+the other two boundaries, g_front and g_arrest_max).  :func:`build` runs Fig. 4's sweep (it
 shares its points with ``fig4``) and the boundary, and answers every cell by the
 side of g_c(s) it lies on; it also computes the travelling fronts' speeds v(s) at
 growth rates of Fig. 4h (:func:`osmofilm.run.continuation.speed_curve`) for the
@@ -164,7 +165,7 @@ def build(
     ds["growth_rate_critical"] = (
         "boundary_softness",
         np.asarray(found.growth_rate_critical.values, float),
-        {"long_name": "arrest boundary: fold of the arrested branch in g", "units": "1/T"},
+        {"long_name": "g_c: boundary of the default drop (t -> infinity)", "units": "1/T"},
     )
     ds["boundary_status"] = ("boundary_softness", np.asarray(found.status.values).astype(str))
     side = side_of_boundary(
@@ -239,7 +240,12 @@ def draw(ds: xr.Dataset):
     gc = ds.growth_rate_critical.values
     ok = np.isfinite(gc)
     lines = ax.plot(
-        ds.boundary_softness.values[ok], gc[ok], "-", color="C3", lw=2, label="g_c(s): fold"
+        ds.boundary_softness.values[ok],
+        gc[ok],
+        "-",
+        color="C3",
+        lw=2,
+        label="g_c(s): the default drop's boundary",
     )
     if wrong.any():
         lines += ax.plot(

@@ -162,8 +162,8 @@ def build(
     Returns
     -------
     xarray.Dataset
-        Over (geometry, boundary_softness): ``growth_rate_critical`` (1/T, the fold
-        of the arrested branch in g), ``front_critical`` (L) and
+        Over (geometry, boundary_softness): ``growth_rate_critical`` (1/T, the
+        default drop's boundary g_c: the last fold of the chain of stable sheets), ``front_critical`` (L) and
         ``boundary_status``.  Over (geometry, softness, growth_rate): ``speed``,
         ``speed_error`` (L/T; dR/dt of the colony radius in radial geometry),
         ``regime``, ``status``, ``t_final`` (T), ``front_final`` (L: the colony radius or the planar
@@ -222,7 +222,7 @@ def build(
             np.array([np.asarray(found[g][var].values, float) for g in GEOMETRIES]),
             {"units": unit},
         )
-    ds["growth_rate_critical"].attrs["long_name"] = "arrest boundary: fold of the arrested branch"
+    ds["growth_rate_critical"].attrs["long_name"] = "g_c: boundary of the default drop"
     ds["boundary_status"] = (
         ("geometry", "boundary_softness"),
         np.array([np.asarray(found[g].status.values).astype(str) for g in GEOMETRIES]),
