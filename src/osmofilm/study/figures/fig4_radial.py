@@ -162,18 +162,17 @@ def build(
     Returns
     -------
     xarray.Dataset
-        Over (geometry, boundary_softness): ``growth_rate_critical`` (1/T, the
-        default drop's boundary g_c: the last fold of the chain of stable sheets), ``front_critical`` (L) and
-        ``boundary_status``.  Over (geometry, softness, growth_rate): ``speed``,
-        ``speed_error`` (L/T; dR/dt of the colony radius in radial geometry),
-        ``regime``, ``status``, ``t_final`` (T), ``front_final`` (L: the colony radius or the planar
-        front); ``h`` (h_a) over (geometry, softness, growth_rate, profile_x);
-        over (softness, growth_rate): ``speed_ratio`` (radial / planar, where
-        both spread) and ``size_ratio`` (final radius / final planar front,
-        where neither spreads: arrested or still undecided at ``t_final``).
-        Attributes ``grid_geometry = 'radial'``, ``reference_geometry =
-        'planar'``, ``config_domain_<geometry>`` (each sweep's domain block),
-        ``domain`` and ``domain_description``.
+        Over (geometry, boundary_softness): ``growth_rate_critical`` (1/T, the default
+        drop's boundary g_c: the last fold of the chain of stable sheets),
+        ``front_critical`` (L) and ``boundary_status``.  Over (geometry, softness,
+        growth_rate): ``speed``, ``speed_error`` (L/T; dR/dt of the colony radius in radial
+        geometry), ``regime``, ``status``, ``t_final`` (T), ``front_final`` (L: the colony
+        radius or the planar front); ``h`` (h_a) over (geometry, softness, growth_rate,
+        profile_x); over (softness, growth_rate): ``speed_ratio`` (radial / planar, where
+        both spread) and ``size_ratio`` (final radius / final planar front, where neither
+        spreads: arrested or still undecided at ``t_final``). Attributes ``grid_geometry =
+        'radial'``, ``reference_geometry = 'planar'``, ``config_domain_<geometry>`` (each
+        sweep's domain block), ``domain`` and ``domain_description``.
 
     Examples
     --------
