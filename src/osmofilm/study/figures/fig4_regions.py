@@ -131,12 +131,13 @@ def build(
         (the side of g_c); over ``region_softness``: ``growth_rate_critical``,
         ``growth_rate_arrest_max``, ``growth_rate_front_stops`` (1/T), ``band``,
         ``status``, and over (``region_softness``, ``region_softness_fold``):
-        ``growth_rate_fold``, ``front_fold`` (L), ``fold_type``; over
-        ``check_softness``: ``check_growth_rate_arrest_max``, ``check_front_arrest_max``
-        (L) and ``check_growth_rate_front_stops`` on the chosen domain and one twice
-        as long (dimension ``check_domain``: their lengths, L).  Attributes: ``cusps``
-        (the brackets of :func:`cusps`, flattened), ``agree`` / ``disagree`` (cells
-        decided by time stepping whose class g_c confirms or contradicts),
+        ``growth_rate_fold``, ``front_fold`` (L), ``fold_type``; over ``check_softness``:
+        ``check_growth_rate_critical``, ``check_growth_rate_arrest_max``,
+        ``check_front_arrest_max`` (L), ``check_growth_rate_front_stops``,
+        ``check_growth_rate_first_fold`` and ``check_stable_sheets`` on the chosen domain
+        and one twice as long (dimension ``check_domain``: their lengths, L).  Attributes:
+        ``cusps`` (the brackets of :func:`cusps`, flattened), ``agree`` / ``disagree``
+        (cells decided by time stepping whose class g_c confirms or contradicts),
         ``undecided``, ``in_bistable_band`` (cells between g_front and g_arrest_max),
         ``domain`` and ``domain_description``.
 
@@ -181,6 +182,7 @@ def build(
         check_domain=("check_domain", lengths, {"units": "L", "long_name": "domain length"}),
     )
     for name, unit in (
+        ("growth_rate_critical", "1/T"),
         ("growth_rate_arrest_max", "1/T"),
         ("front_arrest_max", "L"),
         ("growth_rate_front_stops", "1/T"),
@@ -189,6 +191,23 @@ def build(
             ("check_softness", "check_domain"),
             np.stack([np.asarray(c[name].values, float) for c in checks], axis=1),
             {"units": unit},
+        )
+    ds["check_growth_rate_first_fold"] = (
+        ("check_softness", "check_domain"),
+        np.stack([np.asarray(c.growth_rate_fold.values[:, 0], float) for c in checks], axis=1),
+        {"units": "1/T", "long_name": "the first fold of the branch from the default drop"},
+    )
+    if all("sheet_stability" in c for c in checks):
+        ds["check_stable_sheets"] = (
+            ("check_softness", "check_domain"),
+            np.stack(
+                [
+                    (np.asarray(c.sheet_stability.values).astype(str) == "stable").sum(axis=1)
+                    for c in checks
+                ],
+                axis=1,
+            ),
+            {"units": "1", "long_name": "number of stable sheets of the branch"},
         )
     side = side_of_boundary(
         ds.softness.values,
