@@ -17,7 +17,7 @@ end), each compared with the prediction:
   g_c is not the first fold there);
 - a wide film just below g_front recedes (it ends behind its start and does not advance).
 
-    python benchmarks/studies/boundary_checks.py [--quick]
+    python benchmarks/studies/boundary_checks.py [--quick] [--t-end T] [--softness S] [--case TEXT]
     python benchmarks/studies/boundary_checks.py --judge [FILE]
 
 One JSON line per run, appended to results/boundary_checks.jsonl (not in quick mode), the
@@ -39,9 +39,27 @@ from _harness import commit, quick_flag, taken_at
 import osmofilm
 
 QUICK = quick_flag()
+
+
+def _option(name: str, default):
+    """The value after ``name`` on the command line (removed from it), else ``default``."""
+    if name in sys.argv:
+        i = sys.argv.index(name)
+        value = sys.argv[i + 1]
+        del sys.argv[i : i + 2]
+        return type(default)(value) if default is not None else value
+    return default
+
+
 OUT = Path(__file__).parent / "results" / "boundary_checks.jsonl"
+#: --t-end: a run's end (T); --softness: one softness only; --case: the cases whose name
+#: contains this text (a slow case rerun longer).
+T_END = _option("--t-end", 1e6 if QUICK else 1e10)
+ONLY_SOFTNESS = _option("--softness", None)
+ONLY_CASE = _option("--case", None)
 SOFTNESS = [1e4] if QUICK else [1e4, 5e4, 1e5, 1e6]
-T_END = 1e6 if QUICK else 1e10
+if ONLY_SOFTNESS is not None:
+    SOFTNESS = [float(ONLY_SOFTNESS)]
 
 
 def emit(record: dict) -> None:
@@ -126,7 +144,11 @@ def judge(record: dict) -> bool:
 
 def judge_file(path: Path) -> None:
     records = [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
-    runs = [r for r in records if r.get("kind") == "run"]
+    latest = {}
+    for r in records:  # a case rerun (longer) supersedes its earlier line
+        if r.get("kind") == "run":
+            latest[(r["s"], r["case"])] = r
+    runs = list(latest.values())
     for r in runs:
         print(
             f"s = {r['s']:g}, g = {r['g']:.6g}, h0max = {r['h0max']:g} ({r['case']}): "
@@ -167,6 +189,8 @@ def main() -> None:
     agree = total = 0
     for s in SOFTNESS:
         for name, g, h0, predicted in cases(boundaries.sel(softness=s)):
+            if ONLY_CASE is not None and ONLY_CASE not in name:
+                continue
             params = osmofilm.Parameters(softness=s, growth_rate=g)
             t0 = time.perf_counter()
             times = np.unique(
@@ -182,7 +206,7 @@ def main() -> None:
                 )
             except osmofilm.SimulationError as exc:
                 ds = exc.dataset
-            record = {"kind": "run", "s": s, "g": g, "case": name, "h0max": h0}
+            record = {"kind": "run", "s": s, "g": g, "case": name, "h0max": h0, "t_end": T_END}
             record.update(outcome(ds), predicted=predicted, wall_s=time.perf_counter() - t0)
             if predicted == "arrested" and record["regime"] != "spreading":
                 # The steady solver's stable caps at this g: the run must end on one.
