@@ -41,7 +41,7 @@ from .run.fronts import TravellingFront, travelling_front
 from .run.steady import arrested_state
 from .run.trackers import Checkpoint, ProgressBar, Tracker
 from .solve.stepper import SolverSettings
-from .study.analysis import classify, observables, spreading_speed
+from .study.analysis import Verdict, classify, observables, spreading_speed, verdict
 from .study.sweeps import SweepSettings, load_sweep, sweep
 from .version import __version__
 
@@ -86,6 +86,8 @@ __all__ = [
     "to_si",
     "travelling_front",
     "uniform_grid",
+    "verdict",
+    "Verdict",
     "__version__",
     # subpackages, by pipeline stage
     "model",

@@ -3,7 +3,8 @@
 Functions on single profiles take node arrays ``x`` (N,) and field arrays (N,);
 :func:`observables` applies them to every time of a result Dataset (also one
 loaded from netCDF) and returns a Dataset over ``time``.  :func:`spreading_speed`
-and :func:`classify` judge the front over time.  ``front_position`` and
+and :func:`classify` judge the front over time; :func:`verdict` adds the steady
+solvers' answer from a run's last state.  ``front_position`` and
 ``LAYER_HEIGHT`` are those of :mod:`osmofilm.run.front`, importable from here too.
 Units: lengths in L, heights in h_a, times in T, slopes (contact angles) in
 h_a / L.  A radial result (axisymmetric colony, x the radius r) gets the same
@@ -33,9 +34,12 @@ __all__ = [
     "observables",
     "spreading_speed",
     "classify",
+    "verdict",
+    "Verdict",
     "SpreadingSpeed",
     "DEFAULT_FIT_WINDOW",
     "LAYER_HEIGHT",
+    "STEADY_MATCH",
 ]
 
 #: Contact-angle fit window: the outer part of the cap where
@@ -571,3 +575,362 @@ def classify(
     ):
         return "spreading"
     return "undecided"
+
+
+#: Largest distance (units of L) between the front of a steady state and a run's
+#: last front for the run to be "at" that state (:func:`verdict`).
+STEADY_MATCH = 1.0
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One run's class and the evidence for it (:func:`verdict`).
+
+    Parameters
+    ----------
+    regime : str
+        'arrested', 'spreading' or 'undecided'.
+    source : str
+        What decided it: 'time stepping' (the front over time, :func:`classify`;
+        the steady solvers agreed, were not asked or did not converge) or
+        'steady solver' (they decided a run time stepping left undecided, or
+        overruled a class they contradict).
+    stepped : str
+        The class from time stepping alone (:func:`classify`).
+    reason : str
+        The rule that decided, in words.
+    time : float
+        The run's last time (units of T).
+    front : float
+        The run's last front position (units of L).
+    speed : float
+        The run's late front speed (:func:`spreading_speed`, units of L/T).
+    decelerating : bool
+        The slope of the second half of the late window is below that of the
+        first half (the front slows down).
+    steady_front : float
+        Front of the steady state Newton converged to from the run's last state
+        (:func:`osmofilm.arrested_state`; units of L), NaN if not asked or failed.
+    steady_stability : str
+        Its stability verdict: 'stable', 'unstable' or 'marginal' (``|rate|``
+        within ``steady_stability_scale``), '' if none.
+    steady_leading_growth_rate : float
+        Its leading growth rate of perturbations (units of 1/T), NaN if none.
+    steady_residual : float
+        Newton's scaled residual norm at the steady state, NaN if none.
+    steady_error : str
+        Why the steady solve failed ('' if it converged or was not asked).
+    front_speed : float
+        Speed of the travelling front at the run's parameters
+        (:func:`osmofilm.travelling_front` from the run's last state; units of
+        L/T): > 0 a spreading front exists, < 0 the film's edge recedes; NaN if
+        not asked or failed.
+    front_error : str
+        Why the travelling front failed ('' if it converged or was not asked).
+
+    Examples
+    --------
+    >>> v = osmofilm.Verdict("arrested", "time stepping", "arrested", "stationary front",
+    ...                      1e9, 380.8, 0.0, False)
+    >>> v.as_attrs()["verdict_regime"], v.as_attrs()["verdict_steady_front"]
+    ('arrested', nan)
+    """
+
+    regime: str
+    source: str
+    stepped: str
+    reason: str
+    time: float
+    front: float
+    speed: float
+    decelerating: bool
+    steady_front: float = float("nan")
+    steady_stability: str = ""
+    steady_leading_growth_rate: float = float("nan")
+    steady_residual: float = float("nan")
+    steady_error: str = ""
+    front_speed: float = float("nan")
+    front_error: str = ""
+
+    def as_attrs(self, prefix: str = "verdict_") -> dict:
+        """The fields as netCDF attributes ``<prefix><field>`` (booleans as 0/1)."""
+        out = {}
+        for name, value in self.__dict__.items():
+            out[prefix + name] = int(value) if isinstance(value, bool) else value
+        return out
+
+
+def _late_slopes(t: np.ndarray, r: np.ndarray, window: float = 0.5) -> tuple[float, float]:
+    """Slopes of r(t) over the two halves of the late window (NaN if too few)."""
+    ok = np.isfinite(r)
+    t, r = t[ok], r[ok]
+    if t.size < 4:
+        return float("nan"), float("nan")
+    late = t >= (1.0 - window) * t[-1]
+    tl, rl = t[late], r[late]
+    mid = 0.5 * (tl[0] + tl[-1]) if tl.size else 0.0
+    first, second = tl <= mid, tl >= mid
+    if np.count_nonzero(first) < 2 or np.count_nonzero(second) < 2:
+        return float("nan"), float("nan")
+    return _slope(tl[first], rl[first])[0], _slope(tl[second], rl[second])[0]
+
+
+def _short(exc: Exception) -> str:
+    text = f"{type(exc).__name__}: {exc}"
+    return text if len(text) <= 300 else text[:297] + "..."
+
+
+def verdict(
+    run: xr.Dataset,
+    params: Parameters | None = None,
+    *,
+    steady: bool = True,
+    match: float = STEADY_MATCH,
+    min_time: float = 1e6,
+    arrested=None,
+    front=None,
+) -> Verdict:
+    """One class per run that never contradicts the steady solvers.
+
+    Time stepping (:func:`classify`) gives the run's first class; then, unless the
+    run's front reached the domain end or the run is shorter than ``min_time``,
+    the steady solvers are asked from the run's **own last state**:
+    :func:`osmofilm.arrested_state` (Newton on the pinned problem, the front an
+    unknown) and, where that gives no arrested state for this run,
+    :func:`osmofilm.travelling_front` (the front travelling at constant speed v).
+    They are asked for every such run, not only for creeping ones: the default
+    drop at s = 1e4, g = 1.3e-6 spreads at a steady 1.2e-5 L/T at t = 1e7 yet
+    arrests at 380.8 L (no travelling front spreads there: v = -5.4e-7 L/T).
+
+    With r the run's last front (L), v its late speed (:func:`spreading_speed`,
+    L/T), r_s the front of the steady state Newton converges to and v_f the
+    travelling front's speed, the rules, in order:
+
+    1. The front reached the domain end (``status == 'front_reached_end'``):
+       'spreading' (time stepping; no steady solve).
+    2. Newton converged to a 'stable' or 'marginal' state (its
+       ``steady_stability``; marginal: ``|rate|`` within the stability scale, say
+       1e-10 / T) with ``|r_s - r| <= match`` (L): 'arrested' -- the run is at
+       that state.
+    3. It converged to such a state ahead of the run's front in the direction the
+       front moves (``(r_s - r) v > 0``), and either no travelling front spreads
+       (v_f <= 0, or it failed) or the front decelerates (the late window's second
+       half slope below its first): 'arrested' -- the run relaxes into that state.
+    4. Otherwise, a travelling front with v_f > 0: 'spreading'.
+    5. Otherwise the time-stepped class stands, except that 'spreading' against a
+       travelling front that converged with v_f <= 0 (no spreading front exists)
+       and 'arrested' at an unstable state (``|r_s - r| <= match``) become
+       'undecided'.
+
+    'arrested' from time stepping (front stationary, :func:`classify`) is kept
+    whenever Newton does not find an unstable state at its front; Newton only
+    confirms it.  ``source`` is 'steady solver' where the steady solvers changed
+    or decided the class, else 'time stepping'; 'undecided' remains only where
+    neither route decides.
+
+    Parameters
+    ----------
+    run : xarray.Dataset
+        A result of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` with its
+        checkpoint state (``checkpoint_h``; also one loaded with
+        :func:`osmofilm.load`).
+    params : Parameters, optional
+        The run's parameters (default: those of its ``param_*`` attributes).
+    steady : bool
+        Ask the steady solvers (default True); False gives :func:`classify`'s
+        class with source 'time stepping'.
+    match : float
+        Largest ``|r_s - r|`` (units of L) at which the run is at the steady
+        state, > 0.  Default :data:`STEADY_MATCH` (1 L).
+    min_time : float
+        Runs shorter than this (units of T) keep their time-stepped class: their
+        state is too early for Newton.  Default 1e6.
+    arrested, front : callable, optional
+        The steady solvers (default :func:`osmofilm.arrested_state`, called
+        ``(params, guess=run, method='pinned')``, and
+        :func:`osmofilm.travelling_front`, ``(params, guess=run, speed=v0)``);
+        stand-ins for tests.
+
+    Returns
+    -------
+    Verdict
+        The class, its source, the rule and the evidence (``as_attrs()`` for
+        netCDF attributes).
+
+    Raises
+    ------
+    ValueError
+        ``run`` is not a Dataset of a simulation with its checkpoint state (with
+        ``steady``), ``params`` is not a Parameters, ``match`` is not > 0 or
+        ``min_time`` is negative.
+
+    Examples
+    --------
+    A short run is judged by time stepping alone (too early for Newton):
+
+    >>> ds = osmofilm.simulate(osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6),
+    ...                        t_end=1e3, domain=osmofilm.Domain(300))
+    >>> v = osmofilm.verdict(ds)
+    >>> v.regime, v.source, v.reason
+    ('undecided', 'time stepping', 'run shorter than min_time = 1e+06 T')
+    >>> osmofilm.verdict(ds.h)
+    Traceback (most recent call last):
+    ...
+    ValueError: run must be a result of osmofilm.simulate (an xarray.Dataset), got DataArray
+    """
+    if not isinstance(run, xr.Dataset):
+        raise ValueError(
+            f"run must be a result of osmofilm.simulate (an xarray.Dataset), "
+            f"got {type(run).__name__}"
+        )
+    if steady and "checkpoint_h" not in run:
+        raise ValueError(
+            "run must be a result of osmofilm.simulate with its checkpoint state "
+            "(checkpoint_h); observables or a sweep's point are not enough"
+        )
+    if params is None:
+        params = parameters_of(run)
+    elif not isinstance(params, Parameters):
+        raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
+    if not (np.isfinite(match) and match > 0):
+        raise ValueError(f"match must be > 0 (units of L), got {match!r}")
+    if not (np.isfinite(min_time) and min_time >= 0):
+        raise ValueError(f"min_time must be >= 0 (units of T), got {min_time!r}")
+    obs = observables(run)
+    stepped = classify(obs)
+    t = obs["time"].values.astype(float)
+    r_all = obs["front_position"].values.astype(float)
+    fit = spreading_speed(obs)
+    v1, v2 = _late_slopes(t, r_all)
+    base = dict(
+        stepped=stepped,
+        time=float(t[-1]),
+        front=float(r_all[-1]),
+        speed=float(fit.speed),
+        decelerating=bool(np.isfinite(v1) and np.isfinite(v2) and v2 < v1),
+    )
+    if not steady:
+        return Verdict(stepped, "time stepping", reason="steady solvers not asked", **base)
+    if run.attrs.get("status") == "front_reached_end":
+        return Verdict(
+            "spreading", "time stepping", reason="the front reached the domain end", **base
+        )
+    if t[-1] < min_time:
+        return Verdict(
+            stepped, "time stepping", reason=f"run shorter than {min_time = :g} T", **base
+        )
+    if arrested is None:
+        from ..run.steady import arrested_state as arrested
+    if front is None:
+        from ..run.fronts import travelling_front as front
+    r, v = base["front"], base["speed"]
+    evidence: dict = {}
+    try:
+        state = arrested(params, guess=run, method="pinned")
+    except Exception as exc:  # no arrested state from here: a spreading film, or no film
+        evidence["steady_error"] = _short(exc)
+        state = None
+    at = ahead = False
+    stability = ""
+    if state is not None:
+        a = state.attrs
+        if a.get("status") != "steady":
+            evidence["steady_error"] = f"status {a.get('status')!r}"
+        else:
+            r_s = float(a.get("steady_front", np.nan))
+            if not np.isfinite(r_s) and "h" in state:
+                r_s = float(front_position(state["x"].values, state["h"].values[0]))
+            if not np.isfinite(r_s):
+                r_s = float(a.get("steady_centre", np.nan))
+            stability = str(a.get("steady_stability", ""))
+            if not stability and "steady_stable" in a:
+                stability = "stable" if int(a["steady_stable"]) == 1 else "unstable"
+            evidence.update(
+                steady_front=r_s,
+                steady_stability=stability,
+                steady_leading_growth_rate=float(a.get("steady_leading_growth_rate", np.nan)),
+                steady_residual=float(a.get("steady_residual", np.nan)),
+            )
+            near = bool(abs(r_s - r) <= match)
+            attracting = stability in ("stable", "marginal")
+            at = near and attracting
+            ahead = attracting and not near and np.isfinite(v) and (r_s - r) * v > 0
+            if near and stability == "unstable" and stepped == "arrested":
+                return Verdict(
+                    "undecided",
+                    "steady solver",
+                    reason=f"the front is stationary at an unstable steady state "
+                    f"(|r_s - r| = {abs(r_s - r):.3g} L)",
+                    **base,
+                    **evidence,
+                )
+    if stepped == "arrested" and not at:
+        return Verdict(
+            "arrested",
+            "time stepping",
+            reason="stationary front (the steady solver did not confirm it)",
+            **base,
+            **evidence,
+        )
+    if at:
+        source = "time stepping" if stepped == "arrested" else "steady solver"
+        return Verdict(
+            "arrested",
+            source,
+            reason=f"at a {stability} steady state: |r_s - r| = "
+            f"{abs(evidence['steady_front'] - r):.3g} L <= {match:g} L",
+            **base,
+            **evidence,
+        )
+    v_f = float("nan")
+    try:
+        v0 = v if np.isfinite(v) and v > 1e-6 else 1e-6
+        v_f = float(front(params, guess=run, speed=v0).speed)
+        evidence["front_speed"] = v_f
+    except Exception as exc:  # no travelling front (radial, no film, no convergence)
+        evidence["front_error"] = _short(exc)
+    gap = f"r_s - r = {evidence.get('steady_front', np.nan) - r:.3g} L"
+    if ahead and not v_f > 0:
+        return Verdict(
+            "arrested",
+            "steady solver",
+            reason=f"moving towards a {stability} steady state ({gap}, v = {v:.3g} L/T) "
+            f"and no travelling front spreads (v_f = {v_f:.3g} L/T)",
+            **base,
+            **evidence,
+        )
+    if ahead and base["decelerating"]:
+        return Verdict(
+            "arrested",
+            "steady solver",
+            reason=f"slowing down towards a {stability} steady state ({gap}, "
+            f"v = {v:.3g} L/T; a travelling front spreads at v_f = {v_f:.3g} L/T)",
+            **base,
+            **evidence,
+        )
+    if v_f > 0:
+        source = "time stepping" if stepped == "spreading" else "steady solver"
+        return Verdict(
+            "spreading",
+            source,
+            reason=f"a travelling front spreads at v_f = {v_f:.3g} L/T and no stable steady "
+            f"state lies at or ahead of the front",
+            **base,
+            **evidence,
+        )
+    if stepped == "spreading" and np.isfinite(v_f):
+        return Verdict(
+            "undecided",
+            "steady solver",
+            reason=f"no travelling front spreads (v_f = {v_f:.3g} L/T) and no stable "
+            "steady state lies at or ahead of the front",
+            **base,
+            **evidence,
+        )
+    return Verdict(
+        stepped,
+        "time stepping",
+        reason="the steady solvers did not decide",
+        **base,
+        **evidence,
+    )
