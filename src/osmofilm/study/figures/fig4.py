@@ -43,6 +43,19 @@ FLUX_GROWTH_RATE = 1.3e-6
 FLUX_SOFTNESS = (300.0, 9000.0)
 
 
+#: The verdict's evidence kept per cell: the sweep's variable and its name here.
+VERDICT_VARIABLES = {
+    "regime_source": "regime_source",
+    "verdict_stepped": "regime_stepped",
+    "verdict_reason": "verdict_reason",
+    "verdict_steady_front": "steady_front",
+    "verdict_steady_stability": "steady_stability",
+    "verdict_steady_leading_growth_rate": "steady_leading_growth_rate",
+    "verdict_steady_residual": "steady_residual",
+    "verdict_front_speed": "front_speed",
+}
+
+
 def phase_axes(quick: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """(softness, growth_rate) of the phase diagram (1, 1/T).
 
@@ -79,15 +92,20 @@ def phase_settings(quick: bool) -> SweepSettings:
     fronts creep next to the boundary undecided: 8 of 25).  The full one samples
     240 log-spaced and 120 evenly spaced times (60 and 30 when quick), so that a
     fast front that reaches the domain end by t = 3e7 still has a late window for
-    its speed fit (with 60 to 1e9 it had 3 samples there, and no speed).
+    its speed fit (with 60 to 1e9 it had 3 samples there, and no speed).  Every
+    cell is classed by :func:`osmofilm.verdict <osmofilm.study.analysis.verdict>`
+    (``verdict=True``): time stepping, then Newton and the travelling front from
+    the run's own last state, so that no cell's class contradicts the steady
+    solvers and the creeping cells next to the boundary are decided.
 
     Examples
     --------
     >>> from osmofilm.study.figures.fig4 import phase_settings
-    >>> phase_settings(True).t_end, phase_settings(False).t_end
-    (100000000.0, 1000000000.0)
+    >>> phase_settings(True).t_end, phase_settings(False).t_end, phase_settings(True).verdict
+    (100000000.0, 1000000000.0, True)
     """
     return SweepSettings(
+        verdict=True,
         t_end=1e8 if quick else 1e9,
         config=RunConfig(
             mesh=MeshSettings(),
@@ -187,7 +205,13 @@ def build(
         ``case_speed`` (L/T), ``case_front_final`` (L), ``case_t_final`` (T),
         ``case_growth_rate`` and ``case_softness``.
         Over (softness, growth_rate): ``speed``, ``speed_error`` (L/T),
-        ``regime``, ``status``, ``t_final`` (T), ``front_final`` (L);
+        ``regime`` (:func:`osmofilm.verdict <osmofilm.study.analysis.verdict>`),
+        ``regime_source`` ('time stepping' or 'steady solver'), the verdict's
+        evidence ``regime_stepped`` (time stepping's class), ``verdict_reason``,
+        ``steady_front`` (L), ``steady_stability``,
+        ``steady_leading_growth_rate`` (1/T), ``steady_residual``,
+        ``front_speed`` (the travelling front's, L/T), ``status``, ``t_final``
+        (T), ``front_final`` (L);
         ``osmotic_flux`` (h_a/T) and ``h`` (h_a) over (softness, growth_rate,
         profile_x); attributes ``profile_growth_rates``, ``profile_softness``
         (the profile cases to draw), ``flux_growth_rate`` and ``flux_softness``
@@ -208,6 +232,9 @@ def build(
     )
     for var in ("speed", "speed_error", "regime", "status", "t_final"):
         ds[var] = sw[var]
+    for var, name in VERDICT_VARIABLES.items():
+        if var in sw:
+            ds[name] = sw[var]
     ds["front_final"] = sw.final_front_position
     ds["osmotic_flux"] = sw.final_osmotic_flux
     ds["h"] = sw.final_h

@@ -23,7 +23,7 @@ from ...model.grid import uniform_grid
 from ...model.parameters import Parameters
 from ...run.config import OutputSettings, RunConfig, StopRules
 from ...run.driver import SimulationError, simulate
-from ..analysis import classify, observables, ridge, spreading_speed
+from ..analysis import classify, observables, ridge, spreading_speed, verdict
 from ..domains import DEFAULT_DOMAIN, DOMAINS, describe_domain, domain_choice
 from ..sweeps.settings import SweepSettings
 from ..sweeps.store import point_name
@@ -139,39 +139,33 @@ def run_case(
     return ds
 
 
-#: Largest distance (units of L) between a stable steady front and the run's last
-#: front for an undecided run to count as arrested.
-STEADY_MATCH = 1.0
-#: The direct solver is asked only about runs at least this long (units of T):
-#: its guess must be near arrest.
+#: The steady solvers are asked only about runs at least this long (units of T):
+#: their guess must be near its end state (:func:`osmofilm.verdict`'s ``min_time``).
 STEADY_CHECK_AFTER = 1e8
 
 
-def _steady_check(growth_rate, softness, ds, reduced, steady) -> dict:
-    """Ask the direct solver about a case that time stepping leaves undecided."""
+def _steady_check(growth_rate, softness, ds, reduced, steady, front=None) -> dict:
+    """The case's class by :func:`osmofilm.verdict` from its run's last state."""
     out = {
         "regime_stepped": reduced["regime"],
         "regime_source": "time stepping",
         "steady_front": np.nan,
     }
-    if reduced["regime"] != "undecided" or reduced["t_final"] < STEADY_CHECK_AFTER:
+    if "checkpoint_h" not in ds:  # a stand-in without a state: time stepping only
         return out
-    if steady is None:
-        from ...run.steady import arrested_state as steady
-    try:
-        state = steady(Parameters(softness=softness, growth_rate=growth_rate), guess=ds)
-    except (SimulationError, ValueError, RuntimeError, np.linalg.LinAlgError):
-        return out
-    a = state.attrs
-    front = float(a.get("steady_centre", np.nan))
-    out["steady_front"] = front
-    if (
-        a.get("status") == "steady"
-        and int(a.get("steady_stable", 0)) == 1
-        and abs(front - reduced["front_final"]) <= STEADY_MATCH
-    ):
-        out["regime"] = "arrested"
-        out["regime_source"] = "steady solver"
+    judged = verdict(
+        ds,
+        Parameters(softness=softness, growth_rate=growth_rate),
+        min_time=STEADY_CHECK_AFTER,
+        arrested=steady,
+        front=front,
+    )
+    out.update(
+        regime=judged.regime,
+        regime_source=judged.source,
+        steady_front=judged.steady_front,
+        verdict_reason=judged.reason,
+    )
     return out
 
 
@@ -238,6 +232,7 @@ def build(
     domains=None,
     runner=simulate,
     steady=None,
+    front=None,
 ):
     """Run the paper's explicit Fig. 4 cases and keep what panels a-f and i show.
 
@@ -260,18 +255,21 @@ def build(
     runner : callable
         :func:`~osmofilm.run.driver.simulate` or a stand-in with its arguments
         ``(params, t_end, config=...)``.
-    steady : callable, optional
-        The direct solver asked about a case time stepping leaves undecided
-        (default :func:`~osmofilm.run.steady.arrested_state`, called with
-        ``(params, guess=run)``) once the run reached t = 1e8; such a case is
-        'arrested' if it returns a stable steady state whose front lies within
-        1 L of the run's last one.
+    steady, front : callable, optional
+        The steady solvers :func:`osmofilm.verdict
+        <osmofilm.study.analysis.verdict>` asks from a case's last state once its
+        run reached t = 1e8 (default :func:`~osmofilm.run.steady.arrested_state`,
+        called with ``(params, guess=run, method='pinned')``, and
+        :func:`~osmofilm.run.fronts.travelling_front`, ``(params, guess=run,
+        speed=v0)``); the case's class is the verdict's (e.g. 'arrested' at a
+        stable steady state whose front lies within 1 L of the run's last one).
 
     Returns
     -------
     xarray.Dataset
-        Over (domain, case): ``regime`` (``regime_stepped``: time stepping's
-        class; ``regime_source``: 'time stepping' or 'steady solver'),
+        Over (domain, case): ``regime`` (the verdict; ``regime_stepped``: time
+        stepping's class; ``regime_source``: 'time stepping' or 'steady solver';
+        ``verdict_reason``: the rule that decided),
         ``steady_front`` (L, NaN where not asked), ``paper_regime``, ``agrees`` (1 where
         the class is the paper's), ``speed``, ``speed_error`` (L/T), ``t_final``
         (T), ``front_final``, ``ridge_final`` (L), ``steps``, ``wall_time_s``;
@@ -319,7 +317,7 @@ def build(
     reduced = []
     for job, ds in zip(jobs, results):
         r = _reduce(ds, x, samples)
-        r.update(_steady_check(job[0], job[1], ds, r, steady))
+        r.update(_steady_check(job[0], job[1], ds, r, steady, front))
         reduced.append(r)
         if progress:
             print(
@@ -365,6 +363,11 @@ def build(
     ds["status"] = (("domain", "case"), grid("status", object).astype(str))
     ds["regime_stepped"] = (("domain", "case"), grid("regime_stepped", object).astype(str))
     ds["regime_source"] = (("domain", "case"), grid("regime_source", object).astype(str))
+    reasons = [r.get("verdict_reason", "") for r in reduced]
+    ds["verdict_reason"] = (
+        ("domain", "case"),
+        np.array(reasons, object).reshape(nd, nc).astype(str),
+    )
     ds["steady_front"] = (("domain", "case"), grid("steady_front"), {"units": "L"})
     ds["snapshot_time"] = (("domain", "case", "snapshot"), grid("snapshot_time"), {"units": "T"})
     for key, unit in (("h", "h_a"), ("xi", "h_a"), ("psi", "h_a"), ("osmotic_flux", "h_a/T")):

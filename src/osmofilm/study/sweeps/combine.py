@@ -26,15 +26,36 @@ STRINGS = {
     "status": "how the run ended",
     "error": "error message of a failed point",
 }
+#: The evidence of :func:`osmofilm.verdict` (points of a sweep with
+#: ``SweepSettings.verdict``), kept as variables over the axes: (long_name, units).
+VERDICT_SCALARS = {
+    "verdict_front": ("the run's last front position", "L"),
+    "verdict_speed": ("the run's late front speed", "L/T"),
+    "verdict_decelerating": ("1 where the front slows down over the late window", "1"),
+    "verdict_steady_front": ("front of the steady state Newton converged to", "L"),
+    "verdict_steady_leading_growth_rate": ("its leading growth rate", "1/T"),
+    "verdict_steady_residual": ("Newton's scaled residual norm there", "1"),
+    "verdict_front_speed": ("speed of the travelling front at (s, g)", "L/T"),
+}
+VERDICT_STRINGS = {
+    "regime_source": "what decided the class: time stepping or steady solver",
+    "verdict_stepped": "the class from time stepping alone",
+    "verdict_reason": "the rule of osmofilm.verdict that decided",
+    "verdict_steady_stability": "stability of the steady state: stable, unstable, marginal",
+    "verdict_steady_error": "why the steady solve failed",
+    "verdict_front_error": "why the travelling front failed",
+}
 
 
-def _row(ds: xr.Dataset, sample_times: np.ndarray) -> xr.Dataset:
+def _row(ds: xr.Dataset, sample_times: np.ndarray, verdicts: bool = False) -> xr.Dataset:
     """One point as scalars, its series on the sweep's sample times and its profiles."""
 
     row = xr.Dataset()
-    for k in SCALARS:
+    scalars = {**SCALARS, **VERDICT_SCALARS} if verdicts else SCALARS
+    strings = {**STRINGS, **VERDICT_STRINGS} if verdicts else STRINGS
+    for k in scalars:
         row[k] = float(ds.attrs.get(k, np.nan))
-    for k in STRINGS:
+    for k in strings:
         row[k] = str(ds.attrs.get(k, ""))
     series = [n for n in ds.data_vars if ds[n].dims == ("sample_time",)]
     for name in series:
@@ -85,7 +106,10 @@ def combine(
         The layout :func:`~osmofilm.study.sweeps.driver.sweep` returns: over the
         axes ``speed``, ``speed_error`` (L/T), ``t_final`` (T), ``wall_time_s``
         (s), ``regime``, ``status``, ``error`` and ``final_<observable>`` (the
-        last sample of each run); over (axes..., sample_time) every observable,
+        last sample of each run); with ``settings.verdict`` also ``regime_source``
+        and the evidence of :func:`osmofilm.verdict
+        <osmofilm.study.analysis.verdict>` (:data:`VERDICT_SCALARS`,
+        :data:`VERDICT_STRINGS`); over (axes..., sample_time) every observable,
         NaN where a run had stopped; over (axes..., profile_x) the final
         profiles.  Points without data (failed) are NaN throughout.
 
@@ -119,7 +143,7 @@ def combine(
     shape = tuple(v.size for v in axes.values())
     sample_times = default_times(settings.t_end, settings.outputs)
     profile_x = uniform_grid(settings.length, settings.profile_spacing).nodes
-    rows = [_row(ds, sample_times) for ds in records]
+    rows = [_row(ds, sample_times, settings.verdict) for ds in records]
     out = xr.combine_nested(_nested(rows, shape), concat_dim=list(axes), combine_attrs="override")
     out = out.assign_coords(
         sample_time=("sample_time", sample_times, {"units": "T", "long_name": "time"}),
@@ -132,9 +156,12 @@ def combine(
         )
         out = out.assign_coords({name: (name, values, attrs)})
     out = out.transpose(*axes, ...)
-    for k, (long_name, units) in SCALARS.items():
+    verdicts = settings.verdict
+    scalars = {**SCALARS, **VERDICT_SCALARS} if verdicts else SCALARS
+    strings = {**STRINGS, **VERDICT_STRINGS} if verdicts else STRINGS
+    for k, (long_name, units) in scalars.items():
         out[k].attrs = {"long_name": long_name, "units": units}
-    for k, long_name in STRINGS.items():
+    for k, long_name in strings.items():
         out[k] = out[k].astype(str)
         out[k].attrs = {"long_name": long_name}
     base = dict(base_params.as_dict())

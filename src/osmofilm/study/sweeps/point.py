@@ -20,7 +20,7 @@ from ...io.results import cf_units, netcdf_attrs, save
 from ...model.grid import uniform_grid
 from ...model.parameters import Parameters
 from ...run.driver import SimulationError, simulate
-from ..analysis import classify, observables, spreading_speed
+from ..analysis import classify, observables, spreading_speed, verdict
 from .settings import SweepSettings
 from .store import point_key, versions
 
@@ -56,8 +56,13 @@ def run_point(params: Parameters, settings: SweepSettings) -> xr.Dataset:
         ``speed``, ``speed_error`` (L/T), ``speed_steady``, ``regime``,
         ``status``, ``error``, ``t_final`` (T), ``steps``, ``regrids``,
         ``wall_time_s``, ``point_key``, ``param_*``, ``sweep_*``,
-        ``residual_backend`` and ``version_*``.  A point that produced no
-        data has these attributes only.
+        ``residual_backend`` and ``version_*``; with ``settings.verdict``,
+        ``regime`` is that of :func:`osmofilm.verdict
+        <osmofilm.study.analysis.verdict>` from the run's last state, and its
+        evidence is kept as ``verdict_*`` (:meth:`Verdict.as_attrs
+        <osmofilm.study.analysis.Verdict.as_attrs>`; ``regime_source`` =
+        ``verdict_source``).  A point that produced no data has these attributes
+        only.
 
     Examples
     --------
@@ -134,11 +139,17 @@ def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
         )
     out = out.assign_coords(profile_x=("profile_x", x, {"long_name": "position", **cf_units("L")}))
     status = ds.attrs["status"]
+    regime = classify(obs)
+    if settings.verdict and not error:
+        judged = verdict(ds, params)
+        regime = judged.regime
+        out.attrs.update(judged.as_attrs())
+        out.attrs["regime_source"] = judged.source
     out.attrs.update(
         speed=fit.speed,
         speed_error=fit.error,
         speed_steady=int(fit.steady),
-        regime=classify(obs) if not error else "failed",
+        regime=regime if not error else "failed",
         t_final=float(ds.time[-1]),
         steps=int(ds.attrs["stats_steps"]),
         regrids=int(ds.attrs["stats_regrids"]),

@@ -36,6 +36,12 @@ class SweepSettings:
     profile_spacing : float
         Spacing of the common x grid of the final profiles kept in the result
         (units of L), > 0.
+    verdict : bool
+        Class each point by :func:`osmofilm.verdict <osmofilm.study.analysis.verdict>`
+        (time stepping, then the steady solvers from the run's last state, with the
+        evidence kept) instead of :func:`~osmofilm.study.analysis.classify` alone.
+        Default False; part of the key only when True (the keys of sweeps without
+        it are those of earlier versions).
 
     Raises
     ------
@@ -61,6 +67,7 @@ class SweepSettings:
     t_end: float = 4e7
     config: RunConfig = field(default_factory=_sweep_config)
     profile_spacing: float = 1.0
+    verdict: bool = False
 
     def __post_init__(self) -> None:
         require_positive("t_end", self.t_end)
@@ -100,11 +107,14 @@ class SweepSettings:
     def as_dict(self) -> dict:
         """Plain values (the configuration as its JSON blocks); :meth:`from_dict`
         rebuilds it."""
-        return {
+        out = {
             "t_end": float(self.t_end),
             "config": self.config.to_attrs(),
             "profile_spacing": float(self.profile_spacing),
         }
+        if self.verdict:
+            out["verdict"] = True
+        return out
 
     @classmethod
     def from_dict(cls, values: dict) -> SweepSettings:
@@ -113,6 +123,7 @@ class SweepSettings:
             t_end=values["t_end"],
             config=RunConfig.from_attrs(values["config"]),
             profile_spacing=values["profile_spacing"],
+            verdict=bool(values.get("verdict", False)),
         )
 
     def attrs(self) -> dict:
@@ -124,6 +135,7 @@ class SweepSettings:
             "sweep_t_end": float(self.t_end),
             "sweep_profile_spacing": float(self.profile_spacing),
             "sweep_residual_backend": resolve_backend(self.config.solver.residual),
+            "sweep_verdict": int(self.verdict),
             **self.config.to_attrs(),
         }
 
