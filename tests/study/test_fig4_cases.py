@@ -1,4 +1,4 @@
-"""The explicit Fig. 4 cases: what is stored, the steady solver's answer for an
+"""The explicit Fig. 4 cases: what is stored, the verdict (osmofilm.verdict) for an
 undecided case, the run cache, and the domain readings."""
 
 import numpy as np
@@ -59,7 +59,7 @@ class _Steady:
     def __init__(self, front_shift, stable=1):
         self.front_shift, self.stable = front_shift, stable
 
-    def __call__(self, params, guess):
+    def __call__(self, params, guess, **kwargs):
         front = float(osmofilm.observables(guess).front_position[-1])
         return xr.Dataset(
             attrs={
@@ -78,8 +78,16 @@ def test_an_undecided_case_is_arrested_only_if_a_stable_steady_front_matches(
     short_run, steady, expected, monkeypatch
 ):
     monkeypatch.setattr(fig4_cases, "STEADY_CHECK_AFTER", 0.0)  # the stand-in run is short
+
+    def no_front(params, guess, **kwargs):
+        raise ValueError("no travelling front (stand-in)")
+
     ds = fig4_cases.build(
-        True, runner=lambda p, t, config: short_run, progress=False, steady=steady
+        True,
+        runner=lambda p, t, config: short_run,
+        progress=False,
+        steady=steady,
+        front=no_front,
     )
     assert set(ds.regime.values.ravel()) == {expected}
     assert set(ds.regime_stepped.values.ravel()) == {"undecided"}
@@ -89,7 +97,7 @@ def test_an_undecided_case_is_arrested_only_if_a_stable_steady_front_matches(
 
 
 def test_a_short_undecided_run_is_not_sent_to_the_steady_solver(short_run):
-    def steady(params, guess):
+    def steady(params, guess, **kwargs):
         raise AssertionError("asked about a run shorter than STEADY_CHECK_AFTER")
 
     ds = fig4_cases.build(
