@@ -88,8 +88,9 @@ def phase_settings(quick: bool) -> SweepSettings:
     a coarser band would pin fronts to the nodes.  A run stops once its front is
     stationary or near the domain end, so the long full runs (to 1e9) cost only
     where the front still creeps, next to the arrest boundary.  The quick
-    diagram runs to 1e8: shorter, on the same mesh (it leaves the cells whose
-    fronts creep next to the boundary undecided: 8 of 25).  The full one samples
+    diagram runs to 1e8: shorter, on the same mesh (time stepping alone leaves
+    the cells whose fronts creep next to the boundary undecided, 8 of 25; the
+    verdict below decides them, as the full diagram does).  The full one samples
     240 log-spaced and 120 evenly spaced times (60 and 30 when quick), so that a
     fast front that reaches the domain end by t = 3e7 still has a late window for
     its speed fit (with 60 to 1e9 it had 3 samples there, and no speed).  Every
