@@ -733,7 +733,8 @@ def verdict(
     run : xarray.Dataset
         A result of :func:`osmofilm.simulate <osmofilm.run.driver.simulate>` with its
         checkpoint state (``checkpoint_h``; also one loaded with
-        :func:`osmofilm.load`).
+        :func:`osmofilm.load`); with ``steady=False`` also its observables
+        (:func:`observables`).
     params : Parameters, optional
         The run's parameters (default: those of its ``param_*`` attributes).
     steady : bool
@@ -796,7 +797,7 @@ def verdict(
         raise ValueError(f"match must be > 0 (units of L), got {match!r}")
     if not (np.isfinite(min_time) and min_time >= 0):
         raise ValueError(f"min_time must be >= 0 (units of T), got {min_time!r}")
-    obs = observables(run)
+    obs = run if "front_position" in run else observables(run)
     stepped = classify(obs)
     t = obs["time"].values.astype(float)
     r_all = obs["front_position"].values.astype(float)
