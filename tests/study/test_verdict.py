@@ -166,12 +166,12 @@ def test_a_sweep_keeps_the_verdict_and_its_evidence(arresting_run):
     assert sw.verdict_stepped.values.tolist() == ["undecided"]
 
 
-@pytest.mark.slow
 def test_the_creeping_run_to_1e9_is_at_its_arrested_state():
-    """The fig4 cell s = 1e4, g = 1.3e-6 run as the full diagram runs it (to 1e9):
-    the steady front matches the run's last front within 1 L."""
+    """The fig4 cell s = 1e4, g = 1.3e-6 run as the full diagram runs it (to 1e9,
+    about 4 s): the steady front matches the run's last front within 1 L."""
     params = osmofilm.Parameters(softness=1e4, growth_rate=1.3e-6)
     run = osmofilm.simulate(params, 1e9, stop=osmofilm.StopRules(when_arrested=True))
     v = osmofilm.verdict(run)
-    assert v.regime == "arrested" and v.steady_stability == "stable"
+    assert classify(run) == "undecided"  # the front still creeps at 7e-11 L/T
+    assert (v.regime, v.source, v.steady_stability) == ("arrested", "steady solver", "stable")
     assert abs(v.steady_front - v.front) <= STEADY_MATCH
