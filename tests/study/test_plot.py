@@ -88,6 +88,11 @@ def test_fig3_spreading_row_is_linear_with_onset_line():
 
 def test_fig4_marks_undecided_points_and_has_error_bars():
     ds = load(DATA / "fig4-quick.nc")
+    # The committed diagram has none (osmofilm.verdict decides every cell): mark one.
+    regime = ds.regime.values.astype(str)
+    assert "undecided" not in regime
+    regime[0, 0] = "undecided"
+    ds = ds.assign(regime=(ds.regime.dims, regime))
     fig = plot_dataset(ds)
     try:
         axes = _data_axes(fig)
