@@ -99,6 +99,7 @@ def test_fig4_marks_undecided_points_and_has_error_bars():
         diagram = next(ax for ax in axes if ax.get_title().startswith("(g)"))
         labels = [t.get_text() for t in diagram.get_legend().get_texts()]
         assert "undecided" in labels
+        assert "decided by the steady solver" in labels  # the cells osmofilm.verdict decided
         speeds = next(ax for ax in axes if ax.get_title().startswith("(h)"))
         assert speeds.containers, "v(s) has no error bars"
     finally:

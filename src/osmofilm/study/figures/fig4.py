@@ -354,7 +354,9 @@ def _draw_flux_cases(ax, ds) -> None:
 def draw(ds: xr.Dataset):
     """Fig. 4: (a-f) the paper's explicit cases (film surface and substrate at their
     last time; files without them: the diagram's nearest cells, h only), (g) phase
-    diagram, (h) v(s) with error bars, (i) j_o profiles with the ridge.
+    diagram (cells the steady solvers decided ringed, :func:`osmofilm.verdict
+    <osmofilm.study.analysis.verdict>`), (h) v(s) with error bars, (i) j_o
+    profiles with the ridge.
 
     Parameters
     ----------
@@ -448,7 +450,22 @@ def draw(ds: xr.Dataset):
         ylabel=G_LABEL,
         title="(g) phase diagram: colour = v where spreading",
     )
-    regime_legend(ax, regime[regime != "spreading"], loc="upper right", framealpha=0.9)
+    legend = regime_legend(ax, regime[regime != "spreading"], loc="upper right", framealpha=0.9)
+    if "regime_source" in ds:  # files of osmofilm.verdict: ring the steady solver's cells
+        steady = ds.regime_source.values.astype(str).T == "steady solver"
+        if steady.any():
+            ring = ax.plot(
+                S[steady],
+                G[steady],
+                marker="o",
+                ms=12,
+                ls="none",
+                mfc="none",
+                mec="C3",
+                label="decided by the steady solver",
+            )[0]
+            handles = list(legend.legend_handles) if legend is not None else []
+            ax.legend(handles=handles + [ring], loc="upper right", fontsize=7, framealpha=0.9)
     fig.colorbar(im, ax=ax, label=V_LABEL)
     # (h) v(s) per g, error bars where stored; undecided points open at their late slope.
     ax = fig.add_subplot(grid[2, 1])
