@@ -97,12 +97,18 @@ def test_fig3_spreading_row_is_linear_with_onset_line():
 
 def test_fig4_marks_undecided_points_and_has_error_bars():
     ds = load(DATA / "fig4-quick.nc")
+    # The committed diagram has none (osmofilm.verdict decides every cell): mark one.
+    regime = ds.regime.values.astype(str)
+    assert "undecided" not in regime
+    regime[0, 0] = "undecided"
+    ds = ds.assign(regime=(ds.regime.dims, regime))
     fig = plot_dataset(ds)
     try:
         axes = _data_axes(fig)
         diagram = next(ax for ax in axes if ax.get_title().startswith("(g)"))
         labels = [t.get_text() for t in diagram.get_legend().get_texts()]
         assert "undecided" in labels
+        assert "decided by the steady solver" in labels  # the cells osmofilm.verdict decided
         speeds = next(ax for ax in axes if ax.get_title().startswith("(h)"))
         assert speeds.containers, "v(s) has no error bars"
     finally:
