@@ -159,3 +159,37 @@ def test_fig5_fronts():
     quoted(f"s = 3e4 and 1e5 at r = {front[1]:.1f} and {front[2]:.1f}")
     at9000 = float(ds.at_front.sel(softness=9e3, method="nearest"))
     quoted(f"ΔPi at the front {at9000:.1e}".replace("e-04", "e-4"))
+
+
+def test_fig4_regions_cusps_gap_and_domain_check():
+    ds = _open("fig4-regions-full.nc")
+    a = ds.attrs
+    quoted(f"{int(a['in_bistable_band'])} cells of the diagram lie in it")
+    brackets = np.asarray(a["cusps"], float).reshape(-1, 2)
+    quoted(f"between s = {sci(brackets[0, 0], 3)} and {sci(brackets[0, 1], 3)}")
+    quoted(f"between {sci(brackets[1, 0], 3)} and {sci(brackets[1, 1], 3)}")
+    quoted(f"between {sci(brackets[2, 0], 3)} and {sci(brackets[2, 1], 3)}")
+    s = ds.region_softness.values
+    gap = ds.band.values.astype(str) == "creeping gap"
+    g_a, g_f = ds.growth_rate_arrest_max.values, ds.growth_rate_front_stops.values
+    rel = ((g_f - g_a) / g_f)[gap]
+    quoted(f"From s = {sci(s[gap].min(), 3)} to {sci(s[gap].max(), 3)}")
+    quoted(f"g_front by {sci(rel.min(), 2)} to {sci(rel.max(), 2)} of it")
+    assert np.array_equal(ds.growth_rate_critical.values, g_a)  # "g_c equals g_arrest_max"
+    c = ds.sel(check_softness=[31622.7766, 5e4, 1e5])
+    front = c.check_front_arrest_max.values
+    gap_c = (c.check_growth_rate_front_stops - c.check_growth_rate_arrest_max).values / (
+        c.check_growth_rate_front_stops.values
+    )
+    quoted(f"from {front[0, 0]:.0f} to {front[0, 1]:.0f} L and the gap below g_front from")
+    quoted(f"{sci(gap_c[0, 0], 2)} to {sci(gap_c[0, 1], 2)}; at s = 5e4 from")
+    quoted(f"{front[1, 0]:.0f} to {front[1, 1]:.0f} L and from {sci(gap_c[1, 0], 2)} to")
+    quoted(f"{sci(gap_c[1, 1], 2)}.")
+    quoted(f"g_c is the first fold, {sci(float(c.check_growth_rate_critical.values[2, 1]), 5)}.")
+    assert (
+        int(c.check_stable_sheets.values[2, 0]) == 2
+        and int(c.check_stable_sheets.values[2, 1]) == 1
+    )
+    b = _open("fig4-boundary-full.nc")
+    quoted(f"All {int(b.attrs['agree'])} cells of\nthe diagram lie on their side of it")
+    assert int(b.attrs["disagree"]) == 0
