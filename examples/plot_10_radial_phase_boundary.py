@@ -14,13 +14,13 @@ example computes both boundaries at a few softnesses and compares them.
 # %%
 # Two boundaries
 # --------------
-# Each call finds a seed (an arrested state at g = 1e-6 at the softness nearest
-# 1e5, from a time-stepped guess), continues it in s to each softness and
-# searches the fold in g there; it takes 10-25 s for three softnesses.
-# ``QUICK`` (set by the test suite) computes one softness from a seed on a
-# shorter domain (500 L) and a coarse band (0.5 L), whose g_c differs from
-# the fine grid's by a few % (tests/project/test_examples.py holds the planar
-# one at s = 1e5 within 5 % of 4.283e-6).
+# Each call finds a seed at each softness (the arrested state of the default drop
+# at a low g, from a time-stepped guess), follows its branch up in g through
+# every fold and takes the default drop's boundary g_c from the stable sheets
+# (see :func:`osmofilm.phase_boundary`).  ``QUICK`` (set by the test suite)
+# computes one softness from a seed on a shorter domain (500 L), whose g_c
+# differs from the long domain's by about 1 % (tests/project/test_examples.py
+# holds the planar one at s = 1e5 within 5 % of 4.283e-6).
 import os
 
 import matplotlib.pyplot as plt
@@ -41,7 +41,6 @@ def seed_of(geometry):
         params,
         5e6,
         domain=osmofilm.Domain(500.0, geometry),
-        mesh=osmofilm.MeshSettings(fine_spacing=0.5),
         times=[2.5e6, 5e6],
     )
     return osmofilm.arrested_state(params, guess=guess)
@@ -50,8 +49,11 @@ def seed_of(geometry):
 boundary = {}
 for geometry in ("planar", "radial"):
     seed = seed_of(geometry)
+    # QUICK: the seed's domain is 500 L long, so its branch may run to 100 L from the end
+    # (not 300), and g_front (the planar front) is left out.
+    quick = {"end_margin": 100.0, "front": False} if QUICK else {}
     boundary[geometry] = osmofilm.phase_boundary(
-        SOFTNESS, seed=seed, domain=None if QUICK else osmofilm.Domain(2000.0, geometry)
+        SOFTNESS, seed=seed, domain=None if QUICK else osmofilm.Domain(2000.0, geometry), **quick
     )
     b = boundary[geometry]
     print(f"{geometry} ({b.attrs['geometry']}): {b.attrs['elapsed']:.1f} s")

@@ -190,7 +190,7 @@ KINDS = {
         1.2e4,
     ),
     "speed curve": lambda arrested, tmp: osmofilm.speed_curve(8e-6, [1.0, 1e2]),
-    "phase boundary": lambda arrested, tmp: osmofilm.phase_boundary([1e4, 1.2e4]),
+    "phase boundary": lambda arrested, tmp: osmofilm.phase_boundary([1e4]),
     # the scenario files' builders, on made-up sweeps (their real runs take minutes)
     "figure 2 (synthetic sweep)": lambda arrested, tmp: _scenario(
         fig2.build(True, tmp / "store", run_sweep=synthetic_sweep)

@@ -24,6 +24,7 @@ QUICK_RUNS = {
     "arrested_pinned_convergence": [],
     "arrested_state": [],
     "atol_by_field": ['{"xi": 1e-6}'],
+    "boundary_checks": [],
     "before_after": ["HEAD"],
     "behaviour_unchanged": ["HEAD"],
     "bice_evaluation": [],

@@ -170,14 +170,16 @@ def test_bad_input_is_refused(arrested):
 
 def test_front_speed_rises_with_g():
     """The rigid substrate (s = 1e-2): a front from its default guess (~2 s), continued
-    down in g: v(g) increasing, every front stable."""
+    down in g: v(g) increasing, every front judged stable (every third point: an
+    eigenvalue solve costs about a second on the front's grid)."""
     front = osmofilm.travelling_front(Parameters(softness=1e-2, growth_rate=6e-6))
-    branch = osmofilm.continuation(front, "growth_rate", 4e-6, max_steps=20)
+    branch = osmofilm.continuation(front, "growth_rate", 4e-6, max_steps=20, stability_every=3)
     assert branch.attrs["status"] == "reached" and branch.attrs["branch_of"] == "travelling_front"
     g, v = branch.growth_rate.values, branch.speed.values
     assert v[0] == pytest.approx(front.speed) and np.all(np.diff(g) < 0)
     assert np.all(np.diff(v) < 0) and v[-1] > 0
-    assert np.all(branch.stable.values == 1)
+    judged = branch.stable.values[branch.stable.values >= 0]
+    assert judged.size >= 2 and np.all(judged == 1)
 
 
 # -- folds continued in a second parameter ---------------------------------------------

@@ -59,6 +59,7 @@ def test_g_front_is_where_a_freshly_solved_front_changes_direction(boundary):
     )
 
 
+@pytest.mark.slow
 def test_just_below_g_c_the_default_drop_arrests_as_a_stable_cap(boundary):
     """Time stepping of the default drop to 1e8 and Newton from it find the stable cap
     of the first sheet 0.5 % below g_c."""

@@ -507,6 +507,9 @@ def _row_at(softness: float, params: Parameters, seed, options: dict) -> dict:
         row[f"h_max_{name}"] = float(branch.h_max[k]) if k >= 0 else math.nan
     if not branch.folds:
         row["status"] = f"no fold: {row['branch_status']}"
+    elif not math.isfinite(row["growth_rate_critical"]):
+        # A coarse seed grid: the verdict cannot resolve the sign of its sheet's rate.
+        row["status"] = f"the seed's sheet is {branch.sheets[0].stability}, not stable"
     elif branch.status not in ("ended", "reached"):
         row["status"] = f"branch incomplete: {row['branch_status']}"
     if options["front"]:
