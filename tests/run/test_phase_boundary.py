@@ -23,6 +23,8 @@ def test_the_three_boundaries_at_s_1e4_and_the_bistable_band(boundary):
         for v in ("growth_rate_critical", "growth_rate_arrest_max", "growth_rate_front_stops")
     )
     assert str(b.status.values) == "ok"
+    # A wide film (h0max = 300) seeded at the same g arrests on the drop's branch.
+    assert int(b.film_seed_on_branch) == 1 and set(b.fold_branch.values) <= {0, -1}
     # The S-shaped branch: a stable sheet up to the first fold, an unstable one back
     # to lower g, turns close to g_front.
     kinds = [str(k) for k in b.fold_type.values if str(k)]

@@ -50,6 +50,8 @@ from ..solve.pinned import NVAR
 
 __all__ = [
     "ArrestedBranch",
+    "arrest_max",
+    "drop_limit",
     "FrontStop",
     "Sheet",
     "arrested_branch",
@@ -460,6 +462,106 @@ def _newton(family, z: np.ndarray, lam: float, tol: float = 1e-2, max_iter: int 
     return z + factorize(family.jacobian(z, lam)).solve(-family.residual(z, lam))
 
 
+def _top(branch: ArrestedBranch, sheet: Sheet) -> tuple[float, int]:
+    k = sheet.start + int(np.argmax(branch.growth_rate[sheet.start : sheet.stop + 1]))
+    return float(branch.growth_rate[k]), k
+
+
+def arrest_max(branches) -> tuple[float, int, int]:
+    """(g_arrest_max, branch, point) over the stable sheets of several branches (NaN,
+    0, -1 if none is stable).
+
+    Examples
+    --------
+    >>> from osmofilm.run.boundaries import arrest_max
+    >>> arrest_max([])
+    (nan, 0, -1)
+    """
+    best = (math.nan, 0, -1)
+    for n, branch in enumerate(branches):
+        g, k = branch.arrest_max
+        if k >= 0 and not g <= best[0]:
+            best = (g, n, k)
+    return best
+
+
+def drop_limit(branches) -> tuple[float, int, int]:
+    """(g_c, branch, point): the chain of stable sheets (the module docstring) from the
+    first sheet of the first branch (the drop's seed), moving on to a stable sheet of
+    any of the branches that exists at the current sheet's upper fold.  NaN, 0, -1 if
+    the first sheet is not stable.
+
+    Examples
+    --------
+    >>> from osmofilm.run.boundaries import drop_limit
+    >>> drop_limit([])
+    (nan, 0, -1)
+    """
+    if not branches or not branches[0].sheets or branches[0].sheets[0].stability != "stable":
+        return math.nan, 0, -1
+    g_top, k = _top(branches[0], branches[0].sheets[0])
+    where = (0, k)
+    seen = {(0, 0)}
+    moved = True
+    while moved:
+        moved = False
+        for n, branch in enumerate(branches):
+            for m, sheet in enumerate(branch.sheets):
+                low, high = sheet.growth_rate
+                if (n, m) in seen or sheet.stability != "stable" or not low < g_top < high:
+                    continue
+                seen.add((n, m))
+                g_top, k = _top(branch, sheet)
+                where, moved = (n, k), True
+    return g_top, where[0], where[1]
+
+
+#: The film seed is on the drop's branch when its front is this close (relative) to a
+#: crossing of the branch with the seed's g.
+SAME_STATE = 2e-3
+
+
+def _film_branch(params: Parameters, drop: ArrestedBranch, options: dict) -> dict:
+    """The arrested state a wide film (h0max = 300) reaches at the drop seed's g, and its
+    branch if it is not on the drop's: {'front', 'on_branch' (1, 0, or -1 when no state
+    was found), 'branch', 'status'}."""
+    from ..run.config import InitialDrop
+    from ..run.driver import simulate
+    from ..run.front import front_position as front_of
+    from ..run.steady import arrested_state
+
+    g0 = float(drop.growth_rate[0])
+    p0 = params.replace(growth_rate=g0)
+    try:
+        run = simulate(
+            p0,
+            options["film_time"],
+            initial=InitialDrop(h0max=options["film_height"]),
+            domain=options["domain"],
+            times=[options["film_time"] / 100, options["film_time"]],
+        )
+        film = arrested_state(p0, guess=run, method="pinned")
+    except Exception as exc:  # noqa: BLE001 -- recorded: a film seed is a check, not a need
+        return {"front": math.nan, "on_branch": -1, "branch": None, "status": str(exc)[:200]}
+    front = float(front_of(film.x.values, film.h.values[0]))
+    g, f = drop.growth_rate, drop.front
+    crossings = [
+        f[k] + (g0 - g[k]) * (f[k + 1] - f[k]) / (g[k + 1] - g[k])
+        for k in range(g.size - 1)
+        if (g[k] - g0) * (g[k + 1] - g0) <= 0.0 and g[k + 1] != g[k]
+    ] + [f[0]]
+    if any(abs(front - c) <= SAME_STATE * c for c in crossings):
+        return {"front": front, "on_branch": 1, "branch": None}
+    branch = arrested_branch(
+        film,
+        growth_rate_max=options["growth_rate_max"],
+        end_margin=options["end_margin"],
+        max_steps=options["max_steps"],
+        horizon=options["horizon"],
+    )
+    return {"front": front, "on_branch": 0, "branch": branch}
+
+
 def _row_at(softness: float, params: Parameters, seed, options: dict) -> dict:
     """The boundaries at one softness (a dict of plain values: it crosses processes)."""
     from ..run.continuation import ContinuationError, _arrested_seed
@@ -489,22 +591,37 @@ def _row_at(softness: float, params: Parameters, seed, options: dict) -> dict:
     row["growth_rate_start"] = float(branch.growth_rate[0])
     row["steps"] = int(branch.growth_rate.size)
     row["branch_status"] = f"{branch.status} {branch.message}".strip()
+    branches = [branch]
+    if options["film_seed"]:
+        film = _film_branch(params, branch, options)
+        row["film_seed_front"], row["film_seed_on_branch"] = film["front"], film["on_branch"]
+        if film.get("status"):
+            row["film_seed_status"] = film["status"]
+        if film.get("branch") is not None:
+            branches.append(film["branch"])
     row["folds"] = [
         (
-            float(branch.growth_rate[i]),
-            float(branch.front[i]),
-            float(branch.h_max[i]),
-            branch.fold_type(i),
+            float(b.growth_rate[i]),
+            float(b.front[i]),
+            float(b.h_max[i]),
+            b.fold_type(i),
+            n,
         )
-        for i in branch.folds
+        for n, b in enumerate(branches)
+        for i in b.folds
     ]
     row["sheets"] = [
-        (*sheet.growth_rate, *sheet.front, sheet.stability, sheet.rate) for sheet in branch.sheets
+        (*sheet.growth_rate, *sheet.front, sheet.stability, sheet.rate, n)
+        for n, b in enumerate(branches)
+        for sheet in b.sheets
     ]
-    for name, (g, k) in (("critical", branch.drop_limit), ("arrest_max", branch.arrest_max)):
+    for name, (g, n, k) in (
+        ("critical", drop_limit(branches)),
+        ("arrest_max", arrest_max(branches)),
+    ):
         row[f"growth_rate_{name}"] = g
-        row[f"front_{name}"] = float(branch.front[k]) if k >= 0 else math.nan
-        row[f"h_max_{name}"] = float(branch.h_max[k]) if k >= 0 else math.nan
+        row[f"front_{name}"] = float(branches[n].front[k]) if k >= 0 else math.nan
+        row[f"h_max_{name}"] = float(branches[n].h_max[k]) if k >= 0 else math.nan
     if not branch.folds:
         row["status"] = f"no fold: {row['branch_status']}"
     elif not math.isfinite(row["growth_rate_critical"]):
@@ -540,6 +657,7 @@ def phase_boundary(
     end_margin: float = 300.0,
     max_steps: int = 400,
     front: bool = True,
+    film_seed: bool = True,
     workers: int = 1,
     horizon: float = STABILITY_HORIZON,
     log=None,
@@ -574,9 +692,9 @@ def phase_boundary(
     guess run to ``seed_time`` on ``domain``; where it spreads, at g / 3, g / 9, ...
     down to ``growth_rate_min``), its branch followed up in g through every fold to the
     domain end less ``end_margin``; the folds are listed along ``fold`` and the
-    sheets between them, with their stability, along ``sheet``.  The sheets are
-    those connected to the drop's seed; a sheet not connected to it (an isola)
-    is not seen (:func:`osmofilm.arrested_states
+    sheets between them, with their stability, along ``sheet``.  With ``film_seed``
+    a wide film is a second seed; branches connected to neither start (an isola) are
+    not seen (:func:`osmofilm.arrested_states
     <osmofilm.run.branches.arrested_states>` takes further seeds).  The fronts are
     planar (a round colony's front approaches it as it grows).
 
@@ -606,6 +724,12 @@ def phase_boundary(
         Cap on the continuation steps per softness.
     front : bool
         Compute g_front (False: NaN; saves 2.5-5 s per softness).
+    film_seed : bool
+        Also seed from a wide film (h0max = 300, run to 1e8 at the drop seed's g, then
+        Newton): where it arrests on a state off the drop's branch, that branch is
+        followed too and its folds and sheets join the others (``fold_branch``,
+        ``sheet_branch`` = 1); where it lands on the drop's branch (every softness
+        measured), ``film_seed_on_branch`` = 1.  About 3 s per softness.
     workers : int
         Processes working on the softnesses at once (1: in this process).
     horizon : float
@@ -623,9 +747,12 @@ def phase_boundary(
         (the seed's g), ``steps`` (branch points), ``status`` ('ok' or what is
         missing) and ``elapsed`` (s); over (``softness``, ``fold``), NaN-padded:
         ``growth_rate_fold``, ``front_fold``, ``h_max_fold``, ``fold_type``
-        ('max', 'min', ''); over (``softness``, ``sheet``): ``sheet_growth_rate_low``,
+        ('max', 'min', ''), ``fold_branch`` (0 the drop's, 1 the film's, -1 padding);
+        over (``softness``, ``sheet``): ``sheet_growth_rate_low``,
         ``sheet_growth_rate_high``, ``sheet_front_low``, ``sheet_front_high``,
-        ``sheet_stability``, ``sheet_leading_growth_rate``.  Attributes: ``kind``,
+        ``sheet_stability``, ``sheet_leading_growth_rate``, ``sheet_branch``; over
+        ``softness``: ``film_seed_front`` (L) and ``film_seed_on_branch`` (1 on the
+        drop's branch, 0 off it, -1 no state found or not computed).  Attributes: ``kind``,
         ``method = 'branch'``, ``geometry``, ``domain_length``, ``end_margin``,
         ``workers``, ``elapsed``, the fixed parameters (``param_*``),
         ``osmofilm_version``.
@@ -673,6 +800,9 @@ def phase_boundary(
         front=bool(front),
         domain=domain,
         seed_time=float(seed_time),
+        film_seed=bool(film_seed),
+        film_time=1e8,
+        film_height=300.0,
     )
     started = time.perf_counter()
     jobs = [(float(s), params, seeds.get(float(s)), options) for s in values]
@@ -781,12 +911,20 @@ def _boundary_dataset(values: np.ndarray, rows: list[dict]) -> xr.Dataset:
             "front_fold": (sf, padded("folds", 1, n_fold), {"units": "L"}),
             "h_max_fold": (sf, padded("folds", 2, n_fold), {"units": "h_a"}),
             "fold_type": (sf, np.asarray(padded("folds", 3, n_fold, ""), str)),
+            "fold_branch": (sf, np.asarray(padded("folds", 4, n_fold, -1), int), {"units": "1"}),
             "sheet_growth_rate_low": (ss, padded("sheets", 0, n_sheet), {"units": "1/T"}),
             "sheet_growth_rate_high": (ss, padded("sheets", 1, n_sheet), {"units": "1/T"}),
             "sheet_front_low": (ss, padded("sheets", 2, n_sheet), {"units": "L"}),
             "sheet_front_high": (ss, padded("sheets", 3, n_sheet), {"units": "L"}),
             "sheet_stability": (ss, np.asarray(padded("sheets", 4, n_sheet, ""), str)),
             "sheet_leading_growth_rate": (ss, padded("sheets", 5, n_sheet), {"units": "1/T"}),
+            "sheet_branch": (ss, np.asarray(padded("sheets", 6, n_sheet, -1), int), {"units": "1"}),
+            "film_seed_front": ("softness", column("film_seed_front"), {"units": "L"}),
+            "film_seed_on_branch": (
+                "softness",
+                np.asarray(column("film_seed_on_branch", -1), int),
+                {"units": "1"},
+            ),
         },
         coords={
             "softness": ("softness", values, {"units": "1"}),
