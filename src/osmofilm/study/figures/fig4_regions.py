@@ -131,7 +131,8 @@ def build(
         (the side of g_c); over ``region_softness``: ``growth_rate_critical``,
         ``growth_rate_arrest_max``, ``growth_rate_front_stops`` (1/T), ``band``,
         ``status``, and over (``region_softness``, ``region_softness_fold``):
-        ``growth_rate_fold``, ``front_fold`` (L), ``fold_type``; over ``check_softness``:
+        ``growth_rate_fold``, ``front_fold`` (L), ``fold_type``, ``fold_branch``, and the
+        film seed's ``film_seed_front`` (L) and ``film_seed_on_branch``; over ``check_softness``:
         ``check_growth_rate_critical``, ``check_growth_rate_arrest_max``,
         ``check_front_arrest_max`` (L), ``check_growth_rate_front_stops``,
         ``check_growth_rate_first_fold`` and ``check_stable_sheets`` on the chosen domain
@@ -172,6 +173,9 @@ def build(
         "growth_rate_fold",
         "front_fold",
         "fold_type",
+        "fold_branch",
+        "film_seed_front",
+        "film_seed_on_branch",
     ]
     ds = _renamed(found[[v for v in keep if v in found]], "region_softness")
     ds = ds.assign_coords(softness=diagram.softness, growth_rate=diagram.growth_rate)
