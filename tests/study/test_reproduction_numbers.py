@@ -176,6 +176,9 @@ def test_fig4_regions_cusps_gap_and_domain_check():
     quoted(f"From s = {sci(s[gap].min(), 3)} to {sci(s[gap].max(), 3)}")
     quoted(f"g_front by {sci(rel.min(), 2)} to {sci(rel.max(), 2)} of it")
     assert np.array_equal(ds.growth_rate_critical.values, g_a)  # "g_c equals g_arrest_max"
+    on_branch = ds.film_seed_on_branch.values
+    quoted(f"second seed: at all {s.size} softnesses it arrests on the drop's branch")
+    assert np.all(on_branch == 1) and set(np.unique(ds.fold_branch.values)) <= {0, -1}
     c = ds.sel(check_softness=[31622.7766, 5e4, 1e5])
     front = c.check_front_arrest_max.values
     gap_c = (c.check_growth_rate_front_stops - c.check_growth_rate_arrest_max).values / (
