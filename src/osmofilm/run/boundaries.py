@@ -14,9 +14,10 @@ At fixed softness s the model has three growth rates that bound its regimes
 Between ``g_front`` and ``g_arrest_max`` (where g_front < g_arrest_max) lies the
 *bistable band*: a stable cap and an advancing front coexist; a small drop
 arrests as the cap, a film wider than the unstable cap of the same g spreads.
-Where ``g_arrest_max < g_front`` (between the cusps of the fold set, by ~1e-4
-relative on the default domain) lies the *creeping gap*: no stable cap exists,
-yet a semi-infinite front would recede; the film grows slowly until it fills the
+Where ``g_arrest_max < g_front`` (between the cusps of the fold set and on a
+window above the upper one, by 5e-5 to 4e-4 relative on the default domain, less
+on a longer one) lies the *creeping gap*: no stable cap exists, yet a
+semi-infinite front would recede; the film grows slowly until it fills the
 domain, and its fate is set by the domain end, not by the model.
 
 ``g_c`` is decided by the *chain of stable sheets* the drop's trajectory enters:
@@ -629,6 +630,8 @@ def _row_at(softness: float, params: Parameters, seed, options: dict) -> dict:
         row["status"] = f"the seed's sheet is {branch.sheets[0].stability}, not stable"
     elif branch.status not in ("ended", "reached"):
         row["status"] = f"branch incomplete: {row['branch_status']}"
+    if row.get("film_seed_status"):
+        row["status"] += f"; film seed failed: {row['film_seed_status']}"
     if options["front"]:
         above = 1.1 * float(np.nanmax(branch.growth_rate))
         try:
