@@ -50,8 +50,8 @@ boundary = {}
 for geometry in ("planar", "radial"):
     seed = seed_of(geometry)
     # QUICK: the seed's domain is 500 L long, so its branch may run to 100 L from the end
-    # (not 300), and g_front (the planar front) is left out.
-    quick = {"end_margin": 100.0, "front": False} if QUICK else {}
+    # (not 300); g_front (the planar front) and the wide-film seed are left out.
+    quick = {"end_margin": 100.0, "front": False, "film_seed": False} if QUICK else {}
     boundary[geometry] = osmofilm.phase_boundary(
         SOFTNESS, seed=seed, domain=None if QUICK else osmofilm.Domain(2000.0, geometry), **quick
     )

@@ -185,12 +185,13 @@ KINDS = {
     ),
     "continuation": lambda arrested, tmp: osmofilm.continuation(arrested, "growth_rate", 1.4e-6),
     "fold curve": lambda arrested, tmp: osmofilm.fold_curve(
-        osmofilm.continuation(arrested, "growth_rate", 3e-6, stop_at_fold=True),
+        osmofilm.continuation(arrested, "growth_rate", 3e-6, stop_at_fold=True, stability_every=0),
         "softness",
         1.2e4,
     ),
     "speed curve": lambda arrested, tmp: osmofilm.speed_curve(8e-6, [1.0, 1e2]),
-    "phase boundary": lambda arrested, tmp: osmofilm.phase_boundary([1e4]),
+    # without the film seed (its one variable, a front in L, is scaled like front_fold)
+    "phase boundary": lambda arrested, tmp: osmofilm.phase_boundary([1e4], film_seed=False),
     # the scenario files' builders, on made-up sweeps (their real runs take minutes)
     "figure 2 (synthetic sweep)": lambda arrested, tmp: _scenario(
         fig2.build(True, tmp / "store", run_sweep=synthetic_sweep)

@@ -231,7 +231,10 @@ def test_the_fold_of_an_algebraic_family_is_followed_in_a_second_parameter():
 
 def test_the_arrest_boundary_followed_as_a_fold_curve_matches_single_fold_searches(arrested):
     # The fold of the s = 1e4 arrested branch in g, followed in s to 1.2e4 ...
-    folded = osmofilm.continuation(arrested, "growth_rate", 3e-6, stop_at_fold=True)
+    # (no stability verdicts along the branches: the fold is what is compared)
+    folded = osmofilm.continuation(
+        arrested, "growth_rate", 3e-6, stop_at_fold=True, stability_every=0
+    )
     curve = osmofilm.fold_curve(folded, "softness", 1.2e4)
     assert curve.attrs["status"] == "reached" and curve.attrs["kind"] == "fold_curve"
     assert float(curve.softness[0]) == pytest.approx(1e4)
@@ -239,7 +242,7 @@ def test_the_arrest_boundary_followed_as_a_fold_curve_matches_single_fold_search
     assert np.all(np.diff(curve.growth_rate.values) > 0)  # g_c rises with s here
     # ... against the fold found afresh at s = 1.2e4 (the cap continued in s, then in g)
     moved = osmofilm.continuation(arrested, "softness", 1.2e4, stability_every=0)
-    again = osmofilm.continuation(moved, "growth_rate", 3e-6, stop_at_fold=True)
+    again = osmofilm.continuation(moved, "growth_rate", 3e-6, stop_at_fold=True, stability_every=0)
     assert float(curve.growth_rate[-1]) == pytest.approx(again.attrs["folds"], rel=1e-4)
     with pytest.raises(ValueError, match="ending at a fold"):
         osmofilm.fold_curve(moved, "softness", 1e5)
