@@ -13,7 +13,8 @@ S = 1e4
 
 @pytest.fixture(scope="module")
 def boundary():
-    return osmofilm.phase_boundary([S])
+    # the wide-film seed is checked in the slow suite (test_a_wide_film_lands_...)
+    return osmofilm.phase_boundary([S], film_seed=False)
 
 
 def test_the_three_boundaries_at_s_1e4_and_the_bistable_band(boundary):
@@ -23,8 +24,6 @@ def test_the_three_boundaries_at_s_1e4_and_the_bistable_band(boundary):
         for v in ("growth_rate_critical", "growth_rate_arrest_max", "growth_rate_front_stops")
     )
     assert str(b.status.values) == "ok"
-    # A wide film (h0max = 300) seeded at the same g arrests on the drop's branch.
-    assert int(b.film_seed_on_branch) == 1 and set(b.fold_branch.values) <= {0, -1}
     # The S-shaped branch: a stable sheet up to the first fold, an unstable one back
     # to lower g, turns close to g_front.
     kinds = [str(k) for k in b.fold_type.values if str(k)]
@@ -44,6 +43,7 @@ def test_the_three_boundaries_at_s_1e4_and_the_bistable_band(boundary):
     assert (g_f - folds[1]) / g_f < 1e-3
 
 
+@pytest.mark.slow
 def test_g_front_is_where_a_freshly_solved_front_changes_direction(boundary):
     """The travelling front solved by Newton at fixed g (its own guess run, no
     continuation) advances just above g_front and recedes just below it."""
@@ -73,6 +73,7 @@ def test_just_below_g_c_the_default_drop_arrests_as_a_stable_cap(boundary):
     assert front < float(boundary.front_critical.sel(softness=S))
 
 
+@pytest.mark.slow
 def test_arrested_branch_folds_alternate_and_end_at_the_domain_end():
     seed = osmofilm.arrested_state(
         osmofilm.Parameters(softness=S, growth_rate=1.2e-6), method="pinned", t_guess=3e7
@@ -108,6 +109,22 @@ def test_above_the_upper_cusp_g_c_follows_the_switch_of_fold():
     assert np.array_equal(ds.growth_rate_critical.values, ds.growth_rate_arrest_max.values)
     # At s = 1e5 no stable cap exists between g_arrest_max and g_front: the creeping gap.
     assert str(ds.band.sel(softness=1e5).values) == "creeping gap"
+
+
+@pytest.mark.slow
+def test_a_wide_film_lands_on_the_drops_branch():
+    """The second seed: a film of h0max = 300 run to 1e8 at the drop seed's g arrests on
+    the drop's branch (the same cap), so no second branch is followed, and the
+    boundaries are those without it."""
+    with_film = osmofilm.phase_boundary([S], front=False)
+    without = osmofilm.phase_boundary([S], front=False, film_seed=False)
+    assert int(with_film.film_seed_on_branch[0]) == 1
+    assert set(with_film.fold_branch.values.ravel()) <= {0, -1}
+    assert float(with_film.film_seed_front[0]) == pytest.approx(264.8, abs=0.5)
+    assert int(without.film_seed_on_branch[0]) == -1
+    np.testing.assert_array_equal(
+        with_film.growth_rate_critical.values, without.growth_rate_critical.values
+    )
 
 
 @pytest.mark.slow

@@ -172,7 +172,7 @@ def test_the_phase_boundary_lowers_a_seed_g_above_the_boundary():
     arrests, and the fold is the one found from the default start (2.5e-7 since
     the boundaries' rework; 5.101969404824046e-07 from 3e-7 before it, on the seed's
     grid of a guess run to 1e8)."""
-    ds = osmofilm.phase_boundary([1e-2], growth_rate_start=1e-6, front=False)
+    ds = osmofilm.phase_boundary([1e-2], growth_rate_start=1e-6, front=False, film_seed=False)
     assert str(ds.status.values[0]) == "ok"
     assert float(ds.growth_rate_start[0]) == pytest.approx(1e-6 / 3.0)
     assert float(ds.growth_rate_critical[0]) == pytest.approx(5.101969404824046e-07, rel=1e-5)
