@@ -190,8 +190,11 @@ KINDS = {
         1.2e4,
     ),
     "speed curve": lambda arrested, tmp: osmofilm.speed_curve(8e-6, [1.0, 1e2]),
-    # without the film seed (its one variable, a front in L, is scaled like front_fold)
-    "phase boundary": lambda arrested, tmp: osmofilm.phase_boundary([1e4], film_seed=False),
+    # from the arrested state above as its seed (no guess run of its own), without the
+    # film seed (its one variable, a front in L, is scaled like front_fold)
+    "phase boundary": lambda arrested, tmp: osmofilm.phase_boundary(
+        [1e4], seed=arrested, film_seed=False
+    ),
     # the scenario files' builders, on made-up sweeps (their real runs take minutes)
     "figure 2 (synthetic sweep)": lambda arrested, tmp: _scenario(
         fig2.build(True, tmp / "store", run_sweep=synthetic_sweep)

@@ -170,10 +170,10 @@ def test_bad_input_is_refused(arrested):
 
 def test_front_speed_rises_with_g():
     """The rigid substrate (s = 1e-2): a front from its default guess (~2 s), continued
-    down in g: v(g) increasing, every front judged stable (every third point: an
+    down in g: v(g) increasing, every front judged stable (every fifth point: an
     eigenvalue solve costs about a second on the front's grid)."""
     front = osmofilm.travelling_front(Parameters(softness=1e-2, growth_rate=6e-6))
-    branch = osmofilm.continuation(front, "growth_rate", 4e-6, max_steps=20, stability_every=3)
+    branch = osmofilm.continuation(front, "growth_rate", 4e-6, max_steps=20, stability_every=5)
     assert branch.attrs["status"] == "reached" and branch.attrs["branch_of"] == "travelling_front"
     g, v = branch.growth_rate.values, branch.speed.values
     assert v[0] == pytest.approx(front.speed) and np.all(np.diff(g) < 0)

@@ -42,7 +42,14 @@ def _data_axes(fig):
     return axes
 
 
-@pytest.mark.parametrize("path", FILES, ids=[str(p.relative_to(DATA)) for p in FILES])
+def _render_case(path):
+    """Each scenario's quick file in the default suite; its full file (the same drawing
+    code on more data) and the convergence study's files in the slow one."""
+    marks = [] if path.stem.endswith("-quick") else [pytest.mark.slow]
+    return pytest.param(path, marks=marks, id=str(path.relative_to(DATA)))
+
+
+@pytest.mark.parametrize("path", [_render_case(p) for p in FILES])
 def test_committed_file_renders_with_labelled_panels(path, tmp_path):
     ds = load(path)
     fig = plot_dataset(ds)
