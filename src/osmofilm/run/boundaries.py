@@ -184,6 +184,7 @@ class ArrestedBranch:
 
 def _follow(seed, tol, growth_rate_max, end_margin, max_steps, log):
     """(Branch, family): the pinned problem of ``seed`` continued up in log g."""
+    from ..run.branches import BRANCH_STEPS, _front
     from ..run.continuation import _weights, start_of
 
     _, params, factory, z0 = start_of(seed, tol)
@@ -194,7 +195,7 @@ def _follow(seed, tol, growth_rate_max, end_margin, max_steps, log):
     def measure(z, lam):
         problem = family.problem(lam)
         return {
-            "front": _front_of(problem, z),
+            "front": _front(problem, z),
             "h_max": float(problem.state(z)[H::NVAR].max()),
         }
 
@@ -209,9 +210,7 @@ def _follow(seed, tol, growth_rate_max, end_margin, max_steps, log):
         lam0,
         math.log10(growth_rate_max),
         weights=_weights,
-        step=0.02,
-        min_step=1e-4,
-        max_step=0.1,
+        **BRANCH_STEPS,
         max_steps=max_steps,
         tol=tol,
         measure=measure,
@@ -219,11 +218,6 @@ def _follow(seed, tol, growth_rate_max, end_margin, max_steps, log):
         log=log,
     )
     return branch, family
-
-
-def _front_of(problem, z) -> float:
-    x = problem.dae(problem.centre(z)).grid.nodes
-    return float(front_position(x, problem.state(z)[H::NVAR]))
 
 
 def arrested_branch(
@@ -528,7 +522,6 @@ def _film_branch(params: Parameters, drop: ArrestedBranch, options: dict) -> dic
     was found), 'branch', 'status'}."""
     from ..run.config import InitialDrop
     from ..run.driver import simulate
-    from ..run.front import front_position as front_of
     from ..run.steady import arrested_state
 
     g0 = float(drop.growth_rate[0])
@@ -544,7 +537,7 @@ def _film_branch(params: Parameters, drop: ArrestedBranch, options: dict) -> dic
         film = arrested_state(p0, guess=run, method="pinned")
     except Exception as exc:  # noqa: BLE001 -- recorded: a film seed is a check, not a need
         return {"front": math.nan, "on_branch": -1, "branch": None, "status": str(exc)[:200]}
-    front = float(front_of(film.x.values, film.h.values[0]))
+    front = float(front_position(film.x.values, film.h.values[0]))
     g, f = drop.growth_rate, drop.front
     crossings = [
         f[k] + (g0 - g[k]) * (f[k + 1] - f[k]) / (g[k + 1] - g[k])

@@ -38,9 +38,9 @@ __all__ = ["arrested_states"]
 SAME_FRONT = 1e-3
 
 
-class _Halt(Exception):
-    """Raised by the point recorder to end a leg: the stepper has no stop rule on the
-    state (the front near the domain end), but it calls ``measure`` on every point."""
+#: The arclength steps of a branch of caps followed in log g (first, smallest, largest),
+#: shared with :func:`osmofilm.run.boundaries.arrested_branch`.
+BRANCH_STEPS = {"step": 0.02, "min_step": 1e-4, "max_step": 0.1}
 
 
 def _front(problem: PinnedProblem, z: np.ndarray) -> float:
@@ -56,32 +56,30 @@ def _leg(family, z0, lam0, stop, lam_range, end, *, max_steps, tol, log):
 
     def record(z, lam):
         points.append((float(lam), np.array(z, float)))
-        front = _front(family.problem(lam), z)
-        if not lam_range[0] <= lam <= lam_range[1]:
-            raise _Halt(f"g = {family.value(lam):.6g} left the range")
-        if front > end:
-            raise _Halt(f"front {front:.6g} L beyond {end:.6g} L")
-        return {"front": front}
+        return {"front": _front(family.problem(lam), z)}
 
-    try:
-        branch = pseudo_arclength(
-            family,
-            z0,
-            lam0,
-            stop,
-            weights=_weights,
-            step=0.02,
-            min_step=1e-4,
-            max_step=0.1,
-            max_steps=max_steps,
-            tol=tol,
-            measure=record,
-            log=log,
-        )
-        how = f"{branch.status} {branch.message}".strip()
-    except _Halt as exc:
-        how = f"halted: {exc}"
+    def leaves(point):
+        if not lam_range[0] <= point.lam <= lam_range[1]:
+            return f"g = {family.value(point.lam):.6g} left the range"
+        if point.extra["front"] > end:
+            return f"front {point.extra['front']:.6g} L beyond {end:.6g} L"
+        return ""
+
+    branch = pseudo_arclength(
+        family,
+        z0,
+        lam0,
+        stop,
+        weights=_weights,
+        **BRANCH_STEPS,
+        max_steps=max_steps,
+        tol=tol,
+        measure=record,
+        end=leaves,
+        log=log,
+    )
     if log is not None:
+        how = f"{branch.status} {branch.message}".strip()
         log(f"leg towards g = {family.value(stop):.6g}: {len(points)} points, {how}")
     return points
 
