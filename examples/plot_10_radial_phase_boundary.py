@@ -33,15 +33,17 @@ SOFTNESS = [1e5] if QUICK else [1e2, 1e4, 1e6]
 
 
 def seed_of(geometry):
-    """QUICK: a cheap seed at s = 1e5, g = 1e-6; else None (phase_boundary's default)."""
+    """QUICK: a cheap seed at s = 1e5, g = 1e-6, from a guess run to 1e7 (from 5e6, still
+    far from its arrest, the steady solver may or may not find the cap: it did
+    not on round-off changes of the residual); else None (phase_boundary's default)."""
     if not QUICK:
         return None
     params = osmofilm.Parameters(softness=1e5, growth_rate=1e-6)
     guess = osmofilm.simulate(
         params,
-        5e6,
+        1e7,
         domain=osmofilm.Domain(500.0, geometry),
-        times=[2.5e6, 5e6],
+        times=[5e6, 1e7],
     )
     return osmofilm.arrested_state(params, guess=guess)
 

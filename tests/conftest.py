@@ -1,9 +1,10 @@
 import numpy as np
 import pytest
 
+from helpers import PSI, XI, M, P
 from osmofilm import OutputSettings, Parameters, RunConfig, parabolic_drop, refined_grid, simulate
 from osmofilm.model.initial import drop_radius
-from osmofilm.solve.dae import PSI, XI, FilmDAE, M, P
+from osmofilm.solve.dae import FilmDAE
 
 
 @pytest.fixture(scope="session")
@@ -36,11 +37,12 @@ def short_active_run():
     )
 
 
-def _perturbed_problem(params, seed, track_exchange=False, grid=None, h0max=20.0):
+def _perturbed_problem(params, seed, track_exchange=False, grid=None, h0max=20.0, mesh=None):
     """(dae, y, yp): a drop state with every field perturbed, and a random yp, for
-    comparing residuals and Jacobians away from any special structure."""
+    comparing residuals and Jacobians away from any special structure (``mesh``: a
+    moving mesh whose grid at t = 0 is ``grid``)."""
     grid = grid or refined_grid(150.0, centres=[50.0], fine_spacing=0.5, band=5.0, max_spacing=4.0)
-    dae = FilmDAE(params, grid, track_exchange=track_exchange)
+    dae = FilmDAE(params, grid, track_exchange=track_exchange, mesh=mesh)
     rng = np.random.default_rng(seed)
     y, _ = dae.consistent_initial(parabolic_drop(grid, params, h0max=h0max))
     n, N = dae.nvar, grid.size
@@ -54,7 +56,7 @@ def _perturbed_problem(params, seed, track_exchange=False, grid=None, h0max=20.0
 @pytest.fixture
 def perturbed_problem():
     """Factory fixture: ``perturbed_problem(params, seed, track_exchange=False, grid=None,
-    h0max=20.0)``."""
+    h0max=20.0, mesh=None)``."""
     return _perturbed_problem
 
 

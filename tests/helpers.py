@@ -6,6 +6,15 @@ Importable as ``helpers``: ``pythonpath = ["tests"]`` in pyproject.toml."""
 import numpy as np
 
 from osmofilm import Parameters, refined_grid
+from osmofilm.solve.layout import Layout
+
+# The positions of the paper's unknowns in a node's block of y and of their equations
+# in F (osmofilm.solve.layout: the same with and without the exchange, which closes
+# the block).
+_PAPER = Layout(3, track_exchange=True)
+_NAMES = ("h", "psi", "xi", "pressure", "chemical_potential", "exchange")
+H, PSI, XI, P, M, E = (_PAPER.index[name] for name in _NAMES)
+EQ_H, EQ_PSI, EQ_XI, EQ_P, EQ_M, EQ_E = (_PAPER.row[name] for name in _NAMES)
 
 # Parameters chosen so that every term of the Jacobian matters in its row: growth and
 # osmotic exchange strong, a soft substrate with tension.  Correctness of a derivative
@@ -20,22 +29,22 @@ STRONG = Parameters(
 )
 
 
-def residual(dae, y, yp):
+def residual(dae, y, yp, t=0.0):
     out = np.empty(dae.size)
-    dae.residual(0.0, y, yp, out)
+    dae.residual(t, y, yp, out)
     return out
 
 
-def fd_jacobian(dae, y, yp, cj):
-    """dF/dy + cj dF/dy' by central differences of the residual."""
+def fd_jacobian(dae, y, yp, cj, t=0.0):
+    """dF/dy + cj dF/dy' by central differences of the residual (at time t)."""
     jac = np.zeros((dae.size, dae.size))
     for j in range(dae.size):
         eps = 1e-6 * max(1.0, abs(y[j]))
         e = np.zeros(dae.size)
         e[j] = eps
-        jac[:, j] = (residual(dae, y + e, yp + cj * e) - residual(dae, y - e, yp - cj * e)) / (
-            2 * eps
-        )
+        jac[:, j] = (
+            residual(dae, y + e, yp + cj * e, t) - residual(dae, y - e, yp - cj * e, t)
+        ) / (2 * eps)
     return jac
 
 
@@ -45,7 +54,20 @@ def jacobian_error(analytic, numeric):
     return float((np.abs(analytic - numeric).max(axis=1) / scale).max())
 
 
-def strong_problem(perturbed_problem, geometry, track_exchange=False):
+def strong_problem(perturbed_problem, geometry, track_exchange=False, moving=False):
+    """(dae, y, yp) of :data:`STRONG` on a small grid; ``moving``: on a moving mesh
+    whose band travels at 0.05 L/T from x = 20 (evaluate at t != 0)."""
+    if moving:
+        from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
+
+        mesh = MovingMesh(
+            BandMapping(length=60.0, fine_spacing=0.5, band=3.0, max_spacing=2.0),
+            BandMotion(centre=20.0, speed=0.05, target=0.05),
+            geometry=geometry,
+        )
+        return perturbed_problem(
+            STRONG, 1, track_exchange, grid=mesh.grid(0.0), h0max=6.0, mesh=mesh
+        )
     grid = refined_grid(60.0, centres=[20.0], fine_spacing=0.5, band=3.0, max_spacing=2.0)
     return perturbed_problem(
         STRONG, 1, track_exchange, grid=grid.with_geometry(geometry), h0max=6.0

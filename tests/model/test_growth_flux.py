@@ -14,11 +14,12 @@ finite-difference checks cannot see) fails here.
 import numpy as np
 import pytest
 
+from helpers import EQ_PSI, PSI, H
 from osmofilm import Parameters
 from osmofilm.model import physics
 from osmofilm.model import terms as model
 from osmofilm.model.grid import uniform_grid
-from osmofilm.solve.dae import EQ_PSI, PSI, FilmDAE, H
+from osmofilm.solve.dae import FilmDAE
 
 #: Every parameter j_g reads, away from its default, so that each one is pinned:
 #: h* phi_eq = 20, h_u phi_eq = 1.2.

@@ -300,34 +300,47 @@ def test_a_planar_initial_state_in_a_radial_domain_is_rejected():
 
 
 # -- Jacobian and variational structure in radial geometry ---------------------------------
+def _transport_derivatives():
+    """The generated derivatives that the radial face weights (2 pi r / dr) and annulus
+    volumes multiply: the mobilities', the Laplacians' combinations' and the rows' with
+    respect to the Laplacians, by (stage function, index, key)."""
+    from osmofilm.model.pointwise import numpy_module
+
+    terms = numpy_module("paper")
+    node = [
+        ("node_derivatives", k, key)
+        for k, key in enumerate(terms.NODE_DERIVATIVES)
+        if not key[0].startswith("value:")  # the ALE flux: moving meshes only
+    ]
+    row = [
+        ("row_derivatives", k, key)
+        for k, key in enumerate(terms.ROW_DERIVATIVES)
+        if key[1].startswith("div_")
+    ]
+    return node + row
+
+
 @pytest.mark.parametrize(
-    "name, index",
-    [("face_flux_derivatives", k) for k in range(6)]
-    + [("substrate_rate_derivatives", k) for k in range(4)]
-    + [("pressure_residual_derivatives", k) for k in range(3)]
-    + [("osmotic_flux_derivatives", k) for k in range(3)]
-    + [("mobility_derivatives", k) for k in range(6)],
+    "function, index, key", _transport_derivatives(), ids=lambda v: str(v).replace(" ", "")
 )
-def test_the_radial_jacobian_check_sees_every_flux_and_pressure_derivative(
-    name, index, perturbed_problem, monkeypatch
+def test_the_radial_jacobian_check_sees_every_transport_derivative(
+    function, index, key, perturbed_problem, monkeypatch
 ):
-    """As tests/solve/test_dae.py in planar geometry: the radial face weights (2 pi r / dr) and
-    annulus volumes multiply every transport derivative, and deleting any one of them
-    makes the finite-difference check fail."""
+    """As tests/solve/test_dae.py in planar geometry: dropping any one generated derivative
+    that the radial geometry weights makes the finite-difference check fail."""
     from helpers import fd_jacobian as _fd_jacobian
     from helpers import jacobian_error
     from helpers import strong_problem as _strong_problem
-    from osmofilm.model import terms as model
 
     dae, y, yp = _strong_problem(perturbed_problem, "radial")
     numeric = _fd_jacobian(dae, y, yp, 3.7)
     assert jacobian_error(dae.jacobian_matrix(y, 3.7).toarray(), numeric) < 1e-6
-    original = getattr(model, name)
+    original = getattr(dae.terms, function)
 
     def without_one_term(*args):
         return tuple(0.0 * v if k == index else v for k, v in enumerate(original(*args)))
 
-    monkeypatch.setattr(model, name, without_one_term)
+    monkeypatch.setattr(dae.terms, function, without_one_term)
     assert jacobian_error(dae.jacobian_matrix(y, 3.7).toarray(), numeric) > 1e-4
 
 

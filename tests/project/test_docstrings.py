@@ -25,6 +25,9 @@ USER_MODULES = [
     "model.grid",
     "model.initial",
     "model.physics",
+    "model.spec",
+    "model.variants.paper",
+    "model.variants.wetting_23",
     "run.config",
     "run.driver",
     "run.trackers",
@@ -43,6 +46,7 @@ USER_MODULES = [
 ]
 INTERNAL_MODULES = [
     "model.terms",
+    "model.pointwise",
     "run.front",
     "run.meshes",
     "run.history",

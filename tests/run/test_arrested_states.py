@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 
 import osmofilm
+from helpers import PSI, XI, H, M, P
 from osmofilm import Grid, Parameters, State
 from osmofilm.model.parameters import parameters_of
 from osmofilm.run.continuation import start_of
-from osmofilm.solve.dae import PSI, XI, FilmDAE, H, M, P
+from osmofilm.solve.dae import FilmDAE
 from osmofilm.solve.pinned import row_scales
 
 S = 1e4

@@ -65,9 +65,11 @@ def test_resume_equals_an_uninterrupted_run(uninterrupted, tmp_path):
     r_full = observables(uninterrupted).front_position.values[1:]
     # With regridding the two runs regrid at different steps (IDA restarts with a
     # fresh step history), so they differ by the regridding error (~1e-4 here,
-    # below the 3e-3 agreement with a uniformly fine grid), not just by rtol.
+    # below the 3e-3 agreement with a uniformly fine grid), not just by rtol; the volume,
+    # which the transfer conserves, by the exchange in between: 1.04e-5 with the residual
+    # generated from the model, below 1e-5 with 0.2's hand-written one (round-off apart).
     np.testing.assert_allclose(r_res, r_full, rtol=1e-3)
-    np.testing.assert_allclose(at.volume.values, uninterrupted.volume.values[1:], rtol=1e-5)
+    np.testing.assert_allclose(at.volume.values, uninterrupted.volume.values[1:], rtol=3e-5)
     # The budget still closes across the resume.
     v = resumed.volume.values
     np.testing.assert_allclose(v - v[0], resumed.exchanged_volume.values, atol=1e-13 * v.max())

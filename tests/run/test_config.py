@@ -164,7 +164,8 @@ def test_auto_mesh_is_moving_for_active_films_and_regrid_for_passive_ones():
 
 
 def test_the_substrate_tolerance_follows_the_softness_and_bad_values_are_refused():
-    from osmofilm.solve.dae import XI, FilmDAE, H
+    from helpers import XI, H
+    from osmofilm.solve.dae import FilmDAE
 
     grid = osmofilm.uniform_grid(50.0, 1.0)
     for s, expected in ((1e4, 1e-6), (1e-2, 1e-8)):

@@ -100,7 +100,8 @@ def test_a_failing_run_keeps_its_partial_output():
 
 
 def test_positivity_check_names_the_first_bad_node():
-    from osmofilm.solve.dae import PSI, FilmDAE, H
+    from helpers import PSI, H
+    from osmofilm.solve.dae import FilmDAE
     from osmofilm.solve.stepper import positivity_violation as _positivity_violation
 
     grid = refined_grid(100.0, centres=[30.0], fine_spacing=0.5)

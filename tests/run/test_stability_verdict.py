@@ -58,14 +58,19 @@ def test_the_leading_rate_changes_sign_at_the_fold_and_nowhere_else(past_fold):
     # One sign change, between the fold and the point before it.
     changes = np.flatnonzero(np.diff(np.sign(rate)))
     assert changes.tolist() == [k - 1]
-    # Resolved signs away from the fold, marginal at it.
+    # Resolved signs away from the fold, marginal at it; the neighbours of the fold may be
+    # marginal too when the step lands within the scale of it (a point 2e-13 in g before
+    # the fold has a rate of -1e-11 / T).
     verdicts = branch.stability.values.tolist()
-    assert verdicts[:k] == ["stable"] * k
-    assert verdicts[k] == "marginal" and abs(rate[k]) < float(branch.stability_scale[k])
-    assert verdicts[k + 1 :] == ["unstable"] * (g.size - k - 1)
-    assert branch.stable.values.tolist() == [1] * k + [0] * (g.size - k)
-    assert np.all(rate[:k] < -branch.stability_scale.values[:k])
-    assert np.all(rate[k + 1 :] > branch.stability_scale.values[k + 1 :])
+    scale = branch.stability_scale.values
+    resolved = np.abs(rate) > scale
+    assert verdicts[k] == "marginal" and not resolved[k]
+    assert np.all(resolved[: k - 1]) and np.all(resolved[k + 2 :])
+    expected = np.where(~resolved, "marginal", np.where(rate < 0, "stable", "unstable"))
+    assert verdicts == expected.tolist()
+    assert set(verdicts[:k]) <= {"stable", "marginal"} and verdicts[0] == "stable"
+    assert set(verdicts[k + 1 :]) <= {"unstable", "marginal"} and verdicts[-1] == "unstable"
+    assert branch.stable.values.tolist() == [int(v == "stable") for v in verdicts]
 
 
 def test_the_branch_stopped_at_its_fold_ends_marginal(cap):
@@ -75,7 +80,9 @@ def test_the_branch_stopped_at_its_fold_ends_marginal(cap):
     end = branch.isel(point=-1)
     assert str(end.stability.values) == "marginal" and int(end.stable) == 0
     assert abs(float(end.leading_growth_rate)) < float(end.stability_scale) == 1e-10
-    assert set(branch.stability.values[:-1]) == {"stable"}
+    # before it stable (the point next to the fold may fall within the scale of it)
+    assert set(branch.stability.values[:-2]) == {"stable"}
+    assert str(branch.stability.values[-2]) in ("stable", "marginal")
 
 
 def test_a_rate_below_the_scale_is_marginal():

@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
+from helpers import EQ_P, EQ_XI, PSI, XI, H, M, P, jacobian_error
 from helpers import fd_jacobian as _fd_jacobian
-from helpers import jacobian_error
 from helpers import residual as _residual
 from helpers import strong_problem as _strong_problem
 from osmofilm import Parameters, State, parabolic_drop, refined_grid
 from osmofilm.model import physics
-from osmofilm.model import terms as model
 from osmofilm.model.physics import disjoining_slope
-from osmofilm.solve.dae import EQ_P, EQ_XI, PSI, XI, FilmDAE, H, M, P
+from osmofilm.model.pointwise import numpy_module
+from osmofilm.solve.dae import FilmDAE
 
 
 @pytest.mark.parametrize("geometry", ["planar", "radial"])
@@ -29,37 +29,49 @@ def test_analytic_jacobian_matches_finite_differences_row_by_row(
     assert (rows - cols).max() == dae.lband and (cols - rows).max() == dae.uband
 
 
-# Every derivative of osmofilm.model.terms, by (function, output index).
-DERIVATIVES = (
-    [("mobility_derivatives", k) for k in range(6)]
-    + [("osmotic_flux_derivatives", k) for k in range(3)]
-    + [("growth_flux_derivatives", k) for k in range(2)]
-    + [("biomass_potential_derivatives", k) for k in range(2)]
-    + [("disjoining_curvature", None)]
-    + [("face_flux_derivatives", k) for k in range(6)]
-    + [("substrate_rate_derivatives", k) for k in range(4)]
-    + [("pressure_residual_derivatives", k) for k in range(3)]
-)
-
-
-@pytest.mark.parametrize("name, index", DERIVATIVES)
-def test_the_jacobian_check_sees_every_single_derivative(
-    name, index, perturbed_problem, monkeypatch
+@pytest.mark.parametrize("geometry", ["planar", "radial"])
+@pytest.mark.parametrize("track_exchange", [False, True])
+def test_generated_jacobian_matches_finite_differences_on_a_moving_mesh(
+    geometry, track_exchange, perturbed_problem
 ):
-    """Deleting any one term's derivative makes the check above fail."""
-    dae, y, yp = _strong_problem(perturbed_problem, "planar", track_exchange=False)
-    cj = 3.7
-    numeric = _fd_jacobian(dae, y, yp, cj)
-    original = getattr(model, name)
+    """The ALE terms (the flux through moving faces, the node following of xi, the
+    contents V u / V0 as unknowns) have their derivatives too, at a time where the
+    cells have moved."""
+    dae, y, yp = _strong_problem(perturbed_problem, geometry, track_exchange, moving=True)
+    t, cj = 40.0, 3.7
+    assert not np.allclose(dae.nodes(t), dae.nodes(0.0))
+    numeric = _fd_jacobian(dae, y, yp, cj, t)
+    assert jacobian_error(dae.jacobian_matrix(y, cj, t).toarray(), numeric) < 1e-6
+    rows, cols = np.nonzero(numeric)
+    assert (rows - cols).max() <= dae.lband and (cols - rows).max() <= dae.uband
+
+
+# Every generated derivative of the paper's model, by (stage, index in its tuple).
+_TERMS = numpy_module("paper")
+DERIVATIVES = [("node_derivatives", k, key) for k, key in enumerate(_TERMS.NODE_DERIVATIVES)] + [
+    ("row_derivatives", k, key) for k, key in enumerate(_TERMS.ROW_DERIVATIVES)
+]
+
+
+@pytest.mark.parametrize(
+    "function, index, key", DERIVATIVES, ids=[f"{d[2][0]}-{d[2][1]}" for d in DERIVATIVES]
+)
+def test_the_jacobian_check_sees_every_generated_derivative(
+    function, index, key, perturbed_problem, monkeypatch
+):
+    """Dropping any one generated derivative makes the check above fail (the node
+    values of the conserved fields enter only through the moving mesh's ALE flux)."""
+    moving = key[0].startswith("value:")
+    dae, y, yp = _strong_problem(perturbed_problem, "planar", moving=moving)
+    t, cj = (40.0 if moving else 0.0), 3.7
+    numeric = _fd_jacobian(dae, y, yp, cj, t)
+    original = getattr(dae.terms, function)
 
     def without_one_term(*args):
-        values = original(*args)
-        if index is None:
-            return 0.0 * values
-        return tuple(0.0 * v if k == index else v for k, v in enumerate(values))
+        return tuple(0.0 * v if k == index else v for k, v in enumerate(original(*args)))
 
-    monkeypatch.setattr(model, name, without_one_term)
-    assert jacobian_error(dae.jacobian_matrix(y, cj).toarray(), numeric) > 1e-4
+    monkeypatch.setattr(dae.terms, function, without_one_term)
+    assert jacobian_error(dae.jacobian_matrix(y, cj, t).toarray(), numeric) > 1e-4
 
 
 @pytest.mark.parametrize("geometry", ["planar", "radial"])
@@ -133,7 +145,8 @@ def test_flat_film_is_stationary_up_to_the_disjoining_pressure(geometry):
     # At Psi = h* phi_eq growth has saturated, and the flat film's pressure is f_w'(h*).
     assert physics.growth_flux(state.h, state.psi, params).tolist() == [0.0] * N
     np.testing.assert_allclose(y0[P::5], disjoining_slope(hstar), rtol=1e-12)
-    np.testing.assert_allclose(yp0[H::5], expected, rtol=1e-12)  # dh/dt = j_o
+    # dh/dt = j_o: a difference of terms of size Qo ln 2 / Wm, to their round-off
+    np.testing.assert_allclose(yp0[H::5], expected, rtol=0, atol=1e-16 * params.osmotic_mobility)
     assert np.all(yp0[PSI::5] == 0.0)  # dPsi/dt = 0
     assert np.abs(yp0[XI::5]).max() < 1e-20  # dxi/dt = 0
     assert np.all(yp0[P::5] == 0.0) and np.all(yp0[M::5] == 0.0)  # algebraic

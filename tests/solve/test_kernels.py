@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from helpers import H
 from osmofilm import Parameters, SolverSettings, parabolic_drop, refined_grid, simulate
 from osmofilm.solve import kernels
-from osmofilm.solve.dae import H
 
 
 @pytest.mark.parametrize(
@@ -81,7 +81,7 @@ def test_kernel_compiles_without_a_writable_cache(monkeypatch, perturbed_problem
         return real_njit(*args, **kwargs)
 
     monkeypatch.setattr(numba, "njit", njit)
-    monkeypatch.setattr(kernels, "_kernel", None)
+    monkeypatch.setattr(kernels, "_kernels", {})
     dae, y, yp = perturbed_problem(
         Parameters(), 1, grid=refined_grid(100.0, centres=[30.0], fine_spacing=0.5)
     )

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 import osmofilm
+from helpers import EQ_H, EQ_PSI, EQ_XI, PSI, XI, H, M, P
 from osmofilm import Parameters, observables, parabolic_drop, refined_grid, simulate
 from osmofilm.run import steady
-from osmofilm.solve.dae import EQ_H, EQ_PSI, EQ_XI, PSI, XI, FilmDAE, H, M, P
+from osmofilm.solve.dae import FilmDAE
 from osmofilm.solve.mesh import BandMapping
 from osmofilm.solve.pinned import (
     BorderedNewtonError,

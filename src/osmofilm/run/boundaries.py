@@ -45,9 +45,7 @@ from ..model.parameters import Parameters
 from ..run.front import front_position
 from ..run.steady import STABILITY_HORIZON, pinned_stability
 from ..solve.continuation import ParameterFamily, pseudo_arclength
-from ..solve.dae import H
 from ..solve.linear import factorize
-from ..solve.pinned import NVAR
 
 __all__ = [
     "ArrestedBranch",
@@ -196,7 +194,7 @@ def _follow(seed, tol, growth_rate_max, end_margin, max_steps, log):
         problem = family.problem(lam)
         return {
             "front": _front(problem, z),
-            "h_max": float(problem.state(z)[H::NVAR].max()),
+            "h_max": float(problem.state(z)[problem.layout.index["h"] :: problem.nvar].max()),
         }
 
     def stop_here(point):

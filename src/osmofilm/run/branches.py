@@ -28,8 +28,7 @@ from ..run.continuation import _arrested_seed, _weights, start_of
 from ..run.front import front_position
 from ..run.steady import STABILITY_HORIZON, pinned_stability, steady_dataset
 from ..solve.continuation import ParameterFamily, pseudo_arclength
-from ..solve.dae import H
-from ..solve.pinned import NVAR, BorderedNewtonError, PinnedProblem, bordered_newton
+from ..solve.pinned import BorderedNewtonError, PinnedProblem, bordered_newton
 
 __all__ = ["arrested_states"]
 
@@ -46,7 +45,7 @@ BRANCH_STEPS = {"step": 0.02, "min_step": 1e-4, "max_step": 0.1}
 def _front(problem: PinnedProblem, z: np.ndarray) -> float:
     """The inflection front of the solution z of ``problem`` (units of L)."""
     x = problem.dae(problem.centre(z)).grid.nodes
-    return float(front_position(x, problem.state(z)[H::NVAR]))
+    return float(front_position(x, problem.state(z)[problem.layout.index["h"] :: problem.nvar]))
 
 
 def _leg(family, z0, lam0, stop, lam_range, end, *, max_steps, tol, log):

@@ -28,12 +28,10 @@ from ..run.front import front_position
 from ..run.fronts import TravellingFront
 from ..run.steady import STABILITY_HORIZON, judge_stability, pinned_stability
 from ..solve.continuation import SCALES, ParameterFamily, pseudo_arclength
-from ..solve.dae import PSI, XI, H
 from ..solve.fold import FoldFamily
 from ..solve.linear import factorize
 from ..solve.mesh import BandMapping
 from ..solve.pinned import (
-    NVAR,
     BorderedNewtonError,
     CoMovingProblem,
     PinnedProblem,
@@ -197,22 +195,24 @@ def _end_record(kind, params, problem, z):
             "level": problem.level,
             "speed": problem.speed(z),
         }
+    layout = problem.layout
     variables = {
-        f"end_{name}": ("x", y[var::NVAR], {"units": "h_a"})
-        for name, var in (("h", H), ("psi", PSI), ("xi", XI))
+        f"end_{name}": ("x", y[layout.index[name] :: layout.nvar], {"units": "h_a"})
+        for name in layout.fields
     }
     return variables, {"x": x}, netcdf_attrs(attrs, prefix="end_")
 
 
-def _weights(z: np.ndarray) -> np.ndarray:
+def _weights(z: np.ndarray, nvar: int = 5) -> np.ndarray:
     """1 / (K scale^2) per unknown: scale the largest |value| of each field at z (the
     extra unknown: max(|value|, 1)), so the state counts as its relative RMS change;
-    evaluated afresh at every point (xi grows like s along a branch in s)."""
+    evaluated afresh at every point (xi grows like s along a branch in s).  ``nvar``:
+    unknowns per node (5 for the paper's model)."""
     w = np.empty(z.size)
     n_state = z.size - 1
-    for k in range(NVAR):
-        scale = max(float(np.abs(z[k:-1:NVAR]).max()), 1e-8)
-        w[k:-1:NVAR] = 1.0 / (n_state * scale**2)
+    for k in range(nvar):
+        scale = max(float(np.abs(z[k:-1:nvar]).max()), 1e-8)
+        w[k:-1:nvar] = 1.0 / (n_state * scale**2)
     w[-1] = 1.0 / max(abs(float(z[-1])), 1.0) ** 2
     return w
 
@@ -357,12 +357,14 @@ def continuation(
             dae = problem.dae(c)
             y = problem.state(z)
             out["centre"] = c
-            out["front"] = float(front_position(dae.grid.nodes, y[H::NVAR]))
+            h = y[problem.layout.index["h"] :: problem.nvar]
+            out["front"] = float(front_position(dae.grid.nodes, h))
         else:
             out["speed"] = problem.speed(z)
             y = problem.state(z)
-            out["front"] = float(front_position(problem.grid.nodes, y[H::NVAR]))
-        out["h_max"] = float(y[H::NVAR].max())
+            h = y[problem.layout.index["h"] :: problem.nvar]
+            out["front"] = float(front_position(problem.grid.nodes, h))
+        out["h_max"] = float(h.max())
         if stability_every and count["n"] % stability_every == 0:
             if kind == "arrested_state":
                 verdict = pinned_stability(problem, z, horizon)
@@ -772,9 +774,10 @@ def fold_curve(
         z = Z[:-1]
         c, y = pb.centre(z), pb.state(z)
         nodes = pb.dae(c).grid.nodes
+        h = y[pb.layout.index["h"] :: pb.nvar]
         return {
-            "front": float(front_position(nodes, y[H::NVAR])),
-            "h_max": float(y[H::NVAR].max()),
+            "front": float(front_position(nodes, h)),
+            "h_max": float(h.max()),
             first: 10.0 ** float(Z[-1]),
         }
 

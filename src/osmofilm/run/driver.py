@@ -37,7 +37,7 @@ from ..run.history import History
 from ..run.meshes import MeshStrategy, mesh_strategy
 from ..run.trackers import ArrestTracker, Checkpoint, StopDistanceTracker, Tracker
 from ..solve import kernels
-from ..solve.dae import E, FilmDAE
+from ..solve.dae import FilmDAE
 from ..solve.mesh import BandPlacementError
 from ..solve.stepper import IDAStepper, SimulationError, SimulationInterrupted, SolverSettings
 from ..version import __version__
@@ -157,7 +157,7 @@ class Run:
         )
         y0, yp0 = self.dae.consistent_initial(state)
         if exchange is not None:
-            y0[E :: self.dae.nvar] = exchange
+            y0[self.dae.layout.index["exchange"] :: self.dae.nvar] = exchange
         self.stepper = IDAStepper(self.dae, self.config.solver, t, y0, yp0)
         self.t, self.y, self.length = float(t), y0, grid.length
         if centre is None:

@@ -45,7 +45,7 @@ from ..model.terms import first_unphysical
 from ..run.config import Domain, MeshSettings
 from ..run.driver import simulate
 from ..run.front import front_position, front_spacing
-from ..solve.dae import EQ_PSI, PSI, FilmDAE, H
+from ..solve.dae import FilmDAE
 from ..solve.linear import factorize
 from ..solve.mesh import BandMapping
 from ..solve.pinned import (
@@ -256,8 +256,9 @@ def newton(
     if dae.track_exchange:
         raise ValueError("steady states are computed without the exchange variable")
     n, N = dae.nvar, dae.grid.size
+    PSI = dae.layout.index["psi"]
     zero = np.zeros(dae.size)
-    row = (N - 1) * n + EQ_PSI
+    row = (N - 1) * n + dae.layout.row["psi"]
     volumes = dae.grid.volumes
     target = float(y0[PSI::n] @ volumes)
     mass = mass_matrix(dae, y0)
@@ -277,7 +278,7 @@ def newton(
         return res
 
     def physical(y):
-        return first_unphysical(y[H::n], y[PSI::n]) is None
+        return dae.first_unphysical(y) is None
 
     y = y0.copy()
     norm = _scaled_residual(dae, y, residual(y))

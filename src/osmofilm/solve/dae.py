@@ -1,19 +1,36 @@
-"""The semi-discrete model as a DAE ``F(t, y, y') = 0`` for SUNDIALS IDA.
+"""The semi-discrete model as a DAE ``F(t, y, y') = 0`` for SUNDIALS IDA, for any model.
 
-The terms of the equations live in :mod:`osmofilm.model.terms`; this module lays them
-out as a DAE: which unknown and equation sit where, the vectorised (numpy)
-assembly of the residual, the analytic Jacobian assembled from the derivatives
-in :mod:`osmofilm.model.terms`, and consistent initial values.
+A model (:mod:`osmofilm.model.spec`) comes in as its generated pointwise terms
+(:mod:`osmofilm.model.pointwise`); this module lays them out as a DAE and
+assembles, once for every model, grid and mesh: which unknown and equation sit
+where (:mod:`osmofilm.solve.layout`), the vectorised (numpy) residual, the
+analytic Jacobian from the generated derivatives, and consistent initial values.
+The compiled residual of :mod:`osmofilm.solve.kernels` is generated from the same
+terms.
 
-Unknowns and equations are interleaved per node (block-tridiagonal Jacobian) in
-the order of :mod:`osmofilm.solve.layout`, whose position constants ``H, PSI, XI,
-P, M, E`` and ``EQ_H, ...`` are re-exported here.
+The equations, with D the face-flux divergence and L the Laplacian (taken with
+the cell volumes V and face areas A of the geometry, :mod:`osmofilm.model.grid`)::
 
-h, Psi, xi are differential; the pressure ``p = f_w'(h) - (h+xi)_xx`` and the
-biomass chemical potential ``m = mu_Psi = ln(phi/(1-phi))/Wm`` are algebraic.
-With ``track_exchange=True`` a sixth, differential unknown ``e`` per node
-integrates the osmotic flux, ``e' = j_o``, so that the solvent budget
-``int h(t) - int h(0) = int e(t)`` can be checked to the integration tolerance.
+    (V u)' / V0 + D0[A (F_u - w u)] - S_u V / V0 = 0,   F_u = -sum_b Q[u, b] d pi_b / dx
+    r' - w dr/dx - R_r(u, pi, L s) = 0                  (relaxing fields: the substrate)
+    pi_b - delta E_b / delta u_b (u, L s) = 0            (the potentials)
+
+for the conserved fields u (h, Psi), their sources S_u (osmotic exchange, growth),
+the relaxing fields r (xi) with their rates R_r = -K delta F / delta r, and the
+potentials pi_b (p, mu_Psi); w is the node (mesh) velocity, zero on a fixed grid.
+On a moving mesh the conserved unknowns are the cell contents V u scaled by the
+volumes V0 at the start of the integration (D0 is the divergence over V0), so
+int u changes only through the sources, to round-off, however the cells move;
+on a fixed grid V = V0 and the unknowns are the fields themselves.  Face
+mobilities are arithmetic means of node values.  Terms are evaluated at the
+fields' floors (``Field.floor``, the fraction clip), so that trial Newton iterates
+outside the physical range give large finite residuals instead of NaN (the
+Jacobian ignores the floors).
+
+With ``track_exchange=True`` an extra, differential unknown ``e`` per node
+integrates the model's tracked source (the osmotic flux), ``e' = j_o``, so that the
+solvent budget ``int h(t) - int h(0) = int e(t)`` can be checked to the
+integration tolerance.
 """
 
 from __future__ import annotations
@@ -21,32 +38,32 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ..model import physics
-from ..model import terms as model
 from ..model.grid import Grid, divergence, face_difference, laplacian
 from ..model.initial import State
 from ..model.parameters import Parameters
+from ..model.pointwise import first_unphysical, numpy_module
+from ..model.spec import DEFAULT_MODEL
 from .geometry import FixedGeometry, MovingGeometry
-from .layout import EQ_E, EQ_H, EQ_M, EQ_P, EQ_PSI, EQ_XI, PSI, XI, E, H, Layout, M, P
+from .layout import EXCHANGE, Layout
 
-#: Jacobian patterns by (size, track_exchange): they depend on the layout only.
+#: Jacobian patterns by (model, size, track_exchange): they depend on the layout only.
 _PATTERNS: dict = {}
 
-__all__ = [
-    "FilmDAE",
-    "H",
-    "PSI",
-    "XI",
-    "P",
-    "M",
-    "E",
-    "EQ_H",
-    "EQ_PSI",
-    "EQ_XI",
-    "EQ_P",
-    "EQ_M",
-    "EQ_E",
-]
+__all__ = ["FilmDAE"]
+
+
+def _shift_down(values):
+    """values[i - 1] at node i (0 at node 0), for couplings to the left neighbour."""
+    out = np.zeros_like(values)
+    out[1:] = values[:-1]
+    return out
+
+
+def _shift_up(values):
+    """values[i + 1] at node i (0 at the last node)."""
+    out = np.zeros_like(values)
+    out[:-1] = values[1:]
+    return out
 
 
 class FilmDAE:
@@ -54,26 +71,30 @@ class FilmDAE:
 
     The state vector ``y`` (shape (NEQ,), NEQ = ``size`` = N ``nvar``) holds the
     ``nvar`` unknowns of each of the N nodes, interleaved node by node at the
-    positions ``H, PSI, XI, P, M`` (and ``E``) of this module; the residual ``F``
-    holds the equations likewise at ``EQ_H, ...``.  The Jacobian is banded with
-    half-bandwidths ``lband``, ``uband`` (block tridiagonal, blocks nvar x nvar).
+    positions ``layout.index[name]``; the residual ``F`` holds the equations
+    likewise at ``layout.row[name]`` (an equation named by its unknown).  The
+    Jacobian is banded with half-bandwidths ``lband``, ``uband`` (block
+    tridiagonal, blocks nvar x nvar).
 
     Parameters
     ----------
     params : Parameters
-        The model parameters.
+        The model parameters (of the model's parameter class).
     grid : Grid
         Nodes and geometry (planar or radial), N nodes.
     track_exchange : bool
-        Add the per-node cumulative osmotic exchange ``e`` (units of h_a; see the
-        module docstring).  Default False.
+        Add the per-node cumulative exchange ``e`` of the model's tracked source
+        (the osmotic flux; units of h_a; see the module docstring).  Default False.
     mesh : osmofilm.solve.mesh.MovingMesh, optional
         Moving nodes (ALE): ``grid`` is then the mesh at ``start`` and the
-        unknowns of h, Psi (and e) are cell contents per unit start volume,
-        ``h V(t) / V0`` with V0 the volumes at ``start`` (see
-        :mod:`osmofilm.model.terms`).  Default None (fixed nodes).
+        unknowns of the conserved fields (and e) are cell contents per unit
+        start volume, ``u V(t) / V0`` with V0 the volumes at ``start``.
+        Default None (fixed nodes).
     start : float
         Time of ``grid`` on a moving mesh (units of T).  Default 0.
+    model : str
+        A registered model (:func:`osmofilm.model.spec.available_models`);
+        default the paper's.
 
     Raises
     ------
@@ -82,25 +103,29 @@ class FilmDAE:
 
     Attributes
     ----------
-    params, grid, mesh, start, track_exchange :
+    params, grid, mesh, start, track_exchange, model :
         As given (``start`` a float, ``track_exchange`` a bool).
+    terms : module
+        The model's generated pointwise terms (:func:`osmofilm.model.pointwise.numpy_module`).
     layout : osmofilm.solve.layout.Layout
         Where each unknown and equation sits; ``nvar``, ``size``, ``lband`` and
         ``uband`` are its own.
     moving : bool
         Whether there is a moving mesh.
     nvar : int
-        Unknowns per node: 5 (m, Psi, p, h, xi), or 6 with the exchange e.
+        Unknowns per node: 5 for the paper's model (m, Psi, p, h, xi), 6 with the
+        exchange e.
     size : int
         NEQ = N * nvar, the length of ``y`` and of the residual.
     lband, uband : int
         Lower and upper half-bandwidths of the Jacobian: (5, 8), or (6, 9) with
-        the exchange.
-    constants : ndarray, shape (N_CONSTANTS,)
-        :func:`osmofilm.model.terms.constants` of ``params``.
+        the exchange, for the paper's model.
+    constants : ndarray
+        The parameters the terms read, in the order of ``terms.PARAMETERS``.
+    active : dict of str to bool
+        Per source: False when its switch parameter is zero (it is skipped).
     growth : bool
-        Whether the growth rate g is non-zero (the growth term is skipped
-        otherwise).
+        Whether the paper's growth term is on (g != 0).
     mesh_geometry : osmofilm.solve.geometry.FixedGeometry or MovingGeometry
         The cells at time t (``mesh_geometry.at(t)``), with everything that
         depends on whether the nodes move.
@@ -110,7 +135,7 @@ class FilmDAE:
 
     Examples
     --------
-    >>> from osmofilm.solve.dae import M, P, FilmDAE
+    >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> grid = osmofilm.refined_grid(length=300.0)
     >>> dae = FilmDAE(params, grid)
@@ -124,7 +149,8 @@ class FilmDAE:
     >>> fields = dae.unpack(y0)  # views of y, one (N,) array per field
     >>> fields["h"].shape == (grid.size,), round(float(fields["h"].max()), 6)
     (True, 20.0)
-    >>> sorted(set(dae.algebraic_indices % dae.nvar)) == sorted([P, M])  # p and m
+    >>> sorted(set(dae.algebraic_indices % dae.nvar)) == sorted(
+    ...     [dae.layout.index["pressure"], dae.layout.index["chemical_potential"]])
     True
     >>> jac = dae.jacobian_matrix(y0, cj=1.0)  # dF/dy + cj dF/dy', sparse (NEQ, NEQ)
     >>> rows, cols = jac.nonzero()
@@ -141,11 +167,14 @@ class FilmDAE:
         track_exchange: bool = False,
         mesh=None,
         start: float = 0.0,
+        model: str = DEFAULT_MODEL,
     ):
         self.start = float(start)
         self.params = params
         self.grid = grid
         self.mesh = mesh
+        self.model = model
+        self.terms = numpy_module(model)
         self.mesh_geometry = (
             FixedGeometry(grid) if mesh is None else MovingGeometry(mesh, grid, self.start)
         )
@@ -153,19 +182,26 @@ class FilmDAE:
         self.reference_volumes = self.mesh_geometry.reference_volumes
         self.inverse_reference_volumes = self.mesh_geometry.inverse_reference_volumes
         self.track_exchange = bool(track_exchange)
-        self.layout = Layout(grid.size, self.track_exchange)
+        self.layout = Layout(grid.size, self.track_exchange, model)
         self.nvar, self.size = self.layout.nvar, self.layout.size
         self.lband, self.uband = self.layout.lband, self.layout.uband
-        self.constants = model.constants(params)
-        self.growth = params.growth_rate != 0.0
-        self._lap = grid.laplacian_stencil()
+        self.constants = np.array([float(getattr(params, n)) for n in self.terms.PARAMETERS])
+        self.active = {
+            name: switch is None or getattr(params, switch) != 0.0
+            for name, _, switch, *_ in self.terms.SOURCES
+        }
+        self.growth = self.active.get("growth", False)
+        self._tracked = next((s[0] for s in self.terms.SOURCES if s[3]), None)
+        self._mobility = [
+            (key, *key.split(":")[1:]) for key in self.terms.NODE_TERMS if key.startswith("Q:")
+        ]
         self._pattern = None
 
     # -- layout ---------------------------------------------------------------
-    def pack(self, h, psi, xi, p, m, e=None) -> np.ndarray:
-        """The state vector (NEQ,) of node fields, each shape (N,) (e: default zeros);
-        see :meth:`osmofilm.solve.layout.Layout.pack`."""
-        return self.layout.pack(h, psi, xi, p, m, e)
+    def pack(self, *values, **named) -> np.ndarray:
+        """The state vector (NEQ,) of node fields, each shape (N,) (the exchange: default
+        zeros); see :meth:`osmofilm.solve.layout.Layout.pack`."""
+        return self.layout.pack(*values, **named)
 
     def unpack(self, y: np.ndarray) -> dict[str, np.ndarray]:
         """Views of the fields in ``y`` (shape (..., NEQ)) as ``{name: (..., N)}``; see
@@ -174,7 +210,7 @@ class FilmDAE:
 
     @property
     def algebraic_indices(self) -> np.ndarray:
-        """Sorted positions in ``y`` of the algebraic unknowns p and m, shape (2N,)."""
+        """Sorted positions in ``y`` of the algebraic unknowns (the potentials)."""
         return self.layout.algebraic_indices
 
     def geometry(self, t: float) -> tuple[Grid, np.ndarray | None]:
@@ -189,37 +225,79 @@ class FilmDAE:
     def height(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nodes, film height h) of a state ``y`` at time t; h a copy, shapes (N,)."""
         frame = self.mesh_geometry.at(t)
-        return frame.cells.nodes, np.array(frame.reported_values(y[H :: self.nvar]))
+        h = y[self.layout.index[self.layout.conserved[0]] :: self.nvar]
+        return frame.cells.nodes, np.array(frame.reported_values(h))
 
     def fields(self, t: float, y: np.ndarray) -> dict[str, np.ndarray]:
         """Physical node fields (copies) of a state ``y`` at time t, and the nodes ``x``.
 
-        The conserved unknowns h, Psi (and e) are returned as node values
+        The conserved unknowns (and e) are returned as node values
         (:meth:`osmofilm.solve.geometry.FixedGeometry.reported_values`)."""
         frame = self.mesh_geometry.at(t)
         out = {k: np.array(v) for k, v in self.unpack(y).items()}
-        for name in ("h", "psi", "exchange"):
+        for name in self.layout.conserved + (EXCHANGE,):
             if name in out:
                 out[name] = np.array(frame.reported_values(out[name]))
         out["x"] = np.array(frame.cells.nodes)
         return out
 
+    def first_unphysical(self, y: np.ndarray):
+        """(name, node) of the first unknown of ``y`` outside the physical range, or None
+        (:func:`osmofilm.model.pointwise.first_unphysical`)."""
+        n, index = self.nvar, self.layout.index
+        return first_unphysical(
+            {name: y[index[name] :: n] for name in self.layout.fields}, self.model
+        )
+
     # -- consistent initial values ----------------------------------------------
     def consistent_initial(self, state: State) -> tuple[np.ndarray, np.ndarray]:
-        """(y0, yp0) with the algebraic unknowns solved exactly from (h, Psi, xi)."""
+        """(y0, yp0) with the algebraic unknowns solved exactly from the fields of ``state``.
+
+        Every potential's equation is ``pi - (its variation)``, linear in pi with
+        coefficient 1, so pi is minus that residual at pi = 0.
+        """
         state.check_grid(self.grid)
-        h, psi, xi = state.h, state.psi, state.xi
-        p = physics.pressure(self.grid, h, xi)
-        m = physics.biomass_potential(psi / h, self.params.wetting_parameter)
-        y0 = self.pack(h, psi, xi, p, m)
+        n, layout = self.nvar, self.layout
+        fields = {name: np.asarray(getattr(state, name), dtype=float) for name in layout.fields}
+        zeros = np.zeros(self.grid.size)
+        y0 = self.pack(**fields, **{b: zeros for b in layout.potentials})
         yp0 = np.zeros(self.size)
         res = np.empty(self.size)
         self.residual(self.start, y0, yp0, res)
+        for b in layout.potentials:
+            y0[layout.index[b] :: n] = -res[layout.row[b] :: n]
+        self.residual(self.start, y0, yp0, res)
         # With yp = 0 the differential residuals are -(right-hand side).
-        n = self.nvar
-        for var, eq in self.layout.differential:
+        for var, eq in layout.differential:
             yp0[var::n] = -res[eq::n]
         return y0, yp0
+
+    # -- the terms at the nodes ------------------------------------------------------
+    def _node_state(self, frame, y):
+        """(node values of the fields, evaluation arguments, potentials) at a frame."""
+        n, index, terms = self.nvar, self.layout.index, self.terms
+        values = {}
+        for name, kind, _ in terms.FIELDS:
+            raw = y[index[name] :: n]
+            values[name] = frame.node_values(raw) if kind == "conserved" else raw
+        evaluated = dict(values)
+        for name, floor in terms.FLOORS.items():
+            evaluated[name] = np.maximum(values[name], floor)
+        arguments = []
+        for name, _, _ in terms.FIELDS:
+            if name in terms.FRACTIONS:
+                base, eps, _ = terms.FRACTIONS[name]
+                fraction = np.minimum(np.maximum(values[name] / evaluated[base], eps), 1.0 - eps)
+                arguments.append(fraction)
+            else:
+                arguments.append(evaluated[name])
+        potentials = [y[index[b] :: n] for b in self.layout.potentials]
+        return values, arguments, potentials
+
+    def _operators(self, grid, node):
+        """The node values of div(grad s_k), one per square-gradient term."""
+        weight, inv_vol = grid.face_weights, grid.inverse_volumes
+        return [laplacian(node[f"s:{k}"], weight, inv_vol) for k in range(self.terms.GRADIENTS)]
 
     # -- residual -----------------------------------------------------------------
     def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
@@ -227,170 +305,193 @@ class FilmDAE:
 
         The hot path (called once or twice per step and lband + uband + 1 = 14 times,
         16 with the exchange, per difference-quotient Jacobian): the terms come from
-        :mod:`osmofilm.model.terms`,
-        evaluated on whole arrays; only the discrete operators are written here.  On a
-        moving mesh the cells are those at time t, the h and Psi unknowns are cell
-        contents (scaled by the start volumes V0), the face fluxes are taken
-        relative to the moving faces and xi' follows the nodes.
+        the model's generated functions evaluated on whole arrays; only the discrete
+        operators are written here.  On a moving mesh the cells are those at time t,
+        the conserved unknowns are cell contents (scaled by the start volumes V0),
+        the face fluxes are taken relative to the moving faces and the relaxing
+        fields follow the nodes.
         """
-        c, n = self.constants, self.nvar
+        terms, c, n = self.terms, self.constants, self.nvar
+        index, row = self.layout.index, self.layout.row
         frame = self.mesh_geometry.at(t)
         grid = frame.cells
-        h, phi = model.evaluation_point(frame.node_values(y[H::n]), frame.node_values(y[PSI::n]), c)
-        xi, p, m = y[XI::n], y[P::n], y[M::n]
-        disjoining = model.disjoining_slope(h)
-        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
-        log_solvent = np.log1p(-phi)
-        j_o = model.osmotic_flux(p, log_solvent, c)
-        inv_dx, inv_vol = grid.inverse_spacing, grid.inverse_volumes
-        flux_h, flux_psi = model.face_fluxes(
-            q_conv[:-1],
-            q_conv[1:],
-            q_cross[:-1],
-            q_cross[1:],
-            q_diff[:-1],
-            q_diff[1:],
-            face_difference(p[:-1], p[1:], inv_dx),
-            face_difference(m[:-1], m[1:], inv_dx),
-        )
-        frame.add_mesh_fluxes(flux_h, flux_psi, h, phi)
-        if grid.geometry != "planar":
-            flux_h *= grid.face_areas
-            flux_psi *= grid.face_areas
-        # Sources are per unit area of the current cells (per unit of V0 on a moving mesh).
-        j_o_cell = frame.cell_sources(j_o)
-        out = res[EQ_H::n]
-        np.add(divergence(flux_h, frame.inverse_content), yp[H::n], out=out)
-        out -= j_o_cell
-        out = res[EQ_PSI::n]
-        np.add(divergence(flux_psi, frame.inverse_content), yp[PSI::n], out=out)
-        if self.growth:
-            out -= frame.cell_sources(model.growth_flux(h, phi, c))
-        face_weight = grid.face_weights
-        rate_xi = model.substrate_rate(disjoining, p, laplacian(xi, face_weight, inv_vol), xi, c)
-        frame.add_node_following(rate_xi, xi)
-        res[EQ_XI::n] = yp[XI::n] - rate_xi
-        res[EQ_P::n] = model.pressure_residual(
-            p, disjoining, laplacian(h + xi, face_weight, inv_vol)
-        )
-        res[EQ_M::n] = m - model.biomass_potential(phi, log_solvent, c)
+        _, arguments, potentials = self._node_state(frame, y)
+        node = dict(zip(terms.NODE_TERMS, terms.node_terms(*arguments, c)))
+        operators = self._operators(grid, node)
+        rows = dict(zip(terms.ROW_TERMS, terms.row_terms(*arguments, *potentials, *operators, c)))
+        inv_dx = grid.inverse_spacing
+        gradient = {
+            b: face_difference(pi[:-1], pi[1:], inv_dx)
+            for b, pi in zip(self.layout.potentials, potentials)
+        }
+        radial = grid.geometry != "planar"
+        for u in self.layout.conserved:
+            total = None
+            for key, field, b in self._mobility:
+                if field != u:
+                    continue
+                q = node[key]
+                term = (q[1:] + q[:-1]) * gradient[b]
+                total = term if total is None else total + term
+            flux = -0.5 * total
+            frame.add_mesh_flux(flux, node[f"value:{u}"])
+            if radial:
+                flux *= grid.face_areas
+            out = res[row[u] :: n]
+            np.add(divergence(flux, frame.inverse_content), yp[index[u] :: n], out=out)
+            for name, field, *_ in terms.SOURCES:
+                if field == u and self.active[name]:
+                    out -= frame.cell_sources(rows[f"source:{name}"])
+        for r in self.layout.relaxing:
+            rate = rows[f"rate:{r}"]
+            rate = rate + np.zeros(grid.size) if np.ndim(rate) == 0 else np.array(rate)
+            frame.add_node_following(rate, y[index[r] :: n])
+            res[row[r] :: n] = yp[index[r] :: n] - rate
+        for b in self.layout.potentials:
+            res[row[b] :: n] = rows[f"potential:{b}"]
         if self.track_exchange:
-            res[EQ_E::n] = yp[E::n] - j_o_cell
+            res[row[EXCHANGE] :: n] = yp[index[EXCHANGE] :: n] - frame.cell_sources(
+                rows[f"source:{self._tracked}"]
+            )
 
     # -- Jacobian -------------------------------------------------------------------
-    def jacobian_blocks(self, y: np.ndarray, cj: float) -> np.ndarray:
+    def jacobian_blocks(self, y: np.ndarray, cj: float, t: float | None = None) -> np.ndarray:
         """dF/dy + cj dF/dy' as blocks, shape (3, N, nvar, nvar).
 
         ``blocks[0, i]`` couples node i to node i-1, ``blocks[1, i]`` to itself and
         ``blocks[2, i]`` to node i+1 (rows: equations, columns: unknowns).  Every
-        entry is the derivative of a term of :mod:`osmofilm.model.terms` (the evaluation
-        floors are ignored).
+        entry comes from the model's generated derivatives and the discrete
+        operators (the evaluation floors are ignored), on fixed and moving
+        meshes alike (``t``: the time of the mesh, default ``start``).
         """
-        grid = self.mesh_geometry.fixed_cells()  # NotImplementedError on a moving mesh
-        c, n, N = self.constants, self.nvar, grid.size
-        h, phi = model.evaluation_point(y[H::n], y[PSI::n], c)
-        p, m = y[P::n], y[M::n]
-        q_conv, q_cross, q_diff = model.mobilities(h, phi, c)
-        dqc_dh, dqc_dpsi, dqx_dh, dqx_dpsi, dqd_dh, dqd_dpsi = model.mobility_derivatives(h, phi, c)
-        weight = grid.face_weights  # A / dx per face
-        area = grid.face_areas
-        dfh_dq, dfh_ddp, dfpsi_dqx, dfpsi_dqd, dfpsi_ddp, dfpsi_ddm = model.face_flux_derivatives(
-            q_conv[:-1],
-            q_conv[1:],
-            q_cross[:-1],
-            q_cross[1:],
-            q_diff[:-1],
-            q_diff[1:],
-            grid.face_gradient(p),
-            grid.face_gradient(m),
-        )
+        terms, c, n = self.terms, self.constants, self.nvar
+        index, row = self.layout.index, self.layout.row
+        frame = self.mesh_geometry.at(self.start if t is None else t)
+        grid = frame.cells
+        N = grid.size
+        _, arguments, potentials = self._node_state(frame, y)
+        node = dict(zip(terms.NODE_TERMS, terms.node_terms(*arguments, c)))
+        operators = self._operators(grid, node)
+        full = np.ones(N)
+        d_node = {
+            key: value * full
+            for key, value in zip(terms.NODE_DERIVATIVES, terms.node_derivatives(*arguments, c))
+        }
+        d_row = {
+            key: value * full
+            for key, value in zip(
+                terms.ROW_DERIVATIVES, terms.row_derivatives(*arguments, *potentials, *operators, c)
+            )
+        }
+        conserved = set(self.layout.conserved)
+        chain = {
+            name: (frame.to_node if self.moving and name in conserved else full)
+            for name in self.layout.names
+        }
+        weight, area, inv_dx = grid.face_weights, grid.face_areas, grid.inverse_spacing
+        inv_vol, inv_content = grid.inverse_volumes, frame.inverse_content
+        # The Laplacian's stencil on the current cells: L(s)_i = lo s_{i-1} + di s_i + up s_{i+1}.
+        lower = np.zeros(N)
+        upper = np.zeros(N)
+        lower[1:] = weight * inv_vol[1:]
+        upper[:-1] = weight * inv_vol[:-1]
+        diagonal = -(lower + upper)
+        to_cell = frame.to_cell if self.moving else full
+        velocities = frame.velocities if self.moving else None
+        blocks = np.zeros((3, N, n, n))
 
-        def face_derivatives(rows):
-            """d(A F)/d(unknowns) at the left (L) and right (R) node of each face."""
+        def by_field(term):
+            return [(var, d) for (name, var), d in d_node.items() if name == term]
+
+        # Face fluxes: d(A F)/d(unknowns) at the left and right node of each face.
+        for u in self.layout.conserved:
             left = np.zeros((N - 1, n))
             right = np.zeros((N - 1, n))
-            for var, (d_left, d_right) in rows.items():
-                left[:, var] = d_left
-                right[:, var] = d_right
-            return left, right
-
-        # A face gradient d = (u_R - u_L) / dx: dd/du_L = -1/dx, dd/du_R = 1/dx.
-        fh = face_derivatives(
-            {
-                H: (area * dfh_dq * dqc_dh[:-1], area * dfh_dq * dqc_dh[1:]),
-                PSI: (area * dfh_dq * dqc_dpsi[:-1], area * dfh_dq * dqc_dpsi[1:]),
-                P: (-dfh_ddp * weight, dfh_ddp * weight),
-            }
-        )
-        fpsi = face_derivatives(
-            {
-                H: (
-                    area * (dfpsi_dqx * dqx_dh[:-1] + dfpsi_dqd * dqd_dh[:-1]),
-                    area * (dfpsi_dqx * dqx_dh[1:] + dfpsi_dqd * dqd_dh[1:]),
-                ),
-                PSI: (
-                    area * (dfpsi_dqx * dqx_dpsi[:-1] + dfpsi_dqd * dqd_dpsi[:-1]),
-                    area * (dfpsi_dqx * dqx_dpsi[1:] + dfpsi_dqd * dqd_dpsi[1:]),
-                ),
-                P: (-dfpsi_ddp * weight, dfpsi_ddp * weight),
-                M: (-dfpsi_ddm * weight, dfpsi_ddm * weight),
-            }
-        )
-
-        blocks = np.zeros((3, N, n, n))
-        inv_vol = grid.inverse_volumes
-        # Divergence: row i gets +G_{i+1/2}/V_i and -G_{i-1/2}/V_i (G = A F).
-        for eq, (left, right) in ((EQ_H, fh), (EQ_PSI, fpsi)):
-            blocks[1, :-1, eq, :] += left * inv_vol[:-1, None]
-            blocks[2, :-1, eq, :] += right * inv_vol[:-1, None]
-            blocks[1, 1:, eq, :] -= right * inv_vol[1:, None]
-            blocks[0, 1:, eq, :] -= left * inv_vol[1:, None]
-
-        # Local sources (residual rows carry -j_o and -j_g).
-        djo_dp, djo_dh, djo_dpsi = model.osmotic_flux_derivatives(h, phi, c)
-        blocks[1, :, EQ_H, P] -= djo_dp
-        blocks[1, :, EQ_H, H] -= djo_dh
-        blocks[1, :, EQ_H, PSI] -= djo_dpsi
-        if self.growth:
-            djg_dh, djg_dpsi = model.growth_flux_derivatives(h, phi, c)
-            blocks[1, :, EQ_PSI, H] -= djg_dh
-            blocks[1, :, EQ_PSI, PSI] -= djg_dpsi
-
-        lower, diagonal, upper = self._lap
-        curvature = model.disjoining_curvature(h)
-        # xi equation: xi' - rate(f_w'(h), p, L xi, xi).
-        dr_ddis, dr_dp, dr_dlap, dr_dxi = model.substrate_rate_derivatives(c)
-        blocks[1, :, EQ_XI, H] = -dr_ddis * curvature
-        blocks[1, :, EQ_XI, P] = -dr_dp
-        blocks[1, :, EQ_XI, XI] = -(dr_dlap * diagonal + dr_dxi)
-        blocks[0, :, EQ_XI, XI] = -dr_dlap * lower
-        blocks[2, :, EQ_XI, XI] = -dr_dlap * upper
-        # pressure equation: residual(p, f_w'(h), L(h + xi)).
-        de_dp, de_ddis, de_dlap = model.pressure_residual_derivatives()
-        blocks[1, :, EQ_P, P] = de_dp
-        blocks[1, :, EQ_P, H] = de_ddis * curvature + de_dlap * diagonal
-        blocks[1, :, EQ_P, XI] = de_dlap * diagonal
-        blocks[0, :, EQ_P, H] = blocks[0, :, EQ_P, XI] = de_dlap * lower
-        blocks[2, :, EQ_P, H] = blocks[2, :, EQ_P, XI] = de_dlap * upper
-        # chemical potential equation: m - mu_Psi(h, Psi).
-        dmu_dh, dmu_dpsi = model.biomass_potential_derivatives(h, phi, c)
-        blocks[1, :, EQ_M, M] = 1.0
-        blocks[1, :, EQ_M, H] = -dmu_dh
-        blocks[1, :, EQ_M, PSI] = -dmu_dpsi
-        # d/dy' terms.
-        for eq, var in ((EQ_H, H), (EQ_PSI, PSI), (EQ_XI, XI)):
-            blocks[1, :, eq, var] += cj
+            for key, field, b in self._mobility:
+                if field != u:
+                    continue
+                q = node[key]
+                q_face = 0.5 * (q[:-1] + q[1:])
+                pi = potentials[self.layout.potentials.index(b)]
+                gradient = face_difference(pi[:-1], pi[1:], inv_dx)
+                # F = -q_face (pi_R - pi_L) / dx
+                left[:, index[b]] += q_face * weight
+                right[:, index[b]] -= q_face * weight
+                for var, dq in by_field(key):
+                    factor = -0.5 * gradient * area
+                    left[:, index[var]] += factor * dq[:-1] * chain[var][:-1]
+                    right[:, index[var]] += factor * dq[1:] * chain[var][1:]
+            if self.moving:
+                w_face = 0.5 * (velocities[:-1] + velocities[1:])
+                for var, dv in by_field(f"value:{u}"):
+                    factor = -0.5 * w_face * area
+                    left[:, index[var]] += factor * dv[:-1] * chain[var][:-1]
+                    right[:, index[var]] += factor * dv[1:] * chain[var][1:]
+            r = row[u]
+            # Divergence: row i gets +G_{i+1/2}/V_i and -G_{i-1/2}/V_i (G = A F).
+            blocks[1, :-1, r, :] += left * inv_content[:-1, None]
+            blocks[2, :-1, r, :] += right * inv_content[:-1, None]
+            blocks[1, 1:, r, :] -= right * inv_content[1:, None]
+            blocks[0, 1:, r, :] -= left * inv_content[1:, None]
+            for name, field, *_ in terms.SOURCES:
+                if field == u and self.active[name]:
+                    self._add_local(
+                        blocks,
+                        r,
+                        f"source:{name}",
+                        -to_cell,
+                        d_row,
+                        d_node,
+                        chain,
+                        (lower, diagonal, upper),
+                    )
+            blocks[1, :, r, index[u]] += cj
+        stencil = (lower, diagonal, upper)
+        for r_name in self.layout.relaxing:
+            r = row[r_name]
+            self._add_local(blocks, r, f"rate:{r_name}", -full, d_row, d_node, chain, stencil)
+            blocks[1, :, r, index[r_name]] += cj
+            if self.moving:  # the row holds -w (r_{i+1} - r_{i-1}) / (x_{i+1} - x_{i-1})
+                x = grid.nodes
+                slope = np.zeros(N)
+                slope[1:-1] = velocities[1:-1] / (x[2:] - x[:-2])
+                blocks[2, :, r, index[r_name]] -= slope
+                blocks[0, :, r, index[r_name]] += slope
+        for b in self.layout.potentials:
+            self._add_local(blocks, row[b], f"potential:{b}", full, d_row, d_node, chain, stencil)
         if self.track_exchange:
-            blocks[1, :, EQ_E, E] = cj
-            blocks[1, :, EQ_E, P] = -djo_dp
-            blocks[1, :, EQ_E, H] = -djo_dh
-            blocks[1, :, EQ_E, PSI] = -djo_dpsi
+            r = row[EXCHANGE]
+            self._add_local(
+                blocks, r, f"source:{self._tracked}", -to_cell, d_row, d_node, chain, stencil
+            )
+            blocks[1, :, r, index[EXCHANGE]] += cj
         return blocks
+
+    def _add_local(self, blocks, r, term, sign, d_row, d_node, chain, stencil):
+        """Add ``sign`` times the derivatives of the node term ``term`` to the rows ``r``;
+        its operators div(grad s_k) through the Laplacian's stencil."""
+        index = self.layout.index
+        lower, diagonal, upper = stencil
+        for (name, var), d in d_row.items():
+            if name != term:
+                continue
+            if var.startswith("div_"):
+                k = var[4:]
+                for (s_name, field), ds in d_node.items():
+                    if s_name != f"s:{k}":
+                        continue
+                    weighted = ds * chain[field]
+                    col = index[field]
+                    blocks[0, :, r, col] += sign * d * lower * _shift_down(weighted)
+                    blocks[1, :, r, col] += sign * d * diagonal * weighted
+                    blocks[2, :, r, col] += sign * d * upper * _shift_up(weighted)
+            else:
+                blocks[1, :, r, index[var]] += sign * d * chain[var]
 
     def sparsity(self) -> sp.csc_matrix:
         """Block-tridiagonal CSC pattern of the Jacobian (cached, and shared by all DAEs
         of the same layout: steady solvers and continuation build many)."""
-        key = (self.size, self.track_exchange)
+        key = (self.model, self.size, self.track_exchange)
         if self._pattern is None and key in _PATTERNS:
             self._pattern, self._csc_order = _PATTERNS[key]
         if self._pattern is None:
@@ -415,12 +516,13 @@ class FilmDAE:
         """IDA sparse Jacobian callback: fills the CSC data array ``JJ`` in place."""
         if self._pattern is None:
             self.sparsity()
-        JJ[:] = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
+        JJ[:] = self.jacobian_blocks(y, cj, t).ravel()[self._csc_order]
 
-    def jacobian_matrix(self, y: np.ndarray, cj: float) -> sp.csc_matrix:
-        """The Jacobian dF/dy + cj dF/dy' as a sparse matrix (for checks and baselines)."""
+    def jacobian_matrix(self, y: np.ndarray, cj: float, t: float | None = None) -> sp.csc_matrix:
+        """The Jacobian dF/dy + cj dF/dy' as a sparse matrix (``t``: the time of a moving
+        mesh, default ``start``)."""
         pattern = self.sparsity()
-        values = self.jacobian_blocks(y, cj).ravel()[self._csc_order]
+        values = self.jacobian_blocks(y, cj, t).ravel()[self._csc_order]
         # copies: the pattern's index arrays are shared by every DAE of this layout
         return sp.csc_matrix(
             (values, pattern.indices.copy(), pattern.indptr.copy()), shape=pattern.shape

@@ -11,9 +11,9 @@ frame everything that depends on whether the nodes move:
   V/V0 on a moving mesh);
 - ``inverse_content``: the volumes the face fluxes are divided by (1/V0 moving,
   1/V fixed);
-- ``add_mesh_fluxes`` and ``add_node_following``: the terms of the node velocity w
-  (the ALE flux through moving faces, :func:`osmofilm.model.terms.mesh_flux`, and
-  the node-following rate of xi, :func:`osmofilm.model.terms.node_following`);
+- ``add_mesh_flux`` and ``add_node_following``: the terms of the node velocity w
+  (the ALE flux through moving faces, :func:`mesh_flux`, and the node-following
+  rate of a relaxing field such as xi, :func:`node_following`);
   nothing on fixed nodes;
 - ``packed()``: the same geometry for the compiled residual, as (faces, nodes):
   two stacked arrays, built once on fixed nodes and, on a moving mesh, filled
@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model import terms as model
 from ..model.grid import Grid, face_mean
 
 __all__ = [
@@ -39,7 +38,66 @@ __all__ = [
     "MovingFrame",
     "FACE_ROWS",
     "NODE_ROWS",
+    "mesh_flux",
+    "node_following",
 ]
+
+
+def mesh_flux(w_face, u_left, u_right):
+    """Flux density of a conserved field through a face moving at w_face (ALE):
+    -w (u_left + u_right) / 2; the flux relative to the moving cell is F - w u.
+
+    Parameters
+    ----------
+    w_face : float or ndarray
+        Velocity of each face (units of L / T), shape (N - 1,).
+    u_left, u_right : float or ndarray
+        The conserved field (e.g. h, units of h_a) at the node left,
+        respectively right, of each face, shape (N - 1,).
+
+    Returns
+    -------
+    float or ndarray
+        ``-w u`` at the face (units of the field times L / T), shape (N - 1,).
+
+    Examples
+    --------
+    >>> from osmofilm.solve.geometry import mesh_flux
+    >>> float(mesh_flux(1.0, 1.0, 3.0))
+    -2.0
+    """
+    return -0.5 * w_face * (u_left + u_right)
+
+
+def node_following(w, u_left, u_right, x_left, x_right):
+    """w du/dx at a node moving at w: the rate of u seen by the node minus its rate at fixed x.
+
+    ``du/dt`` at a moving node is ``u_t + w u_x``; a relaxing field (xi) written
+    in the node's frame gets ``- w u_x`` in its equation.  The slope is the
+    central difference over the neighbours.
+
+    Parameters
+    ----------
+    w : float or ndarray
+        Node velocity (units of L / T), on the interior nodes, shape (N - 2,).
+    u_left, u_right : float or ndarray
+        The field at the left and right neighbours.
+    x_left, x_right : float or ndarray
+        Positions of the neighbours (units of L).
+
+    Returns
+    -------
+    float or ndarray
+        ``w (u_right - u_left) / (x_right - x_left)`` (units of the field per T).
+
+    Examples
+    --------
+    >>> from osmofilm.solve.geometry import node_following
+    >>> float(node_following(0.5, 1.0, 2.0, 0.0, 2.0))
+    0.25
+    """
+    return w * ((u_right - u_left) / (x_right - x_left))
+
 
 #: The face arrays of :meth:`FixedGeometry.packed`, in order, each shape (N - 1,):
 #: 1/spacing (1/L), face area / spacing, face area (1 planar, 2 pi r radial, L).
@@ -134,10 +192,10 @@ class FixedGeometry:
         """A per-area source as the rate of the unknown: the source itself."""
         return source
 
-    def add_mesh_fluxes(self, flux_h, flux_psi, h, phi) -> None:
+    def add_mesh_flux(self, flux, values) -> None:
         """Nothing to add: faces at rest carry no ALE flux."""
 
-    def add_node_following(self, rate_xi, xi) -> None:
+    def add_node_following(self, rate, values) -> None:
         """Nothing to add: nodes at rest follow nothing."""
 
     def packed(self) -> tuple[np.ndarray, np.ndarray]:
@@ -349,20 +407,17 @@ class MovingFrame:
         """A per-area source (N,) as the rate of the unknown (N,): source V/V0."""
         return source * self.to_cell
 
-    def add_mesh_fluxes(self, flux_h, flux_psi, h, phi) -> None:
-        """Add the ALE fluxes through the moving faces to ``flux_h``, ``flux_psi`` (N - 1,)
-        in place, from the node values h and phi (N,)."""
+    def add_mesh_flux(self, flux, values) -> None:
+        """Add the ALE flux through the moving faces to ``flux`` (N - 1,) in place, from
+        the node values (N,) of a conserved field."""
         w = self.velocities
-        w_face = face_mean(w[:-1], w[1:])
-        psi = phi * h
-        flux_h += model.mesh_flux(w_face, h[:-1], h[1:])
-        flux_psi += model.mesh_flux(w_face, psi[:-1], psi[1:])
+        flux += mesh_flux(face_mean(w[:-1], w[1:]), values[:-1], values[1:])
 
-    def add_node_following(self, rate_xi, xi) -> None:
-        """Add the node-following rate of xi to ``rate_xi`` (N,) in place (interior
-        nodes; w = 0 at both ends)."""
+    def add_node_following(self, rate, values) -> None:
+        """Add the node-following rate of a relaxing field (values (N,)) to ``rate`` (N,)
+        in place (interior nodes; w = 0 at both ends)."""
         x = self.cells.nodes
-        rate_xi[1:-1] += model.node_following(self.velocities[1:-1], xi[:-2], xi[2:], x[:-2], x[2:])
+        rate[1:-1] += node_following(self.velocities[1:-1], values[:-2], values[2:], x[:-2], x[2:])
 
     def packed(self) -> tuple[np.ndarray, np.ndarray]:
         """(faces, nodes) for the compiled residual: the arrays :data:`FACE_ROWS`

@@ -1,21 +1,23 @@
 """The DAE residual compiled with numba (optional: ``pip install 'osmofilm[fast]'``).
 
-The terms are the functions of :mod:`osmofilm.model.terms` and the discrete
-operators of :mod:`osmofilm.model.grid` (:data:`TERMS`), compiled by numba and
-called from one loop over the nodes; the geometry at time t comes packed from
-:mod:`osmofilm.solve.geometry` and the layout codes from :mod:`osmofilm.solve.layout`.
-Only the loop (the order in which faces and nodes are visited) is written here,
-so this residual equals the numpy one of :meth:`osmofilm.solve.dae.FilmDAE.residual`
-to round-off by construction (the tests check it).  The numpy residual is a chain
+The kernel is generated per model (and per layout: with or without the exchange)
+from the model's pointwise terms (:meth:`osmofilm.model.pointwise.Pointwise.scalar_code`):
+Python source with one loop over the nodes for the terms of the fields alone
+(mobilities, the combinations under the Laplacians) and one that sweeps the faces
+and assembles every row, the terms written out as straight-line scalar code with
+the positions of the layout as literal numbers (:func:`kernel_source`).  The loop
+structure is that of :meth:`osmofilm.solve.dae.FilmDAE.residual`, so the two
+residuals agree to round-off (the tests check it).  The numpy residual is a chain
 of about 45 array operations on ~800-element arrays, so its cost is mostly per-call
-overhead; the loop costs about a third of that, most of it the three
-logarithms/exponentials per node.
+overhead; the loop costs about a third of that, most of it the logarithms and
+exponentials per node.
 
 numba is imported only when a compiled residual is first asked for, so that
-``import osmofilm`` stays light.  The machine code is cached on disk in a folder
-named after a hash of this file and of the modules of :data:`TERMS` (numba's own
-cache check looks only at the file that defines the kernel, so an edited model
-would otherwise run stale code); it compiles once per installation and model version.
+``import osmofilm`` stays light.  The generated source is a file in the cache
+folder of :mod:`osmofilm.model.pointwise`, named after a hash of the model's
+source and of this module, and numba caches its machine code beside it: it
+compiles once per installation and model version.  The moving mesh's frame has a
+compiled kernel of its own (:func:`frame_kernel`), independent of the model.
 """
 
 from __future__ import annotations
@@ -30,50 +32,25 @@ from typing import Callable
 
 import numpy as np
 
-from ..model import grid as operators
-from ..model import terms as model
+from ..model.pointwise import load_source, pointwise, source_key, write_generated
 from . import geometry as G
-from . import layout as L
 from . import mesh as band_mesh
-from .dae import FilmDAE
+from .layout import EXCHANGE, Layout
 
 __all__ = [
     "numba_available",
     "compiled_residual",
     "compiled_frame",
     "resolve_backend",
+    "kernel_source",
+    "python_kernel",
     "BACKENDS",
 ]
 
 #: Accepted values of ``SolverSettings.residual``.
 BACKENDS = ("auto", "numpy", "numba")
 
-_kernel = None  # the compiled kernel, built on first use
-
-#: The functions of osmofilm.model.terms and osmofilm.model.grid the kernel calls, by module.
-TERMS = {
-    model: (
-        "evaluation_point",
-        "disjoining_slope",
-        "mobilities",
-        "entropic_pressure",
-        "osmotic_flux",
-        "growth_flux",
-        "biomass_potential",
-        "substrate_rate",
-        "pressure_residual",
-        "node_following",
-        "face_fluxes",
-        "mesh_flux",
-    ),
-    operators: ("face_difference", "face_mean", "cell_divergence"),
-}
-
-# The compiled terms, as module globals ``_<name>``; set by _build_kernel before the
-# kernel is compiled (numba resolves these globals at compile time).
-_evaluation_point = _disjoining_slope = _mobilities = _osmotic_flux = None
-_growth_flux = _biomass_potential = _substrate_rate = _face_fluxes = _mesh_flux = None
-_pressure_residual = _node_following = _face_difference = _face_mean = _cell_divergence = None
+_kernels: dict = {}  # the compiled kernels by (model, track_exchange), built on first use
 
 #: The scalar functions of :mod:`osmofilm.solve.mesh` that :func:`frame_kernel` calls.
 MAPPING_TERMS = ("side_count", "side_inverse", "side_density", "side_plateau", "far_spacing")
@@ -145,181 +122,278 @@ def resolve_backend(requested: str) -> str:
     return requested
 
 
-def residual_kernel(y, yp, res, layout, c, faces, nodes, work):
-    """The residual of :class:`~osmofilm.solve.dae.FilmDAE` in one pass over the nodes.
+def kernel_source(model: str = "paper", track_exchange: bool = False) -> str:
+    """The Python source of the residual kernel of ``model``, for numba to compile.
 
-    The Python source that numba compiles (:func:`compiled_residual` prepares the
-    arguments and calls the compiled kernel).  It calls the terms of
-    :mod:`osmofilm.model.terms` through the module globals ``_evaluation_point``, ...,
-    which :func:`compiled_residual` sets to their compiled scalar versions.
-    N is the number of nodes, NEQ = N nvar.
+    The generated function is ``residual_kernel(y, yp, res, c, flags, faces, nodes,
+    work)`` (N nodes, NEQ = N nvar):
+
+    - ``y, yp, res``: shape (NEQ,), the state, its time derivative and the residual
+      (filled in place), laid out as :class:`osmofilm.solve.layout.Layout`;
+    - ``c``: the parameters of ``FilmDAE.constants``;
+    - ``flags``: int64, 1/0 for radial, moving, then one per source with a switch
+      (in the model's order): whether it is on;
+    - ``faces, nodes``: shapes (3, N - 1) and (6, N), the geometry at time t
+      (:data:`osmofilm.solve.geometry.FACE_ROWS`, :data:`~osmofilm.solve.geometry.NODE_ROWS`);
+    - ``work``: scratch, shape (rows, N), rows = fields + node terms.
 
     Parameters
     ----------
-    y, yp : ndarray, shape (NEQ,)
-        State and its time derivative, laid out as in :mod:`osmofilm.solve.dae` (h,
-        Psi, xi, e in units of h_a, p and m in gamma_h h_a / L^2; yp per T).
-    res : ndarray, shape (NEQ,)
-        Filled in place with the residual (rows as in :mod:`osmofilm.solve.dae`).
-    layout : ndarray of int, shape (17,)
-        :meth:`osmofilm.solve.layout.Layout.codes`: nvar; the positions of (h,
-        Psi, xi, p, m, e) in a node's block; the rows of their equations; then
-        0/1 flags track_exchange, growth (g != 0), radial, moving.
-    c : ndarray, shape (N_CONSTANTS,)
-        :func:`osmofilm.model.terms.constants`.
-    faces, nodes : ndarray of shapes (3, N - 1) and (6, N)
-        The geometry at time t (:meth:`FixedGeometry.packed
-        <osmofilm.solve.geometry.FixedGeometry.packed>`,
-        :meth:`MovingFrame.packed <osmofilm.solve.geometry.MovingFrame.packed>`):
-        per face, shape (N - 1,),
-        1/spacing (1/L), area/spacing and area
-        (:data:`~osmofilm.solve.geometry.FACE_ROWS`); per node, shape (N,), 1/V of
-        the current cells, V0/V, V/V0, the inverse volumes the fluxes are divided
-        by, velocity w (L/T) and position x (L)
-        (:data:`~osmofilm.solve.geometry.NODE_ROWS`).  V0/V, V/V0, w and x are
-        read on a moving mesh only.
-    work : ndarray, shape (7, N)
-        Scratch space (overwritten).
+    model : str
+        A registered model.
+    track_exchange : bool
+        Whether the layout carries the exchange unknown.
+
+    Returns
+    -------
+    str
+        The module source (it imports only ``math``).
 
     Examples
     --------
-    The kernel is plain Python until numba compiles it.  Run with the numpy
-    terms of :mod:`osmofilm.model.terms` in place of the compiled ones, it gives the
-    numpy residual of :meth:`osmofilm.solve.dae.FilmDAE.residual`:
+    >>> from osmofilm.solve.kernels import kernel_source
+    >>> source = kernel_source("paper")
+    >>> "def residual_kernel(y, yp, res, c, flags, faces, nodes, work):" in source
+    True
+    >>> "math.expm1" in source  # the growth term, computed only when switched on
+    True
+    """
+    pw = pointwise(model)
+    layout = Layout(3, track_exchange, model)
+    n = layout.nvar
+    index, row = layout.index, layout.row
+    fields = pw.fields
+    args = pw.arguments("node")
+    node_keys = list(pw.node_terms)
+    sources = pw.sources
+    switched = [s for s in sources if s.switch]
+    lines = [
+        f'"""Generated by osmofilm.solve.kernels for the model {pw.name!r} '
+        f'(track_exchange={bool(track_exchange)}): do not edit."""',
+        "",
+        "import math",
+        "",
+        "",
+        "def residual_kernel(y, yp, res, c, flags, faces, nodes, work):",
+        "    inv_dx, face_weight, face_area = faces[0], faces[1], faces[2]",
+        "    inv_vol, to_node, to_cell = nodes[0], nodes[1], nodes[2]",
+        "    inv_ref, w, x = nodes[3], nodes[4], nodes[5]",
+        "    radial, moving = flags[0], flags[1]",
+    ]
+    for j, source in enumerate(switched):
+        lines.append(f"    on_{source.name} = flags[{2 + j}]")
+    lines.append("    size = inv_vol.size")
+    # work rows: the evaluation arguments, then the node terms
+    slot = {name: k for k, name in enumerate(args + node_keys)}
+    prologue_a, body_a, results_a = pw.scalar_code(node_keys, "node", "        ", "a")
+    row_keys = [k for k in pw.row_terms if not _switched(k, switched)]
+    prologue_b, body_b, results_b = pw.scalar_code(row_keys, "row", "        ", "b")
+    switched_code = {
+        s.name: pw.scalar_code([f"source:{s.name}"], "row", "            ", f"s{j}")
+        for j, s in enumerate(switched)
+    }
+    constants = _unique(
+        [line.strip() for line in prologue_a + prologue_b]
+        + [line.strip() for code in switched_code.values() for line in code[0]]
+    )
+    lines += [f"    {line}" for line in constants]
+    # -- pass 1: the node terms ---------------------------------------------------
+    lines += ["    for i in range(size):", f"        b = i * {n}"]
+    for name in fields:
+        kind = pw._field[name].kind
+        value = f"y[b + {index[name]}]"
+        if kind == "conserved":
+            lines.append(f"        v_{name} = {value} * to_node[i] if moving else {value}")
+        else:
+            lines.append(f"        v_{name} = {value}")
+    for name in fields:
+        f = pw._field[name]
+        if f.floor is not None:
+            lines.append(f"        v_{name} = max(v_{name}, {f.floor!r})")
+    for name in fields:
+        f = pw._field[name]
+        if f.fraction_of:
+            lines.append(
+                f"        {name}_fraction = min(max(v_{name} / v_{f.fraction_of}, {f.eps!r}), "
+                f"{1.0 - f.eps!r})"
+            )
+        else:
+            lines.append(f"        {name} = v_{name}")
+    lines += [line for line in body_a]
+    for a in args:
+        lines.append(f"        work[{slot[a]}, i] = {a}")
+    for key, result in zip(node_keys, results_a):
+        lines.append(f"        work[{slot[key]}, i] = {result}")
+    # -- pass 2: faces and rows ---------------------------------------------------
+    conserved = pw.conserved
+    mobility = {
+        u: [(key, key.split(":")[2]) for key in node_keys if key.startswith(f"Q:{u}:")]
+        for u in conserved
+    }
+    grads = range(len(pw.gradients))
+    carried = [f"left_{u}" for u in conserved] + [f"left_s{k}" for k in grads]
+    if carried:
+        lines.append("    " + " = ".join(carried) + " = 0.0")
+    lines += [
+        "    for i in range(size):",
+        f"        b = i * {n}",
+        "        if i < size - 1:",
+        f"            e = b + {n}",
+        "            inv = inv_dx[i]",
+    ]
+    for u in conserved:
+        terms = [
+            f"(work[{slot[key]}, i] + work[{slot[key]}, i + 1]) "
+            f"* ((y[e + {index[b]}] - y[b + {index[b]}]) * inv)"
+            for key, b in mobility[u]
+        ]
+        lines.append(f"            right_{u} = -0.5 * ({' + '.join(terms) or '0.0'})")
+        lines += [
+            "            if moving:",
+            f"                right_{u} += -0.5 * (0.5 * (w[i] + w[i + 1])) * "
+            f"(work[{slot[f'value:{u}']}, i] + work[{slot[f'value:{u}']}, i + 1])",
+            "            if radial:",
+            f"                right_{u} *= face_area[i]",
+        ]
+    for k in grads:
+        s_row = slot[f"s:{k}"]
+        lines.append(
+            f"            right_s{k} = (work[{s_row}, i + 1] - work[{s_row}, i]) * face_weight[i]"
+        )
+    rights = [f"right_{u}" for u in conserved] + [f"right_s{k}" for k in grads]
+    if rights:
+        lines += ["        else:", "            " + " = ".join(rights) + " = 0.0"]
+    for a in args:
+        lines.append(f"        {a} = work[{slot[a]}, i]")
+    for b in pw.potentials:
+        lines.append(f"        {b} = y[b + {index[b]}]")
+    for k in grads:
+        lines.append(f"        div_{k} = (right_s{k} - left_s{k}) * inv_vol[i]")
+    lines += body_b
+    result = dict(zip(row_keys, results_b))
+    for key, value in result.items():
+        lines.append(f"        {_local(key)} = {value}")
+    for s_ in switched:
+        pro, body, res_ = switched_code[s_.name]
+        lines += [f"        {_local('source:' + s_.name)} = 0.0", f"        if on_{s_.name}:"]
+        lines += body
+        lines.append(f"            {_local('source:' + s_.name)} = {res_[0]}")
+    lines.append("        cell = to_cell[i] if moving else 1.0")
+    for u in conserved:
+        gain = " + ".join(_local(f"source:{s_.name}") for s_ in sources if s_.field == u)
+        lines += [
+            "        volume = inv_ref[i] if moving else inv_vol[i]",
+            f"        res[b + {row[u]}] = (right_{u} - left_{u}) * volume + yp[b + {index[u]}]"
+            + (f" - ({gain}) * cell" if gain else ""),
+        ]
+    for r in pw.relaxing:
+        lines += [
+            "        following = 0.0",
+            "        if moving and 0 < i < size - 1:",
+            f"            following = w[i] * ((y[b + {n + index[r]}] - y[b - {n - index[r]}]) "
+            "/ (x[i + 1] - x[i - 1]))",
+            f"        res[b + {row[r]}] = yp[b + {index[r]}] - following - {_local('rate:' + r)}",
+        ]
+    for b in pw.potentials:
+        lines.append(f"        res[b + {row[b]}] = {_local('potential:' + b)}")
+    if track_exchange:
+        tracked = next(s_ for s_ in sources if s_.tracked)
+        lines.append(
+            f"        res[b + {row[EXCHANGE]}] = yp[b + {index[EXCHANGE]}] - "
+            f"{_local('source:' + tracked.name)} * cell"
+        )
+    if carried:
+        lines.append("        " + ", ".join(carried) + " = " + ", ".join(rights))
+    return "\n".join(lines) + "\n"
 
-    >>> import types
+
+def _switched(key, switched):
+    return any(key == f"source:{s.name}" for s in switched)
+
+
+def _local(key):
+    """The kernel's local name of a row term (``source:growth`` -> ``r_source_growth``)."""
+    return "r_" + key.replace(":", "_")
+
+
+def _unique(lines):
+    seen, out = set(), []
+    for line in lines:
+        if line not in seen:
+            seen.add(line)
+            out.append(line)
+    return out
+
+
+def _kernel_file(model: str, track_exchange: bool):
+    key = source_key(model, Path(__file__).read_text())
+    safe = model.replace("-", "_")
+    name = f"kernel_{safe}_{int(bool(track_exchange))}_{key}"
+    path = write_generated(f"{name}.py", lambda: kernel_source(model, track_exchange))
+    return name, path
+
+
+def python_kernel(model: str = "paper", track_exchange: bool = False) -> Callable:
+    """The generated residual kernel of ``model`` as plain Python (not compiled): slow, for
+    checks (see :func:`kernel_source`).
+
+    Examples
+    --------
+    Run as plain Python, the generated kernel gives the numpy residual of
+    :meth:`osmofilm.solve.dae.FilmDAE.residual`:
+
     >>> from osmofilm.solve import kernels
-    >>> from osmofilm.model import terms as model
     >>> from osmofilm.solve.dae import FilmDAE
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> grid = osmofilm.uniform_grid(100.0, 1.0)
     >>> dae = FilmDAE(params, grid)
     >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
     >>> yp = np.random.default_rng(0).standard_normal(dae.size)
-    >>> expected = np.empty(dae.size)
+    >>> expected, res = np.empty(dae.size), np.empty(dae.size)
     >>> dae.residual(0.0, y, yp, expected)
-    >>> terms = {f"_{name}": getattr(source, name)
-    ...          for source, names in kernels.TERMS.items() for name in names}
-    >>> kernel = types.FunctionType(kernels.residual_kernel.__code__, dict(vars(kernels), **terms))
-    >>> layout = dae.layout.codes(growth=True, radial=False, moving=False)
-    >>> res = np.empty(dae.size)
+    >>> kernel = kernels.python_kernel("paper")
     >>> faces, nodes = dae.mesh_geometry.at(0.0).packed()
-    >>> kernel(y, yp, res, layout, dae.constants, faces, nodes, np.empty((7, grid.size)))
+    >>> flags, work = kernels.flags_of(dae), kernels.work_of(dae)
+    >>> kernel(y, yp, res, dae.constants, flags, faces, nodes, work)
     >>> bool(np.allclose(res, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
     True
     """
-    n = layout[L.CODE_NVAR]
-    u, q = L.CODE_UNKNOWNS, L.CODE_EQUATIONS
-    i_h, i_psi, i_xi, i_p, i_m, i_e = (
-        layout[u],
-        layout[u + 1],
-        layout[u + 2],
-        layout[u + 3],
-        layout[u + 4],
-        layout[u + 5],
+    name, path = _kernel_file(model, track_exchange)
+    return load_source(f"osmofilm_generated_{name}", path).residual_kernel
+
+
+def flags_of(dae) -> np.ndarray:
+    """The ``flags`` argument of the generated kernel for ``dae`` (see :func:`kernel_source`):
+    int64, radial, moving, then one per switched source.
+
+    Examples
+    --------
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> from osmofilm.solve.kernels import flags_of
+    >>> grid = osmofilm.uniform_grid(10.0, 1.0)
+    >>> flags_of(FilmDAE(osmofilm.Parameters(growth_rate=0.0), grid)).tolist()
+    [0, 0, 0]
+    >>> flags_of(FilmDAE(osmofilm.Parameters(growth_rate=1e-6), grid)).tolist()
+    [0, 0, 1]
+    """
+    radial = dae.grid.geometry != "planar"
+    switched = [s[0] for s in dae.terms.SOURCES if s[2]]
+    return np.array(
+        [int(radial), int(dae.moving)] + [int(dae.active[s]) for s in switched], dtype=np.int64
     )
-    r_h, r_psi, r_xi, r_p, r_m, r_e = (
-        layout[q],
-        layout[q + 1],
-        layout[q + 2],
-        layout[q + 3],
-        layout[q + 4],
-        layout[q + 5],
-    )
-    f = L.CODE_FLAGS
-    track, growth, radial, moving = layout[f], layout[f + 1], layout[f + 2], layout[f + 3]
-    inv_dx, face_weight, face_area = (
-        faces[G.FACE_INVERSE_SPACING],
-        faces[G.FACE_WEIGHT],
-        faces[G.FACE_AREA],
-    )
-    inv_vol, to_node, to_cell = (
-        nodes[G.NODE_INVERSE_VOLUME],
-        nodes[G.NODE_TO_NODE],
-        nodes[G.NODE_TO_CELL],
-    )
-    inv_ref, w, x = nodes[G.NODE_INVERSE_CONTENT], nodes[G.NODE_VELOCITY], nodes[G.NODE_POSITION]
-    size = inv_vol.size
-    h_node, phi_node = work[0], work[1]
-    q_conv, q_cross, q_diff = work[2], work[3], work[4]
-    disjoining, log_solvent = work[5], work[6]
-    for i in range(size):
-        b = i * n
-        if moving:
-            h, phi = _evaluation_point(y[b + i_h] * to_node[i], y[b + i_psi] * to_node[i], c)
-        else:
-            h, phi = _evaluation_point(y[b + i_h], y[b + i_psi], c)
-        h_node[i] = h
-        phi_node[i] = phi
-        q_conv[i], q_cross[i], q_diff[i] = _mobilities(h, phi, c)
-        disjoining[i] = _disjoining_slope(h)
-        log_solvent[i] = math.log1p(-phi)
-    # Sweep the nodes carrying the flux through the face on the left (zero at the
-    # no-flux ends).
-    left_h = left_psi = left_xi = left_surface = 0.0
-    for i in range(size):
-        b = i * n
-        if i < size - 1:
-            e = b + n
-            inv = inv_dx[i]
-            right_h, right_psi = _face_fluxes(
-                q_conv[i],
-                q_conv[i + 1],
-                q_cross[i],
-                q_cross[i + 1],
-                q_diff[i],
-                q_diff[i + 1],
-                _face_difference(y[b + i_p], y[e + i_p], inv),
-                _face_difference(y[b + i_m], y[e + i_m], inv),
-            )
-            if moving:
-                w_face = _face_mean(w[i], w[i + 1])
-                right_h += _mesh_flux(w_face, h_node[i], h_node[i + 1])
-                right_psi += _mesh_flux(
-                    w_face, phi_node[i] * h_node[i], phi_node[i + 1] * h_node[i + 1]
-                )
-            if radial:
-                right_h *= face_area[i]
-                right_psi *= face_area[i]
-            weight = face_weight[i]
-            right_xi = _face_difference(y[b + i_xi], y[e + i_xi], weight)
-            right_surface = _face_difference(
-                h_node[i] + y[b + i_xi], h_node[i + 1] + y[e + i_xi], weight
-            )
-        else:
-            right_h = right_psi = right_xi = right_surface = 0.0
-        h, phi = h_node[i], phi_node[i]
-        p, m, xi = y[b + i_p], y[b + i_m], y[b + i_xi]
-        j_o = _osmotic_flux(p, log_solvent[i], c)
-        laplacian_xi = _cell_divergence(left_xi, right_xi, inv_vol[i])
-        laplacian_surface = _cell_divergence(left_surface, right_surface, inv_vol[i])
-        if moving:
-            j_o_cell = j_o * to_cell[i]
-            res[b + r_h] = _cell_divergence(left_h, right_h, inv_ref[i]) + yp[b + i_h] - j_o_cell
-            value = _cell_divergence(left_psi, right_psi, inv_ref[i]) + yp[b + i_psi]
-            if growth:
-                value -= _growth_flux(h, phi, c) * to_cell[i]
-            following = 0.0
-            if 0 < i < size - 1:
-                following = _node_following(
-                    w[i], y[b - n + i_xi], y[b + n + i_xi], x[i - 1], x[i + 1]
-                )
-            res[b + r_xi] = (
-                yp[b + i_xi] - following - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
-            )
-        else:
-            j_o_cell = j_o
-            res[b + r_h] = _cell_divergence(left_h, right_h, inv_vol[i]) + yp[b + i_h] - j_o
-            value = _cell_divergence(left_psi, right_psi, inv_vol[i]) + yp[b + i_psi]
-            if growth:
-                value -= _growth_flux(h, phi, c)
-            res[b + r_xi] = yp[b + i_xi] - _substrate_rate(disjoining[i], p, laplacian_xi, xi, c)
-        res[b + r_psi] = value
-        res[b + r_p] = _pressure_residual(p, disjoining[i], laplacian_surface)
-        res[b + r_m] = m - _biomass_potential(phi, log_solvent[i], c)
-        if track:
-            res[b + r_e] = yp[b + i_e] - j_o_cell
-        left_h, left_psi, left_xi, left_surface = right_h, right_psi, right_xi, right_surface
+
+
+def work_of(dae) -> np.ndarray:
+    """Scratch space for the generated kernel of ``dae``: shape (fields + node terms, N).
+
+    Examples
+    --------
+    >>> from osmofilm.solve.dae import FilmDAE
+    >>> from osmofilm.solve.kernels import work_of
+    >>> work_of(FilmDAE(osmofilm.Parameters(), osmofilm.uniform_grid(10.0, 1.0))).shape
+    (10, 11)
+    """
+    return np.empty((len(dae.terms.FIELDS) + len(dae.terms.NODE_TERMS), dae.grid.size))
 
 
 def frame_kernel(centre, speed, mapping, radial, reference, inverse_reference, faces, nodes):
@@ -485,8 +559,7 @@ def frame_kernel(centre, speed, mapping, radial, reference, inverse_reference, f
 
 def _source_hash() -> str:
     digest = hashlib.sha1()
-    modules = list(TERMS) + [band_mesh]
-    for path in [Path(__file__)] + [Path(module.__file__) for module in modules]:
+    for path in (Path(__file__), Path(band_mesh.__file__)):
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
@@ -548,17 +621,6 @@ def _njit_cached(function):
         numba.config.CACHE_DIR = previous
 
 
-def _build_kernel():
-    import numba
-
-    module = globals()
-    jit = numba.njit(inline="always")
-    for source, names in TERMS.items():
-        for name, compiled in _scalar_versions(source, names, jit).items():
-            module[f"_{name}"] = compiled
-    return _njit_cached(residual_kernel)
-
-
 def compiled_frame() -> Callable:
     """:func:`frame_kernel` compiled with numba (on first use; cached on disk).
 
@@ -601,19 +663,34 @@ def compiled_frame() -> Callable:
     return _frame
 
 
-def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, np.ndarray], None]:
+def _compiled_kernel(model: str, track_exchange: bool) -> Callable:
+    key = (model, bool(track_exchange))
+    if key not in _kernels:
+        import numba
+
+        name, path = _kernel_file(model, track_exchange)
+        module = load_source(f"osmofilm_generated_{name}", path)
+        try:
+            _kernels[key] = numba.njit(cache=True)(module.residual_kernel)
+        except RuntimeError:  # an unwritable cache: compile in memory
+            _kernels[key] = numba.njit(cache=False)(module.residual_kernel)
+    return _kernels[key]
+
+
+def compiled_residual(dae) -> Callable[[float, np.ndarray, np.ndarray, np.ndarray], None]:
     """An IDA residual callback ``f(t, y, yp, res)`` for ``dae``, compiled with numba.
 
     The same equations as :meth:`osmofilm.solve.dae.FilmDAE.residual`, equal to
-    round-off; the kernel is compiled on the first call in a process (or loaded
-    from the on-disk cache, see the module docstring).  On a moving mesh the
-    cell geometry is recomputed whenever t changes.
+    round-off; the kernel of the DAE's model is generated (:func:`kernel_source`)
+    and compiled on the first call in a process (or loaded from the on-disk
+    cache, see the module docstring).  On a moving mesh the cell geometry is
+    recomputed whenever t changes.
 
     Parameters
     ----------
     dae : osmofilm.solve.dae.FilmDAE
-        The DAE (fixed grid or moving mesh, planar or radial, with or without
-        the exchange).
+        The DAE (any model; fixed grid or moving mesh, planar or radial, with or
+        without the exchange).
 
     Returns
     -------
@@ -645,20 +722,15 @@ def compiled_residual(dae: FilmDAE) -> Callable[[float, np.ndarray, np.ndarray, 
     >>> bool(np.allclose(compiled, expected, rtol=1e-12, atol=1e-13 * np.abs(expected).max()))
     True
     """
-    global _kernel
     resolve_backend("numba")
-    if _kernel is None:
-        _kernel = _build_kernel()
-    kernel = _kernel
-    grid = dae.grid
-    radial = grid.geometry != "planar"
-    layout = dae.layout.codes(growth=dae.growth, radial=radial, moving=dae.moving)
+    kernel = _compiled_kernel(dae.model, dae.track_exchange)
     c = np.ascontiguousarray(dae.constants, dtype=float)
-    work = np.empty((7, grid.size))
+    flags = flags_of(dae)
+    work = work_of(dae)
     frame_at = dae.mesh_geometry.at
 
     def residual(t, y, yp, res):
         faces, nodes = frame_at(t).packed()
-        kernel(y, yp, res, layout, c, faces, nodes, work)
+        kernel(y, yp, res, c, flags, faces, nodes, work)
 
     return residual

@@ -38,8 +38,8 @@ import scipy.sparse.linalg as spla
 
 from ..model.grid import Grid
 from ..model.parameters import Parameters
-from ..model.terms import first_unphysical
-from .dae import EQ_H, EQ_PSI, EQ_XI, PSI, XI, FilmDAE, H, M, P
+from ..model.spec import DEFAULT_MODEL
+from .dae import FilmDAE
 from .layout import Layout
 from .linear import factorize
 from .mesh import BandMapping
@@ -56,8 +56,6 @@ __all__ = [
     "eigenvalue_error",
 ]
 
-#: Unknowns per node of a steady problem (no exchange variable: osmofilm.solve.layout).
-NVAR = Layout(3).nvar
 #: Scale of the pinning row (units of h_a): ``abs(h(c) - level)`` below tol times this is converged.
 PIN_SCALE = 1e-6
 
@@ -94,13 +92,13 @@ def row_scales(dae: FilmDAE, y: np.ndarray) -> np.ndarray:
     >>> scale.shape == (dae.size,), bool(scale.min() > 0)
     (True, True)
     """
-    n = dae.nvar
+    n, layout = dae.nvar, dae.layout
     scale = np.empty(dae.size)
-    for var, eq in ((H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)):
+    for var, eq in layout.differential:
         scale[eq::n] = (np.abs(y[var::n]) + 1.0) * 1e-9
-    for eq in range(n):
-        if eq not in (EQ_H, EQ_PSI, EQ_XI):
-            scale[eq::n] = np.abs(y[P::n]).max() + np.abs(y[M::n]).max() + 1e-12
+    potentials = sum(np.abs(y[layout.index[b] :: n]).max() for b in layout.potentials) + 1e-12
+    for b in layout.potentials:
+        scale[layout.row[b] :: n] = potentials
     jacobian = dae.jacobian_matrix(y, 0.0)
     terms = abs(jacobian) @ np.abs(y)
     return np.maximum(scale, ROUND_OFF * terms)
@@ -135,28 +133,28 @@ def comoving_operator(dae: FilmDAE) -> sp.csc_matrix:
     A film translated at v without change: the terms are -v h_x (and -v Psi_x, -v xi_x),
     which vanish for a flat film:
 
-    >>> from osmofilm.solve.dae import H, FilmDAE
+    >>> from osmofilm.solve.dae import FilmDAE
     >>> from osmofilm.solve.pinned import comoving_operator
     >>> grid = osmofilm.uniform_grid(10.0, 1.0)
     >>> dae = FilmDAE(osmofilm.Parameters(), grid)
     >>> B = comoving_operator(dae)
     >>> y = np.zeros(dae.size)
-    >>> y[H::dae.nvar] = 3.0
+    >>> h, row = dae.layout.index["h"], dae.layout.row["h"]
+    >>> y[h::dae.nvar] = 3.0
     >>> float(np.abs(B @ y).max())
     0.0
-    >>> from osmofilm.solve.dae import EQ_H
-    >>> y[H::dae.nvar] = grid.nodes  # h_x = 1: -v h_x in the interior
-    >>> (B @ y)[EQ_H::dae.nvar][1:-1].tolist() == [-1.0] * (grid.size - 2)
+    >>> y[h::dae.nvar] = grid.nodes  # h_x = 1: -v h_x in the interior
+    >>> (B @ y)[row::dae.nvar][1:-1].tolist() == [-1.0] * (grid.size - 2)
     True
     """
     if dae.moving or dae.track_exchange or dae.grid.geometry != "planar":
         raise ValueError("the co-moving frame needs a fixed planar grid without the exchange")
-    n, N = dae.nvar, dae.grid.size
+    n, N, layout = dae.nvar, dae.grid.size, dae.layout
     inv_vol = dae.grid.inverse_volumes
     rows, cols, vals = [], [], []
     # Face fluxes G_k = -(u_k + u_{k+1}) / 2 (per unit v) for k = 0..N-2, and the end
     # faces G_left = -u_0, G_right = -u_{N-1}; row i gets (G_{i+1/2} - G_{i-1/2}) / V_i.
-    for var, eq in ((H, EQ_H), (PSI, EQ_PSI)):
+    for var, eq in ((layout.index[u], layout.row[u]) for u in layout.conserved):
         node = np.arange(N)
         # Right face of cell i (i < N-1): -(u_i + u_{i+1}) / 2.
         inner = node[:-1]
@@ -174,13 +172,16 @@ def comoving_operator(dae: FilmDAE) -> sp.csc_matrix:
         rows += [np.array([eq]), np.array([(N - 1) * n + eq])]
         cols += [np.array([var]), np.array([(N - 1) * n + var])]
         vals += [np.array([inv_vol[0]]), np.array([-inv_vol[-1]])]
-    # xi row: residual xi' - (rate + v xi_x), so -v (xi_{i+1} - xi_{i-1}) / (x_{i+1} - x_{i-1}).
+    # Relaxing rows (xi): residual xi' - (rate + v xi_x), so
+    # -v (xi_{i+1} - xi_{i-1}) / (x_{i+1} - x_{i-1}).
     x = dae.grid.nodes
     inner = np.arange(1, N - 1)
     width = 1.0 / (x[2:] - x[:-2])
-    rows += [inner * n + EQ_XI, inner * n + EQ_XI]
-    cols += [(inner + 1) * n + XI, (inner - 1) * n + XI]
-    vals += [-width, width]
+    for r in layout.relaxing:
+        eq, var = layout.row[r], layout.index[r]
+        rows += [inner * n + eq, inner * n + eq]
+        cols += [(inner + 1) * n + var, (inner - 1) * n + var]
+        vals += [-width, width]
     return sp.csc_matrix(
         (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
         shape=(dae.size, dae.size),
@@ -247,11 +248,15 @@ class PinnedProblem:
         level: float,
         geometry: str = "planar",
         step: float = 1e-3,
+        model: str = DEFAULT_MODEL,
     ):
         self.params, self.mapping, self.cells = params, mapping, int(cells)
         self.level, self.geometry, self.step = float(level), geometry, float(step)
+        self.model = model
         self._cache: dict[float, FilmDAE] = {}
-        self.size = NVAR * (self.cells + 1) + 1
+        self.layout = Layout(self.cells + 1, model=model)
+        self.nvar = self.layout.nvar
+        self.size = self.layout.size + 1
 
     def grid(self, c: float) -> Grid:
         """The nodes X(c) as a Grid."""
@@ -267,7 +272,7 @@ class PinnedProblem:
         if c not in self._cache:
             if len(self._cache) > 4:
                 self._cache.clear()
-            self._cache[c] = FilmDAE(self.params, self.grid(c))
+            self._cache[c] = FilmDAE(self.params, self.grid(c), model=self.model)
         return self._cache[c]
 
     @staticmethod
@@ -288,7 +293,7 @@ class PinnedProblem:
     def _pin(self, y: np.ndarray, c: float) -> tuple[float, int, float]:
         x = self.mapping.nodes(c, self.cells)
         j, t = _interpolation(x, c)
-        h = y[H::NVAR]
+        h = y[self.layout.index["h"] :: self.nvar]
         return (1.0 - t) * h[j] + t * h[j + 1] - self.level, j, t
 
     def _steady(self, y: np.ndarray, c: float) -> np.ndarray:
@@ -313,7 +318,8 @@ class PinnedProblem:
         )
         _, j, t = self._pin(y, c)
         row = np.zeros(jac.shape[0])
-        row[j * NVAR + H], row[(j + 1) * NVAR + H] = 1.0 - t, t
+        h = self.layout.index["h"]
+        row[j * self.nvar + h], row[(j + 1) * self.nvar + h] = 1.0 - t, t
         return sp.bmat(
             [
                 [jac, sp.csc_matrix(column[:-1, None])],
@@ -339,11 +345,7 @@ class PinnedProblem:
         (s = 1e4: +1.8e-6 / T just before the fold of the branch in g, where the
         physical rate is -6e-10 / T).  Stability: :meth:`stability_mass`.
         """
-        n, N = NVAR, self.cells + 1
-        base = np.arange(N) * n
-        rows = np.concatenate([base + EQ_H, base + EQ_PSI, base + EQ_XI])
-        cols = np.concatenate([base + H, base + PSI, base + XI])
-        return sp.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(self.size, self.size))
+        return _mass(self.layout, self.size)
 
     def stability_mass(self, z: np.ndarray) -> sp.csc_matrix:
         """B of the stability pencil (``jacobian(z)``, B), shape (NEQ + 1, NEQ + 1).
@@ -379,8 +381,9 @@ class PinnedProblem:
         x = self.mapping.nodes(c, self.cells)
         shift = self.mapping.node_shift(x, c)
         column = np.zeros(self.size)
-        for var, eq in ((H, EQ_H), (PSI, EQ_PSI), (XI, EQ_XI)):
-            column[eq:-1:NVAR] = -shift * np.gradient(y[var::NVAR], x)
+        n = self.nvar
+        for var, eq in self.layout.differential:
+            column[eq:-1:n] = -shift * np.gradient(y[var::n], x)
         keep = np.flatnonzero(column)
         border = sp.csc_matrix(
             (column[keep], (keep, np.full(keep.size, self.size - 1))),
@@ -392,15 +395,30 @@ class PinnedProblem:
         """h > 0, 0 < phi < 1 and c inside the domain."""
         y, c = self.state(z), self.centre(z)
         inside = self.mapping.band < c < self.mapping.length - self.mapping.band
-        return bool(inside and first_unphysical(y[H::NVAR], y[PSI::NVAR]) is None)
+        return bool(inside and self.dae(c).first_unphysical(y) is None)
 
     def floor(self, z: np.ndarray) -> np.ndarray:
         """Absolute weights of the update test (1e-10 on h, Psi, xi, 1e-6 on the
         potentials, 1e-8 L on c)."""
-        out = np.full(self.size, 1e-10)
-        out[P:-1:NVAR] = out[M:-1:NVAR] = 1e-6
-        out[-1] = 1e-8
-        return out
+        return _floor(self.layout, self.size)
+
+
+def _mass(layout, size: int) -> sp.csc_matrix:
+    """1 where a differential equation meets its unknown, shape (size, size)."""
+    base = np.arange(layout.nodes) * layout.nvar
+    rows = np.concatenate([base + eq for _, eq in layout.differential])
+    cols = np.concatenate([base + var for var, _ in layout.differential])
+    return sp.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(size, size))
+
+
+def _floor(layout, size: int) -> np.ndarray:
+    """Absolute weights of a bordered update test: 1e-10 on the fields, 1e-6 on the
+    potentials, 1e-8 on the border unknown."""
+    out = np.full(size, 1e-10)
+    for b in layout.potentials:
+        out[layout.index[b] : -1 : layout.nvar] = 1e-6
+    out[-1] = 1e-8
+    return out
 
 
 class CoMovingProblem:
@@ -423,6 +441,8 @@ class CoMovingProblem:
         The pinned height (units of h_a).
     speed_scale : float
         Unit of the speed unknown (units of L / T), so that it is O(1).
+    model : str
+        A registered model (default the paper's).
 
     Attributes
     ----------
@@ -451,10 +471,12 @@ class CoMovingProblem:
         pin: int,
         level: float,
         speed_scale: float = 1e-5,
+        model: str = DEFAULT_MODEL,
     ):
         self.params, self.grid, self.pin = params, grid, int(pin)
         self.level, self.speed_scale = float(level), float(speed_scale)
-        self.dae = FilmDAE(params, grid)
+        self.dae = FilmDAE(params, grid, model=model)
+        self.layout, self.nvar = self.dae.layout, self.dae.nvar
         self.operator = comoving_operator(self.dae)
         self.size = self.dae.size + 1
         self._zero = np.zeros(self.dae.size)
@@ -478,7 +500,7 @@ class CoMovingProblem:
         res = np.empty(self.size)
         self.dae.residual(0.0, y, self._zero, res[:-1])
         res[:-1] += self.speed(z) * (self.operator @ y)
-        res[-1] = y[self.pin * NVAR + H] - self.level
+        res[-1] = y[self.pin * self.nvar + self.layout.index["h"]] - self.level
         return res
 
     def jacobian(self, z: np.ndarray, cj: float = 0.0) -> sp.csc_matrix:
@@ -486,7 +508,8 @@ class CoMovingProblem:
         y = self.state(z)
         jac = self.dae.jacobian_matrix(y, cj) + self.speed(z) * self.operator
         column = (self.operator @ y) * self.speed_scale
-        row = sp.csr_matrix(([1.0], ([0], [self.pin * NVAR + H])), shape=(1, self.dae.size))
+        pin = self.pin * self.nvar + self.layout.index["h"]
+        row = sp.csr_matrix(([1.0], ([0], [pin])), shape=(1, self.dae.size))
         return sp.bmat([[jac, sp.csc_matrix(column[:, None])], [row, None]], format="csc")
 
     def scaled_norm(self, z: np.ndarray, res: np.ndarray) -> float:
@@ -496,24 +519,16 @@ class CoMovingProblem:
 
     def mass(self) -> sp.csc_matrix:
         """M of the differential rows (the speed column and the pin row zero)."""
-        n, N = NVAR, self.grid.size
-        base = np.arange(N) * n
-        rows = np.concatenate([base + EQ_H, base + EQ_PSI, base + EQ_XI])
-        cols = np.concatenate([base + H, base + PSI, base + XI])
-        return sp.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(self.size, self.size))
+        return _mass(self.layout, self.size)
 
     def physical(self, z: np.ndarray) -> bool:
         """h > 0 and 0 < phi < 1."""
-        y = self.state(z)
-        return first_unphysical(y[H::NVAR], y[PSI::NVAR]) is None
+        return self.dae.first_unphysical(self.state(z)) is None
 
     def floor(self, z: np.ndarray) -> np.ndarray:
         """Absolute weights of the update test (1e-10 on h, Psi, xi, 1e-6 on the
         potentials, 1e-8 on the scaled speed)."""
-        out = np.full(self.size, 1e-10)
-        out[P:-1:NVAR] = out[M:-1:NVAR] = 1e-6
-        out[-1] = 1e-8
-        return out
+        return _floor(self.layout, self.size)
 
 
 @dataclass(frozen=True)

@@ -19,8 +19,7 @@ import xarray as xr
 from sksundae.ida import IDA
 
 from ..model.parameters import require_positive
-from ..model.terms import first_unphysical
-from ..solve.dae import PSI, XI, FilmDAE, H
+from ..solve.dae import FilmDAE
 from ..solve.kernels import compiled_residual, resolve_backend
 
 __all__ = [
@@ -249,7 +248,8 @@ class SolverSettings:
         linear solver (band with ``dae.lband``, ``dae.uband``, or sparse with the
         analytic Jacobian)."""
         atol = np.full(dae.size, float(self.atol))
-        atol[XI :: dae.nvar] = self.substrate_atol(dae.params.softness)
+        for name in dae.layout.relaxing:
+            atol[dae.layout.index[name] :: dae.nvar] = self.substrate_atol(dae.params.softness)
         atol[dae.algebraic_indices] = self.atol_potentials
         options = dict(
             rtol=self.rtol,
@@ -273,7 +273,7 @@ def positivity_violation(dae: FilmDAE, y: np.ndarray):
     """(field, node) of the first unphysical value in ``y``, or None.
 
     Checks h > 0 and then 0 < phi = Psi/h < 1 at every node (NaN fails both;
-    :func:`osmofilm.model.terms.first_unphysical`); called after every internal step.
+    :func:`osmofilm.model.pointwise.first_unphysical`); called after every internal step.
 
     Parameters
     ----------
@@ -292,7 +292,7 @@ def positivity_violation(dae: FilmDAE, y: np.ndarray):
 
     Examples
     --------
-    >>> from osmofilm.solve.dae import H, PSI, FilmDAE
+    >>> from osmofilm.solve.dae import FilmDAE
     >>> from osmofilm.solve.stepper import positivity_violation
     >>> params = osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6)
     >>> grid = osmofilm.refined_grid(length=300.0)
@@ -300,6 +300,7 @@ def positivity_violation(dae: FilmDAE, y: np.ndarray):
     >>> y, _ = dae.consistent_initial(osmofilm.parabolic_drop(grid, params))
     >>> positivity_violation(dae, y) is None
     True
+    >>> H, PSI = dae.layout.index["h"], dae.layout.index["psi"]
     >>> bad = y.copy()
     >>> bad[7 * dae.nvar + PSI] = 2.0 * bad[7 * dae.nvar + H]  # phi = 2 at node 7
     >>> positivity_violation(dae, bad)
@@ -308,8 +309,7 @@ def positivity_violation(dae: FilmDAE, y: np.ndarray):
     >>> positivity_violation(dae, bad)
     ('h', 3)
     """
-    n = dae.nvar
-    return first_unphysical(y[H::n], y[PSI::n])
+    return dae.first_unphysical(y)
 
 
 class IDAStepper:
