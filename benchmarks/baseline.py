@@ -19,19 +19,7 @@ from scipy.integrate import solve_ivp
 from osmofilm.model import physics
 from osmofilm.model.initial import State, drop_radius, parabolic_drop
 from osmofilm.run.front import front_position
-from osmofilm.solve.dae import (
-    EQ_H,
-    EQ_M,
-    EQ_P,
-    EQ_PSI,
-    EQ_XI,
-    PSI,
-    XI,
-    FilmDAE,
-    H,
-    M,
-    P,
-)
+from osmofilm.solve.dae import FilmDAE
 from osmofilm.solve.regrid import RegridPolicy, transfer
 
 
@@ -48,8 +36,12 @@ class OdeForm:
 
         # u = [h, Psi, xi] per node; the algebraic pair in the order (p, m) for both
         # unknowns and equations, so that dF_alg/dy_alg is the identity.
-        self.diff, self.diff_eq = interleaved([H, PSI, XI]), interleaved([EQ_H, EQ_PSI, EQ_XI])
-        self.alg, self.alg_eq = interleaved([P, M]), interleaved([EQ_P, EQ_M])
+        index, row = self.dae.layout.index, self.dae.layout.row
+        fields, potentials = ("h", "psi", "xi"), ("pressure", "chemical_potential")
+        self.diff = interleaved([index[u] for u in fields])
+        self.diff_eq = interleaved([row[u] for u in fields])
+        self.alg = interleaved([index[b] for b in potentials])
+        self.alg_eq = interleaved([row[b] for b in potentials])
         self._res = np.empty(self.dae.size)
         self._zeros = np.zeros(self.dae.size)
         self.steps = 0

@@ -18,11 +18,11 @@ from _harness import quick_flag, timed_runs
 
 import osmofilm as o
 from osmofilm.solve import stepper
-from osmofilm.solve.layout import PSI, XI, H
+from osmofilm.solve.layout import Layout
 
 quick = quick_flag()
 changes = json.loads(sys.argv[1]) if len(sys.argv) > 1 else {}
-index = {"h": H, "psi": PSI, "xi": XI}
+index = {name: Layout(3).index[name] for name in ("h", "psi", "xi")}
 original = stepper.SolverSettings.ida_options
 
 

@@ -5,7 +5,8 @@
 1. Budgets: int Psi (g = 0) and int h - int e on the passive rigid drop of
    tests/conftest.py, and int h - int e across the regrids of tests/solve/test_regrid.py.
 2. The Jacobian check of tests/solve/test_dae.py: the row-relative error of the intact
-   analytic Jacobian and with each single derivative of osmofilm.model.terms deleted.
+   analytic Jacobian and with each single generated derivative of the paper's model
+   (osmofilm.model.pointwise) deleted.
 3. With REV (e.g. cf3491a): the numpy and numba residuals of this tree against those
    of REV on the perturbed states of tests/conftest.py (number of differing entries).
 
@@ -25,7 +26,6 @@ sys.path.insert(0, str(ROOT / "tests" / "solve"))
 
 import osmofilm  # noqa: E402
 from osmofilm import Parameters, parabolic_drop, refined_grid, simulate  # noqa: E402
-from osmofilm.model import terms as model
 from osmofilm.model.initial import drop_radius  # noqa: E402
 from osmofilm.solve.regrid import RegridPolicy
 
@@ -69,21 +69,16 @@ from conftest import _perturbed_problem  # noqa: E402
 dae, y, yp = T._strong_problem(_perturbed_problem, "planar")
 numeric = T._fd_jacobian(dae, y, yp, 3.7)
 print(f"Jacobian, intact: {T.jacobian_error(dae.jacobian_matrix(y, 3.7).toarray(), numeric):.2g}")
-for name, index in T.DERIVATIVES:
-    original = getattr(model, name)
+for function, index, key in T.DERIVATIVES:
+    original = getattr(dae.terms, function)
 
     def without(*args, original=original, index=index):
-        values = original(*args)
-        return (
-            0.0 * values
-            if index is None
-            else tuple(0.0 * w if k == index else w for k, w in enumerate(values))
-        )
+        return tuple(0.0 * w if k == index else w for k, w in enumerate(original(*args)))
 
-    setattr(model, name, without)
+    setattr(dae.terms, function, without)
     error = T.jacobian_error(dae.jacobian_matrix(y, 3.7).toarray(), numeric)
-    setattr(model, name, original)
-    print(f"  without {name}[{index}]: {error:.2g}")
+    setattr(dae.terms, function, original)
+    print(f"  without d {key[0]} / d {key[1]}: {error:.2g}")
 
 # 3. residuals against an earlier commit
 if len(sys.argv) > 1:
