@@ -52,3 +52,9 @@ STOP_DISTANCE = 50.0
 #: Where `osmofilm scenario` writes unless told otherwise: an untracked folder, so that a
 #: user's run never overwrites the committed data/ (maintainers pass --out data).
 SCENARIO_OUT = "osmofilm-scenarios"
+#: The most grid nodes a run lays out (osmofilm.run.config.check_node_count): a finer
+#: spacing or a longer domain is refused before anything is allocated, with the count it
+#: would give.  The main job's grid has 828 nodes and the finest of the convergence
+#: study (fine spacing 1/32) 2,321; a short run on 20,000 nodes took 130 MB, so the
+#: limit stands for about 1.3 GB.  Raise it here for a larger machine.
+MAX_NODES = 200_000

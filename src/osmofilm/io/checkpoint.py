@@ -19,16 +19,25 @@ round-trip them).
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from ..io.results import netcdf_attrs
+from ..io.results import netcdf_attrs, written_by
 from ..model.grid import Grid
 from ..solve.mesh import BandMotion
 
-__all__ = ["CheckpointState", "add_state", "read_state", "is_checkpoint", "STATE_FIELDS"]
+__all__ = [
+    "CheckpointState",
+    "CheckpointLock",
+    "add_state",
+    "read_state",
+    "is_checkpoint",
+    "STATE_FIELDS",
+]
 
 #: Fields of the state a run continues from (``exchange`` only when tracked).
 STATE_FIELDS = ("h", "psi", "xi", "exchange")
@@ -169,8 +178,11 @@ def read_state(ds: xr.Dataset) -> CheckpointState:
 
     Raises
     ------
-    KeyError
-        If ``ds`` holds no checkpoint state (see :func:`is_checkpoint`).
+    ValueError
+        ``ds`` lacks a part of the state (``checkpoint_x``, ``checkpoint_h``,
+        ``checkpoint_psi``, ``checkpoint_xi``, the attributes ``checkpoint_time`` or
+        ``checkpoint_centre``, a ``checkpoint_motion_*`` of a stored motion): the
+        message names it and the osmofilm version that wrote the file.
 
     Examples
     --------
@@ -195,6 +207,23 @@ def read_state(ds: xr.Dataset) -> CheckpointState:
     (True, 'refined')
     """
     a = ds.attrs
+    missing = [
+        n
+        for n in ("checkpoint_x", "checkpoint_h", "checkpoint_psi", "checkpoint_xi")
+        if n not in ds.variables
+    ]
+    missing += [n for n in ("checkpoint_time", "checkpoint_centre") if n not in a]
+    if "checkpoint_motion_start" in a:
+        missing += [
+            f"checkpoint_motion_{k}"
+            for k in BandMotion().as_dict()
+            if f"checkpoint_motion_{k}" not in a
+        ]
+    if missing:
+        raise ValueError(
+            f"the checkpoint state is incomplete: no {', '.join(map(repr, missing))} "
+            f"({written_by(a)}); the file cannot be continued"
+        )
     prefix = "checkpoint_grid_"
     settings = {k[len(prefix) :]: v for k, v in a.items() if k.startswith(prefix)}
     geometry = str(settings.pop("geometry", "planar"))
@@ -242,3 +271,94 @@ def is_checkpoint(ds: xr.Dataset) -> bool:
     True
     """
     return "checkpoint_h" in ds
+
+
+class CheckpointLock:
+    """An exclusive lock on a checkpoint file while a run writes or continues it.
+
+    The lock is the hidden file ``.<name>.lock`` beside the checkpoint (a
+    :class:`filelock.FileLock`: the operating system frees it when the holder ends,
+    however it ends).  Within one process it is re-entrant: :func:`osmofilm.resume
+    <osmofilm.run.driver.resume>` holds it while its
+    :class:`~osmofilm.run.trackers.Checkpoint` tracker writes the same file.  A second
+    process (a second ``osmofilm resume`` of the file, or a run checkpointing into it)
+    gets a ValueError at once instead of mixing its states with the first's.
+
+    Parameters
+    ----------
+    path : path
+        The checkpoint file (it need not exist yet).
+
+    Examples
+    --------
+    >>> from filelock import FileLock
+    >>> from osmofilm.io.checkpoint import CheckpointLock
+    >>> with CheckpointLock("run.nc"):
+    ...     with CheckpointLock("run.nc"):  # the same process: re-entrant
+    ...         pass
+    >>> with FileLock(".run.nc.lock"):  # as another process would hold it
+    ...     try:
+    ...         CheckpointLock("run.nc").acquire()
+    ...     except ValueError as exc:
+    ...         print(str(exc).split(";")[0])
+    the checkpoint run.nc is in use by another run (lock .run.nc.lock)
+    """
+
+    #: Locks this process holds: resolved path -> [FileLock, count].
+    _held: dict = {}
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.lock_path = self.path.with_name(f".{self.path.name}.lock")
+        self._key = os.path.realpath(self.path)
+        self._mine = False
+
+    def acquire(self) -> CheckpointLock:
+        """Take the lock (at once or not at all); returns self.
+
+        Raises
+        ------
+        ValueError
+            Another process holds it.
+        """
+        from filelock import FileLock, Timeout
+
+        if self._mine:
+            return self
+        held = self._held.get(self._key)
+        if held is None:
+            lock = FileLock(str(self.lock_path))
+            try:
+                lock.acquire(timeout=0)
+            except Timeout:
+                raise ValueError(
+                    f"the checkpoint {self.path} is in use by another run (lock "
+                    f"{self.lock_path}); wait for it to end, or continue a copy of the file"
+                ) from None
+            except OSError:  # no lock file can be made (e.g. a read-only folder): go on
+                lock = None
+            held = self._held[self._key] = [lock, 0]
+        held[1] += 1
+        self._mine = True
+        return self
+
+    def release(self) -> None:
+        """Give the lock back (the file lock itself when the last holder in this
+        process releases it); does nothing if not held."""
+        if not self._mine:
+            return
+        self._mine = False
+        held = self._held.get(self._key)
+        if held is None:
+            return
+        held[1] -= 1
+        if held[1] <= 0:
+            del self._held[self._key]
+            if held[0] is not None:
+                held[0].release()
+
+    def __enter__(self) -> CheckpointLock:
+        return self.acquire()
+
+    def __exit__(self, *exc) -> None:
+        self.release()

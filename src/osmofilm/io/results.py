@@ -50,11 +50,14 @@ attributes ``stored_fields`` and ``omitted_fields`` of a file say which is which
 
 from __future__ import annotations
 
+import errno
 import os
 import re
 import signal
+import socket
 import tempfile
 import threading
+import time
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Callable
@@ -72,6 +75,11 @@ __all__ = [
     "save",
     "check_writable",
     "save_or_rescue",
+    "WriteError",
+    "FileVersionWarning",
+    "WriteWarning",
+    "written_by",
+    "remove_leftovers",
     "load",
     "derive",
     "to_si",
@@ -627,6 +635,11 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     ValueError
         Unknown ``fields``, or ``fields`` other than 'default'/'all' for a
         non-simulation dataset.
+    WriteError
+        The file could not be written (a full disk, whatever the netCDF library
+        reports it as; a folder that cannot be made): ``path`` is then unchanged
+        and no temporary file is left.  :func:`save_or_rescue` writes a copy
+        elsewhere instead.
 
     Examples
     --------
@@ -656,7 +669,10 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
         raise TypeError(f"save expects an xarray.Dataset, got {type(ds).__name__}")
     ds = _file_time_dim(_for_file(ds, fields))
     folder = path.parent if str(path.parent) else Path(".")
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise WriteError(path, exc) from exc
     with _signals_deferred():
         _write(ds, path, folder)
     return path
@@ -732,12 +748,92 @@ def check_writable(path) -> Path:
     return path
 
 
+class WriteError(OSError):
+    """A file could not be written, whatever the library below raised.
+
+    :func:`save` raises it for every failure of the write itself: a full disk (which
+    netCDF may report as ``RuntimeError: NetCDF: HDF error`` rather than as ENOSPC), a
+    quota, a folder that went away, a read-only file system.  It is an OSError, so code
+    that catches OSError for file trouble catches it; ``errno`` is that of the
+    underlying OSError, if there was one, and ``__cause__`` the original exception.
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import WriteError
+    >>> err = WriteError("/data/run.nc", RuntimeError("NetCDF: HDF error"))
+    >>> print(err)
+    could not write /data/run.nc: RuntimeError: NetCDF: HDF error (a full disk or quota?)
+    >>> isinstance(err, OSError), err.path
+    (True, '/data/run.nc')
+    """
+
+    def __init__(self, path, cause: BaseException):
+        code = getattr(cause, "errno", None) if isinstance(cause, OSError) else None
+        reason = f"{type(cause).__name__}: {cause}"
+        if not isinstance(cause, OSError) or code in (errno.ENOSPC, errno.EDQUOT):
+            reason += " (a full disk or quota?)"
+        super().__init__(code, f"could not write {path}: {reason}")
+        self.path, self.reason = str(path), reason
+
+    def __str__(self) -> str:
+        return self.strerror
+
+
+class FileVersionWarning(UserWarning):
+    """A file holds settings this osmofilm version does not know, as a newer version
+    would write them; they are ignored (the warning names them and both versions).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from osmofilm.io.results import FileVersionWarning, written_by
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warnings.warn(f"run.nc ({written_by({'osmofilm_version': '9.0'})}): "
+    ...                   "config_mesh key 'spin' unknown, ignored", FileVersionWarning)
+    >>> print(caught[0].message)  # doctest: +ELLIPSIS
+    run.nc (written by osmofilm 9.0; this is osmofilm ...): config_mesh key 'spin' unknown, ignored
+    """
+
+
+class WriteWarning(UserWarning):
+    """A write failed and the work went on: a checkpoint that could not be written (the
+    file keeps the last one), or a result that went to a rescue copy instead of its
+    path (the message says where).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from osmofilm.io.results import WriteWarning
+    >>> issubclass(WriteWarning, UserWarning)
+    True
+    """
+
+
+def written_by(attrs) -> str:
+    """'written by osmofilm <its version>; this is osmofilm <ours>', for messages about
+    a file's contents (``attrs``: its global attributes).
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import written_by
+    >>> written_by({"osmofilm_version": "0.2.0"})  # doctest: +ELLIPSIS
+    'written by osmofilm 0.2.0; this is osmofilm ...'
+    """
+    return (
+        f"written by osmofilm {attrs.get('osmofilm_version', 'unknown')}; "
+        f"this is osmofilm {__version__}"
+    )
+
+
 def save_or_rescue(ds: xr.Dataset, path, fields="default") -> tuple[Path, str | None]:
     """:func:`save`, and where that fails, the same file under a fallback name.
 
     The fallback is ``osmofilm-rescued-<name>`` in the working directory or, if that
     cannot be written either, in the system's temporary folder: a result is never
-    lost to a full disk or a folder that went away during the run.
+    lost to a full disk or a folder that went away during the run.  Every failure of
+    the write counts (:class:`WriteError`: an OSError such as ENOSPC, or what the
+    netCDF library raises instead, e.g. ``RuntimeError: NetCDF: HDF error``).
 
     Parameters
     ----------
@@ -755,8 +851,11 @@ def save_or_rescue(ds: xr.Dataset, path, fields="default") -> tuple[Path, str | 
 
     Raises
     ------
-    OSError
-        Neither the intended path nor a fallback could be written.
+    WriteError
+        Neither the intended path nor a fallback could be written (the message
+        names every place tried).
+    ValueError, TypeError
+        ``ds`` or ``fields`` is invalid (as for :func:`save`; nothing is written).
 
     Examples
     --------
@@ -771,20 +870,110 @@ def save_or_rescue(ds: xr.Dataset, path, fields="default") -> tuple[Path, str | 
     """
     try:
         return save(ds, path, fields=fields), None
-    except OSError as exc:
+    except WriteError as exc:
+        reason = exc.reason
+    except OSError as exc:  # e.g. the folder cannot be created
         reason = f"{type(exc).__name__}: {exc}"
     name = f"osmofilm-rescued-{Path(path).name}"
+    tried = []
     for folder in (Path.cwd(), Path(tempfile.gettempdir())):
         try:
             return save(ds, folder / name, fields=fields), reason
-        except OSError:
+        except OSError as exc:
+            tried.append(f"{folder / name} ({getattr(exc, 'reason', exc)})")
+    raise WriteError(path, OSError(f"{reason}; nor a rescue copy: {'; '.join(tried)}")) from None
+
+
+#: Temporary files of :func:`save` are named ``.<name>.<host>-<pid>.<random>.tmp``, so
+#: that a leftover of a killed writer can be told from a write in progress.
+_TMP = re.compile(r"^\.(?P<name>.+?)\.(?:(?P<host>[^.]*)-(?P<pid>\d+)\.)?[^.]+\.(?:tmp|probe)$")
+#: A temporary file without a live writer on this host is removed once it is this old
+#: (seconds); one of another host (a shared file system) or of an earlier version, whose
+#: writer cannot be asked, after a day.
+_FOREIGN_TMP_AGE = 86400.0
+
+
+def _host() -> str:
+    return socket.gethostname().replace(".", "_").replace("-", "_") or "host"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # e.g. EPERM: it exists
+        return True
+    return True
+
+
+def remove_leftovers(folder, name: str | None = None) -> list[Path]:
+    """Remove the temporary files that killed writers left in ``folder``.
+
+    :func:`save` writes ``.<name>.<host>-<pid>.<random>.tmp`` and renames it over the
+    target; a process killed during the write (SIGKILL, a power cut) leaves that
+    hidden file behind.  A leftover is removed when its writer is a process of this
+    host that no longer runs; one of another host, or from an earlier osmofilm version
+    (no host and pid in the name), when it is older than a day.  :func:`save` calls this
+    for its target and a sweep for its store.
+
+    Parameters
+    ----------
+    folder : path
+        The folder to clean.
+    name : str, optional
+        Only the leftovers of this target file (default: of any file).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files removed.
+
+    Examples
+    --------
+    >>> import os
+    >>> from pathlib import Path
+    >>> from osmofilm.io.results import remove_leftovers
+    >>> Path(".run.nc.otherhost-4242.k2j4abcd.tmp").touch()  # another host's write
+    >>> Path(".run.nc.k2j4abce.tmp").touch()  # an earlier version's, from 1970:
+    >>> os.utime(".run.nc.k2j4abce.tmp", (0, 0))
+    >>> [p.name for p in remove_leftovers(".", "run.nc")]
+    ['.run.nc.k2j4abce.tmp']
+    """
+    folder = Path(folder)
+    removed: list[Path] = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return removed
+    host, now = _host(), time.time()
+    for entry in entries:
+        match = _TMP.match(entry.name)
+        if match is None or (name is not None and match["name"] != name):
             continue
-    raise OSError(f"could not write {path} ({reason}) nor a fallback copy")
+        try:
+            if match["pid"] is not None and match["host"] == host:
+                stale = int(match["pid"]) != os.getpid() and not _alive(int(match["pid"]))
+            else:
+                stale = now - entry.stat().st_mtime > _FOREIGN_TMP_AGE
+            if stale:
+                os.unlink(entry.path)
+                removed.append(Path(entry.path))
+        except OSError:  # gone meanwhile, or not ours to remove
+            continue
+    return removed
 
 
 def _write(ds: xr.Dataset, path: Path, folder: Path) -> None:
-    """Write ``ds`` to a temporary file in ``folder``, fsync it and rename it to ``path``."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+    """Write ``ds`` to a temporary file in ``folder``, fsync it and rename it to ``path``;
+    every failure of the write is a :class:`WriteError` (the temporary file removed)."""
+    remove_leftovers(folder, path.name)
+    try:
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{path.name}.{_host()}-{os.getpid()}.", suffix=".tmp", dir=folder
+        )
+    except OSError as exc:
+        raise WriteError(path, exc) from exc
     os.close(fd)
     try:
         # Lossless zlib compression: profiles are smooth and the adsorption layer is flat.
@@ -804,9 +993,15 @@ def _write(ds: xr.Dataset, path: Path, folder: Path) -> None:
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    except BaseException as exc:
+        try:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        except OSError:
+            pass
+        if isinstance(exc, Exception) and not isinstance(exc, (TypeError, ValueError)):
+            # a full disk is ENOSPC, or whatever netCDF/HDF5 make of it (RuntimeError)
+            raise WriteError(path, exc) from exc
         raise
 
 

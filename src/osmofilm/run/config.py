@@ -23,11 +23,13 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import warnings
 from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
 from .. import defaults
+from ..io.results import FileVersionWarning, written_by
 from ..model.parameters import require_positive
 from ..solve import kernels
 from ..solve.mesh import BAND_PLANS, FAR_FIELDS
@@ -42,6 +44,8 @@ __all__ = [
     "InitialDrop",
     "RunConfig",
     "default_times",
+    "grid_nodes",
+    "check_node_count",
     "GEOMETRIES",
     "MESH_STRATEGIES",
 ]
@@ -244,6 +248,103 @@ class MeshSettings:
     def policy(self) -> RegridPolicy | None:
         """The layout of a band that follows the front; None on a fixed grid."""
         return None if self.strategy == "fixed" else self.layout()
+
+
+def grid_nodes(length: float, layout, centre: float | None = None) -> int:
+    """About how many nodes the band ``layout`` lays out on [0, length], without
+    building the grid.
+
+    The integral of 1/spacing of :func:`~osmofilm.model.grid.refined_grid` with one
+    band: ``2 band / fine_spacing`` in the band, the graded cells beside it and
+    ``length / max_spacing`` in the far field.  The moving mesh lays out no more
+    (its film interior is coarser).
+
+    Parameters
+    ----------
+    length : float
+        Domain length (units of L).
+    layout : osmofilm.solve.regrid.RegridPolicy or MeshSettings
+        The band layout (``fine_spacing``, ``band``, ``max_spacing``, ``growth``).
+    centre : float, optional
+        Band centre (units of L); default ``band`` (the count hardly depends on it).
+
+    Returns
+    -------
+    int
+        The estimated node count.
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import MeshSettings, grid_nodes
+    >>> layout = MeshSettings().layout()
+    >>> estimate = grid_nodes(2000.0, layout, centre=50.0)
+    >>> actual = layout.grid_for(2000.0, 50.0).size
+    >>> abs(estimate - actual) <= 2
+    True
+    >>> grid_nodes(1e12, layout) > 1e11
+    True
+    """
+    if isinstance(layout, MeshSettings):
+        layout = layout.layout()
+    fine, band = float(layout.fine_spacing), float(layout.band)
+    coarse, rate = float(layout.max_spacing), float(layout.growth) - 1.0
+    length = float(length)
+    centre = band if centre is None else float(centre)
+    lo, hi = min(max(0.0, centre - band), length), min(max(0.0, centre + band), length)
+    ramp = (coarse - fine) / rate  # distance over which the spacing grows to max_spacing
+
+    def beside(distance: float) -> float:
+        graded = min(distance, ramp)
+        count = math.log((fine + rate * graded) / fine) / rate
+        return count + max(distance - ramp, 0.0) / coarse
+
+    return int(round((hi - lo) / fine + beside(lo) + beside(length - hi))) + 1
+
+
+def check_node_count(length: float, layout, centre: float | None = None) -> int:
+    """The node count of :func:`grid_nodes`, or a ValueError above
+    :data:`osmofilm.defaults.MAX_NODES`.
+
+    A grid that large does not fit in memory (or would take years): the run is
+    refused before anything is allocated, with the count and the limit.
+
+    Parameters
+    ----------
+    length, layout, centre :
+        As for :func:`grid_nodes`.
+
+    Returns
+    -------
+    int
+        The estimated node count.
+
+    Raises
+    ------
+    ValueError
+        The count exceeds ``osmofilm.defaults.MAX_NODES`` (the message names the
+        layout, the count and the limit).
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import MeshSettings, check_node_count
+    >>> check_node_count(2000.0, MeshSettings().layout()) < 2000
+    True
+    >>> check_node_count(2000.0, MeshSettings(fine_spacing=1e-9).layout())
+    Traceback (most recent call last):
+    ...
+    ValueError: fine_spacing = 1e-09, ... would give a grid of about 6e+10 nodes, more than ...
+    """
+    if isinstance(layout, MeshSettings):
+        layout = layout.layout()
+    count = grid_nodes(length, layout, centre)
+    if count > defaults.MAX_NODES:
+        raise ValueError(
+            f"fine_spacing = {layout.fine_spacing:g}, band = {layout.band:g} and max_spacing "
+            f"= {layout.max_spacing:g} on a domain of length {length:g} would give a grid of "
+            f"about {count:.2g} nodes, more than the limit of {defaults.MAX_NODES:,} "
+            "(osmofilm.defaults.MAX_NODES): use a coarser spacing or a shorter domain"
+        )
+    return count
 
 
 @dataclass(frozen=True)
@@ -527,39 +628,106 @@ class RunConfig:
         return out
 
     @classmethod
-    def from_attrs(cls, attrs) -> RunConfig:
+    def from_attrs(cls, attrs, source=None) -> RunConfig:
         """The inverse of :meth:`to_attrs` (``attrs``: a mapping such as ``ds.attrs``).
 
         A run asked for with ``residual='numba'`` continues with 'auto' where numba is
         not installed (the residuals agree to round-off), so a file never becomes
-        unusable on another machine.
+        unusable on another machine.  A file of another osmofilm version is read as
+        far as this version understands it: a setting this version does not know (a
+        newer version wrote it) is ignored with a
+        :class:`~osmofilm.io.results.FileVersionWarning` naming it, one it lacks (an
+        older version wrote it) takes its default.
+
+        Parameters
+        ----------
+        attrs : mapping
+            The attributes (``config_<block>`` JSON strings).
+        source : str or path, optional
+            The file they come from, named in warnings and errors.
 
         Raises
         ------
-        KeyError
-            A ``config_*`` attribute is missing (the file predates them: see
-            :func:`osmofilm.io.checkpoint.config_from_dataset`).
+        ValueError
+            A ``config_*`` attribute is missing or is not a JSON object (the message
+            names it and the version that wrote the file), or a setting is invalid.
+
+        Examples
+        --------
+        >>> import json, warnings
+        >>> from osmofilm.run.config import RunConfig
+        >>> attrs = RunConfig().until(10.0).to_attrs()
+        >>> attrs["config_mesh"] = json.dumps({**json.loads(attrs["config_mesh"]), "spin": 1})
+        >>> with warnings.catch_warnings(record=True) as caught:
+        ...     warnings.simplefilter("always")
+        ...     config = RunConfig.from_attrs(attrs, source="new.nc")
+        >>> config.mesh == RunConfig().mesh
+        True
+        >>> print(caught[0].message)  # doctest: +ELLIPSIS
+        new.nc (written by osmofilm unknown; ...): unknown setting 'spin' of config_mesh, ignored
+        >>> del attrs["config_mesh"]
+        >>> RunConfig.from_attrs(attrs, source="old.nc")
+        Traceback (most recent call last):
+        ...
+        ValueError: old.nc has no attribute 'config_mesh' (written by osmofilm unknown; ...): ...
         """
+        where = "the configuration" if source is None else str(source)
+        missing = [f"config_{name}" for name in _BLOCKS if f"config_{name}" not in attrs]
+        if missing:
+            raise ValueError(
+                f"{where} has no attribute {', '.join(map(repr, missing))} "
+                f"({written_by(attrs)}): the file is incomplete, or not a run's result"
+            )
+        extra = sorted(
+            k for k in attrs if k.startswith("config_") and k[len("config_") :] not in _BLOCKS
+        )
+        if extra:
+            warnings.warn(
+                f"{where} ({written_by(attrs)}): unknown configuration block "
+                f"{', '.join(map(repr, extra))}, ignored",
+                FileVersionWarning,
+                stacklevel=2,
+            )
         blocks = {}
         for name, kind in _BLOCKS.items():
-            value = json.loads(attrs[f"config_{name}"])
-            if value is None:
+            try:
+                value = json.loads(attrs[f"config_{name}"])
+            except (TypeError, ValueError):
+                value = ...
+            if value is None and name == "initial":
                 blocks[name] = None
                 continue
+            if not isinstance(value, dict):
+                raise ValueError(
+                    f"{where}: attribute 'config_{name}' is not a JSON object of settings "
+                    f"({written_by(attrs)}): {attrs[f'config_{name}']!r}"
+                )
+            known = {f.name for f in fields(kind)}
+            unknown = sorted(set(value) - known)
+            if unknown:
+                warnings.warn(
+                    f"{where} ({written_by(attrs)}): unknown setting "
+                    f"{', '.join(map(repr, unknown))} of config_{name}, ignored",
+                    FileVersionWarning,
+                    stacklevel=2,
+                )
+                value = {k: v for k, v in value.items() if k in known}
             if name == "output" and value.get("times") is not None:
                 value["times"] = tuple(value["times"])
             if name == "solver":
                 value["residual"] = _resumable_residual(value.get("residual", "auto"))
                 # files from before atol_substrate ran with atol on xi too: continue so
-                value.setdefault("atol_substrate", value["atol"])
+                if "atol" in value:
+                    value.setdefault("atol_substrate", value["atol"])
             blocks[name] = kind(**value)
         return cls(**blocks)
 
     @classmethod
-    def from_dataset(cls, ds) -> RunConfig:
+    def from_dataset(cls, ds, source=None) -> RunConfig:
         """The configuration stored in a result file (an :class:`xarray.Dataset`):
         :meth:`from_attrs`, or, in files written before the ``config_*``
-        attributes, the flattened ``solver_*``, ``regrid_*`` and ``run_*`` ones.
+        attributes, the flattened ``solver_*``, ``regrid_*`` and ``run_*`` ones
+        (``source``, the file, is named in warnings and errors).
 
         Examples
         --------
@@ -569,9 +737,16 @@ class RunConfig:
         >>> config.mesh.strategy, config.domain.length, config.t_end
         ('moving', 300.0, 10.0)
         """
-        if "config_domain" in ds.attrs:
-            return cls.from_attrs(ds.attrs)
-        return _legacy_config(ds)
+        if any(k.startswith("config_") for k in ds.attrs):
+            return cls.from_attrs(ds.attrs, source)
+        try:
+            return _legacy_config(ds)
+        except KeyError as exc:
+            where = "the dataset" if source is None else str(source)
+            raise ValueError(
+                f"{where} has no configuration: neither 'config_*' attributes nor the "
+                f"{exc.args[0]!r} of a file of osmofilm 0.2 ({written_by(ds.attrs)})"
+            ) from None
 
 
 def _legacy_config(ds) -> RunConfig:

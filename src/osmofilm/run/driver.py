@@ -14,13 +14,21 @@ from __future__ import annotations
 
 import math
 import time as _time
+import warnings
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from .. import defaults
-from ..io.checkpoint import CheckpointState, add_state, is_checkpoint, read_state
-from ..io.results import load
+from ..io.checkpoint import (
+    CheckpointLock,
+    CheckpointState,
+    add_state,
+    is_checkpoint,
+    read_state,
+)
+from ..io.results import FileVersionWarning, load, written_by
 from ..model.grid import Grid
 from ..model.initial import State, parabolic_drop
 from ..model.parameters import Parameters, parameters_of
@@ -30,6 +38,7 @@ from ..run.config import (
     MeshSettings,
     RunConfig,
     StopRules,
+    check_node_count,
     default_times,
 )
 from ..run.front import front_position
@@ -441,7 +450,9 @@ def simulate(
     Raises
     ------
     ValueError
-        Invalid input (before any computation).
+        Invalid input (before any computation), among it a layout that would put
+        more than :data:`osmofilm.defaults.MAX_NODES` nodes on the domain
+        (:func:`~osmofilm.run.config.check_node_count`).
     SimulationError
         The solver failed; ``.dataset`` holds the output reached so far.
     SimulationInterrupted
@@ -498,6 +509,9 @@ def simulate(
         )
     if isinstance(initial, InitialDrop):
         config, initial = config.replace(initial=initial), None
+    if initial is None or config.mesh.strategy != "fixed":
+        # Before any grid is laid out: a spacing of 1e-9 must not end in a MemoryError.
+        check_node_count(config.domain.length, config.mesh.layout())
     if initial is None:
         if config.initial is None:
             raise ValueError("config.initial is None: give the initial State (with its grid)")
@@ -571,19 +585,41 @@ def resume(
     -------
     xarray.Dataset
         The whole run, as an uninterrupted :func:`simulate` would have returned it
-        (to the integration tolerance): dims (time, x), the same variables and
-        attributes (the ``stats_*`` counts and wall time include the part before
-        the checkpoint).
+        (to the integration tolerance, see Notes): dims (time, x), the same
+        variables and attributes (the ``stats_*`` counts and wall time include the
+        part before the checkpoint), and samples at the requested output times only
+        (the state an interrupted or failed run recorded between output times is
+        where it continues from, not an output of the whole run).
 
     Raises
     ------
+    FileNotFoundError
+        ``path`` does not exist.
     ValueError
-        ``path`` holds no checkpoint state, or ``t_end`` is not later than it.
+        ``path`` holds no checkpoint state or lacks a part of it (the message names
+        it), ``t_end`` is not later than it, or another process is running from or
+        into the same checkpoint (:class:`~osmofilm.io.checkpoint.CheckpointLock`).
+
+    Warns
+    -----
+    osmofilm.io.results.FileVersionWarning
+        The file holds settings or parameters this version does not know (a newer
+        version wrote it); they are ignored.
 
     Notes
     -----
     The run continues with the parameters and the configuration stored in the
     file (:meth:`RunConfig.from_attrs <osmofilm.run.config.RunConfig.from_attrs>`).
+    The checkpoint is locked while it runs: a second ``resume`` of it fails at once.
+
+    IDA restarts at the checkpoint with a fresh step history (first order, a
+    new initial step), so the resumed run takes other steps than an uninterrupted
+    one and the two differ by the integration error, not by round-off.  At the
+    default tolerances (rtol = atol = 1e-6) the main job's film, interrupted at
+    t = 1e3 and resumed to 1e5, is within 5e-5 of the uninterrupted run in the
+    front position (relative) and 1.3e-6 in the volume
+    (``tests/run/test_checkpoint.py::test_a_resumed_run_agrees_with_an_uninterrupted_one``,
+    which holds the two to these bounds); tighter tolerances bring them closer.
 
     Examples
     --------
@@ -605,15 +641,60 @@ def resume(
     >>> ds.attrs["status"], float(ds.time[-1]), float(ds.time[0])
     ('completed', 1000.0, 0.0)
     """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no such file: {path}")
+    # Locked before it is read: a second resume of the same file fails here.
+    with CheckpointLock(path):
+        return _resume(path, t_end, checkpoint, trackers)
+
+
+def _resume(path: Path, t_end, checkpoint, trackers) -> xr.Dataset:
     ds = load(path)
     if not is_checkpoint(ds):
         raise ValueError(
             f"{path} holds no checkpoint state: it was not written by a run with "
             f"a Checkpoint tracker"
         )
-    params, config = parameters_of(ds), RunConfig.from_dataset(ds)
+    trackers = list(trackers or [])
+    if not all(isinstance(t, Tracker) for t in trackers):
+        raise ValueError("trackers must be a list of osmofilm.run.trackers.Tracker")
+    try:
+        run, state, remaining = _continued_run(ds, path, t_end, checkpoint, trackers)
+    except KeyError as exc:  # a part of the file a run needs, missing
+        raise ValueError(
+            f"{path} cannot be continued: it has no {exc.args[0]!r} ({written_by(ds.attrs)})"
+        ) from None
+    grid = run.mesh.restore(state)
+    initial = State(state.fields["h"], state.fields["psi"], state.fields["xi"])
+    run.start(grid, initial, state.time, state.fields.get("exchange"), centre=state.centre)
+    return run.execute(remaining)
+
+
+def _continued_run(ds: xr.Dataset, path: Path, t_end, checkpoint, trackers):
+    """The Run of :func:`resume` from a loaded checkpoint ``ds``: (run, state, the
+    output times left)."""
+    unknown = sorted(
+        k
+        for k in ds.attrs
+        if k.startswith("param_") and k[len("param_") :] not in Parameters.names()
+    )
+    if unknown:
+        warnings.warn(
+            f"{path} ({written_by(ds.attrs)}): unknown parameter "
+            f"{', '.join(map(repr, unknown))}, ignored",
+            FileVersionWarning,
+            stacklevel=4,
+        )
+    params, config = parameters_of(ds), RunConfig.from_dataset(ds, source=path)
     state = read_state(ds)
     t0 = state.time
+    if "requested_time" in ds:
+        # A run interrupted or failed between output times recorded that state too: it
+        # is where the run continues, not an output the whole run was asked for.
+        requested = np.isin(ds["time"].values, ds["requested_time"].values)
+        if not requested.all():
+            ds = ds.isel(time=np.flatnonzero(requested))
     times = config.times
     if t_end is not None:
         t_end = float(t_end)
@@ -626,20 +707,15 @@ def resume(
             times = np.union1d(times[times < t_end], [t_end])
         config = config.until(float(times[-1]), times)
     remaining = times[times > t0 * (1 + 1e-12)]
-    trackers = list(trackers or [])
-    if trackers is not None and not all(isinstance(t, Tracker) for t in trackers):
-        raise ValueError("trackers must be a list of osmofilm.run.trackers.Tracker")
     if checkpoint is not None and not any(isinstance(t, Checkpoint) for t in trackers):
         trackers.append(Checkpoint(path if checkpoint == "same" else checkpoint))
     run = Run(params, config, trackers)
     run.history = History.from_dataset(ds, params, config.output.track_exchange)
-    run.steps = int(ds.attrs["stats_steps"])
-    run.nfev = int(ds.attrs["stats_residual_evaluations"])
-    run.njev = int(ds.attrs["stats_jacobian_evaluations"])
-    run.wall_before = float(ds.attrs["stats_wall_time_s"])
-    run.grid_attrs = {k[5:]: v for k, v in ds.attrs.items() if k.startswith("grid_")}
+    a = ds.attrs
+    run.steps = int(a.get("stats_steps", 0))
+    run.nfev = int(a.get("stats_residual_evaluations", 0))
+    run.njev = int(a.get("stats_jacobian_evaluations", 0))
+    run.wall_before = float(a.get("stats_wall_time_s", 0.0))
+    run.grid_attrs = {k[5:]: v for k, v in a.items() if k.startswith("grid_")}
     run.last_state = state
-    grid = run.mesh.restore(state)
-    initial = State(state.fields["h"], state.fields["psi"], state.fields["xi"])
-    run.start(grid, initial, t0, state.fields.get("exchange"), centre=state.centre)
-    return run.execute(remaining)
+    return run, state, remaining

@@ -24,11 +24,14 @@ import math
 import os
 import sys
 import time as _time
+import warnings
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from ..io.results import save
+from ..io.checkpoint import CheckpointLock
+from ..io.results import WriteError, WriteWarning, save, save_or_rescue
 from ..run.front import stationary_front
 
 __all__ = [
@@ -219,7 +222,17 @@ class Checkpoint(Tracker):
     failed, or interrupted) result when the run ends.
 
     Writes are atomic (:func:`osmofilm.io.results.save`); continue a run from
-    the file with :func:`osmofilm.resume <osmofilm.run.driver.resume>`.
+    the file with :func:`osmofilm.resume <osmofilm.run.driver.resume>`.  The file is
+    locked while the run goes on (:class:`~osmofilm.io.checkpoint.CheckpointLock`): a
+    second run checkpointing into it, or resuming it, fails at its start.
+
+    A write that fails (a full disk, whatever the netCDF library reports it as)
+    never ends the run: the file keeps the last checkpoint written, a
+    :class:`~osmofilm.io.results.WriteWarning` says so once, and the next checkpoint
+    is tried as usual.  If the final write fails, the final result goes to a rescue
+    copy (:func:`~osmofilm.io.results.save_or_rescue`: ``osmofilm-rescued-<name>`` in
+    the working or the temporary folder); ``written`` and ``failure`` say where it went
+    and why.
 
     Parameters
     ----------
@@ -228,19 +241,29 @@ class Checkpoint(Tracker):
     every : float
         Least wall-clock time between writes (seconds), >= 0.
 
+    Attributes
+    ----------
+    written : pathlib.Path or None
+        Where the final result was written (``path``, or the rescue copy; None
+        before the end or when nothing could be written).
+    failure : str or None
+        Why the last write to ``path`` failed (None when it succeeded).
+
     Raises
     ------
     ValueError
-        ``path`` is not a path, or ``every`` is negative or not finite.
+        ``path`` is not a path, or ``every`` is negative or not finite; at the run's
+        start, ``path`` is in use by another run.
 
     Examples
     --------
     >>> from osmofilm.run.trackers import Checkpoint
+    >>> ck = Checkpoint("run.nc", every=0.0)
     >>> ds = osmofilm.simulate(osmofilm.Parameters(), t_end=1e3, domain=osmofilm.Domain(300),
-    ...                        trackers=[Checkpoint("run.nc", every=0.0)])
+    ...                        trackers=[ck])
     >>> back = osmofilm.load("run.nc")
-    >>> back.attrs["status"], float(back.time[-1])
-    ('completed', 1000.0)
+    >>> back.attrs["status"], float(back.time[-1]), ck.written.name, ck.failure
+    ('completed', 1000.0, 'run.nc', None)
     """
 
     def __init__(self, path, every: float = 60.0):
@@ -255,15 +278,60 @@ class Checkpoint(Tracker):
             raise ValueError(f"checkpoint every must be >= 0 seconds, got {every!r}")
         self.path, self.every = path, float(every)
         self.last = -math.inf
+        self.written: Path | None = None
+        self.failure: str | None = None
+        self._lock = CheckpointLock(path)
+        self._good = None  # time of the last checkpoint written in this run
+
+    def start(self, run):
+        self._lock.acquire()
 
     def output(self, run, t):
         now = _time.perf_counter()
         if now - self.last >= self.every:
-            save(run.dataset("running", f"checkpoint at t = {float(t):.6g}"), self.path)
+            try:
+                save(run.dataset("running", f"checkpoint at t = {float(t):.6g}"), self.path)
+            except WriteError as exc:
+                if self.failure is None:
+                    kept = (
+                        f"it keeps the checkpoint at t = {self._good:.6g}"
+                        if self._good is not None
+                        else "no checkpoint of this run is in it yet"
+                    )
+                    warnings.warn(
+                        f"checkpoint not written ({exc}); the run goes on and tries again "
+                        f"at the next checkpoint, {kept}",
+                        WriteWarning,
+                        stacklevel=2,
+                    )
+                self.failure = str(exc)
+            else:
+                self.failure, self._good = None, float(t)
             self.last = _time.perf_counter()
 
     def finish(self, run, status):
-        save(run.result, self.path)
+        try:
+            try:
+                path, why = save_or_rescue(run.result, self.path)
+            except WriteError as exc:
+                self.written, self.failure = None, str(exc)
+                warnings.warn(
+                    f"the final checkpoint could not be written anywhere ({exc}); the result "
+                    "is only in memory",
+                    WriteWarning,
+                    stacklevel=2,
+                )
+                return
+            self.written, self.failure = path, why
+            if why is not None:
+                warnings.warn(
+                    f"could not write the checkpoint {self.path} ({why}); the final state "
+                    f"is in {path.resolve()} (continue with osmofilm.resume on it)",
+                    WriteWarning,
+                    stacklevel=2,
+                )
+        finally:
+            self._lock.release()
 
 
 class ArrestTracker(Tracker):
