@@ -9,14 +9,23 @@ import argparse
 import math
 import signal
 import sys
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
 from . import defaults
 from .hints import closest
-from .io.results import check_writable, load, save_or_rescue, to_si
+from .io.results import (
+    FileVersionWarning,
+    WriteWarning,
+    check_writable,
+    load,
+    save_or_rescue,
+    to_si,
+)
 from .model.initial import drop_radius
 from .model.parameters import PARAMETER_INFO, Parameters, Scales
 from .run.config import (
@@ -27,6 +36,8 @@ from .run.config import (
     OutputSettings,
     RunConfig,
     StopRules,
+    check_file_parameters,
+    grid_nodes,
 )
 from .run.driver import SimulationError, resume, simulate
 from .run.trackers import Checkpoint, ProgressBar
@@ -122,6 +133,8 @@ def _add_old_spellings(parser: argparse.ArgumentParser) -> None:
         old = f"--{action.dest}"
         new = _option(action.dest)
         if "_" not in action.dest or new not in action.option_strings:
+            continue
+        if isinstance(action, argparse._StoreTrueAction):  # flags are newer than 0.1
             continue
         assert isinstance(action, argparse._StoreAction), action  # takes one value
         parser.add_argument(
@@ -491,6 +504,14 @@ def _add_sweep(sub, parents) -> None:
         default=Path("osmofilm-sweep"),
         help="folder for the per-point results (default ./osmofilm-sweep)",
     )
+    sw.add_argument(
+        "--retry-failed",
+        dest="retry_failed",
+        action="store_true",
+        help="also run again the points whose simulation failed (an error or a crash); "
+        "points that failed for a passing cause (a full disk, the time limit, a worker "
+        "that was killed or died) are run again without it",
+    )
     sw.set_defaults(handler=_cmd_sweep)
 
 
@@ -757,7 +778,8 @@ def _cmd_run(args) -> int:
 def _cmd_resume(args) -> int:
     code = 0
     check_writable(args.file)
-    trackers = [Checkpoint(args.file, every=args.checkpoint_every)]
+    checkpoint = Checkpoint(args.file, every=args.checkpoint_every)
+    trackers = [checkpoint]
     if not args.quiet:
         trackers.append(ProgressBar())
     try:
@@ -769,7 +791,15 @@ def _cmd_resume(args) -> int:
     except SimulationError as exc:
         ds, code = exc.dataset, 3
         _say(f"simulation failed: {exc}")
-    print(f"wrote {Path(args.file).resolve()}")
+    # The checkpoint is the output: where its final write went (a warning said why).
+    if checkpoint.written is None:
+        _say(f"the result could not be written anywhere ({checkpoint.failure})")
+        code = code or 2
+    else:
+        if checkpoint.failure is not None:
+            _say(f"continue with: osmofilm resume {checkpoint.written.resolve()}")
+            code = code or 2
+        print(f"wrote {checkpoint.written.resolve()}")
     print(_summary(ds))
     return code
 
@@ -799,6 +829,7 @@ def _cmd_sweep(args) -> int:
             settings=settings,
             workers=args.workers,
             time_limit=args.time_limit,
+            retry_failed=args.retry_failed,
             progress=not args.quiet,
             **axes,
         )
@@ -867,14 +898,21 @@ def _cmd_info(args) -> int:
             f"{ds.sizes['time']} times x {ds.sizes['x']} nodes, "
             f"{ds.attrs.get('grid_geometry', 'planar')} geometry"
         )
-        if "config_mesh" in ds.attrs:
-            config = RunConfig.from_attrs(ds.attrs)
-            print(
-                f"configuration: domain [0, {config.domain.length:g}], mesh "
-                f"{config.mesh.strategy!r} (fine spacing {config.mesh.fine_spacing:g}), "
-                f"rtol {config.solver.rtol:g}, atol {config.solver.atol:g}"
-            )
-        print("parameters: " + ", ".join(f"{k} = {v:g}" for k, v in params.items()))
+        if any(k.startswith("config_") for k in ds.attrs):
+            try:
+                config = RunConfig.from_dataset(ds, source=args.file)
+            except ValueError as exc:  # say what is missing, and show the rest
+                print(f"configuration: unreadable: {exc}")
+            else:
+                spacing = config.mesh.fine_spacing
+                print(
+                    f"configuration: domain [0, {config.domain.length:g}], mesh "
+                    f"{config.mesh.strategy!r} (fine spacing "
+                    f"{'auto' if spacing is None else format(spacing, 'g')}), "
+                    f"rtol {config.solver.rtol:g}, atol {config.solver.atol:g}"
+                )
+        check_file_parameters(ds.attrs, args.file)
+        print("parameters: " + ", ".join(f"{k} = {_number(v)}" for k, v in params.items()))
         if "stored_fields" in ds.attrs:
             print(
                 f"stored profiles: {ds.attrs['stored_fields']} (left out: "
@@ -893,6 +931,91 @@ def _cmd_info(args) -> int:
         )
         print("variables: " + ", ".join(ds.data_vars))
     return 0
+
+
+def _number(value) -> str:
+    """A parameter's value as ``info`` shows it (``:g`` for numbers, else as it is)."""
+    try:
+        return format(float(value), "g")
+    except (TypeError, ValueError):
+        return str(value)
+
+
+def _check_node_count(parser: argparse.ArgumentParser, args) -> None:
+    """Refuse a --fine-spacing or --length whose grid would exceed
+    :data:`osmofilm.defaults.MAX_NODES`, naming the option, the count and the limit."""
+    base = RunConfig()
+    mesh = MeshSettings(args.mesh, fine_spacing=args.fine_spacing)
+    if args.command == "run":  # the spacing 'auto' takes for this film
+        mesh = mesh.resolved(Parameters(growth_rate=args.growth_rate))
+    layout, limit = mesh.layout(), defaults.MAX_NODES
+    count = grid_nodes(args.length, layout)
+    if count <= limit:
+        return
+
+    def nodes(length, fine_spacing):
+        return grid_nodes(
+            length, SimpleNamespace(**{**layout.as_dict(), "fine_spacing": fine_spacing})
+        )
+
+    alone = {
+        "--fine-spacing": nodes(base.domain.length, layout.fine_spacing) > limit,
+        "--length": nodes(args.length, base.mesh.layout().fine_spacing) > limit,
+    }
+    typed = [
+        option
+        for option, given in (
+            ("--fine-spacing", args.fine_spacing is not None),
+            ("--length", args.length != base.domain.length),
+        )
+        if given
+    ]
+    blamed = [o for o in typed if alone[o]] or typed or ["--fine-spacing"]
+    hints = []
+    if "--fine-spacing" in blamed:
+        finest = _bisect(
+            lambda fs: nodes(args.length, fs), layout.fine_spacing, layout.max_spacing, limit
+        )
+        hints.append(f"--fine-spacing >= {finest:.2g}")
+    if "--length" in blamed:
+        longest = _bisect(lambda x: nodes(x, layout.fine_spacing), args.length, 1.0, limit)
+        hints.append(f"--length <= {longest:.3g}")
+    parser.error(
+        f"argument {' and '.join(blamed)}: a fine spacing of {layout.fine_spacing:g} on a "
+        f"domain of length {args.length:g} would give a grid of about {count:.2g} nodes, "
+        f"more than the limit of {limit:,} (osmofilm.defaults.MAX_NODES); use " + " or ".join(hints)
+    )
+
+
+def _bisect(count, bad: float, good: float, limit: float) -> float:
+    """The value between ``bad`` (count > limit) and ``good`` where ``count`` reaches
+    ``limit``, on the good side (geometric bisection)."""
+    for _ in range(80):
+        middle = math.sqrt(bad * good)
+        if count(middle) > limit:
+            bad = middle
+        else:
+            good = middle
+    return good
+
+
+@contextmanager
+def _warnings_as_lines():
+    """osmofilm's own warnings (a file of another version, a write that failed while
+    the work went on) as one line each on stderr, like the command's other messages."""
+    previous = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, (FileVersionWarning, WriteWarning)):
+            _say(f"warning: {message}")
+        else:
+            previous(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = show
+    try:
+        yield
+    finally:
+        warnings.showwarning = previous
 
 
 def _raise_interrupt(signum, frame):
@@ -974,13 +1097,15 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.command == "run":
         _check_drop_fits(_subparser(parser, "run"), args.length, args.h0max)
-    with _sigterm_interrupts():
+    if args.command in ("run", "sweep"):
+        _check_node_count(_subparser(parser, args.command), args)
+    with _sigterm_interrupts(), _warnings_as_lines():
         try:
             return args.handler(args)
         except KeyboardInterrupt:  # outside a run (e.g. while loading or writing)
             _say("interrupted")
             return EXIT_INTERRUPTED
-        except (ValueError, FileNotFoundError, ImportError) as exc:
+        except (ValueError, OSError, ImportError) as exc:  # OSError: a file, a full disk
             _say(f"error: {exc}")
             return 2
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from .. import defaults
 from ..io.results import FileVersionWarning, written_by
-from ..model.parameters import require_positive
+from ..model.parameters import Parameters, require_positive
 from ..solve import kernels
 from ..solve.mesh import BAND_PLANS, FAR_FIELDS
 from ..solve.regrid import RegridPolicy
@@ -46,6 +46,7 @@ __all__ = [
     "default_times",
     "grid_nodes",
     "check_node_count",
+    "check_file_parameters",
     "GEOMETRIES",
     "MESH_STRATEGIES",
 ]
@@ -747,6 +748,48 @@ class RunConfig:
                 f"{where} has no configuration: neither 'config_*' attributes nor the "
                 f"{exc.args[0]!r} of a file of osmofilm 0.2 ({written_by(ds.attrs)})"
             ) from None
+
+
+def check_file_parameters(attrs, source=None) -> list[str]:
+    """Warn about parameters in a file's attributes that this osmofilm version does
+    not know (``param_<name>`` written by a newer version); they are ignored.
+
+    Parameters
+    ----------
+    attrs : mapping
+        The file's global attributes.
+    source : str or path, optional
+        The file, named in the warning.
+
+    Returns
+    -------
+    list of str
+        The unknown parameter names (a :class:`~osmofilm.io.results.FileVersionWarning`
+        was issued if any).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from osmofilm.run.config import check_file_parameters
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     check_file_parameters({"param_softness": 1e4, "param_spin": 2.0}, "new.nc")
+    ['spin']
+    """
+    unknown = sorted(
+        k[len("param_") :]
+        for k in attrs
+        if k.startswith("param_") and k[len("param_") :] not in Parameters.names()
+    )
+    if unknown:
+        where = "the dataset" if source is None else str(source)
+        warnings.warn(
+            f"{where} ({written_by(attrs)}): unknown parameter "
+            f"{', '.join(map(repr, unknown))}, ignored",
+            FileVersionWarning,
+            stacklevel=2,
+        )
+    return unknown
 
 
 def _legacy_config(ds) -> RunConfig:

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 import time as _time
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +27,7 @@ from ..io.checkpoint import (
     is_checkpoint,
     read_state,
 )
-from ..io.results import FileVersionWarning, load, written_by
+from ..io.results import load, written_by
 from ..model.grid import Grid
 from ..model.initial import State, parabolic_drop
 from ..model.parameters import Parameters, parameters_of
@@ -38,6 +37,7 @@ from ..run.config import (
     MeshSettings,
     RunConfig,
     StopRules,
+    check_file_parameters,
     check_node_count,
     default_times,
 )
@@ -674,18 +674,7 @@ def _resume(path: Path, t_end, checkpoint, trackers) -> xr.Dataset:
 def _continued_run(ds: xr.Dataset, path: Path, t_end, checkpoint, trackers):
     """The Run of :func:`resume` from a loaded checkpoint ``ds``: (run, state, the
     output times left)."""
-    unknown = sorted(
-        k
-        for k in ds.attrs
-        if k.startswith("param_") and k[len("param_") :] not in Parameters.names()
-    )
-    if unknown:
-        warnings.warn(
-            f"{path} ({written_by(ds.attrs)}): unknown parameter "
-            f"{', '.join(map(repr, unknown))}, ignored",
-            FileVersionWarning,
-            stacklevel=4,
-        )
+    check_file_parameters(ds.attrs, path)
     params, config = parameters_of(ds), RunConfig.from_dataset(ds, source=path)
     state = read_state(ds)
     t0 = state.time
