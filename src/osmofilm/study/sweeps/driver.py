@@ -6,9 +6,14 @@ and its result is written to the store folder the moment it finishes, atomically
 under a name derived from the point's parameters and run settings
 (:mod:`~osmofilm.study.sweeps.store`).  Starting the same sweep again therefore
 only runs the points that have no file yet: an interrupted sweep (Ctrl-C, a
-killed parent or worker) resumes where it stopped.  A point that fails, crashes
-or exceeds the optional per-point time limit is recorded with its status and
-message and never stops the others.
+killed parent or worker) resumes where it stopped; the workers end with the
+sweep's process however it ends.  A point that fails, crashes or exceeds the
+optional per-point time limit is recorded with its status and message (the cause)
+and never stops the others; one whose cause passes (over the time limit, its file
+not written for a full disk, its worker killed or dead) is run again by a plain
+rerun (:data:`~osmofilm.study.sweeps.store.TRANSIENT`), the others with
+``retry_failed``.  A record that cannot be written is kept in memory for the
+combined result, and the point runs again next time.
 """
 
 from __future__ import annotations
@@ -16,13 +21,14 @@ from __future__ import annotations
 import itertools
 import math
 import time
+import warnings
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 import xarray as xr
 
-from ...io.results import load, save
+from ...io.results import WriteError, WriteWarning, load, remove_leftovers, save, save_or_rescue
 from ...model.parameters import Parameters, unknown_parameter_message
 from .cluster import run_on_cluster
 from .combine import combine
@@ -122,7 +128,11 @@ def sweep(
         Wall-clock seconds per point (local workers only); a point over it is
         killed and recorded with status 'timeout'.
     retry_failed : bool
-        Run again points whose stored result records a failure.
+        Run again points whose stored result records a failure.  Without it, the
+        points that failed for a passing cause run again all the same
+        (:data:`~osmofilm.study.sweeps.store.TRANSIENT`: 'timeout', 'write_failed',
+        'worker_died', 'killed', 'interrupted'), those whose simulation failed
+        ('error', 'crashed', a failed run) do not.
     progress : bool
         Show a progress bar (points done / running / failed) on stderr.
     **axes : sequence of float
@@ -136,7 +146,9 @@ def sweep(
         ``status``, ``error``, the observables over ``sample_time`` (a run that
         stopped between output times has its last sample only in ``final_*``),
         their values at the end of each run (``final_<name>``) and the final
-        profiles.  Also written to ``store/sweep.nc``.
+        profiles.  Also written to ``store/sweep.nc`` (or, if that write fails, to a
+        rescue copy, with a :class:`~osmofilm.io.results.WriteWarning` saying where;
+        ``encoding["source"]`` of the Dataset is the file written).
 
         In detail, over the axes: ``speed``, ``speed_error`` (L/T),
         ``t_final`` (T), ``wall_time_s`` (s), ``regime`` ('spreading',
@@ -207,6 +219,7 @@ def sweep(
     store.mkdir(parents=True, exist_ok=True)
     lock = lock_store(store)
     try:
+        remove_leftovers(store)  # of point files whose writer was killed
         paths = {index: store / point_name(params, settings) for index, params in points}
         todo = [(i, p) for i, p in points if needs_run(paths[i], retry_failed)]
         bar = Progress(
@@ -215,12 +228,23 @@ def sweep(
             enabled=progress,
         )
         runner = _point_runner or worker
+        unsaved: dict = {}  # records whose file could not be written
         try:
             if todo:
                 if client is not None:
-                    _run_dask(client, todo, paths, settings, bar, len(points))
+                    _run_dask(client, todo, paths, settings, bar, len(points), unsaved)
                 else:
-                    _run_local(runner, todo, paths, settings, workers, time_limit, bar, len(points))
+                    _run_local(
+                        runner,
+                        todo,
+                        paths,
+                        settings,
+                        workers,
+                        time_limit,
+                        bar,
+                        len(points),
+                        unsaved,
+                    )
         except KeyboardInterrupt:
             bar.close()
             done = sum(1 for i, _ in points if not needs_run(paths[i], retry_failed))
@@ -228,39 +252,110 @@ def sweep(
         finally:
             bar.close()
         records = []
-        for index, _ in points:
-            with xr.open_dataset(paths[index], engine="netcdf4") as ds:
-                records.append(ds.load())
+        for index, params in points:
+            if index in unsaved:
+                records.append(unsaved[index])
+                continue
+            try:
+                with xr.open_dataset(paths[index], engine="netcdf4") as ds:
+                    records.append(ds.load())
+            except (OSError, ValueError) as exc:  # e.g. removed meanwhile
+                records.append(
+                    failure_record(params, settings, "write_failed", f"no record: {exc}")
+                )
         result = combine(axes, records, settings, base_params)
-        save(result, store / "sweep.nc")
+        target = store / "sweep.nc"
+        try:
+            written, why = save_or_rescue(result, target)
+        except WriteError as exc:
+            warnings.warn(
+                f"the combined sweep could not be written ({exc}); it is only in memory",
+                WriteWarning,
+                stacklevel=2,
+            )
+        else:
+            result.encoding["source"] = str(written)
+            if why is not None:
+                warnings.warn(
+                    f"could not write {target} ({why}); the combined sweep is in "
+                    f"{written.resolve()}",
+                    WriteWarning,
+                    stacklevel=2,
+                )
+        if unsaved:
+            warnings.warn(
+                f"{len(unsaved)} point record(s) could not be written to {store} "
+                f"(e.g. {next(iter(unsaved.values())).attrs.get('error', '')}); they are "
+                "in the combined result, and a rerun runs those points again",
+                WriteWarning,
+                stacklevel=2,
+            )
     finally:
         lock.release()
     return result
 
 
-def _exit_record(params, settings, code, time_limit) -> xr.Dataset:
-    """The record of a worker that ended without writing its point."""
+#: Exception types of a dask task whose worker died under it (the task is sound).
+_DEAD_WORKER = ("KilledWorker", "CommClosedError", "WorkerDied")
+
+
+def _exit_record(params, settings, code, time_limit, error=None) -> xr.Dataset:
+    """The record of a worker that ended without writing its point: ``code`` its exit
+    code (None: killed at the time limit), ``error`` (type name, message) of the
+    exception it raised.  The message says the cause; the status says whether a plain
+    rerun runs it again (:data:`~osmofilm.study.sweeps.store.TRANSIENT`)."""
     if code is None:
         return failure_record(
-            params, settings, "timeout", f"killed after the time limit of {time_limit} s"
+            params,
+            settings,
+            "timeout",
+            f"killed after the time limit of {time_limit} s (a rerun runs it again; give "
+            "a longer time limit)",
+        )
+    cause = f": {error[0]}: {error[1]}" if error is not None else ""
+    if error is not None and error[0] == "WriteError":
+        return failure_record(
+            params,
+            settings,
+            "write_failed",
+            f"the point's result could not be written{cause} (a rerun runs it again)",
         )
     status = "killed" if code < 0 else "interrupted" if code == EXIT_INTERRUPTED else "crashed"
-    message = f"worker exited with code {code} without writing a result"
+    message = f"worker exited with code {code} without writing a result{cause}"
     if status == "killed":
         message += " (killed by a signal; a restarted sweep runs it again)"
     return failure_record(params, settings, status, message)
 
 
-def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -> None:
+def _keep(record: xr.Dataset, path: Path, unsaved: dict, index) -> None:
+    """Write a point's record, or keep it in ``unsaved`` if that fails (no file: the
+    point runs again next time, and its record says why)."""
+    try:
+        save(record, path)
+    except WriteError as exc:
+        if record.attrs.get("regime") == "failed":
+            record.attrs["error"] = (
+                f"{record.attrs.get('error', '')}; its record not written: {exc}"
+            )
+        unsaved[index] = record
+    else:
+        unsaved.pop(index, None)
+
+
+def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total, unsaved) -> None:
     params = dict(todo)
     count = {"done": total - len(todo), "failed": 0}
 
-    def ended(index, code, seconds):
-        if code is None or not paths[index].exists():
-            save(_exit_record(params[index], settings, code, time_limit), paths[index])
+    def ended(index, code, seconds, error=None):
+        if code != 0 or not paths[index].exists():
+            record = _exit_record(params[index], settings, code, time_limit, error)
+            _keep(record, paths[index], unsaved, index)
+            failed = True
+        else:
+            failed = needs_run(paths[index], retry_failed=True)
         count["done"] += 1
-        if needs_run(paths[index], retry_failed=True):
-            count["failed"] += 1  # failed, crashed, timed out or killed
+        if failed:
+            count["failed"] += 1  # failed, crashed, timed out, killed or not written
         else:
             bar.finished(seconds)
 
@@ -277,18 +372,23 @@ def _run_local(runner, todo, paths, settings, workers, time_limit, bar, total) -
     run_processes(runner, jobs, workers, time_limit, ended=ended, changed=changed)
 
 
-def _run_dask(client, todo, paths, settings, bar, total) -> None:
+def _run_dask(client, todo, paths, settings, bar, total, unsaved) -> None:
     params = dict(todo)
     started = time.monotonic()
     count = {"done": total - len(todo), "failed": 0}
 
     def ended(index, ds, error):
         if error is not None:
+            name = type(error).__name__
+            dead = name in _DEAD_WORKER
             ds = failure_record(
-                params[index], settings, "crashed", f"{type(error).__name__}: {error}"
+                params[index],
+                settings,
+                "worker_died" if dead else "crashed",
+                f"{name}: {error}" + (" (its worker died; a rerun runs it again)" if dead else ""),
             )
         # The client process writes the point files: workers need no shared disk.
-        save(ds, paths[index])
+        _keep(ds, paths[index], unsaved, index)
         count["done"] += 1
         if ds.attrs.get("regime") == "failed":
             count["failed"] += 1

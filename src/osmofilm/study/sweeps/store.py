@@ -2,8 +2,10 @@
 
 A point's file name is a hash of its key (:func:`point_key`: parameters, effective
 run settings, residual backend, osmofilm version), so a restarted sweep finds the
-points it has already run (:func:`needs_run`), and a lock (:func:`lock_store`)
-keeps two sweeps from writing into one folder at once.
+points it has already run (:func:`needs_run`; those that failed for a passing cause,
+:data:`TRANSIENT`, it runs again), and a lock (:func:`lock_store`) keeps two sweeps
+from writing into one folder at once (the workers end with their sweep, so a lock
+freed by a killed sweep leaves no point computing).
 """
 
 from __future__ import annotations
@@ -19,11 +21,24 @@ from ... import version
 from ...model.parameters import Parameters
 from .settings import SweepSettings
 
-__all__ = ["point_key", "point_name", "versions", "needs_run", "lock_store", "INTERRUPTED"]
+__all__ = [
+    "point_key",
+    "point_name",
+    "versions",
+    "needs_run",
+    "lock_store",
+    "INTERRUPTED",
+    "TRANSIENT",
+]
 
 #: Statuses of points that did not fail by themselves (killed from outside): a
 #: restarted sweep runs them again.
 INTERRUPTED = ("killed", "interrupted")
+#: Statuses of points whose cause passes (:data:`INTERRUPTED`; 'timeout': over the
+#: per-point time limit; 'write_failed': the point's file could not be written, e.g. a
+#: full disk; 'worker_died': a dask worker died under it): a plain rerun runs them
+#: again, without ``retry_failed``.  Their ``error`` says the cause.
+TRANSIENT = INTERRUPTED + ("timeout", "write_failed", "worker_died")
 
 
 def point_key(params: Parameters, settings: SweepSettings) -> dict:
@@ -147,8 +162,10 @@ def needs_run(path: Path, retry_failed: bool = False) -> bool:
     Returns
     -------
     bool
-        True if there is no readable file, the point was killed or interrupted
-        from outside (:data:`INTERRUPTED`), or it failed and ``retry_failed``.
+        True if there is no readable file, the point failed for a passing cause
+        (:data:`TRANSIENT`: killed or interrupted from outside, over the time
+        limit, its file not written, its dask worker died), or it failed and
+        ``retry_failed``.
 
     Examples
     --------
@@ -157,19 +174,22 @@ def needs_run(path: Path, retry_failed: bool = False) -> bool:
     >>> from osmofilm.study.sweeps.store import needs_run
     >>> needs_run(Path("point-missing.nc"))
     True
-    >>> xr.Dataset(attrs={"regime": "failed", "status": "timeout"}).to_netcdf("point-a.nc")
+    >>> xr.Dataset(attrs={"regime": "failed", "status": "crashed"}).to_netcdf("point-a.nc")
     >>> needs_run(Path("point-a.nc")), needs_run(Path("point-a.nc"), retry_failed=True)
     (False, True)
+    >>> xr.Dataset(attrs={"regime": "failed", "status": "timeout"}).to_netcdf("point-b.nc")
+    >>> needs_run(Path("point-b.nc"))  # a passing cause: run again
+    True
     """
     if not path.exists():
         return True
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             failed = ds.attrs.get("regime") == "failed"
-            interrupted = ds.attrs.get("status") in INTERRUPTED
+            transient = ds.attrs.get("status") in TRANSIENT
     except Exception:
         return True  # an unreadable file is as good as none
-    return interrupted or (failed and retry_failed)
+    return transient or (failed and retry_failed)
 
 
 def lock_store(store: Path):
