@@ -155,3 +155,138 @@ def test_a_numba_checkpoint_resumes_where_numba_is_missing(tmp_path, monkeypatch
     resumed = resume(path, t_end=times[-1])
     assert resumed.attrs["status"] == "completed"
     assert resumed.attrs["solver_residual_backend"] == "numpy"
+
+
+# -- a resumed run: its samples and its agreement with an uninterrupted one -------------
+class _CtrlC(osmofilm.Tracker):
+    """Ctrl-C between two steps once the run has passed ``at`` (as a user would press it)."""
+
+    def __init__(self, at):
+        self.at = at
+
+    def check(self, run, front):
+        if run.t >= self.at:
+            raise KeyboardInterrupt
+
+
+@pytest.fixture(scope="module")
+def main_job_film():
+    """The main job's film on a short domain to t = 1e4 at the default tolerances."""
+    params = Parameters(**osmofilm.defaults.MAIN_JOB)
+    kwargs = dict(
+        domain=osmofilm.Domain(300.0),
+        config=osmofilm.RunConfig(output=osmofilm.OutputSettings(count=20)),
+    )
+    return params, kwargs, osmofilm.simulate(params, 1e4, **kwargs)
+
+
+#: The largest relative differences of a resumed run from the uninterrupted one (front
+#: position, volume, h relative to its maximum; on the uninterrupted run's output grid)
+#: at the output times after the cut.  Measured: 1.7e-4, 2.3e-6, 2.5e-4 (cut at
+#: t = 100, the checkpoint at 119.7) and 7.7e-6, 1.5e-7, 1.0e-6 (cut at 1e3, 1364); the
+#: docs (resume's Notes, docs/cli.md) quote these bounds.
+AGREEMENT = {"front": 3e-4, "volume": 5e-6, "h": 5e-4}
+
+
+@pytest.mark.parametrize("cut", [100.0, 1e3])
+def test_a_resumed_run_adds_no_sample_and_agrees_with_an_uninterrupted_one(
+    main_job_film, cut, tmp_path
+):
+    params, kwargs, full = main_job_film
+    path = tmp_path / "ck.nc"
+    with pytest.raises(osmofilm.SimulationInterrupted) as caught:
+        osmofilm.simulate(
+            params, 1e4, trackers=[osmofilm.Checkpoint(path, every=1e9), _CtrlC(cut)], **kwargs
+        )
+    partial = caught.value.dataset
+    # The interrupted result keeps the state reached, between two output times ...
+    t_cut = float(partial.time[-1])
+    assert t_cut > cut and t_cut not in full.time.values
+    assert load(path).attrs["checkpoint_time"] == t_cut
+    resumed = resume(path, checkpoint=None)
+    # ... and the resumed run continues from it without making it one of its outputs.
+    np.testing.assert_array_equal(resumed.time.values, full.time.values)
+    np.testing.assert_array_equal(resumed.requested_time.values, full.requested_time.values)
+    late = full.time.values > t_cut
+    front_full = observables(full).front_position.values[late]
+    front = observables(resumed).front_position.values[late]
+    h = np.stack([np.interp(full.x.values, resumed.x.values, row) for row in resumed.h.values])
+    differences = {
+        "front": np.max(np.abs(front - front_full) / front_full),
+        "volume": np.max(np.abs(resumed.volume.values - full.volume.values)[late])
+        / float(full.volume.max()),
+        "h": np.max(np.abs(h - full.h.values)[late]) / float(full.h.max()),
+    }
+    assert {k: v <= AGREEMENT[k] for k, v in differences.items()} == dict.fromkeys(
+        AGREEMENT, True
+    ), differences
+    # not round-off: IDA restarts with a fresh step history
+    assert differences["front"] > 1e-9
+
+
+# -- files of other versions, incomplete files, a checkpoint in use ---------------------
+@pytest.fixture(scope="module")
+def small_checkpoint(tmp_path_factory):
+    path = tmp_path_factory.mktemp("ck") / "ck.nc"
+    g = POLICY.grid_for(200.0, drop_radius(20.0))
+    osmofilm.simulate(
+        PARAMS,
+        1e3,
+        initial=parabolic_drop(g, PARAMS),
+        times=[10.0, 100.0],
+        mesh="fixed",
+        trackers=[osmofilm.Checkpoint(path)],
+    )
+    return path
+
+
+def _variant(source, target, change):
+    ds = load(source)
+    change(ds)
+    return osmofilm.save(ds, target)
+
+
+def test_a_file_of_a_newer_version_resumes_with_a_warning(small_checkpoint, tmp_path):
+    import json
+
+    def newer(ds):
+        ds.attrs["osmofilm_version"] = "9.0"
+        mesh = json.loads(ds.attrs["config_mesh"])
+        ds.attrs["config_mesh"] = json.dumps({**mesh, "spin": 3})
+        ds.attrs["param_spin_rate"] = 2.0
+
+    path = _variant(small_checkpoint, tmp_path / "new.nc", newer)
+    with pytest.warns(osmofilm.io.results.FileVersionWarning) as seen:
+        ds = resume(path, t_end=200.0, checkpoint=None)
+    assert ds.attrs["status"] == "completed" and float(ds.time[-1]) == 200.0
+    text = " | ".join(str(w.message) for w in seen)
+    assert "'spin'" in text and "config_mesh" in text and "'spin_rate'" in text
+    assert "written by osmofilm 9.0" in text
+
+
+@pytest.mark.parametrize(
+    "missing", ["config_mesh", "checkpoint_time", "run_centres"], ids=lambda m: m
+)
+def test_a_file_lacking_a_part_says_which(small_checkpoint, tmp_path, missing):
+    path = _variant(small_checkpoint, tmp_path / "old.nc", lambda ds: ds.attrs.pop(missing))
+    with pytest.raises(ValueError, match=f"'{missing}'") as caught:
+        resume(path, t_end=200.0, checkpoint=None)
+    assert "written by osmofilm" in str(caught.value)
+
+
+def test_a_checkpoint_in_use_is_refused(small_checkpoint, tmp_path):
+    import shutil
+
+    from filelock import FileLock
+
+    path = tmp_path / "ck.nc"
+    shutil.copy(small_checkpoint, path)
+    # As another process holds it (a lock of its own on the file, not this process's).
+    with FileLock(str(tmp_path / ".ck.nc.lock")):
+        with pytest.raises(ValueError, match="in use by another run"):
+            resume(path, t_end=200.0)
+        with pytest.raises(ValueError, match="in use by another run"):
+            osmofilm.simulate(
+                PARAMS, 10.0, domain=osmofilm.Domain(200.0), trackers=[osmofilm.Checkpoint(path)]
+            )
+    assert resume(path, t_end=200.0).attrs["status"] == "completed"  # released: runs
