@@ -5,6 +5,8 @@ import functools
 import subprocess
 import sys
 
+import osmofilm
+import osmofilm.cli
 from osmofilm import load
 from osmofilm.cli import main
 
@@ -687,3 +689,65 @@ def test_simulate_and_osmofilm_run_resolve_to_one_main_job(tmp_path, monkeypatch
     assert cli_params == api_params
     assert cli_config == api_config  # domain, mesh, solver, stop, outputs, drop, times
     assert not (tmp_path / "x.nc").exists()
+
+
+@pytest.mark.parametrize(
+    "argv, option, nodes",
+    [
+        (["run", "--fine-spacing", "1e-9"], "--fine-spacing", "6e+10 nodes"),
+        (["run", "--length", "1e12"], "--length", "1.3e+11 nodes"),
+        (["sweep", "--softness", "1,2", "--fine-spacing", "1e-9"], "--fine-spacing", "6e+10"),
+    ],
+    ids=["run-spacing", "run-length", "sweep-spacing"],
+)
+def test_a_grid_too_large_is_refused_naming_the_option(argv, option, nodes, capsys, monkeypatch):
+    monkeypatch.setattr(osmofilm.cli, "simulate", lambda *a, **k: pytest.fail("ran"))
+    monkeypatch.setattr(osmofilm.cli, "sweep", lambda *a, **k: pytest.fail("ran"))
+    with pytest.raises(SystemExit) as exit:
+        main(argv + ["--quiet"])
+    assert exit.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {option}:" in err and nodes in err and "limit of 200,000" in err
+    assert "Traceback" not in err and f"use {option} " in err
+    # the API refuses it too, before anything is allocated
+    with pytest.raises(ValueError, match="nodes, more than the limit"):
+        osmofilm.simulate(mesh=osmofilm.MeshSettings(fine_spacing=1e-9))
+
+
+def test_info_reads_a_file_of_a_newer_version_and_an_incomplete_one(tmp_path, capsys):
+    import json
+
+    path = tmp_path / "run.nc"
+    argv = ["--t-end", "10", "--length", "300", "--fine-spacing", "0.5", "--outputs", "2"]
+    assert main(["run", *argv, "--quiet", "-o", str(path)]) == 0
+    ds = load(path)
+    ds.attrs["osmofilm_version"] = "9.0"
+    ds.attrs["config_mesh"] = json.dumps({**json.loads(ds.attrs["config_mesh"]), "spin": 3})
+    newer = osmofilm.save(ds, tmp_path / "newer.nc")
+    del ds.attrs["config_mesh"]
+    incomplete = osmofilm.save(ds, tmp_path / "incomplete.nc")
+    capsys.readouterr()
+    assert main(["info", str(newer)]) == 0
+    out, err = capsys.readouterr()
+    assert "configuration: domain [0, 300]" in out
+    assert _one_message(err).startswith("osmofilm: warning:") and "'spin'" in err
+    assert main(["info", str(incomplete)]) == 0
+    out, err = capsys.readouterr()
+    assert "configuration: unreadable" in out and "'config_mesh'" in out and "parameters:" in out
+    # resume says it in one line, exit code 2
+    assert main(["resume", str(incomplete), "--quiet"]) == 2
+    line = _one_message(capsys.readouterr().err)
+    assert line.startswith("osmofilm: error:") and "'config_mesh'" in line
+
+
+def test_retry_failed_reaches_the_sweep(tmp_path, monkeypatch):
+    seen = {}
+
+    def spy(*args, **kwargs):
+        seen.update(kwargs)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(osmofilm.cli, "sweep", spy)
+    argv = ["sweep", "--softness", "1,2", "--store", str(tmp_path), "--quiet"]
+    assert main(argv) == 130 and seen["retry_failed"] is False
+    assert main(argv + ["--retry-failed"]) == 130 and seen["retry_failed"] is True

@@ -7,6 +7,8 @@ import subprocess
 import sys
 import textwrap
 import time
+import types
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +17,7 @@ import xarray as xr
 
 import osmofilm
 from osmofilm import Parameters, default_times, load
+from osmofilm.io.results import WriteWarning
 from osmofilm.study.sweeps import SweepSettings, point_name, sweep
 
 QUICK = SweepSettings(
@@ -137,17 +140,14 @@ def test_failing_point_is_isolated_and_resume_skips_finished(tmp_path):
     assert _ran(tmp_path) == [11.0, 12.0, 13.0, 13.0, 14.0, 15.0]
 
 
-def test_point_over_time_limit_is_recorded(tmp_path):
-    ds = sweep(
-        Parameters(),
-        store=tmp_path,
-        settings=QUICK,
-        progress=False,
-        time_limit=2.0,
-        _point_runner=_fake_point,
-        softness=[11.0, 17.0],
-    )
+def test_point_over_time_limit_is_recorded_and_rerun(tmp_path):
+    kwargs = dict(store=tmp_path, settings=QUICK, progress=False, _point_runner=_fake_point)
+    ds = sweep(Parameters(), time_limit=0.5, softness=[11.0, 17.0], **kwargs)
     assert list(ds.status.values) == ["completed", "timeout"]
+    assert "time limit of 0.5 s" in str(ds.error.values[1])
+    # A passing cause: a plain rerun runs it again (here with a longer limit).
+    ds = sweep(Parameters(), time_limit=0.75, softness=[11.0, 17.0], **kwargs)
+    assert _ran(tmp_path) == [11.0, 17.0, 17.0] and "0.75 s" in str(ds.error.values[1])
 
 
 def test_killed_worker_is_recorded_and_rerun_on_restart(tmp_path):
@@ -172,6 +172,7 @@ def test_killed_worker_is_recorded_and_rerun_on_restart(tmp_path):
     assert _ran(tmp_path) == [11.0, 19.0, 19.0]
 
 
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc to find the workers")
 def test_killed_sweep_resumes_without_redoing_points(tmp_path):
     script = tmp_path / "run_sweep.py"
     script.write_text(
@@ -197,8 +198,15 @@ def test_killed_sweep_resumes_without_redoing_points(tmp_path):
     while not all(p.exists() for p in done) and time.monotonic() < deadline:
         time.sleep(0.1)
     time.sleep(1.0)  # points 3 and 4 are now running
-    os.killpg(proc.pid, signal.SIGKILL)  # the parent and its workers
+    workers = _children(proc.pid)
+    assert len(workers) == 2
+    os.kill(proc.pid, signal.SIGKILL)  # the parent alone, as an out-of-memory killer would
     proc.wait()
+    # Its workers end with it: nothing computes behind the lock it freed.
+    deadline = time.monotonic() + 10
+    while any(_running(pid) for pid in workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(_running(pid) for pid in workers)
     assert _ran(tmp_path) == [1.0, 2.0]
     assert not any(
         (tmp_path / point_name(Parameters(softness=s), QUICK)).exists() for s in (3.0, 4.0)
@@ -213,6 +221,112 @@ def test_killed_sweep_resumes_without_redoing_points(tmp_path):
     )
     assert _ran(tmp_path) == [1.0, 2.0, 3.0, 4.0]  # only the unfinished two ran again
     assert list(ds.status.values) == ["completed"] * 4
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is ``pid`` (from /proc)."""
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.append(int(stat.parent.name))
+    return found
+
+
+def _running(pid: int) -> bool:
+    """Whether ``pid`` exists and is no zombie."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def _full_store(monkeypatch, store, only_workers):
+    """Writes into ``store`` fail as on a full disk (what netCDF raises for it), while the
+    file ``store/full`` exists; ``only_workers``: in the workers only (their point
+    files), the sweep's own records still fit."""
+    real = xr.Dataset.to_netcdf
+    parent = os.getpid()
+
+    def to_netcdf(self, path=None, *args, **kwargs):
+        inside = path is not None and Path(path).parent == Path(store)
+        if (
+            inside
+            and (Path(store) / "full").exists()
+            and not (only_workers and os.getpid() == parent)
+        ):
+            raise RuntimeError("NetCDF: HDF error")
+        return real(self, path, *args, **kwargs)
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", to_netcdf)  # forked workers inherit it
+
+
+@pytest.mark.parametrize("only_workers", [True, False], ids=["point-files", "whole-store"])
+def test_a_full_store_records_the_cause_and_a_rerun_redoes_the_points(
+    tmp_path, monkeypatch, only_workers
+):
+    monkeypatch.chdir(tmp_path)
+    store = tmp_path / "store"
+    store.mkdir()
+    (store / "full").touch()
+    _full_store(monkeypatch, store, only_workers)
+    kwargs = dict(store=store, settings=QUICK, progress=False, _point_runner=_fake_point)
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        ds = sweep(Parameters(), softness=[11.0, 12.0], **kwargs)
+    said = " | ".join(str(w.message) for w in seen if w.category is WriteWarning)
+    assert list(ds.status.values) == ["write_failed"] * 2
+    assert all("NetCDF: HDF error" in str(e) for e in ds.error.values)
+    if only_workers:  # their records are in the store, nothing else to say
+        assert ds.encoding["source"] == str(store / "sweep.nc") and said == ""
+    else:  # nothing fits in the store: the combined result went to a rescue copy
+        rescued = tmp_path / "osmofilm-rescued-sweep.nc"
+        assert ds.encoding["source"] == str(rescued)
+        assert str(rescued) in said and "2 point record(s) could not be written" in said
+        assert load(rescued).status.values.tolist() == ["write_failed"] * 2
+    (store / "full").unlink()  # space freed: a plain rerun runs both again
+    ds = sweep(Parameters(), softness=[11.0, 12.0], **kwargs)
+    assert list(ds.status.values) == ["completed"] * 2
+    assert _ran(store) == [11.0, 11.0, 12.0, 12.0]
+    assert not [p.name for p in store.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_a_dask_point_whose_worker_died_is_rerun_and_an_error_is_not(tmp_path, monkeypatch):
+    distributed = pytest.importorskip("distributed")
+    import osmofilm.study.sweeps.driver as driver
+
+    def cluster(client, target, jobs, ended):
+        worker = types.SimpleNamespace(address="tcp://10.0.0.7:40000")
+        for key, (params, _) in jobs:
+            if params.softness == 11.0:
+                ended(key, None, distributed.KilledWorker("run_point-1", worker, 3))
+            else:
+                ended(key, None, RuntimeError("a bug"))
+
+    monkeypatch.setattr(driver, "run_on_cluster", cluster)
+    kwargs = dict(store=tmp_path, settings=QUICK, progress=False)
+    ds = sweep(Parameters(), client="tcp://nowhere:8786", softness=[11.0, 12.0], **kwargs)
+    assert list(ds.status.values) == ["worker_died", "crashed"]
+    assert "KilledWorker" in str(ds.error.values[0]) and "a bug" in str(ds.error.values[1])
+    ds = sweep(Parameters(), _point_runner=_fake_point, softness=[11.0, 12.0], **kwargs)
+    assert _ran(tmp_path) == [11.0]  # the dead worker's point only
+    assert list(ds.status.values) == ["completed", "crashed"]
+
+
+def test_a_crashed_worker_records_its_exception(tmp_path):
+    ds = sweep(
+        Parameters(),
+        store=tmp_path,
+        settings=QUICK,
+        progress=False,
+        _point_runner=_fake_point,
+        softness=[13.0],
+    )
+    assert list(ds.status.values) == ["crashed"]
+    assert "RuntimeError: forced failure" in str(ds.error.values[0])
 
 
 @pytest.mark.parametrize(
