@@ -184,7 +184,7 @@ def main_job_film():
 #: position, volume, h relative to its maximum; on the uninterrupted run's output grid)
 #: at the output times after the cut.  Measured: 1.7e-4, 2.3e-6, 2.5e-4 (cut at
 #: t = 100, the checkpoint at 119.7) and 7.7e-6, 1.5e-7, 1.0e-6 (cut at 1e3, 1364); the
-#: docs (resume's Notes, docs/cli.md) quote these bounds.
+#: docs (resume's Notes, docs/quickstart.md, README.md) quote these bounds.
 AGREEMENT = {"front": 3e-4, "volume": 5e-6, "h": 5e-4}
 
 

@@ -615,11 +615,12 @@ def resume(
     IDA restarts at the checkpoint with a fresh step history (first order, a
     new initial step), so the resumed run takes other steps than an uninterrupted
     one and the two differ by the integration error, not by round-off.  At the
-    default tolerances (rtol = atol = 1e-6) the main job's film, interrupted at
-    t = 1e3 and resumed to 1e5, is within 5e-5 of the uninterrupted run in the
-    front position (relative) and 1.3e-6 in the volume
-    (``tests/run/test_checkpoint.py::test_a_resumed_run_agrees_with_an_uninterrupted_one``,
-    which holds the two to these bounds); tighter tolerances bring them closer.
+    default tolerances (rtol = atol = 1e-6) the main job's film on [0, 300],
+    interrupted at t = 100 and at 1e3 and resumed to 1e4, is within 1.7e-4 of the
+    uninterrupted run in the front position (relative), 2.5e-4 in h (relative to
+    its maximum) and 2.3e-6 in the volume; ``tests/run/test_checkpoint.py``
+    measures these and holds them to 3e-4, 5e-4 and 5e-6.  Tighter tolerances
+    bring them closer.
 
     Examples
     --------
