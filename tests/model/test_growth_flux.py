@@ -17,8 +17,8 @@ import pytest
 from helpers import EQ_PSI, PSI, H
 from osmofilm import Parameters
 from osmofilm.model import physics
-from osmofilm.model import terms as model
 from osmofilm.model.grid import uniform_grid
+from osmofilm.model.pointwise import evaluation_arguments, numpy_module
 from osmofilm.solve.dae import FilmDAE
 
 #: Every parameter j_g reads, away from its default, so that each one is pinned:
@@ -42,11 +42,16 @@ h, psi, j_g, dj_dh, dj_dpsi = POINTS.T
 
 
 def test_the_term_and_its_derivatives_have_the_worked_out_values():
-    c = model.constants(PARAMS)
-    np.testing.assert_allclose(model.growth_flux(h, psi / h, c), j_g, rtol=1e-12)
-    d_dh, d_dpsi = model.growth_flux_derivatives(h, psi / h, c)
-    np.testing.assert_allclose(d_dh, dj_dh, rtol=1e-10)
-    np.testing.assert_allclose(d_dpsi, dj_dpsi, rtol=1e-10)
+    """The generated term and its generated derivatives (osmofilm.model.pointwise)."""
+    terms = numpy_module("paper")
+    c = np.array([float(getattr(PARAMS, n)) for n in terms.PARAMETERS])
+    args = evaluation_arguments(terms, {"h": h, "psi": psi, "xi": 0 * h})
+    zeros = [0 * h] * (len(terms.POTENTIALS) + terms.GRADIENTS)
+    rows = dict(zip(terms.ROW_TERMS, terms.row_terms(*args, *zeros, c)))
+    np.testing.assert_allclose(rows["source:growth"], j_g, rtol=1e-12)
+    derivatives = dict(zip(terms.ROW_DERIVATIVES, terms.row_derivatives(*args, *zeros, c)))
+    np.testing.assert_allclose(derivatives[("source:growth", "h")], dj_dh, rtol=1e-10)
+    np.testing.assert_allclose(derivatives[("source:growth", "psi")], dj_dpsi, rtol=1e-10)
 
 
 def test_the_physics_function_has_the_worked_out_values():
@@ -82,6 +87,5 @@ def test_the_residual_and_the_jacobian_carry_exactly_j_g():
 
 def test_zeros_at_the_layer_onset_and_saturation():
     """j_g vanishes where each factor does: Psi = phi_eq, h_u phi_eq, h* phi_eq."""
-    c = model.constants(PARAMS)
     for zero in (0.4, 1.2, 20.0):
-        assert model.growth_flux(50.0, zero / 50.0, c) == pytest.approx(0.0, abs=1e-20)
+        assert physics.growth_flux(50.0, zero, PARAMS) == pytest.approx(0.0, abs=1e-20)

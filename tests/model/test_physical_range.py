@@ -1,11 +1,17 @@
 """The physical range every solver checks its iterates against
-(osmofilm.model.terms.first_unphysical): h > 0, then 0 < phi = Psi / h < 1, with each
-bound exact (a film at phi = 1 is pure biomass, outside the model)."""
+(osmofilm.model.pointwise.first_unphysical, from the fields' floors and fractions of the
+paper's model): h > 0, then 0 < phi = Psi / h < 1, with each bound exact (a film at
+phi = 1 is pure biomass, outside the model)."""
 
 import numpy as np
 import pytest
 
-from osmofilm.model.terms import first_unphysical
+from osmofilm.model.pointwise import first_unphysical as _first_unphysical
+
+
+def first_unphysical(h, psi):
+    return _first_unphysical({"h": h, "psi": psi})
+
 
 H = np.array([1.0, 2.0, 40.0, 130.0])
 PSI = 0.5 * H  # phi = 1/2 everywhere

@@ -45,7 +45,6 @@ USER_MODULES = [
     "io.results",
 ]
 INTERNAL_MODULES = [
-    "model.terms",
     "model.pointwise",
     "run.front",
     "run.meshes",

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 import osmofilm
-from osmofilm.model import terms
+from osmofilm.model import physics
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 SCRIPTS = sorted(EXAMPLES.glob("plot_*.py"))
@@ -154,7 +154,7 @@ def check_phi_eq_study(g):
     for branch in g["branches"]:
         params = g["params"].replace(phi_eq=float(branch.phi_eq[-1]))
         h, psi = branch.end_h.values, branch.end_psi.values
-        j_g = terms.growth_flux(h, psi / h, terms.constants(params))
+        j_g = physics.growth_flux(h, psi, params)
         v = np.trapezoid(j_g, branch.x.values) / (psi[0] - psi[-1])
         assert v == pytest.approx(float(branch.speed[-1]), rel=1e-4), params.phi_eq
 

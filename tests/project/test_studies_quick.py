@@ -39,6 +39,7 @@ QUICK_RUNS = {
     "front_speeds_vs_stepped": [],
     "ida_options": ['{"max_nonlin_iters": 6}'],
     "mesh_points": [],
+    "model_rework": [],
     "moving_cost": [],
     "moving_step_profile": [],
     "near_arrest": [],

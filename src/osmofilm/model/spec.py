@@ -84,6 +84,8 @@ class Field:
     fraction_name : str, optional
         The name of the fraction u / v in messages (default ``"<u>/<v>"``).
 
+    Notes
+    -----
     A field with a floor must stay > 0 and a fraction in (0, 1): that is the
     physical range every solver checks its iterates against
     (:func:`osmofilm.model.pointwise.first_unphysical`).
@@ -355,6 +357,7 @@ def symbols(fields, parameters: type) -> dict:
 
 # -- the registry ------------------------------------------------------------------------
 _BUILDERS: dict[str, tuple[Callable[[], ModelSpec], type, str]] = {}
+_SOURCES: dict[str, str] = {}
 _BUILT: dict[str, ModelSpec] = {}
 _DISCOVERED = False
 
@@ -396,6 +399,9 @@ def register(name: str, parameters: type, description: str = ""):
     def decorate(builder):
         _BUILDERS[name] = (builder, parameters, description)
         _BUILT.pop(name, None)
+        # The source as imported (read now: a file edited later must not change the key
+        # under which this code's generated terms are cached).
+        _SOURCES[name] = _module_source(builder)
         builder.model_name = name
         return builder
 
@@ -499,6 +505,17 @@ def get_model(name: str = DEFAULT_MODEL) -> ModelSpec:
     return _BUILT[name]
 
 
+def _module_source(builder) -> str:
+    import inspect
+    import sys
+
+    module = sys.modules.get(builder.__module__)
+    try:
+        return inspect.getsource(module) if module is not None else ""
+    except (OSError, TypeError):  # pragma: no cover - built in an interactive session
+        return inspect.getsource(builder) if hasattr(builder, "__code__") else repr(builder)
+
+
 def builder_source(name: str) -> str:
     """The source text of the module that defines model ``name`` (for cache keys).
 
@@ -508,9 +525,7 @@ def builder_source(name: str) -> str:
     >>> '@register("wetting-23"' in builder_source("wetting-23")
     True
     """
-    import inspect
-
     _discover()
     if name not in _BUILDERS:
         raise _unknown(name)
-    return inspect.getsource(inspect.getmodule(_BUILDERS[name][0]))
+    return _SOURCES[name]

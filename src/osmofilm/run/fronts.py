@@ -26,7 +26,7 @@ from ..io.results import build_dataset
 from ..model.grid import Grid, refined_grid
 from ..model.initial import State
 from ..model.parameters import Parameters
-from ..model.terms import first_unphysical
+from ..model.pointwise import first_unphysical
 from ..run.driver import simulate
 from ..run.front import front_position
 from ..run.steady import SteadyStateError, judge_stability, pin_level
@@ -181,7 +181,7 @@ def front_guess(
     lab = np.clip(lab, grid.nodes[0], grid.nodes[-1])
     fields = [CubicSpline(grid.nodes, u)(lab) for u in (state.h, state.psi, state.xi)]
     moved = State(*fields)
-    if first_unphysical(moved.h, moved.psi) is not None:
+    if first_unphysical({"h": moved.h, "psi": moved.psi}) is not None:
         moved = State(*(np.interp(lab, grid.nodes, u) for u in (state.h, state.psi, state.xi)))
     return comoving, pin, level, moved
 

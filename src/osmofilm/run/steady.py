@@ -2,7 +2,7 @@
 
 An arrested biofilm is a steady state of the semi-discrete model, F(y, y' = 0) = 0
 with the same residual and analytic (block-tridiagonal) Jacobian the time
-stepper uses (:mod:`osmofilm.solve.dae`, assembled from :mod:`osmofilm.model.terms`).  Time
+stepper uses (:mod:`osmofilm.solve.dae`, assembled from :mod:`osmofilm.model.pointwise`).  Time
 stepping reaches it only after a creep of 1e8-1e9 time units.  The steady
 problem has a slow, strongly nonlinear mode (the translation of the contact line
 across the cells, rate ~1e-8 / T): on a grid fixed during Newton, Newton converges
@@ -41,7 +41,7 @@ from ..io.results import build_dataset
 from ..model.grid import Grid
 from ..model.initial import State
 from ..model.parameters import Parameters
-from ..model.terms import first_unphysical
+from ..model.pointwise import first_unphysical
 from ..run.config import Domain, MeshSettings
 from ..run.driver import simulate
 from ..run.front import front_position, front_spacing
@@ -430,7 +430,7 @@ def smooth_transfer(old: Grid, new: Grid, state: State) -> State:
     if old.size == new.size and np.allclose(old.nodes, new.nodes, rtol=0.0, atol=1e-12):
         return state
     h, psi, xi = (CubicSpline(old.nodes, u)(new.nodes) for u in (state.h, state.psi, state.xi))
-    if first_unphysical(h, psi) is not None:
+    if first_unphysical({"h": h, "psi": psi}) is not None:
         return transfer(old, new, state)
     return State(h, psi, xi)
 

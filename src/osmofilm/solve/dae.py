@@ -41,7 +41,7 @@ import scipy.sparse as sp
 from ..model.grid import Grid, divergence, face_difference, laplacian
 from ..model.initial import State
 from ..model.parameters import Parameters
-from ..model.pointwise import first_unphysical, numpy_module
+from ..model.pointwise import evaluation_arguments, first_unphysical, numpy_module
 from ..model.spec import DEFAULT_MODEL
 from .geometry import FixedGeometry, MovingGeometry
 from .layout import EXCHANGE, Layout
@@ -280,17 +280,7 @@ class FilmDAE:
         for name, kind, _ in terms.FIELDS:
             raw = y[index[name] :: n]
             values[name] = frame.node_values(raw) if kind == "conserved" else raw
-        evaluated = dict(values)
-        for name, floor in terms.FLOORS.items():
-            evaluated[name] = np.maximum(values[name], floor)
-        arguments = []
-        for name, _, _ in terms.FIELDS:
-            if name in terms.FRACTIONS:
-                base, eps, _ = terms.FRACTIONS[name]
-                fraction = np.minimum(np.maximum(values[name] / evaluated[base], eps), 1.0 - eps)
-                arguments.append(fraction)
-            else:
-                arguments.append(evaluated[name])
+        arguments = evaluation_arguments(terms, values)
         potentials = [y[index[b] :: n] for b in self.layout.potentials]
         return values, arguments, potentials
 

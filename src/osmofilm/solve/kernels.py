@@ -51,6 +51,8 @@ __all__ = [
 BACKENDS = ("auto", "numpy", "numba")
 
 _kernels: dict = {}  # the compiled kernels by (model, track_exchange), built on first use
+#: This module's source as imported (the kernel's cache key; see osmofilm.model.pointwise).
+_OWN_SOURCE = Path(__file__).read_text()
 
 #: The scalar functions of :mod:`osmofilm.solve.mesh` that :func:`frame_kernel` calls.
 MAPPING_TERMS = ("side_count", "side_inverse", "side_density", "side_plateau", "far_spacing")
@@ -326,7 +328,7 @@ def _unique(lines):
 
 
 def _kernel_file(model: str, track_exchange: bool):
-    key = source_key(model, Path(__file__).read_text())
+    key = source_key(model, _OWN_SOURCE)
     safe = model.replace("-", "_")
     name = f"kernel_{safe}_{int(bool(track_exchange))}_{key}"
     path = write_generated(f"{name}.py", lambda: kernel_source(model, track_exchange))

@@ -15,7 +15,7 @@ bordered by one unknown and one equation, and solved by :func:`bordered_newton`:
 - :class:`CoMovingProblem` (a travelling front): a fixed grid in the co-moving
   coordinate zeta = x - c(t), c' = v.  The nodes move at w = v in the lab frame,
   so the residual gains the ALE terms of the moving mesh
-  (:func:`osmofilm.model.terms.mesh_flux`, :func:`~osmofilm.model.terms.node_following`)
+  (:func:`osmofilm.solve.geometry.mesh_flux`, :func:`~osmofilm.solve.geometry.node_following`)
   with w = v everywhere, the two end faces included: there the film leaves the
   truncated domain behind the front (flux -v h_0) and the precursor enters ahead
   of it (-v h_N), and zero gradients of p, m, h and xi close the ends.  Those

@@ -18,7 +18,7 @@ from ..defaults import BAND, BEHIND_SPACING, FINE_SPACING, GROWTH, MAX_SPACING
 from ..model.grid import Grid, refined_grid
 from ..model.initial import State
 from ..model.parameters import require_positive
-from ..model.terms import PHI_EPS
+from ..model.variants.paper import PHI_EPS
 
 __all__ = ["RegridPolicy", "transfer", "interpolate_conservative"]
 
@@ -191,7 +191,7 @@ def transfer(old: Grid, new: Grid, state: State) -> State:
 
     h and Psi are interpolated linearly and rescaled to their old integrals
     (:func:`interpolate_conservative`); Psi is then capped at (1 - PHI_EPS) h
-    (:data:`osmofilm.model.terms.PHI_EPS`, the residual's evaluation floor of phi)
+    (:data:`osmofilm.model.variants.paper.PHI_EPS`, the residual's evaluation floor of phi)
     (interpolation can only push phi out of (0, 1) where it is already within
     round-off of the bounds).  xi is not a conserved quantity and is
     interpolated linearly.
