@@ -19,7 +19,8 @@ beside the working tree's ``osmofilm``, so both run in this one process:
    round-off only: how far round-off alone moves these numbers.
 4. Speed, old and new interleaved over ROUNDS (default 5) rounds: the numba kernel per
    call on the headline run's grid (median of 2000 calls) and the headline run's wall
-   time; targets 1.1x and 1.05x.
+   and CPU time (and CPU time per step, the runs' step counts differing by round-off);
+   targets 1.1x and 1.05x.
 
 ``--quick``: one seed, the runs to 1e5, 2 rounds, nothing written.  Otherwise one JSON
 line per item is appended to results/model_rework.jsonl, stamped with the time taken.
@@ -213,8 +214,10 @@ def runs(mod, residual="auto"):
     return out
 
 
-old_runs, new_runs = runs(old), runs(new)
-for (label, s_o, f_o, all_o, w_o), (_, s_n, f_n, all_n, w_n) in zip(old_runs, new_runs):
+old_runs, new_runs, numpy_runs = runs(old), runs(new), runs(old, "numpy")
+for (label, s_o, f_o, _, w_o), (_, s_n, f_n, _, w_n), (_, s_p, f_p, _, _) in zip(
+    old_runs, new_runs, numpy_runs
+):
     record(
         {
             "item": "run",
@@ -227,6 +230,10 @@ for (label, s_o, f_o, all_o, w_o), (_, s_n, f_n, all_n, w_n) in zip(old_runs, ne
             "front_change": float((f_n - f_o) / f_o),
             "wall_old_s": w_o,
             "wall_new_s": w_n,
+            "steps_old_numpy": s_p,
+            "front_old_numpy": float(f_p),
+            "round_off_steps_change": (s_p - s_o) / s_o,
+            "round_off_front_change": float((f_p - f_o) / f_o),
             "target": "steps within 1 %, front within 1e-6",
         }
     )
@@ -250,10 +257,11 @@ def kernel_time(mod, DAE, kernels):
 
 
 def headline_time(mod):
+    """(wall s, CPU s, steps) of the headline run (CPU time: less moved by other load)."""
     params = mod.Parameters(softness=1e4, growth_rate=5.3e-6)
-    start = time.perf_counter()
-    mod.simulate(params, 1e5 if quick else 4e7)
-    return time.perf_counter() - start
+    start, cpu = time.perf_counter(), time.process_time()
+    ds = mod.simulate(params, 1e5 if quick else 4e7)
+    return time.perf_counter() - start, time.process_time() - cpu, int(ds.attrs["stats_steps"])
 
 
 kernel = {"old": [], "new": []}
@@ -272,10 +280,20 @@ record(
         "kernel_us_old": [1e6 * t for t in kernel["old"]],
         "kernel_us_new": [1e6 * t for t in kernel["new"]],
         "kernel_ratio_median": statistics.median(kernel["new"]) / statistics.median(kernel["old"]),
-        "headline_s_old": headline["old"],
-        "headline_s_new": headline["new"],
-        "headline_ratio_median": statistics.median(headline["new"])
-        / statistics.median(headline["old"]),
+        "headline_s_old": [w for w, _, _ in headline["old"]],
+        "headline_s_new": [w for w, _, _ in headline["new"]],
+        "headline_cpu_s_old": [c for _, c, _ in headline["old"]],
+        "headline_cpu_s_new": [c for _, c, _ in headline["new"]],
+        "headline_steps_old": headline["old"][0][2],
+        "headline_steps_new": headline["new"][0][2],
+        "headline_ratio_median": statistics.median(w for w, _, _ in headline["new"])
+        / statistics.median(w for w, _, _ in headline["old"]),
+        "headline_cpu_ratio_median": statistics.median(c for _, c, _ in headline["new"])
+        / statistics.median(c for _, c, _ in headline["old"]),
+        "headline_cpu_per_step_ratio": (
+            statistics.median(c / n for _, c, n in headline["new"])
+            / statistics.median(c / n for _, c, n in headline["old"])
+        ),
         "target": "kernel within 1.1x, headline within 1.05x",
     }
 )
