@@ -654,7 +654,7 @@ def _resolved_run(monkeypatch, call):
     """(params, config) that ``call()`` hands to the driver's Run (nothing is integrated)."""
     import osmofilm.run.driver as driver
 
-    def stand_in(params, config, trackers):
+    def stand_in(params, config, trackers, model="paper"):
         raise _Resolved(params, config)
 
     monkeypatch.setattr(driver, "Run", stand_in)

@@ -61,6 +61,7 @@ QUICK_RUNS = {
     "steps_by_time": [],
     "tolerance_scan": ['{"rtol": 2e-6}'],
     "travelling_front": [],
+    "wetting_23_angle": [],
 }
 #: Studies that need a package osmofilm does not depend on.
 NEEDS = {"bice_evaluation": "bice"}

@@ -62,10 +62,11 @@ def test_a_new_stop_rule_is_a_tracker_not_an_edit_of_the_driver(mesh):
 
 
 def test_the_configuration_has_one_route_for_each_setting():
-    # simulate() takes no shorthands: a setting reaches a run only through its block.
+    # simulate() takes no shorthands: a setting reaches a run only through its block
+    # (params, t_end, initial, times, config, the four blocks, trackers and the model).
     import inspect
 
-    assert len(inspect.signature(simulate).parameters) <= 10
+    assert len(inspect.signature(simulate).parameters) <= 11
     shorthand = {"rtol": 1e-7}  # the 0.2 spelling
     with pytest.raises(TypeError, match="rtol"):
         simulate(Parameters(), 10.0, **shorthand)

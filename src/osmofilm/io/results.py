@@ -68,6 +68,7 @@ import xarray as xr
 from ..model import physics
 from ..model.grid import Grid
 from ..model.parameters import Parameters, Scales, parameters_of
+from ..model.spec import DEFAULT_MODEL
 from ..version import __version__
 
 __all__ = [
@@ -391,6 +392,7 @@ def build_dataset(
     ('made', 10000.0)
     """
     times = np.asarray(times, dtype=float)
+    model = str((attrs or {}).get("model", DEFAULT_MODEL))
     h, psi, xi = (np.asarray(fields[k], dtype=float) for k in ("h", "psi", "xi"))
     p = np.asarray(fields["pressure"], dtype=float)
     phi = psi / h
@@ -406,10 +408,10 @@ def build_dataset(
         "chemical_potential": (
             np.asarray(fields["chemical_potential"], dtype=float)
             if "chemical_potential" in fields
-            else physics.biomass_potential(phi, params.wetting_parameter)
+            else physics.biomass_potential(phi, params.wetting_parameter, model)
         ),
-        "osmotic_flux": physics.osmotic_flux(p, phi, params),
-        "growth": physics.growth_flux(h, psi, params),
+        "osmotic_flux": physics.osmotic_flux(p, phi, params, model),
+        "growth": physics.growth_flux(h, psi, params, model),
     }
     if "exchange" in fields:
         data["exchange"] = np.asarray(fields["exchange"], dtype=float)
@@ -442,8 +444,8 @@ def build_dataset(
         ds[name] = (("time", "x"), values, {"long_name": long_name, **cf_units(units)})
     if scalars is None:
         scalars = {
-            "free_energy": physics.free_energy(grid, h, psi, xi, params),
-            "grand_potential": physics.grand_potential(grid, h, psi, xi, params),
+            "free_energy": physics.free_energy(grid, h, psi, xi, params, model),
+            "grand_potential": physics.grand_potential(grid, h, psi, xi, params, model),
             "volume": grid.integrate(h),
             "biomass": grid.integrate(psi),
         }
@@ -1114,6 +1116,7 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
     if ds.attrs.get("osmofilm_units") == "SI":
         raise ValueError("derive needs the dimensionless result, not an SI copy (to_si)")
     params = parameters_of(ds)
+    model = str(ds.attrs.get("model", DEFAULT_MODEL))
     out = ds.copy()
     h, psi = out["h"].values, out["psi"].values
     phi = out["phi"].values if "phi" in out else psi / h
@@ -1121,11 +1124,11 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
     if "phi" not in out:
         made["phi"] = phi
     if "chemical_potential" not in out:
-        made["chemical_potential"] = physics.biomass_potential(phi, params.wetting_parameter)
+        made["chemical_potential"] = physics.biomass_potential(phi, params.wetting_parameter, model)
     if "osmotic_flux" not in out and "pressure" in out:
-        made["osmotic_flux"] = physics.osmotic_flux(out["pressure"].values, phi, params)
+        made["osmotic_flux"] = physics.osmotic_flux(out["pressure"].values, phi, params, model)
     if "growth" not in out:
-        made["growth"] = physics.growth_flux(h, psi, params)
+        made["growth"] = physics.growth_flux(h, psi, params, model)
     for name, values in made.items():
         long_name, units = FIELD_META[name]
         out[name] = (

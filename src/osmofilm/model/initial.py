@@ -12,6 +12,7 @@ from ..defaults import ACTIVE_H0MAX
 from ..model.grid import Grid
 from ..model.parameters import Parameters, _plain, require_positive
 from ..model.physics import equilibrium_contact_angle
+from ..model.spec import DEFAULT_MODEL
 
 __all__ = ["State", "parabolic_drop", "drop_radius"]
 
@@ -128,7 +129,7 @@ class State:
             )
 
 
-def drop_radius(h0max: float) -> float:
+def drop_radius(h0max: float, model: str = DEFAULT_MODEL) -> float:
     """Where the parabola h0max - theta_eq^2 x^2 / (4 h0max) meets the adsorption layer h = 1.
 
     ``2 sqrt(h0max (h0max - 1)) / theta_eq`` with theta_eq = sqrt(3/5)
@@ -139,6 +140,8 @@ def drop_radius(h0max: float) -> float:
     ----------
     h0max : float
         Apex height (units of h_a), >= 1.
+    model : str
+        A registered model: its equilibrium angle (default the paper's).
 
     Returns
     -------
@@ -152,8 +155,10 @@ def drop_radius(h0max: float) -> float:
     50.33
     >>> round(drop_radius(100.0), 1)  # the passive drops of Fig. 2
     256.9
+    >>> round(drop_radius(20.0, model="wetting-23"), 2)  # theta_eq = 1
+    38.99
     """
-    theta = equilibrium_contact_angle()
+    theta = equilibrium_contact_angle(model)
     return 2.0 * math.sqrt(h0max * (h0max - 1.0)) / theta
 
 
@@ -162,6 +167,7 @@ def parabolic_drop(
     params: Parameters | None = None,
     h0max: float = ACTIVE_H0MAX,
     smoothing: float = 0.2,
+    model: str = DEFAULT_MODEL,
 ) -> State:
     """The initial drop of the SI: h0 = h0max - theta_eq^2 x^2 / (4 h0max) on the layer h = 1.
 
@@ -193,6 +199,8 @@ def parabolic_drop(
     smoothing : float
         Height range (units of h_a) over which the cap joins the layer, > 0.
         Default 0.2.
+    model : str
+        A registered model: its equilibrium angle theta_eq (default the paper's).
 
     Returns
     -------
@@ -240,7 +248,7 @@ def parabolic_drop(
             f"h0max must be a finite number > 1 (the adsorption layer), got {_plain(h0max)}"
         )
     require_positive("smoothing", smoothing)
-    theta = equilibrium_contact_angle()
+    theta = equilibrium_contact_angle(model)
     x = grid.nodes
     cap = h0max - theta**2 * x**2 / (4.0 * h0max) - 1.0
     h = 1.0 + smoothing * np.logaddexp(0.0, cap / smoothing)

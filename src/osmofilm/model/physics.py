@@ -627,7 +627,7 @@ def free_energy(grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT
     return model_free_energy(grid, {"h": h, "psi": psi, "xi": xi}, params, model)
 
 
-def grand_potential(grid: Grid, h, psi, xi, params: Parameters):
+def grand_potential(grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT_MODEL):
     """Omega = F + Pi_s int h dx: the Lyapunov functional of the passive (g = 0) dynamics.
 
     The film exchanges solvent with the substrate chemostat at Pi_s, so the
@@ -645,6 +645,8 @@ def grand_potential(grid: Grid, h, psi, xi, params: Parameters):
         Substrate displacement (units of h_a), like ``h``.
     params : Parameters
         Supplies sigma, s, Wm and phi_eq.
+    model : str
+        A registered model with the fields h, psi, xi (default the paper's).
 
     Returns
     -------
@@ -662,6 +664,6 @@ def grand_potential(grid: Grid, h, psi, xi, params: Parameters):
     >>> round(float(physics.grand_potential(grid, h, 0.5 * h, 0 * h, osmofilm.Parameters())), 6)
     -3.0
     """
-    return free_energy(grid, h, psi, xi, params) + params.substrate_osmotic_pressure * (
+    return free_energy(grid, h, psi, xi, params, model) + params.substrate_osmotic_pressure * (
         np.asarray(h) @ grid.volumes
     )

@@ -31,6 +31,7 @@ from ..io.results import load, written_by
 from ..model.grid import Grid
 from ..model.initial import State, parabolic_drop
 from ..model.parameters import Parameters, parameters_of
+from ..model.spec import DEFAULT_MODEL, model_parameters
 from ..run.config import (
     Domain,
     InitialDrop,
@@ -79,6 +80,8 @@ class Run:
         The configuration, with its output times (units of T).
     trackers : list of Tracker
         Run-time hooks, called in this order (see :mod:`osmofilm.run.trackers`).
+    model : str
+        A registered model (default the paper's).
 
     Attributes
     ----------
@@ -128,11 +131,17 @@ class Run:
     True
     """
 
-    def __init__(self, params: Parameters, config: RunConfig, trackers: list[Tracker]):
-        self.params, self.config = params, config
+    def __init__(
+        self,
+        params: Parameters,
+        config: RunConfig,
+        trackers: list[Tracker],
+        model: str = DEFAULT_MODEL,
+    ):
+        self.params, self.config, self.model = params, config, model
         self.mesh: MeshStrategy = mesh_strategy(config.mesh)
         self.trackers = _stop_trackers(config.stop) + list(trackers)
-        self.history = History(params, config.output.track_exchange)
+        self.history = History(params, config.output.track_exchange, model)
         self.stepper: IDAStepper | None = None
         self.dae: FilmDAE | None = None
         self.steps = self.nfev = self.njev = 0
@@ -163,6 +172,7 @@ class Run:
             track_exchange=self.config.output.track_exchange,
             mesh=self.mesh.geometry,
             start=t,
+            model=self.model,
         )
         y0, yp0 = self.dae.consistent_initial(state)
         if exchange is not None:
@@ -208,6 +218,7 @@ class Run:
         attrs = {
             "status": status,
             "status_message": message,
+            "model": self.model,
             "grid": self.grid_attrs,
             **self.config.to_attrs(),
             "solver": {
@@ -362,6 +373,7 @@ def simulate(
     solver: SolverSettings | None = None,
     stop: StopRules | None = None,
     trackers: list[Tracker] | None = None,
+    model: str | None = None,
 ) -> xr.Dataset:
     """Integrate the model from ``initial`` to ``t_end`` and return the result Dataset.
 
@@ -414,6 +426,10 @@ def simulate(
         Run-time hooks (:mod:`osmofilm.run.trackers`), called after the stop
         rules: e.g. :class:`~osmofilm.run.trackers.ProgressBar` or
         :class:`~osmofilm.run.trackers.Checkpoint` (continue with :func:`resume`).
+    model : str, optional
+        The model (:func:`osmofilm.model.spec.available_models`; default ``"paper"``,
+        the paper's); ``params`` must be of its parameter class.  The result records
+        it (``attrs['model']``) and :func:`resume` continues with it.
 
     Returns
     -------
@@ -486,9 +502,14 @@ def simulate(
     >>> osmofilm.RunConfig.from_attrs(ds.attrs).mesh.strategy
     'moving'
     """
-    params = Parameters(**defaults.MAIN_JOB) if params is None else params
-    if not isinstance(params, Parameters):
-        raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
+    model = DEFAULT_MODEL if model is None else model
+    parameter_class = model_parameters(model)  # ValueError naming the models
+    params = parameter_class(**defaults.MAIN_JOB) if params is None else params
+    if not isinstance(params, parameter_class):
+        raise ValueError(
+            f"params must be an osmofilm.{parameter_class.__name__} (the parameters of "
+            f"model {model!r}), got {type(params).__name__}"
+        )
     config = RunConfig() if config is None else config
     if not isinstance(config, RunConfig):
         raise ValueError(f"config must be an osmofilm RunConfig, got {type(config).__name__}")
@@ -516,7 +537,7 @@ def simulate(
         if config.initial is None:
             raise ValueError("config.initial is None: give the initial State (with its grid)")
         grid = mesh_strategy(config.mesh).default_grid(config.domain, config.initial.h0max)
-        initial = parabolic_drop(grid, params, h0max=config.initial.h0max)
+        initial = parabolic_drop(grid, params, h0max=config.initial.h0max, model=model)
     elif isinstance(initial, State):
         if initial.grid is None:
             raise ValueError(
@@ -538,7 +559,7 @@ def simulate(
     _check_resolves_drop(grid, initial)
     config = config.until(t_end, times)
 
-    run = Run(params, config, list(trackers or []))
+    run = Run(params, config, list(trackers or []), model)
     run.grid_attrs = dict(grid.settings, nodes=grid.size, geometry=grid.geometry)
     t0 = float(config.times[0])
     grid, initial = run.mesh.place(grid, initial, t0, run.history)
@@ -699,8 +720,10 @@ def _continued_run(ds: xr.Dataset, path: Path, t_end, checkpoint, trackers):
     remaining = times[times > t0 * (1 + 1e-12)]
     if checkpoint is not None and not any(isinstance(t, Checkpoint) for t in trackers):
         trackers.append(Checkpoint(path if checkpoint == "same" else checkpoint))
-    run = Run(params, config, trackers)
-    run.history = History.from_dataset(ds, params, config.output.track_exchange)
+    model = str(ds.attrs.get("model", DEFAULT_MODEL))  # files before 0.3: the paper's
+    model_parameters(model)  # ValueError if this installation does not know it
+    run = Run(params, config, trackers, model)
+    run.history = History.from_dataset(ds, params, config.output.track_exchange, model)
     a = ds.attrs
     run.steps = int(a.get("stats_steps", 0))
     run.nfev = int(a.get("stats_residual_evaluations", 0))

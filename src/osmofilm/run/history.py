@@ -17,6 +17,7 @@ from ..io.results import build_dataset, cf_units, netcdf_attrs
 from ..model import physics
 from ..model.grid import Grid, refined_grid
 from ..model.parameters import Parameters
+from ..model.spec import DEFAULT_MODEL
 from ..run.front import front_position
 
 __all__ = ["History", "PROFILE_FIELDS", "SCALAR_NAMES"]
@@ -86,8 +87,8 @@ class History:
     [0.0, 10.0]
     """
 
-    def __init__(self, params: Parameters, track_exchange: bool):
-        self.params, self.track_exchange = params, track_exchange
+    def __init__(self, params: Parameters, track_exchange: bool, model: str = DEFAULT_MODEL):
+        self.params, self.track_exchange, self.model = params, track_exchange, model
         self.samples: list[tuple[float, Grid, dict]] = []
         self.fronts: list[float] = []
         self.scalars: dict[str, list] = {k: [] for k in SCALAR_NAMES}
@@ -112,8 +113,8 @@ class History:
         if centre is not None and (not self.centres or self.centres[-1] != centre):
             self.centres.append(float(centre))
         sc, params = self.scalars, self.params
-        sc["free_energy"].append(physics.free_energy(grid, h, psi, xi, params))
-        sc["grand_potential"].append(physics.grand_potential(grid, h, psi, xi, params))
+        sc["free_energy"].append(physics.free_energy(grid, h, psi, xi, params, self.model))
+        sc["grand_potential"].append(physics.grand_potential(grid, h, psi, xi, params, self.model))
         sc["volume"].append(grid.integrate(h))
         sc["biomass"].append(grid.integrate(psi))
         if self.track_exchange:
@@ -195,9 +196,11 @@ class History:
         return ds
 
     @classmethod
-    def from_dataset(cls, ds: xr.Dataset, params: Parameters, track_exchange: bool) -> "History":
+    def from_dataset(
+        cls, ds: xr.Dataset, params: Parameters, track_exchange: bool, model: str = DEFAULT_MODEL
+    ) -> "History":
         """The history stored in a result Dataset (profiles on its output grid)."""
-        history = cls(params, track_exchange)
+        history = cls(params, track_exchange, model)
         grid = Grid(
             ds["x"].values,
             settings={"kind": "output"},
