@@ -176,6 +176,21 @@ def _parameter_value(name: str):
     return convert
 
 
+def _add_model_option(parser: argparse.ArgumentParser) -> None:
+    """``--model NAME``: a registered model (osmofilm.model.spec.available_models)."""
+    from .model.spec import DEFAULT_MODEL, available_models
+
+    models = available_models()
+    parser.add_argument(
+        "--model",
+        choices=tuple(models),
+        default=DEFAULT_MODEL,
+        help="the model: "
+        + "; ".join(f"'{name}': {text}" for name, text in models.items())
+        + f" (default {DEFAULT_MODEL!r})",
+    )
+
+
 def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict | None) -> None:
     """One option per model parameter, ``--name-with-hyphens`` (``--growth-rate``; the
     Python name ``--growth_rate`` is an old spelling, see :func:`_add_old_spellings`).
@@ -429,6 +444,7 @@ def _add_run(sub, parents) -> None:
         "reached; with --checkpoint, 'osmofilm resume FILE' continues it.",
     )
     _add_parameter_options(run, DEFAULT_RUN)
+    _add_model_option(run)
     run.add_argument(
         "--fields",
         choices=("default", "all"),
@@ -483,6 +499,7 @@ def _add_sweep(sub, parents) -> None:
         "exit code 130) resumes when the same command is run again.",
     )
     _add_parameter_options(sw, None)
+    _add_model_option(sw)
     sw.add_argument(
         "--workers",
         type=_int_at_least(1),
@@ -760,7 +777,7 @@ def _cmd_run(args) -> int:
         trackers.append(Checkpoint(args.checkpoint, every=args.checkpoint_every))
     code = 0
     try:
-        ds = simulate(params, args.t_end, config=_config(args), trackers=trackers)
+        ds = simulate(params, args.t_end, config=_config(args), trackers=trackers, model=args.model)
     except KeyboardInterrupt as exc:
         return _interrupted_run(exc, args.output, args.checkpoint, args.fields)
     except SimulationError as exc:
@@ -820,7 +837,9 @@ def _cmd_sweep(args) -> int:
         raise ValueError("give at least one parameter as an axis, e.g. --softness log:2:5:4")
     check_writable(args.store / "sweep.nc")
     settings = SweepSettings(
-        t_end=args.t_end, config=_config(args).replace(stop=StopRules(when_arrested=True))
+        t_end=args.t_end,
+        config=_config(args).replace(stop=StopRules(when_arrested=True)),
+        model=args.model,
     )
     try:
         ds = sweep(

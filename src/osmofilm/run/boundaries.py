@@ -331,6 +331,7 @@ def front_stop(
     *,
     rtol: float = 1e-9,
     log=None,
+    model: str | None = None,
 ) -> FrontStop:
     """g_front: the growth rate at which the travelling front at ``params.softness``
     stops (speed 0), units of 1/T.
@@ -368,7 +369,7 @@ def front_stop(
     from ..run.continuation import start_of
     from ..run.fronts import travelling_front
 
-    start = travelling_front(params.replace(growth_rate=float(growth_rate_above)))
+    start = travelling_front(params.replace(growth_rate=float(growth_rate_above)), model=model)
     _, p0, factory, z0 = start_of(start, 1e-2)
     family = ParameterFamily(factory, p0, "growth_rate", "log")
 
@@ -531,8 +532,9 @@ def _film_branch(params: Parameters, drop: ArrestedBranch, options: dict) -> dic
             initial=InitialDrop(h0max=options["film_height"]),
             domain=options["domain"],
             times=[options["film_time"] / 100, options["film_time"]],
+            model=options["model"],
         )
-        film = arrested_state(p0, guess=run, method="pinned")
+        film = arrested_state(p0, guess=run, method="pinned", model=options["model"])
     except Exception as exc:  # noqa: BLE001 -- recorded: a film seed is a check, not a need
         return {"front": math.nan, "on_branch": -1, "branch": None, "status": str(exc)[:200]}
     front = float(front_position(film.x.values, film.h.values[0]))
@@ -569,6 +571,7 @@ def _row_at(softness: float, params: Parameters, seed, options: dict) -> dict:
                 options["growth_rate_min"],
                 options["domain"],
                 t_guess=options["seed_time"],
+                model=options["model"],
             )
         branch = arrested_branch(
             seed,
@@ -626,7 +629,7 @@ def _row_at(softness: float, params: Parameters, seed, options: dict) -> dict:
     if options["front"]:
         above = 1.1 * float(np.nanmax(branch.growth_rate))
         try:
-            stop = front_stop(params, above)
+            stop = front_stop(params, above, model=options["model"])
             row["growth_rate_front_stops"] = stop.growth_rate
         except (ValueError, RuntimeError) as exc:
             row["status"] += f"; no front stop: {exc}"
@@ -655,6 +658,7 @@ def phase_boundary(
     workers: int = 1,
     horizon: float = STABILITY_HORIZON,
     log=None,
+    model: str | None = None,
 ) -> xr.Dataset:
     """The phase boundaries over softness: g_c of the default drop, g_arrest_max, g_front.
 
@@ -730,6 +734,9 @@ def phase_boundary(
         Time horizon of the stability verdicts (T).
     log : callable, optional
         Called with a line of text per softness done.
+    model : str, optional
+        The model (default: the seed's, else the paper's); ``params`` must be of its
+        parameter class.  The result records it (``attrs['model']``).
 
     Returns
     -------
@@ -776,7 +783,10 @@ def phase_boundary(
         )
     if not (isinstance(workers, int) and workers >= 1):
         raise ValueError(f"workers must be an int >= 1, got {workers!r}")
+    from ..run.steady import _model_of
+
     params = params or Parameters()
+    model = _model_of(params, model, seed)
     seeds: dict = {}
     if seed is not None:
         start_of(seed)  # validates
@@ -797,6 +807,7 @@ def phase_boundary(
         film_seed=bool(film_seed),
         film_time=1e8,
         film_height=300.0,
+        model=model,
     )
     started = time.perf_counter()
     jobs = [(float(s), params, seeds.get(float(s)), options) for s in values]
@@ -839,6 +850,7 @@ def phase_boundary(
     fixed = {k: v for k, v in params.as_dict().items() if k not in ("softness", "growth_rate")}
     attrs = {
         "kind": "phase_boundary",
+        "model": model,
         "method": "branch",
         "geometry": str(geometry),
         "domain_length": float(getattr(domain, "length", 2000.0)),

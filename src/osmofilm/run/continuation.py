@@ -24,6 +24,7 @@ from ..io.results import netcdf_attrs
 from ..model.grid import Grid
 from ..model.initial import State
 from ..model.parameters import Parameters, parameter_units, parameters_of
+from ..model.spec import DEFAULT_MODEL
 from ..run.front import front_position
 from ..run.fronts import TravellingFront
 from ..run.steady import STABILITY_HORIZON, judge_stability, pinned_stability
@@ -117,7 +118,7 @@ def start_of(solution, tol: float = 1e-3):
         p = solution.problem
 
         def factory(params):
-            return CoMovingProblem(params, p.grid, p.pin, p.level, p.speed_scale)
+            return CoMovingProblem(params, p.grid, p.pin, p.level, p.speed_scale, p.model)
 
         return "travelling_front", p.params, factory, np.array(solution.z, float)
     kind = solution.attrs.get("kind") if isinstance(solution, xr.Dataset) else None
@@ -132,6 +133,7 @@ def start_of(solution, tol: float = 1e-3):
             f"continuation starts from a result of arrested_state or travelling_front, got {what}"
         )
     attrs, params = solution.attrs, parameters_of(solution)
+    model = str(attrs.get("model", DEFAULT_MODEL))  # results before 0.3: the paper's
     fields = State(*(np.atleast_2d(solution[k].values)[-1] for k in ("h", "psi", "xi")))
     if kind == "arrested_state":
         if attrs.get("steady_method") != "pinned":
@@ -144,7 +146,7 @@ def start_of(solution, tol: float = 1e-3):
         cells, geometry = solution.sizes["x"] - 1, str(attrs.get("grid_geometry", "planar"))
 
         def factory(params):
-            return PinnedProblem(params, mapping, cells, level, geometry=geometry)
+            return PinnedProblem(params, mapping, cells, level, geometry=geometry, model=model)
 
         problem = factory(params)
         y, _ = problem.dae(centre).consistent_initial(fields)
@@ -157,7 +159,7 @@ def start_of(solution, tol: float = 1e-3):
         scale = 10.0 ** math.floor(math.log10(abs(speed)))
 
         def factory(params):
-            return CoMovingProblem(params, grid, pin, level, scale)
+            return CoMovingProblem(params, grid, pin, level, scale, model)
 
         problem = factory(params)
         y, _ = problem.dae.consistent_initial(fields)
@@ -182,7 +184,7 @@ def _end_of(branch: xr.Dataset) -> xr.Dataset:
 def _end_record(kind, params, problem, z):
     """Variables and attributes (``end_*``) of the branch's last solution."""
     y = problem.state(z)
-    attrs = {"kind": kind, "param": params.as_dict()}
+    attrs = {"kind": kind, "model": problem.model, "param": params.as_dict()}
     if kind == "arrested_state":
         c = problem.centre(z)
         x = problem.dae(c).grid.nodes
@@ -454,6 +456,7 @@ def continuation(
     attrs = {
         "kind": "branch",
         "branch_of": kind,
+        "model": family.problem(end_lam).model,
         "parameter": parameter,
         "scale": scale,
         "stop": float(stop),
@@ -493,6 +496,7 @@ def _arrested_seed(
     domain=None,
     log=None,
     t_guess: float = 1e8,
+    model: str | None = None,
 ) -> xr.Dataset:
     """The pinned arrested state at ``params.softness`` and the first g of
     ``growth_rate``, ``growth_rate / 3``, ... (not below ``growth_rate_min``, units
@@ -509,7 +513,11 @@ def _arrested_seed(
     while True:
         try:
             return arrested_state(
-                params.replace(growth_rate=g), method="pinned", domain=domain, t_guess=t_guess
+                params.replace(growth_rate=g),
+                method="pinned",
+                domain=domain,
+                t_guess=t_guess,
+                model=model,
             )
         except (SteadyStateError, SimulationError, ValueError) as exc:
             if g / 3.0 < growth_rate_min:
@@ -533,6 +541,7 @@ def speed_curve(
     ahead: float | None = None,
     max_steps: int = 200,
     log=None,
+    model: str | None = None,
 ) -> xr.Dataset:
     """The speed v(s) of the travelling front at one growth rate over softnesses.
 
@@ -565,6 +574,8 @@ def speed_curve(
         Cap on the continuation steps.
     log : callable, optional
         Called with a line of text per continuation step.
+    model : str, optional
+        The model (default the paper's); ``params`` must be of its parameter class.
 
     Returns
     -------
@@ -604,7 +615,7 @@ def speed_curve(
         ahead = max(300.0, 8.0 * math.sqrt((1.0 + params.tension_ratio) * float(values[-1])))
     speed = np.full(values.size, np.nan)
     stable = np.full(values.size, -1, dtype=int)
-    start = travelling_front(params, max_spacing=max_spacing, ahead=ahead)
+    start = travelling_front(params, max_spacing=max_spacing, ahead=ahead, model=model)
     speed[0] = start.speed
     status, points = "reached", 1
     if values.size > 1:

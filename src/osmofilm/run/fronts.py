@@ -29,7 +29,7 @@ from ..model.parameters import Parameters
 from ..model.pointwise import first_unphysical
 from ..run.driver import simulate
 from ..run.front import front_position
-from ..run.steady import SteadyStateError, judge_stability, pin_level
+from ..run.steady import SteadyStateError, _model_of, judge_stability, pin_level
 from ..solve.pinned import (
     BorderedNewtonError,
     CoMovingProblem,
@@ -106,9 +106,9 @@ class TravellingFront:
     stable: int | None = None
 
 
-def _guess_run(params: Parameters, t_guess: float) -> xr.Dataset:
+def _guess_run(params: Parameters, t_guess: float, model=None) -> xr.Dataset:
     times = np.linspace(0.5 * t_guess, t_guess, 11)
-    return simulate(params, t_guess, times=times, mesh="moving")
+    return simulate(params, t_guess, times=times, mesh="moving", model=model)
 
 
 def _speed_of(guess: xr.Dataset) -> float:
@@ -201,6 +201,7 @@ def travelling_front(
     tol: float = 1e-3,
     max_iter: int = 60,
     stability: bool = False,
+    model: str | None = None,
 ) -> TravellingFront:
     """The front of ``params`` that travels at a constant speed, by Newton in its frame.
 
@@ -247,6 +248,9 @@ def travelling_front(
         1.938848, 1.938552 e-5 at 0.25/8/1.1 and three halvings).
     tol, max_iter :
         Newton tolerance on the scaled residual and iteration cap.
+    model : str, optional
+        The model (default: the guess's, ``attrs['model']``, else the paper's);
+        ``params`` must be of its parameter class.  The result records it.
     stability : bool
         Also compute the leading growth rate of perturbations
         (:func:`front_stability`: an eigenvalue solve on the front's grid, 1-3 s
@@ -307,8 +311,7 @@ def travelling_front(
     ...
     ValueError: a travelling front needs growth_rate > 0 (a passive film does not spread)
     """
-    if not isinstance(params, Parameters):
-        raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
+    model = _model_of(params, model, guess if isinstance(guess, xr.Dataset) else None)
     if not params.growth_rate > 0.0:
         raise ValueError(
             "a travelling front needs growth_rate > 0 (a passive film does not spread)"
@@ -318,7 +321,7 @@ def travelling_front(
     if guess is not None and not (isinstance(guess, xr.Dataset) and "checkpoint_h" in guess):
         raise ValueError("guess must be a result of osmofilm.simulate (with its checkpoint state)")
     if guess is None:
-        guess = _guess_run(params, float(t_guess))
+        guess = _guess_run(params, float(t_guess), model)
     state = read_state(guess)
     if state.grid.geometry != "planar":
         raise ValueError(
@@ -346,7 +349,12 @@ def travelling_front(
         growth=growth,
     )
     problem = CoMovingProblem(
-        params, grid, pin, level, speed_scale=10.0 ** math.floor(math.log10(abs(v0)))
+        params,
+        grid,
+        pin,
+        level,
+        speed_scale=10.0 ** math.floor(math.log10(abs(v0))),
+        model=model,
     )
     y0, _ = problem.dae.consistent_initial(moved)
     try:
@@ -360,6 +368,7 @@ def travelling_front(
     attrs = {
         "status": "steady",
         "kind": "travelling_front",
+        "model": model,
         "front": {
             "speed": v,
             "residual": result.residual,

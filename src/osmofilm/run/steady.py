@@ -42,6 +42,7 @@ from ..model.grid import Grid
 from ..model.initial import State
 from ..model.parameters import Parameters
 from ..model.pointwise import first_unphysical
+from ..model.spec import DEFAULT_MODEL, model_parameters
 from ..run.config import Domain, MeshSettings
 from ..run.driver import simulate
 from ..run.front import front_position, front_spacing
@@ -329,8 +330,28 @@ def newton(
     )
 
 
-def _guess(params: Parameters, t_guess: float, mesh: str, domain: Domain | None):
-    return simulate(params, t_guess, times=[t_guess / 100, t_guess], mesh=mesh, domain=domain)
+def _guess(params: Parameters, t_guess: float, mesh: str, domain: Domain | None, model=None):
+    return simulate(
+        params, t_guess, times=[t_guess / 100, t_guess], mesh=mesh, domain=domain, model=model
+    )
+
+
+def _model_of(params, model, result=None) -> str:
+    """The model of a steady solve: ``model``, else the model of the result it starts from
+    (``result.attrs['model']``; files before 0.3: the paper's), checked against the
+    class of ``params``."""
+    recorded = None if result is None else str(result.attrs.get("model", DEFAULT_MODEL))
+    if model is None:
+        model = recorded or DEFAULT_MODEL
+    elif recorded is not None and recorded != model:
+        raise ValueError(f"model={model!r}, but the guess is a run of model {recorded!r}")
+    parameter_class = model_parameters(model)
+    if not isinstance(params, parameter_class):
+        raise ValueError(
+            f"params must be an osmofilm.{parameter_class.__name__} (the parameters of model "
+            f"{model!r}), got {type(params).__name__}"
+        )
+    return model
 
 
 #: Values of ``arrested_state(method=...)``.
@@ -443,6 +464,7 @@ def pinned_state(
     tol: float = 1e-3,
     max_iter: int = 200,
     pseudo_step: float = math.inf,
+    model: str = DEFAULT_MODEL,
 ) -> tuple[PinnedProblem, BorderedResult]:
     """Newton on the pinned problem (:class:`osmofilm.solve.pinned.PinnedProblem`) from
     ``state`` on ``grid``: the band is centred on the crossing of :func:`pin_level`,
@@ -482,7 +504,7 @@ def pinned_state(
         cells = grid.size - 1  # the guess's own map and cells: no change of resolution
     else:
         cells = mapping.cells(crossing) if mapping.stretch else mapping.cells()
-    problem = PinnedProblem(params, mapping, cells, level, geometry=grid.geometry)
+    problem = PinnedProblem(params, mapping, cells, level, geometry=grid.geometry, model=model)
     start = problem.grid(crossing)
     y0, _ = problem.dae(crossing).consistent_initial(smooth_transfer(grid, start, state))
     try:
@@ -509,6 +531,7 @@ def arrested_state(
     domain: Domain | None = None,
     method: str = "auto",
     mapping: BandMapping | None = None,
+    model: str | None = None,
 ) -> xr.Dataset:
     """The arrested (steady) film of ``params``: the front position is an unknown.
 
@@ -549,6 +572,9 @@ def arrested_state(
     mapping : osmofilm.solve.mesh.BandMapping, optional
         'pinned': the node map (default :func:`band_mapping_of` the guess's grid:
         its own map on a moving mesh, else ``MeshSettings('moving')``'s).
+    model : str, optional
+        The model (default: the guess's, ``attrs['model']``, else the paper's);
+        ``params`` must be of its parameter class.  The result records it.
 
     Returns
     -------
@@ -629,8 +655,7 @@ def arrested_state(
     >>> round_drop.attrs["grid_geometry"], round_drop.attrs["steady_stable"]
     ('radial', 1)
     """
-    if not isinstance(params, Parameters):
-        raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
+    model = _model_of(params, model, guess if isinstance(guess, xr.Dataset) else None)
     if domain is not None and not isinstance(domain, Domain):
         raise ValueError(f"domain must be an osmofilm.Domain, got {type(domain).__name__}")
     if method not in METHODS:
@@ -642,7 +667,7 @@ def arrested_state(
     if guess is not None and not (isinstance(guess, xr.Dataset) and "checkpoint_h" in guess):
         raise ValueError("guess must be a result of osmofilm.simulate (with its checkpoint state)")
     if guess is None:
-        guess = _guess(params, float(t_guess), mesh, domain)
+        guess = _guess(params, float(t_guess), mesh, domain, model)
     elif domain is not None:
         raise ValueError("give either guess or domain: the guess's grid decides the domain")
     if not isinstance(guess, xr.Dataset) or "checkpoint_h" not in guess:
@@ -663,6 +688,7 @@ def arrested_state(
                 mapping or band_mapping_of(state.grid),
                 tol=tol,
                 max_iter=max_iter,
+                model=model,
             )
         except (SteadyStateError, ValueError) as exc:
             if method == "pinned":
@@ -682,7 +708,7 @@ def arrested_state(
             settings=dict(state.grid.settings, kind="steady"),
             geometry=state.grid.geometry,
         )
-        dae = FilmDAE(params, grid)
+        dae = FilmDAE(params, grid, model=model)
         y0, _ = dae.consistent_initial(fields0)
         try:
             result = newton(
@@ -754,6 +780,7 @@ def steady_dataset(dae: FilmDAE, y: np.ndarray, steady: dict) -> xr.Dataset:
     attrs = {
         "status": "steady",
         "kind": "arrested_state",
+        "model": dae.model,
         "steady": dict(steady),
         "grid": dict(grid.settings, nodes=grid.size, geometry=grid.geometry),
     }

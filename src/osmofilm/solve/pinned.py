@@ -475,6 +475,7 @@ class CoMovingProblem:
     ):
         self.params, self.grid, self.pin = params, grid, int(pin)
         self.level, self.speed_scale = float(level), float(speed_scale)
+        self.model = model
         self.dae = FilmDAE(params, grid, model=model)
         self.layout, self.nvar = self.dae.layout, self.dae.nvar
         self.operator = comoving_operator(self.dae)

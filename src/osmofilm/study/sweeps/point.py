@@ -103,7 +103,7 @@ def _reduce(params: Parameters, settings: SweepSettings) -> xr.Dataset:
 
     error = ""
     try:
-        ds = simulate(params, settings.t_end, config=settings.run_config())
+        ds = simulate(params, settings.t_end, config=settings.run_config(), model=settings.model)
     except SimulationError as exc:
         if isinstance(exc, KeyboardInterrupt):  # SimulationInterrupted: not a result
             raise

@@ -6,6 +6,7 @@ import json
 from dataclasses import dataclass, field, replace
 
 from ...model.parameters import require_positive
+from ...model.spec import DEFAULT_MODEL, model_parameters
 from ...run.config import RunConfig, StopRules, default_times
 from ...solve.kernels import resolve_backend
 
@@ -42,6 +43,10 @@ class SweepSettings:
         evidence kept) instead of :func:`~osmofilm.study.analysis.classify` alone.
         Default False; part of the key only when True (the keys of sweeps without
         it are those of earlier versions).
+    model : str
+        The model every point runs (:func:`osmofilm.model.spec.available_models`;
+        default ``"paper"``); part of the key only when it is another (the keys of the
+        paper's sweeps are those of earlier versions).
 
     Raises
     ------
@@ -68,8 +73,10 @@ class SweepSettings:
     config: RunConfig = field(default_factory=_sweep_config)
     profile_spacing: float = 1.0
     verdict: bool = False
+    model: str = DEFAULT_MODEL
 
     def __post_init__(self) -> None:
+        model_parameters(self.model)  # ValueError naming the models
         require_positive("t_end", self.t_end)
         require_positive("profile_spacing", self.profile_spacing)
         if not isinstance(self.config, RunConfig):
@@ -114,6 +121,8 @@ class SweepSettings:
         }
         if self.verdict:
             out["verdict"] = True
+        if self.model != DEFAULT_MODEL:
+            out["model"] = self.model
         return out
 
     @classmethod
@@ -124,6 +133,7 @@ class SweepSettings:
             config=RunConfig.from_attrs(values["config"]),
             profile_spacing=values["profile_spacing"],
             verdict=bool(values.get("verdict", False)),
+            model=str(values.get("model", DEFAULT_MODEL)),
         )
 
     def attrs(self) -> dict:
@@ -136,6 +146,7 @@ class SweepSettings:
             "sweep_profile_spacing": float(self.profile_spacing),
             "sweep_residual_backend": resolve_backend(self.config.solver.residual),
             "sweep_verdict": int(self.verdict),
+            "sweep_model": self.model,
             **self.config.to_attrs(),
         }
 
