@@ -44,6 +44,8 @@ FIRST = [
     "test_regrid.py",
     "test_grid.py",
     "test_growth_flux.py",
+    "test_biomass_diffusion.py",
+    "test_wetting_23.py",
     "test_physical_range.py",
     "test_to_si_every_kind.py",
     "test_regression.py",
