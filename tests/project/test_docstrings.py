@@ -51,6 +51,7 @@ INTERNAL_MODULES = [
     "run.history",
     "solve.layout",
     "solve.geometry",
+    "solve.packing",
     "solve.dae",
     "solve.kernels",
     "solve.mesh",

@@ -137,17 +137,17 @@ def test_a_bad_domain_name_fails_before_anything_runs(monkeypatch, tmp_path):
     assert calls == [] and not any(tmp_path.iterdir())
 
 
-def test_a_build_without_domain_choice_runs_only_on_the_default(monkeypatch, tmp_path):
-    def build(quick, store, workers=2, progress=True):
-        return xr.Dataset(attrs={"made": 1})
+def test_every_scenario_builds_on_a_domain_choice_and_says_what_it_runs():
+    """The scenarios' one contract (no signature is looked up at run time): build takes
+    the domain choice, and RUNNER names the runner it takes (run_scenario records it)."""
+    import inspect
 
-    monkeypatch.setitem(
-        scenarios.SCENARIOS, "fig2", replace(scenarios.SCENARIOS["fig2"], build=build)
-    )
-    _, path = scenarios.run_scenario("fig2", out=tmp_path)
-    assert path.name == "fig2-quick.nc"
-    with pytest.raises(ValueError, match="no domain choice"):
-        scenarios.run_scenario("fig2", out=tmp_path, domain=CENTRED)
+    for scenario in scenarios.SCENARIOS.values():
+        parameters = inspect.signature(scenario.build).parameters
+        assert "domain" in parameters, scenario.name
+        assert scenario.runs in ("sweep", "run", None), scenario.name
+        if scenario.runs is not None:
+            assert {"sweep": "run_sweep", "run": "run"}[scenario.runs] in parameters
 
 
 def test_the_cli_option_parses_and_reaches_run_scenario(monkeypatch, tmp_path, capsys):

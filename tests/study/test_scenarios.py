@@ -362,7 +362,7 @@ def test_a_scenario_file_says_which_numerics_made_it():
             growth_rate=[1e-6],
         )
 
-    build(True, "store", **_recording(build, used))
+    build(True, "store", **_recording("sweep", used, synthetic_sweep))
     settings = osmofilm.study.figures.fig4.phase_settings(True)
     assert used == [numerics_summary(settings.t_end, settings.config)]
     assert used[0].startswith("t_end 1e+08, mesh auto") and "atol 1e-06" in used[0]

@@ -47,6 +47,7 @@ __all__ = [
     "grid_nodes",
     "check_node_count",
     "check_file_parameters",
+    "numerics_summary",
     "GEOMETRIES",
     "MESH_STRATEGIES",
 ]
@@ -842,3 +843,32 @@ def _resumable_residual(requested: str) -> str:
     run asked for numba continues with numpy where numba is missing (the two agree
     to round-off, so a checkpoint never becomes unusable on another machine)."""
     return "auto" if requested == "numba" and not kernels.numba_available() else requested
+
+
+def numerics_summary(t_end: float, config) -> str:
+    """One line on the numerics of a run configuration: t_end, mesh and tolerances.
+
+    Parameters
+    ----------
+    t_end : float
+        The runs' last output time (units of T).
+    config : osmofilm.RunConfig
+        Their configuration (a sweep's settings' or a file's).
+
+    Examples
+    --------
+    >>> from osmofilm.run.config import numerics_summary
+    >>> numerics_summary(1e9, osmofilm.RunConfig())
+    't_end 1e+09, mesh auto (fine spacing 0.125 active / 0.25 passive), rtol 1e-06, atol 1e-06'
+    """
+    mesh, solver = config.mesh, config.solver
+    if mesh.strategy == "fixed":
+        layout = "the initial grid"
+    elif mesh.fine_spacing is None:
+        layout = "fine spacing 0.125 active / 0.25 passive"
+    else:
+        layout = f"fine spacing {mesh.fine_spacing:g}"
+    return (
+        f"t_end {t_end:g}, mesh {mesh.strategy} ({layout}), "
+        f"rtol {solver.rtol:g}, atol {solver.atol:g}"
+    )

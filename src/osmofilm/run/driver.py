@@ -166,6 +166,11 @@ class Run:
         ``exchange`` (N,) continues a tracked exchange, ``centre`` (units of L) is
         the band centre (default: the grid's, else the front)."""
         self._fold_counts()
+        moving = self.mesh.geometry
+        if moving is not None and moving.compiled is None:
+            # The frame of the moving mesh follows the residual asked for: numpy all through
+            # with residual='numpy' (a run then needs no numba at all).
+            moving.compiled = kernels.resolve_backend(self.config.solver.residual) == "numba"
         self.dae = FilmDAE(
             self.params,
             grid,

@@ -31,13 +31,23 @@ from __future__ import annotations
 import numpy as np
 
 from ..model.grid import Grid, face_mean
+from . import kernels
+from .packing import (
+    FACE_AREA,
+    FACE_INVERSE_SPACING,
+    FACE_WEIGHT,
+    NODE_INVERSE_CONTENT,
+    NODE_INVERSE_VOLUME,
+    NODE_POSITION,
+    NODE_TO_CELL,
+    NODE_TO_NODE,
+    NODE_VELOCITY,
+)
 
 __all__ = [
     "FixedGeometry",
     "MovingGeometry",
     "MovingFrame",
-    "FACE_ROWS",
-    "NODE_ROWS",
     "mesh_flux",
     "node_following",
 ]
@@ -97,24 +107,6 @@ def node_following(w, u_left, u_right, x_left, x_right):
     0.25
     """
     return w * ((u_right - u_left) / (x_right - x_left))
-
-
-#: The face arrays of :meth:`FixedGeometry.packed`, in order, each shape (N - 1,):
-#: 1/spacing (1/L), face area / spacing, face area (1 planar, 2 pi r radial, L).
-FACE_ROWS = ("inverse_spacing", "face_weights", "face_areas")
-FACE_INVERSE_SPACING, FACE_WEIGHT, FACE_AREA = range(3)
-#: The node arrays of :meth:`FixedGeometry.packed`, in order, each shape (N,): 1/V of
-#: the current cells, V0/V, V/V0, the inverse volumes the face fluxes are divided by,
-#: node velocity w (L/T), node position x (L).
-NODE_ROWS = ("inverse_volumes", "to_node", "to_cell", "inverse_content", "velocities", "nodes")
-(
-    NODE_INVERSE_VOLUME,
-    NODE_TO_NODE,
-    NODE_TO_CELL,
-    NODE_INVERSE_CONTENT,
-    NODE_VELOCITY,
-    NODE_POSITION,
-) = range(6)
 
 
 def _pack(cells, to_node, to_cell, inverse_content, velocities):
@@ -199,8 +191,9 @@ class FixedGeometry:
         """Nothing to add: nodes at rest follow nothing."""
 
     def packed(self) -> tuple[np.ndarray, np.ndarray]:
-        """(faces, nodes) for the compiled residual: the arrays :data:`FACE_ROWS`
-        stacked, shape (3, N - 1), and :data:`NODE_ROWS`, shape (6, N); V0/V and
+        """(faces, nodes) for the compiled residual: the arrays
+        :data:`~osmofilm.solve.packing.FACE_ROWS` stacked, shape (3, N - 1), and
+        :data:`~osmofilm.solve.packing.NODE_ROWS`, shape (6, N); V0/V and
         V/V0 are 1, w is 0.  Built once."""
         if self._packed is None:
             # Stacked once: two arrays pass to numba faster than tuples of nine.
@@ -265,14 +258,10 @@ class MovingGeometry:
         self._last = (None, None)
         compiled = mesh.compiled
         if compiled is None:
-            from .kernels import numba_available
-
-            compiled = numba_available()
+            compiled = kernels.numba_available()
         self._frame = None
         if compiled:
-            from .kernels import compiled_frame
-
-            self._frame = compiled_frame()
+            self._frame = kernels.compiled_frame()
             self._codes = mesh.mapping.codes()
             self._radial = mesh.geometry != "planar"
 
@@ -420,8 +409,9 @@ class MovingFrame:
         rate[1:-1] += node_following(self.velocities[1:-1], values[:-2], values[2:], x[:-2], x[2:])
 
     def packed(self) -> tuple[np.ndarray, np.ndarray]:
-        """(faces, nodes) for the compiled residual: the arrays :data:`FACE_ROWS`
-        stacked, shape (3, N - 1), and :data:`NODE_ROWS`, shape (6, N), as for
+        """(faces, nodes) for the compiled residual: the arrays
+        :data:`~osmofilm.solve.packing.FACE_ROWS` stacked, shape (3, N - 1), and
+        :data:`~osmofilm.solve.packing.NODE_ROWS`, shape (6, N), as for
         :meth:`FixedGeometry.packed`.  Rows of the compiled frame's arrays
         (:meth:`from_packed`), or stacked once per frame."""
         if self._packed is None:

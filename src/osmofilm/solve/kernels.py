@@ -33,8 +33,8 @@ from typing import Callable
 import numpy as np
 
 from ..model.pointwise import load_source, pointwise, source_key, write_generated
-from . import geometry as G
 from . import mesh as band_mesh
+from . import packing as G
 from .layout import EXCHANGE, Layout
 
 __all__ = [
@@ -136,7 +136,7 @@ def kernel_source(model: str = "paper", track_exchange: bool = False) -> str:
     - ``flags``: int64, 1/0 for radial, moving, then one per source with a switch
       (in the model's order): whether it is on;
     - ``faces, nodes``: shapes (3, N - 1) and (6, N), the geometry at time t
-      (:data:`osmofilm.solve.geometry.FACE_ROWS`, :data:`~osmofilm.solve.geometry.NODE_ROWS`);
+      (:data:`osmofilm.solve.packing.FACE_ROWS`, :data:`~osmofilm.solve.packing.NODE_ROWS`);
     - ``work``: scratch, shape (rows, N), rows = fields + node terms.
 
     Parameters
@@ -424,8 +424,8 @@ def frame_kernel(centre, speed, mapping, radial, reference, inverse_reference, f
     reference, inverse_reference : ndarray, shape (N,)
         The start volumes V0 and 1/V0.
     faces, nodes : ndarray, shapes (4, N - 1) and (7, N)
-        Filled in place: the rows :data:`~osmofilm.solve.geometry.FACE_ROWS` and then
-        the spacing; :data:`~osmofilm.solve.geometry.NODE_ROWS` and then the
+        Filled in place: the rows :data:`~osmofilm.solve.packing.FACE_ROWS` and then
+        the spacing; :data:`~osmofilm.solve.packing.NODE_ROWS` and then the
         volumes V.
 
     Returns

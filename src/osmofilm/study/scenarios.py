@@ -15,7 +15,6 @@ ranges), and runs on one of the named domain choices of
 
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -25,6 +24,8 @@ import xarray as xr
 from ..defaults import SCENARIO_OUT
 from ..hints import unknown_name_message
 from ..io.results import save
+from ..run.config import RunConfig, numerics_summary
+from ..run.driver import simulate
 from ..version import __version__
 from .domains import DEFAULT_DOMAIN, domain_choice
 from .figures import (
@@ -66,6 +67,12 @@ class Scenario:
         ``build(quick, store, workers, progress, *, domain) -> xarray.Dataset``:
         runs the simulations (sweeps keep their points in the folder ``store``)
         on the named domain choice and reduces them to the figure's quantities.
+    runs : {'sweep', 'run'} or None
+        What ``build`` computes with, which :func:`run_scenario` passes through
+        to record its numerics: 'sweep' (``build``'s ``run_sweep``, by default
+        :func:`osmofilm.sweep <osmofilm.study.sweeps.driver.sweep>`), 'run'
+        (``build``'s ``run``, by default :func:`osmofilm.simulate`) or None
+        (``build`` records them itself).
     draw : callable
         ``draw(dataset) -> matplotlib.figure.Figure``: the figure of what
         ``build`` returned (or of its file).
@@ -90,11 +97,12 @@ class Scenario:
     description: str
     build: Callable[[bool, Path, int, bool], xr.Dataset]
     draw: Callable
+    runs: str | None = None
 
     @classmethod
     def of(cls, module) -> Scenario:
         """The scenario of a figure module (its ``NAME``, ``FIGURE``,
-        ``DESCRIPTION``, ``build`` and ``draw``).
+        ``DESCRIPTION``, ``build``, ``draw`` and ``RUNNER``).
 
         Examples
         --------
@@ -103,7 +111,9 @@ class Scenario:
         >>> Scenario.of(fig5).name
         'fig5'
         """
-        return cls(module.NAME, module.FIGURE, module.DESCRIPTION, module.build, module.draw)
+        return cls(
+            module.NAME, module.FIGURE, module.DESCRIPTION, module.build, module.draw, module.RUNNER
+        )
 
 
 #: The scenarios by name (fig2, fig3, fig4, fig4-cases, fig4-boundary, fig4-regions,
@@ -123,35 +133,6 @@ SCENARIOS: dict[str, Scenario] = {
         fig6,
     )
 }
-
-
-def numerics_summary(t_end: float, config) -> str:
-    """One line on the numerics of a run configuration: t_end, mesh and tolerances.
-
-    Parameters
-    ----------
-    t_end : float
-        The runs' last output time (units of T).
-    config : osmofilm.RunConfig
-        Their configuration (a sweep's settings' or a file's).
-
-    Examples
-    --------
-    >>> from osmofilm.study.scenarios import numerics_summary
-    >>> numerics_summary(1e9, osmofilm.RunConfig())
-    't_end 1e+09, mesh auto (fine spacing 0.125 active / 0.25 passive), rtol 1e-06, atol 1e-06'
-    """
-    mesh, solver = config.mesh, config.solver
-    if mesh.strategy == "fixed":
-        layout = "the initial grid"
-    elif mesh.fine_spacing is None:
-        layout = "fine spacing 0.125 active / 0.25 passive"
-    else:
-        layout = f"fine spacing {mesh.fine_spacing:g}"
-    return (
-        f"t_end {t_end:g}, mesh {mesh.strategy} ({layout}), "
-        f"rtol {solver.rtol:g}, atol {solver.atol:g}"
-    )
 
 
 def scenario_file_name(name: str, quick: bool = True, domain: str = DEFAULT_DOMAIN) -> str:
@@ -176,26 +157,27 @@ def scenario_file_name(name: str, quick: bool = True, domain: str = DEFAULT_DOMA
     return f"{stem}.nc" if domain == DEFAULT_DOMAIN else f"{stem}-{domain}.nc"
 
 
-def _recording(build, used: list) -> dict:
-    """Keyword arguments for ``build`` that pass its sweeps (``run_sweep``) or runs
-    (``run``) through, noting the numerics of each in ``used``."""
-    parameters = inspect.signature(build).parameters
-    if "run_sweep" in parameters:
-        run_sweep = parameters["run_sweep"].default
+def _recording(runs: str | None, used: list, inner: Callable | None = None) -> dict:
+    """Keyword arguments for a scenario's ``build`` that pass its sweeps (``run_sweep``)
+    or runs (``run``) through ``inner`` (default :func:`osmofilm.sweep
+    <osmofilm.study.sweeps.driver.sweep>` or :func:`osmofilm.simulate`), noting the
+    numerics of each in ``used``."""
+    if runs == "sweep":
+        from .sweeps.driver import sweep
+
+        sweep = inner or sweep
 
         def recording_sweep(*args, **kwargs):
             settings = kwargs.get("settings")
             if settings is not None:
                 used.append(numerics_summary(settings.t_end, settings.config))
-            return run_sweep(*args, **kwargs)
+            return sweep(*args, **kwargs)
 
         return {"run_sweep": recording_sweep}
-    if "run" in parameters:
-        run = parameters["run"].default
+    if runs == "run":
+        run = inner or simulate
 
         def recording_run(*args, **kwargs):
-            from ..run.config import RunConfig
-
             ds = run(*args, **kwargs)
             config = RunConfig.from_dataset(ds)
             used.append(numerics_summary(config.t_end, config))
@@ -287,12 +269,6 @@ def run_scenario(
         raise ValueError(unknown_name_message("scenario", name, SCENARIOS))
     scenario = SCENARIOS[name]
     file_name = scenario_file_name(name, quick, domain)  # checks the domain's name
-    kwargs = {}
-    if "domain" in inspect.signature(scenario.build).parameters:
-        kwargs["domain"] = domain
-    elif domain != DEFAULT_DOMAIN:
-        # Its file would be named for a domain its runs did not use.
-        raise ValueError(f"scenario {name!r} has no domain choice: it runs on {DEFAULT_DOMAIN}")
     out = Path(out)
     resolution = "quick" if quick else "full"
     used: list[str] = []
@@ -301,8 +277,8 @@ def run_scenario(
         out / "store" / resolution,
         workers,
         progress,
-        **kwargs,
-        **_recording(scenario.build, used),
+        domain=domain,
+        **_recording(scenario.runs, used),
     )
     ds.attrs.update(
         scenario=name,

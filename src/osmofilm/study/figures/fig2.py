@@ -22,6 +22,9 @@ from .style import S_LABEL, X_LABEL, pyplot
 __all__ = ["build", "draw", "settings", "fit_power_law", "regime_ranges", "PASSIVE_REGIMES"]
 
 NAME = "fig2"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "sweep"
 FIGURE = "Fig. 2, S1"
 DESCRIPTION = (
     "passive equilibria: profiles, ridge height and volume vs s with fitted exponents per regime"

@@ -37,6 +37,9 @@ __all__ = [
 ]
 
 NAME = "fig3"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "run"
 FIGURE = "Fig. 3, S2"
 DESCRIPTION = "time evolution at s = 1e4 for g = 1.3e-6 (arrest) and g = 5.3e-6 (spreading)"
 

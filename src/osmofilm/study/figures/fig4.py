@@ -31,6 +31,9 @@ from .style import (
 __all__ = ["build", "draw", "phase_axes", "phase_settings", "phase_sweep"]
 
 NAME = "fig4"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "sweep"
 FIGURE = "Fig. 4"
 DESCRIPTION = "(s, g) phase diagram of the spreading speed; v(s); j_o(x)"
 

@@ -27,6 +27,9 @@ from .style import G_LABEL, S_LABEL, V_LABEL, pyplot, regime_legend, regime_mark
 __all__ = ["build", "draw", "boundary_softness", "curve_growth_rates", "side_of_boundary"]
 
 NAME = "fig4-boundary"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "sweep"
 FIGURE = "Fig. 4 (arrest boundary)"
 DESCRIPTION = "the arrest boundary g_c(s) by continuation over the time-stepped phase diagram"
 

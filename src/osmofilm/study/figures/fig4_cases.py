@@ -21,7 +21,7 @@ import xarray as xr
 from ...io.results import load, save
 from ...model.grid import uniform_grid
 from ...model.parameters import Parameters
-from ...run.config import OutputSettings, RunConfig, StopRules
+from ...run.config import OutputSettings, RunConfig, StopRules, numerics_summary
 from ...run.driver import SimulationError, simulate
 from ..analysis import classify, observables, ridge, spreading_speed, verdict
 from ..domains import DEFAULT_DOMAIN, DOMAINS, describe_domain, domain_choice
@@ -41,6 +41,9 @@ __all__ = [
 ]
 
 NAME = "fig4-cases"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = None
 FIGURE = "Fig. 4a-f, 4i"
 DESCRIPTION = (
     "the paper's explicit Fig. 4 cases (a-f: g = 6e-6, 2e-7 at s = 1e-2, 1e3, 1e7; "
@@ -382,8 +385,6 @@ def build(
     ):
         ds[key] = (("domain", "case", "sample"), grid(key), {"units": unit})
     ds["sample_time"] = (("domain", "case", "sample"), grid("sample_time"), {"units": "T"})
-    from ..scenarios import numerics_summary
-
     ds.attrs.update(
         numerics=numerics_summary(*case_config(quick, domains[0])),
         domain=domains[0],

@@ -27,6 +27,9 @@ from .style import G_LABEL, REGIME_STYLE, S_LABEL, V_LABEL, edges, pyplot, regim
 __all__ = ["build", "draw", "phase_axes", "phase_settings", "phase_sweeps", "GEOMETRIES"]
 
 NAME = "fig4-radial"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "sweep"
 FIGURE = "Fig. 4 (round colonies)"
 DESCRIPTION = "(s, g) phase diagram of round colonies (radial geometry) against the planar one"
 

@@ -30,6 +30,9 @@ from .style import G_LABEL, S_LABEL, pyplot, regime_legend, regime_markers
 __all__ = ["build", "draw", "region_softness", "check_softness", "cusps"]
 
 NAME = "fig4-regions"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "sweep"
 FIGURE = "Fig. 4 (regions)"
 DESCRIPTION = (
     "g_front, g_arrest_max, the default drop's g_c and the fold set with its cusps over "

@@ -23,6 +23,9 @@ from .style import DPI_LABEL, pyplot
 __all__ = ["build", "draw", "GROWTH_RATE", "FULL_T_END", "QUICK_T_END"]
 
 NAME = "fig5"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "sweep"
 FIGURE = "Fig. 5"
 DESCRIPTION = "osmotic pressure difference and its parts across the contact line at g = 1.3e-6"
 

@@ -29,6 +29,9 @@ __all__ = [
 ]
 
 NAME = "fig6"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "sweep"
 FIGURE = "Fig. 6"
 DESCRIPTION = "(phi_eq, s) phase diagram at g = 5.3e-6, mapped to G'; three hydrogel scenarios"
 

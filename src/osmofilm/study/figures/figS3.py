@@ -22,6 +22,9 @@ from .style import G_LABEL, S_LABEL, pyplot, regime_legend, regime_markers
 __all__ = ["build", "draw", "transition_minimum", "GUIDE_EXPONENTS"]
 
 NAME = "figS3"
+#: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
+#: 'sweep' (its ``run_sweep``), 'run' (its ``run``) or None (it records them itself).
+RUNNER = "sweep"
 FIGURE = "Fig. S3"
 DESCRIPTION = "ridge height of active films vs s and g (shares fig4's runs)"
 
