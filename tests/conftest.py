@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+import osmofilm
 from helpers import PSI, XI, M, P
 from osmofilm import OutputSettings, Parameters, RunConfig, parabolic_drop, refined_grid, simulate
 from osmofilm.model.initial import drop_radius
@@ -18,6 +19,14 @@ def passive_rigid_run():
     return simulate(
         params, 1e7, initial=initial, config=RunConfig(output=OutputSettings(track_exchange=True))
     )
+
+
+@pytest.fixture(scope="session")
+def boundary_at_1e4():
+    """The phase boundary at s = 1e4 without the film seed (~5 s), shared by the tests of
+    the xdist group 'boundary-1e4' (tests/run/test_phase_boundary.py and the "phase
+    boundary" kind of tests/io/test_to_si_every_kind.py), which run in one worker."""
+    return osmofilm.phase_boundary([1e4], film_seed=False)
 
 
 @pytest.fixture(scope="session")

@@ -190,11 +190,8 @@ KINDS = {
         1.2e4,
     ),
     "speed curve": lambda arrested, tmp: osmofilm.speed_curve(8e-6, [1.0, 1e2]),
-    # from the arrested state above as its seed (no guess run of its own), without the
-    # film seed (its one variable, a front in L, is scaled like front_fold)
-    "phase boundary": lambda arrested, tmp: osmofilm.phase_boundary(
-        [1e4], seed=arrested, film_seed=False
-    ),
+    # "phase boundary": the shared fixture boundary_at_1e4 (below), without the film seed
+    # (its one variable, a front in L, is scaled like front_fold)
     # the scenario files' builders, on made-up sweeps (their real runs take minutes)
     "figure 2 (synthetic sweep)": lambda arrested, tmp: _scenario(
         fig2.build(True, tmp / "store", run_sweep=synthetic_sweep)
@@ -232,9 +229,15 @@ KINDS = {
 }
 
 
-@pytest.mark.parametrize("kind", KINDS)
-def test_to_si_scales_every_variable_in_memory_and_from_its_file(kind, arrested, tmp_path):
-    ds = KINDS[kind](arrested, tmp_path)
+@pytest.mark.parametrize(
+    "kind",
+    [*KINDS, pytest.param("phase boundary", marks=pytest.mark.xdist_group("boundary-1e4"))],
+)
+def test_to_si_scales_every_variable_in_memory_and_from_its_file(kind, request, tmp_path):
+    if kind == "phase boundary":
+        ds = request.getfixturevalue("boundary_at_1e4")
+    else:
+        ds = KINDS[kind](request.getfixturevalue("arrested"), tmp_path)
     # one spelling of the model units: what osmofilm writes today is never a legacy one
     legacy = {
         name: var.attrs["units"]

@@ -8,13 +8,19 @@ import pytest
 import osmofilm
 from osmofilm.run.boundaries import arrested_branch
 
+# One worker computes the shared boundary at s = 1e4 (tests/conftest.py) for this file
+# and the "phase boundary" kind of tests/io/test_to_si_every_kind.py.
+pytestmark = pytest.mark.xdist_group("boundary-1e4")
+
 S = 1e4
 
 
 @pytest.fixture(scope="module")
-def boundary():
-    # the wide-film seed is checked in the slow suite (test_a_wide_film_lands_...)
-    return osmofilm.phase_boundary([S], film_seed=False)
+def boundary(boundary_at_1e4):
+    # the wide-film seed is checked in the slow suite (test_a_wide_film_lands_...);
+    # computed once for this file and test_to_si_every_kind.py (tests/conftest.py)
+    assert S == 1e4
+    return boundary_at_1e4
 
 
 def test_the_three_boundaries_at_s_1e4_and_the_bistable_band(boundary):
