@@ -337,7 +337,10 @@ def _default_signals():
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+# SIGTERM in the slow suite: the same handler as SIGINT (tests/MOVED.md)
+@pytest.mark.parametrize(
+    "sig", [signal.SIGINT, pytest.param(signal.SIGTERM, marks=pytest.mark.slow)]
+)
 def test_interrupted_run_exits_130_with_one_line(tmp_path, sig):
     from osmofilm.run import driver as integrate
 

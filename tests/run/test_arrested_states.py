@@ -87,6 +87,9 @@ def test_a_state_saves_loads_and_starts_a_continuation(caps, tmp_path):
     assert float(z[-1]) == pytest.approx(back.attrs["steady_centre"], abs=1e-6)
 
 
+# slow suite: keeps the default suite under 3 minutes from a clean clone with a cold
+# cache of generated code (tests/MOVED.md)
+@pytest.mark.slow
 def test_below_g_star_only_the_stable_cap_and_above_the_fold_none(caps):
     # From the caps at 1.40e-6 as seeds (no guess run): the same branch.
     below = osmofilm.arrested_states(

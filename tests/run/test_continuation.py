@@ -123,6 +123,9 @@ def arrested():
     return osmofilm.arrested_state(Parameters(softness=1e4, growth_rate=1.3e-6))
 
 
+# slow suite: keeps the default suite under 3 minutes from a clean clone with a cold
+# cache of generated code (tests/MOVED.md)
+@pytest.mark.slow
 def test_arrested_branch_in_g_grows_stably_to_the_fold(arrested):
     branch = osmofilm.continuation(arrested, "growth_rate", 1.4e-6)
     assert branch.attrs["status"] == "reached" and branch.attrs["branch_of"] == "arrested_state"
@@ -168,6 +171,9 @@ def test_bad_input_is_refused(arrested):
         osmofilm.continuation(wrong, "growth_rate", 9e-6)
 
 
+# slow suite: keeps the default suite under 3 minutes from a clean clone with a cold
+# cache of generated code (tests/MOVED.md)
+@pytest.mark.slow
 def test_front_speed_rises_with_g():
     """The rigid substrate (s = 1e-2): a front from its default guess (~2 s), continued
     down in g: v(g) increasing, every front judged stable (every fifth point: an
@@ -229,6 +235,9 @@ def test_the_fold_of_an_algebraic_family_is_followed_in_a_second_parameter():
     assert curve.points[-1].z[1] == pytest.approx(3.0 * (0.125) ** (2.0 / 3.0), rel=1e-6)
 
 
+# slow suite: keeps the default suite under 3 minutes from a clean clone with a cold
+# cache of generated code (tests/MOVED.md)
+@pytest.mark.slow
 def test_the_arrest_boundary_followed_as_a_fold_curve_matches_single_fold_searches(arrested):
     # The fold of the s = 1e4 arrested branch in g, followed in s to 1.2e4 ...
     # (no stability verdicts along the branches: the fold is what is compared)

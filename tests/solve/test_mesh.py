@@ -343,6 +343,9 @@ def test_a_checkpoint_of_the_fixed_far_field_continues_on_it():
     np.testing.assert_array_equal(restored.nodes, placed.nodes)
 
 
+# slow suite: keeps the default suite under 3 minutes from a clean clone with a cold
+# cache of generated code (tests/MOVED.md)
+@pytest.mark.slow
 def test_a_stopped_front_brings_the_band_to_rest_and_keeps_it_there():
     from osmofilm.solve.mesh import BandController
 
