@@ -1,6 +1,6 @@
 """The model written once against the hand-written code of 0.2, in one process.
 
-    python benchmarks/studies/model_rework.py [REV] [ROUNDS] [--quick]
+    python benchmarks/studies/model_rework.py [REV] [ROUNDS] [--boundary] [--quick]
 
 REV (default fcedf19, the last commit with the hand-written residual, numba kernel and
 Jacobian) is extracted by ``git archive`` and imported as the package ``osmofilm_legacy``
@@ -22,7 +22,11 @@ beside the working tree's ``osmofilm``, so both run in this one process:
    and CPU time (and CPU time per step, the runs' step counts differing by round-off);
    targets 1.1x and 1.05x.
 
-``--quick``: one seed, the runs to 1e5, 2 rounds, nothing written.  Otherwise one JSON
+5. With ``--boundary``: ``phase_boundary`` at the 19 softnesses 1e-2 ... 1e7 of
+   benchmarks/test_steady_solvers.py on 2 workers, old then new (about 80 s each), and
+   the largest relative change of g_c; target: no slower.
+
+``--quick``: one seed, the runs to 1e5, 2 rounds, 3 softnesses, nothing written.  Otherwise one JSON
 line per item is appended to results/model_rework.jsonl, stamped with the time taken.
 """
 
@@ -41,6 +45,9 @@ import numpy as np
 from _harness import ROOT, commit, quick_flag, taken_at
 
 quick = quick_flag()
+BOUNDARY = "--boundary" in sys.argv
+if BOUNDARY:
+    sys.argv.remove("--boundary")
 REV = sys.argv[1] if len(sys.argv) > 1 else "fcedf19"
 ROUNDS = int(sys.argv[2]) if len(sys.argv) > 2 else (2 if quick else 5)
 RESULTS = ROOT / "benchmarks" / "studies" / "results" / "model_rework.jsonl"
@@ -297,6 +304,29 @@ record(
         "target": "kernel within 1.1x, headline within 1.05x",
     }
 )
+
+# -- 5: the phase boundaries (with --boundary): 19 softnesses on 2 workers, old then new -------
+if BOUNDARY:
+    softness = np.logspace(-2, 7, 3 if quick else 19)
+    seconds, values = {}, {}
+    for label, mod in (("old", old), ("new", new)):
+        start = time.perf_counter()
+        boundary = mod.phase_boundary(softness, workers=2)
+        seconds[label] = time.perf_counter() - start
+        values[label] = boundary.growth_rate_critical.values
+    record(
+        {
+            "item": "phase boundary",
+            "softness": softness.tolist(),
+            "seconds_old": seconds["old"],
+            "seconds_new": seconds["new"],
+            "ratio": seconds["new"] / seconds["old"],
+            "growth_rate_critical_largest_relative_change": float(
+                np.nanmax(np.abs(values["new"] / values["old"] - 1))
+            ),
+            "target": "no slower",
+        }
+    )
 
 if not quick:
     with RESULTS.open("a") as out:
