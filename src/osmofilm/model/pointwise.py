@@ -32,6 +32,7 @@ Units: those of the specification (:mod:`osmofilm.model.spec`).
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import importlib.util
 import os
@@ -339,7 +340,7 @@ class Pointwise:
             used |= {str(s) for s in expr.free_symbols}
         for expr in list(self.node_derivatives.values()) + list(self.row_derivatives.values()):
             used |= {str(s) for s in sp.sympify(expr).free_symbols}
-        names = [f.name for f in __import__("dataclasses").fields(spec.parameters)]
+        names = [f.name for f in dataclasses.fields(spec.parameters)]
         names += [n for n, v in vars(spec.parameters).items() if isinstance(v, property)]
         self.parameters = tuple(n for n in names if n in used)
 

@@ -417,13 +417,18 @@ def _discover() -> None:
 
     for info in pkgutil.iter_modules(variants.__path__, variants.__name__ + "."):
         importlib.import_module(info.name)
-    try:
-        from importlib.metadata import entry_points
+    from importlib.metadata import entry_points
 
-        for entry in entry_points(group="osmofilm.models"):
+    for entry in entry_points(group="osmofilm.models"):
+        try:
             entry.load()
-    except Exception:  # pragma: no cover - a broken third-party entry point
-        pass
+        except Exception as exc:  # pragma: no cover - a broken third-party model file
+            import warnings
+
+            warnings.warn(
+                f"the model of entry point {entry.name!r} ({entry.value}) failed to load: {exc}",
+                stacklevel=2,
+            )
 
 
 def available_models() -> dict[str, str]:
