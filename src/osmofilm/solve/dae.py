@@ -113,7 +113,7 @@ class FilmDAE:
     moving : bool
         Whether there is a moving mesh.
     nvar : int
-        Unknowns per node: 5 for the paper's model (m, Psi, p, h, xi), 6 with the
+        Unknowns per node: 5 for the paper's model (m, Psi, h, p, xi), 6 with the
         exchange e.
     size : int
         NEQ = N * nvar, the length of ``y`` and of the residual.
