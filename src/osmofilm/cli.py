@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import signal
 import sys
 import warnings
@@ -67,8 +68,20 @@ DEFAULT_T_END = defaults.MAIN_JOB_T_END
 SWEEP_T_END = 3e7
 
 
+#: What argparse takes for a negative number rather than an option: its own -1 and -.5, and
+#: also -1e4, -1.5e-3 (argparse's pattern has no exponent, so ``--softness -1e4`` failed
+#: with "expected one argument" instead of the value's own message).
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with a 'did you mean' hint for misspelt options."""
+    """argparse with a 'did you mean' hint for misspelt options, and negative numbers in
+    scientific notation read as values (:data:`NEGATIVE_NUMBER`)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # argparse's own matcher (an attribute of every parser since Python 3.2)
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str):
         if "unrecognized arguments" in message:

@@ -754,3 +754,18 @@ def test_retry_failed_reaches_the_sweep(tmp_path, monkeypatch):
     argv = ["sweep", "--softness", "1,2", "--store", str(tmp_path), "--quiet"]
     assert main(argv) == 130 and seen["retry_failed"] is False
     assert main(argv + ["--retry-failed"]) == 130 and seen["retry_failed"] is True
+
+
+@pytest.mark.parametrize("text", ["-1e4", "-1.5e-3", "-1", "-.5"])
+def test_a_negative_number_is_read_as_the_option_s_value(text, capsys):
+    """``--softness -1e4`` (the natural spelling) reaches the value's own check, which names
+    the option, instead of argparse's "expected one argument"."""
+    from osmofilm.cli import build_parser
+
+    with pytest.raises(SystemExit) as exit:
+        build_parser().parse_args(["run", "--softness", text])
+    assert exit.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument --softness: must be > 0" in err and "expected one argument" not in err
+    # a sweep's axes are text, parsed later: the value reaches them as typed
+    assert build_parser().parse_args(["sweep", "--softness", "-1e4"]).softness == "-1e4"
