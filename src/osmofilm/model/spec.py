@@ -50,6 +50,7 @@ __all__ = [
     "get_model",
     "available_models",
     "model_parameters",
+    "checked_parameters",
     "DEFAULT_MODEL",
 ]
 
@@ -444,9 +445,34 @@ def available_models() -> dict[str, str]:
     return {name: _BUILDERS[name][2] for name in sorted(_BUILDERS)}
 
 
-def _unknown(name) -> ValueError:
-    known = ", ".join(repr(n) for n in sorted(_BUILDERS))
-    return ValueError(f"model must be one of {known}, got {name!r}")
+def _registered(name) -> tuple:
+    """(builder, parameter class, description) of a registered model; ValueError naming
+    the models otherwise."""
+    _discover()
+    if name not in _BUILDERS:
+        known = ", ".join(repr(n) for n in sorted(_BUILDERS))
+        raise ValueError(f"model must be one of {known}, got {name!r}")
+    return _BUILDERS[name]
+
+
+def checked_parameters(params, model: str = DEFAULT_MODEL) -> None:
+    """Raise ValueError unless ``params`` is of the parameter class of ``model``.
+
+    Examples
+    --------
+    >>> from osmofilm.model.spec import checked_parameters
+    >>> checked_parameters(osmofilm.Parameters(), "wetting-23")
+    >>> checked_parameters({"softness": 1.0}, "paper")
+    Traceback (most recent call last):
+    ...
+    ValueError: params must be an osmofilm.Parameters (the parameters of model 'paper'), got dict
+    """
+    parameter_class = _registered(model)[1]
+    if not isinstance(params, parameter_class):
+        raise ValueError(
+            f"params must be an osmofilm.{parameter_class.__name__} (the parameters of model "
+            f"{model!r}), got {type(params).__name__}"
+        )
 
 
 def model_parameters(name: str = DEFAULT_MODEL) -> type:
@@ -467,10 +493,7 @@ def model_parameters(name: str = DEFAULT_MODEL) -> type:
     ...
     ValueError: model must be one of 'paper', 'wetting-23', got 'papers'
     """
-    _discover()
-    if name not in _BUILDERS:
-        raise _unknown(name)
-    return _BUILDERS[name][1]
+    return _registered(name)[1]
 
 
 def get_model(name: str = DEFAULT_MODEL) -> ModelSpec:
@@ -499,11 +522,9 @@ def get_model(name: str = DEFAULT_MODEL) -> ModelSpec:
     """
     if isinstance(name, ModelSpec):
         return name
-    _discover()
-    if name not in _BUILDERS:
-        raise _unknown(name)
+    builder = _registered(name)[0]
     if name not in _BUILT:
-        spec = _BUILDERS[name][0]()
+        spec = builder()
         if spec.name != name:
             raise ValueError(f"model registered as {name!r} calls itself {spec.name!r}")
         _BUILT[name] = spec
@@ -530,7 +551,5 @@ def builder_source(name: str) -> str:
     >>> '@register("wetting-23"' in builder_source("wetting-23")
     True
     """
-    _discover()
-    if name not in _BUILDERS:
-        raise _unknown(name)
+    _registered(name)
     return _SOURCES[name]

@@ -31,7 +31,7 @@ from ..io.results import load, written_by
 from ..model.grid import Grid
 from ..model.initial import State, parabolic_drop
 from ..model.parameters import Parameters, parameters_of
-from ..model.spec import DEFAULT_MODEL, model_parameters
+from ..model.spec import DEFAULT_MODEL, checked_parameters, model_parameters
 from ..run.config import (
     Domain,
     InitialDrop,
@@ -508,13 +508,8 @@ def simulate(
     'moving'
     """
     model = DEFAULT_MODEL if model is None else model
-    parameter_class = model_parameters(model)  # ValueError naming the models
-    params = parameter_class(**defaults.MAIN_JOB) if params is None else params
-    if not isinstance(params, parameter_class):
-        raise ValueError(
-            f"params must be an osmofilm.{parameter_class.__name__} (the parameters of "
-            f"model {model!r}), got {type(params).__name__}"
-        )
+    params = model_parameters(model)(**defaults.MAIN_JOB) if params is None else params
+    checked_parameters(params, model)
     config = RunConfig() if config is None else config
     if not isinstance(config, RunConfig):
         raise ValueError(f"config must be an osmofilm RunConfig, got {type(config).__name__}")

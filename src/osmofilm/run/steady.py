@@ -42,7 +42,7 @@ from ..model.grid import Grid
 from ..model.initial import State
 from ..model.parameters import Parameters
 from ..model.pointwise import first_unphysical
-from ..model.spec import DEFAULT_MODEL, model_parameters
+from ..model.spec import DEFAULT_MODEL, checked_parameters
 from ..run.config import Domain, MeshSettings
 from ..run.driver import simulate
 from ..run.front import front_position, front_spacing
@@ -345,12 +345,7 @@ def _model_of(params, model, result=None) -> str:
         model = recorded or DEFAULT_MODEL
     elif recorded is not None and recorded != model:
         raise ValueError(f"model={model!r}, but the guess is a run of model {recorded!r}")
-    parameter_class = model_parameters(model)
-    if not isinstance(params, parameter_class):
-        raise ValueError(
-            f"params must be an osmofilm.{parameter_class.__name__} (the parameters of model "
-            f"{model!r}), got {type(params).__name__}"
-        )
+    checked_parameters(params, model)
     return model
 
 
