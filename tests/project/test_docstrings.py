@@ -28,6 +28,7 @@ USER_MODULES = [
     "model.spec",
     "model.variants.paper",
     "model.variants.wetting_23",
+    "model.variants.surfactant",
     "run.config",
     "run.driver",
     "run.trackers",

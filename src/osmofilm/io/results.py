@@ -121,7 +121,23 @@ MODEL_SCALES: dict[str, tuple[str, Callable[[Scales], float], str]] = {
         lambda sc: sc.surface_tension * sc.height**2 / sc.length,
         "J m-1",
     ),
+    "gamma_hh_a^2/L^2": (
+        "gamma_h h_a^2 / L^2 (energy per area)",
+        lambda sc: sc.surface_tension * sc.height**2 / sc.length**2,
+        "J m-2",
+    ),
+    "L^2/T": ("L^2/T (diffusivity scale)", lambda sc: sc.length**2 / sc.time, "m2 s-1"),
+    # A surfactant's amount per area is measured in its saturation amount, which the
+    # model's scales do not fix: SI files keep it relative (units "1").
+    "Gamma_sat": (
+        "Gamma_sat (surfactant amount per area at which production stops)",
+        lambda sc: 1.0,
+        "1",
+    ),
+    "Gamma_sat/T": ("Gamma_sat/T (surfactant production)", lambda sc: 1.0 / sc.time, "s-1"),
+    "Gamma_satL": ("Gamma_sat L (surfactant per unit width)", lambda sc: sc.length, "m"),
     # Integrals over a disc (radial geometry).
+    "Gamma_satL^2": ("Gamma_sat L^2 (surfactant amount)", lambda sc: sc.length**2, "m2"),
     "h_aL^2": ("h_a L^2 (volume)", lambda sc: sc.height * sc.length**2, "m3"),
     "gamma_hh_a^2": ("gamma_h h_a^2 (energy)", lambda sc: sc.surface_tension * sc.height**2, "J"),
 }
@@ -330,6 +346,57 @@ def netcdf_attrs(values: dict, prefix: str = "") -> dict:
     return out
 
 
+def model_profiles(model: str = DEFAULT_MODEL) -> dict:
+    """(long_name, units) of the profiles a model adds to the paper's, by name: its
+    further fields, potentials and sources (e.g. the surfactant's), from its
+    specification (:mod:`osmofilm.model.spec`).
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import model_profiles
+    >>> model_profiles("paper")
+    {}
+    >>> sorted(model_profiles("surfactant"))
+    ['production', 'surfactant', 'surfactant_potential']
+    """
+    from ..model.spec import get_model
+
+    spec = get_model(model)
+    out = {}
+    for f in spec.fields:
+        if f.name not in FIELD_META:
+            out[f.name] = (f.long_name, f.units)
+    for b in spec.potentials:
+        if b.name not in FIELD_META:
+            out[b.name] = (b.long_name, b.units)
+    for source in spec.sources:
+        if source.name not in FIELD_META:
+            out[source.name] = (source.long_name, source.units)
+    return out
+
+
+def model_amounts(model: str = DEFAULT_MODEL, radial: bool = False) -> dict:
+    """The integrals of the further conserved fields of a model, by scalar name
+    (``<field>_amount``): (field, long_name, units).
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import model_amounts
+    >>> model_amounts("surfactant")
+    {'surfactant_amount': ('surfactant', 'int surfactant dx', 'Gamma_sat L')}
+    """
+    from ..model.spec import get_model
+
+    out = {}
+    for f in get_model(model).conserved:
+        if f.name in FIELD_META:
+            continue
+        measure = "dA" if radial else "dx"
+        units = f"{f.units} L^2" if radial else f"{f.units} L"
+        out[f"{f.name}_amount"] = (f.name, f"int {f.name} {measure}", units)
+    return out
+
+
 def build_dataset(
     grid: Grid,
     times: np.ndarray,
@@ -415,6 +482,17 @@ def build_dataset(
     }
     if "exchange" in fields:
         data["exchange"] = np.asarray(fields["exchange"], dtype=float)
+    extra = model_profiles(model)
+    for name in extra:
+        if name in fields:
+            data[name] = np.asarray(fields[name], dtype=float)
+    further = {k: v for k, v in fields.items() if k in extra}
+    rows = physics.source_rates(
+        {"h": h, "psi": psi, "xi": xi, **further}, params, model, {"pressure": p, **further}
+    )
+    for name, value in rows.items():
+        if name in extra and name not in data:
+            data[name] = value
     radial = grid.geometry == "radial"
     # A dimensionless time: no standard_name 'time' and no axis 'T', which would make
     # CF readers expect a calendar time 'units since epoch'.
@@ -440,19 +518,29 @@ def build_dataset(
         }
     )
     for name, values in data.items():
-        long_name, units = FIELD_META[name]
+        long_name, units = FIELD_META[name] if name in FIELD_META else extra[name]
         ds[name] = (("time", "x"), values, {"long_name": long_name, **cf_units(units)})
     if scalars is None:
+        fields_extra = {k: data[k] for k in extra if k in data}
         scalars = {
-            "free_energy": physics.free_energy(grid, h, psi, xi, params, model),
-            "grand_potential": physics.grand_potential(grid, h, psi, xi, params, model),
+            "free_energy": physics.free_energy(grid, h, psi, xi, params, model, fields_extra),
+            "grand_potential": physics.grand_potential(
+                grid, h, psi, xi, params, model, fields_extra
+            ),
             "volume": grid.integrate(h),
             "biomass": grid.integrate(psi),
         }
         if "exchange" in data:
             scalars["exchanged_volume"] = grid.integrate(data["exchange"])
+        for name, (field, _, _) in model_amounts(model, radial).items():
+            if field in data:
+                scalars[name] = grid.integrate(data[field])
+    amounts = model_amounts(model, radial)
     for name, values in scalars.items():
-        long_name, units = (RADIAL_SCALAR_META if radial else SCALAR_META)[name]
+        if name in amounts:
+            _, long_name, units = amounts[name]
+        else:
+            long_name, units = (RADIAL_SCALAR_META if radial else SCALAR_META)[name]
         ds[name] = (
             "time",
             np.asarray(values, dtype=float),

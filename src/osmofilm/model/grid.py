@@ -176,6 +176,62 @@ def laplacian(values, face_weights, inverse_volumes):
     return divergence(face_difference(values[:-1], values[1:], face_weights), inverse_volumes)
 
 
+def square_gradient_operators(node: dict, count: int, variable, face_weights, inverse_volumes):
+    """The operators of a model's square-gradient energy terms at the nodes.
+
+    For each term k, ``a_k |grad s_k|^2 / 2``: div_k, the node value of
+    div(grad s_k) for a constant a_k and of div(a_k grad s_k) (a_k at a face the
+    mean of its node values) for a field-dependent one; then, for each
+    field-dependent term, sq_k, the node value of |grad s_k|^2 (each adjacent
+    face's square weighted by its share of the cell).  They are the exact
+    variations of the discrete energy of
+    :func:`osmofilm.model.physics.model_free_energy`.
+
+    Parameters
+    ----------
+    node : dict of str to ndarray, shape (N,)
+        The node terms ``s:<k>`` (and ``a:<k>`` of the field-dependent terms).
+    count : int
+        The number of square-gradient terms.
+    variable : tuple of int
+        The indices k of those with a field-dependent a_k.
+    face_weights : ndarray, shape (N - 1,)
+        Face area / spacing.
+    inverse_volumes : ndarray, shape (N,)
+        1 / V of the cells.
+
+    Returns
+    -------
+    list of ndarray, shape (N,)
+        div_0 ... div_{count-1}, then sq_k for k in ``variable``; units of s per L^2
+        (times a) and s^2 per L^2.
+
+    Examples
+    --------
+    >>> from osmofilm.model.grid import square_gradient_operators
+    >>> x = np.arange(5.0)
+    >>> node = {"s:0": x**2, "a:0": np.full(5, 2.0)}
+    >>> div, sq = square_gradient_operators(node, 1, (0,), np.ones(4), np.ones(5))
+    >>> div[1:-1].tolist(), sq[1:-1].tolist()  # 2 (x^2)'' = 4 and the mean of 1, 9, 25, 49
+    ([4.0, 4.0, 4.0], [5.0, 17.0, 37.0])
+    """
+    divs, squares = [], []
+    for k in range(count):
+        s = node[f"s:{k}"]
+        if k not in variable:
+            divs.append(laplacian(s, face_weights, inverse_volumes))
+            continue
+        a = node[f"a:{k}"]
+        step = s[1:] - s[:-1]
+        divs.append(divergence(0.5 * (a[:-1] + a[1:]) * face_weights * step, inverse_volumes))
+        share = 0.5 * face_weights * step * step  # |grad s|^2 A dx / 2 of each face
+        total = np.zeros_like(s)
+        total[:-1] += share
+        total[1:] += share
+        squares.append(total * inverse_volumes)
+    return divs + squares
+
+
 def cell_geometry(nodes: np.ndarray, geometry: str):
     """Spacings, control volumes and face areas of the nodes in a geometry.
 

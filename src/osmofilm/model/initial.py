@@ -1,10 +1,11 @@
-"""Initial states: the film (h, Psi) and substrate (xi) on the nodes of a grid."""
+"""Initial states: the film (h, Psi), the substrate (xi) and a model's further fields on the
+nodes of a grid."""
 
 from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -19,13 +20,14 @@ __all__ = ["State", "parabolic_drop", "drop_radius"]
 
 @dataclass(frozen=True, eq=False)
 class State:
-    """Film height h, biomass Psi and substrate displacement xi, each shape (N,).
+    """Film height h, biomass Psi, substrate displacement xi and further fields, each (N,).
 
-    The three fields on the nodes of a grid, as :func:`osmofilm.run.driver.simulate`
+    The fields on the nodes of a grid, as :func:`osmofilm.run.driver.simulate`
     takes them (``initial=``).  The constructor stores each field as a float
     copy of what it is given and validates the state; a State is frozen (its
     fields cannot be rebound, the arrays stay writeable) and compares by
-    identity.  Each parameter is also an attribute of the same name.
+    identity.  Each parameter is also an attribute of the same name, and
+    :attr:`fields` has every field by name (h, psi, xi and those of ``extra``).
 
     Parameters
     ----------
@@ -40,6 +42,10 @@ class State:
     grid : Grid, optional
         The grid the fields live on (N nodes); a run started from this state
         (``simulate(initial=state)``) computes on it.
+    extra : dict of str to array_like, shape (N,), optional
+        The fields of a model beyond h, Psi and xi, by name (e.g. ``surfactant`` of
+        :mod:`osmofilm.model.variants.surfactant`); a model's field that a State
+        lacks starts at its ``Field.initial``.
 
     Raises
     ------
@@ -65,21 +71,35 @@ class State:
     psi: np.ndarray
     xi: np.ndarray
     grid: Grid | None = None
+    extra: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        for name in ("h", "psi", "xi"):
-            arr = np.array(getattr(self, name), dtype=float)
+        def checked(name, value):
+            arr = np.array(value, dtype=float)
             if arr.ndim != 1:
                 raise ValueError(f"initial {name} must be a 1-D array, got shape {arr.shape}")
             if not np.all(np.isfinite(arr)):
                 i = int(np.argmax(~np.isfinite(arr)))
                 raise ValueError(f"initial {name} must be finite; {name}[{i}] = {arr[i]!r}")
-            object.__setattr__(self, name, arr)
+            return arr
+
+        for name in ("h", "psi", "xi"):
+            object.__setattr__(self, name, checked(name, getattr(self, name)))
         if not (self.h.shape == self.psi.shape == self.xi.shape):
             raise ValueError(
                 f"initial h, psi, xi must have one shape, got {self.h.shape}, "
                 f"{self.psi.shape}, {self.xi.shape}"
             )
+        extra = {}
+        for name, value in dict(self.extra).items():
+            if name in ("h", "psi", "xi") or not str(name).isidentifier():
+                raise ValueError(f"extra field {name!r}: not a name of a further field")
+            extra[name] = checked(name, value)
+            if extra[name].shape != self.h.shape:
+                raise ValueError(
+                    f"initial {name} has shape {extra[name].shape}, h has {self.h.shape}"
+                )
+        object.__setattr__(self, "extra", extra)
         if np.any(self.h <= 0):
             i = int(np.argmax(self.h <= 0))
             raise ValueError(f"initial h must be > 0 everywhere; h[{i}] = {_plain(self.h[i])}")
@@ -95,6 +115,46 @@ class State:
             if not isinstance(self.grid, Grid):
                 raise ValueError(f"grid must be an osmofilm Grid, got {type(self.grid).__name__}")
             self.check_grid(self.grid)
+
+    @property
+    def fields(self) -> dict:
+        """Every field by name: h, psi, xi, then those of ``extra`` (the arrays themselves).
+
+        Examples
+        --------
+        >>> h = np.array([2.0, 1.0])
+        >>> state = State(h, 0.5 * h, 0 * h, extra={"surfactant": np.array([0.1, 0.0])})
+        >>> list(state.fields), state.fields["surfactant"].tolist()
+        (['h', 'psi', 'xi', 'surfactant'], [0.1, 0.0])
+        """
+        return {"h": self.h, "psi": self.psi, "xi": self.xi, **self.extra}
+
+    @classmethod
+    def from_fields(cls, fields: dict, grid: Grid | None = None, model=DEFAULT_MODEL) -> "State":
+        """A State from fields by name: h, psi, xi and ``model``'s further fields.
+
+        Parameters
+        ----------
+        fields : dict of str to array_like, shape (N,)
+            The fields (units of their model: h_a for h, psi, xi); other names (``x``,
+            the potentials, ``exchange``) are left out, and so is a further field of
+            the model that ``fields`` lacks (it then starts at its ``Field.initial``).
+        grid : Grid, optional
+        model : str
+            A registered model (default the paper's).
+
+        Examples
+        --------
+        >>> h = np.array([2.0, 1.0])
+        >>> state = State.from_fields({"h": h, "psi": h / 2, "xi": 0 * h, "x": h})
+        >>> list(state.fields)
+        ['h', 'psi', 'xi']
+        """
+        from ..model.spec import get_model
+
+        names = [f.name for f in get_model(model).fields if f.name not in ("h", "psi", "xi")]
+        extra = {k: fields[k] for k in names if k in fields}
+        return cls(fields["h"], fields["psi"], fields["xi"], grid=grid, extra=extra)
 
     def check_grid(self, grid: Grid) -> None:
         """Raise ``ValueError`` unless the state has one value per node of ``grid``.

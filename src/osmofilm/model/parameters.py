@@ -102,6 +102,7 @@ _RANGES = {
     "non-negative": (">= 0 and finite", lambda v: v >= 0),
     "fraction": ("in the open interval (0, 1)", lambda v: 0 < v < 1),
     "above the layer": ("> 1 (the adsorption layer) and finite", lambda v: v > 1),
+    "below one": ("in the interval [0, 1)", lambda v: 0 <= v < 1),
     # Checked in Parameters.__post_init__: the bound is another field.
     "above onset_height": ("> onset_height and finite", None),
 }

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.grid import Grid
+from ..model.grid import Grid, square_gradient_operators
 from ..model.parameters import Parameters
 from .pointwise import evaluation_arguments, numpy_module
 from .spec import DEFAULT_MODEL, model_parameters
@@ -41,6 +41,7 @@ __all__ = [
     "model_free_energy",
     "grand_potential",
     "equilibrium_contact_angle",
+    "source_rates",
 ]
 
 
@@ -50,13 +51,13 @@ def _constants(terms, params) -> np.ndarray:
 
 def _fields(terms, given: dict) -> dict:
     """``given`` with the fields it lacks filled in (broadcast to one shape): a fraction
-    at 1/2 of its base, every other field 0, or 1 for one with a floor."""
+    at 1/2 of its base, every other field 0, or 1 for one with a floor > 0."""
     arrays = {k: np.asarray(v, dtype=float) for k, v in given.items()}
     shape = np.broadcast_shapes(*(a.shape for a in arrays.values())) if arrays else ()
     out = {k: np.broadcast_to(v, shape) for k, v in arrays.items()}
     for name, _, _ in terms.FIELDS:
         if name not in out and name not in terms.FRACTIONS:
-            out[name] = np.full(shape, 1.0 if name in terms.FLOORS else 0.0)
+            out[name] = np.full(shape, 1.0 if terms.FLOORS.get(name, 0.0) > 0 else 0.0)
     for name, (base, _, _) in terms.FRACTIONS.items():
         if name not in out:
             out[name] = 0.5 * out[base]
@@ -79,7 +80,8 @@ def _rows(terms, fields: dict, params, potentials=None, operators=None) -> dict:
         np.broadcast_to(np.asarray(potentials.get(p[0], 0.0), float), shape)
         for p in terms.POTENTIALS
     ]
-    ops = operators if operators is not None else [np.zeros(shape)] * terms.GRADIENTS
+    count = terms.GRADIENTS + len(terms.VARIABLE_GRADIENTS)
+    ops = operators if operators is not None else [np.zeros(shape)] * count
     values = terms.row_terms(*arguments, *pots, *ops, _constants(terms, params))
     return {
         k: np.broadcast_to(np.asarray(v, dtype=float), shape)
@@ -315,7 +317,13 @@ def potentials(grid: Grid | None, fields: dict, params=None, model: str = DEFAUL
     operators = None
     if grid is not None:
         node = _node(terms, "node_terms", terms.NODE_TERMS, full, params)
-        operators = [grid.laplacian(node[f"s:{k}"]) for k in range(terms.GRADIENTS)]
+        operators = square_gradient_operators(
+            node,
+            terms.GRADIENTS,
+            terms.VARIABLE_GRADIENTS,
+            grid.face_weights,
+            grid.inverse_volumes,
+        )
     rows = _rows(terms, full, params, operators=operators)
     return {p[0]: -rows[f"potential:{p[0]}"] + 0.0 for p in terms.POTENTIALS}  # no -0.0
 
@@ -486,6 +494,39 @@ def osmotic_pressure_parts(p, phi, params: Parameters, model: str = DEFAULT_MODE
     return entropic, -np.asarray(p, dtype=float)
 
 
+def source_rates(fields: dict, params=None, model: str = DEFAULT_MODEL, potentials=None) -> dict:
+    """Every source rate of a model at the nodes, by source name.
+
+    Parameters
+    ----------
+    fields : dict of str to array_like
+        The model's fields by name (missing ones: see :func:`potentials`).
+    params : Parameters, optional
+        The model's parameters (default: its defaults).
+    model : str
+        A registered model.
+    potentials : dict of str to array_like, optional
+        The potentials the rates use (missing ones 0).
+
+    Returns
+    -------
+    dict of str to ndarray
+        By source name (units of its field per T): all sources, switched off or not.
+
+    Examples
+    --------
+    >>> from osmofilm.model import physics
+    >>> h = np.array([1.0, 30.0])
+    >>> rates = physics.source_rates({"h": h, "psi": 0.5 * h}, model="surfactant")
+    >>> sorted(rates), [abs(round(float(r), 9)) for r in rates["production"]]  # P (1 - e^(phi_eq - Psi))
+    (['growth', 'osmotic_flux', 'production'], [0.0, 1e-05])
+    """
+    terms = numpy_module(model)
+    params = params if params is not None else _default_parameters(model)
+    rows = _rows(terms, dict(fields), params, dict(potentials or {}))
+    return {s[0]: rows[f"source:{s[0]}"] for s in terms.SOURCES}
+
+
 def growth_flux(h, psi, params: Parameters, model: str = DEFAULT_MODEL):
     """Logistic biomass production j_g (per unit area and time): the model's source
     ``growth``.
@@ -536,8 +577,9 @@ def model_free_energy(grid: Grid, fields: dict, params=None, model: str = DEFAUL
 
     The local densities are summed over the nodes with the cell volumes, each
     square-gradient term ``a |grad s|^2 / 2`` over the faces (each weighted by its area
-    times its length), which makes the grid Laplacian the exact variational
-    derivative of this discrete energy: dF/du_i = -V_i a L(s)_i ds/du for those terms.
+    times its length; a field-dependent a at a face the mean of its node values), which
+    makes the DAE's operators the exact variations of this discrete energy: dF/du_i =
+    -V_i a L(s)_i ds/du for a constant a (:class:`osmofilm.model.pointwise.GradientTerm`).
 
     Parameters
     ----------
@@ -575,14 +617,20 @@ def model_free_energy(grid: Grid, fields: dict, params=None, model: str = DEFAUL
     node = _node(terms, "node_terms", terms.NODE_TERMS, full, params)
     coefficients = terms.gradient_coefficients(_constants(terms, params))
     weights = grid.spacing * grid.face_areas
-    gradient = sum(
-        0.5 * float(a) * grid.face_gradient(node[f"s:{k}"]) ** 2 @ weights
-        for k, a in enumerate(coefficients)
-    )
+    gradient = 0.0
+    for k, a in enumerate(coefficients):
+        if k in terms.VARIABLE_GRADIENTS:  # a(u) at a face: the mean of its node values
+            a_node = np.asarray(node[f"a:{k}"], dtype=float)
+            a = 0.5 * (a_node[..., :-1] + a_node[..., 1:])
+        else:
+            a = float(a)
+        gradient = gradient + (0.5 * a * grid.face_gradient(node[f"s:{k}"]) ** 2) @ weights
     return gradient + np.asarray(local) @ grid.volumes
 
 
-def free_energy(grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT_MODEL):
+def free_energy(
+    grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT_MODEL, extra=None
+):
     """Total free energy F of each state; h, psi, xi of shape (..., N) give shape (...).
 
     :func:`model_free_energy` of the fields h, Psi and xi: for the paper's model
@@ -604,6 +652,8 @@ def free_energy(grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT
         Supplies sigma, s and Wm.
     model : str
         A registered model with the fields h, psi, xi (default the paper's).
+    extra : dict of str to array_like, optional
+        The model's further fields by name, like ``h`` (e.g. ``surfactant``).
 
     Returns
     -------
@@ -624,10 +674,12 @@ def free_energy(grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT
     >>> physics.free_energy(grid, stack, 0.5 * stack, 0 * stack, osmofilm.Parameters()).shape
     (3,)
     """
-    return model_free_energy(grid, {"h": h, "psi": psi, "xi": xi}, params, model)
+    return model_free_energy(grid, {"h": h, "psi": psi, "xi": xi, **(extra or {})}, params, model)
 
 
-def grand_potential(grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT_MODEL):
+def grand_potential(
+    grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT_MODEL, extra=None
+):
     """Omega = F + Pi_s int h dx: the Lyapunov functional of the passive (g = 0) dynamics.
 
     The film exchanges solvent with the substrate chemostat at Pi_s, so the
@@ -647,6 +699,8 @@ def grand_potential(grid: Grid, h, psi, xi, params: Parameters, model: str = DEF
         Supplies sigma, s, Wm and phi_eq.
     model : str
         A registered model with the fields h, psi, xi (default the paper's).
+    extra : dict of str to array_like, optional
+        The model's further fields by name, like ``h`` (e.g. ``surfactant``).
 
     Returns
     -------
@@ -664,6 +718,6 @@ def grand_potential(grid: Grid, h, psi, xi, params: Parameters, model: str = DEF
     >>> round(float(physics.grand_potential(grid, h, 0.5 * h, 0 * h, osmofilm.Parameters())), 6)
     -3.0
     """
-    return free_energy(grid, h, psi, xi, params, model) + params.substrate_osmotic_pressure * (
+    return free_energy(grid, h, psi, xi, params, model, extra) + params.substrate_osmotic_pressure * (
         np.asarray(h) @ grid.volumes
     )

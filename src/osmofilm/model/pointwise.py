@@ -43,7 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .spec import ModelSpec, SquareGradient, builder_source, get_model
+from .spec import ModelSpec, SquareGradient, builder_source, get_model, property_names
 
 __all__ = [
     "Pointwise",
@@ -86,13 +86,22 @@ class GradientTerm:
     Attributes
     ----------
     index : int
-        k, its position (the symbol ``div_k`` is the node value of div(a grad s)).
+        k, its position.  The symbol ``div_k`` is the node value of div(grad s) when a
+        is a constant (the variation then holds ``-a div_k``) and of div(a grad s), with
+        a at the faces the mean of its node values, when a depends on the fields; then
+        ``sq_k`` is the node value of |grad s|^2 (each adjacent face's square weighted by
+        the face's share of the node's volume), which the variation holds as
+        ``(da/du) sq_k / 2``: both are the exact variations of the discrete energy of
+        :func:`osmofilm.model.physics.model_free_energy`.
     coefficient : sympy expression
-        a, of the parameters only (field-dependent coefficients are not supported yet).
+        a, of the parameters and (``variable``) the fields.
     combination : sympy expression
         s, linear in the fields.
     weights : dict of str to sympy expression
         ds / d(field) by field name (parameters only).
+    variable : bool
+        Whether a depends on the fields (e.g. the surface tension of a film with
+        surfactant, :mod:`osmofilm.model.variants.surfactant`).
 
     Examples
     --------
@@ -105,6 +114,7 @@ class GradientTerm:
     coefficient: object
     combination: object
     weights: dict
+    variable: bool = False
 
 
 class Pointwise:
@@ -128,12 +138,13 @@ class Pointwise:
     parameters : tuple of str
         The parameters the terms use, in the order of :meth:`constants`.
     node_terms : dict of str to expression
-        Stage A: ``Q:<field>:<potential>``, ``s:<k>`` and ``value:<field>``.
+        Stage A: ``Q:<field>:<potential>``, ``s:<k>``, ``a:<k>`` (a field-dependent
+        square-gradient coefficient) and ``value:<field>``.
     row_terms : dict of str to expression
         Stage B: ``potential:<name>``, ``rate:<relaxing field>``, ``source:<name>``.
     node_derivatives, row_derivatives : dict of (str, str) to expression
         Nonzero derivatives of the stage A and B terms with respect to the
-        unknowns (field names, potential names, ``div_<k>``).
+        unknowns (field names, potential names, ``div_<k>``, ``sq_<k>``).
     sources : tuple of Source
         Of the specification.
     intermediates : dict of sympy.Symbol to expression
@@ -195,11 +206,7 @@ class Pointwise:
                     k = len(grads)
                     comb = sp.sympify(piece.combination)
                     coef = sp.sympify(piece.coefficient)
-                    if coef.free_symbols & {sym[u] for u in self.fields}:
-                        raise NotImplementedError(
-                            f"energy term {name!r}: a coefficient that depends on the "
-                            "fields is not supported yet"
-                        )
+                    variable = bool(coef.free_symbols & {sym[u] for u in self.fields})
                     weights = {}
                     for u in self.fields:
                         w = sp.diff(comb, sym[u])
@@ -207,7 +214,7 @@ class Pointwise:
                             raise ValueError(f"energy term {name!r}: {comb} is not linear")
                         if w != 0:
                             weights[u] = w
-                    grads.append(GradientTerm(k, coef, comb, weights))
+                    grads.append(GradientTerm(k, coef, comb, weights, variable))
                     term_grads[name].append(k)
                 else:
                     local[name] += sp.sympify(piece)
@@ -217,6 +224,7 @@ class Pointwise:
             name: sp.sympify(value).subs(to_eval) for name, value in local.items() if value != 0
         }
         self._div = [sp.Symbol(f"div_{g.index}", real=True) for g in grads]
+        self._sq = {g.index: sp.Symbol(f"sq_{g.index}", real=True) for g in grads if g.variable}
 
         def partial(expr, u):
             """d expr / d u at fixed other unknowns, expr in evaluation symbols."""
@@ -253,9 +261,14 @@ class Pointwise:
                     out += intermediate(f"e_{t}_{u}", value)
             for t in terms:
                 for k in term_grads[t]:
-                    w = grads[k].weights.get(u, 0)
+                    g = grads[k]
+                    w = g.weights.get(u, 0)
                     if w != 0:
-                        out += -w * grads[k].coefficient * self._div[k]
+                        out += -w * (1 if g.variable else g.coefficient) * self._div[k]
+                    if g.variable:
+                        da = partial(g.coefficient, u)
+                        if da != 0:
+                            out += da / 2 * self._sq[k]
             return out
 
         # -- stage B ---------------------------------------------------------------
@@ -292,6 +305,8 @@ class Pointwise:
             nodes[f"Q:{u}:{b}"] = ev(q)
         for g in grads:
             nodes[f"s:{g.index}"] = ev(g.combination)
+            if g.variable:
+                nodes[f"a:{g.index}"] = ev(g.coefficient)
         for u in self.conserved:
             nodes[f"value:{u}"] = ev(sym[u])
         self.node_terms = nodes
@@ -327,7 +342,10 @@ class Pointwise:
 
         self.node_derivatives = derivatives(nodes, [])
         self.row_derivatives = derivatives(
-            rows, [(b, pot[b]) for b in self.potentials] + [(str(d), d) for d in self._div]
+            rows,
+            [(b, pot[b]) for b in self.potentials]
+            + [(str(d), d) for d in self._div]
+            + [(str(q), q) for q in self._sq.values()],
         )
         used = set()
         for expr in (
@@ -341,7 +359,7 @@ class Pointwise:
         for expr in list(self.node_derivatives.values()) + list(self.row_derivatives.values()):
             used |= {str(s) for s in sp.sympify(expr).free_symbols}
         names = [f.name for f in dataclasses.fields(spec.parameters)]
-        names += [n for n, v in vars(spec.parameters).items() if isinstance(v, property)]
+        names += property_names(spec.parameters)
         self.parameters = tuple(n for n in names if n in used)
 
     # -- couplings ------------------------------------------------------------------
@@ -363,7 +381,12 @@ class Pointwise:
             evals.append(f"{u}_fraction" if u in self.fraction else u)
         if stage == "node":
             return evals
-        return evals + list(self.potentials) + [f"div_{g.index}" for g in self.gradients]
+        return (
+            evals
+            + list(self.potentials)
+            + [f"div_{g.index}" for g in self.gradients]
+            + [f"sq_{g.index}" for g in self.gradients if g.variable]
+        )
 
     def _lines(self, outputs, printer, constants, indent="    ", prefix=""):
         """cse'd straight-line code of ``outputs`` (list of expressions): (prologue, body,
@@ -441,7 +464,10 @@ class Pointwise:
         dicts' keys; derivatives that are constants come back as floats), and
         ``energy_density`` (the local density of each term of ``ENERGY_TERMS``),
         ``variation_terms`` (the intermediates ``VARIATIONS``) and
-        ``gradient_coefficients(c)`` (a_k of each square-gradient term)."""
+        ``gradient_coefficients(c)`` (a_k of each square-gradient term; NaN for those of
+        ``VARIABLE_GRADIENTS``, whose node values are the node terms ``a:<k>``)."""
+        import sympy as sp
+
         printer = _printer("numpy")
         blocks = [
             '"""Generated by osmofilm.model.pointwise for the model '
@@ -470,6 +496,7 @@ class Pointwise:
                 )
             ),
             f"GRADIENTS = {len(self.gradients)}",
+            f"VARIABLE_GRADIENTS = {tuple(g.index for g in self.gradients if g.variable)!r}",
             f"NODE_TERMS = {tuple(self.node_terms)!r}",
             f"ROW_TERMS = {tuple(self.row_terms)!r}",
             f"NODE_DERIVATIVES = {tuple(self.node_derivatives)!r}",
@@ -480,7 +507,11 @@ class Pointwise:
         for fname, stage, exprs in (
             ("energy_density", "node", list(self.energy_density.values())),
             ("variation_terms", "node", list(self.intermediates.values())),
-            ("gradient_coefficients", "constants", [g.coefficient for g in self.gradients]),
+            (
+                "gradient_coefficients",
+                "constants",
+                [sp.nan if g.variable else g.coefficient for g in self.gradients],
+            ),
             ("node_terms", "node", list(self.node_terms.values())),
             ("row_terms", "row", list(self.row_terms.values())),
             ("node_derivatives", "node", list(self.node_derivatives.values())),
@@ -684,7 +715,7 @@ def first_unphysical(values: dict, model: ModelSpec | str = "paper"):
     """(name, node) of the first node outside the physical range, or None.
 
     The rule every solver checks its iterates against: each field with a floor
-    (``Field.floor``) > 0 everywhere, and then each fraction (``Field.fraction_of``)
+    (``Field.floor``) > 0 is > 0 everywhere, and then each fraction (``Field.fraction_of``)
     in (0, 1); NaN fails both.  A fraction is named by ``Field.fraction_name``.
 
     Parameters
@@ -712,10 +743,12 @@ def first_unphysical(values: dict, model: ModelSpec | str = "paper"):
     """
     terms = numpy_module(model)
     # Reductions first (this runs after every step); NaN fails every comparison.
-    for name in terms.FLOORS:
+    for name, floor in terms.FLOORS.items():
         u = values[name]
-        if not u.min() > 0:
+        if floor > 0 and not u.min() > 0:
             return name, int(np.argmax(~(u > 0)))
+        if not np.isfinite(u.min()):  # a floor of 0: only NaN is outside
+            return name, int(np.argmax(~np.isfinite(u)))
     for name, (base, _, label) in terms.FRACTIONS.items():
         fraction = values[name] / values[base]
         if not (fraction.min() > 0 and fraction.max() < 1):

@@ -84,12 +84,19 @@ class Field:
         The clip of ``fraction_of`` (dimensionless); default 0.
     fraction_name : str, optional
         The name of the fraction u / v in messages (default ``"<u>/<v>"``).
+    initial : float or str, optional
+        The value a run starts the field at when its initial
+        :class:`~osmofilm.model.initial.State` does not give it: a number, or the
+        name of a parameter of the model (e.g. ``"initial_surfactant"``).  Fields
+        without one (h, Psi, xi) must be given.
 
     Notes
     -----
-    A field with a floor must stay > 0 and a fraction in (0, 1): that is the
+    A field with a floor > 0 must stay > 0 and a fraction in (0, 1): that is the
     physical range every solver checks its iterates against
-    (:func:`osmofilm.model.pointwise.first_unphysical`).
+    (:func:`osmofilm.model.pointwise.first_unphysical`).  A floor of 0 (an amount
+    that may vanish, such as a surfactant's) only clips the evaluation: a
+    round-off below 0 then moves nothing, since its mobilities vanish there.
 
     Examples
     --------
@@ -110,6 +117,7 @@ class Field:
     fraction_of: str | None = None
     eps: float = 0.0
     fraction_name: str | None = None
+    initial: float | str | None = None
 
     def __post_init__(self):
         if self.kind not in ("conserved", "relaxing"):
@@ -349,10 +357,29 @@ def symbols(fields, parameters: type) -> dict:
         out[f.name] = sp.Symbol(f.name, real=True, positive=f.kind == "conserved")
         out[f"delta_{f.name}"] = sp.Symbol(f"delta_{f.name}", real=True)
     names = [f.name for f in dataclasses.fields(parameters)]
-    names += [n for n, v in vars(parameters).items() if isinstance(v, property)]
+    names += property_names(parameters)
     for name in names:
         if name not in out:
             out[name] = sp.Symbol(name, positive=True)
+    return out
+
+
+def property_names(parameters: type) -> list[str]:
+    """The names of the float properties of a parameter class, inherited ones included
+    (e.g. ``substrate_mobility`` of a subclass of Parameters).
+
+    Examples
+    --------
+    >>> from osmofilm import Parameters
+    >>> from osmofilm.model.spec import property_names
+    >>> property_names(Parameters)
+    ['substrate_osmotic_pressure', 'substrate_mobility']
+    """
+    out = []
+    for klass in reversed(parameters.__mro__):
+        for name, value in vars(klass).items():
+            if isinstance(value, property) and name not in out:
+                out.append(name)
     return out
 
 
@@ -486,12 +513,12 @@ def model_parameters(name: str = DEFAULT_MODEL) -> type:
     Examples
     --------
     >>> from osmofilm.model.spec import model_parameters
-    >>> model_parameters("wetting-23").__name__
-    'Parameters'
+    >>> model_parameters("wetting-23").__name__, model_parameters("surfactant").__name__
+    ('Parameters', 'SurfactantParameters')
     >>> model_parameters("papers")
     Traceback (most recent call last):
     ...
-    ValueError: model must be one of 'paper', 'wetting-23', got 'papers'
+    ValueError: model must be one of 'paper', 'surfactant', 'wetting-23', got 'papers'
     """
     return _registered(name)[1]
 

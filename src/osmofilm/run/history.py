@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..io.results import build_dataset, cf_units, netcdf_attrs
+from ..io.results import build_dataset, cf_units, model_amounts, model_profiles, netcdf_attrs
 from ..model import physics
 from ..model.grid import Grid, refined_grid
 from ..model.parameters import Parameters
@@ -91,7 +91,11 @@ class History:
         self.params, self.track_exchange, self.model = params, track_exchange, model
         self.samples: list[tuple[float, Grid, dict]] = []
         self.fronts: list[float] = []
-        self.scalars: dict[str, list] = {k: [] for k in SCALAR_NAMES}
+        #: The model's further fields and potentials (beyond the paper's) and the
+        #: integrals of its further conserved fields (io.results.model_amounts).
+        self._further = tuple(model_profiles(model))
+        self._amounts = model_amounts(model)
+        self.scalars: dict[str, list] = {k: [] for k in SCALAR_NAMES + tuple(self._amounts)}
         self.regrids: list[tuple[float, float, float, int]] = []
         self.centres: list[float] = []
 
@@ -113,12 +117,18 @@ class History:
         if centre is not None and (not self.centres or self.centres[-1] != centre):
             self.centres.append(float(centre))
         sc, params = self.scalars, self.params
-        sc["free_energy"].append(physics.free_energy(grid, h, psi, xi, params, self.model))
-        sc["grand_potential"].append(physics.grand_potential(grid, h, psi, xi, params, self.model))
+        extra = {k: fields[k] for k in self._further if k in fields}
+        model = self.model
+        sc["free_energy"].append(physics.free_energy(grid, h, psi, xi, params, model, extra))
+        sc["grand_potential"].append(
+            physics.grand_potential(grid, h, psi, xi, params, model, extra)
+        )
         sc["volume"].append(grid.integrate(h))
         sc["biomass"].append(grid.integrate(psi))
         if self.track_exchange:
             sc["exchanged_volume"].append(grid.integrate(fields["exchange"]))
+        for name, (field, _, _) in self._amounts.items():
+            sc[name].append(grid.integrate(fields[field]))
 
     def add_centre(self, centre: float) -> None:
         """Note the band centre ``centre`` (units of L) unless it is the last one noted."""
@@ -206,11 +216,11 @@ class History:
             settings={"kind": "output"},
             geometry=str(ds.attrs.get("grid_geometry", "planar")),
         )
-        names = [n for n in PROFILE_FIELDS if n in ds]
+        names = [n for n in PROFILE_FIELDS + history._further if n in ds]
         for k, t in enumerate(ds["time"].values):
             history.samples.append((float(t), grid, {n: ds[n].values[k] for n in names}))
         history.fronts = list(ds["tracked_front"].values)
-        for name in SCALAR_NAMES:
+        for name in history.scalars:
             if name in ds:
                 history.scalars[name] = list(ds[name].values)
         history.regrids = [

@@ -38,18 +38,51 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ..model.grid import Grid, divergence, face_difference, laplacian
+from ..model.grid import Grid, divergence, face_difference, square_gradient_operators
 from ..model.initial import State
 from ..model.parameters import Parameters
 from ..model.pointwise import evaluation_arguments, first_unphysical, numpy_module
-from ..model.spec import DEFAULT_MODEL
+from ..model.spec import DEFAULT_MODEL, get_model
 from .geometry import FixedGeometry, MovingGeometry
 from .layout import EXCHANGE, Layout
 
 #: Jacobian patterns by (model, size, track_exchange): they depend on the layout only.
 _PATTERNS: dict = {}
 
-__all__ = ["FilmDAE"]
+__all__ = ["FilmDAE", "initial_fields"]
+
+
+def initial_fields(state: State, params, model: str = DEFAULT_MODEL) -> dict:
+    """Every field of ``model`` at the start, by name, each shape (N,): those ``state``
+    gives, the others at their ``Field.initial`` (a number or a parameter's value).
+
+    Raises
+    ------
+    ValueError
+        If ``state`` lacks a field that has no ``Field.initial``.
+
+    Examples
+    --------
+    >>> from osmofilm.model.variants.surfactant import SurfactantParameters
+    >>> from osmofilm.solve.dae import initial_fields
+    >>> grid = osmofilm.uniform_grid(10.0, 1.0)
+    >>> drop = osmofilm.parabolic_drop(grid)
+    >>> params = SurfactantParameters(initial_surfactant=0.25)
+    >>> fields = initial_fields(drop, params, "surfactant")
+    >>> list(fields), float(fields["surfactant"][0])
+    (['h', 'psi', 'xi', 'surfactant'], 0.25)
+    """
+    given = state.fields
+    out = {}
+    for f in get_model(model).fields:
+        if f.name in given:
+            out[f.name] = np.asarray(given[f.name], dtype=float)
+        elif f.initial is None:
+            raise ValueError(f"the initial state lacks the field {f.name!r} of model {model!r}")
+        else:
+            value = getattr(params, f.initial) if isinstance(f.initial, str) else f.initial
+            out[f.name] = np.full(state.h.size, float(value))
+    return out
 
 
 def _shift_down(values):
@@ -258,7 +291,7 @@ class FilmDAE:
         """
         state.check_grid(self.grid)
         n, layout = self.nvar, self.layout
-        fields = {name: np.asarray(getattr(state, name), dtype=float) for name in layout.fields}
+        fields = initial_fields(state, self.params, self.model)
         zeros = np.zeros(self.grid.size)
         y0 = self.pack(**fields, **{b: zeros for b in layout.potentials})
         yp0 = np.zeros(self.size)
@@ -285,9 +318,12 @@ class FilmDAE:
         return values, arguments, potentials
 
     def _operators(self, grid, node):
-        """The node values of div(grad s_k), one per square-gradient term."""
-        weight, inv_vol = grid.face_weights, grid.inverse_volumes
-        return [laplacian(node[f"s:{k}"], weight, inv_vol) for k in range(self.terms.GRADIENTS)]
+        """The row operators of the square-gradient terms (div_k, then sq_k of the
+        field-dependent ones: :func:`osmofilm.model.grid.square_gradient_operators`)."""
+        terms = self.terms
+        return square_gradient_operators(
+            node, terms.GRADIENTS, terms.VARIABLE_GRADIENTS, grid.face_weights, grid.inverse_volumes
+        )
 
     # -- residual -----------------------------------------------------------------
     def residual(self, t: float, y: np.ndarray, yp: np.ndarray, res: np.ndarray) -> None:
@@ -386,6 +422,7 @@ class FilmDAE:
         lower[1:] = weight * inv_vol[1:]
         upper[:-1] = weight * inv_vol[:-1]
         diagonal = -(lower + upper)
+        stencils = self._operator_stencils(grid, node, (lower, diagonal, upper))
         to_cell = frame.to_cell if self.moving else full
         velocities = frame.velocities if self.moving else None
         blocks = np.zeros((3, N, n, n))
@@ -433,13 +470,12 @@ class FilmDAE:
                         d_row,
                         d_node,
                         chain,
-                        (lower, diagonal, upper),
+                        stencils,
                     )
             blocks[1, :, r, index[u]] += cj
-        stencil = (lower, diagonal, upper)
         for r_name in self.layout.relaxing:
             r = row[r_name]
-            self._add_local(blocks, r, f"rate:{r_name}", -full, d_row, d_node, chain, stencil)
+            self._add_local(blocks, r, f"rate:{r_name}", -full, d_row, d_node, chain, stencils)
             blocks[1, :, r, index[r_name]] += cj
             if self.moving:  # the row holds -w (r_{i+1} - r_{i-1}) / (x_{i+1} - x_{i-1})
                 x = grid.nodes
@@ -448,33 +484,64 @@ class FilmDAE:
                 blocks[2, :, r, index[r_name]] -= slope
                 blocks[0, :, r, index[r_name]] += slope
         for b in self.layout.potentials:
-            self._add_local(blocks, row[b], f"potential:{b}", full, d_row, d_node, chain, stencil)
+            self._add_local(blocks, row[b], f"potential:{b}", full, d_row, d_node, chain, stencils)
         if self.track_exchange:
             r = row[EXCHANGE]
             self._add_local(
-                blocks, r, f"source:{self._tracked}", -to_cell, d_row, d_node, chain, stencil
+                blocks, r, f"source:{self._tracked}", -to_cell, d_row, d_node, chain, stencils
             )
             blocks[1, :, r, index[EXCHANGE]] += cj
         return blocks
 
-    def _add_local(self, blocks, r, term, sign, d_row, d_node, chain, stencil):
+    def _operator_stencils(self, grid, node, stencil):
+        """The operators' stencils: ``{(operator, node term): (lower, diagonal, upper)}``,
+        the derivatives of the node values of div_k and sq_k (:meth:`_operators`) with
+        respect to the node terms s_k and a_k at nodes i-1, i and i+1."""
+        weight, inv_vol = grid.face_weights, grid.inverse_volumes
+        N = grid.size
+        out = {}
+        for k in range(self.terms.GRADIENTS):
+            if k not in self.terms.VARIABLE_GRADIENTS:
+                out[(f"div_{k}", f"s:{k}")] = stencil
+                continue
+            s, a = node[f"s:{k}"], node[f"a:{k}"]
+            step = s[1:] - s[:-1]
+            a_face = 0.5 * (a[:-1] + a[1:])
+            lower, upper = np.zeros(N), np.zeros(N)
+            lower[1:] = a_face * weight * inv_vol[1:]
+            upper[:-1] = a_face * weight * inv_vol[:-1]
+            out[(f"div_{k}", f"s:{k}")] = (lower, -(lower + upper), upper)
+            # div_i = [a_R w_R (s_{i+1} - s_i) - a_L w_L (s_i - s_{i-1})] / V_i, a_R = mean
+            half_right, half_left = np.zeros(N), np.zeros(N)
+            half_right[:-1] = 0.5 * weight * step * inv_vol[:-1]
+            half_left[1:] = 0.5 * weight * step * inv_vol[1:]
+            out[(f"div_{k}", f"a:{k}")] = (-half_left, half_right - half_left, half_right)
+            # sq_i = [w_R (s_{i+1} - s_i)^2 + w_L (s_i - s_{i-1})^2] / (2 V_i)
+            q_right, q_left = np.zeros(N), np.zeros(N)
+            q_right[:-1] = weight * step * inv_vol[:-1]
+            q_left[1:] = weight * step * inv_vol[1:]
+            out[(f"sq_{k}", f"s:{k}")] = (-q_left, q_left - q_right, q_right)
+        return out
+
+    def _add_local(self, blocks, r, term, sign, d_row, d_node, chain, stencils):
         """Add ``sign`` times the derivatives of the node term ``term`` to the rows ``r``;
-        its operators div(grad s_k) through the Laplacian's stencil."""
+        its operators (div_k, sq_k) through their stencils (:meth:`_operator_stencils`)."""
         index = self.layout.index
-        lower, diagonal, upper = stencil
         for (name, var), d in d_row.items():
             if name != term:
                 continue
-            if var.startswith("div_"):
-                k = var[4:]
-                for (s_name, field), ds in d_node.items():
-                    if s_name != f"s:{k}":
+            if var.startswith(("div_", "sq_")):
+                for (operator, node_term), (lower, diagonal, upper) in stencils.items():
+                    if operator != var:
                         continue
-                    weighted = ds * chain[field]
-                    col = index[field]
-                    blocks[0, :, r, col] += sign * d * lower * _shift_down(weighted)
-                    blocks[1, :, r, col] += sign * d * diagonal * weighted
-                    blocks[2, :, r, col] += sign * d * upper * _shift_up(weighted)
+                    for (s_name, field), ds in d_node.items():
+                        if s_name != node_term:
+                            continue
+                        weighted = ds * chain[field]
+                        col = index[field]
+                        blocks[0, :, r, col] += sign * d * lower * _shift_down(weighted)
+                        blocks[1, :, r, col] += sign * d * diagonal * weighted
+                        blocks[2, :, r, col] += sign * d * upper * _shift_up(weighted)
             else:
                 blocks[1, :, r, index[var]] += sign * d * chain[var]
 

@@ -233,7 +233,12 @@ def kernel_source(model: str = "paper", track_exchange: bool = False) -> str:
         for u in conserved
     }
     grads = range(len(pw.gradients))
-    carried = [f"left_{u}" for u in conserved] + [f"left_s{k}" for k in grads]
+    variable = [g.index for g in pw.gradients if g.variable]
+    carried = (
+        [f"left_{u}" for u in conserved]
+        + [f"left_s{k}" for k in grads]
+        + [f"left_q{k}" for k in variable]
+    )
     if carried:
         lines.append("    " + " = ".join(carried) + " = 0.0")
     lines += [
@@ -259,10 +264,24 @@ def kernel_source(model: str = "paper", track_exchange: bool = False) -> str:
         ]
     for k in grads:
         s_row = slot[f"s:{k}"]
-        lines.append(
-            f"            right_s{k} = (work[{s_row}, i + 1] - work[{s_row}, i]) * face_weight[i]"
-        )
-    rights = [f"right_{u}" for u in conserved] + [f"right_s{k}" for k in grads]
+        if k in variable:  # div(a grad s) with a at the face the mean, and |grad s|^2
+            a_row = slot[f"a:{k}"]
+            lines += [
+                f"            step_s{k} = work[{s_row}, i + 1] - work[{s_row}, i]",
+                f"            right_s{k} = 0.5 * (work[{a_row}, i] + work[{a_row}, i + 1]) "
+                f"* step_s{k} * face_weight[i]",
+                f"            right_q{k} = 0.5 * face_weight[i] * step_s{k} * step_s{k}",
+            ]
+        else:
+            lines.append(
+                f"            right_s{k} = (work[{s_row}, i + 1] - work[{s_row}, i]) "
+                "* face_weight[i]"
+            )
+    rights = (
+        [f"right_{u}" for u in conserved]
+        + [f"right_s{k}" for k in grads]
+        + [f"right_q{k}" for k in variable]
+    )
     if rights:
         lines += ["        else:", "            " + " = ".join(rights) + " = 0.0"]
     for a in args:
@@ -271,6 +290,8 @@ def kernel_source(model: str = "paper", track_exchange: bool = False) -> str:
         lines.append(f"        {b} = y[b + {index[b]}]")
     for k in grads:
         lines.append(f"        div_{k} = (right_s{k} - left_s{k}) * inv_vol[i]")
+    for k in variable:
+        lines.append(f"        sq_{k} = (right_q{k} + left_q{k}) * inv_vol[i]")
     lines += body_b
     result = dict(zip(row_keys, results_b))
     for key, value in result.items():

@@ -66,11 +66,19 @@ def coupling(model=DEFAULT_MODEL, track_exchange: bool = False) -> dict:
     for term, var in terms.NODE_DERIVATIVES + terms.ROW_DERIVATIVES:
         deps.setdefault(term, set()).add(var)
 
+    operators = ("div_", "sq_")
+
     def local(term):
-        return {v for v in deps.get(term, ()) if not v.startswith("div_")}
+        return {v for v in deps.get(term, ()) if not v.startswith(operators)}
 
     def stencil(term):
-        return {u for v in deps.get(term, ()) if v.startswith("div_") for u in deps[f"s:{v[4:]}"]}
+        """The fields of the node terms s_k and a_k behind the operators a term uses."""
+        out = set()
+        for v in deps.get(term, ()):
+            if v.startswith(operators):
+                k = v.split("_", 1)[1]
+                out |= deps.get(f"s:{k}", set()) | deps.get(f"a:{k}", set())
+        return out
 
     out = {}
     for name, kind, _ in terms.FIELDS:
