@@ -39,7 +39,8 @@ __all__ = [
     "STATE_FIELDS",
 ]
 
-#: Fields of the state a run continues from (``exchange`` only when tracked).
+#: Fields of the state a run of the paper's model continues from (``exchange`` only when
+#: tracked); a checkpoint holds every field of its model (``checkpoint_<name>``).
 STATE_FIELDS = ("h", "psi", "xi", "exchange")
 
 
@@ -140,13 +141,15 @@ def add_state(ds: xr.Dataset, state: CheckpointState) -> xr.Dataset:
             {"long_name": "computational grid at checkpoint_time", **_units_of(ds["x"])},
         )
     )
-    for name in STATE_FIELDS:
-        if name in state.fields:
-            ds[f"checkpoint_{name}"] = (
-                "checkpoint_node",
-                np.array(state.fields[name]),
-                {"long_name": f"{name} at checkpoint_time", **_units_of(ds[name])},
-            )
+    for name, values in state.fields.items():  # the model's fields (and the exchange)
+        ds[f"checkpoint_{name}"] = (
+            "checkpoint_node",
+            np.array(values),
+            {
+                "long_name": f"{name} at checkpoint_time",
+                **(_units_of(ds[name]) if name in ds else {}),
+            },
+        )
     ds.attrs["checkpoint_time"] = float(state.time)
     ds.attrs["checkpoint_centre"] = float(state.centre)
     ds.attrs.update(
@@ -229,7 +232,9 @@ def read_state(ds: xr.Dataset) -> CheckpointState:
     geometry = str(settings.pop("geometry", "planar"))
     grid = Grid(ds["checkpoint_x"].values, settings=settings, geometry=geometry)
     state_fields = {
-        n: ds[f"checkpoint_{n}"].values for n in STATE_FIELDS if f"checkpoint_{n}" in ds
+        str(n)[len("checkpoint_") :]: ds[n].values
+        for n in ds.data_vars
+        if str(n).startswith("checkpoint_") and ds[n].dims == ("checkpoint_node",)
     }
     motion = None
     if "checkpoint_motion_start" in a:

@@ -375,6 +375,38 @@ def model_profiles(model: str = DEFAULT_MODEL) -> dict:
     return out
 
 
+def model_source_names(model: str = DEFAULT_MODEL) -> tuple:
+    """The names of a model's sources (pointwise functions of the stored fields, which
+    a file leaves out by default and :func:`derive` adds back).
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import model_source_names
+    >>> model_source_names("surfactant")
+    ('osmotic_flux', 'growth', 'production')
+    """
+    from ..model.spec import get_model
+
+    return tuple(s.name for s in get_model(model).sources)
+
+
+def model_state_names(model: str = DEFAULT_MODEL) -> tuple:
+    """The names of a model's fields and potentials beyond the paper's (what a run records
+    of its further unknowns at every output time).
+
+    Examples
+    --------
+    >>> from osmofilm.io.results import model_state_names
+    >>> model_state_names("surfactant")
+    ('surfactant', 'surfactant_potential')
+    """
+    from ..model.spec import get_model
+
+    spec = get_model(model)
+    names = [f.name for f in spec.fields] + [b.name for b in spec.potentials]
+    return tuple(n for n in names if n not in FIELD_META)
+
+
 def model_amounts(model: str = DEFAULT_MODEL, radial: bool = False) -> dict:
     """The integrals of the further conserved fields of a model, by scalar name
     (``<field>_amount``): (field, long_name, units).
@@ -578,7 +610,9 @@ def _selected_fields(ds: xr.Dataset, fields) -> list[str]:
         if fields == "all":
             return []
         if fields == "default":
-            return [n for n in profiles if n in DERIVED_FIELDS]
+            model = str(ds.attrs.get("model", DEFAULT_MODEL))
+            derived = DERIVED_FIELDS + model_source_names(model)
+            return [n for n in profiles if n in derived]
         raise ValueError(
             f"fields must be 'default', 'all' or a list of field names, got {fields!r}"
         )
@@ -1217,8 +1251,17 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
         made["osmotic_flux"] = physics.osmotic_flux(out["pressure"].values, phi, params, model)
     if "growth" not in out:
         made["growth"] = physics.growth_flux(h, psi, params, model)
+    extra = model_profiles(model)
+    sources = [n for n in model_source_names(model) if n in extra and n not in out]
+    if sources:
+        given = {k: out[k].values for k in extra if k in out}
+        pots = {k: out[k].values for k in ("pressure", *given) if k in out}
+        rates = physics.source_rates(
+            {"h": h, "psi": psi, "xi": out["xi"].values, **given}, params, model, pots
+        )
+        made.update({n: rates[n] for n in sources})
     for name, values in made.items():
-        long_name, units = FIELD_META[name]
+        long_name, units = FIELD_META[name] if name in FIELD_META else extra[name]
         out[name] = (
             ("time", "x"),
             np.asarray(values, dtype=float),

@@ -772,7 +772,8 @@ class Scales:
 
 
 def parameters_of(ds) -> Parameters:
-    """The :class:`Parameters` stored in the attributes of a result Dataset ``ds``.
+    """The parameters stored in the attributes of a result Dataset ``ds``, of the class of
+    its model (``attrs['model']``, default the paper's :class:`Parameters`).
 
     Parameters
     ----------
@@ -805,10 +806,13 @@ def parameters_of(ds) -> Parameters:
         ...
     ValueError: dataset lacks attribute 'param_softness': not an osmofilm result
     """
+    from .spec import DEFAULT_MODEL, model_parameters
+
+    cls = model_parameters(str(ds.attrs.get("model", DEFAULT_MODEL)))
     values = {}
-    for name in Parameters.names():
+    for name in cls.names():
         key = f"param_{name}"
         if key not in ds.attrs:
             raise ValueError(f"dataset lacks attribute {key!r}: not an osmofilm result")
         values[name] = float(ds.attrs[key])
-    return Parameters(**values)
+    return cls(**values)

@@ -628,9 +628,7 @@ def model_free_energy(grid: Grid, fields: dict, params=None, model: str = DEFAUL
     return gradient + np.asarray(local) @ grid.volumes
 
 
-def free_energy(
-    grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT_MODEL, extra=None
-):
+def free_energy(grid: Grid, h, psi, xi, params: Parameters, model: str = DEFAULT_MODEL, extra=None):
     """Total free energy F of each state; h, psi, xi of shape (..., N) give shape (...).
 
     :func:`model_free_energy` of the fields h, Psi and xi: for the paper's model
@@ -718,6 +716,6 @@ def grand_potential(
     >>> round(float(physics.grand_potential(grid, h, 0.5 * h, 0 * h, osmofilm.Parameters())), 6)
     -3.0
     """
-    return free_energy(grid, h, psi, xi, params, model, extra) + params.substrate_osmotic_pressure * (
-        np.asarray(h) @ grid.volumes
-    )
+    return free_energy(
+        grid, h, psi, xi, params, model, extra
+    ) + params.substrate_osmotic_pressure * (np.asarray(h) @ grid.volumes)

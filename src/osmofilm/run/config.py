@@ -30,7 +30,7 @@ import numpy as np
 
 from .. import defaults
 from ..io.results import FileVersionWarning, written_by
-from ..model.parameters import Parameters, require_positive
+from ..model.parameters import require_positive
 from ..solve import kernels
 from ..solve.mesh import BAND_PLANS, FAR_FIELDS
 from ..solve.regrid import RegridPolicy
@@ -777,10 +777,14 @@ def check_file_parameters(attrs, source=None) -> list[str]:
     ...     check_file_parameters({"param_softness": 1e4, "param_spin": 2.0}, "new.nc")
     ['spin']
     """
+    from ..model.spec import DEFAULT_MODEL, available_models, model_parameters
+
+    model = str(attrs.get("model", DEFAULT_MODEL))
+    known = model_parameters(model if model in available_models() else DEFAULT_MODEL).names()
     unknown = sorted(
         k[len("param_") :]
         for k in attrs
-        if k.startswith("param_") and k[len("param_") :] not in Parameters.names()
+        if k.startswith("param_") and k[len("param_") :] not in known
     )
     if unknown:
         where = "the dataset" if source is None else str(source)

@@ -688,7 +688,7 @@ def _resume(path: Path, t_end, checkpoint, trackers) -> xr.Dataset:
             f"{path} cannot be continued: it has no {exc.args[0]!r} ({written_by(ds.attrs)})"
         ) from None
     grid = run.mesh.restore(state)
-    initial = State(state.fields["h"], state.fields["psi"], state.fields["xi"])
+    initial = State.from_fields(state.fields, model=run.model)
     run.start(grid, initial, state.time, state.fields.get("exchange"), centre=state.centre)
     return run.execute(remaining)
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..io.results import build_dataset, cf_units, model_amounts, model_profiles, netcdf_attrs
+from ..io.results import build_dataset, cf_units, model_amounts, model_state_names, netcdf_attrs
 from ..model import physics
 from ..model.grid import Grid, refined_grid
 from ..model.parameters import Parameters
@@ -93,7 +93,7 @@ class History:
         self.fronts: list[float] = []
         #: The model's further fields and potentials (beyond the paper's) and the
         #: integrals of its further conserved fields (io.results.model_amounts).
-        self._further = tuple(model_profiles(model))
+        self._further = model_state_names(model)
         self._amounts = model_amounts(model)
         self.scalars: dict[str, list] = {k: [] for k in SCALAR_NAMES + tuple(self._amounts)}
         self.regrids: list[tuple[float, float, float, int]] = []

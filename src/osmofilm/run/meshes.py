@@ -164,7 +164,7 @@ class RegridMesh(MeshStrategy):
         old = run.dae.grid
         fields = run.dae.fields(run.t, run.y)
         new = layout.grid_for(old.length, front).with_geometry(old.geometry)
-        state = transfer(old, new, State(fields["h"], fields["psi"], fields["xi"]))
+        state = transfer(old, new, State.from_fields(fields, model=run.dae.model))
         exchange = None
         if run.config.output.track_exchange:
             exchange = interpolate_conservative(old, new, fields["exchange"], multiplicative=False)

@@ -227,4 +227,9 @@ def transfer(old: Grid, new: Grid, state: State) -> State:
     h = interpolate_conservative(old, new, state.h, multiplicative=True)
     psi = interpolate_conservative(old, new, state.psi, multiplicative=True)
     xi = np.interp(new.nodes, old.nodes, state.xi)
-    return State(h=h, psi=np.minimum(psi, (1.0 - PHI_EPS) * h), xi=xi)
+    # A model's further fields are amounts per area (a surfactant's): their integrals kept.
+    extra = {
+        name: interpolate_conservative(old, new, values, multiplicative=False)
+        for name, values in state.extra.items()
+    }
+    return State(h=h, psi=np.minimum(psi, (1.0 - PHI_EPS) * h), xi=xi, extra=extra)

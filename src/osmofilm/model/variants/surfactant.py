@@ -16,10 +16,13 @@ surface's::
 an ideal (dilute) surfactant: the linear equation of state gamma = 1 - b Gamma
 (the surface tension in units of gamma_h, in the capillary term) and the entropic
 surface energy of strength M (the Marangoni number).  In the long-wave expansion
-of the surface energy both come from one function (then b = (h_a / L)^2 M); here
-they are two parameters, so that the two effects of the surfactant can be told
-apart: M drives the Marangoni flow, b lowers the surface tension.  eps
-(GAMMA_EPS) keeps the surfactant's potential finite where there is none.
+of the surface energy both come from one function (then b = (h_a / L)^2 M, the
+defaults); here they are two parameters, so that the two effects of the
+surfactant can be told apart: M drives the Marangoni flow, b lowers the surface
+tension.  eps (GAMMA_EPS = 1e-3 Gamma_sat) keeps the surfactant's potential
+finite where there is none; below Gamma ~ eps its entropy, and so its diffusion
+and Marangoni stress, are weakened (a smaller eps makes the potential's
+round-off, M / eps times that of Gamma, set the time steps).
 
 The variations are the pressure p = delta(f_w + capillarity) / delta h =
 f_w'(h) - div((1 - b Gamma) grad(h + xi)) and the surfactant's potential
@@ -63,7 +66,7 @@ from .paper import wetting_energy
 
 #: Added to Gamma in the surfactant's entropy, so that its potential
 #: M ln(Gamma + eps) is finite where there is no surfactant (units of Gamma_sat).
-GAMMA_EPS = 1e-9
+GAMMA_EPS = 1e-3
 
 DESCRIPTION = "the paper's model with a biosurfactant the biomass produces (Marangoni flow)"
 
@@ -84,9 +87,13 @@ class SurfactantParameters(Parameters):
     """The paper's parameters and the surfactant's (validated like them).
 
     Choices of this module, not values read from a source (Trinschek et al. 2018
-    could be read in abstract only): production saturates Gamma within a few
-    1/P; M makes the Marangoni flux of a colony edge comparable to its capillary
-    flux; b = 0.3 lowers the tension of a saturated surface to 0.7 gamma_h.
+    could be read in abstract only): production saturates Gamma under a colony
+    within a few 1/P = 1e5 T (the time the paper's drops take to start spreading);
+    b = 0.3 lowers the tension of a saturated surface to 0.7 gamma_h (common for
+    biosurfactants); and M = b / eps^2 = 105 with eps = h_a / L = 0.0535 of the
+    paper's calibration (:class:`~osmofilm.model.parameters.Scales`), the tie of the
+    long-wave expansion of one surface energy.  D_s = 1e-4 L^2/T lets surfactant
+    diffuse about 30 L in 1e7 T.
 
     Examples
     --------
@@ -108,7 +115,7 @@ class SurfactantParameters(Parameters):
         "surfactant production rate of a colony (0: none)",
     )
     marangoni: float = _parameter(
-        0.1,
+        105.0,
         "M",
         "gamma_h h_a^2 / L^2",
         "positive",
