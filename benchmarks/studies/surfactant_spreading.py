@@ -12,7 +12,9 @@ gradients, no Marangoni flow).  Printed per case: the front at 1e5, 1e6, 3e6 and
 apex angle at the end, max Gamma and the surfactant amount (with the budget: its change
 against the time integral of the production, trapezoid over the outputs).  Then the
 equilibrium angle of a passive drop (g = 0, h0max 30, t = 1e7) with and without a saturated
-surface: theta^2 = -2 f_w(1) / (1 - b Gamma) predicts the ratio 1/sqrt(0.7) = 1.195.
+surface: theta^2 = -2 f_w(1) / (1 - b Gamma) predicts the ratio 1/sqrt(0.7) = 1.195.  Angles
+are the fitted ones of osmofilm.observables (``contact_angle``): its apex estimate
+sqrt(2 p_c (h_max - 1)) reads the pressure with the tension 1.
 Without --quick the table is written to results/surfactant_spreading.txt, stamped with the
 time taken.
 """
@@ -44,14 +46,16 @@ lines = [f"# taken {taken_at()} at {commit()}: s = 1e-2, g = 5.3e-6, h0max = 20,
 lines.append(
     f"{'case':22s} "
     + " ".join(f"front@{t:.0e}" for t in marks)
-    + "  apex   Gmax   amount  budget   steps  wall"
+    + "  angle  Gmax   amount  budget   steps  wall"
 )
 for name, (params, model) in cases.items():
     start = time.perf_counter()
     ds = osmofilm.simulate(params, t_end, model=model)
     wall = time.perf_counter() - start
     t, front = ds.time.values, ds.tracked_front.values
-    apex = float(osmofilm.observables(ds).apex_contact_angle[-1])
+    # The fitted angle (the apex estimate sqrt(2 p_c (h_max - 1)) of observables takes
+    # the tension 1: with 1 - b Gamma it reads sqrt(1 - b Gamma) times the geometry's).
+    apex = float(osmofilm.observables(ds).contact_angle[-1])
     row = f"{name:22s} " + " ".join(f"{np.interp(m, t, front):12.2f}" for m in marks)
     row += f"  {apex:.3f}"
     if "surfactant" in ds:
@@ -74,7 +78,9 @@ for name, (params, model) in cases.items():
 
 # The angle: passive drops on the rigid substrate, bare and saturated surface.
 rigid = dict(softness=1e-2, growth_rate=0.0)
-lines.append("passive drop h0max 30, t = 1e7: apex angle bare / saturated (Gamma_0 = 1), ratio")
+lines.append(
+    "passive drop h0max 30, t = 1e7: fitted angle bare / saturated (Gamma_0 = 1), ratio"
+)
 angles = []
 for gamma0 in (0.0, 1.0):
     params = SurfactantParameters(**rigid, production_rate=0.0, initial_surfactant=gamma0)
@@ -85,7 +91,7 @@ for gamma0 in (0.0, 1.0):
     initial = osmofilm.parabolic_drop(grid, params, h0max=30.0)
     times = [1e6, 1e7] if not quick else [1e5, 1e6]
     ds = osmofilm.simulate(params, times[-1], initial=initial, model="surfactant", times=times)
-    angles.append(float(osmofilm.observables(ds).apex_contact_angle[-1]))
+    angles.append(float(osmofilm.observables(ds).contact_angle[-1]))
 lines.append(
     f"  {angles[0]:.4f} / {angles[1]:.4f} = {angles[1] / angles[0]:.4f} "
     f"(1/sqrt(1 - b) = {1 / np.sqrt(0.7):.4f})"

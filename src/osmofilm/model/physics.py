@@ -518,7 +518,7 @@ def source_rates(fields: dict, params=None, model: str = DEFAULT_MODEL, potentia
     >>> from osmofilm.model import physics
     >>> h = np.array([1.0, 30.0])
     >>> rates = physics.source_rates({"h": h, "psi": 0.5 * h}, model="surfactant")
-    >>> sorted(rates), [abs(round(float(r), 9)) for r in rates["production"]]  # P (1 - e^(phi_eq - Psi))
+    >>> sorted(rates), [abs(round(float(r), 9)) for r in rates["production"]]  # P (1 - e^(-Psi'))
     (['growth', 'osmotic_flux', 'production'], [0.0, 1e-05])
     """
     terms = numpy_module(model)

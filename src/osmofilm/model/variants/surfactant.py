@@ -144,8 +144,10 @@ def surfactant() -> ModelSpec:
     --------
     >>> from osmofilm.model.spec import get_model
     >>> spec = get_model("surfactant")
-    >>> [f.name for f in spec.fields], spec.energy["surface"]
-    (['h', 'psi', 'xi', 'surfactant'], marangoni*(-surfactant + (surfactant + 1.0e-9)*log(surfactant + 1.0e-9)))
+    >>> [f.name for f in spec.fields]
+    ['h', 'psi', 'xi', 'surfactant']
+    >>> spec.energy["surface"]
+    marangoni*(-surfactant + (surfactant + 0.001)*log(surfactant + 0.001))
     """
     import sympy as sp
     from sympy.codegen.cfunctions import expm1
