@@ -1,4 +1,5 @@
-"""Command line interface: osmofilm run | resume | sweep | scenario | plot | info.
+"""Command line interface: osmofilm run | resume | sweep | scenario | arrested | front |
+continuation | boundary | plot | info.
 
 This is the only module that knows about ``sys.argv``.
 """
@@ -6,6 +7,7 @@ This is the only module that knows about ``sys.argv``.
 from __future__ import annotations
 
 import argparse
+import inspect
 import math
 import re
 import signal
@@ -26,9 +28,12 @@ from .io.results import (
     load,
     save_or_rescue,
     to_si,
+    written_by,
 )
 from .model.initial import drop_radius
 from .model.parameters import PARAMETER_INFO, Parameters, Scales
+from .run.boundaries import phase_boundary
+from .run.branches import arrested_states
 from .run.config import (
     GEOMETRIES,
     Domain,
@@ -40,7 +45,10 @@ from .run.config import (
     check_file_parameters,
     grid_nodes,
 )
+from .run.continuation import continuation
 from .run.driver import SimulationError, resume, simulate
+from .run.fronts import travelling_front
+from .run.steady import arrested_state
 from .run.trackers import Checkpoint, ProgressBar
 from .solve.stepper import SolverSettings
 from .study.analysis import observables
@@ -169,16 +177,33 @@ def _parameter_help(name: str) -> str:
     return f"{info['meaning']}; symbol {info['symbol']}, {unit}"
 
 
+class _Unset(float):
+    """The default of a model parameter's option: a float that says the user did not
+    type the option (:func:`_typed`), so that a message can tell a typed value from a
+    default, and a parameter of a ``--guess`` file can stand where none was typed."""
+
+
+def _typed(args, name: str) -> bool:
+    """Whether the option of model parameter ``name`` was typed (not its default)."""
+    return not isinstance(getattr(args, name, None), _Unset)
+
+
 def _parameter_value(name: str):
     """argparse type of a model parameter: a number, checked by Parameters."""
-    # max_height > onset_height is checked once both are known (in Parameters).
-    others = {
-        "onset_height": {"max_height": 1e300},
-        "max_height": {"onset_height": 1.0 + 1e-9},
-    }.get(name, {})
+    # max_height > onset_height is checked once both are known (_check_heights); alone,
+    # each is checked against the bounds that hold whatever the other is.
+    others = {"onset_height": {"max_height": 1e300}}.get(name, {})
 
     def convert(text: str) -> float:
         value = _finite_float(text)
+        if name == "max_height":
+            if not value > 1.0:
+                raise argparse.ArgumentTypeError(
+                    f"must be > the onset height (--onset-height, default "
+                    f"{Parameters().onset_height:g}, itself > 1: the adsorption layer), "
+                    f"got {text}"
+                )
+            return value
         try:
             Parameters(**{name: value, **others})
         except ValueError as exc:
@@ -189,22 +214,44 @@ def _parameter_value(name: str):
     return convert
 
 
-def _add_model_option(parser: argparse.ArgumentParser) -> None:
-    """``--model NAME``: a registered model (osmofilm.model.spec.available_models)."""
+def _add_model_option(parser: argparse.ArgumentParser, follows_guess: bool = False) -> None:
+    """``--model NAME``: a registered model (osmofilm.model.spec.available_models);
+    ``follows_guess``: default None, the model of the ``--guess`` file or the paper's."""
     from .model.spec import DEFAULT_MODEL, available_models
 
     models = available_models()
+    default = f"that of --guess, else {DEFAULT_MODEL!r}" if follows_guess else repr(DEFAULT_MODEL)
     parser.add_argument(
         "--model",
         choices=tuple(models),
-        default=DEFAULT_MODEL,
+        default=None if follows_guess else DEFAULT_MODEL,
         help="the model: "
         + "; ".join(f"'{name}': {text}" for name, text in models.items())
-        + f" (default {DEFAULT_MODEL!r})",
+        + f" (default {default})",
     )
 
 
-def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict | None) -> None:
+def _check_heights(parser: argparse.ArgumentParser, args) -> None:
+    """--max-height must exceed --onset-height: a usage error naming the option typed
+    (and the other's value, default or typed)."""
+    if not hasattr(args, "max_height") or isinstance(args.max_height, str):  # sweeps: later
+        return
+    high, low = float(args.max_height), float(args.onset_height)
+    if high > low:
+        return
+    if _typed(args, "max_height"):
+        given = "" if _typed(args, "onset_height") else ", its default"
+        parser.error(
+            f"argument --max-height: must be > --onset-height ({low:g}{given}), got {high:g}"
+        )
+    parser.error(
+        f"argument --onset-height: must be < --max-height ({high:g}, its default), got {low:g}"
+    )
+
+
+def _add_parameter_options(
+    parser: argparse.ArgumentParser, defaults: dict | None, skip: tuple = ()
+) -> None:
     """One option per model parameter, ``--name-with-hyphens`` (``--growth-rate``; the
     Python name ``--growth_rate`` is an old spelling, see :func:`_add_old_spellings`).
 
@@ -222,6 +269,8 @@ def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict | Non
     group = parser.add_argument_group(title)
     base = Parameters()
     for name in Parameters.names():
+        if name in skip:
+            continue
         flags = [_option(name)]
         if defaults is None:
             kind = dict(type=str, default=None, metavar="VALUES", help=_parameter_help(name))
@@ -229,7 +278,7 @@ def _add_parameter_options(parser: argparse.ArgumentParser, defaults: dict | Non
             default = defaults.get(name, getattr(base, name))
             kind = dict(
                 type=_parameter_value(name),
-                default=default,
+                default=_Unset(default),
                 metavar="X",
                 help=f"{_parameter_help(name)} (default {default:g})",
             )
@@ -255,6 +304,16 @@ def _positive(text: str) -> float:
 
 
 _positive.__name__ = "positive number"
+
+
+def _nonzero(text: str) -> float:
+    value = _finite_float(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError(f"must be non-zero, got {text}")
+    return value
+
+
+_nonzero.__name__ = "non-zero number"
 
 
 def _non_negative(text: str) -> float:
@@ -609,7 +668,976 @@ def _add_info(sub, parents) -> None:
         "info", allow_abbrev=False, parents=parents, help="summarise an osmofilm netCDF file"
     )
     info.add_argument("file", type=Path)
+    info.add_argument(
+        "--verdict",
+        action="store_true",
+        help="class a run with the steady solvers too (osmofilm.verdict: Newton from its "
+        "last state, a few seconds); default: from its front over time",
+    )
     info.set_defaults(handler=_cmd_info)
+
+
+# -- files read back: every attribute osmofilm reads is checked, the file named -----
+def _writable(path: Path, option: str) -> Path:
+    """:func:`~osmofilm.io.results.check_writable` with the option named in its message
+    (``argument -o/--output: cannot write ...``); a path through a file that is not a
+    folder (``-o README.md/run.nc``) is said to be so, not 'File exists'."""
+    path = Path(path)
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ValueError(
+                    f"argument {option}: cannot write {path}: {parent} is a file, not a folder"
+                )
+            break
+    try:
+        return check_writable(path)
+    except ValueError as exc:
+        raise ValueError(f"argument {option}: {exc}") from None
+
+
+def _in_file(exc: Exception, path: Path, attrs) -> ValueError:
+    """``exc`` (about a value read from the file at ``path``) as a ValueError that names
+    the file and, where it can be told, the attribute: ``param_<name>`` for a parameter's
+    message, the ``config_*`` block that holds the setting named, else the attribute
+    whose value the message quotes."""
+    import json
+
+    message = str(exc)
+    if str(path) in message:
+        return ValueError(message)
+    word, key = message.split(" ", 1)[0], None
+    if f"param_{word}" in attrs:
+        key = f"param_{word}"
+    for name, value in attrs.items():
+        if key is not None:
+            break
+        if name.startswith("config_"):
+            try:
+                block = json.loads(value)
+            except (TypeError, ValueError):
+                continue
+            if isinstance(block, dict) and word in block:
+                key = name
+    quoted = re.search(r"'([^']*)'\s*$", message)
+    if key is None and quoted:
+        key = next((k for k, v in attrs.items() if str(v) == quoted.group(1)), None)
+    where = f"{path}: attribute {key!r}" if key else str(path)
+    return ValueError(f"{where}: {message} ({written_by(attrs)})")
+
+
+def _read(path: Path, state: bool = False, config: bool = True):
+    """``load(path)`` with what osmofilm reads back from it checked first, so that a bad
+    value is reported with the file and the attribute (not as 'could not convert string
+    to float'): the parameters (``param_*``), a run's configuration (``config_*``) and,
+    with ``state``, its checkpoint state."""
+    from .io.checkpoint import read_state
+    from .model.parameters import parameters_of
+
+    ds = load(path)
+    attrs = ds.attrs
+    check_file_parameters(attrs, path)  # warns about parameters of a newer version
+    for name in Parameters.names():
+        key = f"param_{name}"
+        if key in attrs:
+            try:
+                float(attrs[key])
+            except (TypeError, ValueError):
+                raise ValueError(
+                    f"{path}: attribute {key!r} is not a number: {attrs[key]!r} "
+                    f"({written_by(attrs)})"
+                ) from None
+    checks = []
+    if all(f"param_{name}" in attrs for name in Parameters.names()):
+        checks.append(lambda: parameters_of(ds))
+    if config and any(k.startswith("config_") for k in attrs):
+        checks.append(lambda: RunConfig.from_dataset(ds, source=path))
+    if state and "checkpoint_h" in ds:
+        checks.append(lambda: read_state(ds))
+    for check in checks:
+        try:
+            check()
+        except (ValueError, TypeError, KeyError) as exc:
+            raise _in_file(exc, path, attrs) from None
+    return ds
+
+
+# -- the steady solvers: arrested states, travelling fronts, branches, boundaries ----
+#: `osmofilm arrested`'s film: the README's arrest (the default drop arrests at 380.8 L).
+ARRESTED_RUN = {"softness": 1e4, "growth_rate": 1.3e-6}
+#: `osmofilm front`'s film: the main job's, whose front spreads at 1.94e-5 L/T.
+FRONT_RUN = dict(defaults.MAIN_JOB)
+#: Lengths of the default guess runs of arrested_state and travelling_front (T).
+ARRESTED_T_GUESS = inspect.signature(arrested_state).parameters["t_guess"].default
+FRONT_T_GUESS = inspect.signature(travelling_front).parameters["t_guess"].default
+
+
+class _SolverFailed(RuntimeError):
+    """A steady solver, a continuation or a guess run failed (exit code 3)."""
+
+
+def _log(args):
+    """The ``log`` callable of the steady solvers: their progress lines on stderr
+    (none with ``--quiet``)."""
+    if args.quiet:
+        return None
+
+    def log(line: str) -> None:
+        print(f"  {line}", file=sys.stderr, flush=True)
+
+    return log
+
+
+def _parameters(args, guess=None, skip=()) -> Parameters:
+    """The parameters the options give: each typed option, else the ``guess`` file's
+    value, else the option's default (``skip``: not options of the command, defaults)."""
+    from .model.parameters import parameters_of
+
+    known = None if guess is None else parameters_of(guess)
+    values = {}
+    for name in Parameters.names():
+        if name in skip:
+            continue
+        value = getattr(args, name)
+        if known is not None and not _typed(args, name):
+            value = getattr(known, name)
+        values[name] = float(value)
+    return Parameters(**values)
+
+
+def _guess_of(args):
+    """The ``--guess`` file (a run with its checkpoint state), or None."""
+    if args.guess is None:
+        return None
+    ds = _read(args.guess, state=True)
+    if "checkpoint_h" not in ds:
+        raise ValueError(
+            f"argument --guess: {args.guess} is not a result of 'osmofilm run' (it has no "
+            f"checkpoint state; kind {ds.attrs.get('kind', 'unknown')!r})"
+        )
+    return ds
+
+
+def _model_for(args, guess=None) -> str:
+    """``--model``, else the guess file's model, else the paper's; a typed model other
+    than the guess's is an error naming both."""
+    from .model.spec import DEFAULT_MODEL
+
+    recorded = None if guess is None else str(guess.attrs.get("model", DEFAULT_MODEL))
+    if args.model is None:
+        return recorded or DEFAULT_MODEL
+    if recorded is not None and recorded != args.model:
+        raise ValueError(
+            f"argument --model: {args.model!r}, but the --guess file {args.guess} is a run of "
+            f"model {recorded!r} (leave --model out to use it)"
+        )
+    return args.model
+
+
+def _not_with_guess(args, names) -> None:
+    """The options of the default guess run are errors with ``--guess``."""
+    if args.guess is None:
+        return
+    for name in names:
+        if getattr(args, name) is not None:
+            raise ValueError(
+                f"argument {_option(name)}: not with --guess (it sets up the guess run that "
+                f"--guess {args.guess} replaces)"
+            )
+
+
+def _guess_run(args, params, t_end, times, mesh, domain, model, initial=None):
+    """The solvers' own default guess run, with the progress bar (unless --quiet)."""
+    trackers = [] if args.quiet else [ProgressBar()]
+    try:
+        return simulate(
+            params,
+            t_end,
+            initial=initial,
+            times=times,
+            mesh=mesh,
+            domain=domain,
+            model=model,
+            trackers=trackers,
+        )
+    except SimulationError as exc:
+        raise _SolverFailed(f"the guess run failed: {exc}") from exc
+
+
+def _write_result(ds, output: Path) -> int:
+    """Write ``ds`` as ``run`` does (a rescue copy where ``output`` fails) and say where:
+    0, or 2 if the result went to the rescue copy."""
+    path, failed = save_or_rescue(ds, output)
+    code = 0
+    if failed is not None:
+        _say(f"could not write {output} ({failed}); the result is in {path.resolve()}")
+        code = 2
+    print(f"wrote {path.resolve()}")
+    return code
+
+
+def _rate(value: float) -> str:
+    return "nan" if not math.isfinite(value) else f"{value:.3g} /T"
+
+
+def _steady_summary(ds, elapsed: float | None = None) -> str:
+    """One line on an arrested state (a result of osmofilm.arrested_state)."""
+    a = ds.attrs
+    obs = observables(ds)
+    text = (
+        f"arrested state ({a.get('steady_method', '?')}, {a.get('steady_stability', '?')}): "
+        f"front r = {float(obs.front_position[0]):.2f}, h_max = {float(obs.h_max[0]):.4g}, "
+        f"V = {float(ds.volume[0]):.5g}, ridge = {float(obs.ridge_height[0]):.4g}, "
+        f"leading growth rate {_rate(float(a.get('steady_leading_growth_rate', math.nan)))}, "
+        f"residual {float(a.get('steady_residual', math.nan)):.2g} after "
+        f"{a.get('steady_iterations', '?')} iterations"
+    )
+    return text if elapsed is None else f"{text}, {elapsed:.1f} s"
+
+
+def _speed_si(speed: float) -> str:
+    """A speed in L/T with its SI value (the default Scales) in um/h."""
+    return f"{speed:.5g} L/T ({speed * Scales().velocity * 1e6 * 3600:.4g} um/h)"
+
+
+def _front_summary(front, elapsed: float | None = None) -> str:
+    """One line on a travelling front (osmofilm.travelling_front)."""
+    a = front.dataset.attrs
+    direction = "spreading" if front.speed > 0 else "receding"
+    text = (
+        f"travelling front ({direction}): v = {_speed_si(front.speed)}, front at x = "
+        f"{front.front:.2f} of [0, {float(front.dataset.x[-1]):.0f}] (co-moving), h behind = "
+        f"{float(front.dataset.h[0, 0]):.4g}, residual {front.residual:.2g} after "
+        f"{front.iterations} iterations"
+    )
+    if front.stable is not None:
+        text += (
+            f", {a.get('front_stability', '?')} (leading growth rate "
+            f"{_rate(front.leading_growth_rate)})"
+        )
+    return text if elapsed is None else f"{text}, {elapsed:.1f} s"
+
+
+def _branch_summary(branch) -> str:
+    """One line on a branch (osmofilm.continuation)."""
+    a = branch.attrs
+    name = str(a["parameter"])
+    values = branch[name].values
+    measured = "speed" if "speed" in branch else "front"
+    series = branch[measured].values
+    unit = "L/T" if measured == "speed" else "L"
+    folds = [float(f) for f in values[np.asarray(branch.fold.values) == 1]]
+    fold_text = "folds at " + ", ".join(f"{f:.6g}" for f in folds) if folds else "no fold"
+    return (
+        f"branch of the {str(a.get('branch_of', '?')).replace('_', ' ')} in {name}: "
+        f"{a.get('status')}, {values.size} points from {values[0]:.6g} to {values[-1]:.6g}, "
+        f"{fold_text}, {measured} {series[0]:.5g} -> {series[-1]:.5g} {unit}, "
+        f"{float(a.get('elapsed', math.nan)):.1f} s"
+    )
+
+
+def _boundary_lines(ds) -> list[str]:
+    """One line per softness of a phase boundary (osmofilm.phase_boundary)."""
+    lines = []
+    for i, s in enumerate(ds.softness.values):
+        row = ds.isel(softness=i)
+        lines.append(
+            f"s = {s:g}: g_c = {float(row.growth_rate_critical):.6g}, g_arrest_max = "
+            f"{float(row.growth_rate_arrest_max):.6g}, g_front = "
+            f"{float(row.growth_rate_front_stops):.6g} (1/T), band {str(row.band.values)!r}, "
+            f"status {str(row.status.values)!r}"
+        )
+    return lines
+
+
+def _cmd_arrested(args) -> int:
+    import time
+
+    from .run.branches import arrested_states
+    from .run.continuation import ContinuationError
+    from .run.steady import SteadyStateError, arrested_state
+
+    _writable(args.output, "-o/--output")
+    guess = _guess_of(args)
+    params = _parameters(args, guess)
+    model = _model_for(args, guess)
+    _not_with_guess(args, ("length", "geometry", "h0max", "t_guess", "mesh"))
+    started = time.perf_counter()
+    if guess is None:
+        base = RunConfig()
+        domain = Domain(args.length or base.domain.length, args.geometry or "planar")
+        h0max = base.initial.h0max if args.h0max is None else args.h0max
+        initial = None if h0max == base.initial.h0max else InitialDrop(h0max)
+        args.t_guess = args.t_guess or ARRESTED_T_GUESS
+        args.mesh = args.mesh or "moving"
+
+        def guess_at(g):  # arrested_state's own default guess run (osmofilm.run.steady)
+            t = args.t_guess
+            return _guess_run(
+                args,
+                params.replace(growth_rate=g),
+                t,
+                [t / 100, t],
+                args.mesh,
+                domain,
+                model,
+                initial,
+            )
+
+    try:
+        if not args.all:
+            start = guess if guess is not None else guess_at(params.growth_rate)
+            state = arrested_state(
+                params,
+                guess=start,
+                tol=args.tol,
+                max_iter=args.max_iter,
+                method=args.method,
+                model=model,
+            )
+            code = _write_result(_with_observables(state), args.output)
+            print(_steady_summary(state, time.perf_counter() - started))
+            return code
+        # Every state: the branch through the seed (the state the default drop, or the
+        # guess, reaches at g, or where it spreads at g / 3, g / 9, ...), as
+        # osmofilm.arrested_states seeds it, with the guess runs shown.
+        g = params.growth_rate
+        g_min = g / 3.0 if args.growth_rate_min is None else args.growth_rate_min
+        g_max = 3.0 * g if args.growth_rate_max is None else args.growth_rate_max
+        for option, value, ok in (
+            ("--growth-rate-min", g_min, g_min <= g),
+            ("--growth-rate-max", g_max, g_max >= g),
+        ):
+            if not ok:
+                raise ValueError(
+                    f"argument {option}: the range must hold --growth-rate ({g:g}), got {value:g}"
+                )
+        seed_g, seed = g, None
+        while seed is None:
+            try:
+                start = guess if guess is not None else guess_at(seed_g)
+                seed = arrested_state(
+                    params.replace(growth_rate=seed_g),
+                    guess=start,
+                    tol=args.tol,
+                    max_iter=args.max_iter,
+                    method="pinned",
+                    model=model,
+                )
+            except (SteadyStateError, _SolverFailed, ValueError) as exc:
+                if guess is not None or seed_g / 3.0 < g_min:
+                    raise ContinuationError(
+                        f"no arrested state to start from for g from {g:g} down to "
+                        f"{seed_g:g} (--growth-rate-min {g_min:g}): {exc}"
+                    ) from exc
+                if not args.quiet:
+                    _say(f"no arrested state at g = {seed_g:.6g}; trying g / 3")
+                seed_g /= 3.0
+        states = arrested_states(
+            params,
+            seeds=[seed],
+            default_seed=False,
+            growth_rate_min=g_min,
+            growth_rate_max=g_max,
+            end_margin=args.end_margin,
+            tol=args.tol,
+            log=_log(args),
+        )
+    except (SteadyStateError, ContinuationError, _SolverFailed) as exc:
+        _say(f"no arrested state: {exc}")
+        return 3
+    if not states:
+        print(
+            f"no arrested state at g = {g:g} (the branch in [{g_min:g}, {g_max:g}] does not "
+            "cross it): nothing written"
+        )
+        return 1
+    code = 0
+    output = Path(args.output)
+    for state in states:
+        index = int(state.attrs["steady_branch_index"])
+        code = max(
+            code,
+            _write_result(
+                _with_observables(state), output.with_name(f"{output.stem}-{index}{output.suffix}")
+            ),
+        )
+        print(_steady_summary(state))
+    print(
+        f"{len(states)} arrested state{'s' if len(states) > 1 else ''} at g = {g:g}: "
+        + ", ".join(
+            f"{float(s.attrs['steady_front']):.6g} ({s.attrs['steady_stability']})" for s in states
+        )
+        + f", {time.perf_counter() - started:.1f} s"
+    )
+    return code
+
+
+def _cmd_front(args) -> int:
+    import time
+
+    from .run.fronts import travelling_front
+    from .run.steady import SteadyStateError
+
+    _writable(args.output, "-o/--output")
+    guess = _guess_of(args)
+    params = _parameters(args, guess)
+    model = _model_for(args, guess)
+    if not params.growth_rate > 0:
+        raise ValueError(
+            "argument --growth-rate: a travelling front needs growth_rate > 0 (a passive "
+            f"film does not spread), got {params.growth_rate:g}"
+        )
+    _not_with_guess(args, ("t_guess",))
+    started = time.perf_counter()
+    try:
+        if guess is None:  # travelling_front's own default guess run (osmofilm.run.fronts)
+            t = args.t_guess or FRONT_T_GUESS
+            guess = _guess_run(args, params, t, np.linspace(0.5 * t, t, 11), "moving", None, model)
+        front = travelling_front(
+            params,
+            guess=guess,
+            speed=args.speed,
+            behind=args.behind,
+            ahead=args.ahead,
+            fine_spacing=args.fine_spacing,
+            tol=args.tol,
+            max_iter=args.max_iter,
+            stability=args.stability,
+            model=model,
+        )
+    except (SteadyStateError, _SolverFailed) as exc:
+        _say(f"no travelling front: {exc}")
+        return 3
+    except ValueError as exc:
+        message = str(exc)
+        if "does not spread" in message and args.speed is None:
+            message += " (give --speed V to start Newton from a speed of your own)"
+        raise ValueError(message) from None
+    code = _write_result(_with_observables(front.dataset), args.output)
+    print(_front_summary(front, time.perf_counter() - started))
+    return code
+
+
+def _parameter_name(text: str) -> str:
+    """argparse type of ``--parameter``: a model parameter, spelt with hyphens or
+    underscores (``growth-rate``, ``growth_rate``)."""
+    from .model.parameters import unknown_parameter_message
+
+    name = text.strip().lstrip("-").replace("-", "_")
+    if name not in Parameters.names():
+        raise argparse.ArgumentTypeError(
+            unknown_parameter_message(name).replace("_", "-") + f" (got {text!r})"
+        )
+    return name
+
+
+_parameter_name.__name__ = "parameter name"
+
+
+def _numbers(text: str) -> list[float]:
+    """argparse type of a list 'a,b,c' of finite numbers."""
+    try:
+        return [_finite_float(v) for v in text.split(",") if v.strip()]
+    except argparse.ArgumentTypeError as exc:
+        raise argparse.ArgumentTypeError(f"{exc} in the list {text!r} (use 'a,b,c')") from None
+
+
+def _cmd_continuation(args) -> int:
+    from .run.continuation import ContinuationError, continuation
+
+    _writable(args.output, "-o/--output")
+    start = _read(args.file)
+    kind = start.attrs.get("kind")
+    if kind not in ("arrested_state", "travelling_front", "branch"):
+        raise ValueError(
+            f"argument file: {args.file} is not a result of 'osmofilm arrested', 'osmofilm "
+            f"front' or 'osmofilm continuation' (kind {kind!r})"
+        )
+    for option, value in [("--stop", args.stop)] + [("--values", v) for v in args.values]:
+        try:
+            Parameters(**{args.parameter: value})
+        except ValueError as exc:
+            raise ValueError(
+                f"argument {option}: {str(exc).replace(f'{args.parameter} ', '', 1)}"
+            ) from None
+    try:
+        branch = continuation(
+            start,
+            args.parameter,
+            args.stop,
+            step=args.step,
+            max_step=args.max_step,
+            min_step=args.min_step,
+            max_steps=args.max_steps,
+            scale=args.scale,
+            stability_every=args.stability_every,
+            stop_at_fold=args.stop_at_fold,
+            values=args.values,
+            tol=args.tol,
+            raise_on_failure=False,
+            log=_log(args),
+        )
+    except ContinuationError as exc:  # not even a first step
+        _say(f"continuation failed: {exc}")
+        return 3
+    code = _write_result(branch, args.output)
+    print(_branch_summary(branch))
+    if branch.attrs.get("status") == "failed":
+        _say(f"the branch ended early: {branch.attrs.get('message', '')}")
+        code = code or 3
+    return code
+
+
+def _softness_values(text: str) -> np.ndarray:
+    """argparse type of ``--softness`` of ``boundary``: values > 0, 'a,b,c' or an axis."""
+    try:
+        values = _axis("softness", text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).split(": ", 1)[1]) from None
+    if values.size == 0 or not np.all(np.isfinite(values) & (values > 0)):
+        raise argparse.ArgumentTypeError(f"every softness must be > 0 and finite, got {text!r}")
+    return values
+
+
+_softness_values.__name__ = "softness values"
+
+
+def _cmd_boundary(args) -> int:
+    from .run.boundaries import phase_boundary
+
+    _writable(args.output, "-o/--output")
+    low, start, high = args.growth_rate_min, args.growth_rate_start, args.growth_rate_max
+    if not low <= start <= high:
+        option = "--growth-rate-min" if low > start else "--growth-rate-max"
+        raise ValueError(
+            f"argument {option}: need --growth-rate-min <= --growth-rate-start <= "
+            f"--growth-rate-max, got {low:g}, {start:g}, {high:g}"
+        )
+    params = _parameters(args, skip=("softness", "growth_rate"))
+    ds = phase_boundary(
+        args.softness,
+        params,
+        domain=Domain(args.length, args.geometry),
+        growth_rate_start=args.growth_rate_start,
+        growth_rate_min=args.growth_rate_min,
+        growth_rate_max=args.growth_rate_max,
+        seed_time=args.seed_time,
+        end_margin=args.end_margin,
+        max_steps=args.max_steps,
+        front=args.front,
+        film_seed=args.film_seed,
+        workers=args.workers,
+        log=_log(args),
+        model=args.model,
+    )
+    code = _write_result(ds, args.output)
+    for line in _boundary_lines(ds):
+        print(line)
+    return code
+
+
+def _guess_option(parser, solver: str) -> None:
+    parser.add_argument(
+        "--guess",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="start Newton from the last state of this result of 'osmofilm run' instead of "
+        f"a guess run; its parameters and model are used where no option is typed "
+        f"(default: the guess run of {solver})",
+    )
+
+
+def _newton_options(parser, tol: float, max_iter: int) -> None:
+    parser.add_argument(
+        "--tol",
+        type=_positive,
+        default=tol,
+        help=f"Newton tolerance on the scaled residual (default {tol:g})",
+    )
+    parser.add_argument(
+        "--max-iter",
+        dest="max_iter",
+        type=_int_at_least(1),
+        default=max_iter,
+        metavar="N",
+        help=f"most Newton iterations (default {max_iter})",
+    )
+
+
+def _output_option(parser, default: str, what: str) -> None:
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path(default),
+        help=f"netCDF file to write {what} to (default ./{default})",
+    )
+
+
+def _defaults_of(function) -> dict:
+    return {
+        name: p.default
+        for name, p in inspect.signature(function).parameters.items()
+        if p.default is not inspect.Parameter.empty
+    }
+
+
+def _add_arrested(sub, parents) -> None:
+    api = _defaults_of(arrested_state)
+    many = _defaults_of(arrested_states)
+    base = RunConfig()
+    ar = sub.add_parser(
+        "arrested",
+        allow_abbrev=False,
+        parents=parents,
+        help="solve for the arrested (steady) film, or every arrested state",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="The arrested film of the parameters by Newton's method, its front an\n"
+        "unknown (osmofilm.arrested_state), with its stability; from the last state of\n"
+        "a guess run (the default drop to --t-guess, shown with a progress bar) or of\n"
+        "--guess FILE.  The defaults are the README's arrest: --softness 1e4\n"
+        "--growth-rate 1.3e-6, arrested at x = 380.8 (a few seconds).\n\n"
+        "With --all: every arrested state at this g, stable and unstable\n"
+        "(osmofilm.arrested_states: the branch of caps in g followed through its\n"
+        "folds), one file each, OUTPUT with the state's index before the suffix\n"
+        "(osmofilm-arrested-0.nc, ...; sorted by front position).\n\n"
+        "Exit codes: 0 done, 1 --all found no state, 2 an error, 3 Newton failed.",
+    )
+    _add_parameter_options(ar, ARRESTED_RUN)
+    _add_model_option(ar, follows_guess=True)
+    _guess_option(ar, "osmofilm.arrested_state")
+    group = ar.add_argument_group("the guess run (without --guess)")
+    group.add_argument(
+        "--t-guess",
+        dest="t_guess",
+        type=_positive,
+        default=None,
+        metavar="T",
+        help=f"length of the guess run in units of T (default {ARRESTED_T_GUESS:g})",
+    )
+    group.add_argument(
+        "--length",
+        type=_positive,
+        default=None,
+        metavar="X",
+        help=f"domain [0, length] of the guess run in units of L (default {base.domain.length:g})",
+    )
+    group.add_argument(
+        "--geometry",
+        choices=GEOMETRIES,
+        default=None,
+        help="a planar film or an axisymmetric colony (default planar)",
+    )
+    group.add_argument(
+        "--h0max",
+        type=_drop_height,
+        default=None,
+        metavar="H",
+        help=f"apex height of the initial drop in units of h_a (default {base.initial.h0max:g}; "
+        "a wider drop may arrest on another state)",
+    )
+    group.add_argument(
+        "--mesh",
+        choices=("moving", "regrid"),
+        default=None,
+        help=f"mesh of the guess run (default {api['mesh']})",
+    )
+    ar.add_argument(
+        "--method",
+        choices=("auto", "pinned", "fixed"),
+        default=api["method"],
+        help="pinned: the front an unknown on nodes that move with it; fixed: Newton on the "
+        "guess's grid; auto: pinned for g > 0, fixed if it fails and for g = 0 "
+        f"(default {api['method']})",
+    )
+    _newton_options(ar, api["tol"], api["max_iter"])
+    every = ar.add_argument_group("every arrested state (--all)")
+    every.add_argument(
+        "--all",
+        action="store_true",
+        help="find every arrested state at --growth-rate, stable and unstable (needs g > 0)",
+    )
+    every.add_argument(
+        "--growth-rate-min",
+        dest="growth_rate_min",
+        type=_positive,
+        default=None,
+        metavar="G",
+        help="lowest g the branch is followed to (1/T; default g / 3)",
+    )
+    every.add_argument(
+        "--growth-rate-max",
+        dest="growth_rate_max",
+        type=_positive,
+        default=None,
+        metavar="G",
+        help="highest g the branch is followed to (1/T; default 3 g)",
+    )
+    every.add_argument(
+        "--end-margin",
+        dest="end_margin",
+        type=_non_negative,
+        default=many["end_margin"],
+        metavar="X",
+        help="states with their front this close to the domain end are left out (units of L; "
+        f"default {many['end_margin']:g})",
+    )
+    _output_option(ar, "osmofilm-arrested.nc", "the state")
+    ar.set_defaults(handler=_cmd_arrested)
+
+
+def _add_front(sub, parents) -> None:
+    api = _defaults_of(travelling_front)
+    fr = sub.add_parser(
+        "front",
+        allow_abbrev=False,
+        parents=parents,
+        help="solve for the front that travels at constant speed",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="The planar front that spreads (or recedes) at a constant speed v, by\n"
+        "Newton's method in its co-moving frame (osmofilm.travelling_front), from the\n"
+        "last state of a guess run (a moving-mesh run to --t-guess, shown with a\n"
+        "progress bar) or of --guess FILE.  The defaults are the main job's film\n"
+        "(--softness 1e4 --growth-rate 5.3e-6: v = 1.94e-5 L/T, a few seconds).\n"
+        "The file holds the profile in the co-moving frame; 'osmofilm continuation'\n"
+        "follows it in a parameter.\n\n"
+        "Exit codes: 0 done, 2 an error, 3 Newton or the guess run failed.",
+    )
+    _add_parameter_options(fr, FRONT_RUN)
+    _add_model_option(fr, follows_guess=True)
+    _guess_option(fr, "osmofilm.travelling_front")
+    fr.add_argument(
+        "--t-guess",
+        dest="t_guess",
+        type=_positive,
+        default=None,
+        metavar="T",
+        help=f"length of the guess run in units of T (default {FRONT_T_GUESS:g})",
+    )
+    fr.add_argument(
+        "--speed",
+        type=_nonzero,
+        default=None,
+        metavar="V",
+        help="initial speed of Newton in L/T (default: the guess's late front speed)",
+    )
+    for name, where in (("behind", "behind the front (in the film)"), ("ahead", "ahead of it")):
+        fr.add_argument(
+            f"--{name}",
+            type=_positive,
+            default=None,
+            metavar="X",
+            help=f"length of the co-moving domain {where} in units of L (default: see "
+            "osmofilm.travelling_front)",
+        )
+    fr.add_argument(
+        "--fine-spacing",
+        dest="fine_spacing",
+        type=_positive,
+        default=api["fine_spacing"],
+        metavar="DX",
+        help=f"grid spacing at the front in units of L (default {api['fine_spacing']:g})",
+    )
+    fr.add_argument(
+        "--stability",
+        action="store_true",
+        help="also compute the leading growth rate of perturbations (a few seconds more)",
+    )
+    _newton_options(fr, api["tol"], api["max_iter"])
+    _output_option(fr, "osmofilm-front.nc", "the front")
+    fr.set_defaults(handler=_cmd_front)
+
+
+def _add_continuation(sub, parents) -> None:
+    api = _defaults_of(continuation)
+    co = sub.add_parser(
+        "continuation",
+        allow_abbrev=False,
+        parents=parents,
+        help="follow an arrested state or a front in a parameter",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Pseudo-arclength continuation (osmofilm.continuation) of the arrested\n"
+        "state or travelling front in FILE (written by 'osmofilm arrested' or\n"
+        "'osmofilm front'; a file of 'osmofilm continuation' continues from its last\n"
+        "point) in --parameter towards --stop, through folds, with the stability\n"
+        "along the way; one progress line per point on stderr.  The model is the\n"
+        "start's.  For example:\n\n"
+        "  osmofilm front -o front.nc\n"
+        "  osmofilm continuation front.nc --parameter growth-rate --stop 8e-6\n\n"
+        "Exit codes: 0 done, 2 an error, 3 the branch ended early (written anyway).",
+    )
+    co.add_argument(
+        "file", type=Path, help="the start: a result of arrested, front or continuation"
+    )
+    co.add_argument(
+        "--parameter",
+        type=_parameter_name,
+        required=True,
+        metavar="NAME",
+        help="the parameter to vary: " + ", ".join(n.replace("_", "-") for n in Parameters.names()),
+    )
+    co.add_argument(
+        "--stop", type=_finite_float, required=True, metavar="X", help="its final value"
+    )
+    co.add_argument(
+        "--values",
+        type=_numbers,
+        default=[],
+        metavar="A,B,...",
+        help="values of the parameter to land on exactly on the way",
+    )
+    co.add_argument(
+        "--scale",
+        choices=("log", "linear"),
+        default=None,
+        help="steps in decades (log) or in multiples of the start value (linear); default "
+        "log for softness and growth-rate, linear otherwise",
+    )
+    for name, text in (
+        ("step", "first arclength step"),
+        ("max_step", "largest arclength step"),
+        ("min_step", "smallest arclength step"),
+    ):
+        co.add_argument(
+            _option(name),
+            dest=name,
+            type=_positive,
+            default=api[name],
+            metavar="DS",
+            help=f"{text} (decades for --scale log; default {api[name]:g})",
+        )
+    co.add_argument(
+        "--max-steps",
+        dest="max_steps",
+        type=_int_at_least(1),
+        default=api["max_steps"],
+        metavar="N",
+        help=f"most continuation steps (default {api['max_steps']})",
+    )
+    co.add_argument(
+        "--stability-every",
+        dest="stability_every",
+        type=_int_at_least(0),
+        default=api["stability_every"],
+        metavar="N",
+        help="the stability at every N-th point, folds and the last point (0: never; "
+        f"default {api['stability_every']})",
+    )
+    co.add_argument(
+        "--stop-at-fold", dest="stop_at_fold", action="store_true", help="end at the first fold"
+    )
+    co.add_argument(
+        "--tol",
+        type=_positive,
+        default=api["tol"],
+        help=f"corrector tolerance on the scaled residual (default {api['tol']:g})",
+    )
+    _output_option(co, "osmofilm-branch.nc", "the branch")
+    co.set_defaults(handler=_cmd_continuation)
+
+
+def _add_boundary(sub, parents) -> None:
+    api = _defaults_of(phase_boundary)
+    base = RunConfig()
+    bo = sub.add_parser(
+        "boundary",
+        allow_abbrev=False,
+        parents=parents,
+        help="the phase boundaries in g over softness",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Per softness the three phase boundaries in the growth rate\n"
+        "(osmofilm.phase_boundary): g_c of the default drop, g_arrest_max (above it no\n"
+        "stable arrested cap exists) and g_front (where a travelling front stops), with\n"
+        "every fold of the branch of arrested caps; one progress line per softness on\n"
+        "stderr, one result line per softness on stdout.  The default, one softness\n"
+        "(1e4), takes about ten seconds.\n\n"
+        "Exit codes: 0 done, 2 an error.",
+    )
+    bo.add_argument(
+        "--softness",
+        type=_softness_values,
+        default=np.array([1e4]),
+        metavar="VALUES",
+        help="the softnesses: 'a,b,c', 'log:START:STOP:N' (powers of ten) or "
+        "'lin:START:STOP:N' (default 1e4)",
+    )
+    _add_parameter_options(bo, {}, skip=("softness", "growth_rate"))
+    _add_model_option(bo)
+    growth = bo.add_argument_group("the branch in g (1/T)")
+    for name, text in (
+        ("growth_rate_start", "g of the seeds, the arrested states the branch starts from"),
+        ("growth_rate_min", "lowest g tried for a seed"),
+        ("growth_rate_max", "highest g the branch is followed to"),
+    ):
+        growth.add_argument(
+            _option(name),
+            dest=name,
+            type=_positive,
+            default=api[name],
+            metavar="G",
+            help=f"{text} (default {api[name]:g})",
+        )
+    growth.add_argument(
+        "--seed-time",
+        dest="seed_time",
+        type=_positive,
+        default=api["seed_time"],
+        metavar="T",
+        help=f"length of the seeds' guess runs in units of T (default {api['seed_time']:g})",
+    )
+    growth.add_argument(
+        "--end-margin",
+        dest="end_margin",
+        type=_non_negative,
+        default=api["end_margin"],
+        metavar="X",
+        help="the branch ends where the front comes this close to the domain end (units of L; "
+        f"default {api['end_margin']:g})",
+    )
+    growth.add_argument(
+        "--max-steps",
+        dest="max_steps",
+        type=_int_at_least(1),
+        default=api["max_steps"],
+        metavar="N",
+        help=f"most continuation steps per softness (default {api['max_steps']})",
+    )
+    bo.add_argument(
+        "--length",
+        type=_positive,
+        default=base.domain.length,
+        metavar="X",
+        help=f"domain of the seeds' guess runs in units of L (default {base.domain.length:g})",
+    )
+    bo.add_argument(
+        "--geometry",
+        choices=GEOMETRIES,
+        default="planar",
+        help="planar films, or round colonies (radial; the fronts stay planar); default planar",
+    )
+    bo.add_argument(
+        "--no-front",
+        dest="front",
+        action="store_false",
+        help="leave out g_front (saves 2.5-5 s per softness)",
+    )
+    bo.add_argument(
+        "--no-film-seed",
+        dest="film_seed",
+        action="store_false",
+        help="do not seed from a wide film too (saves about 3 s per softness)",
+    )
+    bo.add_argument(
+        "--workers",
+        type=_int_at_least(1),
+        default=1,
+        metavar="N",
+        help="processes working on the softnesses at once (default 1)",
+    )
+    _output_option(bo, "osmofilm-boundary.nc", "the boundaries")
+    bo.set_defaults(handler=_cmd_boundary)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -679,6 +1707,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_sweep(sub, [_config_options(), sweep_t_end, quiet])
     _add_scenario(sub, [quiet])
+    _add_arrested(sub, [quiet])
+    _add_front(sub, [quiet])
+    _add_continuation(sub, [quiet])
+    _add_boundary(sub, [quiet])
     _add_plot(sub, [])
     _add_info(sub, [])
     _add_old_spellings(parser)
@@ -782,9 +1814,9 @@ def _interrupted_run(
 def _cmd_run(args) -> int:
     params = Parameters(**{name: getattr(args, name) for name in Parameters.names()})
     # A typo in an output path must fail now, not after the run.
-    check_writable(args.output)
+    _writable(args.output, "-o/--output")
     if args.checkpoint is not None:
-        check_writable(args.checkpoint)
+        _writable(args.checkpoint, "--checkpoint")
     trackers = [] if args.quiet else [ProgressBar()]
     if args.checkpoint is not None:
         trackers.append(Checkpoint(args.checkpoint, every=args.checkpoint_every))
@@ -807,7 +1839,8 @@ def _cmd_run(args) -> int:
 
 def _cmd_resume(args) -> int:
     code = 0
-    check_writable(args.file)
+    _writable(args.file, "file")
+    _read(args.file, state=True)  # a bad attribute is named with the file
     checkpoint = Checkpoint(args.file, every=args.checkpoint_every)
     trackers = [checkpoint]
     if not args.quiet:
@@ -848,7 +1881,7 @@ def _cmd_sweep(args) -> int:
             axes[name] = values
     if not axes:
         raise ValueError("give at least one parameter as an axis, e.g. --softness log:2:5:4")
-    check_writable(args.store / "sweep.nc")
+    _writable(args.store / "sweep.nc", "--store")
     settings = SweepSettings(
         t_end=args.t_end,
         config=_config(args).replace(stop=StopRules(when_arrested=True)),
@@ -893,7 +1926,7 @@ def _headless_figures() -> None:
 
 
 def _cmd_scenario(args) -> int:
-    check_writable(args.out / scenario_file_name(args.name, args.quick, args.domain))
+    _writable(args.out / scenario_file_name(args.name, args.quick, args.domain), "--out")
     ds, path = run_scenario(
         args.name,
         quick=args.quick,
@@ -915,26 +1948,41 @@ def _cmd_scenario(args) -> int:
 def _cmd_plot(args) -> int:
     _headless_figures()
     if args.output is not None:
-        check_writable(args.output)
+        _writable(args.output, "-o/--output")
+    _read(args.file)  # a bad attribute is named with the file
     print(f"wrote {plot_file(args.file, args.output, si=args.si).resolve()}")
     return 0
 
 
 def _cmd_info(args) -> int:
-
-    ds = load(args.file)
-    params = {k[6:]: v for k, v in ds.attrs.items() if k.startswith("param_")}
-    if "time" in ds.dims and "x" in ds.dims:
+    ds = _read(args.file, config=False)
+    attrs = ds.attrs
+    kind = attrs.get("kind")
+    version = attrs.get("osmofilm_version")
+    if kind in ("arrested_state", "travelling_front"):
+        what = kind.replace("_", " ")
+        method = f" ({attrs['steady_method']})" if "steady_method" in attrs else ""
         print(
-            f"{args.file}: osmofilm {ds.attrs.get('osmofilm_version')} run, "
-            f"{ds.sizes['time']} times x {ds.sizes['x']} nodes, "
-            f"{ds.attrs.get('grid_geometry', 'planar')} geometry"
+            f"{args.file}: osmofilm {version} {what}{method} of model "
+            f"{attrs.get('model', 'paper')!r}, {ds.sizes['x']} nodes, "
+            f"{attrs.get('grid_geometry', 'planar')} geometry"
         )
-        if any(k.startswith("config_") for k in ds.attrs):
+        _print_class(ds, args)
+        _print_parameters(ds)
+        if kind == "arrested_state":
+            print(_steady_summary(ds))
+        print(_si_state(ds))
+    elif "time" in ds.dims and "x" in ds.dims:
+        print(
+            f"{args.file}: osmofilm {version} run, "
+            f"{ds.sizes['time']} times x {ds.sizes['x']} nodes, "
+            f"{attrs.get('grid_geometry', 'planar')} geometry"
+        )
+        if any(k.startswith("config_") for k in attrs):
             try:
                 config = RunConfig.from_dataset(ds, source=args.file)
-            except ValueError as exc:  # say what is missing, and show the rest
-                print(f"configuration: unreadable: {exc}")
+            except (ValueError, TypeError) as exc:  # say what is wrong, and show the rest
+                print(f"configuration: unreadable: {_in_file(exc, args.file, attrs)}")
             else:
                 spacing = config.mesh.fine_spacing
                 print(
@@ -943,26 +1991,129 @@ def _cmd_info(args) -> int:
                     f"{'auto' if spacing is None else format(spacing, 'g')}), "
                     f"rtol {config.solver.rtol:g}, atol {config.solver.atol:g}"
                 )
-        check_file_parameters(ds.attrs, args.file)
-        print("parameters: " + ", ".join(f"{k} = {_number(v)}" for k, v in params.items()))
-        if "stored_fields" in ds.attrs:
+        _print_parameters(ds)
+        if "stored_fields" in attrs:
             print(
-                f"stored profiles: {ds.attrs['stored_fields']} (left out: "
-                f"{ds.attrs.get('omitted_fields', 'none')}); units: dimensionless, see "
+                f"stored profiles: {attrs['stored_fields']} (left out: "
+                f"{attrs.get('omitted_fields', 'none')}); units: dimensionless, see "
                 f"each variable's 'scale' (osmofilm.to_si converts to SI)"
             )
+        _print_class(ds, args)
         print(_summary(ds))
         print(_si_summary(ds))
     else:
-        kind = ds.attrs.get("scenario") or (
-            "sweep over " + ds.attrs["swept"] if "swept" in ds.attrs else "dataset"
+        what = attrs.get("scenario") or (
+            "sweep over " + attrs["swept"]
+            if "swept" in attrs
+            else str(kind).replace("_", " ")
+            if kind
+            else "dataset"
         )
         print(
-            f"{args.file}: osmofilm {ds.attrs.get('osmofilm_version')} {kind}; dims "
+            f"{args.file}: osmofilm {version} {what}; dims "
             + ", ".join(f"{k} = {v}" for k, v in ds.sizes.items())
         )
         print("variables: " + ", ".join(ds.data_vars))
+        if kind == "branch":
+            print(_branch_summary(ds))
+        elif kind == "phase_boundary":
+            for line in _boundary_lines(ds):
+                print(line)
+        if any(k.startswith("param_") for k in attrs):
+            _print_parameters(ds)
     return 0
+
+
+def _print_parameters(ds) -> None:
+    """The ``param_*`` attributes as they are and in SI (the default Scales)."""
+    params = {k[6:]: v for k, v in ds.attrs.items() if k.startswith("param_")}
+    print("parameters: " + ", ".join(f"{k} = {_number(v)}" for k, v in params.items()))
+    print(_si_parameters(params))
+
+
+#: SI conversion of the model units of the parameters (:func:`parameter_units`).
+_SI_KINDS = {
+    "1/T": ("rate", "1/s"),
+    "T": ("time", "s"),
+    "h_a": ("height", "m"),
+    "L": ("length", "m"),
+}
+
+
+def _si_parameters(params: dict) -> str:
+    """The parameters with a unit in SI (the default :class:`Scales`); softness also as
+    the shear modulus G' of the gel."""
+    from .model.parameters import parameter_units
+
+    scales = Scales()
+    parts = []
+    for name, value in params.items():
+        if name not in PARAMETER_INFO:  # a newer version's (warned about)
+            continue
+        value = float(value)
+        unit = parameter_units(name)
+        if name == "softness":
+            parts.append(
+                f"softness = {value:g} (shear modulus G' = {scales.shear_modulus(value):.4g} Pa)"
+            )
+        elif unit in _SI_KINDS:
+            kind, si = _SI_KINDS[unit]
+            parts.append(f"{name} = {scales.to_si(value, kind):.4g} {si}")
+    return (
+        f"parameters in SI (L = {scales.length * 1e6:.3g} um, T = {scales.time:.3g} s, "
+        f"h_a = {scales.height * 1e9:.3g} nm): " + ", ".join(parts) + "; the others are "
+        "dimensionless"
+    )
+
+
+def _print_class(ds, args) -> None:
+    """The class of a result and its spreading speed: an arrested state's and a front's
+    from the solver; a run's as stored (``verdict_*``) or from its front over time
+    (:func:`osmofilm.verdict`; with ``--verdict`` asking the steady solvers)."""
+    from .study.analysis import spreading_speed, verdict
+
+    attrs = ds.attrs
+    kind = attrs.get("kind")
+    if kind == "arrested_state":
+        print(
+            f"class: arrested (steady solver: {attrs.get('steady_stability', '?')}, leading "
+            f"growth rate {_rate(float(attrs.get('steady_leading_growth_rate', math.nan)))}); "
+            "spreading speed: 0 (a steady state)"
+        )
+        return
+    if kind == "travelling_front":
+        speed = float(attrs["front_speed"])
+        regime = "spreading" if speed > 0 else "receding"
+        stability = f", {attrs['front_stability']}" if "front_stability" in attrs else ""
+        print(f"class: {regime} (travelling front{stability}); spreading speed: {_speed_si(speed)}")
+        return
+    if "verdict_regime" in attrs:
+        print(
+            f"class: {attrs['verdict_regime']} ({attrs.get('verdict_source', '?')}: "
+            f"{attrs.get('verdict_reason', '?')}; stored in the file)"
+        )
+    else:
+        judged = verdict(ds, steady=args.verdict)
+        hint = "" if args.verdict else "; --verdict asks the steady solvers"
+        print(f"class: {judged.regime} ({judged.source}: {judged.reason}{hint})")
+    fit = spreading_speed(observables(ds) if "front_position" not in ds else ds)
+    if not math.isfinite(fit.speed):
+        print(f"spreading speed: not measured ({fit.samples} front positions in the late window)")
+    else:
+        print(
+            f"spreading speed: {_speed_si(fit.speed)} +- {fit.error:.2g} over t = "
+            f"{fit.window_start:.4g} ... {fit.window_end:.4g} ({fit.samples} times, "
+            f"{'steady' if fit.steady else 'not steady'})"
+        )
+
+
+def _si_state(ds) -> str:
+    """The front and the height of a steady solution in SI (the default Scales)."""
+    obs, scales = observables(ds), Scales()
+    front = float(obs.front_position[0]) * scales.length
+    h_max = float(obs.h_max[0]) * scales.height
+    where = " (co-moving)" if ds.attrs.get("kind") == "travelling_front" else ""
+    return f"in SI: front at {front * 1e3:.4g} mm{where}, h_max = {h_max * 1e6:.4g} um"
 
 
 def _number(value) -> str:
@@ -977,7 +2128,16 @@ def _check_node_count(parser: argparse.ArgumentParser, args) -> None:
     """Refuse a --fine-spacing or --length whose grid would exceed
     :data:`osmofilm.defaults.MAX_NODES`, naming the option, the count and the limit."""
     base = RunConfig()
-    mesh = MeshSettings(args.mesh, fine_spacing=args.fine_spacing)
+    try:
+        mesh = MeshSettings(args.mesh, fine_spacing=args.fine_spacing)
+    except ValueError:  # the layout's own check: trigger * band must exceed 4 fine spacings
+        reach = base.mesh.trigger * base.mesh.band
+        parser.error(
+            f"argument --fine-spacing: must be <= {reach / 4:g} (the front moves up to "
+            f"{reach:g} L from the centre of the fine band, {base.mesh.band:g} L wide, before "
+            f"the mesh follows it, and that must span at least 4 fine cells), got "
+            f"{args.fine_spacing:g}"
+        )
     if args.command == "run":  # the spacing 'auto' takes for this film
         mesh = mesh.resolved(Parameters(growth_rate=args.growth_rate))
     layout, limit = mesh.layout(), defaults.MAX_NODES
@@ -1131,6 +2291,8 @@ def main(argv=None) -> int:
         _check_drop_fits(_subparser(parser, "run"), args.length, args.h0max)
     if args.command in ("run", "sweep"):
         _check_node_count(_subparser(parser, args.command), args)
+    if hasattr(args, "max_height"):
+        _check_heights(_subparser(parser, args.command), args)
     with _sigterm_interrupts(), _warnings_as_lines():
         try:
             return args.handler(args)
