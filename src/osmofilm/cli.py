@@ -141,19 +141,25 @@ class _OldSpelling(argparse.Action):
         setattr(namespace, self.dest, values)
 
 
-def _add_old_spellings(parser: argparse.ArgumentParser) -> None:
+#: Subcommands newer than 0.1: only their model parameters have old spellings.
+NEW_COMMANDS = ("arrested", "front", "continuation", "boundary")
+
+
+def _add_old_spellings(parser: argparse.ArgumentParser, parameters_only: bool = False) -> None:
     """Accept ``--name_with_underscores`` for every option ``--name-with-hyphens`` whose
     destination is ``name_with_underscores`` (the model parameters, ``--t_end``,
     ``--fine_spacing``, ``--checkpoint_every``, ``--time_limit``: the spellings of
     osmofilm 0.1), in ``parser`` and all its subcommands."""
     for action in list(parser._actions):
         if isinstance(action, argparse._SubParsersAction):
-            for sub in action.choices.values():
-                _add_old_spellings(sub)
+            for name, sub in action.choices.items():
+                _add_old_spellings(sub, parameters_only=name in NEW_COMMANDS)
             continue
         old = f"--{action.dest}"
         new = _option(action.dest)
         if "_" not in action.dest or new not in action.option_strings:
+            continue
+        if parameters_only and action.dest not in Parameters.names():
             continue
         if isinstance(action, argparse._StoreTrueAction):  # flags are newer than 0.1
             continue
@@ -234,7 +240,8 @@ def _add_model_option(parser: argparse.ArgumentParser, follows_guess: bool = Fal
 def _check_heights(parser: argparse.ArgumentParser, args) -> None:
     """--max-height must exceed --onset-height: a usage error naming the option typed
     (and the other's value, default or typed)."""
-    if not hasattr(args, "max_height") or isinstance(args.max_height, str):  # sweeps: later
+    pair = (getattr(args, "max_height", None), getattr(args, "onset_height", None))
+    if not all(isinstance(v, float) for v in pair):  # sweeps: values as text, read later
         return
     high, low = float(args.max_height), float(args.onset_height)
     if high > low:
@@ -2094,8 +2101,9 @@ def _print_class(ds, args) -> None:
         )
     else:
         judged = verdict(ds, steady=args.verdict)
-        hint = "" if args.verdict else "; --verdict asks the steady solvers"
-        print(f"class: {judged.regime} ({judged.source}: {judged.reason}{hint})")
+        why = judged.reason if args.verdict else "its front over time; --verdict asks the "
+        why = why + ("" if args.verdict else "steady solvers")
+        print(f"class: {judged.regime} ({judged.source}: {why})")
     fit = spreading_speed(observables(ds) if "front_position" not in ds else ds)
     if not math.isfinite(fit.speed):
         print(f"spreading speed: not measured ({fit.samples} front positions in the late window)")
@@ -2272,7 +2280,10 @@ def main(argv=None) -> int:
     run.nc: osmofilm ... run, 6 times x ... nodes, planar geometry
     configuration: domain [0, 300], mesh 'moving' (fine spacing 0.125), rtol 1e-06, atol 1e-06
     parameters: softness = 10000, growth_rate = 5.3e-06, ...
+    parameters in SI (...): softness = 10000 (shear modulus G' = 2000 Pa), growth_rate = 0.00793...
     stored profiles: h psi xi phi pressure (left out: chemical_potential osmotic_flux growth); ...
+    class: undecided (time stepping: its front over time; --verdict asks the steady solvers)
+    spreading speed: not measured (2 front positions in the late window)
     completed: t = 1000, ...
     in SI (L = 1.87 um, T = 0.000668 s, h_a = 100 nm): t = 0.6682 s ..., front r = 0.0898... mm, ...
     0
