@@ -1559,7 +1559,7 @@ def _add_boundary(sub, parents) -> None:
         "stable arrested cap exists) and g_front (where a travelling front stops), with\n"
         "every fold of the branch of arrested caps; one progress line per softness on\n"
         "stderr, one result line per softness on stdout.  The default, one softness\n"
-        "(1e4), takes about ten seconds.\n\n"
+        "(1e4), takes 10-15 s.\n\n"
         "Exit codes: 0 done, 2 an error.",
     )
     bo.add_argument(
@@ -1650,7 +1650,8 @@ def _add_boundary(sub, parents) -> None:
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``osmofilm`` command and its subcommands.
 
-    Subcommands ``run``, ``resume``, ``sweep``, ``scenario``, ``plot`` and
+    Subcommands ``run``, ``resume``, ``sweep``, ``scenario``, the steady solvers'
+    ``arrested``, ``front``, ``continuation`` and ``boundary``, ``plot`` and
     ``info`` (see ``osmofilm <command> --help``), each built by its own function
     from shared option groups (argparse ``parents``), so every option is declared
     once.  Option values are checked as they are parsed (model parameters by
@@ -1956,7 +1957,12 @@ def _cmd_plot(args) -> int:
     _headless_figures()
     if args.output is not None:
         _writable(args.output, "-o/--output")
-    _read(args.file)  # a bad attribute is named with the file
+    kind = _read(args.file).attrs.get("kind")  # a bad attribute is named with the file
+    if kind in ("branch", "phase_boundary"):
+        raise ValueError(
+            f"argument file: osmofilm plot does not draw a {kind.replace('_', ' ')} yet "
+            f"({args.file}); 'osmofilm info {args.file}' summarises it"
+        )
     print(f"wrote {plot_file(args.file, args.output, si=args.si).resolve()}")
     return 0
 
