@@ -107,6 +107,12 @@ def test_front_and_its_continuation(front_file, tmp_path, capsys):
         assert np.all(np.diff(ds.speed.values) > 0)  # a faster front at a higher g
     assert main(["info", str(branch)]) == 0
     assert "branch of the travelling front in growth_rate: reached" in capsys.readouterr().out
+    assert main(["plot", str(branch)]) == 2  # not drawn (yet), said in one line
+    err = capsys.readouterr().err
+    assert err == (
+        f"osmofilm: error: argument file: osmofilm plot does not draw a branch yet ({branch}); "
+        f"'osmofilm info {branch}' summarises it\n"
+    )
 
 
 def test_front_model_option_reaches_the_solver(tmp_path, capsys):
