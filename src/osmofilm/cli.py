@@ -159,7 +159,9 @@ def _add_old_spellings(parser: argparse.ArgumentParser, parameters_only: bool = 
         new = _option(action.dest)
         if "_" not in action.dest or new not in action.option_strings:
             continue
-        if parameters_only and action.dest not in Parameters.names():
+        if action.dest not in Parameters.names() and (
+            parameters_only or action.dest in _parameter_classes()
+        ):  # 0.1 spelt the paper's parameters and options only
             continue
         if isinstance(action, argparse._StoreTrueAction):  # flags are newer than 0.1
             continue
@@ -177,10 +179,38 @@ def _add_old_spellings(parser: argparse.ArgumentParser, parameters_only: bool = 
         )
 
 
+def _parameter_classes() -> dict:
+    """``{name: the parameter class that declares it}`` over every registered model's
+    parameters, the paper's first (a variant's own parameters get options too)."""
+    import dataclasses
+
+    from .model.spec import DEFAULT_MODEL, available_models, model_parameters
+
+    out = {}
+    for model in (DEFAULT_MODEL, *available_models()):
+        cls = model_parameters(model)
+        for f in dataclasses.fields(cls):
+            out.setdefault(f.name, cls)
+    return out
+
+
+def _models_with(name: str) -> list[str]:
+    """The registered models whose parameters include ``name``."""
+    from .model.spec import available_models, model_parameters
+
+    return [m for m in available_models() if name in model_parameters(m).names()]
+
+
 def _parameter_help(name: str) -> str:
-    info = PARAMETER_INFO[name]
+    import dataclasses
+
+    cls = _parameter_classes()[name]
+    info = next(f.metadata for f in dataclasses.fields(cls) if f.name == name)
     unit = "dimensionless" if info["unit"] == "1" else f"unit {info['unit']}"
-    return f"{info['meaning']}; symbol {info['symbol']}, {unit}"
+    text = f"{info['meaning']}; symbol {info['symbol']}, {unit}"
+    if name not in PARAMETER_INFO:
+        text += " (model " + ", ".join(map(repr, _models_with(name))) + ")"
+    return text
 
 
 class _Unset(float):
@@ -211,7 +241,7 @@ def _parameter_value(name: str):
                 )
             return value
         try:
-            Parameters(**{name: value, **others})
+            _parameter_classes()[name](**{name: value, **others})
         except ValueError as exc:
             raise argparse.ArgumentTypeError(str(exc).replace(f"{name} ", "", 1)) from None
         return value
@@ -274,15 +304,15 @@ def _add_parameter_options(
             "h_a, times in T)"
         )
     group = parser.add_argument_group(title)
-    base = Parameters()
-    for name in Parameters.names():
+    classes = _parameter_classes()
+    for name, cls in classes.items():
         if name in skip:
             continue
         flags = [_option(name)]
         if defaults is None:
             kind = dict(type=str, default=None, metavar="VALUES", help=_parameter_help(name))
         else:
-            default = defaults.get(name, getattr(base, name))
+            default = defaults.get(name, getattr(cls(), name))
             kind = dict(
                 type=_parameter_value(name),
                 default=_Unset(default),
@@ -796,20 +826,40 @@ def _log(args):
 
 
 def _parameters(args, guess=None, skip=()) -> Parameters:
-    """The parameters the options give: each typed option, else the ``guess`` file's
-    value, else the option's default (``skip``: not options of the command, defaults)."""
+    """The parameters the options give, of the class of the command's model (``--model``,
+    else the ``guess`` file's, else the paper's): each typed option, else the ``guess``
+    file's value, else the option's default (``skip``: not options of the command,
+    defaults).  An option of another model's parameter is refused, naming it."""
     from .model.parameters import parameters_of
+    from .model.spec import DEFAULT_MODEL, model_parameters
 
+    model = getattr(args, "model", None)
+    if model is None and guess is not None:
+        model = str(guess.attrs.get("model", DEFAULT_MODEL))
+    model = model or DEFAULT_MODEL
+    cls = model_parameters(model)
+    for name in _parameter_classes():
+        if name not in cls.names() and hasattr(args, name) and _typed(args, name):
+            raise ValueError(_foreign_parameter(name, model))
     known = None if guess is None else parameters_of(guess)
     values = {}
-    for name in Parameters.names():
-        if name in skip:
+    for name in cls.names():
+        if name in skip or not hasattr(args, name):
             continue
         value = getattr(args, name)
-        if known is not None and not _typed(args, name):
+        if known is not None and not _typed(args, name) and hasattr(known, name):
             value = getattr(known, name)
         values[name] = float(value)
-    return Parameters(**values)
+    return cls(**values)
+
+
+def _foreign_parameter(name: str, model: str) -> str:
+    """The message for a parameter option the chosen model does not have."""
+    owners = ", ".join(map(repr, _models_with(name)))
+    return (
+        f"argument {_option(name)}: not a parameter of model {model!r} "
+        f"(it is one of {owners}: add --model)"
+    )
 
 
 def _guess_of(args):
@@ -1820,7 +1870,7 @@ def _interrupted_run(
 
 
 def _cmd_run(args) -> int:
-    params = Parameters(**{name: getattr(args, name) for name in Parameters.names()})
+    params = _parameters(args)
     # A typo in an output path must fail now, not after the run.
     _writable(args.output, "-o/--output")
     if args.checkpoint is not None:
@@ -1877,11 +1927,16 @@ def _cmd_resume(args) -> int:
 
 def _cmd_sweep(args) -> int:
 
+    from .model.spec import model_parameters
+
+    cls = model_parameters(args.model)
     fixed, axes = {}, {}
-    for name in Parameters.names():
-        text = getattr(args, name)
+    for name in _parameter_classes():
+        text = getattr(args, name, None)
         if text is None:
             continue
+        if name not in cls.names():
+            raise ValueError(_foreign_parameter(name, args.model))
         values = _axis(name, text)
         if values.size == 1:
             fixed[name] = float(values[0])
@@ -1897,7 +1952,7 @@ def _cmd_sweep(args) -> int:
     )
     try:
         ds = sweep(
-            Parameters(**fixed),
+            cls(**fixed),
             store=args.store,
             settings=settings,
             workers=args.workers,
@@ -2045,33 +2100,35 @@ def _print_parameters(ds) -> None:
 
 
 #: SI conversion of the model units of the parameters (:func:`parameter_units`).
-_SI_KINDS = {
-    "1/T": ("rate", "1/s"),
-    "T": ("time", "s"),
-    "h_a": ("height", "m"),
-    "L": ("length", "m"),
-}
 
 
 def _si_parameters(params: dict) -> str:
     """The parameters with a unit in SI (the default :class:`Scales`); softness also as
-    the shear modulus G' of the gel."""
+    the shear modulus G' of the gel; a variant's parameters by their own units."""
+    from .io.results import MODEL_SCALES, model_scale_key
     from .model.parameters import parameter_units
 
     scales = Scales()
     parts = []
     for name, value in params.items():
-        if name not in PARAMETER_INFO:  # a newer version's (warned about)
+        try:
+            unit = parameter_units(name)
+        except ValueError:  # a newer version's (warned about)
             continue
         value = float(value)
-        unit = parameter_units(name)
         if name == "softness":
             parts.append(
                 f"softness = {value:g} (shear modulus G' = {scales.shear_modulus(value):.4g} Pa)"
             )
-        elif unit in _SI_KINDS:
-            kind, si = _SI_KINDS[unit]
-            parts.append(f"{name} = {scales.to_si(value, kind):.4g} {si}")
+            continue
+        try:
+            key = model_scale_key(unit)
+        except ValueError:
+            key = None
+        if key is not None:
+            _, factor, si = MODEL_SCALES[key]
+            if si != "1":
+                parts.append(f"{name} = {value * factor(scales):.4g} {si}")
     return (
         f"parameters in SI (L = {scales.length * 1e6:.3g} um, T = {scales.time:.3g} s, "
         f"h_a = {scales.height * 1e9:.3g} nm): " + ", ".join(parts) + "; the others are "

@@ -71,7 +71,7 @@ def test_info_of_an_arrested_state_gives_its_class_and_si_parameters(arrested_fi
     assert "class: arrested (steady solver: stable, leading growth rate -" in text
     assert "spreading speed: 0 (a steady state)" in text
     # g = 1.3e-6 / T with T = 0.668 ms; s = 1e4 is a gel of G' = 2e7 Pa / s.
-    assert "growth_rate = 0.001946 1/s" in text and "shear modulus G' = 2000 Pa" in text
+    assert "growth_rate = 0.001946 s-1" in text and "shear modulus G' = 2000 Pa" in text
     assert "max_height = 1.2e-05 m" in text and "relaxation_time = 0.005078 s" in text
     assert "in SI: front at 0.7124 mm" in text
 
@@ -328,4 +328,31 @@ def test_info_of_a_run_gives_class_speed_and_si_parameters(tmp_path, capsys):
     # the same speed in SI: L/T = 2.8 mm/s
     um_per_h = fit.speed * osmofilm.Scales().velocity * 1e6 * 3600
     assert f"({um_per_h:.4g} um/h) +- " in text
-    assert "growth_rate = 0.007932 1/s" in text and "onset_height = 2e-07 m" in text
+    assert "growth_rate = 0.007932 s-1" in text and "onset_height = 2e-07 m" in text
+
+
+def test_a_variant_s_parameters_are_options_of_its_model(tmp_path, capsys):
+    """--model surfactant takes the variant's own parameters (validated by its class, in
+    the file with its units, in SI in info); with another model they are refused, naming
+    the option."""
+    import xarray as xr
+
+    out = tmp_path / "surf.nc"
+    args = ["run", "--model", "surfactant", "--production-rate", "2e-5", "--t-end", "1e3"]
+    assert main(args + ["-o", str(out), "--quiet"]) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["model"] == "surfactant" and ds.attrs["param_production_rate"] == 2e-5
+        assert "surfactant" in ds
+    capsys.readouterr()
+    assert main(["info", str(out)]) == 0
+    assert "production_rate = 0.02993 s-1" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        main(["run", "--model", "surfactant", "--tension-drop", "1.5", "--t-end", "1e3"])
+    assert "argument --tension-drop: must be in the interval [0, 1), got 1.5" in (
+        capsys.readouterr().err
+    )
+    assert main(["run", "--production-rate", "2e-5", "--t-end", "1e3", "--quiet"]) != 0
+    assert (
+        "argument --production-rate: not a parameter of model 'paper' (it is one of "
+        "'surfactant': add --model)" in capsys.readouterr().err
+    )

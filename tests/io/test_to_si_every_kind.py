@@ -54,6 +54,14 @@ EXPECTED = {
     "gamma_hh_a/L^2": (lambda sc: sc.surface_tension * sc.height / sc.length**2, "Pa"),
     "gamma_hh_a^2/L": (lambda sc: sc.surface_tension * sc.height**2 / sc.length, "J m-1"),
     "gamma_hh_a^2": (lambda sc: sc.surface_tension * sc.height**2, "J"),
+    # the variant 'surfactant': energy per area, a diffusivity, and its amount, which
+    # stays relative to the saturation amount Gamma_sat (no SI value in the scales)
+    "gamma_hh_a^2/L^2": (lambda sc: sc.surface_tension * sc.height**2 / sc.length**2, "J m-2"),
+    "L^2/T": (lambda sc: sc.length**2 / sc.time, "m2 s-1"),
+    "Gamma_sat": (lambda sc: 1.0, "1"),
+    "Gamma_sat/T": (lambda sc: 1.0 / sc.time, "s-1"),
+    "Gamma_satL": (lambda sc: sc.length, "m"),
+    "Gamma_satL^2": (lambda sc: sc.length**2, "m2"),
 }
 #: a variable whose name has one of these words (h, final_h, h_max, case_xi) is a height
 HEIGHT_FIELDS = {"h", "xi", "psi"}
@@ -119,6 +127,20 @@ def _run():
     )
 
 
+def _surfactant_run(geometry="planar"):
+    """A run of the variant 'surfactant' (its fourth field, potential, source, amount)."""
+    from osmofilm.model.variants.surfactant import SurfactantParameters
+
+    return osmofilm.simulate(
+        SurfactantParameters(softness=1e4, growth_rate=5.3e-6, production_rate=1e-3),
+        1e3,
+        model="surfactant",
+        config=osmofilm.RunConfig(
+            domain=osmofilm.Domain(300.0, geometry), output=osmofilm.OutputSettings(count=4)
+        ),
+    )
+
+
 def _radial_run():
     params = Parameters(softness=1e4, growth_rate=5.3e-6)
     return osmofilm.simulate(
@@ -177,6 +199,8 @@ def arrested():
 KINDS = {
     "run": lambda arrested, tmp: _run(),
     "radial run": lambda arrested, tmp: _radial_run(),
+    "surfactant run": lambda arrested, tmp: _surfactant_run(),
+    "radial surfactant run": lambda arrested, tmp: _surfactant_run("radial"),
     "observables": lambda arrested, tmp: osmofilm.observables(_run()),
     "sweep": lambda arrested, tmp: _sweep(tmp / "store"),
     "arrested state": lambda arrested, tmp: arrested,

@@ -427,7 +427,8 @@ def parameter_units(name: str) -> str:
     Parameters
     ----------
     name : str
-        A :class:`Parameters` field name.
+        A :class:`Parameters` field name, or one of a registered model's own
+        parameter class.
 
     Returns
     -------
@@ -437,17 +438,25 @@ def parameter_units(name: str) -> str:
     Raises
     ------
     ValueError
-        ``name`` is no Parameters field.
+        ``name`` is no parameter of any registered model.
 
     Examples
     --------
     >>> from osmofilm.model.parameters import parameter_units
     >>> parameter_units("growth_rate"), parameter_units("diffusivity")
     ('1/T', '1')
+    >>> parameter_units("surface_diffusivity")  # of the variant 'surfactant'
+    'L^2/T'
     """
-    if name not in PARAMETER_INFO:
-        raise ValueError(unknown_parameter_message(name))
-    return PARAMETER_INFO[name]["unit"].split(" (")[0]
+    if name in PARAMETER_INFO:
+        return PARAMETER_INFO[name]["unit"].split(" (")[0]
+    from .spec import available_models, model_parameters
+
+    for model in available_models():  # a variant's own parameter
+        for f in fields(model_parameters(model)):
+            if f.name == name:
+                return f.metadata["unit"].split(" (")[0]
+    raise ValueError(unknown_parameter_message(name))
 
 
 def unknown_parameter_message(name: str) -> str:
