@@ -78,9 +78,7 @@ for name, (params, model) in cases.items():
 
 # The angle: passive drops on the rigid substrate, bare and saturated surface.
 rigid = dict(softness=1e-2, growth_rate=0.0)
-lines.append(
-    "passive drop h0max 30, t = 1e7: fitted angle bare / saturated (Gamma_0 = 1), ratio"
-)
+lines.append("passive drop h0max 30, t = 1e7: fitted angle bare / saturated (Gamma_0 = 1), ratio")
 angles = []
 for gamma0 in (0.0, 1.0):
     params = SurfactantParameters(**rigid, production_rate=0.0, initial_surfactant=gamma0)

@@ -683,6 +683,7 @@ def _add_scenario(sub, parents) -> None:
         + f" (default {DEFAULT_DOMAIN}; another choice writes <name>-<quick|full>-<domain>.nc)",
     )
     sc.add_argument("--no-plot", dest="plot", action="store_false", help="do not draw the figure")
+    _add_model_option(sc)
     sc.set_defaults(handler=_cmd_scenario)
 
 
@@ -1997,6 +1998,7 @@ def _cmd_scenario(args) -> int:
         workers=args.workers,
         progress=not args.quiet,
         domain=args.domain,
+        model=args.model,
     )
     print(f"wrote {path.resolve()}")
     if args.plot:

@@ -169,3 +169,58 @@ def test_the_cli_option_parses_and_reaches_run_scenario(monkeypatch, tmp_path, c
     argv = ["scenario", "fig3", "--domain", CENTRED, "--out", str(tmp_path), "--no-plot"]
     assert cli.main(argv) == 0
     assert seen["name"] == "fig3" and seen["domain"] == CENTRED
+
+
+def test_a_scenario_computes_with_the_model_it_is_given():
+    """model= reaches every sweep (its settings) and run (simulate's model=), with the
+    figure module's Parameters turned into the variant's class."""
+    from osmofilm.model.variants.surfactant import SurfactantParameters
+    from osmofilm.study.sweeps import SweepSettings
+
+    seen = []
+
+    def sweep(params, **kwargs):
+        seen.append((type(params), kwargs["settings"].model))
+
+    def run(params, t_end, **kwargs):
+        seen.append((type(params), kwargs.get("model")))
+        return osmofilm.simulate(osmofilm.Parameters(), 1.0, domain=osmofilm.Domain(50.0))
+
+    used = []
+    settings = SweepSettings(t_end=10.0)
+    scenarios._recording("sweep", used, sweep, "surfactant")["run_sweep"](
+        osmofilm.Parameters(), settings=settings
+    )
+    scenarios._recording("run", used, run, "surfactant")["run"](osmofilm.Parameters(), 1.0)
+    scenarios._recording("run", used, run)["run"](osmofilm.Parameters(), 1.0)
+    assert seen == [
+        (SurfactantParameters, "surfactant"),
+        (SurfactantParameters, "surfactant"),
+        (osmofilm.Parameters, None),
+    ]
+
+
+def test_a_model_names_the_file_and_steady_scenarios_refuse_one(monkeypatch, tmp_path):
+    calls = []
+    _stand_in_scenario(monkeypatch, calls)
+    ds, path = scenarios.run_scenario("fig2", out=tmp_path, progress=False, model="wetting-23")
+    assert path == tmp_path / "fig2-quick-wetting-23.nc"
+    assert osmofilm.load(path).attrs["model"] == "wetting-23"
+    for name in scenarios.STEADY_SCENARIOS:
+        with pytest.raises(ValueError, match="steady solvers with the paper's model only"):
+            scenarios.run_scenario(name, out=tmp_path, model="wetting-23")
+    with pytest.raises(ValueError, match="model must be one of"):
+        scenarios.run_scenario("fig2", out=tmp_path, model="wetting-32")
+
+
+def test_the_steady_scenarios_are_those_whose_figures_run_steady_solvers():
+    import inspect
+
+    from osmofilm.study import figures
+
+    steady = ("phase_boundary", "speed_curve", "verdict", "arrested_state", "travelling_front")
+    for scenario in scenarios.SCENARIOS.values():
+        module = inspect.getmodule(scenario.build)
+        uses = any(word in inspect.getsource(module) for word in steady)
+        assert uses == (scenario.name in scenarios.STEADY_SCENARIOS), scenario.name
+    assert figures  # the package the modules come from

@@ -15,6 +15,7 @@ ranges), and runs on one of the named domain choices of
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -24,6 +25,7 @@ import xarray as xr
 from ..defaults import SCENARIO_OUT
 from ..hints import unknown_name_message
 from ..io.results import save
+from ..model.spec import DEFAULT_MODEL, model_parameters
 from ..run.config import RunConfig, numerics_summary
 from ..run.driver import simulate
 from ..version import __version__
@@ -157,11 +159,30 @@ def scenario_file_name(name: str, quick: bool = True, domain: str = DEFAULT_DOMA
     return f"{stem}.nc" if domain == DEFAULT_DOMAIN else f"{stem}-{domain}.nc"
 
 
-def _recording(runs: str | None, used: list, inner: Callable | None = None) -> dict:
+#: The scenarios whose data come (also) from the steady solvers (verdicts, phase
+#: boundaries, travelling fronts), which run the paper's model: no ``model=`` for them.
+STEADY_SCENARIOS = frozenset({"fig4", "fig4-boundary", "fig4-cases", "fig4-radial", "fig4-regions"})
+
+
+def _in_model(params, model: str):
+    """``params`` (the paper's class, as a figure module builds them) as parameters of
+    ``model``'s class: a variant's class extends the paper's, its own parameters at
+    their defaults."""
+    from ..model.spec import model_parameters
+
+    cls = model_parameters(model)
+    if params is None or isinstance(params, cls):
+        return params
+    return cls(**params.as_dict())
+
+
+def _recording(
+    runs: str | None, used: list, inner: Callable | None = None, model: str = DEFAULT_MODEL
+) -> dict:
     """Keyword arguments for a scenario's ``build`` that pass its sweeps (``run_sweep``)
     or runs (``run``) through ``inner`` (default :func:`osmofilm.sweep
     <osmofilm.study.sweeps.driver.sweep>` or :func:`osmofilm.simulate`), noting the
-    numerics of each in ``used``."""
+    numerics of each in ``used``, and computing with ``model``."""
     if runs == "sweep":
         from .sweeps.driver import sweep
 
@@ -171,6 +192,13 @@ def _recording(runs: str | None, used: list, inner: Callable | None = None) -> d
             settings = kwargs.get("settings")
             if settings is not None:
                 used.append(numerics_summary(settings.t_end, settings.config))
+                if model != DEFAULT_MODEL:
+                    kwargs["settings"] = dataclasses.replace(settings, model=model)
+            if model != DEFAULT_MODEL:
+                if args:
+                    args = (_in_model(args[0], model), *args[1:])
+                if "base" in kwargs:
+                    kwargs["base"] = _in_model(kwargs["base"], model)
             return sweep(*args, **kwargs)
 
         return {"run_sweep": recording_sweep}
@@ -178,6 +206,12 @@ def _recording(runs: str | None, used: list, inner: Callable | None = None) -> d
         run = inner or simulate
 
         def recording_run(*args, **kwargs):
+            if model != DEFAULT_MODEL:
+                kwargs["model"] = model
+                if args:
+                    args = (_in_model(args[0], model), *args[1:])
+                if "params" in kwargs:
+                    kwargs["params"] = _in_model(kwargs["params"], model)
             ds = run(*args, **kwargs)
             config = RunConfig.from_dataset(ds)
             used.append(numerics_summary(config.t_end, config))
@@ -194,6 +228,7 @@ def run_scenario(
     workers: int = 2,
     progress: bool = True,
     domain: str = DEFAULT_DOMAIN,
+    model: str = DEFAULT_MODEL,
 ) -> tuple[xr.Dataset, Path]:
     """Run scenario ``name`` and write ``out/<name>-<quick|full>.nc``; returns (dataset, path).
 
@@ -224,6 +259,11 @@ def run_scenario(
         'half-2000' (default: [0, 2000] with the mirror end at the drop's
         centre) or 'centred-2000' (the drop centred on [-1000, 1000], computed on
         [0, 1000]).
+    model : str
+        A registered model (default the paper's): every simulation and sweep of the
+        scenario computes with it (a variant's own parameters at their defaults), and
+        the file is ``<name>-<quick|full>[-<domain>]-<model>.nc``.  Scenarios that run
+        steady solvers (:data:`STEADY_SCENARIOS`) compute with the paper's model only.
 
     Returns
     -------
@@ -269,6 +309,14 @@ def run_scenario(
         raise ValueError(unknown_name_message("scenario", name, SCENARIOS))
     scenario = SCENARIOS[name]
     file_name = scenario_file_name(name, quick, domain)  # checks the domain's name
+    model_parameters(model)  # an unknown model fails here, naming the known ones
+    if model != DEFAULT_MODEL:
+        if scenario.runs is None or name in STEADY_SCENARIOS:
+            raise ValueError(
+                f"scenario {name!r} runs the steady solvers with the paper's model only; "
+                f"model={model!r} applies to the scenarios of simulations and sweeps"
+            )
+        file_name = file_name[: -len(".nc")] + f"-{model}.nc"
     out = Path(out)
     resolution = "quick" if quick else "full"
     used: list[str] = []
@@ -278,9 +326,10 @@ def run_scenario(
         workers,
         progress,
         domain=domain,
-        **_recording(scenario.runs, used),
+        **_recording(scenario.runs, used, model=model),
     )
     ds.attrs.update(
+        model=model,
         scenario=name,
         figure=scenario.figure,
         description=scenario.description,
