@@ -141,10 +141,13 @@ def plot_dataset(ds: xr.Dataset, si: bool = False):
 
 
 def stamp(fig, ds):
-    """Write what made a scenario's figure along its bottom edge: the scenario, quick
+    """Write what made a scenario's figure under its bottom edge: the scenario, quick
     or full, its domain choice (if it has one), its runs' numerics (t_end, mesh,
     tolerances) and the osmofilm version (from the dataset's attributes; returns
     ``fig``).
+
+    The line hangs below the figure's area, so that it covers no axis label; a figure
+    saved with ``bbox_inches="tight"`` (as :func:`plot_file` saves it) includes it.
 
     Examples
     --------
@@ -169,5 +172,5 @@ def stamp(fig, ds):
     if a.get("numerics"):
         text += f": {a['numerics']}"
     text += f"; osmofilm {a.get('osmofilm_version', '?')}"
-    fig.text(0.995, 0.002, text, ha="right", va="bottom", fontsize=7, color="0.35")
+    fig.text(0.995, -0.005, text, ha="right", va="top", fontsize=7, color="0.35")
     return fig

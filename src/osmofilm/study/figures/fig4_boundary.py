@@ -24,7 +24,14 @@ from ..sweeps import sweep
 from . import fig4
 from .style import G_LABEL, S_LABEL, V_LABEL, pyplot, regime_legend, regime_markers
 
-__all__ = ["build", "draw", "boundary_softness", "curve_growth_rates", "side_of_boundary"]
+__all__ = [
+    "build",
+    "draw",
+    "boundary_softness",
+    "cell_counts",
+    "curve_growth_rates",
+    "side_of_boundary",
+]
 
 NAME = "fig4-boundary"
 #: What ``build`` runs (``osmofilm.study.scenarios.run_scenario`` records their numerics):
@@ -199,6 +206,32 @@ def build(
     return ds
 
 
+def cell_counts(attrs) -> str:
+    """The line under panel (a)'s title: how the time-stepped cells compare with g_c(s).
+
+    Parameters
+    ----------
+    attrs : dict
+        A fig4-boundary dataset's attributes (``agree``, ``disagree``,
+        ``undecided_answered``; '?' for a missing one).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> from osmofilm.study.figures.fig4_boundary import cell_counts
+    >>> cell_counts({"agree": 72, "disagree": 0, "undecided_answered": 8})
+    "time stepping: 72 cells on g_c's side, 0 off it; 8 undecided, classed by g_c"
+    """
+    a = {k: attrs.get(k, "?") for k in ("agree", "disagree", "undecided_answered")}
+    return (
+        f"time stepping: {a['agree']} cells on g_c's side, {a['disagree']} off it; "
+        f"{a['undecided_answered']} undecided, classed by g_c"
+    )
+
+
 def draw(ds: xr.Dataset):
     """The time-stepped classes of the cells and the boundary g_c(s) over them.
 
@@ -259,13 +292,12 @@ def draw(ds: xr.Dataset):
         yscale="log",
         xlabel=S_LABEL,
         ylabel=G_LABEL,
-        title=(
-            f"(a) arrest boundary by continuation: {ds.attrs.get('agree', '?')} cells agree, "
-            f"{ds.attrs.get('disagree', '?')} contradict, "
-            f"{ds.attrs.get('undecided_answered', '?')} undecided answered"
-        ),
+        ylim=(growth.min() / 2.5, 2.5 * growth.max()),  # room for the legends
     )
-    legend = regime_legend(ax, regime, loc="upper left", fontsize=8)
+    ax.set_title(
+        f"(a) the arrest boundary g_c(s) by continuation\n{cell_counts(ds.attrs)}", fontsize=10
+    )
+    legend = regime_legend(ax, regime, loc="upper left", fontsize=8, colour="k")
     if legend is not None:
         ax.add_artist(legend)
     ax.legend(handles=lines, loc="lower right", fontsize=8)  # the boundary, contradictions
@@ -297,6 +329,9 @@ def _draw_speed_curves(ax, ds: xr.Dataset) -> None:
         xscale="log",
         xlabel=S_LABEL,
         ylabel=V_LABEL,
-        title="(b) v(s): lines travelling fronts (continuation), dots time stepping",
+    )
+    ax.set_title(
+        "(b) front speed v(s)\nlines: travelling fronts (continuation); dots: time stepping",
+        fontsize=10,
     )
     ax.legend(fontsize=8)

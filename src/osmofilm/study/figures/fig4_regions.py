@@ -318,6 +318,7 @@ def draw(ds: xr.Dataset):
         yscale="log",
         xlabel=S_LABEL,
         ylabel=G_LABEL,
+        ylim=(growth.min() / 2.5, 2.5 * growth.max()),  # room for the legends
         title=(
             f"(a) regions (grey: a cusp of the fold set lies in the span); Fig. 4 cells: "
             f"{ds.attrs.get('agree', '?')} on g_c's side, {ds.attrs.get('disagree', '?')} not, "
@@ -325,7 +326,7 @@ def draw(ds: xr.Dataset):
             f"{ds.attrs.get('in_bistable_band', '?')} in the bistable band"
         ),
     )
-    legend = regime_legend(ax, regime, loc="upper left", fontsize=8)
+    legend = regime_legend(ax, regime, loc="upper left", fontsize=8, colour="k")
     if legend is not None:
         ax.add_artist(legend)
     ax.legend(handles=lines, loc="lower right", fontsize=8, ncol=2)

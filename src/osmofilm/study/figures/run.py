@@ -166,10 +166,47 @@ def draw_run(ds: xr.Dataset, si: bool = False):
     axes[0, 2].set(
         xlim=xlim, xlabel=u["x"][1], ylabel=u["flux"][1], title="osmotic flux into the film"
     )
+    _flux_range(axes[0, 2], j_o[pick] * fj, times[pick], ds.x.values <= xmax, ft, t_unit)
     _time_panels(axes[1], obs, u, geometry_of(ds) == "radial")
     fig.suptitle(f"{_params_title(ds)} ({ds.attrs.get('status')})")
     fig.tight_layout()
     return fig
+
+
+#: The flux panel's range is that of the profiles after this fraction of the run.
+FLUX_RANGE_AFTER = 1e-2
+
+
+def _flux_range(ax, flux, times, shown, ft, t_unit) -> None:
+    """Set the flux panel's y range to that of the profiles at t >= FLUX_RANGE_AFTER *
+    t_last (inside the x range shown), and say so when earlier ones are clipped.
+
+    The first profiles carry the spike of the initial drop's relaxation (t = 0: about
+    70 times the fluxes of the growing film), which would flatten every later curve.
+    ``flux``: the drawn profiles, shape (K, N); ``times``: theirs (units of T);
+    ``shown``: the nodes inside the x range; ``ft``, ``t_unit``: the time axis' factor
+    and unit.
+    """
+    late = times >= FLUX_RANGE_AFTER * times[-1]
+    if late.all() or not late.any():
+        return
+    values = flux[:, shown]
+    lo, hi = float(values[late].min()), float(values[late].max())
+    lo, hi = min(lo, 0.0), max(hi, 0.0)
+    pad = 0.08 * (hi - lo) if hi > lo else 1.0
+    if values[~late].min() < lo - pad or values[~late].max() > hi + pad:
+        ax.set_ylim(lo - pad, hi + pad)
+        first = float(times[late][0]) * ft
+        ax.text(
+            0.98,
+            0.03,
+            f"range of t ≥ {first:.3g} {t_unit}; earlier curves clipped",
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            fontsize=7,
+            color="0.3",
+        )
 
 
 def _time_panels(axes, obs, u, radial=False):

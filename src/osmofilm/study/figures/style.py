@@ -68,7 +68,7 @@ def pyplot():
     return plt
 
 
-def regime_legend(ax, regimes, loc="best", fontsize=7, **kwargs):
+def regime_legend(ax, regimes, loc="best", fontsize=7, colour=None, **kwargs):
     """Add legend entries for the regime markers that occur in ``regimes``.
 
     Parameters
@@ -79,6 +79,10 @@ def regime_legend(ax, regimes, loc="best", fontsize=7, **kwargs):
         Regimes shown (any shape); one entry per distinct known regime.
     loc, fontsize, **kwargs :
         Passed to ``ax.legend``.
+    colour : colour, optional
+        The colour the points were drawn in by :func:`regime_markers` (edges, and the
+        faces of spreading and failed points), so that the entries look like them;
+        default: the colours of :data:`REGIME_STYLE`.
 
     Returns
     -------
@@ -94,14 +98,21 @@ def regime_legend(ax, regimes, loc="best", fontsize=7, **kwargs):
     >>> legend = regime_legend(ax, [["arrested", "spreading"], ["arrested", "arrested"]])
     >>> [t.get_text() for t in legend.get_texts()]
     ['spreading', 'arrested']
+    >>> legend = regime_legend(ax, ["spreading"], colour="k")  # points drawn in black
+    >>> legend.get_lines()[0].get_markerfacecolor()
+    'k'
     >>> pyplot().close(fig)
     """
     handles = []
     present = set(np.asarray(regimes).ravel().astype(str))
     for name, style in REGIME_STYLE.items():
         if name in present:
-            colour = "none" if name == "undecided" else None
-            handles.append(ax.plot([], [], color=colour, label=name, **style)[0])
+            if colour is not None:  # as regime_markers draws them
+                style = dict(style, mec=colour)
+                if name in ("spreading", "failed"):
+                    style["mfc"] = colour
+            line = "none" if name == "undecided" else None
+            handles.append(ax.plot([], [], color=line, label=name, **style)[0])
     if handles:
         return ax.legend(handles=handles, loc=loc, fontsize=fontsize, **kwargs)
     return None
