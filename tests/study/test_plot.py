@@ -65,8 +65,30 @@ def test_committed_file_renders_with_labelled_panels(path, tmp_path):
         out = tmp_path / "figure.png"
         fig.savefig(out, dpi=40)
         assert out.stat().st_size > 1000
+        _assert_no_text_overlaps(fig)
     finally:
         plt.close(fig)
+
+
+def _assert_no_text_overlaps(fig):
+    """The scenario's stamp covers no axis label or tick label, and no two panels' titles
+    meet (issue #34: fig4-boundary's did both)."""
+    renderer = fig.canvas.get_renderer()
+    fig.draw_without_rendering()
+    panels = _data_axes(fig)
+    titles = [(ax, ax.title.get_window_extent(renderer)) for ax in panels if ax.get_title().strip()]
+    for i, (a, box_a) in enumerate(titles):
+        for b, box_b in titles[i + 1 :]:
+            assert not box_a.overlaps(box_b), f"titles {a.get_title()!r} and {b.get_title()!r}"
+    if not fig.texts:
+        return
+    footer = fig.texts[-1].get_window_extent(renderer)
+    for ax in (ax for ax in panels if ax.axison):  # not a table's hidden axes
+        labels = [ax.xaxis.label, *ax.get_xticklabels()]
+        for label in labels:
+            if label.get_visible() and label.get_text().strip():
+                box = label.get_window_extent(renderer)
+                assert not footer.overlaps(box), f"the stamp covers {label.get_text()!r}"
 
 
 @pytest.mark.parametrize("name", ["fig3-quick.nc"])
@@ -175,3 +197,69 @@ def test_single_run_figure(tmp_path):
     out = plot_file(path, tmp_path / "run.png")
     assert out.stat().st_size > 1000
     plt.close("all")
+
+
+def test_fig4_boundary_legend_matches_the_points_and_its_counts_say_what_they_count():
+    from matplotlib.legend import Legend
+
+    fig = plot_dataset(load(DATA / "fig4-boundary-quick.nc"))
+    try:
+        ax = fig.axes[0]
+        legends = [c for c in ax.get_children() if isinstance(c, Legend)]
+        regimes = next(lg for lg in legends if "spreading" in [t.get_text() for t in lg.texts])
+        entry = regimes.get_lines()[[t.get_text() for t in regimes.texts].index("spreading")]
+        points = [
+            line for line in ax.get_lines() if line.get_marker() == "o" and len(line.get_xdata())
+        ]
+        assert points and all(
+            matplotlib.colors.same_color(p.get_markerfacecolor(), entry.get_markerfacecolor())
+            for p in points
+        )
+        title = ax.get_title()
+        assert "undecided answered" not in title
+        assert "cells on g_c's side" in title and "undecided, classed by g_c" in title
+    finally:
+        plt.close(fig)
+
+
+def test_run_figure_flux_range_is_that_of_the_growing_film_not_the_first_spike():
+    import osmofilm
+    from osmofilm.model.parameters import parameters_of
+    from osmofilm.model.physics import osmotic_flux
+
+    ds = osmofilm.simulate(
+        osmofilm.Parameters(softness=1e4, growth_rate=5.3e-6), 3e6, domain=osmofilm.Domain(600)
+    )
+    j_o = osmotic_flux(ds.pressure.values, ds.phi.values, parameters_of(ds))
+    fig = plot_dataset(ds)
+    try:
+        ax = fig.axes[2]
+        assert ax.get_title() == "osmotic flux into the film"
+        low, high = ax.get_ylim()
+        # the t = 0 spike (the initial drop's relaxation) is over 50 times the range ...
+        assert j_o[0].max() > 50 * high
+        # ... and the curves of the later half are inside it, filling it
+        lines = [line.get_ydata() for line in ax.get_lines() if len(line.get_ydata()) > 2]
+        x = ax.get_lines()[1].get_xdata()
+        shown = x <= ax.get_xlim()[1]
+        last = np.asarray(lines[-1])[shown]
+        assert low <= last.min() and last.max() <= high
+        assert last.max() > 0.5 * high
+        assert any("earlier curves clipped" in t.get_text() for t in ax.texts)
+    finally:
+        plt.close(fig)
+
+
+def test_flux_range_is_left_alone_when_no_early_curve_stands_out():
+    from osmofilm.study.figures.run import _flux_range
+
+    fig, ax = plt.subplots()
+    try:
+        flux = np.array([[0.0, 1.0, -0.5], [0.0, 1.2, -0.4], [0.0, 0.9, -0.6]])
+        for f in flux:
+            ax.plot([0.0, 1.0, 2.0], f)
+        before = ax.get_ylim()
+        _flux_range(ax, flux, np.array([0.0, 50.0, 100.0]), np.ones(3, bool), 1.0, "T")
+        assert ax.get_ylim() == before and not ax.texts
+    finally:
+        plt.close(fig)
