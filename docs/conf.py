@@ -89,7 +89,10 @@ intersphinx_disabled_reftypes = ["*"]
 
 html_theme = "furo"
 html_title = f"osmofilm {release}"
-html_static_path = []
+# osmofilm.css: no scroll bars on display equations that fit, and the gallery's
+# output wrapped rather than scrolled.
+html_static_path = ["_static"]
+html_css_files = ["osmofilm.css"]
 autosummary_generate = False
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import runpy
 import shutil
 import subprocess
@@ -268,3 +269,52 @@ def test_the_offline_extension_points_mathjax_at_its_own_copy():
     # The path is relative to _static, where the extension copies its MathJax.
     assert (Path(offline.__file__).parent / "static" / path).is_file()
     assert "build-finished" in events
+
+
+def test_the_api_page_lists_the_user_api_as_osmofilm_all_has_it():
+    """The sections before "From their modules" list exactly ``osmofilm.__all__``'s
+    functions and classes; the names after it are not in ``__all__`` (issue #34)."""
+    import types
+
+    import osmofilm
+
+    text = (ROOT / "docs" / "api" / "index.md").read_text()
+    user, rest = text.split("## From their modules", 1)
+    listed = [name.split(".")[-1] for name in re.findall(r"^\s+~osmofilm\.([\w.]+)$", user, re.M)]
+    public = {
+        name
+        for name in osmofilm.__all__
+        if not name.startswith("_") and not isinstance(getattr(osmofilm, name), types.ModuleType)
+    }
+    assert sorted(listed) == sorted(public)
+    others = re.findall(r"^\s+~osmofilm\.([\w.]+)$", rest.split("## The modules")[0], re.M)
+    assert others and not {name.split(".")[-1] for name in others} & set(osmofilm.__all__)
+
+
+def test_the_quickstart_names_every_scenario():
+    from osmofilm.study.scenarios import SCENARIOS
+
+    text = (ROOT / "docs" / "quickstart.md").read_text()
+    part = text[text.index("osmofilm scenario NAME") :][:800]
+    assert [
+        name for name in SCENARIOS if re.search(rf"\b{re.escape(name)}\b(?!-)", part) is None
+    ] == []
+
+
+@site_build
+def test_the_model_page_states_the_radial_equations_and_styles_its_equations(site):
+    """Issue #34: the radial equations under the evolution equations (not only under
+    "Discretisation"), the biomass above Psi* explained, and the site's stylesheet (no
+    scroll bars on equations that fit, the gallery's output wrapped) on its pages."""
+    model = (site / "model.html").read_text()
+    round_colonies = model.index('id="round-colonies-axisymmetric-geometry"')
+    assert round_colonies < model.index('id="discretisation"')
+    section = model[round_colonies : model.index('id="why-films-grow-above-the-growth-cap"')]
+    assert r"\partial_t \Psi &amp;= -\frac{1}{r} \partial_r" in section
+    assert "biomass_overshoot.py" in model
+    assert 'href="_static/osmofilm.css' in model and 'class="math-wrapper' in model
+    css = (site / "_static" / "osmofilm.css").read_text()
+    assert re.search(r"\.math-wrapper\s*\{\s*overflow-y:\s*hidden", css)
+    assert re.search(r"\.sphx-glr-script-out pre\s*\{\s*white-space:\s*pre-wrap", css)
+    example = (site / "auto_examples" / "plot_06_circular_colony.html").read_text()
+    assert "sphx-glr-script-out" in example and "osmofilm.css" in example
