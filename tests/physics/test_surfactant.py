@@ -12,8 +12,8 @@ files and resumed runs that keep the fourth field."""
 import numpy as np
 import pytest
 
-from helpers import fd_jacobian, jacobian_error, residual
 import osmofilm
+from helpers import fd_jacobian, jacobian_error, residual
 from osmofilm.io.results import derive
 from osmofilm.model import physics
 from osmofilm.model.initial import State

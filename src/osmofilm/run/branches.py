@@ -24,6 +24,7 @@ import numpy as np
 import xarray as xr
 
 from ..model.parameters import Parameters, parameters_of
+from ..model.spec import DEFAULT_MODEL, checked_parameters
 from ..run.continuation import _arrested_seed, _weights, start_of
 from ..run.front import front_position
 from ..run.steady import STABILITY_HORIZON, pinned_stability, steady_dataset
@@ -148,6 +149,7 @@ def arrested_states(
     domain=None,
     horizon: float = STABILITY_HORIZON,
     log=None,
+    model: str | None = None,
 ) -> list[xr.Dataset]:
     """Every arrested state (steady finite cap) of ``params``, stable and unstable.
 
@@ -213,6 +215,9 @@ def arrested_states(
         Time horizon of the stability verdicts (units of T).
     log : callable, optional
         Called with a line of text per continuation point.
+    model : str, optional
+        A registered model (default: the seeds', else the paper's); the default seed
+        is a run of it, and every seed must be a state of it.
 
     Returns
     -------
@@ -252,6 +257,21 @@ def arrested_states(
     """
     if not isinstance(params, Parameters):
         raise ValueError(f"params must be an osmofilm.Parameters, got {type(params).__name__}")
+    if isinstance(seeds, xr.Dataset):
+        seeds = [seeds]
+    seeds = list(seeds)
+    recorded = [
+        str(seed.attrs.get("model", DEFAULT_MODEL)) for seed in seeds if hasattr(seed, "attrs")
+    ]
+    if model is None:  # the seeds' model, else the paper's
+        model = recorded[0] if recorded else DEFAULT_MODEL
+    checked_parameters(params, model)
+    for seed in seeds:
+        if hasattr(seed, "attrs") and str(seed.attrs.get("model", DEFAULT_MODEL)) != model:
+            raise ValueError(
+                f"model={model!r}, but a seed is a state of model "
+                f"{seed.attrs.get('model', DEFAULT_MODEL)!r}"
+            )
     g = float(params.growth_rate)
     if not g > 0.0:
         raise ValueError(f"arrested_states needs g > 0, got growth_rate = {g!r}")
@@ -263,16 +283,13 @@ def arrested_states(
         )
     if not end_margin >= 0.0:
         raise ValueError(f"end_margin must be >= 0 (units of L), got {end_margin!r}")
-    if isinstance(seeds, xr.Dataset):
-        seeds = [seeds]
-    seeds = list(seeds)
     for seed in seeds:
         _check_seed(seed, params)
     if not default_seed and not seeds:
         raise ValueError("no seed: give seeds or leave default_seed=True")
     started = time.perf_counter()
     if default_seed:
-        seeds.insert(0, _arrested_seed(params, g, g_min, domain, log))
+        seeds.insert(0, _arrested_seed(params, g, g_min, domain, log, model=model))
     lam, lam_range = math.log10(g), (math.log10(g_min), math.log10(g_max))
     found = []
     for number, seed in enumerate(seeds):
