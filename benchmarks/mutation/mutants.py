@@ -37,6 +37,7 @@ D = "solve/dae.py"
 K = "solve/kernels.py"
 G = "solve/geometry.py"
 R = "io/results.py"
+S = "model/variants/surfactant.py"
 
 MUTANTS = [
     # -- the paper's model, as its file states it -----------------------------------------
@@ -150,8 +151,8 @@ MUTANTS = [
         "variation of a square-gradient term x1.02 (the Laplace pressure)",
         "generator",
         W,
-        "out += -w * grads[k].coefficient * self._div[k]",
-        "out += -1.02 * w * grads[k].coefficient * self._div[k]",
+        "out += -w * (1 if g.variable else g.coefficient) * self._div[k]",
+        "out += -1.02 * w * (1 if g.variable else g.coefficient) * self._div[k]",
     ),
     Mutant(
         "derivative by a fraction field: d/dPsi = 1.02 (1/h) d/dphi (Jacobian only)",
@@ -316,9 +317,9 @@ MUTANTS = [
         )
         for key, find in [
             ("h_a", '"h_a": ("h_a (adsorption-layer thickness)", lambda sc: sc.height, "m"),'),
-            ("L", 'lambda sc: sc.length, "m"),'),
+            ("L", '(lateral length scale)", lambda sc: sc.length, "m"),'),
             ("T", 'lambda sc: sc.time, "s"),'),
-            ("1/T", 'lambda sc: 1.0 / sc.time, "s-1"),'),
+            ("1/T", '"1/T": ("1/T (rate scale)", lambda sc: 1.0 / sc.time, "s-1"),'),
             ("L/T", 'lambda sc: sc.velocity, "m s-1"),'),
             ("h_a/T", 'lambda sc: sc.height / sc.time, "m s-1"),'),
             ("h_a/L", 'lambda sc: sc.height / sc.length, "1"),'),
@@ -327,8 +328,112 @@ MUTANTS = [
             ("gamma_hh_a^2/L", "lambda sc: sc.surface_tension * sc.height**2 / sc.length,"),
             ("h_aL^2", 'lambda sc: sc.height * sc.length**2, "m3"),'),
             ("gamma_hh_a^2", 'lambda sc: sc.surface_tension * sc.height**2, "J"),'),
+            ("gamma_hh_a^2/L^2", "lambda sc: sc.surface_tension * sc.height**2 / sc.length**2,"),
+            ("L^2/T", 'lambda sc: sc.length**2 / sc.time, "m2 s-1"),'),
+            ("Gamma_sat/T", '(surfactant production)", lambda sc: 1.0 / sc.time, "s-1"),'),
+            ("Gamma_satL", '(surfactant per unit width)", lambda sc: sc.length, "m"),'),
+            ("Gamma_satL^2", 'lambda sc: sc.length**2, "m2"),'),
         ]
     ],
+    # -- the variant 'surfactant': its terms and the field-dependent square gradient ------
+    Mutant(
+        "surfactant: tension drop b in the capillarity x1.02",
+        "model",
+        S,
+        '"capillarity": SquareGradient(1 - s["tension_drop"] * gamma, h + xi),',
+        '"capillarity": SquareGradient(1 - 1.02 * s["tension_drop"] * gamma, h + xi),',
+    ),
+    Mutant(
+        "surfactant: surface entropy M x1.02",
+        "model",
+        S,
+        '"surface": marangoni * ((gamma + GAMMA_EPS)',
+        '"surface": 1.02 * marangoni * ((gamma + GAMMA_EPS)',
+    ),
+    Mutant(
+        "surfactant: Marangoni mobility 3 h^2 Gamma / (2 eta) x1.02",
+        "model",
+        S,
+        "marangoni_mobility = 3 * h**2 * gamma / (2 * eta)",
+        "marangoni_mobility = 3.06 * h**2 * gamma / (2 * eta)",
+    ),
+    Mutant(
+        "surfactant: biomass carried by the Marangoni flow x1.02",
+        "model",
+        S,
+        '("psi", "surfactant_potential"): phi * marangoni_mobility,',
+        '("psi", "surfactant_potential"): 1.02 * phi * marangoni_mobility,',
+    ),
+    Mutant(
+        "surfactant: convective surface mobility 3 h Gamma^2 / eta x1.02",
+        "model",
+        S,
+        "3 * h * gamma**2 / eta",
+        "3.06 * h * gamma**2 / eta",
+    ),
+    Mutant(
+        "surfactant: surface diffusivity x1.02",
+        "model",
+        S,
+        '+ s["surface_diffusivity"] * gamma / marangoni,',
+        '+ 1.02 * s["surface_diffusivity"] * gamma / marangoni,',
+    ),
+    Mutant(
+        "surfactant: production x1.02",
+        "model",
+        S,
+        's["production_rate"] * -expm1(phi_eq - psi) * (1 - gamma),',
+        '1.02 * s["production_rate"] * -expm1(phi_eq - psi) * (1 - gamma),',
+    ),
+    Mutant(
+        "square gradient: |grad s|^2 of a field-dependent term x1.02 (numpy)",
+        "generator",
+        "model/grid.py",
+        "share = 0.5 * face_weights * step * step",
+        "share = 0.51 * face_weights * step * step",
+    ),
+    Mutant(
+        "square gradient: face tension of div(a grad s) x1.02 (numpy)",
+        "generator",
+        "model/grid.py",
+        "divs.append(divergence(0.5 * (a[:-1] + a[1:]) * face_weights * step, inverse_volumes))",
+        "divs.append(divergence(0.51 * (a[:-1] + a[1:]) * face_weights * step, inverse_volumes))",
+    ),
+    Mutant(
+        "square gradient: (da/du) sq / 2 in the variation x1.02",
+        "generator",
+        W,
+        "out += da / 2 * self._sq[k]",
+        "out += da / 1.96 * self._sq[k]",
+    ),
+    Mutant(
+        "square gradient: |grad s|^2 in the generated kernel x1.02",
+        "assembly",
+        K,
+        'f"            right_q{k} = 0.5 * face_weight[i] * step_s{k} * step_s{k}",',
+        'f"            right_q{k} = 0.51 * face_weight[i] * step_s{k} * step_s{k}",',
+    ),
+    Mutant(
+        "square gradient: Jacobian of |grad s|^2 x1.02",
+        "assembly",
+        D,
+        "q_right[:-1] = weight * step * inv_vol[:-1]",
+        "q_right[:-1] = 1.02 * weight * step * inv_vol[:-1]",
+    ),
+    Mutant(
+        "square gradient: Jacobian of div(a grad s) in a x1.02",
+        "assembly",
+        D,
+        "half_right[:-1] = 0.5 * weight * step * inv_vol[:-1]",
+        "half_right[:-1] = 0.51 * weight * step * inv_vol[:-1]",
+    ),
+    Mutant(
+        "regrid: a further field's amount x1.02 in the transfer",
+        "mesh",
+        "solve/regrid.py",
+        "name: interpolate_conservative(old, new, values, multiplicative=False)",
+        "name: 1.02 * interpolate_conservative(old, new, values, multiplicative=False)",
+    ),
     Mutant(
         "Scales: default velocity scale 2.8e-3 -> 2.85e-3 m/s",
         "to_si",
