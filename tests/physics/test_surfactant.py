@@ -309,3 +309,17 @@ def test_without_surfactant_the_arrested_state_is_the_paper_s():
     assert np.abs(mine.h.values - paper.h.values).max() < 1e-9 * paper.h.values.max()
     assert np.abs(mine.x.values - paper.x.values).max() < 1e-9 * paper.x.values.max()
     assert np.abs(mine.surfactant.values).max() < 1e-8
+
+
+def test_regrids_keep_the_surfactant_amount():
+    """mesh='regrid': the transfer onto each new grid keeps int Gamma (a conservative
+    interpolation, like h's and Psi's)."""
+    params = SurfactantParameters(
+        softness=1e4, growth_rate=5.3e-6, production_rate=0.0, initial_surfactant=0.2
+    )
+    ds = osmofilm.simulate(
+        params, 3e6, model="surfactant", mesh="regrid", domain=osmofilm.Domain(600.0)
+    )
+    assert ds.attrs["stats_regrids"] >= 2
+    amount = ds.surfactant_amount.values
+    np.testing.assert_allclose(amount, 0.2 * 600.0, rtol=1e-12)
