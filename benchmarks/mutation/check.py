@@ -38,6 +38,7 @@ from mutants import MUTANTS, Mutant  # noqa: E402
 FIRST = [
     "test_dae.py",
     "test_kernels.py",
+    "test_surfactant_terms.py",
     "test_passive.py",
     "test_radial.py",
     "test_mesh.py",
@@ -46,6 +47,7 @@ FIRST = [
     "test_growth_flux.py",
     "test_biomass_diffusion.py",
     "test_wetting_23.py",
+    "test_surfactant.py",
     "test_physical_range.py",
     "test_to_si_every_kind.py",
     "test_regression.py",

@@ -61,3 +61,25 @@ def test_the_checker_sees_a_dimensionless_time_named_time(files, tmp_path):
     ds.to_netcdf(old, encoding={name: {"_FillValue": None} for name in ds.coords})
     failures = _high_priority_failures(old)
     assert any("standard_name='time'" in f for f in failures), failures
+
+
+from test_to_si_every_kind import KINDS, arrested  # noqa: E402, F401  (the fixture, too)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "kind",
+    [*KINDS, pytest.param("phase boundary", marks=pytest.mark.xdist_group("boundary-1e4"))],
+)
+def test_every_result_kind_passes_the_checker(kind, request, tmp_path):
+    """Every kind of result osmofilm writes (runs of each model and geometry, their
+    observables, sweeps, steady states, fronts, branches, fold and speed curves, phase
+    boundaries, every scenario's file), dimensionless and in SI."""
+    if kind == "phase boundary":
+        ds = request.getfixturevalue("boundary_at_1e4")
+    else:
+        ds = KINDS[kind](request.getfixturevalue("arrested"), tmp_path)
+    path = osmofilm.save(ds, tmp_path / "result.nc")
+    si = osmofilm.save(osmofilm.to_si(osmofilm.load(path)), tmp_path / "si.nc")
+    assert _high_priority_failures(path) == [], "dimensionless"
+    assert _high_priority_failures(si) == [], "SI"

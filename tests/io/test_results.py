@@ -150,8 +150,9 @@ def test_every_units_string_parses_with_udunits(short_active_run, tmp_path):
             unit = cf_units.Unit(units)  # raises ValueError for strings UDUNITS cannot read
             if unit.is_time_reference():
                 references.setdefault(file, []).append(name)
-    # Only the SI time is a calendar time (CF needs "since"); durations are plain "s".
-    assert references == {si: ["time"]}
+    # No calendar time anywhere: the SI time is elapsed seconds, like the durations.
+    assert references == {}
+    assert _all_units(si)["t"] == "s"
     assert _all_units(si)["regrid_time"] == "s"
     assert cf_units.Unit(load(si)["pressure"].attrs["units"]) == cf_units.Unit("Pa")
 
@@ -188,8 +189,8 @@ def test_to_si_converts_with_the_scales(short_active_run):
         si.h.attrs["units"],
         si.pressure.attrs["units"],
         si.osmotic_flux.attrs["units"],
-    ) == ("m", "s since 1970-01-01 00:00:00", "m", "Pa", "m s-1")
-    assert si.time.attrs["standard_name"] == "time" and si.time.dtype == float
+    ) == ("m", "s", "m", "Pa", "m s-1")
+    assert "standard_name" not in si.time.attrs and si.time.dtype == float
     np.testing.assert_array_equal(si.phi.values, ds.phi.values)  # dimensionless: unchanged
     assert si.phi.attrs["units"] == "1"
     assert si.attrs["osmofilm_units"] == "SI"
@@ -353,3 +354,36 @@ def test_files_of_earlier_versions_still_load(short_active_run, tmp_path):
     old_style = load(tmp_path / "fig3-old.nc")
     assert old_style["time_arrest"].attrs["units"] == "T"
     assert to_si(old_style)["time_arrest"].attrs["units"] == "s"
+
+
+def test_a_file_converts_to_si_with_xarray_and_numpy_alone(short_active_run, tmp_path):
+    """A dimensionless file stands alone: each scaled variable carries the number that
+    makes it SI (si_factor, si_units), the file the scales' SI values and the units of
+    its parameters; value * si_factor is what to_si gives.  Its SI copy's time reads as
+    floats in plain xarray (elapsed seconds, not dates)."""
+    import xarray as xr
+
+    from osmofilm.io.results import to_si
+
+    path = save(short_active_run, tmp_path / "run.nc", fields="all")
+    expected = to_si(load(path))
+    with xr.open_dataset(path) as plain:
+        converted = 0
+        for name, var in plain.variables.items():
+            if "si_factor" not in var.attrs or str(name).startswith("checkpoint_"):
+                continue  # (an SI copy has no checkpoint state)
+            mine = var.values * var.attrs["si_factor"]
+            theirs = expected["time" if name == "t" else name]
+            np.testing.assert_allclose(mine, theirs.values, rtol=1e-14, err_msg=str(name))
+            assert var.attrs["si_units"] == theirs.attrs["units"], name
+            converted += 1
+        assert converted >= 10 and "si_factor" in plain["h"].attrs
+        assert plain.attrs["si_scale_length_m"] == pytest.approx(1.8708286933869708e-06)
+        units = dict(item.split(": ") for item in plain.attrs["parameter_units"].split("; "))
+        assert units["growth_rate"] == "1/T" and units["relaxation_time"] == "T"
+    si = save(expected, tmp_path / "si.nc")
+    with xr.open_dataset(si) as plain:
+        assert plain["t"].dtype == np.float64 and plain["t"].attrs["units"] == "s"
+        np.testing.assert_allclose(plain["t"].values, expected.time.values)
+        assert "si_factor" not in plain["h"].attrs and "si_scales_note" not in plain.attrs
+    assert load(si)["time"].attrs["units"] == "s"  # load names it time again

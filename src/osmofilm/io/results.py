@@ -645,9 +645,18 @@ def _for_file(ds: xr.Dataset, fields="default") -> xr.Dataset:
             )
     elif not isinstance(fields, str) or fields not in ("default", "all"):
         raise ValueError("fields applies to simulation results only")
+    dimensionless = out.attrs.get("osmofilm_units") != "SI"
+    scales = Scales()
     for name in list(out.variables):
         var = out.variables[name]
         attrs = _cf_attrs(var.attrs)
+        if "long_name" not in attrs and "standard_name" not in attrs:
+            attrs["long_name"] = _default_long_name(str(name))
+        if dimensionless and "scale" in attrs:  # the number that makes it SI, with its unit
+            key = _SCALE_BY_DESCRIPTION.get(str(attrs["scale"]))
+            if key is not None:
+                _, factor, si_units = MODEL_SCALES[key]
+                attrs.update(si_factor=float(factor(scales)), si_units=si_units)
         if var.dtype == np.int64 or var.dtype == np.uint64 or var.dtype.kind == "b":
             values = var.values
             if values.size and (
@@ -660,12 +669,107 @@ def _for_file(ds: xr.Dataset, fields="default") -> xr.Dataset:
             out = out.assign_coords({name: var})
         else:
             out[name] = var
+    if dimensionless:
+        out.attrs.update(_standalone_attrs(out.attrs, scales))
     out.attrs = {k: _attr_int32(v) for k, v in out.attrs.items()}
     if "history" not in out.attrs:
         from datetime import datetime, timezone
 
         stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
         out.attrs["history"] = f"{stamp} written by osmofilm {__version__}"
+    return out
+
+
+#: What a variable that its maker left without a ``long_name`` is, by the last part of
+#: its name (the steady solvers' and the figures' bookkeeping; CF asks every variable
+#: for one).
+_LONG_NAMES = {
+    "front": "front position",
+    "front_final": "front position at the end",
+    "front_critical": "front position at the critical point",
+    "h_max": "maximal film height",
+    "arclength": "arclength along the branch",
+    "fold": "fold of the branch (1) or not (0)",
+    "on_value": "point at the requested parameter value (1) or not (0)",
+    "newton_iterations": "Newton iterations of the point",
+    "residual": "scaled residual of the point",
+    "centre": "band centre of the mesh",
+    "leading_growth_rate": "leading growth rate of a perturbation (stability)",
+    "stability_scale": "scale of the stability computation",
+    "stability": "stability of the state",
+    "stable": "stable (1) or not (0)",
+    "point": "index of the point",
+    "path_point": "index of the point along the path",
+    "sample": "index of the sample",
+    "snapshot": "index of the snapshot",
+    "snapshot_time": "time of the snapshot",
+    "sample_time": "time of the sample",
+    "status": "status",
+    "regime": "regime",
+    "speed": "spreading speed",
+    "speed_error": "standard error of the spreading speed",
+    "t_final": "time at the end of the run",
+    "ridge_final": "wetting ridge height at the end of the run",
+    "wall_time_s": "wall time of the run",
+    "steps": "time steps of the run",
+    "agrees": "the two answers agree (1) or not (0)",
+    "geometry": "geometry of the domain",
+    "case": "case",
+    "x": "position",
+}
+
+
+def _default_long_name(name: str) -> str:
+    """A ``long_name`` for a variable that has none: a model parameter's meaning, the
+    entry of :data:`_LONG_NAMES` for its name (or its last part after a prefix such as
+    ``case_`` or ``end_``), else the name in words."""
+    import dataclasses
+
+    from ..model.spec import available_models, model_parameters
+
+    meanings = {}
+    for model in available_models():
+        for f in dataclasses.fields(model_parameters(model)):
+            meanings.setdefault(f.name, f.metadata["meaning"])
+    words = name.split("_")
+    for start in range(len(words)):
+        tail = "_".join(words[start:])
+        text = _LONG_NAMES.get(tail) or meanings.get(tail) or FIELD_META.get(tail, (None,))[0]
+        if text:
+            prefix = " ".join(words[:start])
+            return f"{text} ({prefix})" if prefix else text
+    return name.replace("_", " ")
+
+
+def _standalone_attrs(attrs: dict, scales: Scales) -> dict:
+    """What makes a dimensionless file readable without osmofilm: the SI value of each
+    scale of the default calibration (numbers, with their formulas) and the unit of
+    every ``param_*`` (one ``name: unit`` list)."""
+    from ..model.parameters import parameter_units
+
+    units = []
+    for key in attrs:
+        if key.startswith("param_"):
+            try:
+                units.append(f"{key[len('param_') :]}: {parameter_units(key[len('param_') :])}")
+            except ValueError:  # a newer version's parameter
+                continue
+    out = {
+        "si_scale_height_m": scales.height,
+        "si_scale_length_m": scales.length,
+        "si_scale_time_s": scales.time,
+        "si_scale_pressure_Pa": scales.pressure,
+        "si_scale_surface_tension_N_per_m": scales.surface_tension,
+        "si_scales_note": (
+            "the default calibration (osmofilm.Scales()): h_a = si_scale_height_m, "
+            "L = sqrt(gamma_h/A) h_a^2 = si_scale_length_m, T = 3 eta_0 gamma_h h_a^5 / A^2 "
+            "= si_scale_time_s, gamma_h h_a / L^2 = A / h_a^3 = si_scale_pressure_Pa; a "
+            "variable in a model scale has units '1', its scale named in 'scale', and is "
+            "value * si_factor in si_units (osmofilm.to_si does this, with any Scales)"
+        ),
+    }
+    if units:
+        out["parameter_units"] = "; ".join(units)
     return out
 
 
@@ -791,7 +895,7 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     path = Path(path)
     if not isinstance(ds, xr.Dataset):
         raise TypeError(f"save expects an xarray.Dataset, got {type(ds).__name__}")
-    ds = _file_time_dim(_for_file(ds, fields))
+    ds = _file_labels(_file_time_dim(_for_file(ds, fields)))
     folder = path.parent if str(path.parent) else Path(".")
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -807,11 +911,56 @@ def _file_time_dim(ds: xr.Dataset) -> xr.Dataset:
     if (
         "time" in ds.dims
         and "time" in ds.variables
-        and ds["time"].attrs.get("units") == "1"
+        and (
+            ds["time"].attrs.get("units") == "1"
+            or ds["time"].attrs.get("model_scale") == MODEL_SCALES["T"][0]  # an SI copy
+        )
         and FILE_TIME_DIM not in ds.variables
         and FILE_TIME_DIM not in ds.dims
     ):
         return ds.rename({"time": FILE_TIME_DIM})
+    return ds
+
+
+#: The attribute that marks a file's variable as the labels of a dimension (see
+#: :func:`_file_labels`).
+LABELS_OF = "osmofilm_labels_of"
+
+
+def _file_labels(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with each dimension coordinate that CF's coordinate variables cannot be
+    (text, or numbers not strictly monotonic: the cases of a figure, snapshot times that
+    repeat) written as the variable ``<name>_labels`` along the dimension, marked by the
+    attribute :data:`LABELS_OF`; :func:`load` restores it."""
+    renames = {}
+    for name in list(ds.dims):
+        if name not in ds.coords or ds[name].ndim != 1:
+            continue
+        values = ds[name].values
+        if values.dtype.kind in "iuf" and values.size > 0:
+            step = np.diff(values.astype(float))
+            if values.size < 2 or np.all(step > 0) or np.all(step < 0):
+                continue
+        label = f"{name}_labels"
+        if label in ds.variables:
+            continue
+        renames[name] = label
+    for name, label in renames.items():
+        var = ds[name]
+        ds = ds.drop_vars(name).assign_coords({label: (name, var.values, dict(var.attrs))})
+        ds[label].attrs[LABELS_OF] = name
+    return ds
+
+
+def _memory_labels(ds: xr.Dataset) -> xr.Dataset:
+    """The inverse of :func:`_file_labels`."""
+    for label in [n for n in ds.variables if LABELS_OF in ds[n].attrs]:
+        name = str(ds[label].attrs[LABELS_OF])
+        if name in ds.variables or ds[label].dims != (name,):
+            continue
+        var = ds[label]
+        attrs = {k: v for k, v in var.attrs.items() if k != LABELS_OF}
+        ds = ds.drop_vars(label).assign_coords({name: (name, var.values, attrs)})
     return ds
 
 
@@ -821,7 +970,8 @@ def _memory_time_dim(ds: xr.Dataset) -> xr.Dataset:
         FILE_TIME_DIM in ds.dims
         and FILE_TIME_DIM in ds.variables
         and "time" not in ds.variables
-        and ds[FILE_TIME_DIM].attrs.get("scale") == MODEL_SCALES["T"][0]
+        and MODEL_SCALES["T"][0]
+        in (ds[FILE_TIME_DIM].attrs.get("scale"), ds[FILE_TIME_DIM].attrs.get("model_scale"))
     ):
         return ds.rename({FILE_TIME_DIM: "time"})
     return ds
@@ -1176,7 +1326,7 @@ def load(path, derived: bool = False) -> xr.Dataset:
     if not path.is_file():
         raise FileNotFoundError(f"no such file: {path}")
     try:
-        # An SI file's time is "s since" a placeholder date: keep it seconds, as to_si made it.
+        # Times stay numbers: the SI time of files before 0.3 is "s since" a placeholder date.
         ds = xr.load_dataset(path, engine="netcdf4", decode_times=False, decode_timedelta=False)
     except Exception as exc:  # netCDF4 raises OSError/RuntimeError with opaque codes
         raise ValueError(
@@ -1186,7 +1336,7 @@ def load(path, derived: bool = False) -> xr.Dataset:
         raise ValueError(
             f"{path} is a netCDF file but not osmofilm output (no 'osmofilm_version' attribute)"
         )
-    ds = _memory_time_dim(ds)
+    ds = _memory_labels(_memory_time_dim(ds))
     return derive(ds) if derived else ds
 
 
@@ -1274,15 +1424,11 @@ def derive(ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
-#: What makes the SI ``time`` coordinate a CF time coordinate.
+#: The SI ``time`` coordinate: elapsed seconds since the start of the run, which plain
+#: xarray reads as floats (no CF time coordinate: the model has no calendar).
 _SI_TIME_ATTRS = {
     "long_name": "time since the start of the run",
-    "standard_name": "time",
-    "axis": "T",
-    "units": SI_TIME_UNITS,
-    "calendar": "standard",
-    "comment": "the reference date stands for the start of the run (t = 0); the model "
-    "has no calendar",
+    "units": "s",
 }
 
 
@@ -1294,10 +1440,9 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     (default :class:`osmofilm.Scales <osmofilm.model.parameters.Scales>`, the paper's
     calibration): heights by H = h_a, lengths by L, times by T, pressures by
     gamma_h h_a / L^2, fluxes and speeds accordingly; its ``units`` become UDUNITS
-    strings ("m", "s", "Pa", "m s-1", ...).  The ``time`` coordinate becomes a CF time
-    coordinate: ``units = "s since 1970-01-01 00:00:00"`` (:data:`SI_TIME_UNITS`; the
-    date stands for the start of the run), ``standard_name = "time"``, ``axis = "T"``;
-    its values stay seconds (floats).  Dimensionless quantities (phi, softness, ...) and the
+    strings ("m", "s", "Pa", "m s-1", ...).  The ``time`` coordinate is the time
+    elapsed since the start of the run in ``s`` (floats, no calendar: a file names
+    its dimension ``t``, which plain xarray reads as numbers, not dates).  Dimensionless quantities (phi, softness, ...) and the
     ``param_*`` attributes are unchanged.  The copy has no ``checkpoint_*`` state (it is
     for reading, not for :func:`osmofilm.resume <osmofilm.run.driver.resume>`) and carries
     ``osmofilm_units = "SI"`` and the scales used (``si_scale_*`` attributes).
@@ -1332,7 +1477,7 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     >>> si.x.attrs["units"], si.pressure.attrs["units"], si.regrid_time.attrs["units"]
     ('m', 'Pa', 's')
     >>> si.time.attrs["units"], si.time.attrs["standard_name"]
-    ('s since 1970-01-01 00:00:00', 'time')
+    ('s', 'time since the start of the run')
     >>> scales = osmofilm.Scales()
     >>> abs(float(si.x[-1]) - 300 * scales.length) < 1e-15
     True
@@ -1359,7 +1504,7 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
         if key is None:
             continue
         _, factor, si_units = MODEL_SCALES[key]
-        attrs = {k: v for k, v in var.attrs.items() if k != "scale"}
+        attrs = {k: v for k, v in var.attrs.items() if k not in ("scale", "si_factor", "si_units")}
         attrs.update(units=si_units, model_scale=MODEL_SCALES[key][0])
         if name == "time" and key == "T" and var.dims == ("time",):
             attrs.update(_SI_TIME_ATTRS)
@@ -1369,7 +1514,11 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
             out = out.assign_coords({name: new})
         else:
             out[name] = new
-    out.attrs = {k: v for k, v in out.attrs.items() if not k.startswith("checkpoint_")}
+    out.attrs = {
+        k: v
+        for k, v in out.attrs.items()
+        if not k.startswith("checkpoint_") and k != "si_scales_note"
+    }
     out.attrs.update(
         osmofilm_units="SI",
         units_note="SI units (osmofilm.to_si); param_* attributes stay "
