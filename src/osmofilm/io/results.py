@@ -1442,8 +1442,9 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     gamma_h h_a / L^2, fluxes and speeds accordingly; its ``units`` become UDUNITS
     strings ("m", "s", "Pa", "m s-1", ...).  The ``time`` coordinate is the time
     elapsed since the start of the run in ``s`` (floats, no calendar: a file names
-    its dimension ``t``, which plain xarray reads as numbers, not dates).  Dimensionless quantities (phi, softness, ...) and the
-    ``param_*`` attributes are unchanged.  The copy has no ``checkpoint_*`` state (it is
+    its dimension ``t``, which plain xarray reads as numbers, not dates).
+    Dimensionless quantities (phi, softness, ...) and the ``param_*`` attributes are
+    unchanged.  The copy has no ``checkpoint_*`` state (it is
     for reading, not for :func:`osmofilm.resume <osmofilm.run.driver.resume>`) and carries
     ``osmofilm_units = "SI"`` and the scales used (``si_scale_*`` attributes).
 
