@@ -4,6 +4,7 @@ Cheap: the builders run on the synthetic sweep (and a 1e3-long stand-in for fig3
 runs); run_scenario on a stand-in build.
 """
 
+import inspect
 from dataclasses import replace
 
 import numpy as np
@@ -200,17 +201,31 @@ def test_a_scenario_computes_with_the_model_it_is_given():
     ]
 
 
-def test_a_model_names_the_file_and_steady_scenarios_refuse_one(monkeypatch, tmp_path):
+def test_a_model_names_the_file_and_reaches_the_steady_solvers(monkeypatch, tmp_path):
     calls = []
     _stand_in_scenario(monkeypatch, calls)
     ds, path = scenarios.run_scenario("fig2", out=tmp_path, progress=False, model="wetting-23")
     assert path == tmp_path / "fig2-quick-wetting-23.nc"
     assert osmofilm.load(path).attrs["model"] == "wetting-23"
-    for name in scenarios.STEADY_SCENARIOS:
-        with pytest.raises(ValueError, match="steady solvers with the paper's model only"):
-            scenarios.run_scenario(name, out=tmp_path, model="wetting-23")
     with pytest.raises(ValueError, match="model must be one of"):
         scenarios.run_scenario("fig2", out=tmp_path, model="wetting-32")
+    # The steady scenarios' hooks call their solver with the model and its class.
+    from osmofilm.model.variants.surfactant import SurfactantParameters
+
+    seen = []
+
+    def solver(softness, params=None, **kwargs):
+        seen.append((softness, type(params), kwargs["model"]))
+
+    hooked = scenarios._with_model(solver, "surfactant")
+    hooked(1e4, osmofilm.Parameters(), workers=1)
+    assert seen == [(1e4, SurfactantParameters, "surfactant")]
+    for name in scenarios.STEADY_SCENARIOS:
+        hooks = scenarios._steady_hooks(name, "surfactant")
+        assert hooks and set(hooks) <= set(
+            inspect.signature(scenarios.SCENARIOS[name].build).parameters
+        ), name
+    assert scenarios._steady_hooks("fig4-boundary", "paper") == {}
 
 
 def test_the_steady_scenarios_are_those_whose_figures_run_steady_solvers():

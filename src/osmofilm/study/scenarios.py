@@ -16,6 +16,7 @@ ranges), and runs on one of the named domain choices of
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -25,6 +26,7 @@ import xarray as xr
 from ..defaults import SCENARIO_OUT
 from ..hints import unknown_name_message
 from ..io.results import save
+from ..model.parameters import Parameters
 from ..model.spec import DEFAULT_MODEL, model_parameters
 from ..run.config import RunConfig, numerics_summary
 from ..run.driver import simulate
@@ -160,8 +162,44 @@ def scenario_file_name(name: str, quick: bool = True, domain: str = DEFAULT_DOMA
 
 
 #: The scenarios whose data come (also) from the steady solvers (verdicts, phase
-#: boundaries, travelling fronts), which run the paper's model: no ``model=`` for them.
+#: boundaries, travelling fronts): ``model=`` reaches them through their hooks
+#: (:func:`_steady_hooks`).
 STEADY_SCENARIOS = frozenset({"fig4", "fig4-boundary", "fig4-cases", "fig4-radial", "fig4-regions"})
+
+
+def _with_model(function: Callable, model: str) -> Callable:
+    """``function`` called with ``model=model`` and every Parameters argument in the
+    model's class (a verdict inside reads the model from its run)."""
+
+    def convert(value):
+        return _in_model(value, model) if isinstance(value, Parameters) else value
+
+    def with_model(*args, **kwargs):
+        args = tuple(convert(a) for a in args)
+        kwargs = {k: convert(v) for k, v in kwargs.items()}
+        return function(*args, model=model, **kwargs)
+
+    return with_model
+
+
+def _steady_hooks(name: str, model: str) -> dict:
+    """Keyword arguments for the ``build`` of scenario ``name`` that make its steady
+    solvers (and the runs outside its sweeps) compute with ``model``."""
+    if model == DEFAULT_MODEL or name not in STEADY_SCENARIOS:
+        return {}
+    from ..run.boundaries import phase_boundary
+    from ..run.continuation import speed_curve
+    from .figures import fig4_cases
+
+    if name == "fig4":
+        return {"cases": functools.partial(fig4_cases.build, runner=_with_model(simulate, model))}
+    hooks = {
+        "fig4-boundary": {"boundary": phase_boundary, "curves": speed_curve},
+        "fig4-radial": {"boundary": phase_boundary},
+        "fig4-regions": {"boundary": phase_boundary},
+        "fig4-cases": {"runner": simulate},
+    }[name]
+    return {key: _with_model(function, model) for key, function in hooks.items()}
 
 
 def _in_model(params, model: str):
@@ -260,10 +298,9 @@ def run_scenario(
         centre) or 'centred-2000' (the drop centred on [-1000, 1000], computed on
         [0, 1000]).
     model : str
-        A registered model (default the paper's): every simulation and sweep of the
-        scenario computes with it (a variant's own parameters at their defaults), and
-        the file is ``<name>-<quick|full>[-<domain>]-<model>.nc``.  Scenarios that run
-        steady solvers (:data:`STEADY_SCENARIOS`) compute with the paper's model only.
+        A registered model (default the paper's): every simulation, sweep and steady
+        solver of the scenario computes with it (a variant's own parameters at their
+        defaults), and the file is ``<name>-<quick|full>[-<domain>]-<model>.nc``.
 
     Returns
     -------
@@ -311,11 +348,6 @@ def run_scenario(
     file_name = scenario_file_name(name, quick, domain)  # checks the domain's name
     model_parameters(model)  # an unknown model fails here, naming the known ones
     if model != DEFAULT_MODEL:
-        if scenario.runs is None or name in STEADY_SCENARIOS:
-            raise ValueError(
-                f"scenario {name!r} runs the steady solvers with the paper's model only; "
-                f"model={model!r} applies to the scenarios of simulations and sweeps"
-            )
         file_name = file_name[: -len(".nc")] + f"-{model}.nc"
     out = Path(out)
     resolution = "quick" if quick else "full"
@@ -327,6 +359,7 @@ def run_scenario(
         progress,
         domain=domain,
         **_recording(scenario.runs, used, model=model),
+        **_steady_hooks(name, model),
     )
     ds.attrs.update(
         model=model,
