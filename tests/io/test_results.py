@@ -387,3 +387,25 @@ def test_a_file_converts_to_si_with_xarray_and_numpy_alone(short_active_run, tmp
         np.testing.assert_allclose(plain["t"].values, expected.time.values)
         assert "si_factor" not in plain["h"].attrs and "si_scales_note" not in plain.attrs
     assert load(si)["time"].attrs["units"] == "s"  # load names it time again
+
+
+def test_a_run_file_keeps_its_bookkeeping_in_one_attribute(short_active_run, tmp_path):
+    """The checkpoint state's, the grids' and the run record's attributes (what only
+    osmofilm reads) are one JSON attribute in the file, out of the way; load spreads
+    them out again, so a file resumes as before."""
+    import json
+
+    import xarray as xr
+
+    from osmofilm.io.results import BOOKKEEPING
+
+    path = save(short_active_run, tmp_path / "run.nc")
+    with xr.open_dataset(path) as plain:
+        top = set(plain.attrs)
+        inner = json.loads(plain.attrs[BOOKKEEPING])
+    assert not [k for k in top if k.startswith(("checkpoint_", "grid_", "run_"))]
+    assert {"checkpoint_time", "grid_kind", "run_centres"} <= set(inner)
+    assert len(top) < 50 and {"param_softness", "model", "status", "stats_steps"} <= top
+    back = load(path)
+    for key in ("checkpoint_time", "grid_kind", "run_centres"):
+        np.testing.assert_array_equal(back.attrs[key], short_active_run.attrs[key])

@@ -895,7 +895,7 @@ def save(ds: xr.Dataset, path, fields="default") -> Path:
     path = Path(path)
     if not isinstance(ds, xr.Dataset):
         raise TypeError(f"save expects an xarray.Dataset, got {type(ds).__name__}")
-    ds = _file_labels(_file_time_dim(_for_file(ds, fields)))
+    ds = _file_labels(_file_time_dim(_file_bookkeeping(_for_file(ds, fields))))
     folder = path.parent if str(path.parent) else Path(".")
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -919,6 +919,70 @@ def _file_time_dim(ds: xr.Dataset) -> xr.Dataset:
         and FILE_TIME_DIM not in ds.dims
     ):
         return ds.rename({"time": FILE_TIME_DIM})
+    return ds
+
+
+#: The prefixes of a run's attributes that only osmofilm reads (to continue it, to
+#: rebuild its grids), which a file keeps in the one JSON attribute :data:`BOOKKEEPING`.
+BOOKKEEPING_PREFIXES = ("checkpoint_", "grid_", "output_grid_", "run_")
+BOOKKEEPING = "osmofilm_bookkeeping"
+
+
+def _json_value(value):
+    if isinstance(value, np.ndarray):
+        return [_json_value(v) for v in value.tolist()]
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    if isinstance(value, (list, tuple)):
+        return [_json_value(v) for v in value]
+    return value
+
+
+def _file_bookkeeping(ds: xr.Dataset) -> xr.Dataset:
+    """A run's internal attributes (:data:`BOOKKEEPING_PREFIXES`: the checkpoint state's
+    time, grid and mesh motion, the grids' settings, the band centres used) gathered
+    into one JSON attribute :data:`BOOKKEEPING`, out of the way of the ones a reader
+    wants; :func:`load` spreads them out again."""
+    if not _is_run(ds):
+        return ds
+    import json
+
+    inner = {k: v for k, v in ds.attrs.items() if k.startswith(BOOKKEEPING_PREFIXES)}
+    if not inner:
+        return ds
+    out = ds.copy()
+    out.attrs = {k: v for k, v in ds.attrs.items() if k not in inner}
+    out.attrs[BOOKKEEPING] = json.dumps({k: _json_value(v) for k, v in inner.items()})
+    out.attrs[f"{BOOKKEEPING}_note"] = (
+        "what osmofilm reads to continue the run (osmofilm.resume) and to rebuild its grids "
+        "(the checkpoint_*, grid_*, output_grid_* and run_* attributes as one JSON object)"
+    )
+    return out
+
+
+def _memory_bookkeeping(ds: xr.Dataset) -> xr.Dataset:
+    """The inverse of :func:`_file_bookkeeping` (a list of one number comes back as the
+    number, as netCDF gives a one-element attribute, longer lists as arrays)."""
+    if BOOKKEEPING not in ds.attrs:
+        return ds
+    import json
+
+    try:
+        inner = json.loads(ds.attrs[BOOKKEEPING])
+    except (TypeError, ValueError) as exc:
+        raise ValueError(
+            f"attribute {BOOKKEEPING!r} is not a JSON object ({exc}; {written_by(ds.attrs)})"
+        ) from None
+    attrs = {k: v for k, v in ds.attrs.items() if k not in (BOOKKEEPING, f"{BOOKKEEPING}_note")}
+    for key, value in inner.items():
+        if isinstance(value, list):
+            value = value[0] if len(value) == 1 else np.asarray(value)
+        attrs.setdefault(key, value)
+    ds.attrs = attrs
     return ds
 
 
@@ -1336,7 +1400,7 @@ def load(path, derived: bool = False) -> xr.Dataset:
         raise ValueError(
             f"{path} is a netCDF file but not osmofilm output (no 'osmofilm_version' attribute)"
         )
-    ds = _memory_labels(_memory_time_dim(ds))
+    ds = _memory_bookkeeping(_memory_labels(_memory_time_dim(ds)))
     return derive(ds) if derived else ds
 
 
