@@ -1541,7 +1541,7 @@ def to_si(ds: xr.Dataset, scales: Scales | None = None) -> xr.Dataset:
     >>> si = osmofilm.to_si(ds)
     >>> si.x.attrs["units"], si.pressure.attrs["units"], si.regrid_time.attrs["units"]
     ('m', 'Pa', 's')
-    >>> si.time.attrs["units"], si.time.attrs["standard_name"]
+    >>> si.time.attrs["units"], si.time.attrs["long_name"]
     ('s', 'time since the start of the run')
     >>> scales = osmofilm.Scales()
     >>> abs(float(si.x[-1]) - 300 * scales.length) < 1e-15

@@ -81,12 +81,11 @@ def film_model(name: str, description: str, wetting, parameters=Parameters) -> M
     -1/h**2 + h**(-4)
     """
     import sympy as sp
-    from sympy.codegen.cfunctions import expm1
 
     s = symbols(FIELDS, parameters)
     h, psi, xi = s["h"], s["psi"], s["xi"]
     phi = psi / h
-    wm, phi_eq = s["wetting_parameter"], s["phi_eq"]
+    wm = s["wetting_parameter"]
     eta = 1 + (s["viscosity_ratio"] - 1) * phi
     energy = {
         "wetting": wetting(h),
@@ -103,23 +102,6 @@ def film_model(name: str, description: str, wetting, parameters=Parameters) -> M
         ("psi", "pressure"): h**2 * psi / eta,
         ("psi", "chemical_potential"): wm * s["diffusivity"] * psi / eta,
     }
-    growth = (
-        s["growth_rate"]
-        * (psi - s["onset_height"] * phi_eq)
-        * (1 - phi)
-        * (1 - psi / (s["max_height"] * phi_eq))
-        * -expm1(phi_eq - psi)
-    )
-    sources = (
-        Source(
-            "osmotic_flux",
-            "osmotic solvent flux into the film j_o",
-            "h",
-            -s["osmotic_mobility"] * (s["delta_h"] - sp.log(1 - phi_eq) / wm),
-            tracked=True,
-        ),
-        Source("growth", "biomass growth j_g", "psi", growth, switch="growth_rate"),
-    )
     return ModelSpec(
         name=name,
         description=description,
@@ -128,9 +110,46 @@ def film_model(name: str, description: str, wetting, parameters=Parameters) -> M
         energy=energy,
         potentials=potentials,
         mobility=mobility,
-        sources=sources,
+        sources=film_sources(s),
         relaxation={"xi": s["substrate_mobility"]},
         symbols=s,
+    )
+
+
+def film_sources(s: dict) -> tuple:
+    """The paper's two sources in the symbols ``s`` of a model with its fields h and psi:
+    the osmotic exchange (tracked; in the full variation delta_h) and the logistic growth
+    (switched by ``growth_rate``), for the models that build on the paper's.
+
+    Examples
+    --------
+    >>> from osmofilm import Parameters
+    >>> from osmofilm.model.variants.paper import FIELDS, film_sources
+    >>> from osmofilm.model.spec import symbols
+    >>> [source.name for source in film_sources(symbols(FIELDS, Parameters))]
+    ['osmotic_flux', 'growth']
+    """
+    import sympy as sp
+    from sympy.codegen.cfunctions import expm1
+
+    psi, phi_eq, wm = s["psi"], s["phi_eq"], s["wetting_parameter"]
+    phi = psi / s["h"]
+    growth = (
+        s["growth_rate"]
+        * (psi - s["onset_height"] * phi_eq)
+        * (1 - phi)
+        * (1 - psi / (s["max_height"] * phi_eq))
+        * -expm1(phi_eq - psi)
+    )
+    return (
+        Source(
+            "osmotic_flux",
+            "osmotic solvent flux into the film j_o",
+            "h",
+            -s["osmotic_mobility"] * (s["delta_h"] - sp.log(1 - phi_eq) / wm),
+            tracked=True,
+        ),
+        Source("growth", "biomass growth j_g", "psi", growth, switch="growth_rate"),
     )
 
 

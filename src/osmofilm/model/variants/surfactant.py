@@ -62,7 +62,7 @@ from dataclasses import dataclass
 from ..parameters import Parameters, _parameter
 from ..spec import Field, ModelSpec, Potential, Source, SquareGradient, register, symbols
 from .paper import FIELDS as PAPER_FIELDS
-from .paper import wetting_energy
+from .paper import film_sources, wetting_energy
 
 #: Added to Gamma in the surfactant's entropy, so that its potential
 #: M ln(Gamma + eps) is finite where there is no surfactant (units of Gamma_sat).
@@ -186,22 +186,7 @@ def surfactant() -> ModelSpec:
         ("surfactant", "surfactant_potential"): 3 * h * gamma**2 / eta
         + s["surface_diffusivity"] * gamma / marangoni,
     }
-    growth = (
-        s["growth_rate"]
-        * (psi - s["onset_height"] * phi_eq)
-        * (1 - phi)
-        * (1 - psi / (s["max_height"] * phi_eq))
-        * -expm1(phi_eq - psi)
-    )
-    sources = (
-        Source(
-            "osmotic_flux",
-            "osmotic solvent flux into the film j_o",
-            "h",
-            -s["osmotic_mobility"] * (s["delta_h"] - sp.log(1 - phi_eq) / wm),
-            tracked=True,
-        ),
-        Source("growth", "biomass growth j_g", "psi", growth, switch="growth_rate"),
+    sources = film_sources(s) + (
         Source(
             "production",
             "surfactant production j_Gamma",
