@@ -81,6 +81,14 @@ def expected_key(attrs):
 
 def test_the_table_here_names_every_scale_the_package_knows():
     assert set(EXPECTED) == set(MODEL_SCALES)
+    # ... with its factor and SI units, also those no result variable carries (a
+    # variant's parameters, e.g. the surface diffusivity in L^2/T, reach SI only in
+    # osmofilm info and the file's si_factor)
+    for scales in (osmofilm.Scales(), osmofilm.Scales.calibrated(surface_tension=40e-3)):
+        for key, (factor, si_units) in EXPECTED.items():
+            _, theirs, their_units = MODEL_SCALES[key]
+            assert theirs(scales) == pytest.approx(factor(scales), rel=1e-14), key
+            assert their_units == si_units, key
 
 
 def check_to_si(ds, scales=None):

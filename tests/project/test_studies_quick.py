@@ -66,6 +66,7 @@ QUICK_RUNS = {
     "tolerance_scan": ['{"rtol": 2e-6}'],
     "travelling_front": [],
     "wetting_23_angle": [],
+    "surfactant_spreading": [],
 }
 #: Studies that need a package osmofilm does not depend on.
 NEEDS = {"bice_evaluation": "bice"}
