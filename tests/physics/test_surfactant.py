@@ -211,6 +211,7 @@ def producing():
     return osmofilm.simulate(params, 1e5, model="surfactant", times=times)
 
 
+@pytest.mark.slow
 def test_the_surfactant_changes_only_by_its_production(producing):
     ds = derive(producing)
     grid = osmofilm.Grid(ds.x.values)
@@ -224,6 +225,7 @@ def test_the_surfactant_changes_only_by_its_production(producing):
     assert float(ds.surfactant.values.max()) < 1.05  # saturating near Gamma_sat = 1
 
 
+@pytest.mark.slow
 def test_the_marangoni_flow_carries_surfactant_and_film_outward(producing):
     """Surfactant produced under the colony spreads beyond it along the layer ahead, and
     the colony's front runs ahead of the paper's (Marangoni flow from the colony, where
@@ -257,6 +259,7 @@ def test_without_production_and_growth_the_free_energy_decays():
     assert last.max() < 0.5 * patch.max()  # the patch has spread
 
 
+@pytest.mark.slow
 def test_files_and_resumed_runs_keep_the_fourth_field(tmp_path):
     params = SurfactantParameters(softness=1e4, growth_rate=5.3e-6)
     path = tmp_path / "surfactant.nc"

@@ -182,7 +182,7 @@ def square_gradient_operators(node: dict, count: int, variable, face_weights, in
     For each term k, ``a_k |grad s_k|^2 / 2``: div_k, the node value of
     div(grad s_k) for a constant a_k and of div(a_k grad s_k) (a_k at a face the
     mean of its node values) for a field-dependent one; then, for each
-    field-dependent term, sq_k, the node value of |grad s_k|^2 (each adjacent
+    field-dependent term, sq_k, the node value of ``|grad s_k|^2`` (each adjacent
     face's square weighted by its share of the cell).  They are the exact
     variations of the discrete energy of
     :func:`osmofilm.model.physics.model_free_energy`.

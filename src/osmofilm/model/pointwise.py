@@ -89,7 +89,7 @@ class GradientTerm:
         k, its position.  The symbol ``div_k`` is the node value of div(grad s) when a
         is a constant (the variation then holds ``-a div_k``) and of div(a grad s), with
         a at the faces the mean of its node values, when a depends on the fields; then
-        ``sq_k`` is the node value of |grad s|^2 (each adjacent face's square weighted by
+        ``sq_k`` is the node value of ``|grad s|^2`` (each adjacent face's square weighted by
         the face's share of the node's volume), which the variation holds as
         ``(da/du) sq_k / 2``: both are the exact variations of the discrete energy of
         :func:`osmofilm.model.physics.model_free_energy`.

@@ -26,7 +26,7 @@ round-off, M / eps times that of Gamma, set the time steps).
 
 The variations are the pressure p = delta(f_w + capillarity) / delta h =
 f_w'(h) - div((1 - b Gamma) grad(h + xi)) and the surfactant's potential
-mu_Gamma = M ln(Gamma + eps) - b |grad(h + xi)|^2 / 2.  The mobility is that of
+``mu_Gamma = M ln(Gamma + eps) - b |grad(h + xi)|^2 / 2``.  The mobility is that of
 the long-wave flow with a free surface carrying the surfactant (in the paper's
 units, the film's h^3/(3 eta) made h^3/eta): the film's mean flux and the
 surface velocity respond to -grad p and to the Marangoni stress
