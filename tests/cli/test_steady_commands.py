@@ -115,6 +115,7 @@ def test_front_and_its_continuation(front_file, tmp_path, capsys):
     )
 
 
+@pytest.mark.slow
 def test_front_model_option_reaches_the_solver(tmp_path, capsys):
     out = tmp_path / "w.nc"
     assert main(["front", "--model", "wetting-23", "--quiet", "-o", str(out)]) == 0
@@ -126,6 +127,7 @@ def test_front_model_option_reaches_the_solver(tmp_path, capsys):
         assert float(ds.attrs["front_speed"]) != pytest.approx(1.9388e-5, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_every_arrested_state_one_file_each(tmp_path, capsys):
     out = tmp_path / "states.nc"
     argv = ["arrested", "--all", "--growth-rate", "1.4e-6", "--quiet", "-o", str(out)]
@@ -145,6 +147,7 @@ def test_every_arrested_state_one_file_each(tmp_path, capsys):
             assert int(ds.attrs["steady_branch_index"]) == index
 
 
+@pytest.mark.slow
 def test_boundary_writes_the_boundaries_per_softness(tmp_path, capsys):
     out = tmp_path / "boundary.nc"
     argv = ["boundary", "--no-front", "--no-film-seed", "-o", str(out)]

@@ -65,6 +65,7 @@ def _budget(state, grid, psi_star):
     }
 
 
+@pytest.mark.slow
 def test_the_excess_is_biomass_carried_from_the_rim_not_a_lower_phi(caps):
     params, found = caps
     psi_star = params.max_height * params.phi_eq

@@ -314,6 +314,7 @@ def test_without_surfactant_the_arrested_state_is_the_paper_s():
     assert np.abs(mine.surfactant.values).max() < 1e-8
 
 
+@pytest.mark.slow
 def test_regrids_keep_the_surfactant_amount():
     """mesh='regrid': the transfer onto each new grid keeps int Gamma (a conservative
     interpolation, like h's and Psi's)."""
