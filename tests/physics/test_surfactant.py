@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import osmofilm
+from helpers import STRONG as PAPER_STRONG
 from helpers import fd_jacobian, jacobian_error, residual
 from osmofilm.io.results import derive
 from osmofilm.model import physics
@@ -22,14 +23,10 @@ from osmofilm.solve import kernels
 from osmofilm.solve.dae import FilmDAE
 from osmofilm.solve.mesh import BandMapping, BandMotion, MovingMesh
 
-#: Strong couplings, so that every term shows in the Jacobian.
+#: Strong couplings, so that every term shows in the Jacobian: the paper's strong set
+#: (helpers.STRONG) and the surfactant's own.
 STRONG = SurfactantParameters(
-    softness=30.0,
-    growth_rate=0.05,
-    osmotic_mobility=2.0,
-    tension_ratio=0.7,
-    viscosity_ratio=20.0,
-    diffusivity=3.0,
+    **PAPER_STRONG.as_dict(),
     production_rate=0.2,
     marangoni=2.0,
     tension_drop=0.4,
