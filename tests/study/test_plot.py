@@ -80,6 +80,7 @@ def _assert_no_text_overlaps(fig):
     for i, (a, box_a) in enumerate(titles):
         for b, box_b in titles[i + 1 :]:
             assert not box_a.overlaps(box_b), f"titles {a.get_title()!r} and {b.get_title()!r}"
+    _assert_axis_texts_apart(fig, renderer)
     if not fig.texts:
         return
     footer = fig.texts[-1].get_window_extent(renderer)
@@ -89,6 +90,32 @@ def _assert_no_text_overlaps(fig):
             if label.get_visible() and label.get_text().strip():
                 box = label.get_window_extent(renderer)
                 assert not footer.overlaps(box), f"the stamp covers {label.get_text()!r}"
+
+
+def _assert_axis_texts_apart(fig, renderer):
+    """No two tick labels of one x axis meet, and no two y labels of any axes (colour
+    bars and their second scales too) meet (issue #34: fig6's colour bars had a second
+    scale whose label sat on the first's, and panel e's minor tick labels ran together)."""
+    every = [*fig.axes, *(child for ax in fig.axes for child in ax.child_axes)]
+    for ax in every:
+        if not ax.axison:
+            continue
+        ticks = [
+            t.get_window_extent(renderer)
+            for t in ax.get_xticklabels(which="both")
+            if t.get_visible() and t.get_text().strip()
+        ]
+        ticks.sort(key=lambda box: box.x0)
+        for left, right in zip(ticks, ticks[1:]):
+            assert left.x1 <= right.x0 + 0.5, f"x tick labels meet in {ax.get_title()!r}"
+    labels = [
+        (ax.yaxis.label.get_text(), ax.yaxis.label.get_window_extent(renderer))
+        for ax in every
+        if ax.axison and ax.yaxis.label.get_visible() and ax.get_ylabel().strip()
+    ]
+    for i, (a, box_a) in enumerate(labels):
+        for b, box_b in labels[i + 1 :]:
+            assert not box_a.overlaps(box_b), f"y labels {a!r} and {b!r} meet"
 
 
 @pytest.mark.parametrize("name", ["fig3-quick.nc"])

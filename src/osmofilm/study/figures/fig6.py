@@ -327,6 +327,17 @@ def _placement_table(ds: xr.Dataset):
     return paths, refs, trends
 
 
+def _two_and_five(value: float, _position) -> str:
+    """A minor tick's label on a log axis: 2 or 5 times a power of ten, else none."""
+    if not value > 0:
+        return ""
+    exponent = int(np.floor(np.log10(value) + 1e-9))
+    mantissa = value / 10.0**exponent
+    if min(abs(mantissa - 2.0), abs(mantissa - 5.0)) > 1e-6:
+        return ""
+    return rf"${mantissa:.0f}\times10^{{{exponent}}}$"
+
+
 def draw(ds: xr.Dataset):
     """Fig. 6: (a) v in the (s, phi_eq) plane, (b) v in um/min in the (G', phi_eq)
     plane with the three hydrogel paths, (c-e) v along each path with the
@@ -360,6 +371,7 @@ def draw(ds: xr.Dataset):
     >>> matplotlib.pyplot.close(fig)
     """
     from matplotlib.lines import Line2D
+    from matplotlib.ticker import FuncFormatter
 
     plt = pyplot()
     # Files of osmofilm 0.2 and before (data/fig6-*.nc) predate these attributes.
@@ -378,11 +390,9 @@ def draw(ds: xr.Dataset):
     im = ax.pcolormesh(
         edges(softness, True), edges(phi_eq, False), ds.speed.values, shading="flat", cmap="Blues"
     )
-    bar = fig.colorbar(im, ax=ax, label=V_LABEL)
-    second = bar.ax.secondary_yaxis(
-        "left", functions=(lambda v: v * per_unit, lambda u: u / per_unit)
-    )
-    second.set_ylabel("v / (µm/min)")
+    # One unit per colour bar: a second scale on a bar's other side put its label on
+    # top of the first (panel b gives um/min; the paths' panels give both).
+    fig.colorbar(im, ax=ax, label=V_LABEL)
     ax.plot(S.ravel(), P.ravel(), ".", color="grey", ms=3, label="computed (s, φ_eq)")
     for name in ("arrested", "undecided", "failed"):
         sel = regime == name
@@ -405,11 +415,7 @@ def draw(ds: xr.Dataset):
         shading="flat",
         cmap="Blues",
     )
-    bar = fig.colorbar(im, ax=ax, label="v / (µm/min)")
-    second = bar.ax.secondary_yaxis(
-        "left", functions=(lambda u: u / per_unit, lambda v: v * per_unit)
-    )
-    second.set_ylabel("v / (L/T)")
+    fig.colorbar(im, ax=ax, label="v / (µm/min)")
     for name in ("arrested", "undecided", "failed"):
         sel = regime == name
         if sel.any():
@@ -487,6 +493,11 @@ def draw(ds: xr.Dataset):
             "right", functions=(lambda u: u / per_unit, lambda v: v * per_unit)
         )
         right.set_ylabel("v / (L/T)")
+        # Over about a decade of G' matplotlib labels most minor ticks and their labels
+        # run into each other: label 2 and 5 times a power of ten only.
+        decades = np.log10(ax.get_xlim()[1] / ax.get_xlim()[0])
+        if 0.6 < decades < 2.0:
+            ax.xaxis.set_minor_formatter(FuncFormatter(_two_and_five))
         ax.title.set_fontsize(9)
     table = _placement_table(ds)
     if table is not None:
