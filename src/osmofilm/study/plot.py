@@ -166,7 +166,7 @@ def stamp(fig, ds):
     >>> plt.close("all")
     """
     a = ds.attrs
-    # Files of osmofilm 0.3 and before predate the domain choice.
+    # Older scenario files predate the domain choice and lack it.
     domain = f", domain {a['domain']}" if a.get("domain") else ""
     text = f"{a.get('scenario', '?')} ({a.get('resolution', '?')}{domain})"
     if a.get("numerics"):

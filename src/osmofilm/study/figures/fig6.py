@@ -344,8 +344,8 @@ def draw(ds: xr.Dataset):
     computed nodes marked and the paper's trend against ours, and a table of
     each path's trend against its placement G'_ref.
 
-    Speeds are in um/min (paper calibration L/T = 2.8 mm/s) with L/T on a
-    second scale.  Files of osmofilm 0.2 and before lack the nodes, the table
+    Panel a gives speeds in L/T; panel b and the paths' panels in um/min (paper
+    calibration L/T = 2.8 mm/s), the paths' with L/T on a second scale.  Older files lack the nodes, the table
     variable and the paper trends: those parts are left out (the table is taken
     from the ``trend_*_at_*Pa`` attributes when they are there).
 
@@ -374,7 +374,7 @@ def draw(ds: xr.Dataset):
     from matplotlib.ticker import FuncFormatter
 
     plt = pyplot()
-    # Files of osmofilm 0.2 and before (data/fig6-*.nc) predate these attributes.
+    # Older fig6 files (before the verdict classes) lack these attributes.
     g = float(ds.attrs.get("growth_rate", GROWTH_RATE))
     phi_ref = float(ds.attrs.get("reference_phi_eq", REFERENCE_PHI_EQ))
     per_unit = float(ds.attrs.get("velocity_scale_um_per_min", Scales().velocity * 6e7))
