@@ -257,6 +257,9 @@ def run_spec(
             "ridge": float(obs.ridge_height[k]),
         }
     a = ds.attrs
+    # The solver's settings are the run's configuration block (osmofilm 0.3); 0.2 wrote
+    # them as solver_* attributes.
+    solver = json.loads(a["config_solver"])
     entry = {
         "mesh": mesh,
         "level": level,
@@ -272,10 +275,10 @@ def run_spec(
             "growth": 1.0 + slope,
             "rtol": rtol,
             "atol": atol,
-            "atol_potentials": float(a["solver_atol_potentials"]),
+            "atol_potentials": float(solver["atol_potentials"]),
             "residual": "numba",
             "residual_backend": str(a["solver_residual_backend"]),
-            "jacobian": str(a["solver_jacobian"]),
+            "jacobian": str(solver["jacobian"]),
         },
         "status": str(a["status"]),
         "t_last": float(ds.time[-1]),

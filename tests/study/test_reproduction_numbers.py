@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import xarray as xr
+
+import osmofilm
 
 ROOT = Path(__file__).resolve().parents[2]
 TEXT = (ROOT / "REPRODUCTION.md").read_text().replace("−", "-")
@@ -19,7 +20,9 @@ def _open(name):
     path = ROOT / "data" / name
     if not path.exists():
         pytest.fail(f"{name} is quoted in REPRODUCTION.md but not committed")
-    return xr.open_dataset(path)
+    # osmofilm.load: it restores the text coordinates (fig4-cases' cases and domains,
+    # fig6's paths) that a file keeps as `<name>_labels` variables for the CF checker.
+    return osmofilm.load(path)
 
 
 def sci(value: float, digits: int = 4) -> str:

@@ -345,9 +345,10 @@ def draw(ds: xr.Dataset):
     each path's trend against its placement G'_ref.
 
     Panel a gives speeds in L/T; panel b and the paths' panels in um/min (paper
-    calibration L/T = 2.8 mm/s), the paths' with L/T on a second scale.  Older files lack the nodes, the table
-    variable and the paper trends: those parts are left out (the table is taken
-    from the ``trend_*_at_*Pa`` attributes when they are there).
+    calibration L/T = 2.8 mm/s), the paths' with L/T on a second scale.  Older
+    files lack the nodes, the table variable and the paper trends: those parts
+    are left out (the table is taken from the ``trend_*_at_*Pa`` attributes when
+    they are there).
 
     Parameters
     ----------
