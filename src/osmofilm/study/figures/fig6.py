@@ -375,7 +375,7 @@ def draw(ds: xr.Dataset):
     from matplotlib.ticker import FuncFormatter
 
     plt = pyplot()
-    # Older fig6 files (before the verdict classes) lack these attributes.
+    # Older fig6 files (made before 2026-12-25) lack these attributes.
     g = float(ds.attrs.get("growth_rate", GROWTH_RATE))
     phi_ref = float(ds.attrs.get("reference_phi_eq", REFERENCE_PHI_EQ))
     per_unit = float(ds.attrs.get("velocity_scale_um_per_min", Scales().velocity * 6e7))
