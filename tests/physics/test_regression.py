@@ -5,7 +5,8 @@ The reference is the grid-convergence study committed in benchmarks/convergence/
 drop on [0, 2000], rtol 1e-6, atol 1e-8.  Its Richardson limit of levels 2, 3, 4 is
 r(1e7) = 299.098 (moving mesh; 299.099 regrid), and 0.2's default mapping (level 2: fine
 spacing 0.25, band 30, max spacing 4, behind spacing 16, growth 1.05) lies above it by
-+0.144 % (moving) and +0.175 % (regrid).  Today's default (fine spacing 0.125, max
++0.139 % (moving; +0.144 % with 0.2's moving mesh) and +0.175 % (regrid), in the
+rerun by 0.3.0.  Today's default (fine spacing 0.125, max
 spacing 8; the moving mesh for this active film) lies +0.036 % above the limit 299.100
 of the study of that default (benchmarks/convergence/default_spacing.py; 0.3.0), i.e. +0.037 %
 above 299.098.  The time error is <= 0.003 % (the report's
@@ -24,7 +25,7 @@ import osmofilm
 #: Richardson limit of the front at t = 1e7 (REPORT.md, q_inf(2,3,4)).
 FRONT_LIMIT = 299.098
 #: The level-2 error against that limit, per mesh (REPORT.md, "err L2" of p(2,3,4)).
-KNOWN_ERROR = {"moving": 0.144e-2, "regrid": 0.175e-2, "default": 0.037e-2}
+KNOWN_ERROR = {"moving": 0.139e-2, "regrid": 0.175e-2, "default": 0.037e-2}
 #: Ten times the time-integration error of the report.
 MARGIN = 0.03e-2
 #: Level 2 of the study, given explicitly so that a change of the defaults does not

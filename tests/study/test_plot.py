@@ -93,9 +93,9 @@ def _assert_no_text_overlaps(fig):
 
 
 def _assert_axis_texts_apart(fig, renderer):
-    """No two tick labels of one x axis meet, and no two y labels of any axes (colour
-    bars and their second scales too) meet (issue #34: fig6's colour bars had a second
-    scale whose label sat on the first's, and panel e's minor tick labels ran together)."""
+    """No two tick labels of one x axis meet (issue #34: the minor tick labels of fig6's
+    panel e ran together), and no two y labels of any axes, colour bars and second
+    scales included, meet."""
     every = [*fig.axes, *(child for ax in fig.axes for child in ax.child_axes)]
     for ax in every:
         if not ax.axison:

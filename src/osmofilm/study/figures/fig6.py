@@ -391,8 +391,8 @@ def draw(ds: xr.Dataset):
     im = ax.pcolormesh(
         edges(softness, True), edges(phi_eq, False), ds.speed.values, shading="flat", cmap="Blues"
     )
-    # One unit per colour bar: a second scale on a bar's other side put its label on
-    # top of the first (panel b gives um/min; the paths' panels give both).
+    # One unit per colour bar: with a second scale on its other side a bar's two labels
+    # read as one (panel b gives um/min; the paths' panels give both).
     fig.colorbar(im, ax=ax, label=V_LABEL)
     ax.plot(S.ravel(), P.ravel(), ".", color="grey", ms=3, label="computed (s, φ_eq)")
     for name in ("arrested", "undecided", "failed"):
