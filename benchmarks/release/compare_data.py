@@ -60,12 +60,11 @@ def compare(old: xr.Dataset, new: xr.Dataset, rtol: float) -> list[str]:
         a, b = old.attrs[key], new.attrs[key]
         if _numeric(a) and _numeric(b) and np.shape(a) == np.shape(b):
             x, y = np.asarray(a, float), np.asarray(b, float)
-            both = np.isfinite(x) & np.isfinite(y)
-            x, y = np.where(both, x, 0.0), np.where(both, y, 0.0)
-            moved = np.any(np.abs(x - y) > rtol * np.abs(x)) or np.any(
-                np.isfinite(np.asarray(a, float)) != np.isfinite(np.asarray(b, float))
-            )
-            if moved:
+            finite_x, finite_y = np.isfinite(x), np.isfinite(y)
+            both = finite_x & finite_y
+            if np.any(finite_x != finite_y) or np.any(
+                np.abs(x[both] - y[both]) > rtol * np.abs(x[both])
+            ):
                 lines.append(f"  attribute {key}: {a} -> {b}")
     return lines
 
